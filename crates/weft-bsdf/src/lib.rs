@@ -1,0 +1,1 @@
+//! The microcylinder cloth BSDF.

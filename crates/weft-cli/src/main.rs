@@ -1,0 +1,4 @@
+//! The `weft` command line.
+fn main() {
+    println!("weft");
+}
