@@ -37,6 +37,7 @@
 
 mod quadrature;
 mod sphere;
+mod square;
 mod statistic;
 
 pub use quadrature::Quadrature;
