@@ -31,8 +31,12 @@
 //! ```
 
 pub mod chi2;
+mod moments;
 mod rng;
 pub mod special;
+mod ztest;
 
 pub use chi2::{ChiSquareResult, ChiSquareTest, Coords, Quadrature};
+pub use moments::RunningStats;
 pub use rng::Pcg32;
+pub use ztest::{ZTest, compare_estimates, compare_to_known};
