@@ -1,1 +1,61 @@
-//! The microcylinder cloth BSDF.
+//! The microcylinder cloth BSDF of Sadeghi, Bisker, de Deken and Jensen, "A Practical
+//! Microcylinder Appearance Model for Cloth Rendering", ACM TOG 32(2), 2013, exactly as
+//! weft's specification (`shared/spec/microcylinder.md`, "the spec") defines it.
+//!
+//! A woven fabric is two orthogonal sets of threads, each thread a microcylinder whose
+//! tangent tilts along the thread by a tangent curve. Each thread sample scatters light
+//! by surface reflection and volume scattering, with shadowing/masking and reweighting by
+//! visible length; the fabric averages its threads with a fixed quadrature.
+//!
+//! The crate has no I/O and no threads so any renderer can embed it. All evaluation is in
+//! the local frame `(u, v, n)`: `u` the warp, `v = n x u` the weft, `n` the normal;
+//! `wi` points to the light, `wo` to the viewer.
+//!
+//! [`Fabric::eval`] returns the *projected* BSDF F: it already contains the cosine, so a
+//! renderer integrates it against incident radiance without another `|wi.n|`.
+//!
+//! ```
+//! use weft_bsdf::{Fabric, Vec3};
+//!
+//! let satin = Fabric::preset("polyester-satin-charmeuse")?;
+//! let wi = Vec3::new(0.5, 0.0, 0.75f32.sqrt());
+//! let wo = Vec3::new(-0.5, 0.1, 0.74f32.sqrt()).normalize();
+//! let f = satin.eval(wi, wo);
+//! assert!(f.x > 0.0 && f.is_finite());
+//!
+//! // A fabric of your own: start from a preset and change a parameter.
+//! let mut params = weft_bsdf::preset("linen-plain")?;
+//! params.threads[0].gamma_s = 8.0; // degrees
+//! let linen = Fabric::new(params)?;
+//! assert!(linen.eval(wi, wo).y > 0.0);
+//!
+//! // Parameters are validated.
+//! let mut bad = weft_bsdf::preset("velvet")?;
+//! bad.threads[1].eta = 0.9;
+//! let err = Fabric::new(bad).unwrap_err();
+//! assert_eq!(err.field(), Some("weft.eta"));
+//! # Ok::<(), weft_bsdf::FabricError>(())
+//! ```
+
+mod albedo;
+mod cloth;
+mod curve;
+mod error;
+mod fabric;
+mod fresnel;
+mod params;
+mod presets;
+mod thread;
+
+pub use albedo::{Albedo, DEFAULT_RESOLUTION, directional_albedo};
+pub use cloth::Cloth;
+pub use curve::{DEFAULT_NODES_PER_WIDTH, Node, default_node_count};
+pub use error::FabricError;
+pub use fabric::{Fabric, Parts};
+pub use fresnel::{fr_exact, fr_schlick};
+pub use glam::{Vec2, Vec3};
+pub use params::{FabricParams, FresnelMode, Quadrature, SET_NAMES, ThreadParams};
+pub use presets::{PRESET_KEYS, preset};
+
+/// Linear RGB, `x` = red, `y` = green, `z` = blue.
+pub type Rgb = glam::Vec3;

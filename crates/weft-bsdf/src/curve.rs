@@ -1,0 +1,181 @@
+//! Tangent curves and their quadrature nodes (spec section 3).
+
+use crate::params::{Quadrature, ThreadParams};
+
+/// One quadrature node of a tangent curve: the offset angle, pre-split into its cosine and
+/// sine, and the node's weight. The weights of a thread set sum to 1.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Node {
+    /// Tangent offset angle `a` in radians.
+    pub offset: f32,
+    /// `cos(a)`.
+    pub cos_a: f32,
+    /// `sin(a)`.
+    pub sin_a: f32,
+    /// Quadrature weight.
+    pub weight: f32,
+}
+
+impl Node {
+    fn new(offset_deg: f64, weight: f64) -> Node {
+        let a = offset_deg.to_radians();
+        Node {
+            offset: a as f32,
+            cos_a: a.cos() as f32,
+            sin_a: a.sin() as f32,
+            weight: weight as f32,
+        }
+    }
+}
+
+/// Nodes per degree of angular span divided by the lobe width, in the default rule.
+pub const DEFAULT_NODES_PER_WIDTH: f64 = 1.0;
+
+/// The default node count of a sloped segment: the documented rule of spec section 3.
+///
+/// `n = ceil(DEFAULT_NODES_PER_WIDTH * span / min(gamma_s, gamma_v))`, at least 2:
+/// one node per lobe width of angular span, since the sharpest lobe, the surface
+/// Gaussian in `theta_h`, moves by about one degree per degree of offset. All angles in
+/// degrees.
+pub fn default_node_count(span_deg: f64, gamma_s_deg: f64, gamma_v_deg: f64) -> u32 {
+    let width = gamma_s_deg.min(gamma_v_deg);
+    let n = (DEFAULT_NODES_PER_WIDTH * span_deg.abs() / width).ceil();
+    (n as u32).max(2)
+}
+
+/// The quadrature nodes of one thread set's tangent curve.
+///
+/// `tangent_samples` overrides the node count of every sloped segment.
+pub fn nodes(
+    set: &ThreadParams,
+    quadrature: Quadrature,
+    tangent_samples: Option<u32>,
+) -> Vec<Node> {
+    let offsets: Vec<f64> = set.offsets.iter().map(|&a| f64::from(a)).collect();
+    if quadrature == Quadrature::ControlPoints || offsets.len() == 1 {
+        let w = 1.0 / offsets.len() as f64;
+        return offsets.iter().map(|&a| Node::new(a, w)).collect();
+    }
+    let lengths: Vec<f64> = match &set.lengths {
+        Some(l) => l.iter().map(|&l| f64::from(l)).collect(),
+        None => vec![1.0; offsets.len() - 1],
+    };
+    let total: f64 = lengths.iter().sum();
+    let mut nodes = Vec::new();
+    for (k, &length) in lengths.iter().enumerate() {
+        if length == 0.0 {
+            // A jump between two pieces of curve: no nodes.
+            continue;
+        }
+        let share = length / total;
+        let (a0, a1) = (offsets[k], offsets[k + 1]);
+        if a0 == a1 {
+            // A flat run: one node is exact.
+            nodes.push(Node::new(a0, share));
+            continue;
+        }
+        let n = tangent_samples.unwrap_or_else(|| {
+            default_node_count(a1 - a0, f64::from(set.gamma_s), f64::from(set.gamma_v))
+        });
+        let w = share / f64::from(n);
+        for i in 0..n {
+            let s = (f64::from(i) + 0.5) / f64::from(n);
+            nodes.push(Node::new(a0 + (a1 - a0) * s, w));
+        }
+    }
+    nodes
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Rgb;
+
+    fn set(offsets: &[f32], lengths: Option<&[f32]>) -> ThreadParams {
+        ThreadParams {
+            eta: 1.5,
+            albedo: Rgb::ONE,
+            kd: 0.5,
+            gamma_s: 10.0,
+            gamma_v: 20.0,
+            coverage: 0.5,
+            offsets: offsets.to_vec(),
+            lengths: lengths.map(<[f32]>::to_vec),
+        }
+    }
+
+    fn degrees(nodes: &[Node]) -> Vec<f32> {
+        nodes.iter().map(|n| n.offset.to_degrees()).collect()
+    }
+
+    #[test]
+    fn constant_offset_is_one_node() {
+        let n = nodes(&set(&[12.0], None), Quadrature::Midpoint, Some(7));
+        assert_eq!(n.len(), 1);
+        assert_eq!(n[0].weight, 1.0);
+        assert!((n[0].offset.to_degrees() - 12.0).abs() < 1e-5);
+    }
+
+    #[test]
+    fn sloped_segment_uses_midpoints() {
+        let n = nodes(&set(&[-20.0, 20.0], None), Quadrature::Midpoint, Some(4));
+        let a = degrees(&n);
+        for (got, want) in a.iter().zip([-15.0, -5.0, 5.0, 15.0]) {
+            assert!((got - want).abs() < 1e-4, "{a:?}");
+        }
+        assert!(n.iter().all(|n| (n.weight - 0.25).abs() < 1e-7));
+    }
+
+    #[test]
+    fn flat_runs_get_one_node_and_jumps_none() {
+        // flat (length 1), jump (length 0), sloped (length 2, 2 nodes).
+        let n = nodes(
+            &set(&[5.0, 5.0, -10.0, 10.0], Some(&[1.0, 0.0, 2.0])),
+            Quadrature::Midpoint,
+            Some(2),
+        );
+        let a = degrees(&n);
+        assert_eq!(n.len(), 3, "{a:?}");
+        assert!(
+            (a[0] - 5.0).abs() < 1e-5 && (a[1] + 5.0).abs() < 1e-4 && (a[2] - 5.0).abs() < 1e-4,
+            "{a:?}"
+        );
+        let w: Vec<f32> = n.iter().map(|n| n.weight).collect();
+        assert!(
+            (w[0] - 1.0 / 3.0).abs() < 1e-6 && (w[1] - 1.0 / 3.0).abs() < 1e-6,
+            "{w:?}"
+        );
+    }
+
+    #[test]
+    fn control_points_ignore_lengths() {
+        let n = nodes(
+            &set(&[5.0, 5.0, -10.0, 10.0], Some(&[1.0, 0.0, 2.0])),
+            Quadrature::ControlPoints,
+            None,
+        );
+        assert_eq!(n.len(), 4);
+        assert!(n.iter().all(|n| n.weight == 0.25));
+    }
+
+    #[test]
+    fn weights_sum_to_one_for_every_preset() {
+        for key in crate::PRESET_KEYS {
+            let p = crate::presets::preset(key).unwrap();
+            for t in &p.threads {
+                let sum: f32 = nodes(t, Quadrature::Midpoint, None)
+                    .iter()
+                    .map(|n| n.weight)
+                    .sum();
+                assert!((sum - 1.0).abs() < 1e-5, "{key}: {sum}");
+            }
+        }
+    }
+
+    #[test]
+    fn default_rule_grows_with_span_over_width() {
+        assert_eq!(default_node_count(50.0, 12.0, 24.0), 5);
+        assert_eq!(default_node_count(14.0, 2.5, 5.0), 6);
+        assert_eq!(default_node_count(1.0, 30.0, 60.0), 2);
+    }
+}

@@ -1,0 +1,180 @@
+//! User-facing fabric parameters (spec section 5), in degrees, and their validation.
+
+use crate::Rgb;
+use crate::error::FabricError;
+
+/// How the average over a tangent curve is computed (spec section 3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Quadrature {
+    /// Per-segment midpoint rule; flat segments get one node, sloped ones `n` nodes.
+    #[default]
+    Midpoint,
+    /// The control points themselves with equal weights, segment lengths ignored.
+    ControlPoints,
+}
+
+/// Which Fresnel reflectance every `F_r` of spec section 2.1 uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum FresnelMode {
+    /// Exact unpolarised dielectric Fresnel reflectance.
+    #[default]
+    Exact,
+    /// Schlick's approximation `F0 + (1 - F0)(1 - c)^5`.
+    Schlick,
+}
+
+/// The parameters of one thread set (spec section 5). Angles are in degrees.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ThreadParams {
+    /// Index of refraction of the fibre, > 1.
+    pub eta: f32,
+    /// Linear RGB albedo `A` of volume scattering, each channel >= 0.
+    pub albedo: Rgb,
+    /// Isotropic share of volume scattering, in [0, 1].
+    pub kd: f32,
+    /// Width (standard deviation) of the surface lobe in degrees, > 0.
+    pub gamma_s: f32,
+    /// Width of the volume lobe in degrees, > 0.
+    pub gamma_v: f32,
+    /// Share `a` of the surface covered by this thread set, in [0, 1].
+    pub coverage: f32,
+    /// Tangent offsets `a_0 .. a_{K-1}` in degrees, K >= 1, each in [-90, 90].
+    pub offsets: Vec<f32>,
+    /// Lengths of the K - 1 segments between consecutive offsets (0 = jump), each >= 0
+    /// with a positive total; `None` means all 1.
+    pub lengths: Option<Vec<f32>>,
+}
+
+/// Everything that defines one fabric: two thread sets and the evaluation options.
+///
+/// Set 0 is the warp (threads along `u`), set 1 the weft (threads along `v`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FabricParams {
+    /// The warp (`u`, spec "set 1") and weft (`v`, spec "set 2") thread sets.
+    pub threads: [ThreadParams; 2],
+    /// Colour of the Lambertian term seen through the gaps (spec section 4); black by default.
+    pub gap: Rgb,
+    /// The tangent-curve quadrature.
+    pub quadrature: Quadrature,
+    /// Node count of every sloped segment of both sets; `None` uses the default rule.
+    pub tangent_samples: Option<u32>,
+    /// Exact or Schlick Fresnel.
+    pub fresnel: FresnelMode,
+}
+
+/// The names the two thread sets go by in field paths and fabric files.
+pub const SET_NAMES: [&str; 2] = ["warp", "weft"];
+
+impl FabricParams {
+    /// Checks every parameter, returning the first problem with its field path.
+    pub fn validate(&self) -> Result<(), FabricError> {
+        for (set, name) in self.threads.iter().zip(SET_NAMES) {
+            set.validate(name)?;
+        }
+        let total = self.threads[0].coverage + self.threads[1].coverage;
+        if total > 1.0 + 1e-6 {
+            return Err(FabricError::invalid(
+                "weft.coverage",
+                format!("warp.coverage + weft.coverage must be at most 1, got {total}"),
+            ));
+        }
+        for (c, value) in ["r", "g", "b"].iter().zip(self.gap.to_array()) {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(FabricError::invalid(
+                    format!("gap.{c}"),
+                    format!("expected a finite value >= 0, got {value}"),
+                ));
+            }
+        }
+        if self.tangent_samples == Some(0) {
+            return Err(FabricError::invalid(
+                "tangent_samples",
+                "expected at least 1 node per sloped segment, got 0",
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl ThreadParams {
+    fn validate(&self, set: &str) -> Result<(), FabricError> {
+        let field = |name: &str| format!("{set}.{name}");
+        if !(self.eta > 1.0 && self.eta.is_finite()) {
+            return Err(FabricError::invalid(
+                field("eta"),
+                format!("expected an index of refraction > 1, got {}", self.eta),
+            ));
+        }
+        for (c, value) in ["r", "g", "b"].iter().zip(self.albedo.to_array()) {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(FabricError::invalid(
+                    format!("{set}.albedo.{c}"),
+                    format!("expected a finite value >= 0, got {value}"),
+                ));
+            }
+        }
+        unit_interval(&field("kd"), self.kd)?;
+        unit_interval(&field("coverage"), self.coverage)?;
+        for (name, value) in [("gamma_s", self.gamma_s), ("gamma_v", self.gamma_v)] {
+            if !(value > 0.0 && value.is_finite()) {
+                return Err(FabricError::invalid(
+                    field(name),
+                    format!("expected a lobe width > 0 degrees, got {value}"),
+                ));
+            }
+        }
+        if self.offsets.is_empty() {
+            return Err(FabricError::invalid(
+                field("offsets"),
+                "expected at least one tangent offset",
+            ));
+        }
+        for (k, &a) in self.offsets.iter().enumerate() {
+            if !(a.is_finite() && (-90.0..=90.0).contains(&a)) {
+                return Err(FabricError::invalid(
+                    format!("{set}.offsets[{k}]"),
+                    format!("expected an angle in [-90, 90] degrees, got {a}"),
+                ));
+            }
+        }
+        if let Some(lengths) = &self.lengths {
+            let segments = self.offsets.len() - 1;
+            if lengths.len() != segments {
+                return Err(FabricError::invalid(
+                    field("lengths"),
+                    format!(
+                        "expected {segments} segment lengths for {} offsets, got {}",
+                        self.offsets.len(),
+                        lengths.len()
+                    ),
+                ));
+            }
+            for (k, &l) in lengths.iter().enumerate() {
+                if !(l.is_finite() && l >= 0.0) {
+                    return Err(FabricError::invalid(
+                        format!("{set}.lengths[{k}]"),
+                        format!("expected a finite length >= 0, got {l}"),
+                    ));
+                }
+            }
+            if segments > 0 && lengths.iter().sum::<f32>() <= 0.0 {
+                return Err(FabricError::invalid(
+                    field("lengths"),
+                    "the tangent curve has total length 0; at least one segment must be longer than 0",
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+fn unit_interval(field: &str, value: f32) -> Result<(), FabricError> {
+    if (0.0..=1.0).contains(&value) {
+        Ok(())
+    } else {
+        Err(FabricError::invalid(
+            field,
+            format!("expected a value in [0, 1], got {value}"),
+        ))
+    }
+}
