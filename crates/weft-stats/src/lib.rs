@@ -3,6 +3,17 @@
 //! and a small seeded random number generator. Depends on nothing (not even on the
 //! rest of weft), so any crate can use it in its tests.
 //!
+//! - [`ChiSquareTest`]: goodness of fit of a sampler against its pdf, over directions
+//!   on the sphere ([`ChiSquareTest::run_sphere`]) or points of the unit square
+//!   ([`ChiSquareTest::run_square`]); see [`chi2`] for what it does with failed samples.
+//! - [`RunningStats`]: Welford mean and variance; [`compare_estimates`] and
+//!   [`compare_to_known`]: z-tests returning a printable [`ZTest`].
+//! - [`Pcg32`]: a seeded deterministic generator, so tests need no `rand`.
+//! - [`special`]: the regularised incomplete gamma function and the chi-square cdf.
+//!
+//! Statistical tests built on these should be seeded, state their significance level,
+//! and print what they compared when they fail; every result here `Display`s that.
+//!
 //! # Example
 //!
 //! A chi-square test of cosine-weighted hemisphere sampling against its pdf
@@ -28,6 +39,12 @@
 //!     |d: [f64; 3]| if d[2] > 0.0 { d[2] / PI } else { 0.0 },
 //! );
 //! assert!(result.passed, "{result}");
+//!
+//! // A z-test of a Monte Carlo mean against its closed form (the mean of u^2 is 1/3)
+//! let mut rng = Pcg32::new(1);
+//! let stats: weft_stats::RunningStats = (0..10_000).map(|_| rng.next_f64().powi(2)).collect();
+//! let z = stats.compare_to_known(1.0 / 3.0, 4.0);
+//! assert!(z.agrees, "{z}");
 //! ```
 
 pub mod chi2;

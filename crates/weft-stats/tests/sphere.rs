@@ -171,6 +171,9 @@ fn lobe_exponent_off_by_20_percent_fails() {
     let r = config(9).run_sphere(lobe_sampler(axis, 20.0), lobe_pdf(axis, 24.0));
     println!("{r}");
     assert!(!r.passed, "a lobe exponent 20% off passed:\n{r}");
+    // The report names the cells that decided it
+    assert!(r.report.contains("FAILED") && r.report.contains("worst unpooled cells"));
+    assert!(r.report.contains("theta [") && r.report.contains("phi ["));
     let r = config(10).run_sphere(lobe_sampler(axis, 20.0), lobe_pdf(axis, 16.0));
     assert!(!r.passed, "a lobe exponent 20% off passed:\n{r}");
 }

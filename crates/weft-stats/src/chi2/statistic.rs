@@ -45,6 +45,15 @@ pub fn pooled_statistic(
     expected: &[f64],
     min_expected: f64,
 ) -> Result<PooledStatistic, usize> {
+    pool(observed, expected, min_expected).map(|(p, _)| p)
+}
+
+/// [`pooled_statistic`], also returning which cells went into the pooled cell.
+fn pool(
+    observed: &[u64],
+    expected: &[f64],
+    min_expected: f64,
+) -> Result<(PooledStatistic, Vec<bool>), usize> {
     assert_eq!(
         observed.len(),
         expected.len(),
@@ -59,12 +68,14 @@ pub fn pooled_statistic(
     let mut statistic = 0.0;
     let mut terms = 0usize;
     let (mut pooled_expected, mut pooled_observed, mut pooled_cells) = (0.0, 0u64, 0usize);
+    let mut is_pooled = vec![false; observed.len()];
     for i in order {
         let (o, e) = (observed[i] as f64, expected[i]);
         if e < min_expected || (pooled_cells > 0 && pooled_expected < min_expected) {
             pooled_expected += e;
             pooled_observed += observed[i];
             pooled_cells += 1;
+            is_pooled[i] = true;
         } else {
             statistic += (o - e) * (o - e) / e;
             terms += 1;
@@ -75,13 +86,14 @@ pub fn pooled_statistic(
         statistic += d * d / pooled_expected;
         terms += 1;
     }
-    Ok(PooledStatistic {
+    let statistic = PooledStatistic {
         statistic,
         dof: terms.saturating_sub(1),
         pooled_cells,
         pooled_expected,
         pooled_observed,
-    })
+    };
+    Ok((statistic, is_pooled))
 }
 
 /// The significance level of each of `test_count` tests such that the family of tests
@@ -189,8 +201,9 @@ pub(crate) fn finish(settings: &Settings, tally: Tally<'_>) -> ChiSquareResult {
 
     let (mut statistic, mut dof, mut p_value) = (0.0, 0, 0.0);
     let mut pooled = None;
+    let mut is_pooled = vec![false; observed.len()];
     if failure.is_none() {
-        match pooled_statistic(&observed, &expected, settings.min_expected) {
+        match pool(&observed, &expected, settings.min_expected) {
             Err(i) => {
                 failure = Some(format!(
                     "{} sample(s) in a cell where the pdf integrates to zero: {}",
@@ -198,13 +211,14 @@ pub(crate) fn finish(settings: &Settings, tally: Tally<'_>) -> ChiSquareResult {
                     describe(i)
                 ));
             }
-            Ok(p) if p.dof == 0 => {
+            Ok((p, _)) if p.dof == 0 => {
                 failure = Some(
                     "no degrees of freedom left after pooling: too few samples or cells"
                         .to_string(),
                 );
             }
-            Ok(p) => {
+            Ok((p, members)) => {
+                is_pooled = members;
                 statistic = p.statistic;
                 dof = p.dof;
                 p_value = chi2_sf(statistic, dof as f64);
@@ -242,7 +256,10 @@ pub(crate) fn finish(settings: &Settings, tally: Tally<'_>) -> ChiSquareResult {
     // Cells that are terms of their own (not pooled), and samples where none may be
     let mut worst: Vec<(usize, f64)> = (0..observed.len())
         .filter(|&i| {
-            expected[i] >= settings.min_expected || (observed[i] > 0 && no_mass(expected[i]))
+            let own_term = expected[i] > 0.0 && !is_pooled[i];
+            let mass_missing = observed[i] > 0 && no_mass(expected[i]);
+            (own_term && (failure.is_none() || expected[i] >= settings.min_expected))
+                || mass_missing
         })
         .map(|i| {
             let (o, e) = (observed[i] as f64, expected[i]);
