@@ -11,7 +11,8 @@ impl ChiSquareTest {
     ///
     /// - `sample` is called `sample_count` times in sequence with the same [`Pcg32`]
     ///   (seeded with `seed`) and returns a unit direction, or `None` for a failed sample.
-    ///   A sampler that wants the sample index can count calls itself.
+    ///   A sampler that wants the sample index can count calls itself; one that brings
+    ///   its own generator (or a low-discrepancy sequence) can ignore the argument.
     /// - `pdf` returns the density in solid angle (1/sr) of a unit direction.
     ///
     /// Directions are binned by theta in `[0, pi]` (from +z, `resolution.0` cells) and

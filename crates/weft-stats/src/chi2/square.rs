@@ -10,7 +10,8 @@ impl ChiSquareTest {
     /// image coordinates.
     ///
     /// - `sample` is called `sample_count` times in sequence with the same [`Pcg32`]
-    ///   (seeded with `seed`) and returns a point `(u, v)`, or `None` for a failed sample.
+    ///   (seeded with `seed`, which the sampler may ignore) and returns a point `(u, v)`,
+    ///   or `None` for a failed sample.
     ///   Points outside `[0, 1]^2` are an immediate failure; `u = 1` or `v = 1` falls in
     ///   the last cell.
     /// - `pdf` returns the density at `(u, v)`.
