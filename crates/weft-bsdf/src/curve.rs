@@ -28,18 +28,24 @@ impl Node {
     }
 }
 
-/// Nodes per degree of angular span divided by the lobe width, in the default rule.
+/// Nodes per lobe width of angular span, in the default rule.
 pub const DEFAULT_NODES_PER_WIDTH: f64 = 1.0;
+/// The default rule's widest node spacing in degrees, whatever the lobe widths.
+pub const DEFAULT_MAX_SPACING_DEG: f64 = 10.0;
 
 /// The default node count of a sloped segment: the documented rule of spec section 3.
 ///
-/// `n = ceil(DEFAULT_NODES_PER_WIDTH * span / min(gamma_s, gamma_v))`, at least 2:
-/// one node per lobe width of angular span, since the sharpest lobe, the surface
-/// Gaussian in `theta_h`, moves by about one degree per degree of offset. All angles in
-/// degrees.
+/// `n = ceil(span / min(gamma_s, gamma_v) + span / 10)`, at least 2, all in degrees.
+///
+/// The first term puts one node per lobe width of span: the sharpest lobe, the surface
+/// Gaussian in `theta_h`, moves by about one degree per degree of offset. The second keeps
+/// nodes at most about 10 degrees apart for the smooth factors (Fresnel, masking, visible
+/// length), which dominate the error of broad-lobed fabrics such as linen and velvet.
+/// Measured against n = 1024 by `tests/quadrature.rs`: within 1% for every preset.
 pub fn default_node_count(span_deg: f64, gamma_s_deg: f64, gamma_v_deg: f64) -> u32 {
     let width = gamma_s_deg.min(gamma_v_deg);
-    let n = (DEFAULT_NODES_PER_WIDTH * span_deg.abs() / width).ceil();
+    let span = span_deg.abs();
+    let n = (DEFAULT_NODES_PER_WIDTH * span / width + span / DEFAULT_MAX_SPACING_DEG).ceil();
     (n as u32).max(2)
 }
 
@@ -174,8 +180,9 @@ mod tests {
 
     #[test]
     fn default_rule_grows_with_span_over_width() {
-        assert_eq!(default_node_count(50.0, 12.0, 24.0), 5);
-        assert_eq!(default_node_count(14.0, 2.5, 5.0), 6);
+        // ceil(50 / 12 + 50 / 10) = ceil(9.17), ceil(14 / 2.5 + 1.4) = 7.
+        assert_eq!(default_node_count(50.0, 12.0, 24.0), 10);
+        assert_eq!(default_node_count(-14.0, 2.5, 5.0), 7);
         assert_eq!(default_node_count(1.0, 30.0, 60.0), 2);
     }
 }
