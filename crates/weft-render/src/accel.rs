@@ -1,0 +1,370 @@
+//! Ray-scene intersection: a compressed wide BVH (CWBVH, from the `obvhs` crate) over all
+//! triangles of the scene, with our own watertight ray-triangle test.
+//!
+//! Why obvhs: it is the maintained Rust BVH crate with a fast builder (PLOC with
+//! reinsertion), an 8-wide compressed node layout (80 bytes per node) and SIMD CPU
+//! traversal, and it works on glam types, which we use everywhere. Its traversal takes a
+//! closure for the primitive test, so the triangle test (watertight, with pbrt-v4's
+//! conservative error bounds) stays ours.
+
+use std::time::{Duration, Instant};
+
+use glam::{Vec3, Vec3A};
+use obvhs::{BvhBuildParams, cwbvh::CwBvh, ray::Ray as BvhRay, ray::RayHit, triangle::Triangle};
+
+use crate::math::gamma;
+
+/// A ray: origin, direction (not necessarily unit) and the parametric range end.
+#[derive(Clone, Copy, Debug)]
+pub struct Ray {
+    /// Origin.
+    pub o: Vec3,
+    /// Direction.
+    pub d: Vec3,
+    /// Largest parametric distance considered (exclusive).
+    pub t_max: f32,
+}
+
+impl Ray {
+    /// An unbounded ray.
+    #[inline]
+    pub fn new(o: Vec3, d: Vec3) -> Ray {
+        Ray {
+            o,
+            d,
+            t_max: f32::INFINITY,
+        }
+    }
+}
+
+/// A triangle in world space, stored in BVH leaf order for cache-friendly traversal.
+#[derive(Clone, Copy, Debug)]
+struct TriRecord {
+    p0: Vec3A,
+    p1: Vec3A,
+    p2: Vec3A,
+    /// Index of the triangle in the scene's global triangle list.
+    prim: u32,
+}
+
+/// The closest hit along a ray.
+#[derive(Clone, Copy, Debug)]
+pub struct TriHit {
+    /// Global triangle index.
+    pub prim: u32,
+    /// Parametric distance.
+    pub t: f32,
+    /// Barycentric coordinates of the hit (b0 + b1 + b2 = 1).
+    pub b: [f32; 3],
+}
+
+/// The result of a watertight test: distance and barycentrics.
+#[derive(Clone, Copy, Debug)]
+pub struct TriangleIntersection {
+    /// Parametric distance.
+    pub t: f32,
+    /// Barycentrics.
+    pub b: [f32; 3],
+}
+
+/// Watertight ray-triangle intersection (Woop, Benthin and Wald 2013, as in pbrt-v4):
+/// rays through a shared edge or vertex hit at least one of the triangles; `t` is
+/// accepted only when it is provably positive under the error bounds.
+#[inline]
+pub fn intersect_triangle(
+    o: Vec3A,
+    d: Vec3A,
+    t_max: f32,
+    p0: Vec3A,
+    p1: Vec3A,
+    p2: Vec3A,
+) -> Option<TriangleIntersection> {
+    // Translate to the ray origin, permute so that |d.z| is largest, then shear so the
+    // ray runs along +z.
+    let ad = d.abs();
+    let kz = if ad.x > ad.y {
+        if ad.x > ad.z { 0 } else { 2 }
+    } else if ad.y > ad.z {
+        1
+    } else {
+        2
+    };
+    let kx = if kz == 2 { 0 } else { kz + 1 };
+    let ky = if kx == 2 { 0 } else { kx + 1 };
+    let perm = |v: Vec3A| Vec3A::new(v[kx], v[ky], v[kz]);
+    let dp = perm(d);
+    if dp.z == 0.0 {
+        return None;
+    }
+    let mut a = perm(p0 - o);
+    let mut b = perm(p1 - o);
+    let mut c = perm(p2 - o);
+    let sx = -dp.x / dp.z;
+    let sy = -dp.y / dp.z;
+    let sz = 1.0 / dp.z;
+    a.x += sx * a.z;
+    a.y += sy * a.z;
+    b.x += sx * b.z;
+    b.y += sy * b.z;
+    c.x += sx * c.z;
+    c.y += sy * c.z;
+
+    // Edge functions; products of f32 are exact in f64, so the sign is right even where
+    // the f32 result would round to zero.
+    let edge = |p: Vec3A, q: Vec3A| (p.x as f64 * q.y as f64 - p.y as f64 * q.x as f64) as f32;
+    let e0 = edge(b, c);
+    let e1 = edge(c, a);
+    let e2 = edge(a, b);
+    if (e0 < 0.0 || e1 < 0.0 || e2 < 0.0) && (e0 > 0.0 || e1 > 0.0 || e2 > 0.0) {
+        return None;
+    }
+    let det = e0 + e1 + e2;
+    if det == 0.0 {
+        return None;
+    }
+
+    // Scaled distance, compared against the range without dividing.
+    a.z *= sz;
+    b.z *= sz;
+    c.z *= sz;
+    let t_scaled = e0 * a.z + e1 * b.z + e2 * c.z;
+    if det < 0.0 && (t_scaled >= 0.0 || t_scaled < t_max * det) {
+        return None;
+    }
+    if det > 0.0 && (t_scaled <= 0.0 || t_scaled > t_max * det) {
+        return None;
+    }
+    let inv_det = 1.0 / det;
+    let t = t_scaled * inv_det;
+    if !(t < t_max) {
+        return None;
+    }
+
+    // Conservative bound on the error of t: reject hits that might be at t <= 0.
+    let max_zt = a.z.abs().max(b.z.abs()).max(c.z.abs());
+    let delta_z = gamma(3) * max_zt;
+    let max_xt = a.x.abs().max(b.x.abs()).max(c.x.abs());
+    let max_yt = a.y.abs().max(b.y.abs()).max(c.y.abs());
+    let delta_x = gamma(5) * (max_xt + max_zt);
+    let delta_y = gamma(5) * (max_yt + max_zt);
+    let delta_e = 2.0 * (gamma(2) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
+    let max_e = e0.abs().max(e1.abs()).max(e2.abs());
+    let delta_t =
+        3.0 * (gamma(3) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * inv_det.abs();
+    if t <= delta_t {
+        return None;
+    }
+    Some(TriangleIntersection {
+        t,
+        b: [e0 * inv_det, e1 * inv_det, e2 * inv_det],
+    })
+}
+
+/// Bounding volume hierarchy over the scene's triangles.
+pub struct Bvh {
+    bvh: Option<CwBvh>,
+    tris: Vec<TriRecord>,
+    /// Wall-clock time the build took (triangle setup included).
+    pub build_time: Duration,
+}
+
+impl Bvh {
+    /// Build over world-space triangles; `tris[i]` is global triangle `i`.
+    pub fn build(triangles: &[[Vec3; 3]]) -> Bvh {
+        let start = Instant::now();
+        if triangles.is_empty() {
+            return Bvh {
+                bvh: None,
+                tris: Vec::new(),
+                build_time: start.elapsed(),
+            };
+        }
+        let obvhs_tris: Vec<Triangle> = triangles
+            .iter()
+            .map(|t| Triangle {
+                v0: t[0].into(),
+                v1: t[1].into(),
+                v2: t[2].into(),
+            })
+            .collect();
+        let mut core = Duration::default();
+        let bvh = obvhs::cwbvh::builder::build_cwbvh_from_tris(
+            &obvhs_tris,
+            BvhBuildParams::medium_build(),
+            &mut core,
+        );
+        // Store triangles in leaf order so a leaf's triangles are adjacent in memory.
+        let tris = bvh
+            .primitive_indices
+            .iter()
+            .map(|&i| {
+                let t = &obvhs_tris[i as usize];
+                TriRecord {
+                    p0: t.v0,
+                    p1: t.v1,
+                    p2: t.v2,
+                    prim: i,
+                }
+            })
+            .collect();
+        Bvh {
+            bvh: Some(bvh),
+            tris,
+            build_time: start.elapsed(),
+        }
+    }
+
+    /// Bytes held by the BVH nodes and the reordered triangles.
+    pub fn memory_bytes(&self) -> usize {
+        let nodes = self.bvh.as_ref().map_or(0, |b| {
+            b.nodes.len() * std::mem::size_of::<obvhs::cwbvh::node::CwBvhNode>()
+                + b.primitive_indices.len() * 4
+        });
+        nodes + self.tris.len() * std::mem::size_of::<TriRecord>()
+    }
+
+    /// The closest hit with `t < ray.t_max`.
+    #[inline]
+    pub fn intersect(&self, ray: &Ray) -> Option<TriHit> {
+        let bvh = self.bvh.as_ref()?;
+        let o = Vec3A::from(ray.o);
+        let d = Vec3A::from(ray.d);
+        let r = BvhRay::new(o, d, 0.0, ray.t_max);
+        let mut best: Option<TriHit> = None;
+        let mut hit = RayHit::none();
+        bvh.ray_traverse(r, &mut hit, |r, id| {
+            let tri = &self.tris[id];
+            match intersect_triangle(o, d, r.tmax, tri.p0, tri.p1, tri.p2) {
+                Some(h) => {
+                    best = Some(TriHit {
+                        prim: tri.prim,
+                        t: h.t,
+                        b: h.b,
+                    });
+                    h.t
+                }
+                None => f32::INFINITY,
+            }
+        });
+        best
+    }
+
+    /// Whether anything blocks the ray before `ray.t_max`.
+    #[inline]
+    pub fn occluded(&self, ray: &Ray) -> bool {
+        let Some(bvh) = self.bvh.as_ref() else {
+            return false;
+        };
+        let o = Vec3A::from(ray.o);
+        let d = Vec3A::from(ray.d);
+        let r = BvhRay::new(o, d, 0.0, ray.t_max);
+        !bvh.ray_traverse_miss(r, |r, id| {
+            let tri = &self.tris[id];
+            intersect_triangle(o, d, r.tmax, tri.p0, tri.p1, tri.p2).map_or(f32::INFINITY, |h| h.t)
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hits_inside_misses_outside() {
+        let (p0, p1, p2) = (
+            Vec3A::new(0.0, 0.0, 0.0),
+            Vec3A::new(1.0, 0.0, 0.0),
+            Vec3A::new(0.0, 1.0, 0.0),
+        );
+        let h = intersect_triangle(
+            Vec3A::new(0.25, 0.25, 1.0),
+            -Vec3A::Z,
+            f32::INFINITY,
+            p0,
+            p1,
+            p2,
+        )
+        .unwrap();
+        assert!((h.t - 1.0).abs() < 1e-6);
+        assert!((h.b[1] - 0.25).abs() < 1e-6 && (h.b[2] - 0.25).abs() < 1e-6);
+        assert!(
+            intersect_triangle(
+                Vec3A::new(0.8, 0.8, 1.0),
+                -Vec3A::Z,
+                f32::INFINITY,
+                p0,
+                p1,
+                p2
+            )
+            .is_none()
+        );
+        // Behind the origin, or beyond t_max.
+        assert!(
+            intersect_triangle(
+                Vec3A::new(0.25, 0.25, 1.0),
+                Vec3A::Z,
+                f32::INFINITY,
+                p0,
+                p1,
+                p2
+            )
+            .is_none()
+        );
+        assert!(
+            intersect_triangle(Vec3A::new(0.25, 0.25, 1.0), -Vec3A::Z, 0.5, p0, p1, p2).is_none()
+        );
+    }
+
+    #[test]
+    fn shared_edge_is_watertight() {
+        // Two triangles sharing the diagonal of the unit square; rays exactly through the
+        // diagonal must hit at least one of them.
+        let q = [
+            Vec3A::new(0.0, 0.0, 0.0),
+            Vec3A::new(1.0, 0.0, 0.0),
+            Vec3A::new(1.0, 1.0, 0.0),
+            Vec3A::new(0.0, 1.0, 0.0),
+        ];
+        for i in 1..200 {
+            let s = i as f32 / 200.0;
+            let o = Vec3A::new(s, s, 1.0);
+            let d = Vec3A::new(0.013, -0.007, -1.0);
+            let a = intersect_triangle(o, d, f32::INFINITY, q[0], q[1], q[2]);
+            let b = intersect_triangle(o, d, f32::INFINITY, q[0], q[2], q[3]);
+            assert!(a.is_some() || b.is_some(), "gap at s = {s}");
+        }
+    }
+
+    #[test]
+    fn bvh_finds_closest_and_handles_empty() {
+        let tris = vec![
+            [
+                Vec3::new(-1.0, -1.0, 2.0),
+                Vec3::new(1.0, -1.0, 2.0),
+                Vec3::new(0.0, 1.0, 2.0),
+            ],
+            [
+                Vec3::new(-1.0, -1.0, 1.0),
+                Vec3::new(1.0, -1.0, 1.0),
+                Vec3::new(0.0, 1.0, 1.0),
+            ],
+        ];
+        let bvh = Bvh::build(&tris);
+        let h = bvh.intersect(&Ray::new(Vec3::ZERO, Vec3::Z)).unwrap();
+        assert_eq!(h.prim, 1);
+        assert!((h.t - 1.0).abs() < 1e-6);
+        assert!(bvh.occluded(&Ray {
+            o: Vec3::ZERO,
+            d: Vec3::Z,
+            t_max: 1.5
+        }));
+        assert!(!bvh.occluded(&Ray {
+            o: Vec3::ZERO,
+            d: Vec3::Z,
+            t_max: 0.5
+        }));
+        let empty = Bvh::build(&[]);
+        assert!(empty.intersect(&Ray::new(Vec3::ZERO, Vec3::Z)).is_none());
+        assert!(!empty.occluded(&Ray::new(Vec3::ZERO, Vec3::Z)));
+    }
+}

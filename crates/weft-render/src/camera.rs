@@ -1,0 +1,163 @@
+//! Cameras: perspective (pinhole or thin lens) and orthographic. Film coordinates run from
+//! (0, 0) at the top left of the image to (width, height) at the bottom right.
+
+use glam::{Vec2, Vec3};
+
+use crate::accel::Ray;
+use crate::math::sample_disk_concentric;
+
+/// The kind of projection.
+#[derive(Clone, Copy, Debug)]
+pub enum Projection {
+    /// Perspective with a vertical field of view; a thin lens when `lens_radius > 0`.
+    Perspective {
+        /// Vertical field of view, radians.
+        fov_y: f32,
+        /// Radius of the lens aperture (0 = pinhole).
+        lens_radius: f32,
+        /// Distance of the plane in focus.
+        focus_distance: f32,
+    },
+    /// Orthographic with the given visible height (scene units).
+    Orthographic {
+        /// Height of the visible region.
+        height: f32,
+    },
+}
+
+/// A camera placed with look-at.
+#[derive(Clone, Copy, Debug)]
+pub struct Camera {
+    /// Position.
+    pub origin: Vec3,
+    /// Unit right vector.
+    pub right: Vec3,
+    /// Unit up vector (orthogonal to `forward`).
+    pub up: Vec3,
+    /// Unit viewing direction.
+    pub forward: Vec3,
+    /// Projection.
+    pub projection: Projection,
+}
+
+impl Camera {
+    /// A camera at `origin` looking at `target` with `up` hint.
+    pub fn look_at(origin: Vec3, target: Vec3, up: Vec3, projection: Projection) -> Camera {
+        let forward = (target - origin).normalize_or(Vec3::NEG_Z);
+        let mut right = forward.cross(up);
+        if right.length_squared() < 1e-12 {
+            right = forward.cross(if forward.z.abs() < 0.9 {
+                Vec3::Z
+            } else {
+                Vec3::X
+            });
+        }
+        let right = right.normalize();
+        let up = right.cross(forward);
+        Camera {
+            origin,
+            right,
+            up,
+            forward,
+            projection,
+        }
+    }
+
+    /// A pinhole perspective camera with vertical field of view in degrees.
+    pub fn perspective(origin: Vec3, target: Vec3, up: Vec3, fov_y_deg: f32) -> Camera {
+        Camera::look_at(
+            origin,
+            target,
+            up,
+            Projection::Perspective {
+                fov_y: fov_y_deg.to_radians(),
+                lens_radius: 0.0,
+                focus_distance: 1.0,
+            },
+        )
+    }
+
+    /// A camera ray through film point `film` (pixels) of a `resolution` image;
+    /// `u_lens` samples the aperture.
+    #[inline]
+    pub fn ray(&self, film: Vec2, resolution: (u32, u32), u_lens: Vec2) -> Ray {
+        let (w, h) = (resolution.0 as f32, resolution.1 as f32);
+        // Screen coordinates: y in [-1, 1] up, x scaled by aspect.
+        let sx = (2.0 * film.x - w) / h;
+        let sy = (h - 2.0 * film.y) / h;
+        match self.projection {
+            Projection::Perspective {
+                fov_y,
+                lens_radius,
+                focus_distance,
+            } => {
+                let t = (fov_y / 2.0).tan();
+                let dir_cam = Vec3::new(sx * t, sy * t, 1.0);
+                if lens_radius > 0.0 {
+                    let lens = lens_radius * sample_disk_concentric(u_lens);
+                    let focus = dir_cam * focus_distance;
+                    let o_cam = Vec3::new(lens.x, lens.y, 0.0);
+                    let d_cam = (focus - o_cam).normalize();
+                    Ray::new(self.to_world_point(o_cam), self.to_world_dir(d_cam))
+                } else {
+                    Ray::new(self.origin, self.to_world_dir(dir_cam.normalize()))
+                }
+            }
+            Projection::Orthographic { height } => {
+                let o_cam = Vec3::new(sx * height / 2.0, sy * height / 2.0, 0.0);
+                Ray::new(self.to_world_point(o_cam), self.forward)
+            }
+        }
+    }
+
+    #[inline]
+    fn to_world_dir(&self, d: Vec3) -> Vec3 {
+        self.right * d.x + self.up * d.y + self.forward * d.z
+    }
+
+    #[inline]
+    fn to_world_point(&self, p: Vec3) -> Vec3 {
+        self.origin + self.to_world_dir(p)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn centre_ray_looks_at_target() {
+        let c = Camera::perspective(Vec3::new(0.0, -5.0, 1.0), Vec3::ZERO, Vec3::Z, 40.0);
+        let r = c.ray(Vec2::new(50.0, 25.0), (100, 50), Vec2::ZERO);
+        assert!((r.d - (-c.origin).normalize()).length() < 1e-5);
+        // Top of the image is up.
+        let top = c.ray(Vec2::new(50.0, 0.0), (100, 50), Vec2::ZERO);
+        assert!(top.d.dot(c.up) > 0.0);
+        // A thin lens focuses: rays through the same film point meet at the focus plane.
+        let mut t = c;
+        t.projection = Projection::Perspective {
+            fov_y: 0.7,
+            lens_radius: 0.2,
+            focus_distance: 5.0,
+        };
+        let a = t.ray(Vec2::new(30.0, 20.0), (100, 50), Vec2::new(0.1, 0.2));
+        let b = t.ray(Vec2::new(30.0, 20.0), (100, 50), Vec2::new(0.9, 0.7));
+        let pa = a.o + a.d * (5.0 / a.d.dot(t.forward));
+        let pb = b.o + b.d * ((5.0 - (b.o - t.origin).dot(t.forward)) / b.d.dot(t.forward));
+        assert!((pa - pb).length() < 1e-3, "{pa} {pb}");
+    }
+
+    #[test]
+    fn orthographic_rays_are_parallel() {
+        let c = Camera::look_at(
+            Vec3::new(0.0, 0.0, 5.0),
+            Vec3::ZERO,
+            Vec3::Y,
+            Projection::Orthographic { height: 2.0 },
+        );
+        let a = c.ray(Vec2::new(0.0, 0.0), (10, 10), Vec2::ZERO);
+        let b = c.ray(Vec2::new(10.0, 10.0), (10, 10), Vec2::ZERO);
+        assert_eq!(a.d, b.d);
+        assert!(((a.o - b.o).length() - 8.0f32.sqrt()).abs() < 1e-4);
+    }
+}

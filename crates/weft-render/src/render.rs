@@ -1,0 +1,433 @@
+//! The integrator (unidirectional path tracing with next-event estimation and MIS) and
+//! the parallel, deterministic render loop.
+
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::{Duration, Instant};
+
+use glam::{Vec2, Vec3};
+use rayon::prelude::*;
+
+use crate::Rgb;
+use crate::accel::Ray;
+use crate::film::{Filter, Image, PixelAccumulator};
+use crate::light::LightTarget;
+use crate::math::{offset_ray_origin, power_heuristic};
+use crate::rng::Sampler;
+use crate::scene::{Interaction, Scene};
+
+/// Which estimators of direct light the integrator combines.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Strategy {
+    /// BSDF sampling and light sampling, weighted by the power heuristic.
+    #[default]
+    Mis,
+    /// BSDF sampling only (delta lights are still sampled: nothing else can reach them).
+    BsdfOnly,
+    /// Light sampling only (emission found by BSDF rays counts only after specular bounces).
+    LightOnly,
+}
+
+/// What each pixel shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Output {
+    /// Radiance.
+    #[default]
+    Radiance,
+    /// The first hit's albedo.
+    Albedo,
+    /// The first hit's shading normal, mapped from [-1, 1] to [0, 1].
+    Normal,
+    /// The first hit's thread direction u, mapped from [-1, 1] to [0, 1].
+    ThreadDirection,
+    /// The first hit's texture coordinates (fractional part) as red and green.
+    Uv,
+}
+
+/// How to render.
+#[derive(Clone, Debug)]
+pub struct RenderSettings {
+    /// Image size in pixels.
+    pub resolution: (u32, u32),
+    /// Samples per pixel.
+    pub spp: u32,
+    /// Scene seed for the random streams.
+    pub seed: u64,
+    /// Longest path, in bounces (1 = direct light only).
+    pub max_depth: u32,
+    /// Bounces before Russian roulette starts.
+    pub rr_depth: u32,
+    /// Direct-light estimator.
+    pub strategy: Strategy,
+    /// What to output.
+    pub output: Output,
+    /// Pixel filter.
+    pub filter: Filter,
+    /// Worker threads (None: rayon's default).
+    pub threads: Option<usize>,
+    /// Tile edge in pixels.
+    pub tile_size: u32,
+}
+
+impl Default for RenderSettings {
+    fn default() -> Self {
+        RenderSettings {
+            resolution: (640, 360),
+            spp: 16,
+            seed: 0,
+            max_depth: 8,
+            rr_depth: 3,
+            strategy: Strategy::Mis,
+            output: Output::Radiance,
+            filter: Filter::default(),
+            threads: None,
+            tile_size: 16,
+        }
+    }
+}
+
+/// Figures from a render.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RenderStats {
+    /// Wall-clock time of the render loop.
+    pub time: Duration,
+    /// Camera samples taken.
+    pub samples: u64,
+    /// Rays traced (camera, extension and shadow rays).
+    pub rays: u64,
+    /// Samples dropped for a non-finite value.
+    pub dropped: u64,
+}
+
+impl RenderStats {
+    /// Samples per second.
+    pub fn samples_per_second(&self) -> f64 {
+        self.samples as f64 / self.time.as_secs_f64().max(1e-9)
+    }
+
+    /// Rays per second.
+    pub fn rays_per_second(&self) -> f64 {
+        self.rays as f64 / self.time.as_secs_f64().max(1e-9)
+    }
+}
+
+/// Why a render cannot run.
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    /// Zero-sized image or zero samples.
+    #[error("invalid settings: {0}")]
+    Settings(String),
+    /// The thread pool could not be created.
+    #[error("cannot create the thread pool: {0}")]
+    ThreadPool(String),
+}
+
+/// A path's state through one sample.
+struct PathTracer<'a> {
+    scene: &'a Scene,
+    settings: &'a RenderSettings,
+    rays: u64,
+}
+
+impl PathTracer<'_> {
+    /// Spawn a ray leaving an interaction in direction `d`.
+    #[inline]
+    fn spawn(it: &Interaction, d: Vec3) -> Ray {
+        Ray::new(offset_ray_origin(it.p, it.p_error, it.ng, d), d)
+    }
+
+    /// Radiance along a camera ray.
+    fn li(&mut self, mut ray: Ray, s: &mut Sampler) -> Rgb {
+        let scene = self.scene;
+        let strategy = self.settings.strategy;
+        let mut l = Rgb::ZERO;
+        let mut beta = Rgb::ONE;
+        let mut specular_bounce = false;
+        let mut prev_pdf = 0.0f32;
+        let mut prev_p = Vec3::ZERO;
+        let mut depth = 0u32;
+        loop {
+            self.rays += 1;
+            let Some(hit) = scene.intersect(&ray) else {
+                // Escaped: environment lights.
+                let d = ray.d.normalize();
+                for &li in &scene.infinite_lights {
+                    let light = &scene.lights[li as usize];
+                    let le = light.le(d);
+                    if le == Rgb::ZERO {
+                        continue;
+                    }
+                    let w = if depth == 0 || specular_bounce || strategy == Strategy::BsdfOnly {
+                        1.0
+                    } else if strategy == Strategy::LightOnly {
+                        0.0
+                    } else {
+                        let pdf_light =
+                            scene.light_sampler.pmf(li as usize) * light.pdf_infinite(d);
+                        power_heuristic(prev_pdf, pdf_light)
+                    };
+                    l += beta * le * w;
+                }
+                break;
+            };
+            let it = scene.interaction(&hit);
+            let wo = -ray.d.normalize();
+
+            // Emission found by the path.
+            if let Some((li, le)) = scene.emitted(&it, wo) {
+                if le != Rgb::ZERO {
+                    let w = if depth == 0 || specular_bounce || strategy == Strategy::BsdfOnly {
+                        1.0
+                    } else if strategy == Strategy::LightOnly {
+                        0.0
+                    } else if let crate::light::Light::Area(a) = &scene.lights[li as usize] {
+                        let pdf_light =
+                            scene.light_sampler.pmf(li as usize) * a.pdf(prev_p, it.p, it.ng);
+                        power_heuristic(prev_pdf, pdf_light)
+                    } else {
+                        1.0
+                    };
+                    l += beta * le * w;
+                }
+            }
+            if depth >= self.settings.max_depth {
+                break;
+            }
+
+            let material = &scene.materials[scene.objects[it.object as usize].material as usize];
+            let bsdf = material.bsdf(it.uv);
+            let flags = bsdf.flags();
+            let wo_local = it.frame.to_local(wo);
+
+            // Next-event estimation.
+            let u_light = s.next_1d();
+            let u_light2 = s.next_2d();
+            if !flags.specular
+                && (flags.reflection || flags.transmission)
+                && !scene.lights.is_empty()
+            {
+                l += beta * self.sample_direct(&it, wo_local, &bsdf, u_light, u_light2);
+            }
+
+            // Continue the path by sampling the BSDF.
+            let u_lobe = s.next_1d();
+            let u_dir = s.next_2d();
+            let Some(bs) = bsdf.sample(wo_local, u_lobe, u_dir) else {
+                break;
+            };
+            if bs.weight == Rgb::ZERO {
+                break;
+            }
+            beta *= bs.weight;
+            specular_bounce = bs.specular;
+            prev_pdf = bs.pdf;
+            prev_p = it.p;
+            let wi = it.frame.to_world(bs.wi);
+            ray = Self::spawn(&it, wi);
+            depth += 1;
+
+            // Russian roulette.
+            let u_rr = s.next_1d();
+            if depth > self.settings.rr_depth {
+                let m = beta.max_element();
+                if m < 1.0 {
+                    let q = (1.0 - m).max(0.0);
+                    if u_rr < q {
+                        break;
+                    }
+                    beta /= 1.0 - q;
+                }
+            }
+        }
+        l
+    }
+
+    /// One light sample, with its MIS weight, for the reflected radiance at `it`.
+    #[inline]
+    fn sample_direct(
+        &mut self,
+        it: &Interaction,
+        wo_local: Vec3,
+        bsdf: &crate::material::Bsdf,
+        u_light: f32,
+        u: Vec2,
+    ) -> Rgb {
+        let scene = self.scene;
+        let strategy = self.settings.strategy;
+        let (li, pmf, _) = scene.light_sampler.sample(u_light);
+        if pmf == 0.0 {
+            return Rgb::ZERO;
+        }
+        let light = &scene.lights[li];
+        let Some(ls) = light.sample_li(it.p, u) else {
+            return Rgb::ZERO;
+        };
+        if strategy == Strategy::BsdfOnly && !ls.delta {
+            return Rgb::ZERO;
+        }
+        let wi_local = it.frame.to_local(ls.wi);
+        let f = bsdf.eval(wi_local, wo_local);
+        if f == Rgb::ZERO {
+            return Rgb::ZERO;
+        }
+        // Shadow ray.
+        let shadow = match ls.target {
+            LightTarget::Point { p, p_error, n } => {
+                let o = offset_ray_origin(it.p, it.p_error, it.ng, p - it.p);
+                let target = if n == Vec3::ZERO {
+                    p
+                } else {
+                    offset_ray_origin(p, p_error, n, o - p)
+                };
+                Ray {
+                    o,
+                    d: target - o,
+                    t_max: 1.0 - 1e-4,
+                }
+            }
+            LightTarget::Infinite => PathTracer::spawn(it, ls.wi),
+        };
+        self.rays += 1;
+        if scene.occluded(&shadow) {
+            return Rgb::ZERO;
+        }
+        let pdf_light = pmf * ls.pdf;
+        let w = if ls.delta || strategy == Strategy::LightOnly {
+            1.0
+        } else {
+            power_heuristic(pdf_light, bsdf.pdf(wi_local, wo_local))
+        };
+        f * ls.li * (w / pdf_light)
+    }
+
+    /// Debug outputs: properties of the first hit.
+    fn debug(&mut self, ray: Ray) -> Rgb {
+        self.rays += 1;
+        let Some(hit) = self.scene.intersect(&ray) else {
+            return Rgb::ZERO;
+        };
+        let it = self.scene.interaction(&hit);
+        match self.settings.output {
+            Output::Albedo => {
+                let m =
+                    &self.scene.materials[self.scene.objects[it.object as usize].material as usize];
+                m.bsdf(it.uv).albedo()
+            }
+            Output::Normal => it.frame.z * 0.5 + Vec3::splat(0.5),
+            Output::ThreadDirection => it.frame.x * 0.5 + Vec3::splat(0.5),
+            Output::Uv => Vec3::new(it.uv.x.rem_euclid(1.0), it.uv.y.rem_euclid(1.0), 0.0),
+            Output::Radiance => Rgb::ZERO,
+        }
+    }
+}
+
+/// Render a scene. `progress(done, total)` is called (from worker threads) after each tile.
+pub fn render(
+    scene: &Scene,
+    settings: &RenderSettings,
+    progress: &(dyn Fn(u64, u64) + Sync),
+) -> Result<(Image, RenderStats), RenderError> {
+    let (w, h) = settings.resolution;
+    if w == 0 || h == 0 {
+        return Err(RenderError::Settings(format!(
+            "resolution {w}x{h} is empty"
+        )));
+    }
+    if settings.spp == 0 {
+        return Err(RenderError::Settings("0 samples per pixel".into()));
+    }
+    let ts = settings.tile_size.max(1);
+    let tiles: Vec<(u32, u32)> = (0..h.div_ceil(ts))
+        .flat_map(|ty| (0..w.div_ceil(ts)).map(move |tx| (tx * ts, ty * ts)))
+        .collect();
+    let total = tiles.len() as u64;
+    let done = AtomicU64::new(0);
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = settings.threads {
+        builder = builder.num_threads(n.max(1));
+    }
+    let pool = builder
+        .build()
+        .map_err(|e| RenderError::ThreadPool(e.to_string()))?;
+
+    let start = Instant::now();
+    let results: Vec<(Vec<(Rgb, Rgb)>, u64, u64)> = pool.install(|| {
+        tiles
+            .par_iter()
+            .map(|&(x0, y0)| {
+                let r = render_tile(scene, settings, x0, y0, ts);
+                let n = done.fetch_add(1, Ordering::Relaxed) + 1;
+                progress(n, total);
+                r
+            })
+            .collect()
+    });
+    let time = start.elapsed();
+
+    let mut image = Image {
+        width: w,
+        height: h,
+        pixels: vec![Rgb::ZERO; (w * h) as usize],
+        variance: vec![Rgb::ZERO; (w * h) as usize],
+    };
+    let mut stats = RenderStats {
+        time,
+        ..Default::default()
+    };
+    for (&(x0, y0), (pixels, rays, dropped)) in tiles.iter().zip(results) {
+        stats.rays += rays;
+        stats.dropped += dropped;
+        let tw = ts.min(w - x0);
+        for (i, (m, v)) in pixels.into_iter().enumerate() {
+            let (x, y) = (x0 + i as u32 % tw, y0 + i as u32 / tw);
+            let idx = (y * w + x) as usize;
+            image.pixels[idx] = m;
+            image.variance[idx] = v;
+        }
+    }
+    stats.samples = w as u64 * h as u64 * settings.spp as u64;
+    Ok((image, stats))
+}
+
+/// Render one tile; returns (mean, variance) per pixel, rays traced, samples dropped.
+fn render_tile(
+    scene: &Scene,
+    settings: &RenderSettings,
+    x0: u32,
+    y0: u32,
+    ts: u32,
+) -> (Vec<(Rgb, Rgb)>, u64, u64) {
+    let (w, h) = settings.resolution;
+    let x1 = (x0 + ts).min(w);
+    let y1 = (y0 + ts).min(h);
+    let mut out = Vec::with_capacity(((x1 - x0) * (y1 - y0)) as usize);
+    let mut pt = PathTracer {
+        scene,
+        settings,
+        rays: 0,
+    };
+    let mut dropped = 0u64;
+    let radius = settings.filter.radius();
+    for y in y0..y1 {
+        for x in x0..x1 {
+            let mut acc = PixelAccumulator::default();
+            for i in 0..settings.spp {
+                let mut s = Sampler::new(x, y, i, settings.seed);
+                let d = (2.0 * s.next_2d() - Vec2::ONE) * radius;
+                let weight = settings.filter.eval(d);
+                let film = Vec2::new(x as f32 + 0.5, y as f32 + 0.5) + d;
+                let ray = scene.camera.ray(film, settings.resolution, s.next_2d());
+                let l = match settings.output {
+                    Output::Radiance => pt.li(ray, &mut s),
+                    _ => pt.debug(ray),
+                };
+                if l.is_finite() {
+                    acc.add(l, weight);
+                } else {
+                    dropped += 1;
+                }
+            }
+            out.push(acc.finish());
+        }
+    }
+    (out, pt.rays, dropped)
+}

@@ -1,0 +1,377 @@
+//! Scenes: objects (a mesh, a material and optional emission), lights and a camera.
+//! Build one with [`SceneBuilder`] and compile it into a [`Scene`] for rendering.
+
+use glam::{Vec2, Vec3};
+
+use crate::Rgb;
+use crate::accel::{Bvh, Ray, TriHit};
+use crate::camera::Camera;
+use crate::light::{AreaLight, Emission, Light, LightSampler};
+use crate::material::Material;
+use crate::math::{Frame, gamma};
+use crate::mesh::{Mesh, MeshError};
+
+/// Index of a material in a scene.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct MaterialId(pub u32);
+
+/// Why a scene cannot be built.
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    /// A mesh is malformed.
+    #[error("object {object}: {source}")]
+    Mesh {
+        /// Which object.
+        object: usize,
+        /// The problem.
+        source: MeshError,
+    },
+    /// An object names a material that was never added.
+    #[error("object {object} uses material {material}, but the scene has {count} materials")]
+    UnknownMaterial {
+        /// Which object.
+        object: usize,
+        /// The material index.
+        material: u32,
+        /// Number of materials.
+        count: usize,
+    },
+    /// The scene has more triangles than indices can address.
+    #[error("the scene has too many triangles ({0})")]
+    TooLarge(usize),
+}
+
+struct PendingObject {
+    mesh: Mesh,
+    material: MaterialId,
+    emission: Option<Emission>,
+}
+
+/// Collects the parts of a scene.
+pub struct SceneBuilder {
+    objects: Vec<PendingObject>,
+    materials: Vec<Material>,
+    lights: Vec<Light>,
+    camera: Camera,
+}
+
+impl Default for SceneBuilder {
+    fn default() -> Self {
+        SceneBuilder::new()
+    }
+}
+
+impl SceneBuilder {
+    /// An empty scene with a default camera looking down -y at the origin.
+    pub fn new() -> SceneBuilder {
+        SceneBuilder {
+            objects: Vec::new(),
+            materials: Vec::new(),
+            lights: Vec::new(),
+            camera: Camera::perspective(Vec3::new(0.0, -5.0, 0.0), Vec3::ZERO, Vec3::Z, 40.0),
+        }
+    }
+
+    /// Add a material; returns its id.
+    pub fn material(&mut self, m: Material) -> MaterialId {
+        self.materials.push(m);
+        MaterialId(self.materials.len() as u32 - 1)
+    }
+
+    /// Add an object (a world-space mesh; use [`Mesh::transformed`] to place it).
+    pub fn object(&mut self, mesh: Mesh, material: MaterialId) -> &mut SceneBuilder {
+        self.objects.push(PendingObject {
+            mesh,
+            material,
+            emission: None,
+        });
+        self
+    }
+
+    /// Add an emissive object: it is also an area light.
+    pub fn emitter(
+        &mut self,
+        mesh: Mesh,
+        material: MaterialId,
+        emission: Emission,
+    ) -> &mut SceneBuilder {
+        self.objects.push(PendingObject {
+            mesh,
+            material,
+            emission: Some(emission),
+        });
+        self
+    }
+
+    /// Add a light that is not an object (point, spot, directional, environment).
+    pub fn light(&mut self, light: Light) -> &mut SceneBuilder {
+        self.lights.push(light);
+        self
+    }
+
+    /// Set the camera.
+    pub fn camera(&mut self, camera: Camera) -> &mut SceneBuilder {
+        self.camera = camera;
+        self
+    }
+
+    /// Validate, build the BVH and the light sampler.
+    pub fn build(self) -> Result<Scene, SceneError> {
+        let mut positions = Vec::new();
+        let mut normals = Vec::new();
+        let mut uvs = Vec::new();
+        let mut tangents = Vec::new();
+        let mut indices: Vec<[u32; 3]> = Vec::new();
+        let mut tri_object = Vec::new();
+        let mut objects = Vec::new();
+        let mut lights = Vec::new();
+
+        for (oi, obj) in self.objects.into_iter().enumerate() {
+            obj.mesh
+                .validate()
+                .map_err(|source| SceneError::Mesh { object: oi, source })?;
+            if obj.material.0 as usize >= self.materials.len() {
+                return Err(SceneError::UnknownMaterial {
+                    object: oi,
+                    material: obj.material.0,
+                    count: self.materials.len(),
+                });
+            }
+            let m = &obj.mesh;
+            let base = positions.len() as u32;
+            let first_prim = indices.len() as u32;
+            let smooth = !m.normals.is_empty();
+            let has_uv = !m.uvs.is_empty();
+            positions.extend_from_slice(&m.positions);
+            if smooth {
+                normals.extend_from_slice(&m.normals);
+            } else {
+                normals.extend(std::iter::repeat_n(Vec3::ZERO, m.positions.len()));
+            }
+            if has_uv {
+                uvs.extend_from_slice(&m.uvs);
+            } else {
+                uvs.extend(std::iter::repeat_n(Vec2::ZERO, m.positions.len()));
+            }
+            tangents.extend(vertex_tangents(m));
+            indices.extend(m.indices.iter().map(|t| t.map(|i| i + base)));
+            tri_object.extend(std::iter::repeat_n(oi as u32, m.indices.len()));
+            let light = obj.emission.map(|e| {
+                let tris = m
+                    .indices
+                    .iter()
+                    .map(|t| t.map(|i| m.positions[i as usize]))
+                    .collect();
+                lights.push(Light::Area(AreaLight::new(tris, first_prim, e)));
+                lights.len() as u32 - 1
+            });
+            objects.push(ObjectInfo {
+                material: obj.material.0,
+                light,
+                smooth,
+                has_uv,
+            });
+        }
+        if indices.len() >= u32::MAX as usize / 2 {
+            return Err(SceneError::TooLarge(indices.len()));
+        }
+        lights.extend(self.lights);
+
+        let tri_positions: Vec<[Vec3; 3]> = indices
+            .iter()
+            .map(|t| t.map(|i| positions[i as usize]))
+            .collect();
+        let bvh = Bvh::build(&tri_positions);
+
+        let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
+        for p in &positions {
+            lo = lo.min(*p);
+            hi = hi.max(*p);
+        }
+        let (center, radius) = if positions.is_empty() {
+            (Vec3::ZERO, 1.0)
+        } else {
+            ((lo + hi) / 2.0, ((hi - lo).length() / 2.0).max(1e-3))
+        };
+        let light_sampler = LightSampler::new(&lights, radius);
+        let infinite_lights = lights
+            .iter()
+            .enumerate()
+            .filter(|(_, l)| matches!(l, Light::ConstantEnv { .. } | Light::EnvMap(_)))
+            .map(|(i, _)| i as u32)
+            .collect();
+        Ok(Scene {
+            bvh,
+            positions,
+            normals,
+            uvs,
+            tangents,
+            indices,
+            tri_object,
+            objects,
+            materials: self.materials,
+            lights,
+            light_sampler,
+            infinite_lights,
+            camera: self.camera,
+            center,
+            radius,
+        })
+    }
+}
+
+/// Per-vertex thread directions: dP/du of each triangle's uv parameterisation, averaged
+/// at shared vertices (weighted by area), so that the interpolated direction is continuous
+/// across the edges of a smooth mesh. Without uvs, an arbitrary frame of the normal.
+fn vertex_tangents(m: &Mesh) -> Vec<Vec3> {
+    let mut t = vec![Vec3::ZERO; m.positions.len()];
+    if !m.uvs.is_empty() {
+        for tri in &m.indices {
+            let [a, b, c] = tri.map(|i| i as usize);
+            let (p0, p1, p2) = (m.positions[a], m.positions[b], m.positions[c]);
+            let (uv0, uv1, uv2) = (m.uvs[a], m.uvs[b], m.uvs[c]);
+            let (duv02, duv12) = (uv0 - uv2, uv1 - uv2);
+            let (dp02, dp12) = (p0 - p2, p1 - p2);
+            let det = duv02.x * duv12.y - duv02.y * duv12.x;
+            if det.abs() < 1e-12 {
+                continue;
+            }
+            let dpdu = (duv12.y * dp02 - duv02.y * dp12) / det;
+            let area = 0.5 * (p1 - p0).cross(p2 - p0).length();
+            let dir = dpdu.normalize_or_zero() * area;
+            t[a] += dir;
+            t[b] += dir;
+            t[c] += dir;
+        }
+    }
+    for (i, v) in t.iter_mut().enumerate() {
+        if v.length_squared() == 0.0 {
+            let n = m.normals.get(i).copied().unwrap_or(Vec3::Z);
+            *v = Frame::from_normal(n.normalize_or(Vec3::Z)).x;
+        } else {
+            *v = v.normalize();
+        }
+    }
+    t
+}
+
+/// What the renderer knows about each object.
+#[derive(Clone, Copy, Debug)]
+pub struct ObjectInfo {
+    /// Material index.
+    pub material: u32,
+    /// Light index when emissive.
+    pub light: Option<u32>,
+    /// Whether it has vertex normals.
+    pub smooth: bool,
+    /// Whether it has uvs.
+    pub has_uv: bool,
+}
+
+/// A compiled scene, ready to render.
+pub struct Scene {
+    /// Acceleration structure.
+    pub bvh: Bvh,
+    positions: Vec<Vec3>,
+    normals: Vec<Vec3>,
+    uvs: Vec<Vec2>,
+    tangents: Vec<Vec3>,
+    indices: Vec<[u32; 3]>,
+    tri_object: Vec<u32>,
+    /// Objects.
+    pub objects: Vec<ObjectInfo>,
+    /// Materials.
+    pub materials: Vec<Material>,
+    /// All lights (area lights first, in object order).
+    pub lights: Vec<Light>,
+    /// Power-proportional light selection.
+    pub light_sampler: LightSampler,
+    /// Indices of the lights a ray can escape to (environment lights).
+    pub infinite_lights: Vec<u32>,
+    /// Camera.
+    pub camera: Camera,
+    /// Centre of the scene bounds.
+    pub center: Vec3,
+    /// Radius of the scene bounds.
+    pub radius: f32,
+}
+
+/// A ray's hit on a surface, with everything shading needs.
+#[derive(Clone, Copy, Debug)]
+pub struct Interaction {
+    /// Hit point.
+    pub p: Vec3,
+    /// Absolute error bound on `p`.
+    pub p_error: Vec3,
+    /// Geometric normal from the winding (front side).
+    pub ng: Vec3,
+    /// Shading frame: x = thread direction u, z = shading normal.
+    pub frame: Frame,
+    /// Texture coordinates.
+    pub uv: Vec2,
+    /// Object index.
+    pub object: u32,
+}
+
+impl Scene {
+    /// Number of triangles.
+    pub fn triangle_count(&self) -> usize {
+        self.indices.len()
+    }
+
+    /// Closest hit.
+    #[inline]
+    pub fn intersect(&self, ray: &Ray) -> Option<TriHit> {
+        self.bvh.intersect(ray)
+    }
+
+    /// Whether the segment is blocked.
+    #[inline]
+    pub fn occluded(&self, ray: &Ray) -> bool {
+        self.bvh.occluded(ray)
+    }
+
+    /// Surface data at a hit.
+    #[inline]
+    pub fn interaction(&self, hit: &TriHit) -> Interaction {
+        let tri = self.indices[hit.prim as usize];
+        let [i0, i1, i2] = tri.map(|i| i as usize);
+        let [b0, b1, b2] = hit.b;
+        let (p0, p1, p2) = (self.positions[i0], self.positions[i1], self.positions[i2]);
+        let p = p0 * b0 + p1 * b1 + p2 * b2;
+        let p_error = gamma(7) * ((p0 * b0).abs() + (p1 * b1).abs() + (p2 * b2).abs());
+        let ng = (p1 - p0).cross(p2 - p0).normalize_or(Vec3::Z);
+        let object = self.tri_object[hit.prim as usize];
+        let info = &self.objects[object as usize];
+        let ns = if info.smooth {
+            let n = self.normals[i0] * b0 + self.normals[i1] * b1 + self.normals[i2] * b2;
+            n.normalize_or(ng)
+        } else {
+            ng
+        };
+        let uv = if info.has_uv {
+            self.uvs[i0] * b0 + self.uvs[i1] * b1 + self.uvs[i2] * b2
+        } else {
+            Vec2::new(b1, b2)
+        };
+        let t = self.tangents[i0] * b0 + self.tangents[i1] * b1 + self.tangents[i2] * b2;
+        Interaction {
+            p,
+            p_error,
+            ng,
+            frame: Frame::from_normal_tangent(ns, t),
+            uv,
+            object,
+        }
+    }
+
+    /// Emitted radiance leaving an interaction towards `wo`, if its object emits.
+    #[inline]
+    pub fn emitted(&self, it: &Interaction, wo: Vec3) -> Option<(u32, Rgb)> {
+        let li = self.objects[it.object as usize].light?;
+        match &self.lights[li as usize] {
+            Light::Area(a) => Some((li, a.l(it.ng, wo))),
+            _ => None,
+        }
+    }
+}
