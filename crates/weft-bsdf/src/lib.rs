@@ -42,6 +42,7 @@ mod cloth;
 mod curve;
 mod error;
 mod fabric;
+mod fastmath;
 mod fresnel;
 mod params;
 mod presets;
@@ -49,7 +50,7 @@ mod thread;
 
 pub use albedo::{Albedo, DEFAULT_RESOLUTION, directional_albedo};
 pub use cloth::Cloth;
-pub use curve::{DEFAULT_NODES_PER_WIDTH, Node, default_node_count};
+pub use curve::{DEFAULT_MAX_SPACING_DEG, DEFAULT_NODES_PER_WIDTH, Node, default_node_count};
 pub use error::FabricError;
 pub use fabric::{Fabric, Parts};
 pub use fresnel::{fr_exact, fr_schlick};

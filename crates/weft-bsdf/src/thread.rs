@@ -5,7 +5,8 @@
 
 use crate::Rgb;
 use crate::curve::Node;
-use crate::fresnel::fr;
+use crate::fastmath::{acos, atan2, exp_neg};
+use crate::fresnel::{fr_exact, fr_schlick};
 use crate::params::{FresnelMode, ThreadParams};
 use std::f32::consts::PI;
 
@@ -68,6 +69,8 @@ pub(crate) struct ThreadSet {
     pub kd: f32,
     pub coverage: f32,
     pub nodes: Vec<Node>,
+    /// The same nodes packed for evaluation.
+    pub chunks: Vec<NodeChunk>,
     /// `1 / (2 gamma_s^2)` and `1 / (gamma_s sqrt(2 pi))`.
     pub surface_lobe: Gaussian,
     /// The same for `gamma_v`.
@@ -85,14 +88,15 @@ impl Gaussian {
     pub fn new(gamma: f32) -> Gaussian {
         let g = f64::from(gamma);
         Gaussian {
-            inv_two_var: (0.5 / (g * g)) as f32,
+            // Capped so that 0 * inv_two_var stays 0 for absurdly narrow lobes.
+            inv_two_var: ((0.5 / (g * g)) as f32).min(f32::MAX),
             norm: (1.0 / (g * (2.0 * std::f64::consts::PI).sqrt())) as f32,
         }
     }
 
     #[inline]
     pub fn eval(&self, x: f32) -> f32 {
-        self.norm * (-x * x * self.inv_two_var).exp()
+        self.norm * exp_neg(-x * x * self.inv_two_var)
     }
 }
 
@@ -103,6 +107,7 @@ impl ThreadSet {
             albedo: p.albedo,
             kd: p.kd,
             coverage: p.coverage,
+            chunks: chunks(&nodes),
             nodes,
             surface_lobe: Gaussian::new(p.gamma_s.to_radians()),
             volume_lobe: Gaussian::new(p.gamma_v.to_radians()),
@@ -124,7 +129,7 @@ pub(crate) struct SetSums {
 /// The unnormalised blend `u(x) = exp(-x^2 / (2 sigma^2))` of spec sections 2.2 and 2.3.
 #[inline]
 fn blend(x: f32) -> f32 {
-    (-x * x * (0.5 / (SIGMA_U * SIGMA_U))).exp()
+    exp_neg(-x * x * (0.5 / (SIGMA_U * SIGMA_U)))
 }
 
 /// `(1 - u(x)) a b + u(x) min(a, b)`, the shape shared by M and P.
@@ -134,12 +139,6 @@ fn mix(x: f32, a: f32, b: f32) -> f32 {
     (1.0 - u) * a * b + u * a.min(b)
 }
 
-/// The angle between two 2D vectors of known lengths, in [0, pi].
-#[inline]
-fn angle_between(dot: f32, len_a: f32, len_b: f32) -> f32 {
-    (dot / (len_a * len_b)).clamp(-1.0, 1.0).acos()
-}
-
 /// The visible length `P_o` of a node seen from `o` alone (spec sections 2.3, 4).
 #[inline]
 pub(crate) fn visible_length(o: &NodeDir) -> f32 {
@@ -147,78 +146,147 @@ pub(crate) fn visible_length(o: &NodeDir) -> f32 {
     if len > 0.0 { (o.n / len).max(0.0) } else { 0.0 }
 }
 
-/// The scattering of one node: `(P M cos(theta_i) f_surface, P M cos(theta_i) f_volume / A)`
-/// with `f_s = (f_surface + f_volume) / cos^2(theta_d)` folded in. Returns `None` where
-/// `P M cos(theta_i) = 0`, without evaluating `f_s` (spec section 2).
-#[inline]
-pub(crate) fn node_scattering(
-    set: &ThreadSet,
-    fresnel: FresnelMode,
-    i: &NodeDir,
-    o: &NodeDir,
-    p_o: f32,
-) -> Option<(f32, f32)> {
-    // Reweighting by visible length (2.3): P = 0 unless both P_i and P_o are positive.
-    if p_o <= 0.0 {
-        return None;
-    }
-    let len_i = i.len_tn();
-    if len_i <= 0.0 {
-        return None;
-    }
-    let p_i = (i.n / len_i).max(0.0);
-    let cos_theta_i = i.cos_theta();
-    let cos_theta_o = o.cos_theta();
-    if p_i <= 0.0 || cos_theta_i <= 0.0 || cos_theta_o <= 0.0 {
-        // cos(theta_o) = 0 means the normal-plane projection of wo vanishes: cos(phi_o) = 0.
-        return None;
-    }
-    // Shadowing and masking (2.2).
-    let m_i = (i.n / cos_theta_i).max(0.0);
-    let m_o = (o.n / cos_theta_o).max(0.0);
-    if m_i <= 0.0 || m_o <= 0.0 {
-        return None;
-    }
-    let phi_d = angle_between(i.n * o.n + i.b * o.b, cos_theta_i, cos_theta_o);
-    let psi_d = angle_between(i.t * o.t + i.n * o.n, len_i, o.len_tn());
-    let weight = mix(psi_d, p_i, p_o) * mix(phi_d, m_i, m_o) * cos_theta_i;
+/// Nodes are evaluated in chunks of this many lanes, laid out so the compiler can
+/// vectorise the per-node arithmetic across them.
+pub(crate) const LANES: usize = 4;
 
-    // Longitudinal half and difference angles.
-    let theta_i = i.t.atan2(cos_theta_i);
-    let theta_o = o.t.atan2(cos_theta_o);
-    let theta_h = 0.5 * (theta_i + theta_o);
-    let cos_theta_d = (0.5 * (theta_i - theta_o)).cos();
-    let cos_half_phi_d = (0.5 * phi_d).cos();
+/// A chunk of [`LANES`] quadrature nodes in structure-of-arrays layout; the last chunk of a
+/// set is padded with weight-0 nodes.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct NodeChunk {
+    pub cos_a: [f32; LANES],
+    pub sin_a: [f32; LANES],
+    pub weight: [f32; LANES],
+}
+
+/// Packs nodes into chunks.
+pub(crate) fn chunks(nodes: &[Node]) -> Vec<NodeChunk> {
+    nodes
+        .chunks(LANES)
+        .map(|part| {
+            let mut chunk = NodeChunk::default();
+            for (k, node) in part.iter().enumerate() {
+                chunk.cos_a[k] = node.cos_a;
+                chunk.sin_a[k] = node.sin_a;
+                chunk.weight[k] = node.weight;
+            }
+            chunk
+        })
+        .collect()
+}
+
+/// Guards divisions by lengths that can be exactly 0: every numerator divided by such a
+/// length is then 0 as well, which gives the spec's convention cos = 0 (section 2).
+const TINY: f32 = f32::MIN_POSITIVE;
+/// Caps the Bravais exit index as cos(theta_o) -> 0, where F_r -> 1; this keeps the
+/// Fresnel arithmetic finite while changing F_r by less than 1e-29.
+const MAX_ETA: f32 = 1e30;
+
+/// The scattering of one node, `(P M cos(theta_i) f_surface / cos^2(theta_d),
+/// P M cos(theta_i) f_volume / (A cos^2(theta_d)), P_o)` (spec sections 2-4).
+///
+/// Branch-free so that the compiler vectorises it across a chunk: it evaluates every term
+/// and then keeps `f_s` only where `P M cos(theta_i) > 0`, which is the spec's rule that
+/// such a node contributes 0 (the discarded values may be infinite; they never leave).
+#[inline(always)]
+pub(crate) fn node_terms<const SCHLICK: bool>(
+    set: &ThreadSet,
+    cos_a: f32,
+    sin_a: f32,
+    wi: SetDir,
+    wo: SetDir,
+) -> [f32; 3] {
+    let fr = |eta: f32, c: f32| {
+        if SCHLICK {
+            fr_schlick(eta, c)
+        } else {
+            fr_exact(eta, c)
+        }
+    };
+    // Both directions in the node's frame (t, n_t, b).
+    let (it, in_, ib) = (
+        cos_a * wi.d + sin_a * wi.z,
+        -sin_a * wi.d + cos_a * wi.z,
+        wi.e,
+    );
+    let (ot, on, ob) = (
+        cos_a * wo.d + sin_a * wo.z,
+        -sin_a * wo.d + cos_a * wo.z,
+        wo.e,
+    );
+
+    // Reweighting by visible length (2.3) from the (t, n_t)-plane projections.
+    let (len_i, len_o) = ((it * it + in_ * in_).sqrt(), (ot * ot + on * on).sqrt());
+    let p_i = (in_ / len_i.max(TINY)).max(0.0);
+    let p_o = (on / len_o.max(TINY)).max(0.0);
+    let cos_psi_d = ((it * ot + in_ * on) / (len_i * len_o).max(TINY)).clamp(-1.0, 1.0);
+
+    // Shadowing and masking (2.2) from the normal-plane projections, whose lengths are
+    // cos(theta).
+    let (cos_theta_i, cos_theta_o) = ((in_ * in_ + ib * ib).sqrt(), (on * on + ob * ob).sqrt());
+    let m_i = (in_ / cos_theta_i.max(TINY)).max(0.0);
+    let m_o = (on / cos_theta_o.max(TINY)).max(0.0);
+    let cos_phi_d = ((in_ * on + ib * ob) / (cos_theta_i * cos_theta_o).max(TINY)).clamp(-1.0, 1.0);
+
+    let weight = mix(acos(cos_psi_d), p_i, p_o) * mix(acos(cos_phi_d), m_i, m_o) * cos_theta_i;
+
+    // Longitudinal half and difference angles from sin(theta) = w.t and cos(theta): one
+    // atan2 for theta_i + theta_o, and the half-angle identities for theta_d and phi_d / 2
+    // (both halves lie in [-pi/2, pi/2], where the cosine is the non-negative root).
+    let theta_h = 0.5
+        * atan2(
+            it * cos_theta_o + cos_theta_i * ot,
+            cos_theta_i * cos_theta_o - it * ot,
+        );
+    let cos2_theta_d = (0.5 * (1.0 + cos_theta_i * cos_theta_o + it * ot)).max(0.0);
+    let cos_half_phi_d = (0.5 * (1.0 + cos_phi_d)).sqrt();
 
     // Surface reflection, white (2.1).
-    let fr_in = fr(fresnel, set.eta, cos_theta_d * cos_half_phi_d);
+    let fr_in = fr(set.eta, cos2_theta_d.sqrt() * cos_half_phi_d);
     let f_surface = fr_in * cos_half_phi_d * set.surface_lobe.eval(theta_h);
 
     // Volume scattering: entry at the surface term's incidence, exit through the
     // Bravais index eta'(theta_o) at incidence phi_o.
-    let sin_theta_o = o.t;
-    let eta_exit = (set.eta * set.eta - sin_theta_o * sin_theta_o).sqrt() / cos_theta_o;
-    let ft_out = 1.0 - fr(fresnel, eta_exit, m_o);
+    let eta_exit =
+        ((set.eta * set.eta - ot * ot).max(0.0).sqrt() / cos_theta_o.max(TINY)).min(MAX_ETA);
+    let ft_out = 1.0 - fr(eta_exit, m_o);
     let lobe = (1.0 - set.kd) * set.volume_lobe.eval(theta_h) + set.kd;
     let f_volume = (1.0 - fr_in) * ft_out * lobe / (cos_theta_i + cos_theta_o).max(MIN_COS_SUM);
 
-    let k = weight / (cos_theta_d * cos_theta_d).max(MIN_COS2_THETA_D);
-    Some((k * f_surface, k * f_volume))
+    let k = weight / cos2_theta_d.max(MIN_COS2_THETA_D);
+    let keep = weight > 0.0;
+    [
+        if keep { k * f_surface } else { 0.0 },
+        if keep { k * f_volume } else { 0.0 },
+        p_o,
+    ]
 }
 
 /// Sums one thread set's nodes for the pair (wi, wo), both in the set's frame.
 #[inline]
 pub(crate) fn scatter(set: &ThreadSet, fresnel: FresnelMode, wi: SetDir, wo: SetDir) -> SetSums {
-    let mut sums = SetSums::default();
-    for node in &set.nodes {
-        let o = NodeDir::new(node, wo);
-        let p_o = visible_length(&o);
-        sums.visible += node.weight * p_o;
-        let i = NodeDir::new(node, wi);
-        if let Some((surface, volume)) = node_scattering(set, fresnel, &i, &o, p_o) {
-            sums.surface += node.weight * surface;
-            sums.volume += node.weight * volume;
+    match fresnel {
+        FresnelMode::Exact => scatter_chunks::<false>(set, wi, wo),
+        FresnelMode::Schlick => scatter_chunks::<true>(set, wi, wo),
+    }
+}
+
+fn scatter_chunks<const SCHLICK: bool>(set: &ThreadSet, wi: SetDir, wo: SetDir) -> SetSums {
+    // One accumulator per lane: the lanes stay independent, so the loop vectorises
+    // without reassociating any float sum.
+    let mut acc = [[0.0f32; LANES]; 3];
+    for chunk in &set.chunks {
+        for k in 0..LANES {
+            let terms = node_terms::<SCHLICK>(set, chunk.cos_a[k], chunk.sin_a[k], wi, wo);
+            for (a, t) in acc.iter_mut().zip(terms) {
+                a[k] += chunk.weight[k] * t;
+            }
         }
     }
-    sums
+    let [surface, volume, visible] = acc.map(|lanes| lanes.iter().sum());
+    SetSums {
+        surface,
+        volume,
+        visible,
+    }
 }

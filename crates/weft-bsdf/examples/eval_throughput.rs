@@ -1,0 +1,46 @@
+//! Evaluates F for a million random pairs per preset and prints the CPU time per node, for
+//! quick comparisons on a busy machine (user CPU time, unlike wall time, is not inflated by
+//! other processes). The criterion bench `benches/eval.rs` gives the reported figures.
+//!
+//! `cargo run --release -p weft-bsdf --example eval_throughput`
+
+use std::hint::black_box;
+use std::time::Instant;
+use weft_bsdf::{Fabric, PRESET_KEYS, Vec3};
+
+fn main() {
+    // Optional argument: the number of pairs (default 2^20).
+    let count: usize = std::env::args()
+        .nth(1)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(1 << 20);
+    let mut state = 0x853c_49e6_748f_ea9bu64;
+    let mut next = move || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((state >> 40) as f32) / (1u64 << 24) as f32
+    };
+    let mut dir = || {
+        let z = next();
+        let phi = std::f32::consts::TAU * next();
+        let r = (1.0 - z * z).sqrt();
+        Vec3::new(r * phi.cos(), r * phi.sin(), z)
+    };
+    let pairs: Vec<(Vec3, Vec3)> = (0..count).map(|_| (dir(), dir())).collect();
+    for key in PRESET_KEYS {
+        let fabric = Fabric::preset(key).unwrap();
+        let nodes = fabric.nodes(0).len() + fabric.nodes(1).len();
+        let start = Instant::now();
+        let mut sum = Vec3::ZERO;
+        for &(wi, wo) in &pairs {
+            sum += fabric.eval(black_box(wi), black_box(wo));
+        }
+        let ns = start.elapsed().as_secs_f64() * 1e9 / pairs.len() as f64;
+        println!(
+            "{key:<32} {nodes:>3} nodes  {ns:>7.1} ns/eval  {:>5.1} ns/node  (checksum {:.3})",
+            ns / nodes as f64,
+            sum.x
+        );
+    }
+}

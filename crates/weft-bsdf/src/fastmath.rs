@@ -1,0 +1,152 @@
+//! Polynomial approximations of the transcendental functions on the evaluation's hot path.
+//!
+//! Pure arithmetic (no libm calls, no tables), so the compiler can inline and schedule
+//! them freely. Coefficients are Chebyshev fits computed in 30-digit arithmetic; the
+//! absolute errors of the approximations themselves are stated per function and are below
+//! f32 rounding of the results for the ranges the model uses. Tests compare each against
+//! the f64 standard library.
+
+use std::f32::consts::{FRAC_PI_2, PI};
+
+/// `atan(z) / z` for `z^2 = s` in [0, 1], Chebyshev fit of 9 terms (Horner, highest first).
+const ATAN: [f32; 9] = [
+    0.002_766_283_5,
+    -0.015_731_249,
+    0.042_137_624,
+    -0.074_568_55,
+    0.106_183_71,
+    -0.141_977_98,
+    0.199_918_72,
+    -0.333_330_37,
+    0.999_999_98,
+];
+
+/// `2^f` for f in [0, 1], 7 terms.
+const EXP2: [f32; 7] = [
+    0.000_218_657_85,
+    0.001_239_133_2,
+    0.009_684_186,
+    0.055_480_63,
+    0.240_230_45,
+    0.693_146_93,
+    1.0,
+];
+
+/// `acos(x) / sqrt(1 - x)` for x in [0, 1], 9 terms.
+const ACOS: [f32; 9] = [
+    0.000_684_531_8,
+    -0.003_974_578,
+    0.011_028_381,
+    -0.020_727_665,
+    0.032_571_17,
+    -0.050_593_574,
+    0.089_030_14,
+    -0.214_601_16,
+    std::f32::consts::FRAC_PI_2,
+];
+
+#[inline(always)]
+fn horner<const N: usize>(x: f32, c: &[f32; N]) -> f32 {
+    let mut r = c[0];
+    for &k in &c[1..] {
+        // Not mul_add: without a target FMA unit that is a slow library call.
+        r = r * x + k;
+    }
+    r
+}
+
+/// `atan2(y, x)` in [-pi, pi], approximation error below 2e-8 rad.
+#[inline(always)]
+pub fn atan2(y: f32, x: f32) -> f32 {
+    let (ax, ay) = (x.abs(), y.abs());
+    let (num, den) = if ay > ax { (ax, ay) } else { (ay, ax) };
+    let z = if den > 0.0 { num / den } else { 0.0 };
+    let mut r = z * horner(z * z, &ATAN);
+    if ay > ax {
+        r = FRAC_PI_2 - r;
+    }
+    if x < 0.0 {
+        r = PI - r;
+    }
+    r.copysign(y)
+}
+
+/// `acos(x)` for x in [-1, 1] (clamped), approximation error below 6e-9 rad.
+#[inline(always)]
+pub fn acos(x: f32) -> f32 {
+    let a = x.abs().min(1.0);
+    let r = (1.0 - a).sqrt() * horner(a, &ACOS);
+    if x < 0.0 { PI - r } else { r }
+}
+
+/// `exp(x)` for x <= 0, relative approximation error below 3e-9; 0 below e^-87.
+#[inline(always)]
+pub fn exp_neg(x: f32) -> f32 {
+    let t = x * std::f32::consts::LOG2_E;
+    let underflow = t < -126.0;
+    let t = t.max(-126.0);
+    // floor(t) by truncation (f32::floor is a library call on baseline x86-64, which
+    // would keep this from vectorising); t <= 0, so truncation rounds up when inexact.
+    let mut n = t as i32;
+    if n as f32 > t {
+        n -= 1;
+    }
+    let p = horner(t - n as f32, &EXP2);
+    // 2^n from the exponent bits; n is in [-126, 0].
+    let r = p * f32::from_bits(((n + 127) as u32) << 23);
+    if underflow { 0.0 } else { r }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn atan2_matches_std_everywhere() {
+        let mut worst = 0.0f64;
+        for i in 0..=400 {
+            for j in 0..=400 {
+                let (y, x) = (-2.0 + 0.01 * i as f64, -2.0 + 0.01 * j as f64);
+                let err = (f64::from(atan2(y as f32, x as f32))
+                    - (y as f32 as f64).atan2(x as f32 as f64))
+                .abs();
+                worst = worst.max(err);
+            }
+        }
+        assert!(worst < 5e-7, "worst atan2 error {worst:e}");
+        assert_eq!(atan2(0.0, 1.0), 0.0);
+        assert!((atan2(1.0, 0.0) - FRAC_PI_2).abs() < 1e-7);
+    }
+
+    #[test]
+    fn acos_matches_std() {
+        let mut worst = 0.0f64;
+        for i in 0..=20000 {
+            let x = (-1.0 + 1e-4 * i as f64) as f32;
+            worst = worst.max((f64::from(acos(x)) - f64::from(x).acos()).abs());
+        }
+        assert!(worst < 5e-7, "worst acos error {worst:e}");
+        assert_eq!(acos(1.0), 0.0);
+        assert!((acos(-1.0) - PI).abs() < 1e-6);
+    }
+
+    #[test]
+    fn exp_matches_std_relatively() {
+        // Rounding x * log2(e) to f32 costs |x| * 6e-8 relative, so the bound grows with |x|;
+        // the model's large arguments give contributions of e^-10 and below.
+        let mut worst = [0.0f64; 2];
+        for i in 0..=87000 {
+            let x = -1e-3 * i as f64;
+            let want = x.exp();
+            let err = (f64::from(exp_neg(x as f32)) - want).abs() / want;
+            let k = usize::from(x < -10.0);
+            worst[k] = worst[k].max(err);
+        }
+        assert!(
+            worst[0] < 1e-6 && worst[1] < 1e-5,
+            "worst relative exp errors {worst:?}"
+        );
+        assert_eq!(exp_neg(0.0), 1.0);
+        assert_eq!(exp_neg(-200.0), 0.0);
+    }
+}
