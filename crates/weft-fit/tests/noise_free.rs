@@ -1,0 +1,57 @@
+//! Noise-free data fitted from a perturbed start (each free parameter off by 20-30%)
+//! reach a relative RMS below 1e-4, and the parameters come back to f32-level precision.
+//!
+//! The floor is the f32 evaluation of the model (relative rounding ~1e-7 per operation).
+
+mod common;
+
+use common::{free_without, perturbed, relative_rms};
+use weft_fit::{FitOptions, ParamSpace, Quantity, fit, gonio_pattern, synthesize};
+
+fn noise_free(key: &str, fixed: &str, seed: u64) {
+    let truth = weft_bsdf::preset(key).unwrap();
+    let data = synthesize(&truth, &gonio_pattern(7.5), Quantity::Conventional, 0.0, 1).unwrap();
+    let free = free_without(&truth, fixed);
+    let space = ParamSpace::new(perturbed(&truth, &free, seed), free.clone()).unwrap();
+    let report = fit(
+        &data,
+        &space,
+        &FitOptions {
+            starts: 1,
+            ..FitOptions::default()
+        },
+    )
+    .unwrap();
+    let rms = relative_rms(&report.params, &data);
+    println!("{key}: relative RMS {rms:.3e}\n{report}");
+    assert!(rms < 1e-4, "{key}: relative RMS {rms}\n{report}");
+    for (p, f) in free.iter().zip(&report.fitted) {
+        let t = p.value(&truth);
+        assert!(
+            (f.value - t).abs() <= 1e-3 * t.abs().max(1e-2),
+            "{key}: {} true {t} fitted {}",
+            f.name,
+            f.value
+        );
+    }
+}
+
+#[test]
+fn linen_plain() {
+    noise_free("linen-plain", "", 21);
+}
+
+#[test]
+fn silk_shot() {
+    noise_free("silk-shot", "", 22);
+}
+
+#[test]
+fn velvet() {
+    noise_free("velvet", "", 23);
+}
+
+#[test]
+fn satin_warp() {
+    noise_free("polyester-satin-charmeuse", "weft.kd,weft.gamma_v", 24);
+}
