@@ -67,6 +67,11 @@ impl Fabric {
         &self.params
     }
 
+    /// The compiled thread sets, for the sampler (`crate::sample`).
+    pub(crate) fn sets(&self) -> &[ThreadSet; 2] {
+        &self.sets
+    }
+
     /// The quadrature nodes of thread set `j` (0 = warp, 1 = weft).
     pub fn nodes(&self, j: usize) -> &[Node] {
         &self.sets[j].nodes

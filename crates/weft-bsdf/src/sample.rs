@@ -1,0 +1,315 @@
+//! Importance sampling of the projected BSDF F, with the exact density of the sampler.
+//!
+//! # The mixture
+//!
+//! For a fixed `wo` the sampler is a mixture of
+//!
+//! - per quadrature node of each thread set, three lobes in the node's own frame
+//!   (`sample_lobes`): the *surface* lobe (`theta_h` from the Gaussian of width `gamma_s`,
+//!   `theta_i = 2 theta_h - theta_o`, the azimuth shaped like the masking
+//!   `M_i = cos(phi_i)`), the *volume* lobe (`gamma_v`, the same azimuth), and the
+//!   *diffuse* lobe for the isotropic `k_d` share (cosine-weighted about the thread
+//!   normal `n_t`);
+//! - a cosine-weighted lobe about `n` for the gap term, when the fabric has a gap colour;
+//! - a defensive share [`DEFENSIVE_SHARE`] of *uniform* hemisphere sampling.
+//!
+//! The components other than the defensive one are chosen in proportion to an estimate
+//! of their contribution to the albedo seen from `wo`: coverage, node weight, visible
+//! length `P_o`, masking `M_o`, and the Fresnel-weighted energy of the lobe at its centre
+//! (`F_r` for the surface, `(1 - F_r) F_t_out` times the mean albedo for the others).
+//! The estimate only steers where samples go; `pdf` is the density of what is drawn.
+//!
+//! The defensive lobe is uniform rather than cosine-weighted because F is the *projected*
+//! BSDF: it contains each thread's own cosine, not `wi.n`, and does not vanish at the
+//! horizon, so a cosine density there would give unbounded weights.
+//!
+//! # Failed samples and the pdf
+//!
+//! [`Fabric::pdf`] is the density of the mixture in solid angle over the upper
+//! hemisphere. A draw that leaves it fails and [`Fabric::sample`] returns `None`: a
+//! direction with `wi.z < 0`, or a Gaussian `theta_i` outside [-pi/2, pi/2] (the
+//! Gaussians are rejected there, not truncated, so their densities need no
+//! normalisation). So `pdf` integrates to `1 - P(failure) <= 1` and is, per call, the
+//! density of the directions `sample` returns; an estimator `F / pdf` over the returned
+//! samples (counting failures as zero) is unbiased, and multiple importance sampling can
+//! use `pdf` as it is. A returned sample can have a zero weight where F is zero.
+//!
+//! The Gaussian lobes thin their draws within 20 degrees of the thread tangent (see
+//! `sample_lobes`) so that the density stays bounded; that uses the rest of `u_lobe`
+//! once the component is chosen.
+//!
+//! Both functions are deterministic functions of their arguments and allocate nothing:
+//! `sample` makes three passes over the nodes (total, choice, pdf) and one `eval`.
+//! [`Fabric::sampler`] precomputes the per-node table for one `wo` when many directions
+//! are drawn for it; it returns exactly the same samples.
+
+use crate::fabric::set_dir;
+use crate::sample_lobes::{NodeLobes, SetConsts, from_set_dir};
+use crate::sample_math::{UNIFORM_HEMISPHERE_PDF, cosine_hemisphere, uniform_hemisphere};
+use crate::thread::SetDir;
+use crate::{Cloth, Fabric, Rgb, Vec2, Vec3};
+use std::f32::consts::FRAC_1_PI;
+
+/// The share of samples drawn uniformly over the hemisphere, so that the density is
+/// positive wherever F is, whatever the lobe estimates say.
+pub const DEFENSIVE_SHARE: f32 = 0.1;
+
+/// A sampled incident direction (pbrt-v4's `BSDFSample`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BsdfSample {
+    /// The incident direction, a unit vector in the frame the BSDF was called in.
+    pub wi: Vec3,
+    /// `F(wi, wo) / pdf`: the projected BSDF (cosine included) over the density; finite,
+    /// >= 0, zero where F is zero.
+    pub weight: Rgb,
+    /// The density of `wi` in solid angle (1/sr), the value [`Fabric::pdf`] returns; > 0.
+    pub pdf: f32,
+}
+
+/// What every pass needs about `wo`.
+#[derive(Debug, Clone, Copy)]
+struct Outgoing {
+    wo: Vec3,
+    /// `wo` in each set's frame.
+    dirs: [SetDir; 2],
+    consts: [SetConsts; 2],
+    /// The gap lobe's estimated energy, `(1 - a_1 - a_2) mean(gap) wo.z`.
+    gap: f32,
+}
+
+/// Which component of the mixture a draw comes from.
+enum Choice {
+    /// A node's lobe, with the rest of `u_lobe` rescaled to [0, 1): a uniform number
+    /// independent of the choice, for the thinning near the thread tangent.
+    Node(NodeLobes, usize, f32),
+    Gap,
+    Defensive,
+}
+
+impl Fabric {
+    /// Samples an incident direction for `wo` (local frame, unit, `wo.z >= 0`).
+    ///
+    /// `u_lobe` in [0, 1) picks the component of the mixture (see the module docs of
+    /// `sample`), `u_dir` in [0, 1)^2 the direction within it. `None` when `wo` is below
+    /// the surface or not finite, or the draw fails (below the horizon); the returned
+    /// samples have the density [`Fabric::pdf`], and `weight = F(wi, wo) / pdf`.
+    pub fn sample(&self, wo: Vec3, u_lobe: f32, u_dir: Vec2) -> Option<BsdfSample> {
+        let out = self.outgoing(wo)?;
+        let total = mixture_total(self.node_lobes(&out), out.gap);
+        let choice = choose(self.node_lobes(&out), out.gap, total, u_lobe);
+        let wi = self.draw(&out, choice, u_dir)?;
+        let pdf = self.mixture_pdf(&out, self.node_lobes(&out), wi);
+        Some(self.finish(wo, wi, pdf))
+    }
+
+    /// The density in solid angle (1/sr) with which [`Fabric::sample`] returns `wi` for
+    /// `wo`: 0 when either is below the surface or not finite.
+    pub fn pdf(&self, wi: Vec3, wo: Vec3) -> f32 {
+        match self.outgoing(wo) {
+            Some(out) => self.mixture_pdf(&out, self.node_lobes(&out), wi),
+            None => 0.0,
+        }
+    }
+
+    /// The sampler of this fabric for one fixed `wo`, with the per-node table built
+    /// once: for drawing many directions for the same `wo` (tests, tabulation, tools).
+    /// It returns bit for bit what [`Fabric::sample`] and [`Fabric::pdf`] return.
+    pub fn sampler(&self, wo: Vec3) -> FabricSampler<'_> {
+        let out = self.outgoing(wo);
+        let table = match &out {
+            Some(out) => self.node_lobes(out).filter(|l| l.total() > 0.0).collect(),
+            None => Vec::new(),
+        };
+        let total = out.map_or(0.0, |out| mixture_total(table.iter().copied(), out.gap));
+        FabricSampler {
+            fabric: self,
+            out,
+            table,
+            total,
+        }
+    }
+
+    fn outgoing(&self, wo: Vec3) -> Option<Outgoing> {
+        if !(wo.z >= 0.0 && wo.is_finite()) {
+            return None;
+        }
+        let params = self.params();
+        let consts = [0, 1].map(|j| {
+            let p = &params.threads[j];
+            SetConsts {
+                eta: p.eta,
+                kd: p.kd,
+                coverage: p.coverage,
+                albedo: p.albedo.element_sum() / 3.0,
+                gamma_s: p.gamma_s.to_radians(),
+                gamma_v: p.gamma_v.to_radians(),
+            }
+        });
+        let gap_share = (1.0 - consts[0].coverage - consts[1].coverage).max(0.0);
+        Some(Outgoing {
+            wo,
+            dirs: [set_dir(0, wo), set_dir(1, wo)],
+            consts,
+            gap: gap_share * (params.gap.element_sum() / 3.0) * wo.z,
+        })
+    }
+
+    /// Every node of both sets seen from `wo`, warp first, in node order.
+    fn node_lobes<'a>(&'a self, out: &'a Outgoing) -> impl Iterator<Item = NodeLobes> + 'a {
+        let fresnel = self.params().fresnel;
+        self.sets().iter().enumerate().flat_map(move |(j, set)| {
+            set.nodes
+                .iter()
+                .map(move |node| NodeLobes::new(j, &out.consts[j], fresnel, node, out.dirs[j]))
+        })
+    }
+
+    fn draw(&self, out: &Outgoing, choice: Choice, u: Vec2) -> Option<Vec3> {
+        let wi = match choice {
+            Choice::Node(lobes, lobe, accept) => from_set_dir(
+                lobes.set,
+                lobes.draw(&out.consts[lobes.set], lobe, u, accept)?,
+            ),
+            Choice::Gap => cosine_hemisphere(u),
+            Choice::Defensive => uniform_hemisphere(u),
+        };
+        (wi.z >= 0.0 && wi.is_finite()).then_some(wi)
+    }
+
+    /// The mixture density at `wi`, summing `lobes` (every node with a non-zero energy,
+    /// in node order).
+    fn mixture_pdf(&self, out: &Outgoing, lobes: impl Iterator<Item = NodeLobes>, wi: Vec3) -> f32 {
+        if !(wi.z >= 0.0 && wi.is_finite()) {
+            return 0.0;
+        }
+        let wi_sets = [set_dir(0, wi), set_dir(1, wi)];
+        let sets = self.sets();
+        let (mut density, mut total) = (0.0f32, 0.0f32);
+        for l in lobes {
+            density += l.density(&sets[l.set], wi_sets[l.set]);
+            total += l.total();
+        }
+        density += out.gap * wi.z * FRAC_1_PI;
+        total += out.gap;
+        if !(total > 0.0 && total.is_finite()) {
+            return UNIFORM_HEMISPHERE_PDF;
+        }
+        (1.0 - DEFENSIVE_SHARE) * (density / total) + DEFENSIVE_SHARE * UNIFORM_HEMISPHERE_PDF
+    }
+
+    fn finish(&self, wo: Vec3, wi: Vec3, pdf: f32) -> BsdfSample {
+        let f = self.eval(wi, wo);
+        let weight = if pdf > 0.0 { f / pdf } else { Rgb::ZERO };
+        BsdfSample {
+            wi,
+            weight: if weight.is_finite() {
+                weight
+            } else {
+                Rgb::ZERO
+            },
+            pdf,
+        }
+    }
+}
+
+/// The sum of every component's energy except the defensive one's.
+fn mixture_total(lobes: impl Iterator<Item = NodeLobes>, gap: f32) -> f32 {
+    lobes.map(|l| l.total()).sum::<f32>() + gap
+}
+
+/// Picks the component for `u` in [0, 1): the defensive one with probability
+/// [`DEFENSIVE_SHARE`] (or 1 when no other has energy), the others in proportion to
+/// their energy.
+fn choose(lobes: impl Iterator<Item = NodeLobes>, gap: f32, total: f32, u: f32) -> Choice {
+    if !(total > 0.0 && total.is_finite()) {
+        return Choice::Defensive;
+    }
+    let target = u * (total / (1.0 - DEFENSIVE_SHARE));
+    if target >= total {
+        return Choice::Defensive;
+    }
+    let mut cum = 0.0f32;
+    for l in lobes {
+        for lobe in 0..3 {
+            let last = cum;
+            cum += l.energy[lobe];
+            if target < cum {
+                let rest = ((target - last) / (cum - last)).clamp(0.0, 1.0);
+                return Choice::Node(l, lobe, rest);
+            }
+        }
+    }
+    cum += gap;
+    if target < cum && gap > 0.0 {
+        Choice::Gap
+    } else {
+        // Rounding left `target` between the last cumulative sum and `total`.
+        Choice::Defensive
+    }
+}
+
+/// The sampler of one fabric for one fixed `wo` ([`Fabric::sampler`]).
+#[derive(Debug, Clone)]
+pub struct FabricSampler<'a> {
+    fabric: &'a Fabric,
+    out: Option<Outgoing>,
+    /// The nodes with a non-zero energy, in node order.
+    table: Vec<NodeLobes>,
+    total: f32,
+}
+
+impl FabricSampler<'_> {
+    /// [`Fabric::sample`] for this sampler's `wo`.
+    pub fn sample(&self, u_lobe: f32, u_dir: Vec2) -> Option<BsdfSample> {
+        let wi = self.sample_wi(u_lobe, u_dir)?;
+        let out = self.out.as_ref()?;
+        Some(self.fabric.finish(out.wo, wi, self.pdf(wi)))
+    }
+
+    /// The direction [`FabricSampler::sample`] returns, without its pdf and weight.
+    pub fn sample_wi(&self, u_lobe: f32, u_dir: Vec2) -> Option<Vec3> {
+        let out = self.out.as_ref()?;
+        let choice = choose(self.table.iter().copied(), out.gap, self.total, u_lobe);
+        self.fabric.draw(out, choice, u_dir)
+    }
+
+    /// [`Fabric::pdf`] for this sampler's `wo`.
+    pub fn pdf(&self, wi: Vec3) -> f32 {
+        match &self.out {
+            Some(out) => self.fabric.mixture_pdf(out, self.table.iter().copied(), wi),
+            None => 0.0,
+        }
+    }
+}
+
+impl Cloth {
+    /// Samples `wi` for `wo` in the shading frame: the side `wo` is on picks the fabric
+    /// ([`Cloth::side`]), the sample is drawn in that fabric's local frame and mapped
+    /// back, so `wi` is on the same side as `wo`. The density is [`Cloth::pdf`].
+    pub fn sample(&self, wo: Vec3, u_lobe: f32, u_dir: Vec2) -> Option<BsdfSample> {
+        let (fabric, to_local) = self.side(wo, wo)?;
+        let back = wo.z < 0.0;
+        let s = fabric.sample(to_local(wo), u_lobe, u_dir)?;
+        Some(BsdfSample {
+            wi: self.from_local(back, s.wi),
+            ..s
+        })
+    }
+
+    /// The density of [`Cloth::sample`] in solid angle; 0 for a pair on opposite sides.
+    pub fn pdf(&self, wi: Vec3, wo: Vec3) -> f32 {
+        match self.side(wi, wo) {
+            Some((fabric, to_local)) => fabric.pdf(to_local(wi), to_local(wo)),
+            None => 0.0,
+        }
+    }
+
+    /// The inverse of the map [`Cloth::side`] returns: a direction in the local frame of
+    /// the front (`back = false`) or back fabric, in the shading frame.
+    pub fn from_local(&self, back: bool, w: Vec3) -> Vec3 {
+        let (s, c) = self.rotation.sin_cos();
+        let sign = if back { -1.0 } else { 1.0 };
+        let y = sign * w.y;
+        Vec3::new(c * w.x - s * y, s * w.x + c * y, sign * w.z)
+    }
+}

@@ -1,0 +1,220 @@
+//! The three sampling lobes of one quadrature node, seen from a fixed `wo`: an estimate
+//! of each lobe's share of F, how to draw a direction from it, and its density.
+//!
+//! In a node's frame `(t, n_t, b)` a direction is `(sin(theta), cos(theta) cos(phi),
+//! cos(theta) sin(phi))` (spec section 2), and solid angle is `cos(theta) dtheta dphi`.
+//! The lobes, with their densities in solid angle:
+//!
+//! - surface: `theta_h ~ g(gamma_s)` so `theta_i = 2 theta_h - theta_o` has density
+//!   `g(gamma_s, theta_h) / 2`, and `phi_i` in [-pi/2, pi/2] with density `cos(phi_i) / 2`,
+//!   the shape of the masking `M_i`: `p = g/2 * (wi.n_t) / (2 cos^2(theta_i))`. F's
+//!   remaining azimuthal factor `cos(phi_d / 2)` lies in [0.7, 1] for most of the lobe, so
+//!   `F / p` varies little with `phi_i`; a density proportional to `cos(phi_d / 2)` alone
+//!   would not vanish where `M_i` does and so jump there, which a histogram test (and
+//!   the estimator's variance) resolves poorly;
+//! - volume: `theta_h ~ g(gamma_v)` the same way, `phi_i` the same;
+//! - diffuse (the isotropic `k_d` share of volume scattering): cosine-weighted about the
+//!   thread normal, `p = max(wi.n_t, 0) / pi`, which follows F's `cos(theta_i) M_i`.
+//!
+//! A drawn `theta_i` outside [-pi/2, pi/2] is a failed sample (the Gaussians are not
+//! truncated but rejected, so their densities need no normalisation).
+//!
+//! Near the thread tangent (`theta_i -> +-pi/2`) a density in `(theta, phi)` that does
+//! not vanish becomes `1 / cos(theta_i)` in solid angle: integrable, but unbounded, and
+//! hard on every quadrature of the pdf (a histogram test's, or a host's). So a Gaussian
+//! draw with `cos(theta_i) < COS_THETA_ACCEPT` is kept only with probability
+//! `cos(theta_i) / COS_THETA_ACCEPT` (a failed sample otherwise): both Gaussian densities
+//! carry the factor `a(theta_i) = min(1, cos(theta_i) / COS_THETA_ACCEPT)`, continuous,
+//! and are bounded by `g / (4 COS_THETA_ACCEPT)`. Only lobes centred within 20 degrees of
+//! the tangent lose samples to it, and F is small there (P_o, M_o).
+
+use crate::curve::Node;
+use crate::fresnel::fr;
+use crate::params::FresnelMode;
+use crate::sample_math::{cosine_azimuth, cosine_hemisphere, normal};
+use crate::thread::{NodeDir, SetDir, ThreadSet, visible_length};
+use crate::{Vec2, Vec3};
+use std::f32::consts::{FRAC_1_PI, FRAC_PI_2};
+
+/// `2 * integral_{-pi/2}^{pi/2} cos(phi) cos((phi - phi_o) / 2) dphi / cos(phi_o / 2)`:
+/// the surface lobe's estimate, 2 from `dtheta_i = 2 dtheta_h` and `4 sqrt(2) / 3` from
+/// the azimuth integral against `M_i`.
+const SURFACE_SCALE: f32 = 2.0 * 4.0 * std::f32::consts::SQRT_2 / 3.0;
+/// The volume lobe's estimate: 2 from `dtheta_i = 2 dtheta_h` times 2 from
+/// `integral cos(phi_i) dphi_i`, over `cos(theta_i) + cos(theta_o) = 2 cos(theta_o)`.
+const VOLUME_SCALE: f32 = 2.0;
+/// The diffuse lobe's estimate: `integral cos(phi_i) dphi_i = 2` times
+/// `integral cos^2(theta_i) / (cos^2(theta_d) (cos(theta_i) + cos(theta_o))) dtheta_i`,
+/// which is 0.95 / cos(theta_o) to within 15% for theta_o up to 80 degrees.
+const DIFFUSE_SCALE: f32 = 2.0 * 0.95;
+/// Lower clamp of `cos(theta_i)` in the densities.
+const MIN_COS_THETA_I: f32 = 1e-6;
+/// Below this `cos(theta_i)` a Gaussian draw is thinned by `cos(theta_i) / COS_THETA_ACCEPT`
+/// (`cos(70 deg)`).
+pub(crate) const COS_THETA_ACCEPT: f32 = 0.342_020_14;
+/// Lower clamp of `cos(theta_o)` in the volume and diffuse estimates.
+const MIN_COS_THETA_O: f32 = 0.05;
+
+/// One node seen from `wo`: what drawing from and evaluating its lobes needs.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct NodeLobes {
+    /// The thread set (0 or 1).
+    pub set: usize,
+    /// `cos(a)` and `sin(a)` of the node's offset.
+    pub cos_a: f32,
+    pub sin_a: f32,
+    pub theta_o: f32,
+    /// Estimated contributions to `Q * integral F dwi` of the surface, volume and
+    /// diffuse lobes; all 0 when the node cannot contribute (`P_o M_o = 0`).
+    pub energy: [f32; 3],
+}
+
+/// The constants of one thread set that the estimates need.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct SetConsts {
+    pub eta: f32,
+    pub kd: f32,
+    pub coverage: f32,
+    /// The mean of the albedo's channels.
+    pub albedo: f32,
+    /// `gamma_s` and `gamma_v` in radians.
+    pub gamma_s: f32,
+    pub gamma_v: f32,
+}
+
+impl NodeLobes {
+    /// The node `node` of set `set` seen from `wo` (in the set's frame).
+    #[inline]
+    pub fn new(
+        set: usize,
+        consts: &SetConsts,
+        fresnel: FresnelMode,
+        node: &Node,
+        wo: SetDir,
+    ) -> NodeLobes {
+        let o = NodeDir::new(node, wo);
+        let mut lobes = NodeLobes {
+            set,
+            cos_a: node.cos_a,
+            sin_a: node.sin_a,
+            theta_o: 0.0,
+            energy: [0.0; 3],
+        };
+        let p_o = visible_length(&o);
+        let cos_theta_o = o.cos_theta();
+        // F vanishes for every wi unless P_o > 0 and M_o > 0 (spec sections 2.2, 2.3).
+        if !(p_o > 0.0 && cos_theta_o > 0.0 && o.n > 0.0) || consts.coverage == 0.0 {
+            return lobes;
+        }
+        let m_o = o.n / cos_theta_o;
+        lobes.theta_o = o.t.atan2(cos_theta_o);
+        let cos_half_phi_o = (0.5 * (1.0 + m_o)).sqrt();
+
+        // At the centre of the surface lobe (theta_i = -theta_o, phi_d = 0) the incidence
+        // cosine is cos(theta_o), and P_i = P_o, M = M_o.
+        let fr_in = fr(fresnel, consts.eta, cos_theta_o);
+        let eta_exit = (consts.eta * consts.eta - o.t * o.t).sqrt() / cos_theta_o;
+        let ft_out = 1.0 - fr(fresnel, eta_exit, m_o);
+        let common = consts.coverage * node.weight * p_o * m_o;
+        let transmitted =
+            common * (1.0 - fr_in) * ft_out * consts.albedo / cos_theta_o.max(MIN_COS_THETA_O);
+        lobes.energy = [
+            common * fr_in * SURFACE_SCALE * cos_half_phi_o,
+            transmitted * (1.0 - consts.kd) * VOLUME_SCALE,
+            transmitted * consts.kd * DIFFUSE_SCALE,
+        ];
+        lobes
+    }
+
+    /// The sum of the three energies.
+    #[inline]
+    pub fn total(&self) -> f32 {
+        self.energy[0] + self.energy[1] + self.energy[2]
+    }
+
+    /// Draws a direction from lobe `lobe` (0 surface, 1 volume, 2 diffuse), returned in
+    /// the set's frame; `None` when the drawn `theta_i` is outside [-pi/2, pi/2] or is
+    /// thinned near the tangent, for which `accept` in [0, 1) is the uniform number.
+    #[inline]
+    pub fn draw(&self, consts: &SetConsts, lobe: usize, u: Vec2, accept: f32) -> Option<SetDir> {
+        let (t, n, b) = if lobe == 2 {
+            // Cosine-weighted about n_t, with t and b as the tangents.
+            let w = cosine_hemisphere(u);
+            (w.x, w.z, w.y)
+        } else {
+            let gamma = if lobe == 0 {
+                consts.gamma_s
+            } else {
+                consts.gamma_v
+            };
+            let theta_i = 2.0 * normal(gamma, u.x) - self.theta_o;
+            if theta_i.is_nan() || theta_i.abs() > FRAC_PI_2 {
+                return None;
+            }
+            let (sin_t, cos_t) = theta_i.sin_cos();
+            if cos_t < COS_THETA_ACCEPT && accept * COS_THETA_ACCEPT >= cos_t {
+                return None;
+            }
+            let phi_i = cosine_azimuth(u.y);
+            let (sin_p, cos_p) = phi_i.sin_cos();
+            (sin_t, cos_t * cos_p, cos_t * sin_p)
+        };
+        // Back from (t, n_t, b) to the set's (d, e, n) (spec section 2).
+        Some(SetDir {
+            d: self.cos_a * t - self.sin_a * n,
+            e: b,
+            z: self.sin_a * t + self.cos_a * n,
+        })
+    }
+
+    /// `sum_l energy_l * p_l(wi)`, `wi` in the set's frame: the node's unnormalised share
+    /// of the mixture density.
+    #[inline]
+    pub fn density(&self, set: &ThreadSet, wi: SetDir) -> f32 {
+        if self.total() == 0.0 {
+            return 0.0;
+        }
+        let i = NodeDir::new(
+            &Node {
+                offset: 0.0,
+                cos_a: self.cos_a,
+                sin_a: self.sin_a,
+                weight: 0.0,
+            },
+            wi,
+        );
+        // Every lobe lives where wi.n_t > 0 (M_i > 0).
+        if i.n.is_nan() || i.n <= 0.0 {
+            return 0.0;
+        }
+        // The Gaussian lobes' densities grow as 1 / cos(theta_i) towards the thread tangent;
+        // the clamp keeps them finite in a cap of 1e-6 rad, of negligible measure.
+        let cos_theta_i = i.cos_theta().max(MIN_COS_THETA_I);
+        let mut p = self.energy[2] * i.n * FRAC_1_PI;
+        if self.energy[0] > 0.0 || self.energy[1] > 0.0 {
+            let theta_i = i.t.atan2(cos_theta_i);
+            let theta_h = 0.5 * (theta_i + self.theta_o);
+            // a(theta_i) p_theta p_phi / cos(theta_i), with p_theta = g / 2 and
+            // p_phi = cos(phi_i) / 2 = (wi.n_t) / (2 cos(theta_i)).
+            let shared = 0.25 * i.n / (cos_theta_i * cos_theta_i.max(COS_THETA_ACCEPT));
+            if self.energy[0] > 0.0 {
+                p += self.energy[0] * set.surface_lobe.eval(theta_h) * shared;
+            }
+            if self.energy[1] > 0.0 {
+                p += self.energy[1] * set.volume_lobe.eval(theta_h) * shared;
+            }
+        }
+        p
+    }
+}
+
+/// A set-frame direction back in the fabric's local frame (the inverse of
+/// `fabric::set_dir`).
+#[inline]
+pub(crate) fn from_set_dir(set: usize, w: SetDir) -> Vec3 {
+    if set == 0 {
+        Vec3::new(w.d, w.e, w.z)
+    } else {
+        Vec3::new(w.e, w.d, w.z)
+    }
+}
