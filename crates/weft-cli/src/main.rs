@@ -1,4 +1,43 @@
 //! The `weft` command line.
-fn main() {
-    println!("weft");
+
+mod bsdf;
+mod help;
+
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
+
+/// weft: render woven cloth with the microcylinder model.
+#[derive(Parser, Debug)]
+#[command(name = "weft", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Inspect and evaluate the cloth BSDF: presets, fabric files, F(wi, wo), albedo.
+    #[command(subcommand)]
+    Bsdf(bsdf::BsdfCommand),
+}
+
+/// Runs the command; an error is printed with its chain of causes and exits with 1.
+fn main() -> std::process::ExitCode {
+    match run() {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(error) => {
+            eprintln!("error: {error:#}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn run() -> anyhow::Result<()> {
+    let matches = help::with_command_list(Cli::command()).get_matches();
+    let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
+    match cli.command {
+        Some(Command::Bsdf(command)) => bsdf::run(command),
+        // No subcommand: the preset list and a sample evaluation (until the renderer's
+        // default scene takes this over).
+        None => bsdf::demo(),
+    }
 }

@@ -1,0 +1,241 @@
+//! `weft bsdf eval`: F(wi, wo) for direction pairs streamed as CSV.
+//!
+//! Rows are read in blocks of [`BLOCK`] and each block is evaluated in parallel, so memory
+//! stays bounded for any input length and the output keeps the input's order.
+
+use super::{FabricArgs, Sig9};
+use anyhow::{Context, Result, bail};
+use clap::Args;
+use rayon::prelude::*;
+use std::io::{self, BufRead, BufWriter, Read, Write};
+use weft_bsdf::{Fabric, Rgb, Vec3};
+
+/// Arguments of `weft bsdf eval`.
+#[derive(Args, Debug)]
+#[command(
+    after_help = "Input (stdin): CSV with the header wi_x,wi_y,wi_z,wo_x,wo_y,wo_z, one \
+direction pair per row in the local frame (u, v, n) = (warp, weft, normal); wi points to the \
+light, wo to the viewer; vectors are normalised on read.\n\
+Output (stdout): CSV with the header wi_x,wi_y,wi_z,wo_x,wo_y,wo_z,r,g,b: the normalised \
+vectors and F (linear RGB, the projected BSDF, which already contains the cosine), each with \
+9 significant digits.\n\
+A malformed row (wrong column count, not a number, NaN or infinite, a zero vector) stops \
+the run with an error naming its line; the rows before it are written, it is not, and the \
+exit code is non-zero."
+)]
+pub struct EvalArgs {
+    #[command(flatten)]
+    pub fabric: FabricArgs,
+}
+
+/// The input header, and the names of its columns in errors.
+pub const INPUT_COLUMNS: [&str; 6] = ["wi_x", "wi_y", "wi_z", "wo_x", "wo_y", "wo_z"];
+
+/// The output header.
+pub const OUTPUT_HEADER: &str = "wi_x,wi_y,wi_z,wo_x,wo_y,wo_z,r,g,b";
+
+/// Rows evaluated together: large enough to spread over the cores, small enough to keep
+/// memory flat (about 100 bytes a row).
+const BLOCK: usize = 8192;
+
+/// Runs `weft bsdf eval` on stdin and stdout.
+pub fn run(args: &EvalArgs) -> Result<()> {
+    let fabric = args.fabric.build()?;
+    let stdout = io::stdout().lock();
+    eval_csv(
+        &fabric,
+        io::stdin().lock(),
+        BufWriter::with_capacity(1 << 16, stdout),
+    )?;
+    Ok(())
+}
+
+/// Reads direction pairs as CSV from `input` and writes them with F to `output`; returns
+/// the number of rows. On a malformed row the rows before it are written and flushed and
+/// the error names the row's line.
+///
+/// The input is plain CSV of numbers: fields are split at commas and trimmed, blank lines
+/// are skipped (and counted), `\r\n` line ends are accepted; quoted fields are not.
+pub fn eval_csv(fabric: &Fabric, input: impl Read, mut output: impl Write) -> Result<u64> {
+    let mut lines = Lines::new(input);
+
+    // The header.
+    let Some((line, header)) = lines.next_line().context("reading stdin")? else {
+        bail!(
+            "stdin is empty: expected CSV with the header {}",
+            INPUT_COLUMNS.join(",")
+        );
+    };
+    let names: Vec<&[u8]> = fields(header).collect();
+    if names != INPUT_COLUMNS.map(str::as_bytes) {
+        bail!(
+            "stdin line {line}: expected the header {}, got '{}'",
+            INPUT_COLUMNS.join(","),
+            String::from_utf8_lossy(header).trim(),
+        );
+    }
+    writeln!(output, "{OUTPUT_HEADER}").context("writing stdout")?;
+
+    let mut pairs: Vec<(Vec3, Vec3)> = Vec::with_capacity(BLOCK);
+    let mut values: Vec<Rgb> = Vec::with_capacity(BLOCK);
+    let mut rows = 0u64;
+    loop {
+        // Read a block, stopping at the first malformed row.
+        pairs.clear();
+        let mut failure = None;
+        let mut at_end = false;
+        while pairs.len() < BLOCK {
+            match lines.next_line() {
+                Ok(None) => {
+                    at_end = true;
+                    break;
+                }
+                Ok(Some((line, text))) => match parse_row(text) {
+                    Ok(pair) => pairs.push(pair),
+                    Err(message) => {
+                        failure = Some(anyhow::anyhow!("stdin line {line}: {message}"));
+                        break;
+                    }
+                },
+                Err(e) => {
+                    failure = Some(anyhow::Error::new(e).context("reading stdin"));
+                    break;
+                }
+            }
+        }
+        // Evaluate it in parallel, write it in order.
+        pairs
+            .par_iter()
+            .map(|&(wi, wo)| fabric.eval(wi, wo))
+            .collect_into_vec(&mut values);
+        for (&(wi, wo), f) in pairs.iter().zip(&values) {
+            writeln!(
+                output,
+                "{},{},{},{},{},{},{},{},{}",
+                Sig9(wi.x),
+                Sig9(wi.y),
+                Sig9(wi.z),
+                Sig9(wo.x),
+                Sig9(wo.y),
+                Sig9(wo.z),
+                Sig9(f.x),
+                Sig9(f.y),
+                Sig9(f.z)
+            )
+            .context("writing stdout")?;
+        }
+        rows += pairs.len() as u64;
+        if failure.is_some() || at_end {
+            output.flush().context("writing stdout")?;
+        }
+        if let Some(error) = failure {
+            return Err(error);
+        }
+        if at_end {
+            return Ok(rows);
+        }
+    }
+}
+
+/// The non-blank lines of a byte stream with their 1-based line numbers, read into one
+/// reused buffer.
+struct Lines<R> {
+    reader: io::BufReader<R>,
+    buffer: Vec<u8>,
+    line: u64,
+}
+
+impl<R: Read> Lines<R> {
+    fn new(input: R) -> Self {
+        Lines {
+            reader: io::BufReader::with_capacity(1 << 16, input),
+            buffer: Vec::with_capacity(256),
+            line: 0,
+        }
+    }
+
+    /// The next line that is not blank, without its line end.
+    fn next_line(&mut self) -> io::Result<Option<(u64, &[u8])>> {
+        loop {
+            self.buffer.clear();
+            if self.reader.read_until(b'\n', &mut self.buffer)? == 0 {
+                return Ok(None);
+            }
+            self.line += 1;
+            if !self.buffer.trim_ascii().is_empty() {
+                let text = self.buffer.trim_ascii_end();
+                return Ok(Some((self.line, text)));
+            }
+        }
+    }
+}
+
+/// The comma-separated fields of a line, trimmed.
+fn fields(line: &[u8]) -> impl Iterator<Item = &[u8]> {
+    line.split(|&b| b == b',').map(<[u8]>::trim_ascii)
+}
+
+/// Six finite numbers making two non-zero vectors, normalised.
+fn parse_row(line: &[u8]) -> Result<(Vec3, Vec3), String> {
+    let count = fields(line).count();
+    if count != 6 {
+        return Err(format!(
+            "expected 6 columns ({}), got {count}",
+            INPUT_COLUMNS.join(","),
+        ));
+    }
+    let mut x = [0.0f64; 6];
+    for (k, field) in fields(line).enumerate() {
+        let text = std::str::from_utf8(field).unwrap_or("");
+        let value: f64 = text.parse().map_err(|_| {
+            format!(
+                "column {} ({}): '{}' is not a number",
+                k + 1,
+                INPUT_COLUMNS[k],
+                String::from_utf8_lossy(field)
+            )
+        })?;
+        if !value.is_finite() {
+            return Err(format!(
+                "column {} ({}): '{}' is not finite; expected a finite number",
+                k + 1,
+                INPUT_COLUMNS[k],
+                text
+            ));
+        }
+        x[k] = value;
+    }
+    let wi = normalise([x[0], x[1], x[2]]).ok_or("wi is the zero vector; expected a direction")?;
+    let wo = normalise([x[3], x[4], x[5]]).ok_or("wo is the zero vector; expected a direction")?;
+    Ok((wi, wo))
+}
+
+/// `v / |v|` in f64 (scaled first so that neither huge nor tiny components overflow or
+/// underflow), rounded to f32; `None` for the zero vector.
+fn normalise(v: [f64; 3]) -> Option<Vec3> {
+    let scale = v.iter().fold(0.0f64, |m, c| m.max(c.abs()));
+    if scale == 0.0 {
+        return None;
+    }
+    let s = v.map(|c| c / scale);
+    let length = (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]).sqrt();
+    Some(Vec3::new(
+        (s[0] / length) as f32,
+        (s[1] / length) as f32,
+        (s[2] / length) as f32,
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::normalise;
+
+    #[test]
+    fn normalise_handles_extreme_scales() {
+        let v = normalise([3e300, 0.0, 4e300]).unwrap();
+        assert_eq!((v.x, v.y, v.z), (0.6, 0.0, 0.8));
+        let v = normalise([0.0, -5e-320, 0.0]).unwrap();
+        assert_eq!((v.x, v.y, v.z), (0.0, -1.0, 0.0));
+        assert!(normalise([0.0, -0.0, 0.0]).is_none());
+    }
+}
