@@ -243,7 +243,9 @@ impl Reader<'_> {
             self.wrong_type(set, value, "a table ([warp] or warp = { ... })");
             return fields;
         };
-        self.spans.insert(set.to_owned(), key.span());
+        // From the `[` of a `[warp]` header, or the key of `warp = { ... }`.
+        let start = key.span().start.min(value.span().start);
+        self.spans.insert(set.to_owned(), start..key.span().end);
         let section = format!("[{set}]");
         for (key, value) in table.iter() {
             let name = key.get_ref().as_ref();

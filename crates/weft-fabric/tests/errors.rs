@@ -154,7 +154,11 @@ fn missing_thread_parameter_without_preset_is_named() {
     // Drop line 6 (warp.gamma_v).
     let e = error(&full_with(6, ""));
     assert_eq!(e.key(), Some("warp.gamma_v"));
-    assert_eq!(e.line(), Some(1), "points at the [warp] header");
+    assert_eq!(
+        (e.line(), e.column()),
+        (Some(1), Some(1)),
+        "points at the [warp] header"
+    );
     assert!(e.to_string().contains("missing 'warp.gamma_v'"), "{e}");
 
     let e = error(&full_with(16, "# no coverage"));
