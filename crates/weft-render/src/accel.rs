@@ -136,7 +136,7 @@ pub fn intersect_triangle(
     }
     let inv_det = 1.0 / det;
     let t = t_scaled * inv_det;
-    if !(t < t_max) {
+    if t.partial_cmp(&t_max) != Some(std::cmp::Ordering::Less) {
         return None;
     }
 
@@ -327,8 +327,8 @@ mod tests {
         ];
         for i in 1..200 {
             let s = i as f32 / 200.0;
-            let o = Vec3A::new(s, s, 1.0);
             let d = Vec3A::new(0.013, -0.007, -1.0);
+            let o = Vec3A::new(s, s, 0.0) - d;
             let a = intersect_triangle(o, d, f32::INFINITY, q[0], q[1], q[2]);
             let b = intersect_triangle(o, d, f32::INFINITY, q[0], q[2], q[3]);
             assert!(a.is_some() || b.is_some(), "gap at s = {s}");

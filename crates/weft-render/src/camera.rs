@@ -98,26 +98,26 @@ impl Camera {
                     let focus = dir_cam * focus_distance;
                     let o_cam = Vec3::new(lens.x, lens.y, 0.0);
                     let d_cam = (focus - o_cam).normalize();
-                    Ray::new(self.to_world_point(o_cam), self.to_world_dir(d_cam))
+                    Ray::new(self.world_point(o_cam), self.world_dir(d_cam))
                 } else {
-                    Ray::new(self.origin, self.to_world_dir(dir_cam.normalize()))
+                    Ray::new(self.origin, self.world_dir(dir_cam.normalize()))
                 }
             }
             Projection::Orthographic { height } => {
                 let o_cam = Vec3::new(sx * height / 2.0, sy * height / 2.0, 0.0);
-                Ray::new(self.to_world_point(o_cam), self.forward)
+                Ray::new(self.world_point(o_cam), self.forward)
             }
         }
     }
 
     #[inline]
-    fn to_world_dir(&self, d: Vec3) -> Vec3 {
+    fn world_dir(&self, d: Vec3) -> Vec3 {
         self.right * d.x + self.up * d.y + self.forward * d.z
     }
 
     #[inline]
-    fn to_world_point(&self, p: Vec3) -> Vec3 {
-        self.origin + self.to_world_dir(p)
+    fn world_point(&self, p: Vec3) -> Vec3 {
+        self.origin + self.world_dir(p)
     }
 }
 

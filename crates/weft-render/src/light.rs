@@ -119,7 +119,8 @@ impl EnvMap {
 /// Map-frame direction to equirectangular uv in [0, 1)^2.
 #[inline]
 pub fn dir_to_uv(d: Vec3) -> Vec2 {
-    let theta = d.z.clamp(-1.0, 1.0).acos();
+    // atan2 rather than acos: acos loses precision near the poles.
+    let theta = (d.x * d.x + d.y * d.y).sqrt().atan2(d.z);
     let mut phi = d.y.atan2(d.x);
     if phi < 0.0 {
         phi += TAU;
@@ -215,7 +216,7 @@ pub struct LightSample {
 impl AreaLight {
     /// Build from world triangles starting at global index `first_prim`.
     pub fn new(triangles: Vec<[Vec3; 3]>, first_prim: u32, emission: Emission) -> AreaLight {
-        let areas: Vec<f32> = triangles.iter().map(|t| tri_area(t)).collect();
+        let areas: Vec<f32> = triangles.iter().map(tri_area).collect();
         let area = areas.iter().map(|&a| a as f64).sum::<f64>() as f32;
         AreaLight {
             dist: Distribution1D::new(&areas),

@@ -454,7 +454,7 @@ impl Bsdf<'_> {
                     return None;
                 }
                 let pdf = ggx::pdf_visible(wo_u, wm, alpha) / (4.0 * wo_u.dot(wm).abs());
-                if !(pdf > 0.0) {
+                if pdf.is_nan() || pdf <= 0.0 {
                     return None;
                 }
                 let f = fresnel.eval(wo_u.dot(wm).abs())
@@ -572,9 +572,10 @@ mod tests {
             let b = Bsdf::RoughConductor { fresnel: &f, alpha };
             let wo = Vec3::new(0.5, 0.1, 0.7).normalize();
             let (w, e) = white_furnace(&b, wo, 200_000);
-            // White GGX loses a little energy to single scattering; sampled and quadrature
-            // estimates must agree.
-            assert!(w > 0.8 && w <= 1.0 + 1e-3, "{w}");
+            // White GGX loses energy to single scattering (more the rougher it is);
+            // sampled and quadrature estimates must agree.
+            eprintln!("alpha {alpha}: sampled {w} quadrature {e}");
+            assert!(w > 0.5 && w <= 1.0 + 1e-3, "{w}");
             assert!((w - e).abs() < 0.03, "alpha {alpha}: {w} vs {e}");
         }
     }

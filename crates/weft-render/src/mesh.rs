@@ -267,11 +267,13 @@ impl Mesh {
         Mesh::parametric(segments.max(3), rings.max(2), |s, t| {
             let phi = TAU * s;
             let theta = PI * (1.0 - t);
-            let n = Vec3::new(
-                theta.sin() * phi.cos(),
-                theta.sin() * phi.sin(),
-                theta.cos(),
-            );
+            // Exact poles, so the degenerate pole triangles have exactly zero area.
+            let (st, ct) = if t == 0.0 || t == 1.0 {
+                (0.0, theta.cos().signum())
+            } else {
+                theta.sin_cos()
+            };
+            let n = Vec3::new(st * phi.cos(), st * phi.sin(), ct);
             (radius * n, n)
         })
     }
@@ -347,7 +349,7 @@ mod tests {
 
     #[test]
     fn generated_shapes_are_valid() {
-        for m in [
+        for (k, m) in [
             Mesh::rectangle(1.0, 2.0),
             Mesh::disk(1.0, 16),
             Mesh::cube(1.0),
@@ -356,7 +358,10 @@ mod tests {
             Mesh::bolt(0.3, 2.0, 32),
             Mesh::drape(2.0, 0.5, 32),
             Mesh::cushion(1.0, 0.3, 16),
-        ] {
+        ]
+        .into_iter()
+        .enumerate()
+        {
             m.validate().unwrap();
             assert!(m.triangle_count() > 0);
             // Winding agrees with the shading normals.
@@ -365,7 +370,10 @@ mod tests {
                 let ng = (m.positions[b] - m.positions[a]).cross(m.positions[c] - m.positions[a]);
                 if ng.length() > 1e-9 {
                     let ns = m.normals[a] + m.normals[b] + m.normals[c];
-                    assert!(ng.dot(ns) > 0.0, "winding disagrees with normals");
+                    assert!(
+                        ng.dot(ns) > 0.0,
+                        "shape {k}: winding disagrees with normals"
+                    );
                 }
             }
         }

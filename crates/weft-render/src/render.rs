@@ -350,7 +350,7 @@ pub fn render(
         .map_err(|e| RenderError::ThreadPool(e.to_string()))?;
 
     let start = Instant::now();
-    let results: Vec<(Vec<(Rgb, Rgb)>, u64, u64)> = pool.install(|| {
+    let results: Vec<TileResult> = pool.install(|| {
         tiles
             .par_iter()
             .map(|&(x0, y0)| {
@@ -388,14 +388,11 @@ pub fn render(
     Ok((image, stats))
 }
 
-/// Render one tile; returns (mean, variance) per pixel, rays traced, samples dropped.
-fn render_tile(
-    scene: &Scene,
-    settings: &RenderSettings,
-    x0: u32,
-    y0: u32,
-    ts: u32,
-) -> (Vec<(Rgb, Rgb)>, u64, u64) {
+/// A tile's (mean, variance) per pixel, rays traced and samples dropped.
+type TileResult = (Vec<(Rgb, Rgb)>, u64, u64);
+
+/// Render one tile.
+fn render_tile(scene: &Scene, settings: &RenderSettings, x0: u32, y0: u32, ts: u32) -> TileResult {
     let (w, h) = settings.resolution;
     let x1 = (x0 + ts).min(w);
     let y1 = (y0 + ts).min(h);

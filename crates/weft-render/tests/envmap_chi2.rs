@@ -1,0 +1,81 @@
+//! Chi-square test of environment-map light sampling against its own pdf (weft-stats
+//! harness, family-wise significance 0.01 over the two tests, Sidak-corrected).
+
+use std::sync::Arc;
+
+use glam::{Mat3, Vec2, Vec3};
+use weft_render::{EnvMap, ImageTexture, Rgb};
+use weft_stats::{ChiSquareTest, Pcg32};
+
+fn map() -> ImageTexture {
+    // 13 rows (odd) so the histogram's theta cells, which must be odd in number, can
+    // share the texel edges: a step inside a cell would defeat the quadrature.
+    let (w, h) = (24usize, 13usize);
+    let mut pixels = Vec::with_capacity(w * h);
+    for y in 0..h {
+        for x in 0..w {
+            let mut v = 0.1 + (x as f32 / w as f32) * 2.0 + ((y * 5 + x * 3) % 7) as f32 * 0.2;
+            if (x, y) == (17, 3) {
+                v = 50.0;
+            }
+            // A black band is never sampled. The polar rows are black too: there the
+            // solid-angle pdf ~ 1 / sin(theta) is singular in (cos theta, phi), which
+            // the harness's quadrature cannot integrate.
+            if y == 8 || y == 0 || y == h - 1 {
+                v = 0.0;
+            }
+            pixels.push(Rgb::new(v, 0.7 * v, 0.3 * v));
+        }
+    }
+    ImageTexture {
+        width: w,
+        height: h,
+        pixels,
+    }
+}
+
+fn check(env: &EnvMap, name: &str) {
+    let test = ChiSquareTest {
+        resolution: (39, 48),
+        sample_count: 400_000,
+        test_count: 2,
+        seed: 5,
+        ..Default::default()
+    };
+    let result = test.run_sphere(
+        |rng: &mut Pcg32| {
+            let u = Vec2::new(rng.next_f64() as f32, rng.next_f64() as f32);
+            env.sample(u)
+                .map(|(d, _)| [d.x as f64, d.y as f64, d.z as f64])
+        },
+        |d: [f64; 3]| {
+            let w = Vec3::new(d[0] as f32, d[1] as f32, d[2] as f32).normalize();
+            env.pdf(w) as f64
+        },
+    );
+    assert!(result.passed, "{name}: {result}");
+}
+
+#[test]
+fn env_map_sampling_matches_its_pdf() {
+    let img = Arc::new(map());
+    check(&EnvMap::new(img.clone(), Mat3::IDENTITY, 1.0), "identity");
+    // Rotation about z by five texels keeps texel and cell edges aligned; rotations
+    // about other axes are covered by the furnace tests.
+    let r = Mat3::from_rotation_z(std::f32::consts::TAU * 5.0 / 24.0);
+    check(&EnvMap::new(img, r, 2.0), "rotated");
+}
+
+#[test]
+fn sampled_pdf_equals_pdf_and_radiance_follows_the_map() {
+    let env = EnvMap::new(Arc::new(map()), Mat3::from_rotation_x(0.4), 2.0);
+    let mut rng = Pcg32::new(9);
+    for _ in 0..1000 {
+        let u = Vec2::new(rng.next_f64() as f32, rng.next_f64() as f32);
+        if let Some((d, pdf)) = env.sample(u) {
+            let p = env.pdf(d);
+            assert!((p - pdf).abs() <= 2e-3 * pdf.max(1e-3), "{p} vs {pdf}");
+            assert!(env.le(d).x > 0.0, "sampled a black texel");
+        }
+    }
+}
