@@ -5,8 +5,8 @@
 //! For a fixed `wo` the sampler is a mixture of
 //!
 //! - per quadrature node of each thread set, three lobes in the node's own frame
-//!   (`sample_lobes`): the *surface* lobe (`theta_h` from the Gaussian of width `gamma_s`,
-//!   `theta_i = 2 theta_h - theta_o`, the azimuth shaped like the masking
+//!   (`sample_lobes`): the *surface* lobe (`theta_i` from the Gaussian of width `gamma_s`
+//!   in `theta_h`, narrowed by the foreshortening, the azimuth shaped like the masking
 //!   `M_i = cos(phi_i)`), the *volume* lobe (`gamma_v`, the same azimuth), and the
 //!   *diffuse* lobe for the isotropic `k_d` share (cosine-weighted about the thread
 //!   normal `n_t`);
@@ -27,14 +27,12 @@
 //!
 //! [`Fabric::pdf`] is the density of the mixture in solid angle over the upper
 //! hemisphere. A draw that leaves it fails and [`Fabric::sample`] returns `None`: a
-//! direction with `wi.z < 0`, or a Gaussian `theta_i` outside [-pi/2, pi/2] (the
-//! Gaussians are rejected there, not truncated, so their densities need no
-//! normalisation). So `pdf` integrates to `1 - P(failure) <= 1` and is, per call, the
+//! direction with `wi.z < 0`, or a Gaussian draw thinned near the thread tangent. So `pdf` integrates to `1 - P(failure) <= 1` and is, per call, the
 //! density of the directions `sample` returns; an estimator `F / pdf` over the returned
 //! samples (counting failures as zero) is unbiased, and multiple importance sampling can
 //! use `pdf` as it is. A returned sample can have a zero weight where F is zero.
 //!
-//! The Gaussian lobes thin their draws within 20 degrees of the thread tangent (see
+//! The Gaussian lobes thin their draws within 10 degrees of the thread tangent (see
 //! `sample_lobes`) so that the density stays bounded; that uses the rest of `u_lobe`
 //! once the component is chosen.
 //!
@@ -97,7 +95,7 @@ impl Fabric {
         let out = self.outgoing(wo)?;
         let total = mixture_total(self.node_lobes(&out), out.gap);
         let choice = choose(self.node_lobes(&out), out.gap, total, u_lobe);
-        let wi = self.draw(&out, choice, u_dir)?;
+        let wi = self.draw(choice, u_dir)?;
         let pdf = self.mixture_pdf(&out, self.node_lobes(&out), wi);
         Some(self.finish(wo, wi, pdf))
     }
@@ -164,12 +162,11 @@ impl Fabric {
         })
     }
 
-    fn draw(&self, out: &Outgoing, choice: Choice, u: Vec2) -> Option<Vec3> {
+    fn draw(&self, choice: Choice, u: Vec2) -> Option<Vec3> {
         let wi = match choice {
-            Choice::Node(lobes, lobe, accept) => from_set_dir(
-                lobes.set,
-                lobes.draw(&out.consts[lobes.set], lobe, u, accept)?,
-            ),
+            Choice::Node(lobes, lobe, accept) => {
+                from_set_dir(lobes.set, lobes.draw(lobe, u, accept)?)
+            }
             Choice::Gap => cosine_hemisphere(u),
             Choice::Defensive => uniform_hemisphere(u),
         };
@@ -183,10 +180,9 @@ impl Fabric {
             return 0.0;
         }
         let wi_sets = [set_dir(0, wi), set_dir(1, wi)];
-        let sets = self.sets();
         let (mut density, mut total) = (0.0f32, 0.0f32);
         for l in lobes {
-            density += l.density(&sets[l.set], wi_sets[l.set]);
+            density += l.density(wi_sets[l.set]);
             total += l.total();
         }
         density += out.gap * wi.z * FRAC_1_PI;
@@ -270,7 +266,7 @@ impl FabricSampler<'_> {
     pub fn sample_wi(&self, u_lobe: f32, u_dir: Vec2) -> Option<Vec3> {
         let out = self.out.as_ref()?;
         let choice = choose(self.table.iter().copied(), out.gap, self.total, u_lobe);
-        self.fabric.draw(out, choice, u_dir)
+        self.fabric.draw(choice, u_dir)
     }
 
     /// [`Fabric::pdf`] for this sampler's `wo`.

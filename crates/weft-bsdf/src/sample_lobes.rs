@@ -5,19 +5,23 @@
 //! cos(theta) sin(phi))` (spec section 2), and solid angle is `cos(theta) dtheta dphi`.
 //! The lobes, with their densities in solid angle:
 //!
-//! - surface: `theta_h ~ g(gamma_s)` so `theta_i = 2 theta_h - theta_o` has density
-//!   `g(gamma_s, theta_h) / 2`, and `phi_i` in [-pi/2, pi/2] with density `cos(phi_i) / 2`,
-//!   the shape of the masking `M_i`: `p = g/2 * (wi.n_t) / (2 cos^2(theta_i))`. F's
-//!   remaining azimuthal factor `cos(phi_d / 2)` lies in [0.7, 1] for most of the lobe, so
-//!   `F / p` varies little with `phi_i`; a density proportional to `cos(phi_d / 2)` alone
-//!   would not vanish where `M_i` does and so jump there, which a histogram test (and
-//!   the estimator's variance) resolves poorly;
-//! - volume: `theta_h ~ g(gamma_v)` the same way, `phi_i` the same;
+//! - surface: `theta_i` from a normal distribution truncated to [-pi/2, pi/2]: the
+//!   lobe's Gaussian `g(gamma_s, theta_h)` is, in `theta_i = 2 theta_h - theta_o`, a
+//!   Gaussian of mean `-theta_o` and width `2 gamma_s`, and F in `(theta, phi)` also
+//!   carries the foreshortening `cos^2(theta_i)` (the node's cosine and the solid angle's),
+//!   which is close to `exp(-theta_i^2)`; their product is again a Gaussian, of variance
+//!   `1 / (1 / (2 gamma_s)^2 + 2)` and mean `-theta_o` times that over `(2 gamma_s)^2`.
+//!   For the sharp lobes this is the lobe's own Gaussian; for the wide ones (linen, the
+//!   weft of satin) it keeps samples off grazing `theta_i` where F is small. `phi_i` in
+//!   [-pi/2, pi/2] with density `cos(phi_i) / 2`, the shape of the masking `M_i`:
+//!   `p = p_theta(theta_i) (wi.n_t) / (2 cos^2(theta_i))`. F's remaining azimuthal factor
+//!   `cos(phi_d / 2)` lies in [0.7, 1] for most of the lobe, so `F / p` varies little with
+//!   `phi_i`; a density proportional to `cos(phi_d / 2)` alone would not vanish where
+//!   `M_i` does and so jump there, which a histogram test (and the estimator's variance)
+//!   resolves poorly;
+//! - volume: the same with `gamma_v`;
 //! - diffuse (the isotropic `k_d` share of volume scattering): cosine-weighted about the
 //!   thread normal, `p = max(wi.n_t, 0) / pi`, which follows F's `cos(theta_i) M_i`.
-//!
-//! A drawn `theta_i` outside [-pi/2, pi/2] is a failed sample (the Gaussians are not
-//! truncated but rejected, so their densities need no normalisation).
 //!
 //! Near the thread tangent (`theta_i -> +-pi/2`) a density in `(theta, phi)` that does
 //! not vanish becomes `1 / cos(theta_i)` in solid angle: integrable, but unbounded, and
@@ -25,17 +29,19 @@
 //! draw with `cos(theta_i) < COS_THETA_ACCEPT` is kept only with probability
 //! `cos(theta_i) / COS_THETA_ACCEPT` (a failed sample otherwise): both Gaussian densities
 //! carry the factor `a(theta_i) = min(1, cos(theta_i) / COS_THETA_ACCEPT)`, continuous,
-//! and are bounded by `g / (4 COS_THETA_ACCEPT)`. Only lobes centred within 20 degrees of
+//! and are bounded by `p_theta / (2 COS_THETA_ACCEPT)`. Only lobes reaching within 10 degrees of
 //! the tangent lose samples to it, and F is small there (P_o, M_o).
 
 use crate::curve::Node;
 use crate::fresnel::fr;
 use crate::params::FresnelMode;
-use crate::sample_math::{cosine_azimuth, cosine_hemisphere, normal};
-use crate::thread::{NodeDir, SetDir, ThreadSet, visible_length};
+use crate::sample_math::{TruncatedNormal, cosine_azimuth, cosine_hemisphere};
+use crate::thread::{NodeDir, SetDir, visible_length};
 use crate::{Vec2, Vec3};
 use std::f32::consts::{FRAC_1_PI, FRAC_PI_2};
 
+/// The foreshortening `cos^2(theta_i)` taken as `exp(-FORESHORTENING theta_i^2)`.
+const FORESHORTENING: f32 = 2.0;
 /// `2 * integral_{-pi/2}^{pi/2} cos(phi) cos((phi - phi_o) / 2) dphi / cos(phi_o / 2)`:
 /// the surface lobe's estimate, 2 from `dtheta_i = 2 dtheta_h` and `4 sqrt(2) / 3` from
 /// the azimuth integral against `M_i`.
@@ -50,8 +56,8 @@ const DIFFUSE_SCALE: f32 = 2.0 * 0.95;
 /// Lower clamp of `cos(theta_i)` in the densities.
 const MIN_COS_THETA_I: f32 = 1e-6;
 /// Below this `cos(theta_i)` a Gaussian draw is thinned by `cos(theta_i) / COS_THETA_ACCEPT`
-/// (`cos(70 deg)`).
-pub(crate) const COS_THETA_ACCEPT: f32 = 0.342_020_14;
+/// (`cos(80 deg)`).
+pub(crate) const COS_THETA_ACCEPT: f32 = 0.173_648_18;
 /// Lower clamp of `cos(theta_o)` in the volume and diffuse estimates.
 const MIN_COS_THETA_O: f32 = 0.05;
 
@@ -64,6 +70,10 @@ pub(crate) struct NodeLobes {
     pub cos_a: f32,
     pub sin_a: f32,
     pub theta_o: f32,
+    /// The distributions of `theta_i` of the surface and volume lobes: their means and
+    /// the truncated normals of `theta_i - mean`.
+    pub theta_mean: [f32; 2],
+    pub theta: [TruncatedNormal; 2],
     /// Estimated contributions to `Q * integral F dwi` of the surface, volume and
     /// diffuse lobes; all 0 when the node cannot contribute (`P_o M_o = 0`).
     pub energy: [f32; 3],
@@ -98,6 +108,8 @@ impl NodeLobes {
             cos_a: node.cos_a,
             sin_a: node.sin_a,
             theta_o: 0.0,
+            theta_mean: [0.0; 2],
+            theta: [TruncatedNormal::new(1.0, -1.0, 1.0); 2],
             energy: [0.0; 3],
         };
         let p_o = visible_length(&o);
@@ -108,6 +120,15 @@ impl NodeLobes {
         }
         let m_o = o.n / cos_theta_o;
         lobes.theta_o = o.t.atan2(cos_theta_o);
+        // The lobe Gaussian in theta_i (mean -theta_o, width 2 gamma) times exp(-2 theta_i^2).
+        for (k, gamma) in [consts.gamma_s, consts.gamma_v].into_iter().enumerate() {
+            let var = 4.0 * gamma * gamma;
+            let var_product = 1.0 / (1.0 / var + FORESHORTENING);
+            let mean = -lobes.theta_o * (var_product / var);
+            lobes.theta_mean[k] = mean;
+            lobes.theta[k] =
+                TruncatedNormal::new(var_product.sqrt(), -FRAC_PI_2 - mean, FRAC_PI_2 - mean);
+        }
         let cos_half_phi_o = (0.5 * (1.0 + m_o)).sqrt();
 
         // At the centre of the surface lobe (theta_i = -theta_o, phi_d = 0) the incidence
@@ -133,22 +154,19 @@ impl NodeLobes {
     }
 
     /// Draws a direction from lobe `lobe` (0 surface, 1 volume, 2 diffuse), returned in
-    /// the set's frame; `None` when the drawn `theta_i` is outside [-pi/2, pi/2] or is
-    /// thinned near the tangent, for which `accept` in [0, 1) is the uniform number.
+    /// the set's frame; `None` when the drawn direction is thinned near the tangent, for
+    /// which `accept` in [0, 1) is the uniform number.
     #[inline]
-    pub fn draw(&self, consts: &SetConsts, lobe: usize, u: Vec2, accept: f32) -> Option<SetDir> {
+    pub fn draw(&self, lobe: usize, u: Vec2, accept: f32) -> Option<SetDir> {
         let (t, n, b) = if lobe == 2 {
             // Cosine-weighted about n_t, with t and b as the tangents.
             let w = cosine_hemisphere(u);
             (w.x, w.z, w.y)
         } else {
-            let gamma = if lobe == 0 {
-                consts.gamma_s
-            } else {
-                consts.gamma_v
-            };
-            let theta_i = 2.0 * normal(gamma, u.x) - self.theta_o;
-            if theta_i.is_nan() || theta_i.abs() > FRAC_PI_2 {
+            // The clamp only catches rounding at the ends of the range.
+            let theta_i =
+                (self.theta_mean[lobe] + self.theta[lobe].sample(u.x)).clamp(-FRAC_PI_2, FRAC_PI_2);
+            if theta_i.is_nan() {
                 return None;
             }
             let (sin_t, cos_t) = theta_i.sin_cos();
@@ -170,7 +188,7 @@ impl NodeLobes {
     /// `sum_l energy_l * p_l(wi)`, `wi` in the set's frame: the node's unnormalised share
     /// of the mixture density.
     #[inline]
-    pub fn density(&self, set: &ThreadSet, wi: SetDir) -> f32 {
+    pub fn density(&self, wi: SetDir) -> f32 {
         if self.total() == 0.0 {
             return 0.0;
         }
@@ -193,15 +211,14 @@ impl NodeLobes {
         let mut p = self.energy[2] * i.n * FRAC_1_PI;
         if self.energy[0] > 0.0 || self.energy[1] > 0.0 {
             let theta_i = i.t.atan2(cos_theta_i);
-            let theta_h = 0.5 * (theta_i + self.theta_o);
-            // a(theta_i) p_theta p_phi / cos(theta_i), with p_theta = g / 2 and
-            // p_phi = cos(phi_i) / 2 = (wi.n_t) / (2 cos(theta_i)).
-            let shared = 0.25 * i.n / (cos_theta_i * cos_theta_i.max(COS_THETA_ACCEPT));
-            if self.energy[0] > 0.0 {
-                p += self.energy[0] * set.surface_lobe.eval(theta_h) * shared;
-            }
-            if self.energy[1] > 0.0 {
-                p += self.energy[1] * set.volume_lobe.eval(theta_h) * shared;
+            // a(theta_i) p_theta p_phi / cos(theta_i), with p_phi = cos(phi_i) / 2 =
+            // (wi.n_t) / (2 cos(theta_i)).
+            let shared = 0.5 * i.n / (cos_theta_i * cos_theta_i.max(COS_THETA_ACCEPT));
+            for k in 0..2 {
+                if self.energy[k] > 0.0 {
+                    let x = theta_i - self.theta_mean[k];
+                    p += self.energy[k] * self.theta[k].density(x) * shared;
+                }
             }
         }
         p

@@ -35,12 +35,71 @@ pub(crate) fn erf_inv(x: f32) -> f32 {
     p * x
 }
 
-/// A normal variate of mean 0 and standard deviation `gamma` from `u` in [0, 1), by the
-/// inverse of its distribution function: its density is `g(gamma, x)` of spec section
-/// 2.1. Not finite for `u = 0`.
+/// The error function in single precision, absolute error below 5e-7 (Abramowitz and
+/// Stegun 7.1.26, 1.5e-7, plus rounding); exactly +-1 beyond |x| = 3.9, where 1 - erf(x) is below f32's epsilon.
 #[inline]
-pub(crate) fn normal(gamma: f32, u: f32) -> f32 {
-    gamma * std::f32::consts::SQRT_2 * erf_inv(2.0 * u - 1.0)
+pub(crate) fn erf(x: f32) -> f32 {
+    let a = x.abs();
+    if a >= 3.9 {
+        return 1f32.copysign(x);
+    }
+    let t = 1.0 / (1.0 + 0.327_591_1 * a);
+    let poly = t
+        * (0.254_829_6
+            + t * (-0.284_496_74 + t * (1.421_413_8 + t * (-1.453_152 + t * 1.061_405_4))));
+    (1.0 - poly * (-a * a).exp()).copysign(x)
+}
+
+/// A normal distribution of mean 0 and standard deviation `gamma` truncated to
+/// `[lo, hi]` (with `lo <= 0 <= hi`), sampled by inverting its distribution function.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct TruncatedNormal {
+    /// `gamma sqrt(2)`.
+    scale: f32,
+    /// `1 / (2 gamma^2)` and `1 / (gamma sqrt(2 pi) mass)`, for the density.
+    inv_two_var: f32,
+    norm: f32,
+    /// `erf(lo / scale)` and `erf(hi / scale) - erf(lo / scale)`.
+    erf_lo: f32,
+    erf_span: f32,
+}
+
+impl TruncatedNormal {
+    #[inline]
+    pub fn new(gamma: f32, lo: f32, hi: f32) -> TruncatedNormal {
+        let scale = gamma * std::f32::consts::SQRT_2;
+        let erf_lo = erf(lo / scale);
+        let erf_span = erf(hi / scale) - erf_lo;
+        TruncatedNormal {
+            scale,
+            inv_two_var: 0.5 / (gamma * gamma),
+            norm: 2.0 / (gamma * (2.0 * std::f32::consts::PI).sqrt() * erf_span),
+            erf_lo,
+            erf_span,
+        }
+    }
+
+    /// The density `g(gamma, x) / mass()` of the truncated distribution at `x` in `[lo, hi]`.
+    #[inline]
+    pub fn density(&self, x: f32) -> f32 {
+        self.norm * (-x * x * self.inv_two_var).exp()
+    }
+
+    /// The mass of the untruncated distribution inside `[lo, hi]`: the density of the
+    /// truncated one is `g(gamma, x) / mass()`.
+    #[cfg(test)]
+    pub fn mass(&self) -> f32 {
+        0.5 * self.erf_span
+    }
+
+    /// The variate for `u` in [0, 1): `x = scale erf_inv(erf(lo / scale) + u span)`, whose
+    /// density `1 / (dx/du)` is `g(gamma, x) / mass()`. Not clamped to `[lo, hi]`: it can
+    /// leave it by rounding near the ends, or be infinite where `erf(hi / scale)` rounds
+    /// to 1.
+    #[inline]
+    pub fn sample(&self, u: f32) -> f32 {
+        self.scale * erf_inv(self.erf_lo + u * self.erf_span)
+    }
 }
 
 /// A direction on the upper hemisphere (z >= 0) with density `1 / (2 pi)`.
@@ -74,7 +133,7 @@ pub(crate) fn cosine_azimuth(u: f32) -> f32 {
 mod tests {
     use super::*;
 
-    /// erf by its Taylor series in f64, accurate to 1e-15 for |x| <= 3.
+    /// erf by its Taylor series in f64, accurate to 1e-12 for |x| <= 3.9.
     fn erf(x: f64) -> f64 {
         let mut term = x;
         let mut sum = x;
@@ -83,6 +142,20 @@ mod tests {
             sum += term / (2 * n + 1) as f64;
         }
         sum * 2.0 / std::f64::consts::PI.sqrt()
+    }
+
+    #[test]
+    fn erf_matches_the_series() {
+        for k in -380..=380 {
+            let x = k as f64 / 100.0;
+            let got = f64::from(super::erf(x as f32));
+            // Abramowitz and Stegun's 1.5e-7, plus f32 rounding.
+            assert!(
+                (got - erf(x)).abs() < 5e-7,
+                "erf({x}) = {got}, want {}",
+                erf(x)
+            );
+        }
     }
 
     #[test]
@@ -103,20 +176,39 @@ mod tests {
     #[test]
     fn warps_realise_their_densities() {
         let h = 1e-3f64;
-        let gamma = 0.1f32;
+        for (gamma, lo, hi) in [
+            (0.1f32, -0.2f32, 0.4f32),
+            (0.5, -1.0, 0.3),
+            (0.05, -0.2, 0.1),
+        ] {
+            let n = TruncatedNormal::new(gamma, lo, hi);
+            let (g, lo, hi) = (f64::from(gamma), f64::from(lo), f64::from(hi));
+            let mass = 0.5 * (erf(hi / (g * 2f64.sqrt())) - erf(lo / (g * 2f64.sqrt())));
+            assert!(
+                (f64::from(n.mass()) - mass).abs() < 3e-7,
+                "mass {} vs {mass}",
+                n.mass()
+            );
+            let x = 0.3 * lo + 0.2 * hi;
+            let want = (-x * x / (2.0 * g * g)).exp() / (g * (2.0 * std::f64::consts::PI).sqrt());
+            assert!((f64::from(n.density(x as f32)) - want / mass).abs() < 1e-5 * want / mass);
+            assert!((f64::from(n.sample(0.0)) - lo).abs() < 1e-4 * g.max(1.0));
+            for k in 1..40 {
+                let u = k as f64 / 40.0;
+                let f = |u: f64| f64::from(n.sample(u as f32));
+                let d = (f(u + h) - f(u - h)) / (2.0 * h);
+                let x = f(u);
+                let want = (-x * x / (2.0 * g * g)).exp()
+                    / (g * (2.0 * std::f64::consts::PI).sqrt())
+                    / mass;
+                assert!(
+                    (1.0 / d - want).abs() < 2e-3 * want,
+                    "truncated normal at u = {u}"
+                );
+            }
+        }
         for k in 1..40 {
             let u = k as f32 / 40.0;
-            let d = (f64::from(normal(gamma, u + h as f32))
-                - f64::from(normal(gamma, u - h as f32)))
-                / (2.0 * h);
-            let x = f64::from(normal(gamma, u));
-            let g = (-x * x / (2.0 * 0.01)).exp() / (0.1 * (2.0 * std::f64::consts::PI).sqrt());
-            assert!(
-                (1.0 / d - g).abs() < 1e-3 * g,
-                "normal at u = {u}: {} vs {g}",
-                1.0 / d
-            );
-
             let d = (f64::from(cosine_azimuth(u + h as f32))
                 - f64::from(cosine_azimuth(u - h as f32)))
                 / (2.0 * h);

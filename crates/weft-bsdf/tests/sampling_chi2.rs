@@ -233,10 +233,16 @@ fn chi2_rejects_pdf_scaled_by_1_1() {
 }
 
 /// Negative control: the pdf of a fabric whose `gamma_s` is 20% wider than the sampled
-/// one's must fail.
+/// one's must fail. Not linen: its surface lobe (gamma_s = 12 degrees) is a quarter of
+/// its energy and barely narrower than the foreshortening, so 20% there is within the
+/// noise of 10^6 samples (p = 2e-3 against the threshold 3e-4).
 #[test]
 fn chi2_rejects_gamma_s_off_by_20_percent() {
-    for key in ["linen-plain", "polyester-satin-charmeuse", "silk-shot"] {
+    for key in [
+        "silk-crepe-de-chine",
+        "polyester-satin-charmeuse",
+        "silk-shot",
+    ] {
         let fabric = Fabric::preset(key).unwrap();
         let mut params = weft_bsdf::preset(key).unwrap();
         for t in &mut params.threads {
