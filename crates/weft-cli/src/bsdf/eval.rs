@@ -38,6 +38,9 @@ pub const OUTPUT_HEADER: &str = "wi_x,wi_y,wi_z,wo_x,wo_y,wo_z,r,g,b";
 /// memory flat (about 100 bytes a row).
 const BLOCK: usize = 8192;
 
+/// Rows one task evaluates and formats.
+const CHUNK: usize = 512;
+
 /// Runs `weft bsdf eval` on stdin and stdout.
 pub fn run(args: &EvalArgs) -> Result<()> {
     let fabric = args.fabric.build()?;
@@ -77,7 +80,7 @@ pub fn eval_csv(fabric: &Fabric, input: impl Read, mut output: impl Write) -> Re
     writeln!(output, "{OUTPUT_HEADER}").context("writing stdout")?;
 
     let mut pairs: Vec<(Vec3, Vec3)> = Vec::with_capacity(BLOCK);
-    let mut values: Vec<Rgb> = Vec::with_capacity(BLOCK);
+    let mut texts: Vec<Vec<u8>> = Vec::with_capacity(BLOCK / CHUNK + 1);
     let mut rows = 0u64;
     loop {
         // Read a block, stopping at the first malformed row.
@@ -103,26 +106,19 @@ pub fn eval_csv(fabric: &Fabric, input: impl Read, mut output: impl Write) -> Re
                 }
             }
         }
-        // Evaluate it in parallel, write it in order.
+        // Evaluate and format it in parallel, write it in order.
         pairs
-            .par_iter()
-            .map(|&(wi, wo)| fabric.eval(wi, wo))
-            .collect_into_vec(&mut values);
-        for (&(wi, wo), f) in pairs.iter().zip(&values) {
-            writeln!(
-                output,
-                "{},{},{},{},{},{},{},{},{}",
-                Sig9(wi.x),
-                Sig9(wi.y),
-                Sig9(wi.z),
-                Sig9(wo.x),
-                Sig9(wo.y),
-                Sig9(wo.z),
-                Sig9(f.x),
-                Sig9(f.y),
-                Sig9(f.z)
-            )
-            .context("writing stdout")?;
+            .par_chunks(CHUNK)
+            .map(|chunk| {
+                let mut text = Vec::with_capacity(chunk.len() * 112);
+                for &(wi, wo) in chunk {
+                    write_row(&mut text, wi, wo, fabric.eval(wi, wo));
+                }
+                text
+            })
+            .collect_into_vec(&mut texts);
+        for text in &texts {
+            output.write_all(text).context("writing stdout")?;
         }
         rows += pairs.len() as u64;
         if failure.is_some() || at_end {
@@ -135,6 +131,24 @@ pub fn eval_csv(fabric: &Fabric, input: impl Read, mut output: impl Write) -> Re
             return Ok(rows);
         }
     }
+}
+
+/// One output row.
+fn write_row(text: &mut Vec<u8>, wi: Vec3, wo: Vec3, f: Rgb) {
+    // Writing to a Vec cannot fail.
+    let _ = writeln!(
+        text,
+        "{},{},{},{},{},{},{},{},{}",
+        Sig9(wi.x),
+        Sig9(wi.y),
+        Sig9(wi.z),
+        Sig9(wo.x),
+        Sig9(wo.y),
+        Sig9(wo.z),
+        Sig9(f.x),
+        Sig9(f.y),
+        Sig9(f.z)
+    );
 }
 
 /// The non-blank lines of a byte stream with their 1-based line numbers, read into one

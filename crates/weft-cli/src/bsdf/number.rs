@@ -15,7 +15,9 @@ impl fmt::Display for Sig9 {
         if !x.is_finite() {
             return write!(f, "{x}");
         }
-        // Round to 9 significant digits first; the exponent after rounding decides the form.
+        // Round to 9 significant digits once, in scientific form; the exponent after
+        // rounding decides the form, and the fixed form is the same digits with the point
+        // moved (so both forms are the same rounded value).
         let mut buf = [0u8; 32];
         let len = {
             let mut cursor = &mut buf[..];
@@ -23,16 +25,39 @@ impl fmt::Display for Sig9 {
             32 - cursor.len()
         };
         let scientific = std::str::from_utf8(&buf[..len]).map_err(|_| fmt::Error)?;
-        let exponent: i32 = scientific
-            .rsplit('e')
-            .next()
-            .and_then(|e| e.parse().ok())
-            .ok_or(fmt::Error)?;
-        if (-5..=8).contains(&exponent) {
-            let decimals = (8 - exponent) as usize;
-            write!(f, "{x:.decimals$}")
+        let (mantissa, exponent) = scientific.split_once('e').ok_or(fmt::Error)?;
+        let exponent: i32 = exponent.parse().map_err(|_| fmt::Error)?;
+        if !(-5..=8).contains(&exponent) {
+            return f.write_str(scientific);
+        }
+        let (sign, mantissa) = match mantissa.strip_prefix('-') {
+            Some(m) => ("-", m),
+            None => ("", mantissa),
+        };
+        // "d.dddddddd" -> the nine digits.
+        let mut digits = [0u8; 9];
+        for (d, c) in digits
+            .iter_mut()
+            .zip(mantissa.bytes().filter(u8::is_ascii_digit))
+        {
+            *d = c;
+        }
+        let digits = std::str::from_utf8(&digits).map_err(|_| fmt::Error)?;
+        f.write_str(sign)?;
+        if exponent >= 0 {
+            let point = exponent as usize + 1;
+            f.write_str(&digits[..point])?;
+            if point < 9 {
+                f.write_str(".")?;
+                f.write_str(&digits[point..])?;
+            }
+            Ok(())
         } else {
-            f.write_str(scientific)
+            f.write_str("0.")?;
+            for _ in 1..-exponent {
+                f.write_str("0")?;
+            }
+            f.write_str(digits)
         }
     }
 }
