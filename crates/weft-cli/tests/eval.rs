@@ -340,3 +340,30 @@ fn a_bad_fabric_is_reported_before_reading_input() {
     assert!(!run.status.success());
     assert!(run.stderr.contains("--tangent-samples"), "{}", run.stderr);
 }
+
+#[test]
+fn a_bad_row_deep_in_a_block_stops_exactly_there() {
+    // Rows are parsed in parallel chunks of 512 inside blocks of 8192: a bad row in the
+    // middle of the second block must still leave exactly the rows before it, in order,
+    // even though later chunks of its block parse fine.
+    let good = rows(14, 9000);
+    let mut input = csv_of(&good[..8192 + 700]);
+    input.push_str("0,0,1,0,0\n");
+    input.push_str(&csv_of(&good[8192 + 700..]).replacen(&format!("{HEADER}\n"), "", 1));
+    let run = weft(&["bsdf", "eval", "--fabric", "silk-shot"], &input);
+    assert!(!run.status.success());
+    // Header on line 1, the good rows on lines 2 ..= 8893, the bad one on 8894.
+    assert!(
+        run.stderr.contains("stdin line 8894: expected 6 columns"),
+        "{}",
+        run.stderr
+    );
+    let lines: Vec<&str> = run.stdout.lines().collect();
+    assert_eq!(lines.len(), 1 + 8192 + 700);
+    let last: Vec<f64> = lines[8892].split(',').map(|c| c.parse().unwrap()).collect();
+    let want = unit([good[8891][0], good[8891][1], good[8891][2]]);
+    assert!(
+        (last[0] - want[0]).abs() < 2e-7,
+        "the last row written is the one before the bad row"
+    );
+}

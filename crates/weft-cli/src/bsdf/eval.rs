@@ -1,13 +1,15 @@
 //! `weft bsdf eval`: F(wi, wo) for direction pairs streamed as CSV.
 //!
-//! Rows are read in blocks of [`BLOCK`] and each block is evaluated in parallel, so memory
-//! stays bounded for any input length and the output keeps the input's order.
+//! Lines are read in blocks of [`BLOCK`]; each block is parsed, evaluated and formatted in
+//! parallel chunks and written in input order, so memory stays bounded for any input
+//! length. Only splitting the input into lines is sequential.
 
 use super::{FabricArgs, Sig9};
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use rayon::prelude::*;
 use std::io::{self, BufRead, BufWriter, Read, Write};
+use std::ops::Range;
 use weft_bsdf::{Fabric, Rgb, Vec3};
 
 /// Arguments of `weft bsdf eval`.
@@ -34,8 +36,8 @@ pub const INPUT_COLUMNS: [&str; 6] = ["wi_x", "wi_y", "wi_z", "wo_x", "wo_y", "w
 /// The output header.
 pub const OUTPUT_HEADER: &str = "wi_x,wi_y,wi_z,wo_x,wo_y,wo_z,r,g,b";
 
-/// Rows evaluated together: large enough to spread over the cores, small enough to keep
-/// memory flat (about 100 bytes a row).
+/// Rows read, then evaluated and written together: large enough to spread over the
+/// cores, small enough to keep memory flat (a few hundred bytes a row).
 const BLOCK: usize = 8192;
 
 /// Rows one task evaluates and formats.
@@ -79,58 +81,82 @@ pub fn eval_csv(fabric: &Fabric, input: impl Read, mut output: impl Write) -> Re
     }
     writeln!(output, "{OUTPUT_HEADER}").context("writing stdout")?;
 
-    let mut pairs: Vec<(Vec3, Vec3)> = Vec::with_capacity(BLOCK);
-    let mut texts: Vec<Vec<u8>> = Vec::with_capacity(BLOCK / CHUNK + 1);
+    // A block of raw lines (their bytes, and each line's number and range), parsed,
+    // evaluated and formatted in parallel chunks, then written in order.
+    let mut bytes: Vec<u8> = Vec::with_capacity(BLOCK * 64);
+    let mut rows_of_block: Vec<(u64, Range<usize>)> = Vec::with_capacity(BLOCK);
+    let mut chunks: Vec<Chunk> = Vec::with_capacity(BLOCK / CHUNK + 1);
     let mut rows = 0u64;
     loop {
-        // Read a block, stopping at the first malformed row.
-        pairs.clear();
-        let mut failure = None;
+        bytes.clear();
+        rows_of_block.clear();
+        let mut read_error = None;
         let mut at_end = false;
-        while pairs.len() < BLOCK {
+        while rows_of_block.len() < BLOCK {
             match lines.next_line() {
+                Ok(Some((line, text))) => {
+                    let start = bytes.len();
+                    bytes.extend_from_slice(text);
+                    rows_of_block.push((line, start..bytes.len()));
+                }
                 Ok(None) => {
                     at_end = true;
                     break;
                 }
-                Ok(Some((line, text))) => match parse_row(text) {
-                    Ok(pair) => pairs.push(pair),
-                    Err(message) => {
-                        failure = Some(anyhow::anyhow!("stdin line {line}: {message}"));
-                        break;
-                    }
-                },
                 Err(e) => {
-                    failure = Some(anyhow::Error::new(e).context("reading stdin"));
+                    read_error = Some(anyhow::Error::new(e).context("reading stdin"));
                     break;
                 }
             }
         }
-        // Evaluate and format it in parallel, write it in order.
-        pairs
+        rows_of_block
             .par_chunks(CHUNK)
             .map(|chunk| {
-                let mut text = Vec::with_capacity(chunk.len() * 112);
-                for &(wi, wo) in chunk {
-                    write_row(&mut text, wi, wo, fabric.eval(wi, wo));
+                let mut out = Chunk {
+                    text: Vec::with_capacity(chunk.len() * 112),
+                    rows: 0,
+                    error: None,
+                };
+                for (line, range) in chunk {
+                    match parse_row(&bytes[range.clone()]) {
+                        Ok((wi, wo)) => {
+                            write_row(&mut out.text, wi, wo, fabric.eval(wi, wo));
+                            out.rows += 1;
+                        }
+                        Err(message) => {
+                            out.error = Some(format!("stdin line {line}: {message}"));
+                            break;
+                        }
+                    }
                 }
-                text
+                out
             })
-            .collect_into_vec(&mut texts);
-        for text in &texts {
-            output.write_all(text).context("writing stdout")?;
+            .collect_into_vec(&mut chunks);
+        // Write in order up to the first malformed row.
+        for chunk in &chunks {
+            output.write_all(&chunk.text).context("writing stdout")?;
+            rows += chunk.rows;
+            if let Some(error) = &chunk.error {
+                output.flush().context("writing stdout")?;
+                bail!("{error}");
+            }
         }
-        rows += pairs.len() as u64;
-        if failure.is_some() || at_end {
+        if let Some(error) = read_error {
             output.flush().context("writing stdout")?;
-        }
-        if let Some(error) = failure {
             return Err(error);
         }
         if at_end {
+            output.flush().context("writing stdout")?;
             return Ok(rows);
         }
     }
+}
+
+/// The output of one chunk of rows: their text up to the first malformed row, and its error.
+struct Chunk {
+    text: Vec<u8>,
+    rows: u64,
+    error: Option<String>,
 }
 
 /// One output row.
