@@ -1,6 +1,7 @@
 //! The `weft` command line.
 
 mod bsdf;
+mod fit;
 mod help;
 
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
@@ -18,6 +19,8 @@ enum Command {
     /// Inspect and evaluate the cloth BSDF: presets, fabric files, F(wi, wo), albedo.
     #[command(subcommand)]
     Bsdf(bsdf::BsdfCommand),
+    /// Fit fabric parameters to BSDF measurements (CSV), or synthesise measurements.
+    Fit(fit::FitArgs),
 }
 
 /// Runs the command; an error is printed with its chain of causes and exits with 1.
@@ -36,6 +39,7 @@ fn run() -> anyhow::Result<()> {
     let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
     match cli.command {
         Some(Command::Bsdf(command)) => bsdf::run(command),
+        Some(Command::Fit(args)) => fit::run(&args),
         // No subcommand: the preset list and a sample evaluation (until the renderer's
         // default scene takes this over).
         None => bsdf::demo(),
