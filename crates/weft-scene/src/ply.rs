@@ -1,0 +1,594 @@
+//! PLY reader: ASCII, binary little endian and binary big endian, as Blender and Mitsuba
+//! write them. Reads `vertex` (`x y z`, optional `nx ny nz`, uvs as `u v`, `s t`,
+//! `texture_u texture_v` or `texture_s texture_t`) and `face` (`vertex_indices` or
+//! `vertex_index`, polygons fan-triangulated); every other element and property is
+//! skipped. Header and ASCII problems name the line and column; binary ones the byte offset
+//! and the element.
+
+use glam::{Vec2, Vec3};
+use weft_render::Mesh;
+
+use crate::error::{Position, SceneFileError};
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Scalar {
+    I8,
+    U8,
+    I16,
+    U16,
+    I32,
+    U32,
+    F32,
+    F64,
+}
+
+impl Scalar {
+    fn parse(s: &str) -> Option<Scalar> {
+        Some(match s {
+            "char" | "int8" => Scalar::I8,
+            "uchar" | "uint8" => Scalar::U8,
+            "short" | "int16" => Scalar::I16,
+            "ushort" | "uint16" => Scalar::U16,
+            "int" | "int32" => Scalar::I32,
+            "uint" | "uint32" => Scalar::U32,
+            "float" | "float32" => Scalar::F32,
+            "double" | "float64" => Scalar::F64,
+            _ => return None,
+        })
+    }
+
+    fn size(self) -> usize {
+        match self {
+            Scalar::I8 | Scalar::U8 => 1,
+            Scalar::I16 | Scalar::U16 => 2,
+            Scalar::I32 | Scalar::U32 | Scalar::F32 => 4,
+            Scalar::F64 => 8,
+        }
+    }
+}
+
+#[derive(Debug)]
+struct Property {
+    name: String,
+    /// `Some(count type)` for a list.
+    list: Option<Scalar>,
+    ty: Scalar,
+}
+
+#[derive(Debug)]
+struct ElementDef {
+    name: String,
+    count: usize,
+    props: Vec<Property>,
+    line: usize,
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Format {
+    Ascii,
+    Little,
+    Big,
+}
+
+const SCALAR_NAMES: &str =
+    "char, uchar, short, ushort, int, uint, float, double (or int8 .. float64)";
+
+/// Parse PLY bytes; `file` names the file in errors.
+pub fn read_ply(bytes: &[u8], file: &str) -> Result<Mesh, SceneFileError> {
+    let at = |line: usize, column: usize, msg: String| {
+        SceneFileError::at(file, Position { line, column }, msg)
+    };
+    // The header is ASCII lines up to and including "end_header".
+    let mut pos = 0usize;
+    let mut line_no = 0usize;
+    let mut format = None;
+    let mut elements: Vec<ElementDef> = Vec::new();
+    let mut ended = false;
+    while pos < bytes.len() {
+        let end = bytes[pos..]
+            .iter()
+            .position(|&b| b == b'\n')
+            .map_or(bytes.len(), |i| pos + i);
+        let raw = &bytes[pos..end];
+        pos = (end + 1).min(bytes.len());
+        line_no += 1;
+        let line = std::str::from_utf8(raw)
+            .map_err(|_| at(line_no, 1, "the PLY header is not ASCII text".into()))?;
+        let line = line.strip_suffix('\r').unwrap_or(line);
+        let words: Vec<&str> = line.split_whitespace().collect();
+        let col_of = |k: usize| -> usize {
+            // Column of the k-th word.
+            let mut count = 0;
+            let mut prev_ws = true;
+            for (i, c) in line.char_indices() {
+                let ws = c.is_whitespace();
+                if !ws && prev_ws {
+                    if count == k {
+                        return line[..i].chars().count() + 1;
+                    }
+                    count += 1;
+                }
+                prev_ws = ws;
+            }
+            line.chars().count() + 1
+        };
+        if line_no == 1 {
+            if line != "ply" {
+                return Err(at(
+                    1,
+                    1,
+                    "not a PLY file: the first line must be 'ply'".into(),
+                ));
+            }
+            continue;
+        }
+        match words.first().copied() {
+            None => continue,
+            Some("comment") | Some("obj_info") => continue,
+            Some("format") => {
+                format = Some(match words.get(1).copied() {
+                    Some("ascii") => Format::Ascii,
+                    Some("binary_little_endian") => Format::Little,
+                    Some("binary_big_endian") => Format::Big,
+                    other => {
+                        return Err(at(
+                            line_no,
+                            col_of(1),
+                            format!(
+                                "unknown PLY format '{}'; expected ascii, binary_little_endian or binary_big_endian",
+                                other.unwrap_or("")
+                            ),
+                        ));
+                    }
+                });
+                if words.get(2).copied() != Some("1.0") {
+                    return Err(at(
+                        line_no,
+                        col_of(2),
+                        "expected PLY format version 1.0".into(),
+                    ));
+                }
+            }
+            Some("element") => {
+                let (Some(name), Some(count)) = (words.get(1), words.get(2)) else {
+                    return Err(at(
+                        line_no,
+                        col_of(words.len()),
+                        "expected 'element NAME COUNT'".into(),
+                    ));
+                };
+                let count: usize = count.parse().map_err(|_| {
+                    at(
+                        line_no,
+                        col_of(2),
+                        format!("element count '{count}' is not a non-negative integer"),
+                    )
+                })?;
+                elements.push(ElementDef {
+                    name: name.to_string(),
+                    count,
+                    props: Vec::new(),
+                    line: line_no,
+                });
+            }
+            Some("property") => {
+                let Some(el) = elements.last_mut() else {
+                    return Err(at(line_no, 1, "'property' before any 'element'".into()));
+                };
+                let ty_at = |k: usize| -> Result<Scalar, SceneFileError> {
+                    let w = words.get(k).copied().unwrap_or("");
+                    Scalar::parse(w).ok_or_else(|| {
+                        at(
+                            line_no,
+                            col_of(k),
+                            format!("unknown property type '{w}'; expected {SCALAR_NAMES}"),
+                        )
+                    })
+                };
+                let prop = if words.get(1).copied() == Some("list") {
+                    let count = ty_at(2)?;
+                    if matches!(count, Scalar::F32 | Scalar::F64) {
+                        return Err(at(
+                            line_no,
+                            col_of(2),
+                            "a list's count type must be an integer type".into(),
+                        ));
+                    }
+                    Property {
+                        list: Some(count),
+                        ty: ty_at(3)?,
+                        name: words.get(4).unwrap_or(&"").to_string(),
+                    }
+                } else {
+                    Property {
+                        list: None,
+                        ty: ty_at(1)?,
+                        name: words.get(2).unwrap_or(&"").to_string(),
+                    }
+                };
+                if prop.name.is_empty() {
+                    return Err(at(
+                        line_no,
+                        col_of(words.len()),
+                        "the property has no name".into(),
+                    ));
+                }
+                el.props.push(prop);
+            }
+            Some("end_header") => {
+                ended = true;
+                break;
+            }
+            Some(w) => {
+                return Err(at(
+                    line_no,
+                    1,
+                    format!(
+                        "unknown PLY header line '{w}'; expected format, element, property, comment, obj_info or end_header"
+                    ),
+                ));
+            }
+        }
+    }
+    if !ended {
+        return Err(at(
+            line_no.max(1),
+            1,
+            "the PLY header ends without 'end_header' (truncated file?)".into(),
+        ));
+    }
+    let Some(format) = format else {
+        return Err(at(line_no, 1, "the PLY header has no 'format' line".into()));
+    };
+    let Some(vi) = elements.iter().position(|e| e.name == "vertex") else {
+        return Err(SceneFileError::file(
+            file,
+            "the PLY file has no 'vertex' element",
+        ));
+    };
+    let vertex_count = elements[vi].count;
+    let fi = elements.iter().position(|e| e.name == "face");
+    // Where each attribute lives in the vertex element.
+    let vprops = &elements[vi].props;
+    let find = |names: &[&str]| {
+        vprops
+            .iter()
+            .position(|p| names.contains(&p.name.as_str()) && p.list.is_none())
+    };
+    let (Some(px), Some(py), Some(pz)) = (find(&["x"]), find(&["y"]), find(&["z"])) else {
+        return Err(at(
+            elements[vi].line,
+            1,
+            "the vertex element needs properties x, y and z".into(),
+        ));
+    };
+    let normal_idx = match (find(&["nx"]), find(&["ny"]), find(&["nz"])) {
+        (Some(a), Some(b), Some(c)) => Some([a, b, c]),
+        _ => None,
+    };
+    let uv_idx = match (
+        find(&["u", "s", "texture_u", "texture_s"]),
+        find(&["v", "t", "texture_v", "texture_t"]),
+    ) {
+        (Some(a), Some(b)) => Some([a, b]),
+        _ => None,
+    };
+    let face_list = match fi {
+        Some(fi) => {
+            let k = elements[fi].props.iter().position(|p| {
+                p.list.is_some() && (p.name == "vertex_indices" || p.name == "vertex_index")
+            });
+            match k {
+                Some(k) => Some((fi, k)),
+                None => {
+                    return Err(at(
+                        elements[fi].line,
+                        1,
+                        "the face element needs a list property 'vertex_indices'".into(),
+                    ));
+                }
+            }
+        }
+        None => None,
+    };
+
+    let mut mesh = Mesh::default();
+    let body = &bytes[pos..];
+    let mut reader = Body {
+        bytes: body,
+        pos: 0,
+        format,
+        base: pos,
+        line: line_no + 1,
+        col: 1,
+        file,
+    };
+    let cap = |count: usize| count.min(body.len() / 4 + 1);
+    mesh.positions.reserve(cap(vertex_count));
+    let mut values: Vec<f64> = Vec::new();
+    let mut list: Vec<f64> = Vec::new();
+    for (ei, el) in elements.iter().enumerate() {
+        for instance in 0..el.count {
+            values.clear();
+            let mut face_corners: Vec<f64> = Vec::new();
+            for (k, p) in el.props.iter().enumerate() {
+                let ctx = Ctx {
+                    element: &el.name,
+                    instance,
+                    count: el.count,
+                    property: &p.name,
+                };
+                match p.list {
+                    None => values.push(reader.scalar(p.ty, &ctx)?),
+                    Some(ct) => {
+                        let n = reader.scalar(ct, &ctx)?;
+                        if !(0.0..=1.0e6).contains(&n) {
+                            return Err(
+                                reader.error(&ctx, format!("list length {n} is out of range"))
+                            );
+                        }
+                        list.clear();
+                        for _ in 0..n as usize {
+                            list.push(reader.scalar(p.ty, &ctx)?);
+                        }
+                        if face_list == Some((ei, k)) {
+                            face_corners = list.clone();
+                        }
+                        values.push(0.0);
+                    }
+                }
+            }
+            if ei == vi {
+                let ctx = Ctx {
+                    element: "vertex",
+                    instance,
+                    count: el.count,
+                    property: "",
+                };
+                let v3 = |i: [usize; 3]| {
+                    Vec3::new(
+                        values[i[0]] as f32,
+                        values[i[1]] as f32,
+                        values[i[2]] as f32,
+                    )
+                };
+                let p = v3([px, py, pz]);
+                if !p.is_finite() {
+                    return Err(reader.error(
+                        &ctx,
+                        format!("vertex {instance} has a non-finite position {p}"),
+                    ));
+                }
+                mesh.positions.push(p);
+                if let Some(n) = normal_idx {
+                    let n = v3(n);
+                    if !n.is_finite() {
+                        return Err(reader.error(
+                            &ctx,
+                            format!("vertex {instance} has a non-finite normal {n}"),
+                        ));
+                    }
+                    mesh.normals.push(n);
+                }
+                if let Some([a, b]) = uv_idx {
+                    let uv = Vec2::new(values[a] as f32, values[b] as f32);
+                    if !uv.is_finite() {
+                        return Err(reader
+                            .error(&ctx, format!("vertex {instance} has non-finite uvs {uv}")));
+                    }
+                    mesh.uvs.push(uv);
+                }
+            } else if face_list.is_some_and(|(f, _)| f == ei) {
+                let ctx = Ctx {
+                    element: "face",
+                    instance,
+                    count: el.count,
+                    property: "vertex_indices",
+                };
+                if face_corners.len() < 3 {
+                    return Err(reader.error(
+                        &ctx,
+                        format!(
+                            "face {instance} has {} corners; expected at least 3",
+                            face_corners.len()
+                        ),
+                    ));
+                }
+                let mut idx = Vec::with_capacity(face_corners.len());
+                for &c in &face_corners {
+                    if c < 0.0 || c >= vertex_count as f64 || c.fract() != 0.0 {
+                        return Err(reader.error(&ctx, format!(
+                            "face {instance} refers to vertex {c}, but the file has {vertex_count} vertices (indices start at 0)"
+                        )));
+                    }
+                    idx.push(c as u32);
+                }
+                for k in 1..idx.len() - 1 {
+                    mesh.indices.push([idx[0], idx[k], idx[k + 1]]);
+                }
+            }
+        }
+    }
+    if mesh.indices.is_empty() {
+        return Err(SceneFileError::file(file, "the PLY file has no faces"));
+    }
+    Ok(mesh)
+}
+
+struct Ctx<'a> {
+    element: &'a str,
+    instance: usize,
+    count: usize,
+    property: &'a str,
+}
+
+struct Body<'a> {
+    bytes: &'a [u8],
+    pos: usize,
+    format: Format,
+    /// Offset of the body in the file.
+    base: usize,
+    /// Current ASCII line and column.
+    line: usize,
+    col: usize,
+    file: &'a str,
+}
+
+impl Body<'_> {
+    fn error(&self, ctx: &Ctx<'_>, msg: String) -> SceneFileError {
+        let what = if ctx.property.is_empty() {
+            format!("{} {} of {}", ctx.element, ctx.instance, ctx.count)
+        } else {
+            format!(
+                "{} {} of {}, property '{}'",
+                ctx.element, ctx.instance, ctx.count, ctx.property
+            )
+        };
+        match self.format {
+            Format::Ascii => SceneFileError::at(
+                self.file,
+                Position {
+                    line: self.line,
+                    column: self.col,
+                },
+                format!("{msg} ({what})"),
+            ),
+            _ => SceneFileError::file(
+                self.file,
+                format!("byte {}: {msg} ({what})", self.base + self.pos),
+            ),
+        }
+    }
+
+    fn scalar(&mut self, ty: Scalar, ctx: &Ctx<'_>) -> Result<f64, SceneFileError> {
+        if self.format == Format::Ascii {
+            return self.ascii(ty, ctx);
+        }
+        let n = ty.size();
+        if self.pos + n > self.bytes.len() {
+            return Err(self.error(
+                ctx,
+                format!(
+                    "unexpected end of file: the body is truncated ({} bytes, {} more needed)",
+                    self.bytes.len(),
+                    self.pos + n - self.bytes.len()
+                ),
+            ));
+        }
+        let mut b = [0u8; 8];
+        b[..n].copy_from_slice(&self.bytes[self.pos..self.pos + n]);
+        if self.format == Format::Big {
+            b[..n].reverse();
+        }
+        self.pos += n;
+        Ok(match ty {
+            Scalar::I8 => b[0] as i8 as f64,
+            Scalar::U8 => b[0] as f64,
+            Scalar::I16 => i16::from_le_bytes([b[0], b[1]]) as f64,
+            Scalar::U16 => u16::from_le_bytes([b[0], b[1]]) as f64,
+            Scalar::I32 => i32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f64,
+            Scalar::U32 => u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f64,
+            Scalar::F32 => f32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f64,
+            Scalar::F64 => f64::from_le_bytes(b),
+        })
+    }
+
+    fn ascii(&mut self, ty: Scalar, ctx: &Ctx<'_>) -> Result<f64, SceneFileError> {
+        // Skip whitespace, counting lines.
+        while let Some(&c) = self.bytes.get(self.pos) {
+            if c == b'\n' {
+                self.line += 1;
+                self.col = 1;
+            } else if c.is_ascii_whitespace() {
+                self.col += 1;
+            } else {
+                break;
+            }
+            self.pos += 1;
+        }
+        let start = self.pos;
+        while self
+            .bytes
+            .get(self.pos)
+            .is_some_and(|c| !c.is_ascii_whitespace())
+        {
+            self.pos += 1;
+        }
+        if start == self.pos {
+            return Err(self.error(
+                ctx,
+                "unexpected end of file: expected a number (truncated file?)".into(),
+            ));
+        }
+        let tok = String::from_utf8_lossy(&self.bytes[start..self.pos]).into_owned();
+        let parsed = match ty {
+            Scalar::F32 | Scalar::F64 => tok.parse::<f64>().ok(),
+            _ => tok.parse::<i64>().ok().map(|v| v as f64),
+        };
+        let Some(v) = parsed else {
+            return Err(self.error(
+                ctx,
+                format!(
+                    "'{tok}' is not a {}",
+                    if matches!(ty, Scalar::F32 | Scalar::F64) {
+                        "number"
+                    } else {
+                        "whole number"
+                    }
+                ),
+            ));
+        };
+        self.col += tok.chars().count();
+        Ok(v)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn header(format: &str, nv: usize, nf: usize) -> String {
+        format!(
+            "ply\nformat {format} 1.0\ncomment made by hand\nelement vertex {nv}\nproperty float x\nproperty float y\nproperty float z\nelement face {nf}\nproperty list uchar int vertex_indices\nend_header\n"
+        )
+    }
+
+    #[test]
+    fn ascii_quad() {
+        let s = header("ascii", 4, 1) + "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n";
+        let m = read_ply(s.as_bytes(), "a.ply").unwrap();
+        assert_eq!(m.indices, vec![[0, 1, 2], [0, 2, 3]]);
+        assert_eq!(m.positions[2], Vec3::new(1.0, 1.0, 0.0));
+    }
+
+    #[test]
+    fn both_endiannesses_agree() {
+        let pts = [[0f32, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.5]];
+        for (fmt, big) in [("binary_little_endian", false), ("binary_big_endian", true)] {
+            let mut b = header(fmt, 3, 1).into_bytes();
+            for p in pts {
+                for c in p {
+                    b.extend(if big {
+                        c.to_be_bytes()
+                    } else {
+                        c.to_le_bytes()
+                    });
+                }
+            }
+            b.push(3);
+            for i in [0i32, 1, 2] {
+                b.extend(if big {
+                    i.to_be_bytes()
+                } else {
+                    i.to_le_bytes()
+                });
+            }
+            let m = read_ply(&b, "b.ply").unwrap();
+            assert_eq!(m.positions[2], Vec3::new(0.0, 1.0, 0.5), "{fmt}");
+            assert_eq!(m.indices, vec![[0, 1, 2]]);
+            // Truncation names the byte and the element.
+            let e = read_ply(&b[..b.len() - 2], "b.ply").unwrap_err();
+            assert!(e.to_string().contains("face 0 of 1"), "{e}");
+        }
+    }
+}

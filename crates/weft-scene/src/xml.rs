@@ -1,0 +1,360 @@
+//! The XML layer: parsing with positions, `default` and `$name` substitution, `include`
+//! (with cycle detection), into a tree of [`Element`]s that remember where they came from.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::rc::Rc;
+
+use crate::error::{Position, SceneFileError};
+
+/// Deepest element nesting accepted (Mitsuba scenes nest a handful of levels).
+const MAX_DEPTH: usize = 64;
+/// Deepest chain of includes accepted.
+const MAX_INCLUDE_DEPTH: usize = 32;
+
+/// A file the scene was read from.
+#[derive(Debug)]
+pub(crate) struct SourceFile {
+    /// The path as shown in messages.
+    pub name: String,
+    /// The folder relative paths inside it are resolved against.
+    pub dir: PathBuf,
+}
+
+/// An attribute with the position of its value.
+#[derive(Debug)]
+pub(crate) struct Attr {
+    pub name: String,
+    pub value: String,
+    pub pos: Position,
+}
+
+/// An element after substitution and include expansion.
+#[derive(Debug)]
+pub(crate) struct Element {
+    pub tag: String,
+    pub attrs: Vec<Attr>,
+    pub children: Vec<Element>,
+    pub file: Rc<SourceFile>,
+    pub pos: Position,
+}
+
+impl Element {
+    /// An error at this element's start tag.
+    pub fn error(&self, message: impl Into<String>) -> SceneFileError {
+        SceneFileError::at(&self.file.name, self.pos, message)
+    }
+
+    /// An error at an attribute's value.
+    pub fn attr_error(&self, attr: &Attr, message: impl Into<String>) -> SceneFileError {
+        SceneFileError::at(&self.file.name, attr.pos, message)
+    }
+
+    pub fn attr(&self, name: &str) -> Option<&Attr> {
+        self.attrs.iter().find(|a| a.name == name)
+    }
+
+    pub fn require(&self, name: &str) -> Result<&Attr, SceneFileError> {
+        self.attr(name)
+            .ok_or_else(|| self.error(format!("<{}> is missing the attribute '{name}'", self.tag)))
+    }
+
+    /// Every attribute must be one of `allowed`.
+    pub fn check_attrs(&self, allowed: &[&str]) -> Result<(), SceneFileError> {
+        for a in &self.attrs {
+            if !allowed.contains(&a.name.as_str()) {
+                return Err(self.attr_error(
+                    a,
+                    format!(
+                        "unknown attribute '{}' on <{}>{}",
+                        a.name,
+                        self.tag,
+                        crate::error::expected_names(&a.name, allowed)
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Resolve a path from this element's file against that file's folder.
+    pub fn resolve(&self, path: &str) -> PathBuf {
+        let p = Path::new(path);
+        if p.is_absolute() {
+            p.to_path_buf()
+        } else {
+            self.file.dir.join(p)
+        }
+    }
+}
+
+/// Reads scene documents, expanding includes and substituting parameters.
+pub(crate) struct XmlReader {
+    /// `-D name=value` and `<default>` values.
+    params: HashMap<String, String>,
+    /// Files being read, outermost first (for cycle detection).
+    stack: Vec<PathBuf>,
+}
+
+impl XmlReader {
+    pub fn new(defines: &[(String, String)]) -> XmlReader {
+        XmlReader {
+            params: defines.iter().cloned().collect(),
+            stack: Vec::new(),
+        }
+    }
+
+    /// Read the scene file at `path`; the root `<scene>` element.
+    pub fn read_file(&mut self, path: &Path) -> Result<Element, SceneFileError> {
+        let name = path.display().to_string();
+        let bytes = std::fs::read(path)
+            .map_err(|e| SceneFileError::file(&name, format!("cannot read the scene file: {e}")))?;
+        let text = String::from_utf8(bytes).map_err(|e| {
+            SceneFileError::file(
+                &name,
+                format!(
+                    "the scene file is not UTF-8 (invalid byte at offset {})",
+                    e.utf8_error().valid_up_to()
+                ),
+            )
+        })?;
+        let canonical = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
+        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        self.stack.push(canonical);
+        let result = self.read_text(&text, Rc::new(SourceFile { name, dir }));
+        self.stack.pop();
+        result
+    }
+
+    /// Read a scene document from text; `file` names it and gives its folder.
+    pub fn read_text(
+        &mut self,
+        text: &str,
+        file: Rc<SourceFile>,
+    ) -> Result<Element, SceneFileError> {
+        let options = roxmltree::ParsingOptions {
+            allow_dtd: false,
+            ..Default::default()
+        };
+        let doc = roxmltree::Document::parse_with_options(text, options).map_err(|e| {
+            let p = e.pos();
+            SceneFileError::at(
+                &file.name,
+                Position {
+                    line: p.row as usize,
+                    column: p.col as usize,
+                },
+                format!("invalid XML: {e}"),
+            )
+        })?;
+        let root = doc.root_element();
+        let pos_of = |offset: usize| Position::of_offset(text, offset);
+        if root.tag_name().name() != "scene" {
+            return Err(SceneFileError::at(
+                &file.name,
+                pos_of(root.range().start),
+                format!(
+                    "the root element is <{}>; expected <scene version=\"3.0.0\">",
+                    root.tag_name().name()
+                ),
+            ));
+        }
+        match root.attribute("version") {
+            None => {
+                return Err(SceneFileError::at(
+                    &file.name,
+                    pos_of(root.range().start),
+                    "<scene> is missing the attribute 'version' (e.g. version=\"3.0.0\")",
+                ));
+            }
+            Some(v) => {
+                let major = v
+                    .split('.')
+                    .next()
+                    .and_then(|m| m.trim().parse::<u32>().ok());
+                if !matches!(major, Some(2 | 3)) {
+                    let a = root.attribute_node("version").expect("present");
+                    return Err(SceneFileError::at(
+                        &file.name,
+                        pos_of(a.range_value().start),
+                        format!(
+                            "unsupported scene version '{v}'; weft reads Mitsuba 3 scenes (version 3.x, or 2.x)"
+                        ),
+                    ));
+                }
+            }
+        }
+        // Defaults first: they apply to the whole document, wherever they are written.
+        for child in root.children().filter(|c| c.is_element()) {
+            if child.tag_name().name() == "default" {
+                let el = self.convert(child, &file, text, 1, false)?;
+                el.check_attrs(&["name", "value"])?;
+                let name = el.require("name")?.value.clone();
+                let value = el.require("value")?.value.clone();
+                if !is_identifier(&name) {
+                    return Err(el.attr_error(
+                        el.attr("name").expect("present"),
+                        format!("parameter name '{name}' must be letters, digits and '_'"),
+                    ));
+                }
+                self.params.entry(name).or_insert(value);
+            }
+        }
+        self.convert(root, &file, text, 0, true)
+    }
+
+    fn convert(
+        &mut self,
+        node: roxmltree::Node<'_, '_>,
+        file: &Rc<SourceFile>,
+        text: &str,
+        depth: usize,
+        expand: bool,
+    ) -> Result<Element, SceneFileError> {
+        let pos = Position::of_offset(text, node.range().start);
+        let tag = node.tag_name().name().to_owned();
+        if depth > MAX_DEPTH {
+            return Err(SceneFileError::at(
+                &file.name,
+                pos,
+                format!("elements nest deeper than {MAX_DEPTH} levels"),
+            ));
+        }
+        let mut attrs = Vec::new();
+        for a in node.attributes() {
+            let apos = Position::of_offset(text, a.range_value().start);
+            let value = self.substitute(a.value(), &file.name, apos)?;
+            attrs.push(Attr {
+                name: a.name().to_owned(),
+                value,
+                pos: apos,
+            });
+        }
+        let mut el = Element {
+            tag,
+            attrs,
+            children: Vec::new(),
+            file: file.clone(),
+            pos,
+        };
+        for child in node.children() {
+            if child.is_text() {
+                let t = child.text().unwrap_or("");
+                if !t.trim().is_empty() {
+                    let off = child.range().start + (t.len() - t.trim_start().len());
+                    return Err(SceneFileError::at(
+                        &file.name,
+                        Position::of_offset(text, off),
+                        format!(
+                            "unexpected text '{}' inside <{}>; values go in attributes",
+                            t.trim(),
+                            el.tag
+                        ),
+                    ));
+                }
+                continue;
+            }
+            if !child.is_element() {
+                continue;
+            }
+            let name = child.tag_name().name();
+            if name == "default" {
+                if depth != 0 {
+                    let c = self.convert(child, file, text, depth + 1, false)?;
+                    return Err(c.error("<default> must be a direct child of <scene>"));
+                }
+                continue;
+            }
+            let c = self.convert(child, file, text, depth + 1, expand)?;
+            if name == "include" && expand {
+                if depth != 0 {
+                    return Err(c.error("<include> must be a direct child of <scene>"));
+                }
+                let included = self.include(&c)?;
+                el.children.extend(included.children);
+            } else {
+                el.children.push(c);
+            }
+        }
+        Ok(el)
+    }
+
+    fn include(&mut self, el: &Element) -> Result<Element, SceneFileError> {
+        el.check_attrs(&["filename"])?;
+        let attr = el.require("filename")?;
+        let path = el.resolve(&attr.value);
+        if !path.is_file() {
+            return Err(el.attr_error(
+                attr,
+                format!("included file {} does not exist", path.display()),
+            ));
+        }
+        let canonical = path.canonicalize().unwrap_or_else(|_| path.clone());
+        if let Some(i) = self.stack.iter().position(|p| *p == canonical) {
+            let chain: Vec<String> = self.stack[i..]
+                .iter()
+                .chain(std::iter::once(&canonical))
+                .map(|p| p.display().to_string())
+                .collect();
+            return Err(el.attr_error(attr, format!("cyclic include: {}", chain.join(" -> "))));
+        }
+        if self.stack.len() >= MAX_INCLUDE_DEPTH {
+            return Err(el.attr_error(
+                attr,
+                format!("includes nest deeper than {MAX_INCLUDE_DEPTH} files"),
+            ));
+        }
+        self.read_file(&path)
+            .map_err(|e| e.note(format!("included from {}:{}", el.file.name, attr.pos)))
+    }
+
+    /// Replace every `$name` with its parameter value.
+    fn substitute(&self, value: &str, file: &str, pos: Position) -> Result<String, SceneFileError> {
+        if !value.contains('$') {
+            return Ok(value.to_owned());
+        }
+        let mut out = String::new();
+        let mut rest = value;
+        while let Some(i) = rest.find('$') {
+            out.push_str(&rest[..i]);
+            let after = &rest[i + 1..];
+            let len = after
+                .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+                .unwrap_or(after.len());
+            let name = &after[..len];
+            if name.is_empty() {
+                return Err(SceneFileError::at(
+                    file,
+                    pos,
+                    format!("'$' in '{value}' is not followed by a parameter name"),
+                ));
+            }
+            match self.params.get(name) {
+                Some(v) => out.push_str(v),
+                None => {
+                    let mut known: Vec<&str> = self.params.keys().map(String::as_str).collect();
+                    known.sort_unstable();
+                    return Err(SceneFileError::at(
+                        file,
+                        pos,
+                        format!(
+                            "undefined parameter '${name}': give it with -D {name}=VALUE or <default name=\"{name}\" value=\"...\"/>{}",
+                            if known.is_empty() {
+                                String::new()
+                            } else {
+                                crate::error::expected_names(name, &known)
+                            }
+                        ),
+                    ));
+                }
+            }
+            rest = &after[len..];
+        }
+        out.push_str(rest);
+        Ok(out)
+    }
+}
+
+fn is_identifier(s: &str) -> bool {
+    !s.is_empty() && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+}
