@@ -3,6 +3,7 @@
 mod bsdf;
 mod fit;
 mod help;
+mod plot;
 
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
@@ -21,6 +22,8 @@ enum Command {
     Bsdf(bsdf::BsdfCommand),
     /// Fit fabric parameters to BSDF measurements (CSV), or synthesise measurements.
     Fit(fit::FitArgs),
+    /// Plot the BSDF: in-plane slices, lobe images, albedo, tangent curves (PNG or SVG).
+    Plot(plot::PlotArgs),
 }
 
 /// Runs the command; an error is printed with its chain of causes and exits with 1.
@@ -40,6 +43,7 @@ fn run() -> anyhow::Result<()> {
     match cli.command {
         Some(Command::Bsdf(command)) => bsdf::run(command),
         Some(Command::Fit(args)) => fit::run(&args),
+        Some(Command::Plot(args)) => plot::run(&args),
         // No subcommand: the preset list and a sample evaluation (until the renderer's
         // default scene takes this over).
         None => bsdf::demo(),
