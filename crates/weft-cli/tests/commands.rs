@@ -209,3 +209,44 @@ fn help_lists_every_command() {
         }
     }
 }
+
+#[test]
+fn albedo_flags_entries_above_one() {
+    // No preset exceeds 1 on the grid, so make a fabric that must: albedo 40 in every
+    // channel of both sets (albedos have no upper bound). The flag must agree with the
+    // library's integral, entry by entry, and the note must be there.
+    let path = scratch("bright.toml");
+    std::fs::write(
+        &path,
+        "preset = \"linen-plain\"\n[warp]\nalbedo = [40, 40, 40]\n[weft]\nalbedo = [40, 40, 40]\n",
+    )
+    .unwrap();
+    let file = path.to_str().unwrap();
+    let run = weft(
+        &["bsdf", "albedo", "--fabric", file, "--resolution", "8,16"],
+        "",
+    );
+    assert!(run.status.success(), "{}", run.stderr);
+    let fabric = Fabric::new(weft_fabric::load(&path).unwrap()).unwrap();
+    let rows: Vec<&str> = run
+        .stdout
+        .lines()
+        .filter(|l| l.starts_with("| ") && !l.starts_with("| theta_o"))
+        .collect();
+    assert_eq!(rows.len(), POLAR.len() * AZIMUTH.len());
+    let mut flagged = 0;
+    for (k, row) in rows.iter().enumerate() {
+        let (theta, phi) = (POLAR[k / AZIMUTH.len()], AZIMUTH[k % AZIMUTH.len()]);
+        let (st, ct) = theta.to_radians().sin_cos();
+        let (sp, cp) = phi.to_radians().sin_cos();
+        let a = directional_albedo(&fabric, Vec3::new(st * cp, st * sp, ct), (8, 16));
+        let above = a.value.max_element() > 1.0;
+        assert_eq!(row.contains("**yes**"), above, "{row} vs {:?}", a.value);
+        flagged += usize::from(above);
+    }
+    assert!(flagged > 0, "albedo 40 must exceed 1 somewhere");
+    let note = format!(
+        "{flagged} of 21 entries exceed 1: the model is empirical and does not conserve energy"
+    );
+    assert!(run.stdout.contains(&note), "{}", run.stdout);
+}

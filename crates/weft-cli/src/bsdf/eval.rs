@@ -47,12 +47,20 @@ const CHUNK: usize = 512;
 pub fn run(args: &EvalArgs) -> Result<()> {
     let fabric = args.fabric.build()?;
     let stdout = io::stdout().lock();
-    eval_csv(
-        &fabric,
-        io::stdin().lock(),
-        BufWriter::with_capacity(1 << 16, stdout),
-    )?;
-    Ok(())
+    let output = BufWriter::with_capacity(1 << 16, stdout);
+    match eval_csv(&fabric, io::stdin().lock(), output) {
+        Ok(_) => Ok(()),
+        // The reader went away (`weft bsdf eval ... | head`): nobody wants the rest.
+        Err(e) if is_broken_pipe(&e) => Ok(()),
+        Err(e) => Err(e),
+    }
+}
+
+fn is_broken_pipe(error: &anyhow::Error) -> bool {
+    error
+        .chain()
+        .filter_map(|cause| cause.downcast_ref::<io::Error>())
+        .any(|e| e.kind() == io::ErrorKind::BrokenPipe)
 }
 
 /// Reads direction pairs as CSV from `input` and writes them with F to `output`; returns
