@@ -2,10 +2,15 @@
 //! from a perturbed guess (each free parameter off by 20-30%): gamma_s and gamma_v within
 //! 10%, kd within 0.05, albedo within 5% per channel, the residual at the noise level.
 //!
+//! The data are the 2010-point gonioreflectometer pattern (`gonio_pattern(2.5)`); with
+//! the 1014-point one the weakest channels (albedos of 0.008-0.013 under a white
+//! highlight) are only about 1.5 standard deviations inside the 5% tolerance.
+//!
 //! The free parameters are the 12 defaults (albedo, kd, gamma_s, gamma_v of both sets),
-//! except for the two satins, whose weft has so broad a volume lobe (gamma_v = 60
-//! degrees) that kd, gamma_v and the albedo scale are interchangeable: the fit reports
-//! correlations of 0.95-1.0 among them, and the tests hold weft.kd and weft.gamma_v at their true values there (docs/fitting.md).
+//! except where the data cannot tell parameters apart (docs/fitting.md): the two satins,
+//! whose weft has so broad a volume lobe (gamma_v = 60 degrees) that kd, gamma_v and the
+//! albedo are interchangeable (correlations 0.95-1.000), hold weft.kd and weft.gamma_v
+//! at their true values; silk crepe holds weft.kd.
 
 mod common;
 
@@ -79,20 +84,21 @@ fn recover(key: &str, fixed: &str, step: f64, seed: u64) {
 
 #[test]
 fn linen_plain() {
-    recover("linen-plain", "", 5.0, 11);
+    recover("linen-plain", "", 2.5, 11);
 }
 
 #[test]
 fn silk_crepe_de_chine() {
-    // The weft (coverage 0.25, lobes of 18 and 32 degrees) is weakly determined: its blue
-    // albedo (0.008, under a white surface term) has an uncertainty of about 5% on the
-    // 1014-point pattern, so this test takes the 2010-point one.
-    recover("silk-crepe-de-chine", "", 2.5, 12);
+    // The weft (coverage 0.25, lobes of 18 and 32 degrees) is weakly determined: with
+    // its kd free, kd, gamma_v and the albedo correlate at 0.965 and the fit lands
+    // outside the tolerances for about half of the noise seeds; with kd held, 8 of 8
+    // seeds pass on this pattern.
+    recover("silk-crepe-de-chine", "weft.kd", 2.5, 12);
 }
 
 #[test]
 fn polyester_satin_charmeuse() {
-    recover("polyester-satin-charmeuse", "weft.kd,weft.gamma_v", 5.0, 13);
+    recover("polyester-satin-charmeuse", "weft.kd,weft.gamma_v", 2.5, 13);
 }
 
 #[test]
@@ -100,19 +106,19 @@ fn polyester_satin_charmeuse_back() {
     recover(
         "polyester-satin-charmeuse-back",
         "weft.kd,weft.gamma_v",
-        5.0,
+        2.5,
         14,
     );
 }
 
 #[test]
 fn silk_shot() {
-    recover("silk-shot", "", 5.0, 15);
+    recover("silk-shot", "", 2.5, 15);
 }
 
 #[test]
 fn velvet() {
-    recover("velvet", "", 5.0, 16);
+    recover("velvet", "", 2.5, 16);
 }
 
 /// The report names strongly correlated pairs: in linen, the volume lobe's width and

@@ -21,24 +21,24 @@ pub fn perturbed(truth: &FabricParams, free: &[Param], seed: u64) -> FabricParam
 }
 
 /// The relative RMS of `fabric` against `data`, computed here from weft-bsdf directly
-/// (denominator: the measured value), so the tests do not trust the crate's own figure.
+/// so the tests do not trust the crate's own figure. As documented (docs/fitting.md), the
+/// denominator is the measured value with a floor of 1e-3 of the mean |value|, so values
+/// that underflow to near 0 in f32 far from every lobe do not dominate.
 pub fn relative_rms(fabric: &FabricParams, data: &Dataset) -> f64 {
     let f = Fabric::new(fabric.clone()).unwrap();
+    let values: Vec<f64> = data.points.iter().flat_map(|p| p.value).collect();
+    let floor = 1e-3 * values.iter().map(|v| v.abs()).sum::<f64>() / values.len() as f64;
     let mut sum = 0.0;
-    let mut n = 0.0;
     for p in &data.points {
         let mut v = f.eval(p.wi, p.wo).to_array().map(f64::from);
         if data.quantity == Quantity::Conventional {
             v = v.map(|x| x / f64::from(p.wi.z));
         }
         for c in 0..3 {
-            if p.value[c] != 0.0 {
-                sum += ((v[c] - p.value[c]) / p.value[c]).powi(2);
-                n += 1.0;
-            }
+            sum += ((v[c] - p.value[c]) / p.value[c].abs().max(floor)).powi(2);
         }
     }
-    (sum / n).sqrt()
+    (sum / values.len() as f64).sqrt()
 }
 
 /// The default free parameters minus `fixed`.
