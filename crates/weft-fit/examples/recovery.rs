@@ -16,16 +16,19 @@ use std::time::Instant;
 use weft_fit::{FitOptions, ParamSpace, Quantity, fit, gonio_pattern, space, synthesize};
 use weft_stats::Pcg32;
 
-/// What the table holds fixed: nothing, or with `--identifiable` the weft's volume lobe
-/// of the satins, whose broad lobe (gamma_v = 60) makes kd, gamma_v and the albedo
-/// interchangeable (correlations of 0.95 to 1.000).
+/// What the table holds fixed: nothing, or with `--identifiable` what tests/recovery.rs
+/// holds: the satins' weft kd and gamma_v (a broad lobe, gamma_v = 60, makes them and the
+/// albedo interchangeable, correlations of 0.95 to 1.000) and silk crepe's weft kd
+/// (correlation 0.965 with its albedo and gamma_v).
 fn fixed_for(key: &str) -> Vec<weft_fit::Param> {
     let identifiable = std::env::args().any(|a| a == "--identifiable");
-    if identifiable && key.starts_with("polyester-satin") {
-        space::parse_list("weft.kd,weft.gamma_v").unwrap_or_default()
-    } else {
-        Vec::new()
-    }
+    let list = match key {
+        _ if !identifiable => "",
+        "polyester-satin-charmeuse" | "polyester-satin-charmeuse-back" => "weft.kd,weft.gamma_v",
+        "silk-crepe-de-chine" => "weft.kd",
+        _ => "",
+    };
+    space::parse_list(list).unwrap_or_default()
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -66,6 +69,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         exact.project(&mut x);
         let space = ParamSpace::new(exact.fabric_params(&x), free)?;
+        // The cost of one model evaluation at every point (the unit of work of the fit:
+        // each iteration takes 1 + 2 x (free parameters other than albedo) of them).
+        let fabric = weft_bsdf::Fabric::new(truth.clone())?;
+        let eval_ms = (0..5)
+            .map(|_| {
+                let t = Instant::now();
+                std::hint::black_box(weft_fit::evaluate(&fabric, &data));
+                t.elapsed().as_secs_f64() * 1e3
+            })
+            .fold(f64::INFINITY, f64::min);
         let options = FitOptions {
             starts,
             ..FitOptions::default()
@@ -74,8 +87,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let report = fit(&data, &space, &options)?;
         let seconds = t.elapsed().as_secs_f64();
         println!(
-            "\n## {key}: {:.2} s, {} iterations ({} over all starts), relative RMS {:.4}",
-            seconds, report.iterations, report.total_iterations, report.relative_rms
+            "\n## {key}: {:.2} s, {} iterations ({} over all starts), relative RMS {:.4}; \
+             one evaluation at all points {eval_ms:.2} ms ({} + {} nodes)",
+            seconds,
+            report.iterations,
+            report.total_iterations,
+            report.relative_rms,
+            fabric.nodes(0).len(),
+            fabric.nodes(1).len()
         );
         println!(
             "{:<16} {:>10} {:>10} {:>10} {:>9} {:>8}",
