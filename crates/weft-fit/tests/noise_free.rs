@@ -55,3 +55,16 @@ fn velvet() {
 fn satin_warp() {
     noise_free("polyester-satin-charmeuse", "weft.kd,weft.gamma_v", 24);
 }
+
+/// Silk crepe's warp has one long sloped segment (70 degrees) whose default node count
+/// depends on gamma_s: the perturbed start has other counts than the truth, and only the
+/// rounds that re-freeze the nodes at the estimate can bring the residual to zero.
+#[test]
+fn silk_crepe_de_chine() {
+    noise_free("silk-crepe-de-chine", "", 25);
+}
+
+#[test]
+fn satin_back_warp() {
+    noise_free("polyester-satin-charmeuse-back", "weft.kd,weft.gamma_v", 26);
+}
