@@ -12,8 +12,11 @@ use weft_render::{Output, Strategy, ToneMap, render};
 /// Arguments of `weft render`.
 #[derive(Args, Debug, Default)]
 pub struct RenderArgs {
-    /// Scene file (not supported yet: without it the built-in scene of the six presets is rendered).
+    /// Scene file (Mitsuba 3 XML subset, docs/scene-format.md); without it the built-in scene of the six presets is rendered.
     pub scene: Option<PathBuf>,
+    /// Set a scene parameter `$NAME` (overrides the file's <default>); repeatable.
+    #[arg(short = 'D', value_name = "NAME=VALUE", value_parser = weft_scene::parse_define)]
+    pub define: Vec<(String, String)>,
     /// Output PNG path; the linear EXR goes next to it with the extension .exr.
     #[arg(short, long, default_value = "weft.png")]
     pub output: PathBuf,
@@ -99,13 +102,15 @@ fn parse_resolution(s: &str) -> Result<(u32, u32), String> {
 
 /// Run `weft render`.
 pub fn run(args: &RenderArgs) -> Result<()> {
-    if let Some(scene) = &args.scene {
-        bail!(
-            "scene files are not supported yet (issue 5): cannot render {}; run without a SCENE to render the built-in scene",
-            scene.display()
-        );
-    }
-    let mut settings = default_settings();
+    // A scene file brings its own settings; the flags below override them.
+    let loaded = args
+        .scene
+        .as_deref()
+        .map(|p| load_scene_file(p, args))
+        .transpose()?;
+    let mut settings = loaded
+        .as_ref()
+        .map_or_else(default_settings, |l| l.settings.clone());
     if let Some(spp) = args.spp {
         if spp == 0 {
             bail!("--spp must be at least 1");
@@ -139,7 +144,10 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     };
 
     let t0 = std::time::Instant::now();
-    let scene = default_scene().context("building the default scene")?;
+    let scene = match loaded {
+        Some(l) => l.scene,
+        None => default_scene().context("building the default scene")?,
+    };
     let build = t0.elapsed();
     let (w, h) = settings.resolution;
     eprintln!(
@@ -176,6 +184,22 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         stats.dropped
     );
     Ok(())
+}
+
+/// Load a scene file, print its warnings, and apply `--resolution` to its camera.
+fn load_scene_file(path: &Path, args: &RenderArgs) -> Result<weft_scene::LoadedScene> {
+    let options = weft_scene::LoadOptions {
+        defines: args.define.clone(),
+    };
+    let mut loaded = weft_scene::load_file(path, &options)
+        .with_context(|| format!("loading the scene {}", path.display()))?;
+    for w in &loaded.warnings {
+        eprintln!("weft: warning: {w}");
+    }
+    if let Some(r) = args.resolution {
+        loaded.set_resolution(r);
+    }
+    Ok(loaded)
 }
 
 fn write_outputs(image: &weft_render::Image, args: &RenderArgs) -> Result<()> {

@@ -23,6 +23,7 @@
 //! the viewer; every material's `eval` includes the cosine; pdfs are per solid angle.
 
 pub mod accel;
+pub mod bench_scenes;
 pub mod camera;
 pub mod default_scene;
 pub mod distribution;

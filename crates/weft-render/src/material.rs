@@ -303,8 +303,7 @@ mod ggx {
     }
 }
 
-/// Cosine-weighted sampling on the side of `wo`, used by cloth until weft-bsdf's
-/// importance sampling lands; returns (wi, pdf).
+/// Cosine-weighted sampling on the side of `wo`; returns (wi, pdf).
 #[inline]
 fn sample_cosine_side(wo: Vec3, u: Vec2) -> (Vec3, f32) {
     let mut wi = sample_cosine_hemisphere(u);
@@ -382,12 +381,16 @@ impl Bsdf<'_> {
     #[inline]
     pub fn pdf(&self, wi: Vec3, wo: Vec3) -> f32 {
         match *self {
-            Bsdf::Diffuse { .. } | Bsdf::Cloth { .. } => {
+            Bsdf::Diffuse { .. } => {
                 if same_side(wi, wo) {
                     wi.z.abs() * FRAC_1_PI
                 } else {
                     0.0
                 }
+            }
+            Bsdf::Cloth { cloth, .. } => {
+                let p = cloth.pdf(wi, wo);
+                if p.is_finite() { p } else { 0.0 }
             }
             Bsdf::RoughConductor { alpha, .. } => {
                 if !same_side(wi, wo) {
@@ -425,16 +428,24 @@ impl Bsdf<'_> {
                     specular: false,
                 })
             }
-            Bsdf::Cloth { .. } => {
-                let (wi, pdf) = sample_cosine_side(wo, u);
-                if pdf == 0.0 {
+            Bsdf::Cloth { cloth, albedo } => {
+                // weft-bsdf's importance sampling of F (its exact mixture pdf).
+                let s = cloth.sample(wo, u_lobe, u)?;
+                if !(s.pdf > 0.0 && s.pdf.is_finite()) {
                     return None;
                 }
-                let f = self.eval(wi, wo);
+                // Textured albedos change F but not the sampling density.
+                let weight = match albedo {
+                    Some(_) => self.eval(s.wi, wo) / s.pdf,
+                    None => s.weight,
+                };
+                if !weight.is_finite() {
+                    return None;
+                }
                 Some(BsdfSample {
-                    wi,
-                    weight: f / pdf,
-                    pdf,
+                    wi: s.wi,
+                    weight,
+                    pdf: s.pdf,
                     specular: false,
                 })
             }

@@ -9,7 +9,7 @@ use rayon::prelude::*;
 
 use crate::Rgb;
 use crate::accel::Ray;
-use crate::film::{Filter, Image, PixelAccumulator};
+use crate::film::{Filter, FilterSampler, Image, PixelAccumulator};
 use crate::light::LightTarget;
 use crate::math::{offset_ray_origin, power_heuristic};
 use crate::rng::Sampler;
@@ -349,12 +349,13 @@ pub fn render(
         .build()
         .map_err(|e| RenderError::ThreadPool(e.to_string()))?;
 
+    let filter = FilterSampler::new(settings.filter);
     let start = Instant::now();
     let results: Vec<TileResult> = pool.install(|| {
         tiles
             .par_iter()
             .map(|&(x0, y0)| {
-                let r = render_tile(scene, settings, x0, y0, ts);
+                let r = render_tile(scene, settings, &filter, x0, y0, ts);
                 let n = done.fetch_add(1, Ordering::Relaxed) + 1;
                 progress(n, total);
                 r
@@ -392,7 +393,14 @@ pub fn render(
 type TileResult = (Vec<(Rgb, Rgb)>, u64, u64);
 
 /// Render one tile.
-fn render_tile(scene: &Scene, settings: &RenderSettings, x0: u32, y0: u32, ts: u32) -> TileResult {
+fn render_tile(
+    scene: &Scene,
+    settings: &RenderSettings,
+    filter: &FilterSampler,
+    x0: u32,
+    y0: u32,
+    ts: u32,
+) -> TileResult {
     let (w, h) = settings.resolution;
     let x1 = (x0 + ts).min(w);
     let y1 = (y0 + ts).min(h);
@@ -403,14 +411,12 @@ fn render_tile(scene: &Scene, settings: &RenderSettings, x0: u32, y0: u32, ts: u
         rays: 0,
     };
     let mut dropped = 0u64;
-    let radius = settings.filter.radius();
     for y in y0..y1 {
         for x in x0..x1 {
             let mut acc = PixelAccumulator::default();
             for i in 0..settings.spp {
                 let mut s = Sampler::new(x, y, i, settings.seed);
-                let d = (2.0 * s.next_2d() - Vec2::ONE) * radius;
-                let weight = settings.filter.eval(d);
+                let (d, weight) = filter.sample(s.next_2d());
                 let film = Vec2::new(x as f32 + 0.5, y as f32 + 0.5) + d;
                 let ray = scene.camera.ray(film, settings.resolution, s.next_2d());
                 let l = match settings.output {
