@@ -1,6 +1,7 @@
 //! The `weft` command line.
 
 mod bsdf;
+mod bsdf_sample;
 mod fit;
 mod help;
 mod plot;

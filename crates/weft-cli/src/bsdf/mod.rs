@@ -44,6 +44,12 @@ pub enum BsdfCommand {
     /// Print the directional albedo rho(wo) = integral of F(wi, wo) dwi on a grid of
     /// viewing directions (spec section 7), with its integration error estimate.
     Albedo(AlbedoArgs),
+    /// Draw incident directions for one wo from the importance sampler; writes CSV
+    /// wi_x,wi_y,wi_z,pdf,r,g,b (r,g,b = F / pdf).
+    Sample(crate::bsdf_sample::SampleArgs),
+    /// The sampler's density pdf(wi, wo) for direction pairs read as CSV on stdin (the
+    /// format of `weft bsdf eval`); writes CSV with pdf.
+    Pdf(crate::bsdf_sample::PdfArgs),
 }
 
 /// Runs one `weft bsdf` subcommand.
@@ -56,6 +62,8 @@ pub fn run(command: BsdfCommand) -> Result<()> {
         BsdfCommand::Show { fabric } => show(&fabric),
         BsdfCommand::Eval(args) => eval::run(&args),
         BsdfCommand::Albedo(args) => albedo::run(&args),
+        BsdfCommand::Sample(args) => crate::bsdf_sample::run_sample(&args),
+        BsdfCommand::Pdf(args) => crate::bsdf_sample::run_pdf(&args),
     }
 }
 

@@ -1,0 +1,284 @@
+//! `weft bsdf sample` and `weft bsdf pdf`: the importance sampler of the cloth BSDF and
+//! its density, for checks and teaching (issue 3).
+//!
+//! `sample` draws directions for one `wo` with `Fabric::sample` and writes them with their
+//! pdf and weight; `pdf` reads direction pairs in the format of `weft bsdf eval` and writes
+//! `Fabric::pdf` for each.
+
+use crate::bsdf::{FabricArgs, Sig9};
+use anyhow::{Context, Result, bail};
+use clap::Args;
+use std::io::{self, BufRead, BufWriter, Write};
+use weft_bsdf::Vec3;
+use weft_render::rng::Sampler;
+
+/// Arguments of `weft bsdf sample`.
+#[derive(Args, Debug)]
+#[command(
+    after_help = "Output (stdout): CSV with the header wi_x,wi_y,wi_z,pdf,r,g,b, one row per \
+sampler call that returned a direction: wi in the local frame (u, v, n), its density in solid \
+angle (1/sr) and the weight F(wi, wo) / pdf (linear RGB), 9 significant digits. Calls that \
+fail (the draw left the upper hemisphere) write no row; the number written is reported on \
+stderr. The random numbers come from a PCG32 stream seeded with --seed: the same arguments \
+always give the same rows."
+)]
+pub struct SampleArgs {
+    #[command(flatten)]
+    pub fabric: FabricArgs,
+    /// The outgoing direction (towards the viewer), `x,y,z` in the local frame (u, v, n);
+    /// normalised on read, z >= 0.
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
+    pub wo: String,
+    /// Number of sampler calls.
+    #[arg(long, value_name = "N")]
+    pub count: u64,
+    /// Seed of the random number stream.
+    #[arg(long, value_name = "S", default_value_t = 0)]
+    pub seed: u64,
+}
+
+/// Arguments of `weft bsdf pdf`.
+#[derive(Args, Debug)]
+#[command(
+    after_help = "Input (stdin): CSV with the header wi_x,wi_y,wi_z,wo_x,wo_y,wo_z, as for \
+`weft bsdf eval`; vectors are normalised on read.\n\
+Output (stdout): CSV with the header wi_x,wi_y,wi_z,wo_x,wo_y,wo_z,pdf: the normalised vectors \
+and the density in solid angle (1/sr) with which `weft bsdf sample` draws wi for wo (0 when \
+either is below the surface).\n\
+A malformed row stops the run with an error naming its line; the rows before it are written."
+)]
+pub struct PdfArgs {
+    #[command(flatten)]
+    pub fabric: FabricArgs,
+}
+
+/// The input header of `weft bsdf pdf`.
+const PDF_INPUT: [&str; 6] = ["wi_x", "wi_y", "wi_z", "wo_x", "wo_y", "wo_z"];
+
+/// Runs `weft bsdf sample`.
+pub fn run_sample(args: &SampleArgs) -> Result<()> {
+    let fabric = args.fabric.build()?;
+    let wo = parse_vector(&args.wo).with_context(|| format!("--wo '{}'", args.wo))?;
+    if wo.z < 0.0 {
+        bail!(
+            "--wo '{}': the direction is below the surface (z < 0); the fabric reflects \
+             only, expected z >= 0",
+            args.wo
+        );
+    }
+    let sampler = fabric.sampler(wo);
+    let mut rng = Sampler::from_seed(args.seed, 0);
+    let mut out = BufWriter::with_capacity(1 << 16, io::stdout().lock());
+    writeln!(out, "wi_x,wi_y,wi_z,pdf,r,g,b").context("writing stdout")?;
+    let mut written = 0u64;
+    for _ in 0..args.count {
+        let u = rng.next_1d();
+        let v = rng.next_2d();
+        if let Some(s) = sampler.sample(u, v) {
+            writeln!(
+                out,
+                "{},{},{},{},{},{},{}",
+                Sig9(s.wi.x),
+                Sig9(s.wi.y),
+                Sig9(s.wi.z),
+                Sig9(s.pdf),
+                Sig9(s.weight.x),
+                Sig9(s.weight.y),
+                Sig9(s.weight.z)
+            )
+            .context("writing stdout")?;
+            written += 1;
+        }
+    }
+    out.flush().context("writing stdout")?;
+    eprintln!(
+        "{written} of {} sampler calls returned a direction",
+        args.count
+    );
+    Ok(())
+}
+
+/// Runs `weft bsdf pdf` on stdin and stdout.
+pub fn run_pdf(args: &PdfArgs) -> Result<()> {
+    let fabric = args.fabric.build()?;
+    let out = BufWriter::with_capacity(1 << 16, io::stdout().lock());
+    pdf_csv(io::stdin().lock(), out, |wi, wo| fabric.pdf(wi, wo))?;
+    Ok(())
+}
+
+/// Reads direction pairs from `input`, writes them with `pdf(wi, wo)`; returns the row
+/// count. A malformed row: the rows before it are written and the error names its line.
+fn pdf_csv(
+    input: impl BufRead,
+    mut output: impl Write,
+    pdf: impl Fn(Vec3, Vec3) -> f32,
+) -> Result<u64> {
+    let mut lines = input.lines().enumerate().filter(|(_, l)| {
+        // Blank lines are skipped (and counted); read errors are kept.
+        l.as_ref().map_or(true, |l| !l.trim().is_empty())
+    });
+    let Some((index, header)) = lines.next() else {
+        bail!(
+            "stdin is empty: expected CSV with the header {}",
+            PDF_INPUT.join(",")
+        );
+    };
+    let header = header.context("reading stdin")?;
+    let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    if names != PDF_INPUT {
+        bail!(
+            "stdin line {}: expected the header {}, got '{}'",
+            index + 1,
+            PDF_INPUT.join(","),
+            header.trim()
+        );
+    }
+    writeln!(output, "{},pdf", PDF_INPUT.join(",")).context("writing stdout")?;
+    let mut rows = 0u64;
+    for (index, line) in lines {
+        let line = line.context("reading stdin")?;
+        let row = parse_row(&line).map_err(|message| {
+            // Keep what was written so far.
+            let _ = output.flush();
+            anyhow::anyhow!("stdin line {}: {message}", index + 1)
+        })?;
+        let (wi, wo) = row;
+        writeln!(
+            output,
+            "{},{},{},{},{},{},{}",
+            Sig9(wi.x),
+            Sig9(wi.y),
+            Sig9(wi.z),
+            Sig9(wo.x),
+            Sig9(wo.y),
+            Sig9(wo.z),
+            Sig9(pdf(wi, wo))
+        )
+        .context("writing stdout")?;
+        rows += 1;
+    }
+    output.flush().context("writing stdout")?;
+    Ok(rows)
+}
+
+/// Six finite numbers making two non-zero vectors, normalised.
+fn parse_row(line: &str) -> Result<(Vec3, Vec3), String> {
+    let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+    if fields.len() != 6 {
+        return Err(format!(
+            "expected 6 columns ({}), got {}",
+            PDF_INPUT.join(","),
+            fields.len()
+        ));
+    }
+    let mut x = [0.0f64; 6];
+    for (k, field) in fields.iter().enumerate() {
+        x[k] = parse_number(field)
+            .map_err(|problem| format!("column {} ({}): {problem}", k + 1, PDF_INPUT[k]))?;
+    }
+    let wi = normalise([x[0], x[1], x[2]]).ok_or("wi is the zero vector; expected a direction")?;
+    let wo = normalise([x[3], x[4], x[5]]).ok_or("wo is the zero vector; expected a direction")?;
+    Ok((wi, wo))
+}
+
+/// `x,y,z` as a unit vector.
+fn parse_vector(text: &str) -> Result<Vec3> {
+    let fields: Vec<&str> = text.split(',').map(str::trim).collect();
+    if fields.len() != 3 {
+        bail!(
+            "expected three numbers x,y,z, got {} field(s)",
+            fields.len()
+        );
+    }
+    let mut v = [0.0f64; 3];
+    for (k, field) in fields.iter().enumerate() {
+        v[k] = parse_number(field)
+            .map_err(|problem| anyhow::anyhow!("component {}: {problem}", ["x", "y", "z"][k]))?;
+    }
+    normalise(v).context("the zero vector is not a direction")
+}
+
+fn parse_number(field: &str) -> Result<f64, String> {
+    let value: f64 = field
+        .parse()
+        .map_err(|_| format!("'{field}' is not a number"))?;
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(format!("'{field}' is not finite; expected a finite number"))
+    }
+}
+
+/// `v / |v|` in f64 (scaled first against overflow), rounded to f32; `None` for zero.
+fn normalise(v: [f64; 3]) -> Option<Vec3> {
+    let scale = v.iter().fold(0.0f64, |m, c| m.max(c.abs()));
+    if scale == 0.0 {
+        return None;
+    }
+    let s = v.map(|c| c / scale);
+    let length = (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]).sqrt();
+    Some(Vec3::new(
+        (s[0] / length) as f32,
+        (s[1] / length) as f32,
+        (s[2] / length) as f32,
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(input: &str) -> (Result<u64>, String) {
+        let mut out = Vec::new();
+        let result = pdf_csv(input.as_bytes(), &mut out, |wi, wo| wi.z + 10.0 * wo.z);
+        (result, String::from_utf8(out).unwrap())
+    }
+
+    #[test]
+    fn pdf_csv_writes_a_row_per_pair() {
+        let (result, out) = run("wi_x,wi_y,wi_z,wo_x,wo_y,wo_z\n0,0,2,0,0,1\n\n3,0,4,0,1,0\n");
+        assert_eq!(result.unwrap(), 2);
+        let lines: Vec<&str> = out.lines().collect();
+        assert_eq!(lines[0], "wi_x,wi_y,wi_z,wo_x,wo_y,wo_z,pdf");
+        assert!(
+            lines[1].starts_with("0.00000000,0.00000000,1.00000000,"),
+            "{}",
+            lines[1]
+        );
+        assert!(lines[1].ends_with(",11.0000000"), "{}", lines[1]);
+        assert!(lines[2].ends_with(",0.800000012"), "{}", lines[2]);
+    }
+
+    #[test]
+    fn pdf_csv_errors_name_the_line() {
+        let (result, out) = run("wi_x,wi_y,wi_z,wo_x,wo_y,wo_z\n0,0,1,0,0,1\n0,0,1,0,x,1\n");
+        let message = format!("{:#}", result.unwrap_err());
+        assert!(
+            message.contains("stdin line 3") && message.contains("column 5 (wo_y)"),
+            "{message}"
+        );
+        assert_eq!(out.lines().count(), 2, "the good row is written: {out}");
+        let (result, _) = run("wi_x,wi_y,wi_z,wo_x,wo_y,wo_z\n\n0,0,1,0,0\n");
+        let message = format!("{:#}", result.unwrap_err());
+        assert!(
+            message.contains("stdin line 3") && message.contains("6 columns"),
+            "{message}"
+        );
+        let (result, _) = run("a,b\n");
+        assert!(format!("{:#}", result.unwrap_err()).contains("stdin line 1: expected the header"));
+        let (result, _) = run("wi_x,wi_y,wi_z,wo_x,wo_y,wo_z\n0,0,0,0,0,1\n");
+        assert!(format!("{:#}", result.unwrap_err()).contains("wi is the zero vector"));
+        let (result, _) = run("wi_x,wi_y,wi_z,wo_x,wo_y,wo_z\n0,0,1,0,0,inf\n");
+        assert!(format!("{:#}", result.unwrap_err()).contains("not finite"));
+        assert!(run("").0.is_err());
+    }
+
+    #[test]
+    fn vectors_parse_and_normalise() {
+        let v = parse_vector("3, 0, 4").unwrap();
+        assert_eq!((v.x, v.y, v.z), (0.6, 0.0, 0.8));
+        assert!(parse_vector("1,2").is_err());
+        assert!(parse_vector("0,0,0").is_err());
+        assert!(format!("{:#}", parse_vector("1,y,2").unwrap_err()).contains("component y"));
+    }
+}
