@@ -17,7 +17,7 @@
 //!
 //! // A typo is an error at its line and column, with the nearest valid name.
 //! let bad = xml.replace("microcylinder", "microcylindre");
-//! let err = weft_scene::load_str(&bad, "inline.xml", std::path::Path::new("."), &options).unwrap_err();
+//! let err = weft_scene::load_str(&bad, "inline.xml", std::path::Path::new("."), &options).err().unwrap();
 //! assert_eq!((err.line(), err.column()), (Some(6), Some(37)));
 //! assert!(err.to_string().contains("did you mean 'microcylinder'?"), "{err}");
 //! # Ok::<(), weft_scene::SceneFileError>(())
