@@ -6,8 +6,8 @@ use clap::{Args, Subcommand, ValueEnum};
 use std::path::{Path, PathBuf};
 use weft_bsdf::{Fabric, PRESET_KEYS};
 use weft_plot::{
-    AlbedoPlot, Channel, CurvePlot, Fixed, Inplane, Lobe, Plot, Projection, Scale, Size,
-    direction_from_angles, parse_direction,
+    AlbedoPlot, Channel, CurvePlot, Fixed, FresnelPlot, Inplane, Lobe, Plot, Projection, Scale,
+    Size, TermsPlot, direction_from_angles, parse_direction,
 };
 
 /// Arguments of `weft plot`.
@@ -29,6 +29,10 @@ enum PlotKind {
     Albedo(AlbedoArgs),
     /// Each thread set's tangent curve (offset against arc length) with its quadrature nodes.
     Curve(CurveArgs),
+    /// The terms of F (surface and volume of each thread set, gap) in the plane of incidence.
+    Terms(TermsArgs),
+    /// The Fresnel factors: reflectance exact and Schlick, and the exit transmittance.
+    Fresnel(FresnelArgs),
 }
 
 /// Output options shared by every plot.
@@ -195,6 +199,46 @@ struct CurveArgs {
     out: Output,
 }
 
+#[derive(Args, Debug)]
+struct TermsArgs {
+    #[command(flatten)]
+    fabric: FabricArgs,
+    /// Incident polar angle, degrees.
+    #[arg(long, default_value_t = 30.0)]
+    theta_i: f32,
+    /// Azimuths of the plane of incidence from the warp, degrees: one panel each.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "0,90",
+        allow_negative_numbers = true
+    )]
+    azimuths: Vec<f32>,
+    /// The channel of the volume and gap terms.
+    #[arg(long, value_enum, default_value = "luminance")]
+    channel: ChannelArg,
+    #[command(flatten)]
+    out: Output,
+}
+
+#[derive(Args, Debug)]
+struct FresnelArgs {
+    /// Indices of refraction (default: those of the presets).
+    #[arg(long, value_delimiter = ',', default_value = "1.345,1.46,1.539")]
+    eta: Vec<f32>,
+    #[command(flatten)]
+    out: Output,
+}
+
+fn channel(c: ChannelArg) -> Channel {
+    match c {
+        ChannelArg::Luminance => Channel::Luminance,
+        ChannelArg::Red => Channel::Red,
+        ChannelArg::Green => Channel::Green,
+        ChannelArg::Blue => Channel::Blue,
+    }
+}
+
 /// A fabric from a `KEY|FILE.toml` argument with the overrides applied, and the name its
 /// plots show (the key, or the file's stem).
 fn load_fabric(arg: &str, overrides: &FabricOverrides) -> Result<(Fabric, String)> {
@@ -248,12 +292,7 @@ pub fn run(args: &PlotArgs) -> Result<()> {
                     ProjectionArg::Polar => Projection::Polar,
                 },
                 resolution: a.resolution,
-                channel: match a.channel {
-                    ChannelArg::Luminance => Channel::Luminance,
-                    ChannelArg::Red => Channel::Red,
-                    ChannelArg::Green => Channel::Green,
-                    ChannelArg::Blue => Channel::Blue,
-                },
+                channel: channel(a.channel),
                 scale: match a.scale {
                     ScaleArg::Linear => Scale::Linear,
                     ScaleArg::Log => Scale::Log,
@@ -290,6 +329,22 @@ pub fn run(args: &PlotArgs) -> Result<()> {
             let (fabric, name) = load(&a.fabric)?;
             let plot = CurvePlot::new(&fabric, name);
             a.out.write(&plot, "curve.png", "900x400")
+        }
+        PlotKind::Terms(a) => {
+            let (fabric, name) = load(&a.fabric)?;
+            let mut plot = TermsPlot::new(&fabric, name);
+            plot.theta_i = a.theta_i;
+            plot.azimuths = a.azimuths.clone();
+            plot.channel = channel(a.channel);
+            plot.validate()?;
+            a.out.write(&plot, "terms.png", "1000x450")
+        }
+        PlotKind::Fresnel(a) => {
+            let plot = FresnelPlot {
+                etas: a.eta.clone(),
+                ..FresnelPlot::default()
+            };
+            a.out.write(&plot, "fresnel.png", "1000x420")
         }
     }
 }
@@ -345,7 +400,18 @@ mod tests {
     #[test]
     fn every_subcommand_writes_png_and_svg() {
         let small = ["--size", "200x150"];
-        let runs: [(&str, Vec<&str>); 5] = [
+        let runs: [(&str, Vec<&str>); 7] = [
+            (
+                "terms",
+                vec![
+                    "terms",
+                    "--fabric",
+                    "silk-crepe-de-chine",
+                    "--theta-i",
+                    "45",
+                ],
+            ),
+            ("fresnel", vec!["fresnel"]),
             (
                 "inplane",
                 vec!["inplane", "--fabric", "silk-shot", "--samples", "19"],

@@ -11,6 +11,8 @@
 //!   projection with a colour bar, optionally beside or minus a second fabric.
 //! - [`AlbedoPlot`]: the directional albedo against the outgoing polar angle.
 //! - [`CurvePlot`]: each thread set's tangent curve with its quadrature nodes marked.
+//! - [`TermsPlot`] and [`FresnelPlot`]: the terms F is made of, and its Fresnel factors
+//!   (the figures of `docs/model.md`).
 //!
 //! Text is drawn with DejaVu Sans shipped in the `dejavu` crate, so nothing but the Rust
 //! toolchain is needed: no system fonts.
@@ -33,6 +35,7 @@ mod curve;
 mod error;
 mod inplane;
 mod lobe;
+mod terms;
 
 pub use albedo::{AlbedoCurve, AlbedoPlot};
 pub use canvas::{Format, Plot, Size, render, save};
@@ -43,3 +46,4 @@ pub use inplane::{Inplane, InplaneCurve, inplane_directions};
 pub use lobe::{
     Channel, Fixed, Lobe, LobeImage, Projection, Scale, direction_from_angles, parse_direction,
 };
+pub use terms::{FresnelPlot, TERM_NAMES, TermsPlot, exit_transmittance, terms};

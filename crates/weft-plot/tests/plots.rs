@@ -3,8 +3,8 @@
 
 use weft_bsdf::{Fabric, PRESET_KEYS};
 use weft_plot::{
-    AlbedoPlot, CurvePlot, Fixed, Format, Inplane, Lobe, LobeImage, Plot, PlotError, Projection,
-    Scale, Size, direction_from_angles, parse_direction, render,
+    AlbedoPlot, CurvePlot, Fixed, Format, FresnelPlot, Inplane, Lobe, LobeImage, Plot, PlotError,
+    Projection, Scale, Size, TermsPlot, direction_from_angles, parse_direction, render,
 };
 
 /// A tiny size, to keep the test fast; the layout must still fit.
@@ -98,6 +98,9 @@ fn every_plot_on_every_preset_renders() {
         check_both(&lobe, &format!("lobe fixed wo, polar, linear {key}"));
 
         check_both(&CurvePlot::new(fabric, key), &format!("curve {key}"));
+        let mut terms = TermsPlot::new(fabric, key);
+        terms.samples = 37;
+        check_both(&terms, &format!("terms {key}"));
 
         let mut albedo = AlbedoPlot::new(vec![(fabric, key.to_string())]);
         albedo.samples = 3;
@@ -123,6 +126,16 @@ fn every_plot_on_every_preset_renders() {
     lobe.difference = true;
     lobe.scale = Scale::Linear;
     check_both(&lobe, "lobe --compare --difference");
+}
+
+#[test]
+fn the_fresnel_plot_renders() {
+    check_both(&FresnelPlot::default(), "fresnel");
+    let bad = FresnelPlot {
+        etas: vec![0.9],
+        ..FresnelPlot::default()
+    };
+    assert!(render(&bad, Format::Png, tiny()).is_err());
 }
 
 #[test]
