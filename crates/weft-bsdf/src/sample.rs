@@ -11,7 +11,9 @@
 //!   *diffuse* lobe for the isotropic `k_d` share (cosine-weighted about the thread
 //!   normal `n_t`);
 //! - a cosine-weighted lobe about `n` for the gap term, when the fabric has a gap colour;
-//! - a defensive share [`DEFENSIVE_SHARE`] of *uniform* hemisphere sampling.
+//! - cosine-weighted hemisphere sampling, with a share from [`DEFENSIVE_SHARE`] (always)
+//!   to [`DEFENSIVE_SHARE`] + [`BROAD_COSINE_SHARE`] (when all of the energy is in broad
+//!   lobes).
 //!
 //! The components other than the defensive one are chosen in proportion to an estimate
 //! of their contribution to the albedo seen from `wo`: coverage, node weight, visible
@@ -19,9 +21,13 @@
 //! (`F_r` for the surface, `(1 - F_r) F_t_out` times the mean albedo for the others).
 //! The estimate only steers where samples go; `pdf` is the density of what is drawn.
 //!
-//! The defensive lobe is uniform rather than cosine-weighted because F is the *projected*
-//! BSDF: it contains each thread's own cosine, not `wi.n`, and does not vanish at the
-//! horizon, so a cosine density there would give unbounded weights.
+//! Every node that `wo` sees has a positive energy in every lobe whose parameters allow
+//! it, and the node lobes together cover every direction where the node's F can be
+//! positive (`wi.n_t > 0`, `theta_i` in [-pi/2, pi/2], above the surface), so the density
+//! is positive wherever F is even without the defensive share; that share bounds the
+//! weights where the estimates are poor, and the broad share follows the fabrics whose
+//! F is nearly a cosine (linen). (F does not vanish at the horizon, where the
+//! cosine density does; the node lobes' density does not.)
 //!
 //! # Failed samples and the pdf
 //!
@@ -43,14 +49,34 @@
 
 use crate::fabric::set_dir;
 use crate::sample_lobes::{NodeLobes, SetConsts, from_set_dir};
-use crate::sample_math::{UNIFORM_HEMISPHERE_PDF, cosine_hemisphere, uniform_hemisphere};
+use crate::sample_math::cosine_hemisphere;
 use crate::thread::SetDir;
 use crate::{Cloth, Fabric, Rgb, Vec2, Vec3};
 use std::f32::consts::FRAC_1_PI;
 
-/// The share of samples drawn uniformly over the hemisphere, so that the density is
-/// positive wherever F is, whatever the lobe estimates say.
-pub const DEFENSIVE_SHARE: f32 = 0.1;
+/// The least share of samples drawn cosine-weighted over the hemisphere, whatever the
+/// lobe estimates say: it bounds the weights where the estimates are poor.
+pub const DEFENSIVE_SHARE: f32 = 0.05;
+
+/// The further cosine-weighted share when all of the estimated energy is in broad lobes
+/// (see [`cosine_share`]).
+pub const BROAD_COSINE_SHARE: f32 = 0.55;
+
+/// The share of cosine-weighted hemisphere sampling in the mixture, from the estimated
+/// energies: [`DEFENSIVE_SHARE`] plus [`BROAD_COSINE_SHARE`] times the share of the energy
+/// in broad lobes. A broad lobe (the diffuse ones, the gap, a Gaussian lobe as wide as
+/// linen's volume lobe) spreads F over the hemisphere much like the cosine does, and
+/// sums of such lobes over tilted nodes are matched better by the cosine than by the
+/// mixture of their shapes (which over-weights grazing directions, where F also has
+/// the visible-length factor `P_i`); a sharp lobe is not. 1 when nothing has energy.
+#[inline]
+fn cosine_share(total: f32, broad: f32) -> f32 {
+    if total > 0.0 && total.is_finite() {
+        DEFENSIVE_SHARE + BROAD_COSINE_SHARE * (broad / total).clamp(0.0, 1.0)
+    } else {
+        1.0
+    }
+}
 
 /// A sampled incident direction (pbrt-v4's `BSDFSample`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -118,12 +144,12 @@ impl Fabric {
             Some(out) => self.node_lobes(out).filter(|l| l.total() > 0.0).collect(),
             None => Vec::new(),
         };
-        let total = out.map_or(0.0, |out| mixture_total(table.iter().copied(), out.gap));
+        let totals = mixture_total(table.iter().copied(), out.map_or(0.0, |out| out.gap));
         FabricSampler {
             fabric: self,
             out,
             table,
-            total,
+            totals,
         }
     }
 
@@ -168,7 +194,7 @@ impl Fabric {
                 from_set_dir(lobes.set, lobes.draw(lobe, u, accept)?)
             }
             Choice::Gap => cosine_hemisphere(u),
-            Choice::Defensive => uniform_hemisphere(u),
+            Choice::Defensive => cosine_hemisphere(u),
         };
         (wi.z >= 0.0 && wi.is_finite()).then_some(wi)
     }
@@ -180,17 +206,21 @@ impl Fabric {
             return 0.0;
         }
         let wi_sets = [set_dir(0, wi), set_dir(1, wi)];
-        let (mut density, mut total) = (0.0f32, 0.0f32);
+        let (mut density, mut total, mut broad) = (0.0f32, 0.0f32, 0.0f32);
         for l in lobes {
             density += l.density(wi_sets[l.set]);
             total += l.total();
+            broad += l.broad;
         }
         density += out.gap * wi.z * FRAC_1_PI;
         total += out.gap;
-        if !(total > 0.0 && total.is_finite()) {
-            return UNIFORM_HEMISPHERE_PDF;
+        broad += out.gap;
+        let cosine = wi.z * FRAC_1_PI;
+        let share = cosine_share(total, broad);
+        if share >= 1.0 {
+            return cosine;
         }
-        (1.0 - DEFENSIVE_SHARE) * (density / total) + DEFENSIVE_SHARE * UNIFORM_HEMISPHERE_PDF
+        (1.0 - share) * (density / total) + share * cosine
     }
 
     fn finish(&self, wo: Vec3, wi: Vec3, pdf: f32) -> BsdfSample {
@@ -209,18 +239,35 @@ impl Fabric {
 }
 
 /// The sum of every component's energy except the defensive one's.
-fn mixture_total(lobes: impl Iterator<Item = NodeLobes>, gap: f32) -> f32 {
-    lobes.map(|l| l.total()).sum::<f32>() + gap
+/// Also the broad lobes' energy: the two numbers [`cosine_share`] takes.
+fn mixture_total(lobes: impl Iterator<Item = NodeLobes>, gap: f32) -> Totals {
+    let (mut total, mut broad) = (0.0f32, 0.0f32);
+    for l in lobes {
+        total += l.total();
+        broad += l.broad;
+    }
+    Totals {
+        total: total + gap,
+        broad: broad + gap,
+    }
+}
+
+/// The sums of the energies over the mixture.
+#[derive(Debug, Clone, Copy)]
+struct Totals {
+    total: f32,
+    broad: f32,
 }
 
 /// Picks the component for `u` in [0, 1): the defensive one with probability
-/// [`DEFENSIVE_SHARE`] (or 1 when no other has energy), the others in proportion to
-/// their energy.
-fn choose(lobes: impl Iterator<Item = NodeLobes>, gap: f32, total: f32, u: f32) -> Choice {
-    if !(total > 0.0 && total.is_finite()) {
+/// [`cosine_share`], the others in proportion to their energy.
+fn choose(lobes: impl Iterator<Item = NodeLobes>, gap: f32, totals: Totals, u: f32) -> Choice {
+    let share = cosine_share(totals.total, totals.broad);
+    if share >= 1.0 {
         return Choice::Defensive;
     }
-    let target = u * (total / (1.0 - DEFENSIVE_SHARE));
+    let total = totals.total;
+    let target = u * (total / (1.0 - share));
     if target >= total {
         return Choice::Defensive;
     }
@@ -251,7 +298,7 @@ pub struct FabricSampler<'a> {
     out: Option<Outgoing>,
     /// The nodes with a non-zero energy, in node order.
     table: Vec<NodeLobes>,
-    total: f32,
+    totals: Totals,
 }
 
 impl FabricSampler<'_> {
@@ -265,7 +312,7 @@ impl FabricSampler<'_> {
     /// The direction [`FabricSampler::sample`] returns, without its pdf and weight.
     pub fn sample_wi(&self, u_lobe: f32, u_dir: Vec2) -> Option<Vec3> {
         let out = self.out.as_ref()?;
-        let choice = choose(self.table.iter().copied(), out.gap, self.total, u_lobe);
+        let choice = choose(self.table.iter().copied(), out.gap, self.totals, u_lobe);
         self.fabric.draw(choice, u_dir)
     }
 

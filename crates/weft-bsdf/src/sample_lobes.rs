@@ -40,6 +40,10 @@ use crate::thread::{NodeDir, SetDir, visible_length};
 use crate::{Vec2, Vec3};
 use std::f32::consts::{FRAC_1_PI, FRAC_PI_2};
 
+/// Widths (radians) of the `theta_i` distribution between which a Gaussian lobe counts
+/// from sharp to broad: 8 and 30 degrees.
+const BROAD_FROM: f32 = 8.0 * std::f32::consts::PI / 180.0;
+const BROAD_TO: f32 = 30.0 * std::f32::consts::PI / 180.0;
 /// The foreshortening `cos^2(theta_i)` taken as `exp(-FORESHORTENING theta_i^2)`.
 const FORESHORTENING: f32 = 2.0;
 /// `2 * integral_{-pi/2}^{pi/2} cos(phi) cos((phi - phi_o) / 2) dphi / cos(phi_o / 2)`:
@@ -53,6 +57,11 @@ const VOLUME_SCALE: f32 = 2.0;
 /// `integral cos^2(theta_i) / (cos^2(theta_d) (cos(theta_i) + cos(theta_o))) dtheta_i`,
 /// which is 0.95 / cos(theta_o) to within 15% for theta_o up to 80 degrees.
 const DIFFUSE_SCALE: f32 = 2.0 * 0.95;
+/// Lower bound of the above-the-surface share in the Gaussian lobes' energies.
+const MIN_HORIZON_SHARE: f32 = 0.05;
+/// Lower bound of the azimuthal range share `S` of the Gaussian lobes (see
+/// [`azimuth_share`]).
+const MIN_AZIMUTH_SHARE: f32 = 0.25;
 /// Lower clamp of `cos(theta_i)` in the densities.
 const MIN_COS_THETA_I: f32 = 1e-6;
 /// Below this `cos(theta_i)` a Gaussian draw is thinned by `cos(theta_i) / COS_THETA_ACCEPT`
@@ -74,6 +83,8 @@ pub(crate) struct NodeLobes {
     /// the truncated normals of `theta_i - mean`.
     pub theta_mean: [f32; 2],
     pub theta: [TruncatedNormal; 2],
+    /// The part of `energy` in broad lobes: `sum_l breadth_l energy_l`.
+    pub broad: f32,
     /// Estimated contributions to `Q * integral F dwi` of the surface, volume and
     /// diffuse lobes; all 0 when the node cannot contribute (`P_o M_o = 0`).
     pub energy: [f32; 3],
@@ -90,6 +101,18 @@ pub(crate) struct SetConsts {
     /// `gamma_s` and `gamma_v` in radians.
     pub gamma_s: f32,
     pub gamma_v: f32,
+}
+
+impl SetConsts {
+    /// How broad the surface and volume lobes are, in [0, 1]: 0 for a `theta_i`
+    /// distribution narrower than `BROAD_FROM`, 1 from `BROAD_TO` on, linear between.
+    pub fn breadth(&self) -> [f32; 2] {
+        [self.gamma_s, self.gamma_v].map(|gamma| {
+            let var = 4.0 * gamma * gamma;
+            let width = (1.0 / (1.0 / var + FORESHORTENING)).sqrt();
+            ((width - BROAD_FROM) / (BROAD_TO - BROAD_FROM)).clamp(0.0, 1.0)
+        })
+    }
 }
 
 impl NodeLobes {
@@ -111,6 +134,7 @@ impl NodeLobes {
             theta_mean: [0.0; 2],
             theta: [TruncatedNormal::new(1.0, -1.0, 1.0); 2],
             energy: [0.0; 3],
+            broad: 0.0,
         };
         let p_o = visible_length(&o);
         let cos_theta_o = o.cos_theta();
@@ -139,11 +163,21 @@ impl NodeLobes {
         let common = consts.coverage * node.weight * p_o * m_o;
         let transmitted =
             common * (1.0 - fr_in) * ft_out * consts.albedo / cos_theta_o.max(MIN_COS_THETA_O);
+        // Only the part of each lobe above the surface counts: for the Gaussian lobes the
+        // share of the azimuths at their centre (at least MIN_HORIZON_SHARE, so that every
+        // visible node keeps its lobes: their tails can reach above the surface), for the
+        // cosine lobe about n_t (tilted by a from n) the share (1 + cos(a)) / 2.
+        let above = |k: usize| {
+            let (sin_t, cos_t) = lobes.theta_mean[k].sin_cos();
+            horizon_share(node.sin_a, node.cos_a, sin_t, cos_t).max(MIN_HORIZON_SHARE)
+        };
         lobes.energy = [
-            common * fr_in * SURFACE_SCALE * cos_half_phi_o,
-            transmitted * (1.0 - consts.kd) * VOLUME_SCALE,
-            transmitted * consts.kd * DIFFUSE_SCALE,
+            common * fr_in * SURFACE_SCALE * cos_half_phi_o * above(0),
+            transmitted * (1.0 - consts.kd) * VOLUME_SCALE * above(1),
+            transmitted * consts.kd * DIFFUSE_SCALE * 0.5 * (1.0 + node.cos_a),
         ];
+        let breadth = consts.breadth();
+        lobes.broad = breadth[0] * lobes.energy[0] + breadth[1] * lobes.energy[1] + lobes.energy[2];
         lobes
     }
 
@@ -173,7 +207,8 @@ impl NodeLobes {
             if cos_t < COS_THETA_ACCEPT && accept * COS_THETA_ACCEPT >= cos_t {
                 return None;
             }
-            let phi_i = cosine_azimuth(u.y);
+            let share = azimuth_share(self.sin_a, self.cos_a, sin_t, cos_t);
+            let phi_i = cosine_azimuth(share, u.y);
             let (sin_p, cos_p) = phi_i.sin_cos();
             (sin_t, cos_t * cos_p, cos_t * sin_p)
         };
@@ -211,9 +246,11 @@ impl NodeLobes {
         let mut p = self.energy[2] * i.n * FRAC_1_PI;
         if self.energy[0] > 0.0 || self.energy[1] > 0.0 {
             let theta_i = i.t.atan2(cos_theta_i);
-            // a(theta_i) p_theta p_phi / cos(theta_i), with p_phi = cos(phi_i) / 2 =
-            // (wi.n_t) / (2 cos(theta_i)).
-            let shared = 0.5 * i.n / (cos_theta_i * cos_theta_i.max(COS_THETA_ACCEPT));
+            // a(theta_i) p_theta p_phi / cos(theta_i), with p_phi = cos(phi_i) / (2 S) =
+            // (wi.n_t) / (2 S cos(theta_i)).
+            let sin_theta_i = i.t / i.t.hypot(cos_theta_i);
+            let share = azimuth_share(self.sin_a, self.cos_a, sin_theta_i, cos_theta_i);
+            let shared = 0.5 * i.n / (cos_theta_i * cos_theta_i.max(COS_THETA_ACCEPT) * share);
             for k in 0..2 {
                 if self.energy[k] > 0.0 {
                     let x = theta_i - self.theta_mean[k];
@@ -223,6 +260,35 @@ impl NodeLobes {
         }
         p
     }
+}
+
+/// The share of the azimuths `phi` in [-pi/2, pi/2], measured by `cos(phi) / 2`, where
+/// the node-frame direction `(sin(theta), cos(theta) cos(phi), cos(theta) sin(phi))` is
+/// above the surface, for a node of offset `a`: `n . w = sin(a) sin(theta) + cos(a)
+/// cos(theta) cos(phi) >= 0`, that is `cos(phi) >= c = -tan(a) tan(theta)`, the range
+/// `|phi| <= acos(c)` of share `sqrt(1 - c^2)` (1 for `c <= 0`, 0 for `c >= 1`).
+#[inline]
+pub(crate) fn horizon_share(sin_a: f32, cos_a: f32, sin_theta: f32, cos_theta: f32) -> f32 {
+    let above = sin_a * sin_theta;
+    let across = cos_a * cos_theta;
+    if above >= 0.0 {
+        return 1.0;
+    }
+    if across <= -above {
+        return 0.0;
+    }
+    let c = -above / across;
+    (1.0 - c * c).max(0.0).sqrt()
+}
+
+/// The azimuthal range of the Gaussian lobes at `theta`, as `S = sin(phi_max)`: `phi` is
+/// drawn in `[-phi_max, phi_max]` with density `cos(phi) / (2 S)`, so that no draw falls
+/// below the surface. `S` is the [`horizon_share`], but at least `MIN_AZIMUTH_SHARE`: when
+/// only a sliver of azimuths is above the surface the range stays wider (and draws
+/// below fail) so that the density stays bounded; the range is continuous in `theta`.
+#[inline]
+pub(crate) fn azimuth_share(sin_a: f32, cos_a: f32, sin_theta: f32, cos_theta: f32) -> f32 {
+    horizon_share(sin_a, cos_a, sin_theta, cos_theta).max(MIN_AZIMUTH_SHARE)
 }
 
 /// A set-frame direction back in the fabric's local frame (the inverse of

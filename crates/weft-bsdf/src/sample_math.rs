@@ -1,7 +1,7 @@
 //! Warps from the unit square used by the sampler, each with the density it realises.
 
 use crate::{Vec2, Vec3};
-use std::f32::consts::{FRAC_1_PI, TAU};
+use std::f32::consts::TAU;
 
 /// The inverse error function, `erf(erf_inv(x)) = x` for `x` in (-1, 1), in single
 /// precision (relative error about 1e-7; M. Giles, "Approximating the erfinv function",
@@ -102,18 +102,6 @@ impl TruncatedNormal {
     }
 }
 
-/// A direction on the upper hemisphere (z >= 0) with density `1 / (2 pi)`.
-#[inline]
-pub(crate) fn uniform_hemisphere(u: Vec2) -> Vec3 {
-    let z = u.x;
-    let r = (1.0 - z * z).max(0.0).sqrt();
-    let (s, c) = (TAU * u.y).sin_cos();
-    Vec3::new(r * c, r * s, z)
-}
-
-/// The density of [`uniform_hemisphere`].
-pub(crate) const UNIFORM_HEMISPHERE_PDF: f32 = 0.5 * FRAC_1_PI;
-
 /// A direction on the hemisphere about +z with density `z / pi` (Malley's method: a
 /// uniform point on the unit disk, lifted).
 #[inline]
@@ -123,10 +111,11 @@ pub(crate) fn cosine_hemisphere(u: Vec2) -> Vec3 {
     Vec3::new(r * c, r * s, (1.0 - u.x).max(0.0).sqrt())
 }
 
-/// An azimuth `phi` in [-pi/2, pi/2] with density `cos(phi) / 2`.
+/// An azimuth `phi` in `[-asin(s), asin(s)]` with density `cos(phi) / (2 s)`, for `s` in
+/// (0, 1] (`s = 1`: [-pi/2, pi/2]).
 #[inline]
-pub(crate) fn cosine_azimuth(u: f32) -> f32 {
-    (2.0 * u - 1.0).clamp(-1.0, 1.0).asin()
+pub(crate) fn cosine_azimuth(s: f32, u: f32) -> f32 {
+    ((2.0 * u - 1.0) * s).clamp(-1.0, 1.0).asin()
 }
 
 #[cfg(test)]
@@ -209,11 +198,18 @@ mod tests {
         }
         for k in 1..40 {
             let u = k as f32 / 40.0;
-            let d = (f64::from(cosine_azimuth(u + h as f32))
-                - f64::from(cosine_azimuth(u - h as f32)))
-                / (2.0 * h);
-            let phi = f64::from(cosine_azimuth(u));
-            assert!((1.0 / d - 0.5 * phi.cos()).abs() < 2e-3, "cosine azimuth");
+            for s in [1.0f32, 0.6, 0.25] {
+                let d = (f64::from(cosine_azimuth(s, u + h as f32))
+                    - f64::from(cosine_azimuth(s, u - h as f32)))
+                    / (2.0 * h);
+                let phi = f64::from(cosine_azimuth(s, u));
+                let want = phi.cos() / (2.0 * f64::from(s));
+                assert!(
+                    (1.0 / d - want).abs() < 2e-3 * want,
+                    "cosine azimuth, s = {s}"
+                );
+                assert!(phi.sin().abs() <= f64::from(s) + 1e-6);
+            }
         }
     }
 }
