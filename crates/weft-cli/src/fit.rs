@@ -74,7 +74,7 @@ report says so. See docs/fitting.md.";
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
 enum LossArg {
-    /// (model - measured) / measured: every point counts alike.
+    /// (model - measured) / measured, reweighted with the model: every point counts alike.
     Relative,
     /// model - measured: bright highlights dominate.
     Absolute,

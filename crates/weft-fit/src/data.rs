@@ -94,6 +94,8 @@ impl Dataset {
             "expected the header '{}' with an optional ',weight'",
             COLUMNS.join(",")
         );
+        // A spreadsheet's UTF-8 byte order mark is not part of the header.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let mut lines = text
             .lines()
             .enumerate()

@@ -86,6 +86,12 @@ fn angles_out_of_range() {
 }
 
 #[test]
+fn byte_order_mark_and_crlf_are_accepted() {
+    let d = parse("\u{feff}theta_i,phi_i,theta_o,phi_o,r,g,b\r\n30,0,30,180,1,2,3\r\n").unwrap();
+    assert_eq!(d.points[0].value, [1.0, 2.0, 3.0]);
+}
+
+#[test]
 fn weights() {
     let d = parse("theta_i,phi_i,theta_o,phi_o,r,g,b,weight\n30,0,30,180,1,2,3,0.5\n").unwrap();
     assert_eq!(d.points[0].weight, 0.5);

@@ -78,3 +78,33 @@ fn huber_resists_outliers() {
         "relative {relative} vs Huber {huber}"
     );
 }
+
+/// The same data, start and seed give the same fit, bit for bit (restarts are
+/// deterministic, and the parallel evaluation sums nothing across threads).
+#[test]
+fn fits_are_deterministic() {
+    let truth = weft_bsdf::preset("velvet").unwrap();
+    let data = synthesize(
+        &truth,
+        &gonio_pattern(10.0),
+        Quantity::Conventional,
+        0.05,
+        8,
+    )
+    .unwrap();
+    let free = space::parse_list("gamma_s,warp.albedo").unwrap();
+    let space = ParamSpace::new(perturbed(&truth, &free, 3), free).unwrap();
+    let options = FitOptions {
+        starts: 3,
+        seed: 5,
+        ..FitOptions::default()
+    };
+    let a = fit(&data, &space, &options).unwrap();
+    let b = fit(&data, &space, &options).unwrap();
+    assert_eq!(a.fitted, b.fitted);
+    assert_eq!(
+        (a.iterations, a.total_iterations, a.starts),
+        (b.iterations, b.total_iterations, b.starts)
+    );
+    assert_eq!(a.starts.0, 3);
+}
