@@ -160,6 +160,15 @@ pub fn intersect_triangle(
     })
 }
 
+/// The direction with -0.0 components turned into +0.0. obvhs's traversal takes the
+/// ray octant from the sign of each component but inverts -0.0 to -1/eps, so an
+/// axis-aligned direction with a negative zero (`-Vec3::Z` is (-0, -0, -1)) misses
+/// boxes it passes through; `x + 0.0` maps -0.0 to +0.0 and leaves all else alone.
+#[inline]
+fn positive_zeros(d: Vec3) -> Vec3A {
+    Vec3A::from(d) + Vec3A::ZERO
+}
+
 /// Bounding volume hierarchy over the scene's triangles.
 pub struct Bvh {
     bvh: Option<CwBvh>,
@@ -228,7 +237,7 @@ impl Bvh {
     pub fn intersect(&self, ray: &Ray) -> Option<TriHit> {
         let bvh = self.bvh.as_ref()?;
         let o = Vec3A::from(ray.o);
-        let d = Vec3A::from(ray.d);
+        let d = positive_zeros(ray.d);
         let r = BvhRay::new(o, d, 0.0, ray.t_max);
         let mut best: Option<TriHit> = None;
         let mut hit = RayHit::none();
@@ -256,7 +265,7 @@ impl Bvh {
             return false;
         };
         let o = Vec3A::from(ray.o);
-        let d = Vec3A::from(ray.d);
+        let d = positive_zeros(ray.d);
         let r = BvhRay::new(o, d, 0.0, ray.t_max);
         !bvh.ray_traverse_miss(r, |r, id| {
             let tri = &self.tris[id];
@@ -332,6 +341,29 @@ mod tests {
             let a = intersect_triangle(o, d, f32::INFINITY, q[0], q[1], q[2]);
             let b = intersect_triangle(o, d, f32::INFINITY, q[0], q[2], q[3]);
             assert!(a.is_some() || b.is_some(), "gap at s = {s}");
+        }
+    }
+
+    #[test]
+    fn axis_aligned_rays_with_negative_zeros_hit() {
+        // A grid of triangles hit straight down by -Z = (-0, -0, -1): regression test
+        // for a traversal miss with negative-zero direction components.
+        let m = crate::mesh::Mesh::drape(2.0, 0.8, 12);
+        let tris: Vec<[Vec3; 3]> = m
+            .indices
+            .iter()
+            .map(|t| t.map(|i| m.positions[i as usize]))
+            .collect();
+        let bvh = Bvh::build(&tris);
+        for i in 0..50 {
+            for j in 0..50 {
+                let o = Vec3::new(-0.95 + 0.038 * i as f32, -0.95 + 0.038 * j as f32, 5.0);
+                assert!(
+                    bvh.intersect(&Ray::new(o, -Vec3::Z)).is_some(),
+                    "miss at {o}"
+                );
+                assert!(bvh.occluded(&Ray::new(o, -Vec3::Z)), "unoccluded at {o}");
+            }
         }
     }
 

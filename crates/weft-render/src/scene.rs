@@ -375,3 +375,47 @@ impl Scene {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::material::Material;
+
+    #[test]
+    fn thread_direction_is_continuous_across_triangle_edges() {
+        // Rays hitting a curved smooth mesh just either side of shared edges see
+        // (nearly) the same thread direction: no seams in the highlight direction.
+        let mut b = SceneBuilder::new();
+        let m = b.material(Material::diffuse(Rgb::ONE));
+        b.object(Mesh::drape(2.0, 0.8, 12), m);
+        let scene = b.build().unwrap();
+        let mut worst = 0.0f32;
+        for i in 0..200 {
+            let x = -0.9 + 1.8 * i as f32 / 199.0;
+            let y = 0.37 * x + 0.05;
+            let frame_at = |x: f32| {
+                let hit = scene
+                    .intersect(&Ray::new(Vec3::new(x, y, 5.0), -Vec3::Z))
+                    .unwrap_or_else(|| panic!("miss at ({x}, {y})"));
+                scene.interaction(&hit).frame
+            };
+            let (a, c) = (frame_at(x), frame_at(x + 1e-4));
+            worst = worst.max((a.x - c.x).length());
+            assert!((a.x.dot(a.z)).abs() < 1e-4, "u not orthogonal to n");
+        }
+        assert!(worst < 1e-2, "thread direction jumps by {worst}");
+    }
+
+    #[test]
+    fn bad_objects_are_errors() {
+        let mut b = SceneBuilder::new();
+        b.object(Mesh::rectangle(1.0, 1.0), MaterialId(3));
+        assert!(matches!(b.build(), Err(SceneError::UnknownMaterial { .. })));
+        let mut b = SceneBuilder::new();
+        let m = b.material(Material::Black);
+        let mut mesh = Mesh::rectangle(1.0, 1.0);
+        mesh.indices.push([0, 1, 7]);
+        b.object(mesh, m);
+        assert!(matches!(b.build(), Err(SceneError::Mesh { .. })));
+    }
+}

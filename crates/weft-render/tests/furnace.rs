@@ -329,3 +329,41 @@ fn upward_facing_emitter_does_not_light_the_floor() {
     let (mean, _) = render_mean(&scene, &settings(Strategy::Mis, 16));
     assert_eq!(mean, [0.0; 3]);
 }
+
+#[test]
+fn glass_and_white_mirror_spheres_in_constant_environment_are_invisible() {
+    // Lossless specular objects in a uniform environment: every path ends in the
+    // environment with weight 1 (for glass the eta^2 radiance scaling cancels between
+    // entering and leaving), so the image is exactly L. Paths trapped by total internal
+    // reflection need a deep max depth.
+    let l = Rgb::new(0.5, 1.0, 2.0);
+    for (name, material) in [
+        ("glass", Material::Dielectric { eta: 1.5 }),
+        (
+            "mirror",
+            Material::Conductor {
+                fresnel: weft_render::ConductorFresnel::Reflectance(Rgb::ONE),
+                roughness: 0.0,
+            },
+        ),
+    ] {
+        for strategy in STRATEGIES {
+            let mut b = SceneBuilder::new();
+            let m = b.material(material.clone());
+            b.object(Mesh::uv_sphere(1.0, 48, 24), m);
+            b.light(Light::ConstantEnv { radiance: l });
+            b.camera(Camera::perspective(
+                Vec3::new(0.0, -4.0, 0.0),
+                Vec3::ZERO,
+                Vec3::Z,
+                30.0,
+            ));
+            let scene = b.build().unwrap();
+            let mut s = settings(strategy, 16);
+            s.rr_depth = 1000;
+            let (mean, se) = render_mean(&scene, &s);
+            let expected = l.to_array().map(f64::from);
+            assert_close(&format!("{name} {strategy:?}"), mean, se, expected, 4.0);
+        }
+    }
+}
