@@ -53,11 +53,16 @@ pub fn plot_fit(path: &Path, data: &Dataset, fitted: &FabricParams) -> Result<()
         .chain(model.iter().flat_map(|v| v.rgb))
         .filter(|v| *v > 0.0)
         .collect();
-    let lo = positive
-        .iter()
-        .copied()
-        .fold(f64::INFINITY, f64::min)
-        .max(1e-6);
+    // No positive value at all (a black sample) still gets a valid axis.
+    let lo = if positive.is_empty() {
+        1e-6
+    } else {
+        positive
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min)
+            .max(1e-9)
+    };
     let hi = positive.iter().copied().fold(0.0, f64::max).max(lo * 10.0);
     let (lo, hi) = (lo * 0.8, hi * 1.25);
     let mut chart = ChartBuilder::on(&left)

@@ -99,3 +99,27 @@ fn noise_has_the_asked_for_size() {
     assert!(mean.abs() < 0.003, "mean {mean}");
     assert!((sd - 0.05).abs() < 0.0025, "sd {sd}");
 }
+
+/// The plot is a PNG, also when every measured value is 0 (nothing to draw on the log axes).
+#[test]
+fn plot_writes_a_png() {
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+    let params = weft_bsdf::preset("velvet").unwrap();
+    let mut data = synthesize(
+        &params,
+        &gonio_pattern(10.0),
+        Quantity::Conventional,
+        0.05,
+        2,
+    )
+    .unwrap();
+    for (name, zero) in [("fit-plot.png", false), ("fit-plot-black.png", true)] {
+        if zero {
+            data.points.iter_mut().for_each(|p| p.value = [0.0; 3]);
+        }
+        let path = dir.join(format!("{}-{name}", std::process::id()));
+        weft_fit::plot_fit(&path, &data, &params).unwrap();
+        let png = std::fs::read(&path).unwrap();
+        assert!(png.starts_with(b"\x89PNG\r\n\x1a\n"), "{name}");
+    }
+}
