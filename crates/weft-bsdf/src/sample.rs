@@ -43,7 +43,8 @@
 //! once the component is chosen.
 //!
 //! Both functions are deterministic functions of their arguments and allocate nothing:
-//! `sample` makes three passes over the nodes (total, choice, pdf) and one `eval`.
+//! `sample` computes the nodes' lobes for `wo` once (on the stack, for fabrics of up to
+//! 64 nodes; in each of its three passes for larger ones), and calls `eval` once.
 //! [`Fabric::sampler`] precomputes the per-node table for one `wo` when many directions
 //! are drawn for it; it returns exactly the same samples.
 
@@ -90,6 +91,10 @@ pub struct BsdfSample {
     pub pdf: f32,
 }
 
+/// Fabrics with at most this many nodes (both sets) are sampled with the nodes' lobes
+/// computed once, on the stack; larger ones compute them in each of the three passes.
+const CACHED_NODES: usize = 64;
+
 /// What every pass needs about `wo`.
 #[derive(Debug, Clone, Copy)]
 struct Outgoing {
@@ -119,8 +124,24 @@ impl Fabric {
     /// samples have the density [`Fabric::pdf`], and `weight = F(wi, wo) / pdf`.
     pub fn sample(&self, wo: Vec3, u_lobe: f32, u_dir: Vec2) -> Option<BsdfSample> {
         let out = self.outgoing(wo)?;
-        let total = mixture_total(self.node_lobes(&out), out.gap);
-        let choice = choose(self.node_lobes(&out), out.gap, total, u_lobe);
+        let sets = self.sets();
+        if sets[0].nodes.len() + sets[1].nodes.len() <= CACHED_NODES {
+            // One pass computes the nodes' lobes; choice and pdf read them from the stack.
+            let mut cache = [NodeLobes::EMPTY; CACHED_NODES];
+            let mut len = 0;
+            for l in self.node_lobes(&out).filter(|l| l.total() > 0.0) {
+                cache[len] = l;
+                len += 1;
+            }
+            let lobes = &cache[..len];
+            let totals = mixture_total(lobes.iter().copied(), out.gap);
+            let choice = choose(lobes.iter().copied(), out.gap, totals, u_lobe);
+            let wi = self.draw(choice, u_dir)?;
+            let pdf = self.mixture_pdf(&out, lobes.iter().copied(), wi);
+            return Some(self.finish(wo, wi, pdf));
+        }
+        let totals = mixture_total(self.node_lobes(&out), out.gap);
+        let choice = choose(self.node_lobes(&out), out.gap, totals, u_lobe);
         let wi = self.draw(choice, u_dir)?;
         let pdf = self.mixture_pdf(&out, self.node_lobes(&out), wi);
         Some(self.finish(wo, wi, pdf))

@@ -116,6 +116,18 @@ impl SetConsts {
 }
 
 impl NodeLobes {
+    /// A node without energy.
+    pub const EMPTY: NodeLobes = NodeLobes {
+        set: 0,
+        cos_a: 1.0,
+        sin_a: 0.0,
+        theta_o: 0.0,
+        theta_mean: [0.0; 2],
+        theta: [TruncatedNormal::UNUSED; 2],
+        energy: [0.0; 3],
+        broad: 0.0,
+    };
+
     /// The node `node` of set `set` seen from `wo` (in the set's frame).
     #[inline]
     pub fn new(
@@ -130,11 +142,7 @@ impl NodeLobes {
             set,
             cos_a: node.cos_a,
             sin_a: node.sin_a,
-            theta_o: 0.0,
-            theta_mean: [0.0; 2],
-            theta: [TruncatedNormal::new(1.0, -1.0, 1.0); 2],
-            energy: [0.0; 3],
-            broad: 0.0,
+            ..NodeLobes::EMPTY
         };
         let p_o = visible_length(&o);
         let cos_theta_o = o.cos_theta();

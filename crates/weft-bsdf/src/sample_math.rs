@@ -65,6 +65,15 @@ pub(crate) struct TruncatedNormal {
 }
 
 impl TruncatedNormal {
+    /// A placeholder for lobes without energy (density 0); never sampled.
+    pub const UNUSED: TruncatedNormal = TruncatedNormal {
+        scale: 1.0,
+        inv_two_var: 0.5,
+        norm: 0.0,
+        erf_lo: 0.0,
+        erf_span: 0.0,
+    };
+
     #[inline]
     pub fn new(gamma: f32, lo: f32, hi: f32) -> TruncatedNormal {
         let scale = gamma * std::f32::consts::SQRT_2;

@@ -258,12 +258,22 @@ fn chi2_rejects_gamma_s_off_by_20_percent() {
 }
 
 /// `Fabric::sampler(wo)` is a cache, not another sampler: the same random numbers give
-/// the same samples, bit for bit, and the same pdf.
+/// the same samples, bit for bit, and the same pdf. Every preset (whose nodes
+/// `Fabric::sample` keeps on the stack) and a fabric with too many nodes for that (which
+/// it recomputes in each pass).
 #[test]
 fn sampler_matches_fabric_sample() {
     let mut rng = Pcg32::new(5);
-    for key in PRESET_KEYS {
-        let fabric = Fabric::preset(key).unwrap();
+    let mut fabrics: Vec<(String, Fabric)> = PRESET_KEYS
+        .iter()
+        .map(|key| (key.to_string(), Fabric::preset(key).unwrap()))
+        .collect();
+    let mut many = weft_bsdf::preset("polyester-satin-charmeuse").unwrap();
+    many.tangent_samples = Some(40);
+    let many = Fabric::new(many).unwrap();
+    assert!(many.nodes(0).len() + many.nodes(1).len() > 100);
+    fabrics.push(("satin with 40 nodes per segment".into(), many));
+    for (key, fabric) in &fabrics {
         for &theta in &WO_THETA {
             let wo = dir(theta, WO_PHI);
             let sampler = fabric.sampler(wo);
