@@ -23,8 +23,8 @@ pub struct FitArgs {
     init: Option<String>,
     /// Comma-separated parameters to fit (default: albedo, kd, gamma_s and gamma_v of both
     /// sets). Names: SET.eta, SET.albedo.r|g|b, SET.albedo, SET.kd, SET.gamma_s,
-    /// SET.gamma_v, SET.coverage, SET.offset_scale with SET = warp|weft, or a name
-    /// without SET for both sets.
+    /// SET.gamma_v, SET.coverage, SET.offset_scale with SET = warp|weft, a name
+    /// without SET for both sets, or SET alone for all of a set.
     #[arg(long, value_name = "LIST")]
     free: Option<String>,
     /// Comma-separated parameters to hold at their starting values (removed from the free list).

@@ -4,7 +4,7 @@
 //! `eta`, `albedo.r`, `albedo.g`, `albedo.b`, `kd`, `gamma_s`, `gamma_v`, `coverage`,
 //! `offset_scale`. In `--free` and `--fix` lists a name may also be a group:
 //! `warp.albedo` (its three channels), `gamma_s` (both sets), `albedo` (both sets, all
-//! channels).
+//! channels), `warp` (every parameter of the set).
 
 use crate::FitError;
 use weft_bsdf::{FabricParams, SET_NAMES};
@@ -104,7 +104,7 @@ impl Param {
 /// The valid names and groups, for error messages and `--help`.
 pub fn valid_names() -> String {
     let mut names: Vec<String> = Param::all().iter().map(Param::name).collect();
-    names.extend(["warp.albedo", "weft.albedo"].map(String::from));
+    names.extend(["warp.albedo", "weft.albedo", "warp", "weft"].map(String::from));
     names.extend(
         [
             "eta",
@@ -128,7 +128,10 @@ pub fn resolve(item: &str) -> Result<Vec<Param>, FitError> {
     if !exact.is_empty() {
         return Ok(exact);
     }
-    // Groups: SET.albedo, NAME (both sets), albedo (both sets).
+    // Groups: SET (all of a set), SET.albedo, NAME (both sets), albedo (both sets).
+    if let Some(set) = SET_NAMES.iter().position(|s| *s == item) {
+        return Ok(all.into_iter().filter(|p| p.set == set).collect());
+    }
     let (sets, rest): (Vec<usize>, &str) = match item.split_once('.') {
         Some((set, rest)) if SET_NAMES.contains(&set) => (
             vec![SET_NAMES.iter().position(|s| *s == set).unwrap_or(0)],

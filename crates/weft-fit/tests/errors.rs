@@ -156,6 +156,9 @@ fn groups_expand() {
         ["warp.gamma_s", "weft.gamma_s"]
     );
     assert_eq!(names("albedo").len(), 6);
+    let weft = names("weft");
+    assert_eq!(weft.len(), 9);
+    assert!(weft.iter().all(|n| n.starts_with("weft.")), "{weft:?}");
 }
 
 #[test]
