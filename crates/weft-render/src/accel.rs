@@ -67,6 +67,41 @@ pub struct TriangleIntersection {
     pub b: [f32; 3],
 }
 
+/// Per-ray constants of the watertight test: the axis permutation that makes |d.z|
+/// largest and the shear that maps the ray onto +z (computed once per ray).
+#[derive(Clone, Copy, Debug)]
+pub struct RayShear {
+    o: Vec3A,
+    k: [usize; 3],
+    s: Vec3A,
+}
+
+impl RayShear {
+    /// The constants for a ray; `None` for a zero direction.
+    #[inline]
+    pub fn new(o: Vec3A, d: Vec3A) -> Option<RayShear> {
+        let ad = d.abs();
+        let kz = if ad.x > ad.y {
+            if ad.x > ad.z { 0 } else { 2 }
+        } else if ad.y > ad.z {
+            1
+        } else {
+            2
+        };
+        let kx = if kz == 2 { 0 } else { kz + 1 };
+        let ky = if kx == 2 { 0 } else { kx + 1 };
+        let dz = d[kz];
+        if dz == 0.0 {
+            return None;
+        }
+        Some(RayShear {
+            o,
+            k: [kx, ky, kz],
+            s: Vec3A::new(-d[kx] / dz, -d[ky] / dz, 1.0 / dz),
+        })
+    }
+}
+
 /// Watertight ray-triangle intersection (Woop, Benthin and Wald 2013, as in pbrt-v4):
 /// rays through a shared edge or vertex hit at least one of the triangles; `t` is
 /// accepted only when it is provably positive under the error bounds.
@@ -79,29 +114,25 @@ pub fn intersect_triangle(
     p1: Vec3A,
     p2: Vec3A,
 ) -> Option<TriangleIntersection> {
-    // Translate to the ray origin, permute so that |d.z| is largest, then shear so the
-    // ray runs along +z.
-    let ad = d.abs();
-    let kz = if ad.x > ad.y {
-        if ad.x > ad.z { 0 } else { 2 }
-    } else if ad.y > ad.z {
-        1
-    } else {
-        2
-    };
-    let kx = if kz == 2 { 0 } else { kz + 1 };
-    let ky = if kx == 2 { 0 } else { kx + 1 };
+    intersect_triangle_sheared(&RayShear::new(o, d)?, t_max, p0, p1, p2)
+}
+
+/// [`intersect_triangle`] with the per-ray constants precomputed.
+#[inline]
+pub fn intersect_triangle_sheared(
+    r: &RayShear,
+    t_max: f32,
+    p0: Vec3A,
+    p1: Vec3A,
+    p2: Vec3A,
+) -> Option<TriangleIntersection> {
+    // Translate to the ray origin, permute, then shear so the ray runs along +z.
+    let [kx, ky, kz] = r.k;
     let perm = |v: Vec3A| Vec3A::new(v[kx], v[ky], v[kz]);
-    let dp = perm(d);
-    if dp.z == 0.0 {
-        return None;
-    }
-    let mut a = perm(p0 - o);
-    let mut b = perm(p1 - o);
-    let mut c = perm(p2 - o);
-    let sx = -dp.x / dp.z;
-    let sy = -dp.y / dp.z;
-    let sz = 1.0 / dp.z;
+    let mut a = perm(p0 - r.o);
+    let mut b = perm(p1 - r.o);
+    let mut c = perm(p2 - r.o);
+    let (sx, sy, sz) = (r.s.x, r.s.y, r.s.z);
     a.x += sx * a.z;
     a.y += sy * a.z;
     b.x += sx * b.z;
@@ -239,11 +270,12 @@ impl Bvh {
         let o = Vec3A::from(ray.o);
         let d = positive_zeros(ray.d);
         let r = BvhRay::new(o, d, 0.0, ray.t_max);
+        let shear = RayShear::new(o, d)?;
         let mut best: Option<TriHit> = None;
         let mut hit = RayHit::none();
         bvh.ray_traverse(r, &mut hit, |r, id| {
             let tri = &self.tris[id];
-            match intersect_triangle(o, d, r.tmax, tri.p0, tri.p1, tri.p2) {
+            match intersect_triangle_sheared(&shear, r.tmax, tri.p0, tri.p1, tri.p2) {
                 Some(h) => {
                     best = Some(TriHit {
                         prim: tri.prim,
@@ -267,9 +299,13 @@ impl Bvh {
         let o = Vec3A::from(ray.o);
         let d = positive_zeros(ray.d);
         let r = BvhRay::new(o, d, 0.0, ray.t_max);
+        let Some(shear) = RayShear::new(o, d) else {
+            return false;
+        };
         !bvh.ray_traverse_miss(r, |r, id| {
             let tri = &self.tris[id];
-            intersect_triangle(o, d, r.tmax, tri.p0, tri.p1, tri.p2).map_or(f32::INFINITY, |h| h.t)
+            intersect_triangle_sheared(&shear, r.tmax, tri.p0, tri.p1, tri.p2)
+                .map_or(f32::INFINITY, |h| h.t)
         })
     }
 }
