@@ -1,0 +1,75 @@
+//! Non-finite samples are dropped and counted, never written; textured cloth albedos
+//! reach the BSDF.
+
+use glam::Vec3;
+use weft_bsdf::{Cloth, Fabric};
+use weft_render::{
+    Camera, Light, Material, Mesh, Projection, RenderSettings, Rgb, SceneBuilder, Texture, render,
+};
+
+fn down_camera() -> Camera {
+    Camera::look_at(
+        Vec3::new(0.0, 0.0, 1.0),
+        Vec3::ZERO,
+        Vec3::Y,
+        Projection::Orthographic { height: 0.5 },
+    )
+}
+
+#[test]
+fn non_finite_samples_are_dropped_and_counted() {
+    let mut b = SceneBuilder::new();
+    let m = b.material(Material::diffuse(Rgb::splat(0.5)));
+    b.object(Mesh::rectangle(4.0, 4.0), m);
+    b.light(Light::Point {
+        position: Vec3::new(0.0, 0.0, 2.0),
+        intensity: Rgb::splat(f32::INFINITY),
+    });
+    b.camera(down_camera());
+    let scene = b.build().unwrap();
+    let settings = RenderSettings {
+        resolution: (8, 8),
+        spp: 4,
+        ..Default::default()
+    };
+    let (img, stats) = render(&scene, &settings, &|_, _| {}).unwrap();
+    assert_eq!(stats.dropped, 8 * 8 * 4);
+    assert!(
+        img.pixels
+            .iter()
+            .chain(&img.variance)
+            .all(|p| p.is_finite())
+    );
+}
+
+#[test]
+fn cloth_albedo_textures_change_the_image() {
+    let render_with = |albedo: Option<Box<[Texture; 2]>>| {
+        let mut b = SceneBuilder::new();
+        let m = b.material(Material::Cloth {
+            cloth: Box::new(Cloth::new(Fabric::preset("linen-plain").unwrap())),
+            albedo,
+        });
+        b.object(Mesh::rectangle(4.0, 4.0), m);
+        b.light(Light::ConstantEnv { radiance: Rgb::ONE });
+        b.camera(down_camera());
+        let scene = b.build().unwrap();
+        let settings = RenderSettings {
+            resolution: (8, 8),
+            spp: 16,
+            max_depth: 1,
+            ..Default::default()
+        };
+        render(&scene, &settings, &|_, _| {}).unwrap().0.mean()
+    };
+    let plain = render_with(None);
+    let red = Rgb::new(0.9, 0.0, 0.0);
+    let textured = render_with(Some(Box::new([
+        Texture::Constant(red),
+        Texture::Constant(red),
+    ])));
+    // Linen's own albedo is bluish; a red albedo moves energy from blue to red (the
+    // white surface reflection stays).
+    assert!(textured[0] > plain[0] * 1.5, "{textured:?} vs {plain:?}");
+    assert!(textured[2] < plain[2], "{textured:?} vs {plain:?}");
+}
