@@ -3,6 +3,7 @@
 mod bsdf;
 mod bsdf_sample;
 mod fit;
+mod gallery;
 mod help;
 mod plot;
 
@@ -25,6 +26,8 @@ enum Command {
     Fit(fit::FitArgs),
     /// Plot the BSDF: in-plane slices, lobe images, albedo, tangent curves (PNG or SVG).
     Plot(plot::PlotArgs),
+    /// Render each fabric on the same cloth under the same lights: a labelled contact sheet.
+    Gallery(gallery::GalleryArgs),
 }
 
 /// Runs the command; an error is printed with its chain of causes and exits with 1.
@@ -45,6 +48,7 @@ fn run() -> anyhow::Result<()> {
         Some(Command::Bsdf(command)) => bsdf::run(command),
         Some(Command::Fit(args)) => fit::run(&args),
         Some(Command::Plot(args)) => plot::run(&args),
+        Some(Command::Gallery(args)) => gallery::run(&args),
         // No subcommand: the preset list and a sample evaluation (until the renderer's
         // default scene takes this over).
         None => bsdf::demo(),

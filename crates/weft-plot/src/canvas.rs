@@ -10,7 +10,7 @@ use std::sync::Once;
 pub(crate) const FONT: &str = "sans-serif";
 
 /// Registers the shipped font with plotters (once per process).
-fn register_font() {
+pub(crate) fn register_font() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
         // The font is a valid TrueType file compiled into the binary, so this cannot fail
@@ -126,19 +126,7 @@ pub fn render(plot: &impl Plot, format: Format, size: Size) -> Result<Vec<u8>, P
                 plot.draw(&root)?;
                 root.present().map_err(PlotError::draw)?;
             }
-            let mut png = Vec::new();
-            image::codecs::png::PngEncoder::new_with_quality(
-                &mut png,
-                image::codecs::png::CompressionType::Best,
-                image::codecs::png::FilterType::Adaptive,
-            )
-            .write_image(
-                &pixels,
-                size.width,
-                size.height,
-                image::ExtendedColorType::Rgb8,
-            )?;
-            Ok(png)
+            encode_png(&pixels, size.width, size.height)
         }
         Format::Svg => {
             let mut svg = String::new();
@@ -151,6 +139,18 @@ pub fn render(plot: &impl Plot, format: Format, size: Size) -> Result<Vec<u8>, P
             Ok(svg.into_bytes())
         }
     }
+}
+
+/// Encodes 8-bit RGB pixels as a PNG, compressed hard (plots are mostly flat colour).
+pub(crate) fn encode_png(pixels: &[u8], width: u32, height: u32) -> Result<Vec<u8>, PlotError> {
+    let mut png = Vec::new();
+    image::codecs::png::PngEncoder::new_with_quality(
+        &mut png,
+        image::codecs::png::CompressionType::Best,
+        image::codecs::png::FilterType::Adaptive,
+    )
+    .write_image(pixels, width, height, image::ExtendedColorType::Rgb8)?;
+    Ok(png)
 }
 
 /// Renders `plot` into the file at `path`, in the format its extension names.

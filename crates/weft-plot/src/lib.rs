@@ -14,6 +14,9 @@
 //! - [`TermsPlot`] and [`FresnelPlot`]: the terms F is made of, and its Fresnel factors
 //!   (the figures of `docs/model.md`).
 //!
+//! And [`render_tiles`] / [`sheet_png`]: the gallery, each fabric rendered by `weft-render`
+//! on the same draped cloth under the same lights, as a labelled contact sheet.
+//!
 //! Text is drawn with DejaVu Sans shipped in the `dejavu` crate, so nothing but the Rust
 //! toolchain is needed: no system fonts.
 //!
@@ -33,6 +36,7 @@ mod canvas;
 mod colormap;
 mod curve;
 mod error;
+mod gallery;
 mod inplane;
 mod lobe;
 mod terms;
@@ -42,6 +46,7 @@ pub use canvas::{Format, Plot, Size, render, save};
 pub use colormap::{diverging, sequential};
 pub use curve::{CurvePlot, curve_pieces, node_positions};
 pub use error::PlotError;
+pub use gallery::{GallerySettings, render_tile, render_tiles, sheet_linear, sheet_png};
 pub use inplane::{Inplane, InplaneCurve, inplane_directions};
 pub use lobe::{
     Channel, Fixed, Lobe, LobeImage, Projection, Scale, direction_from_angles, parse_direction,
