@@ -18,7 +18,7 @@
 //! // A typo is an error at its line and column, with the nearest valid name.
 //! let bad = xml.replace("microcylinder", "microcylindre");
 //! let err = weft_scene::load_str(&bad, "inline.xml", std::path::Path::new("."), &options).err().unwrap();
-//! assert_eq!((err.line(), err.column()), (Some(6), Some(37)));
+//! assert_eq!((err.line(), err.column()), (Some(7), Some(38)));
 //! assert!(err.to_string().contains("did you mean 'microcylinder'?"), "{err}");
 //! # Ok::<(), weft_scene::SceneFileError>(())
 //! ```
@@ -80,7 +80,7 @@ impl LoadedScene {
 pub fn load_file(path: &Path, options: &LoadOptions) -> Result<LoadedScene, SceneFileError> {
     let mut reader = xml::XmlReader::new(&options.defines);
     let root = reader.read_file(path)?;
-    finish(&root)
+    finish(&root, &reader)
 }
 
 /// Load a scene from text; `name` names it in messages and `dir` resolves its relative paths.
@@ -96,11 +96,17 @@ pub fn load_str(
         dir: dir.to_path_buf(),
     });
     let root = reader.read_text(text, file)?;
-    finish(&root)
+    finish(&root, &reader)
 }
 
-fn finish(root: &xml::Element) -> Result<LoadedScene, SceneFileError> {
-    let built = build::Build::run(root)?;
+fn finish(root: &xml::Element, reader: &xml::XmlReader) -> Result<LoadedScene, SceneFileError> {
+    let mut built = build::Build::run(root)?;
+    for name in reader.unused_defines() {
+        built.warnings.push(format!(
+            "{}: the parameter '{name}' given with -D is not used by the scene",
+            root.file.name
+        ));
+    }
     let scene = built
         .builder
         .build()

@@ -94,6 +94,9 @@ pub(crate) struct XmlReader {
     params: HashMap<String, String>,
     /// Files being read, outermost first (for cycle detection).
     stack: Vec<PathBuf>,
+    /// The command-line names, and which of them the files use.
+    defined: Vec<String>,
+    used: std::cell::RefCell<std::collections::HashSet<String>>,
 }
 
 impl XmlReader {
@@ -101,6 +104,8 @@ impl XmlReader {
         XmlReader {
             params: defines.iter().cloned().collect(),
             stack: Vec::new(),
+            defined: defines.iter().map(|(n, _)| n.clone()).collect(),
+            used: Default::default(),
         }
     }
 
@@ -330,7 +335,10 @@ impl XmlReader {
                 ));
             }
             match self.params.get(name) {
-                Some(v) => out.push_str(v),
+                Some(v) => {
+                    self.used.borrow_mut().insert(name.to_owned());
+                    out.push_str(v)
+                }
                 None => {
                     let mut known: Vec<&str> = self.params.keys().map(String::as_str).collect();
                     known.sort_unstable();
@@ -352,6 +360,18 @@ impl XmlReader {
         }
         out.push_str(rest);
         Ok(out)
+    }
+}
+
+impl XmlReader {
+    /// Command-line parameters that no `$name` and no `<default>` of the files refers to.
+    pub fn unused_defines(&self) -> Vec<String> {
+        let used = self.used.borrow();
+        self.defined
+            .iter()
+            .filter(|n| !used.contains(*n))
+            .cloned()
+            .collect()
     }
 }
 

@@ -71,4 +71,20 @@ fn defines_override_defaults() {
     let loaded = load_file(&scenes().join("default.xml"), &options).unwrap();
     assert_eq!(loaded.settings.spp, 3);
     assert_eq!(loaded.settings.resolution, (40, 540));
+    assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
+}
+
+#[test]
+fn an_unused_define_is_reported() {
+    let options = LoadOptions {
+        defines: vec![("spq".into(), "3".into())],
+    };
+    let loaded = load_file(&scenes().join("default.xml"), &options).unwrap();
+    assert_eq!(loaded.settings.spp, 32);
+    assert_eq!(loaded.warnings.len(), 1, "{:?}", loaded.warnings);
+    assert!(
+        loaded.warnings[0].contains("'spq'"),
+        "{:?}",
+        loaded.warnings
+    );
 }

@@ -1,0 +1,57 @@
+//! Replays the committed fuzz corpus (`fuzz/corpus/{xml,obj,ply}`) through the same
+//! entry points the fuzz targets use: each input must give Ok or an error, never panic,
+//! and a mesh a reader accepts must be valid. The fuzzers themselves need nightly; this
+//! runs in the normal test suite.
+
+use std::path::{Path, PathBuf};
+
+fn corpus(kind: &str) -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("fuzz/corpus")
+        .join(kind);
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.is_file())
+        .collect();
+    files.sort();
+    assert!(!files.is_empty(), "no corpus in {}", dir.display());
+    files
+}
+
+#[test]
+fn xml_corpus_loads_or_fails_cleanly() {
+    let scenes = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
+    let mut loaded = 0;
+    for f in corpus("xml") {
+        let bytes = std::fs::read(&f).unwrap();
+        if let Ok(text) = std::str::from_utf8(&bytes) {
+            let r = weft_scene::load_str(text, "fuzz.xml", &scenes, &Default::default());
+            loaded += usize::from(r.is_ok());
+        }
+    }
+    // The hand-written seeds are valid scenes.
+    assert!(loaded >= 6, "only {loaded} corpus scenes loaded");
+}
+
+#[test]
+fn obj_corpus_reads_or_fails_cleanly() {
+    for f in corpus("obj") {
+        let bytes = std::fs::read(&f).unwrap();
+        if let Ok((mesh, _)) = weft_scene::read_obj(&bytes, "fuzz.obj") {
+            mesh.validate()
+                .unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+        }
+    }
+}
+
+#[test]
+fn ply_corpus_reads_or_fails_cleanly() {
+    for f in corpus("ply") {
+        let bytes = std::fs::read(&f).unwrap();
+        if let Ok(mesh) = weft_scene::read_ply(&bytes, "fuzz.ply") {
+            mesh.validate()
+                .unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+        }
+    }
+}
