@@ -712,7 +712,10 @@ impl<'e> Build<'e> {
                     Vec3::new(0.0, 0.0, 1.0),
                     Vec3::new(-1.0, 0.0, 0.0),
                 );
-                Light::EnvMap(EnvMap::new(image, rot * c.transpose(), scale))
+                Light::EnvMap(
+                    EnvMap::new(image, rot * c.transpose(), scale)
+                        .map_err(|err| p.error("filename", err.to_string()))?,
+                )
             }
             _ => {
                 let sun = p.point_opt("sun")?.unwrap_or(Vec3::new(0.5, 0.8, 0.35));
@@ -728,11 +731,10 @@ impl<'e> Build<'e> {
                 }
                 let scale = p.float_in("scale", 1.0, 0.0, f32::INFINITY, false)?;
                 let rot = rotation_of(&p, to_world)?;
-                Light::EnvMap(EnvMap::new(
-                    Arc::new(sky_image(w as usize, h as usize, sun.normalize())),
-                    rot,
-                    scale,
-                ))
+                let sky = Arc::new(sky_image(w as usize, h as usize, sun.normalize()));
+                Light::EnvMap(
+                    EnvMap::new(sky, rot, scale).map_err(|err| p.error("sun", err.to_string()))?,
+                )
             }
         };
         p.finish()?;

@@ -396,7 +396,7 @@ fn malformed_inputs_name_the_file_line_and_column() {
         }
         let (want_file, want_pos) =
             expected.unwrap_or_else(|| panic!("case '{}' has no marker", c.name));
-        let result = load_file(&dir.join(&c.files[0].0), &LoadOptions::default());
+        let result = load_file(&dir.join(c.files[0].0), &LoadOptions::default());
         let err = match result {
             Ok(_) => {
                 failures.push(format!("{}: loaded without an error", c.name));
