@@ -179,17 +179,7 @@ impl Fabric {
             return None;
         }
         let params = self.params();
-        let consts = [0, 1].map(|j| {
-            let p = &params.threads[j];
-            SetConsts {
-                eta: p.eta,
-                kd: p.kd,
-                coverage: p.coverage,
-                albedo: p.albedo.element_sum() / 3.0,
-                gamma_s: p.gamma_s.to_radians(),
-                gamma_v: p.gamma_v.to_radians(),
-            }
-        });
+        let consts = [0, 1].map(|j| SetConsts::new(&params.threads[j]));
         let gap_share = (1.0 - consts[0].coverage - consts[1].coverage).max(0.0);
         Some(Outgoing {
             wo,

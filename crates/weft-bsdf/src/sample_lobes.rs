@@ -34,7 +34,7 @@
 
 use crate::curve::Node;
 use crate::fresnel::fr;
-use crate::params::FresnelMode;
+use crate::params::{FresnelMode, ThreadParams};
 use crate::sample_math::{TruncatedNormal, cosine_azimuth, cosine_hemisphere};
 use crate::thread::{NodeDir, SetDir, visible_length};
 use crate::{Vec2, Vec3};
@@ -44,7 +44,8 @@ use std::f32::consts::{FRAC_1_PI, FRAC_PI_2};
 /// from sharp to broad: 8 and 30 degrees.
 const BROAD_FROM: f32 = 8.0 * std::f32::consts::PI / 180.0;
 const BROAD_TO: f32 = 30.0 * std::f32::consts::PI / 180.0;
-/// The foreshortening `cos^2(theta_i)` taken as `exp(-FORESHORTENING theta_i^2)`.
+/// The foreshortening `cos^2(theta_i)` taken as `exp(-FORESHORTENING theta_i^2 / 2)`, that
+/// is `exp(-theta_i^2)`: a Gaussian of precision (inverse variance) `FORESHORTENING`.
 const FORESHORTENING: f32 = 2.0;
 /// `2 * integral_{-pi/2}^{pi/2} cos(phi) cos((phi - phi_o) / 2) dphi / cos(phi_o / 2)`:
 /// the surface lobe's estimate, 2 from `dtheta_i = 2 dtheta_h` and `4 sqrt(2) / 3` from
@@ -98,21 +99,41 @@ pub(crate) struct SetConsts {
     pub coverage: f32,
     /// The mean of the albedo's channels.
     pub albedo: f32,
-    /// `gamma_s` and `gamma_v` in radians.
-    pub gamma_s: f32,
-    pub gamma_v: f32,
+    /// Per Gaussian lobe (surface, volume): the width of the `theta_i` distribution, the
+    /// factor from `-theta_o` to its mean, and how broad it is (see `breadth`).
+    pub width: [f32; 2],
+    pub shrink: [f32; 2],
+    pub breadth: [f32; 2],
 }
 
 impl SetConsts {
-    /// How broad the surface and volume lobes are, in [0, 1]: 0 for a `theta_i`
-    /// distribution narrower than `BROAD_FROM`, 1 from `BROAD_TO` on, linear between.
-    pub fn breadth(&self) -> [f32; 2] {
-        [self.gamma_s, self.gamma_v].map(|gamma| {
-            let var = 4.0 * gamma * gamma;
-            let width = (1.0 / (1.0 / var + FORESHORTENING)).sqrt();
-            ((width - BROAD_FROM) / (BROAD_TO - BROAD_FROM)).clamp(0.0, 1.0)
-        })
+    /// The constants of a thread set (angles of `p` in degrees).
+    pub fn new(p: &ThreadParams) -> SetConsts {
+        let mut consts = SetConsts {
+            eta: p.eta,
+            kd: p.kd,
+            coverage: p.coverage,
+            albedo: p.albedo.element_sum() / 3.0,
+            width: [0.0; 2],
+            shrink: [0.0; 2],
+            breadth: [0.0; 2],
+        };
+        for (k, gamma) in [p.gamma_s, p.gamma_v].into_iter().enumerate() {
+            // The lobe Gaussian in theta_i (width 2 gamma) times exp(-theta_i^2).
+            let var = 4.0 * gamma.to_radians().powi(2);
+            let var_product = 1.0 / (1.0 / var + FORESHORTENING);
+            consts.width[k] = var_product.sqrt();
+            consts.shrink[k] = var_product / var;
+            consts.breadth[k] = breadth(consts.width[k]);
+        }
+        consts
     }
+}
+
+/// How broad a Gaussian lobe of `theta_i` width `width` is, in [0, 1]: 0 below
+/// `BROAD_FROM`, 1 from `BROAD_TO` on, linear between.
+fn breadth(width: f32) -> f32 {
+    ((width - BROAD_FROM) / (BROAD_TO - BROAD_FROM)).clamp(0.0, 1.0)
 }
 
 impl NodeLobes {
@@ -152,14 +173,12 @@ impl NodeLobes {
         }
         let m_o = o.n / cos_theta_o;
         lobes.theta_o = o.t.atan2(cos_theta_o);
-        // The lobe Gaussian in theta_i (mean -theta_o, width 2 gamma) times exp(-2 theta_i^2).
-        for (k, gamma) in [consts.gamma_s, consts.gamma_v].into_iter().enumerate() {
-            let var = 4.0 * gamma * gamma;
-            let var_product = 1.0 / (1.0 / var + FORESHORTENING);
-            let mean = -lobes.theta_o * (var_product / var);
+        // The lobe Gaussian in theta_i (mean -theta_o, width 2 gamma) times exp(-theta_i^2).
+        for k in 0..2 {
+            let mean = -lobes.theta_o * consts.shrink[k];
             lobes.theta_mean[k] = mean;
             lobes.theta[k] =
-                TruncatedNormal::new(var_product.sqrt(), -FRAC_PI_2 - mean, FRAC_PI_2 - mean);
+                TruncatedNormal::new(consts.width[k], -FRAC_PI_2 - mean, FRAC_PI_2 - mean);
         }
         let cos_half_phi_o = (0.5 * (1.0 + m_o)).sqrt();
 
@@ -184,7 +203,7 @@ impl NodeLobes {
             transmitted * (1.0 - consts.kd) * VOLUME_SCALE * above(1),
             transmitted * consts.kd * DIFFUSE_SCALE * 0.5 * (1.0 + node.cos_a),
         ];
-        let breadth = consts.breadth();
+        let breadth = consts.breadth;
         lobes.broad = breadth[0] * lobes.energy[0] + breadth[1] * lobes.energy[1] + lobes.energy[2];
         lobes
     }
