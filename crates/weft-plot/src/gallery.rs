@@ -92,11 +92,10 @@ pub fn render_tile(fabric: &Fabric, settings: &GallerySettings) -> Result<Image,
         },
     );
     let sun = Vec3::new(0.5, 0.8, 0.35).normalize();
-    b.light(Light::EnvMap(EnvMap::new(
-        Arc::new(sky_image(256, 128, sun)),
-        Mat3::IDENTITY,
-        1.0,
-    )));
+    b.light(Light::EnvMap(
+        EnvMap::new(Arc::new(sky_image(256, 128, sun)), Mat3::IDENTITY, 1.0)
+            .expect("the built-in sky is a valid environment image"),
+    ));
     b.camera(Camera::perspective(
         Vec3::new(0.0, -2.9, 2.3),
         Vec3::new(0.0, 0.0, 0.15),
@@ -137,7 +136,7 @@ pub fn render_tiles(
 fn layout(n: usize, settings: &GallerySettings) -> (u32, u32, u32) {
     let cols = settings.columns.min(n as u32).max(1);
     let rows = (n as u32).div_ceil(cols);
-    let label = (settings.tile.1 / 9).clamp(12, 40);
+    let label = (settings.tile.1 / 7).clamp(16, 40);
     (cols, rows, label)
 }
 

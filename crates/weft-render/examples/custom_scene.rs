@@ -51,7 +51,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Arc::new(sky_image(128, 64, sun)),
         Mat3::IDENTITY,
         1.0,
-    )));
+    )?));
     b.camera(Camera::perspective(
         Vec3::new(0.0, -4.5, 3.0),
         Vec3::new(0.0, 0.0, 0.2),

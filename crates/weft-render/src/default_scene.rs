@@ -23,6 +23,9 @@ pub enum DefaultSceneError {
     /// A preset failed to load.
     #[error("fabric preset: {0}")]
     Fabric(#[from] FabricError),
+    /// The sky failed to build.
+    #[error("sky: {0}")]
+    Sky(#[from] crate::light::EnvMapError),
     /// The scene failed to build.
     #[error(transparent)]
     Scene(#[from] SceneError),
@@ -110,7 +113,7 @@ pub fn default_scene() -> Result<Scene, DefaultSceneError> {
         Arc::new(sky_image(256, 128, sun)),
         Mat3::IDENTITY,
         1.0,
-    )));
+    )?));
     b.camera(Camera::perspective(
         Vec3::new(0.0, -5.6, 4.6),
         Vec3::new(0.0, 0.25, 0.0),

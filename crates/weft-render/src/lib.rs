@@ -40,7 +40,7 @@ pub mod texture;
 
 pub use camera::{Camera, Projection};
 pub use film::{Filter, Image, ToneMap};
-pub use light::{Emission, EnvMap, Light};
+pub use light::{Emission, EnvMap, EnvMapError, Light};
 pub use material::{ConductorFresnel, Material};
 pub use mesh::Mesh;
 pub use render::{Output, RenderSettings, RenderStats, Strategy, render};

@@ -51,10 +51,47 @@ pub struct EnvMap {
     dist: Distribution2D,
 }
 
+/// Why an environment map cannot be built.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum EnvMapError {
+    /// The image has no pixels, or fewer or more than width x height.
+    #[error("the environment image is {width}x{height} but has {pixels} pixels")]
+    Size {
+        /// Width.
+        width: usize,
+        /// Height.
+        height: usize,
+        /// Pixel count.
+        pixels: usize,
+    },
+    /// A pixel is negative or not finite, or the scale is.
+    #[error("the environment image or its scale has a negative or non-finite value")]
+    Value,
+}
+
 impl EnvMap {
     /// An environment map from an image, a rotation (map to world) and a scale.
-    pub fn new(image: Arc<ImageTexture>, rotation: Mat3, scale: f32) -> EnvMap {
+    pub fn new(
+        image: Arc<ImageTexture>,
+        rotation: Mat3,
+        scale: f32,
+    ) -> Result<EnvMap, EnvMapError> {
         let (w, h) = (image.width, image.height);
+        if w == 0 || h == 0 || image.pixels.len() != w * h {
+            return Err(EnvMapError::Size {
+                width: w,
+                height: h,
+                pixels: image.pixels.len(),
+            });
+        }
+        if !(scale.is_finite() && scale >= 0.0)
+            || image
+                .pixels
+                .iter()
+                .any(|p| !p.is_finite() || p.min_element() < 0.0)
+        {
+            return Err(EnvMapError::Value);
+        }
         let mut weights = Vec::with_capacity(w * h);
         for y in 0..h {
             let sin_theta = (PI * (y as f32 + 0.5) / h as f32).sin();
@@ -63,12 +100,12 @@ impl EnvMap {
             }
         }
         let dist = Distribution2D::new(&weights, w, h);
-        EnvMap {
+        Ok(EnvMap {
             image,
             rotation,
             scale,
             dist,
-        }
+        })
     }
 
     /// Radiance arriving from world direction `w` (unit).
@@ -515,7 +552,13 @@ mod tests {
             height: 4,
             pixels: (0..32).map(|i| Rgb::splat(1.0 + i as f32)).collect(),
         };
-        let e = EnvMap::new(Arc::new(img), Mat3::from_rotation_z(0.3), 1.0);
+        let e = EnvMap::new(Arc::new(img), Mat3::from_rotation_z(0.3), 1.0).unwrap();
+        let empty = ImageTexture {
+            width: 0,
+            height: 0,
+            pixels: vec![],
+        };
+        assert!(EnvMap::new(Arc::new(empty), Mat3::IDENTITY, 1.0).is_err());
         let (d, pdf) = e.sample(Vec2::new(0.3, 0.6)).unwrap();
         assert!((e.pdf(d) - pdf).abs() < 1e-3 * pdf);
         // Monte Carlo integral of the pdf over the sphere.

@@ -6,7 +6,8 @@ use glam::Vec2;
 
 use crate::Rgb;
 
-/// An RGB image with bilinear lookup and repeat wrapping; (0, 0) is the image's top left
+/// An RGB image with bilinear lookup and repeat wrapping (an image with fewer pixels
+/// than `width * height` looks up as black); (0, 0) is the image's top left
 /// at uv (0, 1), so an image appears upright on a rectangle.
 #[derive(Clone, Debug)]
 pub struct ImageTexture {
@@ -21,6 +22,9 @@ pub struct ImageTexture {
 impl ImageTexture {
     /// Bilinear lookup at uv with repeat wrapping.
     pub fn lookup(&self, uv: Vec2) -> Rgb {
+        if self.width == 0 || self.height == 0 || self.pixels.len() < self.width * self.height {
+            return Rgb::ZERO;
+        }
         let x = uv.x.rem_euclid(1.0) * self.width as f32 - 0.5;
         let y = (1.0 - uv.y).rem_euclid(1.0) * self.height as f32 - 0.5;
         let (x0, y0) = (x.floor(), y.floor());

@@ -33,11 +33,14 @@ fn scene() -> Scene {
             two_sided: false,
         },
     );
-    b.light(Light::EnvMap(EnvMap::new(
-        Arc::new(sky_image(32, 16, Vec3::new(0.3, 0.5, 0.8).normalize())),
-        Mat3::IDENTITY,
-        1.0,
-    )));
+    b.light(Light::EnvMap(
+        EnvMap::new(
+            Arc::new(sky_image(32, 16, Vec3::new(0.3, 0.5, 0.8).normalize())),
+            Mat3::IDENTITY,
+            1.0,
+        )
+        .unwrap(),
+    ));
     b.light(Light::Point {
         position: Vec3::new(-1.0, -1.0, 1.5),
         intensity: Rgb::splat(2.0),

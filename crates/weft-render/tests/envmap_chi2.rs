@@ -59,16 +59,19 @@ fn check(env: &EnvMap, name: &str) {
 #[test]
 fn env_map_sampling_matches_its_pdf() {
     let img = Arc::new(map());
-    check(&EnvMap::new(img.clone(), Mat3::IDENTITY, 1.0), "identity");
+    check(
+        &EnvMap::new(img.clone(), Mat3::IDENTITY, 1.0).unwrap(),
+        "identity",
+    );
     // Rotation about z by five texels keeps texel and cell edges aligned; rotations
     // about other axes are covered by the furnace tests.
     let r = Mat3::from_rotation_z(std::f32::consts::TAU * 5.0 / 24.0);
-    check(&EnvMap::new(img, r, 2.0), "rotated");
+    check(&EnvMap::new(img, r, 2.0).unwrap(), "rotated");
 }
 
 #[test]
 fn sampled_pdf_equals_pdf_and_radiance_follows_the_map() {
-    let env = EnvMap::new(Arc::new(map()), Mat3::from_rotation_x(0.4), 2.0);
+    let env = EnvMap::new(Arc::new(map()), Mat3::from_rotation_x(0.4), 2.0).unwrap();
     let mut rng = Pcg32::new(9);
     for _ in 0..1000 {
         let u = Vec2::new(rng.next_f64() as f32, rng.next_f64() as f32);

@@ -129,11 +129,8 @@ fn diffuse_sphere_in_uniform_hdr_and_exr_maps_is_a_l() {
     let img_exr = load_hdr_image(&exr_path).unwrap();
     assert_eq!(img_exr.pixels, img.pixels);
     let scale = 1.5f32;
-    let light = Light::EnvMap(EnvMap::new(
-        Arc::new(img),
-        Mat3::from_rotation_x(0.7),
-        scale,
-    ));
+    let light =
+        Light::EnvMap(EnvMap::new(Arc::new(img), Mat3::from_rotation_x(0.7), scale).unwrap());
     sphere_in_environment(light, [1.5, 0.75, 3.0], "uniform env map");
     std::fs::remove_dir_all(&dir).ok();
 }
@@ -182,11 +179,9 @@ fn diffuse_plane_under_varying_rotated_env_map_matches_band_integral() {
     for strategy in STRATEGIES {
         let mut b = SceneBuilder::new();
         floor(&mut b, a as f32);
-        b.light(Light::EnvMap(EnvMap::new(
-            Arc::new(img.clone()),
-            rotation,
-            scale as f32,
-        )));
+        b.light(Light::EnvMap(
+            EnvMap::new(Arc::new(img.clone()), rotation, scale as f32).unwrap(),
+        ));
         b.camera(down_camera(1.0));
         let scene = b.build().unwrap();
         let (mean, se) = render_mean(&scene, &settings(strategy, 64));
