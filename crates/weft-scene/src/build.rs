@@ -1,10 +1,10 @@
 //! From the element tree to a weft scene: one function per plugin kind.
 
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::Arc;
 
-use glam::{Affine3A, Mat3, Vec2, Vec3};
+use glam::{Affine3A, Mat3, Vec3};
 use weft_bsdf::{Cloth, Fabric, FabricParams, FresnelMode, Quadrature};
 use weft_render::default_scene::sky_image;
 use weft_render::scene::MaterialId;
@@ -15,7 +15,7 @@ use weft_render::{
 };
 
 use crate::error::{SceneFileError, expected_names};
-use crate::props::{ColorSource, OBJECT_TAGS, Props, degrees_to_radians};
+use crate::props::{ColorSource, Props, degrees_to_radians};
 use crate::xml::Element;
 
 type R<T> = Result<T, SceneFileError>;
@@ -1037,11 +1037,6 @@ impl<'e> Build<'e> {
             }
         }
     }
-
-    #[allow(dead_code)]
-    fn path_of(&self, e: &Element, name: &str) -> PathBuf {
-        e.resolve(name)
-    }
 }
 
 fn make_fabric(p: &Props<'_>, params: FabricParams, prefix: &str) -> R<Fabric> {
@@ -1216,7 +1211,6 @@ fn apply_overrides(p: &Props<'_>, f: &mut FabricParams, keys: &FabricKeys) -> R<
         }
         f.tangent_samples = Some(n as u32);
     }
-    let _ = keys.all();
     Ok(())
 }
 
@@ -1393,9 +1387,3 @@ fn conductor_fresnel(p: &Props<'_>) -> R<ConductorFresnel> {
     }
     Ok(fresnel)
 }
-
-#[allow(dead_code)]
-fn _unused(_: &Path, _: Vec2) {}
-
-#[allow(dead_code)]
-const _TAGS: &[&str] = OBJECT_TAGS;

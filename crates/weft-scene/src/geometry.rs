@@ -39,13 +39,11 @@ pub fn planar_uvs(m: &Mesh) -> (Vec<Vec2>, &'static str) {
     });
     let (u, v) = (axes[0], axes[1]);
     let scale = if ext[u] > 0.0 { 1.0 / ext[u] } else { 1.0 };
-    let names = ["x", "y", "z"];
     let plane = match (u.min(v), u.max(v)) {
         (0, 1) => "xy",
         (0, 2) => "xz",
         _ => "yz",
     };
-    let _ = names;
     let uvs = m
         .positions
         .iter()

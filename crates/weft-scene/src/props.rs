@@ -8,7 +8,7 @@
 use std::cell::{Cell, RefCell};
 use std::collections::HashMap;
 
-use glam::{Affine3A, Mat3, Vec3, Vec3A};
+use glam::{Affine3A, Mat3, Vec3};
 
 use crate::error::{SceneFileError, expected_names};
 use crate::xml::Element;
@@ -329,27 +329,19 @@ impl<'e> Props<'e> {
         }
     }
 
-    /// Every nested (or referenced) object with tag `tag` and no name or a name of
-    /// `tag`; `label` is how the plugin reads them.
+    /// Every nested (or referenced) object with tag `tag` not read yet.
     pub fn objects(&self, tag: &'static str) -> Vec<&'e Element> {
         self.note(tag);
         let mut out = Vec::new();
         for p in &self.props {
             if let Value::Object(e) = p.value {
-                if e.tag == tag
-                    && !p.used.get()
-                    && (p.name.is_empty() || !self.props_named_elsewhere(&p.name))
-                {
+                if e.tag == tag && !p.used.get() {
                     p.used.set(true);
                     out.push(e);
                 }
             }
         }
         out
-    }
-
-    fn props_named_elsewhere(&self, _name: &str) -> bool {
-        false
     }
 
     /// At most one nested object of `tag`.
@@ -612,7 +604,6 @@ pub(crate) fn parse_transform(t: &Element) -> R<Affine3A> {
     if !m.is_finite() || m.matrix3.determinant() == 0.0 {
         return Err(t.error("the transform is singular (a zero scale?) or not finite"));
     }
-    let _ = Vec3A::ZERO;
     Ok(m)
 }
 

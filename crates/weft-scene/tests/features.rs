@@ -1,0 +1,215 @@
+//! What the loader builds for the parts of the format: each test states the Mitsuba or
+//! weft convention it checks and computes the expected value independently.
+
+use std::path::{Path, PathBuf};
+
+use glam::Vec3;
+use weft_render::{Light, Material, Projection, Rgb};
+use weft_scene::{LoadOptions, LoadedScene, load_str};
+
+fn load_in(dir: &Path, body: &str) -> LoadedScene {
+    let text = format!("<scene version=\"3.0.0\">\n{body}\n</scene>");
+    load_str(&text, "t.xml", dir, &LoadOptions::default()).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn load(body: &str) -> LoadedScene {
+    load_in(Path::new("."), body)
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join("features")
+        .join(name);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn close(a: Vec3, b: Vec3) -> bool {
+    (a - b).length() < 1e-5
+}
+
+#[test]
+fn transform_operations_apply_in_order() {
+    // Scale then translate: the origin goes to (1, 0, 0); translate then scale: (2, 0, 0).
+    for (ops, x) in [
+        ("<scale value=\"2\"/><translate x=\"1\"/>", 1.0),
+        ("<translate x=\"1\"/><scale value=\"2\"/>", 2.0),
+    ] {
+        let l = load(&format!(
+            "<sensor type=\"perspective\"><transform name=\"to_world\">{ops}</transform></sensor>"
+        ));
+        assert!(
+            close(l.scene.camera.origin, Vec3::new(x, 0.0, 0.0)),
+            "{ops}: {}",
+            l.scene.camera.origin
+        );
+    }
+}
+
+#[test]
+fn the_camera_looks_down_local_z_with_x_to_the_left() {
+    let l = load(
+        "<sensor type=\"perspective\"><transform name=\"to_world\">\
+         <lookat origin=\"1, 2, 3\" target=\"1, 2, -7\" up=\"0, 1, 0\"/></transform></sensor>",
+    );
+    let c = &l.scene.camera;
+    assert!(close(c.origin, Vec3::new(1.0, 2.0, 3.0)));
+    assert!(close(c.forward, -Vec3::Z));
+    assert!(close(c.up, Vec3::Y));
+    // Looking down -z with y up, the image's right is +x.
+    assert!(close(c.right, Vec3::X), "{}", c.right);
+}
+
+#[test]
+fn fov_axis_x_is_converted_to_weft_vertical_fov() {
+    let body = |axis: &str| {
+        format!(
+            "<sensor type=\"perspective\"><float name=\"fov\" value=\"90\"/><string name=\"fov_axis\" value=\"{axis}\"/>\
+             <film type=\"hdrfilm\"><integer name=\"width\" value=\"200\"/><integer name=\"height\" value=\"100\"/></film></sensor>"
+        )
+    };
+    let fov_y = |l: &LoadedScene| match l.scene.camera.projection {
+        Projection::Perspective { fov_y, .. } => fov_y,
+        _ => panic!("not perspective"),
+    };
+    // tan(fov_y / 2) = tan(45 deg) / aspect = 1/2.
+    let mut l = load(&body("x"));
+    assert!((fov_y(&l) - 2.0 * 0.5f32.atan()).abs() < 1e-6);
+    assert!((fov_y(&load(&body("y"))) - 90f32.to_radians()).abs() < 1e-6);
+    // A new aspect recomputes it: square, the horizontal and vertical fov agree.
+    l.set_resolution((64, 64));
+    assert!((fov_y(&l) - 90f32.to_radians()).abs() < 1e-5);
+}
+
+#[test]
+fn depths_count_bounces_not_segments() {
+    let l = load(
+        "<integrator type=\"path\"><integer name=\"max_depth\" value=\"3\"/><integer name=\"rr_depth\" value=\"2\"/></integrator>",
+    );
+    assert_eq!((l.settings.max_depth, l.settings.rr_depth), (2, 1));
+    let l = load(
+        "<sensor type=\"perspective\"><sampler type=\"independent\"><integer name=\"sample_count\" value=\"9\"/><integer name=\"seed\" value=\"5\"/></sampler></sensor>",
+    );
+    assert_eq!((l.settings.spp, l.settings.seed), (9, 5));
+}
+
+#[test]
+fn a_referenced_bsdf_is_one_material() {
+    let l = load(
+        "<bsdf type=\"diffuse\" id=\"grey\"><rgb name=\"reflectance\" value=\"0.3\"/></bsdf>\
+         <shape type=\"cube\"><ref id=\"grey\"/></shape><shape type=\"sphere\"><ref id=\"grey\"/></shape>",
+    );
+    assert_eq!(l.scene.materials.len(), 1);
+    assert_eq!(l.scene.objects[0].material, l.scene.objects[1].material);
+    match &l.scene.materials[0] {
+        Material::Diffuse { albedo } => assert_eq!(albedo.eval(glam::Vec2::ZERO), Rgb::splat(0.3)),
+        m => panic!("{m:?}"),
+    }
+}
+
+#[test]
+fn microcylinder_overrides_back_and_rotation() {
+    let l = load(
+        "<shape type=\"rectangle\"><bsdf type=\"microcylinder\">\
+           <string name=\"preset\" value=\"polyester-satin-charmeuse\"/>\
+           <float name=\"warp.gamma_s\" value=\"7.5\"/>\
+           <string name=\"weft.offsets\" value=\"-10, 10\"/>\
+           <string name=\"back\" value=\"velvet\"/>\
+           <float name=\"back.weft.kd\" value=\"0.25\"/>\
+           <float name=\"rotation\" value=\"90\"/>\
+           <texture name=\"weft.albedo\" type=\"checkerboard\"/>\
+         </bsdf></shape>",
+    );
+    let Material::Cloth { cloth, albedo } = &l.scene.materials[0] else {
+        panic!("not cloth");
+    };
+    let satin = weft_bsdf::preset("polyester-satin-charmeuse").unwrap();
+    let front = cloth.front.params();
+    assert_eq!(front.threads[0].gamma_s, 7.5);
+    assert_eq!(front.threads[0].eta, satin.threads[0].eta);
+    assert_eq!(front.threads[1].offsets, vec![-10.0, 10.0]);
+    let mut velvet = weft_bsdf::preset("velvet").unwrap();
+    velvet.threads[1].kd = 0.25;
+    assert_eq!(*cloth.back.params(), velvet);
+    assert!((cloth.rotation - std::f32::consts::FRAC_PI_2).abs() < 1e-7);
+    // The weft albedo is textured; the warp keeps the front fabric's constant albedo.
+    let t = albedo.as_ref().expect("albedo textures");
+    assert_eq!(
+        t[0].eval(glam::Vec2::new(0.3, 0.7)),
+        satin.threads[0].albedo
+    );
+    assert_eq!(t[1].eval(glam::Vec2::new(0.1, 0.1)), Rgb::splat(0.4));
+    assert_eq!(t[1].eval(glam::Vec2::new(0.6, 0.1)), Rgb::splat(0.2));
+}
+
+#[test]
+fn a_fabric_file_is_read_relative_to_the_scene() {
+    let dir = tmp("fabric");
+    std::fs::write(
+        dir.join("linen.toml"),
+        "preset = \"linen-plain\"\n[weft]\ngamma_v = 21\n",
+    )
+    .unwrap();
+    let l = load_in(
+        &dir,
+        "<shape type=\"cube\"><bsdf type=\"microcylinder\"><string name=\"fabric\" value=\"linen.toml\"/></bsdf></shape>",
+    );
+    let Material::Cloth { cloth, .. } = &l.scene.materials[0] else {
+        panic!()
+    };
+    assert_eq!(cloth.front.params().threads[1].gamma_v, 21.0);
+}
+
+#[test]
+fn an_envmap_in_mitsuba_layout_is_stood_up_by_its_rotation() {
+    // A 4 x 2 map: top row (Mitsuba's +y) bright, bottom row dark.
+    let dir = tmp("envmap");
+    let img = weft_render::texture::ImageTexture {
+        width: 4,
+        height: 2,
+        pixels: [vec![Rgb::splat(5.0); 4], vec![Rgb::splat(0.5); 4]].concat(),
+    };
+    weft_render::envmap_io::write_hdr(&dir.join("sky.hdr"), &img).unwrap();
+    let env = |rot: &str| {
+        let l = load_in(
+            &dir,
+            &format!(
+                "<emitter type=\"envmap\"><string name=\"filename\" value=\"sky.hdr\"/>{rot}</emitter>"
+            ),
+        );
+        match l.scene.lights.last() {
+            Some(Light::EnvMap(e)) => e.clone(),
+            _ => panic!("no envmap"),
+        }
+    };
+    // As in Mitsuba, the map's up is +y without a rotation...
+    let e = env("");
+    assert_eq!(e.le(Vec3::Y), Rgb::splat(5.0));
+    assert_eq!(e.le(-Vec3::Y), Rgb::splat(0.5));
+    // ...and +z after a 90 degree turn about x.
+    let e = env("<transform name=\"to_world\"><rotate x=\"1\" angle=\"90\"/></transform>");
+    assert_eq!(e.le(Vec3::Z), Rgb::splat(5.0));
+    assert_eq!(e.le(-Vec3::Z), Rgb::splat(0.5));
+}
+
+#[test]
+fn mesh_files_get_normals_and_planar_uvs() {
+    let dir = tmp("mesh");
+    // A triangle in the xz plane without normals or uvs, wound to face +y: (z - 0) x (2x - 0) = +2y.
+    std::fs::write(dir.join("t.obj"), "v 0 0 0\nv 0 0 1\nv 2 0 0\nf 1 2 3\n").unwrap();
+    let l = load_in(
+        &dir,
+        "<shape type=\"obj\"><string name=\"filename\" value=\"t.obj\"/></shape>",
+    );
+    let uv_warnings: Vec<&String> = l.warnings.iter().filter(|w| w.contains("t.obj")).collect();
+    assert_eq!(uv_warnings.len(), 1, "{:?}", l.warnings);
+    assert!(uv_warnings[0].contains("xz plane"), "{}", uv_warnings[0]);
+    assert!(l.scene.objects[0].smooth && l.scene.objects[0].has_uv);
+    let m = weft_scene::read_obj(b"v 0 0 0\nv 0 0 1\nv 2 0 0\nf 1 2 3\n", "t.obj")
+        .unwrap()
+        .0;
+    assert_eq!(weft_scene::vertex_normals(&m), vec![Vec3::Y; 3]);
+    let (uv, _) = weft_scene::planar_uvs(&m);
+    assert_eq!(uv[1], glam::Vec2::new(0.0, 0.5));
+    assert_eq!(uv[2], glam::Vec2::new(1.0, 0.0));
+}
