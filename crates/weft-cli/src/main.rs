@@ -6,6 +6,7 @@ mod fit;
 mod gallery;
 mod help;
 mod plot;
+mod render;
 
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
@@ -22,12 +23,14 @@ enum Command {
     /// Inspect and evaluate the cloth BSDF: presets, fabric files, F(wi, wo), albedo.
     #[command(subcommand)]
     Bsdf(bsdf::BsdfCommand),
-    /// Fit fabric parameters to BSDF measurements (CSV), or synthesise measurements.
-    Fit(fit::FitArgs),
+    /// Render a scene (default: the built-in scene of the six fabric presets).
+    Render(render::RenderArgs),
     /// Plot the BSDF: in-plane slices, lobe images, albedo, tangent curves (PNG or SVG).
     Plot(plot::PlotArgs),
     /// Render each fabric on the same cloth under the same lights: a labelled contact sheet.
     Gallery(gallery::GalleryArgs),
+    /// Fit fabric parameters to BSDF measurements (CSV), or synthesise measurements.
+    Fit(fit::FitArgs),
 }
 
 /// Runs the command; an error is printed with its chain of causes and exits with 1.
@@ -46,11 +49,11 @@ fn run() -> anyhow::Result<()> {
     let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
     match cli.command {
         Some(Command::Bsdf(command)) => bsdf::run(command),
-        Some(Command::Fit(args)) => fit::run(&args),
+        Some(Command::Render(args)) => render::run(&args),
         Some(Command::Plot(args)) => plot::run(&args),
         Some(Command::Gallery(args)) => gallery::run(&args),
-        // No subcommand: the preset list and a sample evaluation (until the renderer's
-        // default scene takes this over).
-        None => bsdf::demo(),
+        Some(Command::Fit(args)) => fit::run(&args),
+        // No subcommand: render the default scene.
+        None => render::run(&render::RenderArgs::default_cli()),
     }
 }

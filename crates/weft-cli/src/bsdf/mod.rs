@@ -191,8 +191,10 @@ fn show(fabric: &str) -> Result<()> {
     Ok(())
 }
 
-/// What `weft` does without arguments until the renderer's default scene takes over:
-/// the preset list and F of every preset at one pair of directions.
+/// What `weft` did without arguments before the renderer's default scene took over:
+/// the preset list and F of every preset at one pair of directions. Unused now; kept
+/// for its owner to remove or move under `weft bsdf`.
+#[allow(dead_code)]
 pub fn demo() -> Result<()> {
     println!("weft: woven cloth with the microcylinder model. Presets:\n");
     print!("{}", presets_list());
