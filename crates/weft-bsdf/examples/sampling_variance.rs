@@ -8,7 +8,9 @@
 //! same number of sampler calls, so the ratio of variances is the ratio of the sample
 //! counts needed for the same error.
 //!
-//! Run with `cargo run --release -p weft-bsdf --example sampling_variance [samples]`.
+//! Run with `cargo run --release -p weft-bsdf --example sampling_variance [samples]`
+//! (default 10^6, about five minutes: the cosine estimator's weights are heavy-tailed, so
+//! its variance needs many samples to settle).
 
 use std::f64::consts::PI;
 use weft_bsdf::{Fabric, PRESET_KEYS, Vec2, Vec3};
@@ -21,7 +23,7 @@ fn main() {
             s.parse()
                 .expect("the sample count must be a positive integer")
         })
-        .unwrap_or(400_000);
+        .unwrap_or(1_000_000);
     println!(
         "{samples} samples per estimate; variance per sample of the mean-channel albedo estimator"
     );

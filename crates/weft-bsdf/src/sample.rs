@@ -15,7 +15,7 @@
 //!   to [`DEFENSIVE_SHARE`] + [`BROAD_COSINE_SHARE`] (when all of the energy is in broad
 //!   lobes).
 //!
-//! The components other than the defensive one are chosen in proportion to an estimate
+//! The components other than the cosine one are chosen in proportion to an estimate
 //! of their contribution to the albedo seen from `wo`: coverage, node weight, visible
 //! length `P_o`, masking `M_o`, and the Fresnel-weighted energy of the lobe at its centre
 //! (`F_r` for the surface, `(1 - F_r) F_t_out` times the mean albedo for the others).
@@ -33,8 +33,9 @@
 //!
 //! [`Fabric::pdf`] is the density of the mixture in solid angle over the upper
 //! hemisphere. A draw that leaves it fails and [`Fabric::sample`] returns `None`: a
-//! direction with `wi.z < 0`, or a Gaussian draw thinned near the thread tangent. So `pdf` integrates to `1 - P(failure) <= 1` and is, per call, the
-//! density of the directions `sample` returns; an estimator `F / pdf` over the returned
+//! direction with `wi.z < 0`, or a Gaussian draw thinned near the thread tangent. So
+//! `pdf` integrates to `1 - P(failure) <= 1` and is, per call, the density of the
+//! directions `sample` returns; an estimator `F / pdf` over the returned
 //! samples (counting failures as zero) is unbiased, and multiple importance sampling can
 //! use `pdf` as it is. A returned sample can have a zero weight where F is zero.
 //!
@@ -122,6 +123,19 @@ impl Fabric {
     /// `sample`), `u_dir` in [0, 1)^2 the direction within it. `None` when `wo` is below
     /// the surface or not finite, or the draw fails (below the horizon); the returned
     /// samples have the density [`Fabric::pdf`], and `weight = F(wi, wo) / pdf`.
+    ///
+    /// ```
+    /// use weft_bsdf::{Fabric, Vec2, Vec3};
+    ///
+    /// let satin = Fabric::preset("polyester-satin-charmeuse")?;
+    /// let wo = Vec3::new(0.3, 0.1, 0.9).normalize();
+    /// if let Some(s) = satin.sample(wo, 0.3, Vec2::new(0.6, 0.2)) {
+    ///     assert_eq!(s.pdf, satin.pdf(s.wi, wo));
+    ///     let f = satin.eval(s.wi, wo);
+    ///     assert!((s.weight * s.pdf - f).abs().max_element() <= 1e-5 * f.max_element());
+    /// }
+    /// # Ok::<(), weft_bsdf::FabricError>(())
+    /// ```
     pub fn sample(&self, wo: Vec3, u_lobe: f32, u_dir: Vec2) -> Option<BsdfSample> {
         let out = self.outgoing(wo)?;
         let sets = self.sets();
