@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Regenerates the figures of docs/model.md (docs/images/*.png) with `weft plot`.
-# Run from anywhere: bash scripts/make-doc-images.sh  (about a minute in release mode).
+# Run from anywhere: bash scripts/make-doc-images.sh  (about three minutes in release mode).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=docs/images
@@ -23,4 +23,6 @@ weft plot lobe --fabric polyester-satin-charmeuse --theta-i 30 --compare polyest
 weft plot lobe --fabric silk-shot --theta-o 30 --resolution 96 --size 460x400 -o "$out/lobe-silk-shot-over-wi.png"
 # Directional albedo of every preset (spec section 7).
 weft plot albedo --resolution 64 --size 900x560 -o "$out/albedo.png"
+# The gallery: every preset on the same draped cloth under the same lights (about 2 minutes).
+weft gallery --tile 160x120 --spp 128 -o "$out/gallery.png"
 ls -l "$out"

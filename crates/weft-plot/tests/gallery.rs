@@ -37,7 +37,7 @@ fn gallery_of_every_preset_is_a_valid_labelled_sheet() {
     let img = image::load_from_memory_with_format(&png, image::ImageFormat::Png)
         .unwrap()
         .to_rgb8();
-    let label = (36u32 / 9).clamp(12, 40);
+    let label = (36u32 / 7).clamp(16, 40);
     assert_eq!(img.dimensions(), (3 * 48, 2 * (36 + label)));
     // The label strips hold dark text on white; the tiles are not one colour.
     let strip_dark = (0..3 * 48)
