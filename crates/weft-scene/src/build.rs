@@ -268,7 +268,13 @@ impl<'e> Build<'e> {
                         Some(l) => {
                             s.b.light(l);
                         }
-                        None => return Err(c.error("an area emitter must be nested in a <shape>")),
+                        // An area emitter with an id is declared for shapes to reference.
+                        None if c.attr("id").is_some() => {}
+                        None => {
+                            return Err(c.error(
+                                "an area emitter must be nested in a <shape> (or given an id for shapes to reference)",
+                            ));
+                        }
                     }
                 }
                 "bsdf" => {

@@ -213,3 +213,37 @@ fn mesh_files_get_normals_and_planar_uvs() {
     assert_eq!(uv[1], glam::Vec2::new(0.0, 0.5));
     assert_eq!(uv[2], glam::Vec2::new(1.0, 0.0));
 }
+
+#[test]
+fn png_textures_are_decoded_from_srgb_unless_raw() {
+    let dir = tmp("png");
+    image::RgbImage::from_pixel(2, 2, image::Rgb([128, 128, 128]))
+        .save(dir.join("grey.png"))
+        .unwrap();
+    let albedo = |raw: &str| {
+        let l = load_in(
+            &dir,
+            &format!(
+                "<shape type=\"cube\"><bsdf type=\"diffuse\"><texture name=\"reflectance\" type=\"bitmap\">\
+                 <string name=\"filename\" value=\"grey.png\"/>{raw}</texture></bsdf></shape>"
+            ),
+        );
+        match &l.scene.materials[0] {
+            Material::Diffuse { albedo } => albedo.eval(glam::Vec2::new(0.5, 0.5)).x,
+            m => panic!("{m:?}"),
+        }
+    };
+    // sRGB 128/255 is linear ((0.50196 + 0.055) / 1.055)^2.4 = 0.21586.
+    assert!((albedo("") - 0.215_86).abs() < 1e-4, "{}", albedo(""));
+    assert!((albedo("<boolean name=\"raw\" value=\"true\"/>") - 128.0 / 255.0).abs() < 1e-6);
+}
+
+#[test]
+fn an_area_emitter_can_be_referenced() {
+    let l = load(
+        "<emitter type=\"area\" id=\"lamp\"><rgb name=\"radiance\" value=\"3\"/></emitter>\
+         <shape type=\"rectangle\"><ref id=\"lamp\"/></shape>",
+    );
+    assert_eq!(l.scene.lights.len(), 1);
+    assert!(l.scene.objects[0].light.is_some());
+}
