@@ -555,8 +555,8 @@ impl<'e> Build<'e> {
                 let size = p.float_in("size", 2.0, 0.0, f32::INFINITY, true)?;
                 let height = p.float("height", 0.5)?;
                 let res = p.int_opt("resolution")?.unwrap_or(64);
-                if !(1..=2048).contains(&res) {
-                    return Err(p.error("resolution", format!("expected 1 ..= 2048, got {res}")));
+                if !(1..=1024).contains(&res) {
+                    return Err(p.error("resolution", format!("expected 1 ..= 1024, got {res}")));
                 }
                 Mesh::drape(size, height, res as u32)
             }
@@ -564,8 +564,8 @@ impl<'e> Build<'e> {
                 let size = p.float_in("size", 2.0, 0.0, f32::INFINITY, true)?;
                 let thickness = p.float_in("thickness", 0.4, 0.0, f32::INFINITY, false)?;
                 let res = p.int_opt("resolution")?.unwrap_or(48);
-                if !(1..=2048).contains(&res) {
-                    return Err(p.error("resolution", format!("expected 1 ..= 2048, got {res}")));
+                if !(1..=1024).contains(&res) {
+                    return Err(p.error("resolution", format!("expected 1 ..= 1024, got {res}")));
                 }
                 Mesh::cushion(size, thickness, res as u32)
             }
@@ -731,8 +731,8 @@ impl<'e> Build<'e> {
                 let w = p.int_opt("width")?.unwrap_or(256);
                 let h = p.int_opt("height")?.unwrap_or(128);
                 for (n, v) in [("width", w), ("height", h)] {
-                    if !(1..=8192).contains(&v) {
-                        return Err(p.error(n, format!("expected 1 ..= 8192, got {v}")));
+                    if !(1..=4096).contains(&v) {
+                        return Err(p.error(n, format!("expected 1 ..= 4096, got {v}")));
                     }
                 }
                 let scale = p.float_in("scale", 1.0, 0.0, f32::INFINITY, false)?;
