@@ -94,6 +94,7 @@ pub fn load_str(
     let file = Rc::new(xml::SourceFile {
         name: name.to_owned(),
         dir: dir.to_path_buf(),
+        included_from: None,
     });
     let root = reader.read_text(text, file)?;
     finish(&root, &reader)

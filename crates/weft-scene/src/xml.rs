@@ -19,6 +19,8 @@ pub(crate) struct SourceFile {
     pub name: String,
     /// The folder relative paths inside it are resolved against.
     pub dir: PathBuf,
+    /// `file:line:column` of the `<include>` that brought it in, if one did.
+    pub included_from: Option<String>,
 }
 
 /// An attribute with the position of its value.
@@ -42,12 +44,19 @@ pub(crate) struct Element {
 impl Element {
     /// An error at this element's start tag.
     pub fn error(&self, message: impl Into<String>) -> SceneFileError {
-        SceneFileError::at(&self.file.name, self.pos, message)
+        self.noted(SceneFileError::at(&self.file.name, self.pos, message))
+    }
+
+    fn noted(&self, e: SceneFileError) -> SceneFileError {
+        match &self.file.included_from {
+            Some(from) => e.note(format!("included from {from}")),
+            None => e,
+        }
     }
 
     /// An error at an attribute's value.
     pub fn attr_error(&self, attr: &Attr, message: impl Into<String>) -> SceneFileError {
-        SceneFileError::at(&self.file.name, attr.pos, message)
+        self.noted(SceneFileError::at(&self.file.name, attr.pos, message))
     }
 
     pub fn attr(&self, name: &str) -> Option<&Attr> {
@@ -111,6 +120,14 @@ impl XmlReader {
 
     /// Read the scene file at `path`; the root `<scene>` element.
     pub fn read_file(&mut self, path: &Path) -> Result<Element, SceneFileError> {
+        self.read_included(path, None)
+    }
+
+    fn read_included(
+        &mut self,
+        path: &Path,
+        included_from: Option<String>,
+    ) -> Result<Element, SceneFileError> {
         let name = path.display().to_string();
         let bytes = std::fs::read(path)
             .map_err(|e| SceneFileError::file(&name, format!("cannot read the scene file: {e}")))?;
@@ -126,7 +143,14 @@ impl XmlReader {
         let canonical = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
         self.stack.push(canonical);
-        let result = self.read_text(&text, Rc::new(SourceFile { name, dir }));
+        let result = self.read_text(
+            &text,
+            Rc::new(SourceFile {
+                name,
+                dir,
+                included_from,
+            }),
+        );
         self.stack.pop();
         result
     }
@@ -309,8 +333,14 @@ impl XmlReader {
                 format!("includes nest deeper than {MAX_INCLUDE_DEPTH} files"),
             ));
         }
-        self.read_file(&path)
-            .map_err(|e| e.note(format!("included from {}:{}", el.file.name, attr.pos)))
+        let from = format!("{}:{}", el.file.name, attr.pos);
+        self.read_included(&path, Some(from.clone())).map_err(|e| {
+            if e.message.contains("(included from") {
+                e
+            } else {
+                e.note(format!("included from {from}"))
+            }
+        })
     }
 
     /// Replace every `$name` with its parameter value.
