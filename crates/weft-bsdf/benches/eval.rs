@@ -3,6 +3,9 @@
 //!
 //! `cargo bench -p weft-bsdf --bench eval`
 
+// criterion_group! generates an undocumented public function.
+#![allow(missing_docs)]
+
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
 use weft_bsdf::{Fabric, PRESET_KEYS, Vec3};
