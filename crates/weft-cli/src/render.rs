@@ -1,4 +1,4 @@
-//! `weft render`: render a scene (for now the built-in default scene) to PNG and EXR.
+//! `weft render`: render a scene file or the built-in default scene to PNG and EXR.
 
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -26,9 +26,9 @@ pub struct RenderArgs {
     /// Worker threads (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Seed of the random streams.
-    #[arg(long, default_value_t = 0)]
-    pub seed: u64,
+    /// Seed of the random streams (default: the scene file's sampler seed, else 0).
+    #[arg(long)]
+    pub seed: Option<u64>,
     /// Image size, WIDTHxHEIGHT.
     #[arg(long, value_parser = parse_resolution)]
     pub resolution: Option<(u32, u32)>,
@@ -41,9 +41,9 @@ pub struct RenderArgs {
     /// Tone map of the PNG: clamp, reinhard or aces.
     #[arg(long, default_value = "aces")]
     pub tonemap: ToneMap,
-    /// What to render.
-    #[arg(long, value_enum, default_value_t = OutputKind::Radiance)]
-    pub output_kind: OutputKind,
+    /// What to render (default: the scene file's integrator, else radiance).
+    #[arg(long, value_enum)]
+    pub output_kind: Option<OutputKind>,
     /// Direct-light estimator.
     #[arg(long, value_enum, default_value_t = StrategyKind::Mis)]
     pub strategy: StrategyKind,
@@ -129,14 +129,18 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         }
         settings.threads = Some(t);
     }
-    settings.seed = args.seed;
-    settings.output = match args.output_kind {
-        OutputKind::Radiance => Output::Radiance,
-        OutputKind::Albedo => Output::Albedo,
-        OutputKind::Normal => Output::Normal,
-        OutputKind::Thread => Output::ThreadDirection,
-        OutputKind::Uv => Output::Uv,
-    };
+    if let Some(seed) = args.seed {
+        settings.seed = seed;
+    }
+    if let Some(kind) = args.output_kind {
+        settings.output = match kind {
+            OutputKind::Radiance => Output::Radiance,
+            OutputKind::Albedo => Output::Albedo,
+            OutputKind::Normal => Output::Normal,
+            OutputKind::Thread => Output::ThreadDirection,
+            OutputKind::Uv => Output::Uv,
+        };
+    }
     settings.strategy = match args.strategy {
         StrategyKind::Mis => Strategy::Mis,
         StrategyKind::Bsdf => Strategy::BsdfOnly,
@@ -150,8 +154,12 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     };
     let build = t0.elapsed();
     let (w, h) = settings.resolution;
+    let name = args.scene.as_deref().map_or_else(
+        || "the default scene".to_owned(),
+        |p| p.display().to_string(),
+    );
     eprintln!(
-        "weft: default scene, {} triangles (BVH {:.2?}, scene {:.2?}), {w}x{h}, {} spp",
+        "weft: {name}, {} triangles (BVH {:.2?}, scene {:.2?}), {w}x{h}, {} spp",
         scene.triangle_count(),
         scene.bvh.build_time,
         build,
