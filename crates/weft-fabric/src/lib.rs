@@ -33,6 +33,7 @@
 mod error;
 mod parse;
 mod suggest;
+pub use suggest::nearest as nearest_name;
 mod write;
 
 pub use error::{ErrorKind, FabricFileError, Position};

@@ -2,7 +2,7 @@
 
 /// The candidate nearest to `word` by edit distance, if it is close enough to be a
 /// plausible typo: at most 2 edits, and fewer than half of the word's characters.
-pub(crate) fn nearest(word: &str, candidates: &[&'static str]) -> Option<&'static str> {
+pub fn nearest<'c>(word: &str, candidates: &[&'c str]) -> Option<&'c str> {
     let limit = 2
         .min(word.chars().count().div_ceil(2).saturating_sub(1))
         .max(1);

@@ -95,17 +95,10 @@ impl SceneFileError {
     }
 }
 
-/// The candidate nearest to `word` by edit distance, if close enough to be a typo.
+/// The candidate nearest to `word` by edit distance, if close enough to be a typo
+/// (the same rule as fabric files use).
 pub(crate) fn nearest<'c>(word: &str, candidates: &[&'c str]) -> Option<&'c str> {
-    let limit = 2
-        .min(word.chars().count().div_ceil(2).saturating_sub(1))
-        .max(1);
-    candidates
-        .iter()
-        .map(|&c| (levenshtein(word, c), c))
-        .filter(|&(d, _)| d <= limit)
-        .min_by_key(|&(d, _)| d)
-        .map(|(_, c)| c)
+    weft_fabric::nearest_name(word, candidates)
 }
 
 /// `; expected one of: a, b, c; did you mean 'b'?`
@@ -119,21 +112,6 @@ pub(crate) fn expected_names(word: &str, candidates: &[&str]) -> String {
         s.push_str(&format!("; did you mean '{n}'?"));
     }
     s
-}
-
-fn levenshtein(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut diagonal = row[0];
-        row[0] = i + 1;
-        for (j, &cb) in b.iter().enumerate() {
-            let substitution = diagonal + usize::from(ca != cb);
-            diagonal = row[j + 1];
-            row[j + 1] = substitution.min(row[j] + 1).min(diagonal + 1);
-        }
-    }
-    row[b.len()]
 }
 
 #[cfg(test)]
