@@ -55,11 +55,50 @@ pub enum Material {
         /// Optional textures for the facing fabric's per-thread-set albedos.
         albedo: Option<Box<[Texture; 2]>>,
     },
+    /// Smooth plastic (Mitsuba 3's `plastic`): a dielectric coat of relative index `eta`
+    /// over a diffuse base, with the coat's internal reflections folded into the base by
+    /// the internal diffuse Fresnel reflectance `fdr_int`. Build it with
+    /// [`Material::plastic`], which computes `fdr_int`.
+    Plastic {
+        /// Albedo of the diffuse base, in [0, 1] per channel.
+        albedo: Texture,
+        /// Index of refraction of the coat over the outside (> 1).
+        eta: f32,
+        /// Hemispherical average of the Fresnel reflectance seen from inside the coat.
+        fdr_int: f32,
+        /// Mitsuba's `nonlinear`: divide by `1 - albedo fdr_int` (colour shifts with
+        /// repeated internal bounces) instead of `1 - fdr_int`.
+        nonlinear: bool,
+    },
     /// Scatters nothing (for pure emitters and absorbers).
     Black,
 }
 
+/// `2 * integral_0^1 F(mu) mu dmu`: the cosine-weighted hemispherical average of the
+/// dielectric Fresnel reflectance for light arriving from the side whose relative index
+/// is `eta` (< 1 from inside a denser coat, where total internal reflection counts as 1).
+pub fn fresnel_diffuse_reflectance(eta: f32) -> f32 {
+    const N: u32 = 4096;
+    let sum: f64 = (0..N)
+        .map(|k| {
+            let mu = (f64::from(k) + 0.5) / f64::from(N);
+            2.0 * mu * f64::from(fresnel_dielectric(mu as f32, eta))
+        })
+        .sum();
+    (sum / f64::from(N)) as f32
+}
+
 impl Material {
+    /// Smooth plastic with a diffuse base `albedo` under a coat of index `eta` (> 1).
+    pub fn plastic(albedo: Texture, eta: f32, nonlinear: bool) -> Material {
+        Material::Plastic {
+            albedo,
+            eta,
+            fdr_int: fresnel_diffuse_reflectance(1.0 / eta),
+            nonlinear,
+        }
+    }
+
     /// A diffuse material of constant albedo.
     pub fn diffuse(albedo: Rgb) -> Material {
         Material::Diffuse {
@@ -97,6 +136,24 @@ impl Material {
                 cloth,
                 albedo: albedo.as_ref().map(|t| [t[0].eval(uv), t[1].eval(uv)]),
             },
+            Material::Plastic {
+                albedo,
+                eta,
+                fdr_int,
+                nonlinear,
+            } => {
+                let a = albedo.eval(uv);
+                Bsdf::Plastic {
+                    albedo: a,
+                    eta: *eta,
+                    // The base's albedo after the coat's internal reflections.
+                    base: if *nonlinear {
+                        a / (Rgb::ONE - a * *fdr_int)
+                    } else {
+                        a / (1.0 - *fdr_int)
+                    },
+                }
+            }
             Material::Black => Bsdf::Black,
         }
     }
@@ -158,8 +215,29 @@ pub enum Bsdf<'a> {
         /// Per-set albedo override from textures.
         albedo: Option<[Rgb; 2]>,
     },
+    /// Smooth plastic: a specular coat (a delta lobe, sampled only) over a diffuse base.
+    Plastic {
+        /// The diffuse base's albedo (steers the choice between the lobes).
+        albedo: Rgb,
+        /// Coat index.
+        eta: f32,
+        /// The base's albedo divided by the internal-reflection term.
+        base: Rgb,
+    },
     /// No scattering.
     Black,
+}
+
+/// Probability of sampling a plastic's specular coat for an outgoing cosine `cos_o`, as
+/// Mitsuba weighs it: the coat's Fresnel reflectance against the base's transmitted albedo.
+#[inline]
+fn plastic_specular_probability(cos_o: f32, eta: f32, albedo: Rgb) -> (f32, f32) {
+    let f = fresnel_dielectric(cos_o, eta);
+    let weight = 1.0 / (1.0 + albedo.element_sum() / 3.0);
+    let ps = f * weight;
+    let pd = (1.0 - f) * (1.0 - weight);
+    let total = ps + pd;
+    (f, if total > 0.0 { ps / total } else { 1.0 })
 }
 
 #[inline]
@@ -373,6 +451,16 @@ impl Bsdf<'_> {
                 };
                 if v.is_finite() { v } else { Rgb::ZERO }
             }
+            Bsdf::Plastic { eta, base, .. } => {
+                if !same_side(wi, wo) {
+                    return Rgb::ZERO;
+                }
+                // Through the coat in, scattered by the base, through the coat out; the
+                // 1 / eta^2 is the radiance compression of the coat's solid angle.
+                let (ci, co) = (wi.z.abs(), wo.z.abs());
+                let t = (1.0 - fresnel_dielectric(ci, eta)) * (1.0 - fresnel_dielectric(co, eta));
+                base * (t * FRAC_1_PI * ci / (eta * eta))
+            }
             Bsdf::SmoothConductor { .. } | Bsdf::Dielectric { .. } | Bsdf::Black => Rgb::ZERO,
         }
     }
@@ -404,6 +492,13 @@ impl Bsdf<'_> {
                 }
                 let wm = wm.normalize();
                 ggx::pdf_visible(wo, wm, alpha) / (4.0 * wo.dot(wm).abs())
+            }
+            Bsdf::Plastic { eta, albedo, .. } => {
+                if !same_side(wi, wo) {
+                    return 0.0;
+                }
+                let (_, ps) = plastic_specular_probability(wo.z.abs(), eta, albedo);
+                (1.0 - ps) * wi.z.abs() * FRAC_1_PI
             }
             Bsdf::SmoothConductor { .. } | Bsdf::Dielectric { .. } | Bsdf::Black => 0.0,
         }
@@ -510,6 +605,28 @@ impl Bsdf<'_> {
                     })
                 }
             }
+            Bsdf::Plastic { eta, albedo, .. } => {
+                let (f, ps) = plastic_specular_probability(wo.z.abs(), eta, albedo);
+                if u_lobe < ps {
+                    return Some(BsdfSample {
+                        wi: Vec3::new(-wo.x, -wo.y, wo.z),
+                        weight: Rgb::splat(f / ps),
+                        pdf: ps,
+                        specular: true,
+                    });
+                }
+                let (wi, pdf_cos) = sample_cosine_side(wo, u);
+                let pdf = (1.0 - ps) * pdf_cos;
+                if pdf.is_nan() || pdf <= 0.0 {
+                    return None;
+                }
+                Some(BsdfSample {
+                    wi,
+                    weight: self.eval(wi, wo) / pdf,
+                    pdf,
+                    specular: false,
+                })
+            }
             Bsdf::Black => None,
         }
     }
@@ -522,6 +639,7 @@ impl Bsdf<'_> {
                 fresnel.eval(1.0)
             }
             Bsdf::Dielectric { .. } => Rgb::ONE,
+            Bsdf::Plastic { albedo, .. } => albedo,
             Bsdf::Cloth { cloth, albedo } => {
                 let p = cloth.front.params();
                 let a = albedo.unwrap_or([p.threads[0].albedo, p.threads[1].albedo]);
@@ -589,6 +707,40 @@ mod tests {
             assert!(w > 0.5 && w <= 1.0 + 1e-3, "{w}");
             assert!((w - e).abs() < 0.03, "alpha {alpha}: {w} vs {e}");
         }
+    }
+
+    #[test]
+    fn plastic_sampling_matches_eval_and_white_plastic_conserves_energy() {
+        // A white base under a lossless coat reflects everything: F at the coat plus
+        // (1 - F) through it, since (1 - Fdr_ext) = eta^2 (1 - Fdr_int).
+        let m = Material::plastic(Texture::Constant(Rgb::ONE), 1.5, false);
+        let b = m.bsdf(Vec2::ZERO);
+        for wo in [
+            Vec3::new(0.3, 0.2, 0.9).normalize(),
+            Vec3::new(0.8, 0.1, 0.2).normalize(),
+        ] {
+            let (w, _) = white_furnace(&b, wo, 200_000);
+            assert!((w - 1.0).abs() < 0.01, "white plastic albedo {w}");
+        }
+        // The internal diffuse reflectance of eta = 1.5 is about 0.596 (known value),
+        // and the external one 0.092; their transmittances obey the eta^2 relation.
+        let (int, ext) = (
+            fresnel_diffuse_reflectance(1.0 / 1.5),
+            fresnel_diffuse_reflectance(1.5),
+        );
+        assert!(
+            (int - 0.596).abs() < 0.002 && (ext - 0.092).abs() < 0.002,
+            "{int} {ext}"
+        );
+        assert!(((1.0 - ext) - 2.25 * (1.0 - int)).abs() < 1e-3);
+        // A black base leaves only the coat: the mean weight is F(wo).
+        let m = Material::plastic(Texture::Constant(Rgb::ZERO), 1.5, true);
+        let wo = Vec3::new(0.6, 0.0, 0.8);
+        let (w, _) = white_furnace(&m.bsdf(Vec2::ZERO), wo, 10_000);
+        assert!(
+            (w - f64::from(fresnel_dielectric(0.8, 1.5))).abs() < 1e-4,
+            "{w}"
+        );
     }
 
     #[test]

@@ -326,7 +326,7 @@ fn upward_facing_emitter_does_not_light_the_floor() {
 }
 
 #[test]
-fn glass_and_white_mirror_spheres_in_constant_environment_are_invisible() {
+fn glass_mirror_and_white_plastic_spheres_in_constant_environment_are_invisible() {
     // Lossless specular objects in a uniform environment: every path ends in the
     // environment with weight 1 (for glass the eta^2 radiance scaling cancels between
     // entering and leaving), so the image is exactly L. Paths trapped by total internal
@@ -334,6 +334,12 @@ fn glass_and_white_mirror_spheres_in_constant_environment_are_invisible() {
     let l = Rgb::new(0.5, 1.0, 2.0);
     for (name, material) in [
         ("glass", Material::Dielectric { eta: 1.5 }),
+        // A white base under a lossless coat reflects all light: F at the coat, the rest
+        // through it ((1 - Fdr_ext) = eta^2 (1 - Fdr_int)), so it vanishes too.
+        (
+            "white plastic",
+            Material::plastic(weft_render::Texture::Constant(Rgb::ONE), 1.5, false),
+        ),
         (
             "mirror",
             Material::Conductor {

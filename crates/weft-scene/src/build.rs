@@ -898,15 +898,20 @@ impl<'e> Build<'e> {
                     Some(src) => self.color(src)?,
                 };
                 check_albedo(&p, "diffuse_reflectance", &albedo)?;
-                ior(&p, "int_ior", 1.49)?;
-                ior(&p, "ext_ior", 1.000277)?;
+                let int_ior = ior(&p, "int_ior", 1.49)?;
+                let ext_ior = ior(&p, "ext_ior", 1.000277)?;
                 unit_only(&p, "specular_reflectance")?;
-                p.bool("nonlinear", false)?;
-                self.warnings.push(format!(
-                    "{}:{}: weft has no plastic material yet; rendering its diffuse base only (no specular coat)",
-                    e.file.name, e.pos
-                ));
-                Material::Diffuse { albedo }
+                let nonlinear = p.bool("nonlinear", false)?;
+                let eta = int_ior / ext_ior;
+                if eta.is_nan() || eta <= 1.0 {
+                    return Err(p.error(
+                        "int_ior",
+                        format!(
+                            "weft's plastic needs int_ior > ext_ior, got {int_ior} and {ext_ior}"
+                        ),
+                    ));
+                }
+                Material::plastic(albedo, eta, nonlinear)
             }
             _ => self.microcylinder(&p)?,
         };

@@ -247,3 +247,33 @@ fn an_area_emitter_can_be_referenced() {
     assert_eq!(l.scene.lights.len(), 1);
     assert!(l.scene.objects[0].light.is_some());
 }
+
+#[test]
+fn plastic_is_a_coated_diffuse_with_the_relative_index() {
+    // eta = int_ior / ext_ior; `water` is 1.333 in Mitsuba's table.
+    let l = load(
+        "<shape type=\"sphere\"><bsdf type=\"plastic\"><rgb name=\"diffuse_reflectance\" value=\"0.2\"/>\
+         <string name=\"int_ior\" value=\"water\"/><float name=\"ext_ior\" value=\"1.0\"/></bsdf></shape>",
+    );
+    match &l.scene.materials[0] {
+        Material::Plastic { albedo, eta, .. } => {
+            assert_eq!(albedo.eval(glam::Vec2::ZERO), Rgb::splat(0.2));
+            assert!((eta - 1.333).abs() < 1e-3, "{eta}");
+        }
+        m => panic!("{m:?}"),
+    }
+    // The diffuse-only fallback that came before warned; the coat needs no warning.
+    assert!(
+        !l.warnings.iter().any(|w| w.contains("plastic")),
+        "{:?}",
+        l.warnings
+    );
+    // A coat no denser than the outside is refused at the property.
+    let text = "<scene version=\"3.0.0\">\n<shape type=\"sphere\"><bsdf type=\"plastic\">\n\
+                <float name=\"int_ior\" value=\"1.0\"/><float name=\"ext_ior\" value=\"1.2\"/></bsdf></shape>\n</scene>";
+    let Err(err) = load_str(text, "t.xml", Path::new("."), &LoadOptions::default()) else {
+        panic!("int_ior < ext_ior must be refused");
+    };
+    let err = err.to_string();
+    assert!(err.contains("t.xml:3") && err.contains("int_ior"), "{err}");
+}
