@@ -38,6 +38,9 @@ pub struct Camera {
     pub forward: Vec3,
     /// Projection.
     pub projection: Projection,
+    /// Clipping distances `(near, far)` along `forward`: camera rays start at the near
+    /// plane and end at the far one. `(0, inf)` clips nothing.
+    pub clip: (f32, f32),
 }
 
 impl Camera {
@@ -60,6 +63,7 @@ impl Camera {
             up,
             forward,
             projection,
+            clip: (0.0, f32::INFINITY),
         }
     }
 
@@ -81,6 +85,22 @@ impl Camera {
     /// `u_lens` samples the aperture.
     #[inline]
     pub fn ray(&self, film: Vec2, resolution: (u32, u32), u_lens: Vec2) -> Ray {
+        let ray = self.unclipped_ray(film, resolution, u_lens);
+        let (near, far) = self.clip;
+        if near <= 0.0 && far == f32::INFINITY {
+            return ray;
+        }
+        // Distances along the ray per unit of depth along `forward`.
+        let per_depth = 1.0 / ray.d.dot(self.forward).max(1e-6);
+        Ray {
+            o: ray.o + ray.d * (near * per_depth),
+            d: ray.d,
+            t_max: (far - near) * per_depth,
+        }
+    }
+
+    #[inline]
+    fn unclipped_ray(&self, film: Vec2, resolution: (u32, u32), u_lens: Vec2) -> Ray {
         let (w, h) = (resolution.0 as f32, resolution.1 as f32);
         // Screen coordinates: y in [-1, 1] up, x scaled by aspect.
         let sx = (2.0 * film.x - w) / h;
@@ -123,6 +143,25 @@ impl Camera {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn clipping_moves_the_origin_to_the_near_plane_and_ends_at_the_far_one() {
+        let mut c = super::Camera::perspective(Vec3::ZERO, Vec3::Y, Vec3::Z, 60.0);
+        c.clip = (0.5, 4.0);
+        for film in [
+            Vec2::new(8.0, 8.0),
+            Vec2::new(0.0, 3.0),
+            Vec2::new(16.0, 16.0),
+        ] {
+            let r = c.ray(film, (16, 16), Vec2::ZERO);
+            // The origin lies on the plane at depth 0.5, the end on the one at depth 4.
+            assert!((r.o.dot(c.forward) - 0.5).abs() < 1e-5, "{r:?}");
+            assert!(
+                ((r.o + r.d * r.t_max).dot(c.forward) - 4.0).abs() < 1e-4,
+                "{r:?}"
+            );
+        }
+    }
+
     use super::*;
 
     #[test]

@@ -366,14 +366,15 @@ impl<'e> Build<'e> {
         if let Some(sampler) = p.object("sampler")? {
             self.sampler(sampler)?;
         }
-        for (name, default) in [("near_clip", 1e-2f32), ("far_clip", 1e4)] {
-            let v = p.float_in(name, default, 0.0, f32::INFINITY, true)?;
-            if v != default {
-                self.warnings.push(format!(
-                    "{}:{}: weft does not clip camera rays; '{name}' = {v} is ignored",
-                    e.file.name, e.pos
-                ));
-            }
+        // Mitsuba's defaults are 1e-2 and 1e4; weft clips only where the file asks, so a
+        // scene without them renders like the same scene built in code.
+        let near = p.float_in("near_clip", 0.0, 0.0, f32::INFINITY, false)?;
+        let far = p.float_in("far_clip", f32::INFINITY, 0.0, f32::INFINITY, false)?;
+        if far <= near {
+            return Err(p.error(
+                "far_clip",
+                format!("expected far_clip > near_clip, got {far} and {near}"),
+            ));
         }
         let spec = match ty {
             "orthographic" => SensorSpec::Orthographic {
@@ -429,6 +430,7 @@ impl<'e> Build<'e> {
                 up: up.normalize(),
                 forward: forward.normalize(),
                 projection: projection(spec, self.settings.resolution),
+                clip: (near, far),
             }
         } else {
             Camera {
@@ -437,6 +439,7 @@ impl<'e> Build<'e> {
                 up,
                 forward,
                 projection: projection(spec, self.settings.resolution),
+                clip: (near, far),
             }
         };
         self.b.camera(camera);

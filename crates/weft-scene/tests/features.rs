@@ -277,3 +277,25 @@ fn plastic_is_a_coated_diffuse_with_the_relative_index() {
     let err = err.to_string();
     assert!(err.contains("t.xml:3") && err.contains("int_ior"), "{err}");
 }
+
+#[test]
+fn clip_distances_reach_the_camera_and_must_be_ordered() {
+    let l = load(
+        "<sensor type=\"perspective\"><float name=\"near_clip\" value=\"0.5\"/>\
+         <float name=\"far_clip\" value=\"7\"/></sensor>",
+    );
+    assert_eq!(l.scene.camera.clip, (0.5, 7.0));
+    // Without them weft clips nothing (Mitsuba's 0.01 and 1e4 would change the default
+    // scene's round trip).
+    assert_eq!(
+        load("<sensor type=\"perspective\"/>").scene.camera.clip,
+        (0.0, f32::INFINITY)
+    );
+    let text = "<scene version=\"3.0.0\">\n<sensor type=\"perspective\">\n\
+                <float name=\"near_clip\" value=\"2\"/><float name=\"far_clip\" value=\"1\"/></sensor>\n</scene>";
+    let Err(err) = load_str(text, "t.xml", Path::new("."), &LoadOptions::default()) else {
+        panic!("far_clip <= near_clip must be refused");
+    };
+    let err = err.to_string();
+    assert!(err.contains("t.xml:3") && err.contains("far_clip"), "{err}");
+}
