@@ -5,6 +5,7 @@
 //! pdf and weight; `pdf` reads direction pairs in the format of `weft bsdf eval` and writes
 //! `Fabric::pdf` for each.
 
+use crate::bsdf::eval::normalise;
 use crate::bsdf::{FabricArgs, Sig9};
 use anyhow::{Context, Result, bail};
 use clap::Args;
@@ -207,21 +208,6 @@ fn parse_number(field: &str) -> Result<f64, String> {
     } else {
         Err(format!("'{field}' is not finite; expected a finite number"))
     }
-}
-
-/// `v / |v|` in f64 (scaled first against overflow), rounded to f32; `None` for zero.
-fn normalise(v: [f64; 3]) -> Option<Vec3> {
-    let scale = v.iter().fold(0.0f64, |m, c| m.max(c.abs()));
-    if scale == 0.0 {
-        return None;
-    }
-    let s = v.map(|c| c / scale);
-    let length = (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]).sqrt();
-    Some(Vec3::new(
-        (s[0] / length) as f32,
-        (s[1] / length) as f32,
-        (s[2] / length) as f32,
-    ))
 }
 
 #[cfg(test)]

@@ -260,7 +260,7 @@ fn parse_row(line: &[u8]) -> Result<(Vec3, Vec3), String> {
 
 /// `v / |v|` in f64 (scaled first so that neither huge nor tiny components overflow or
 /// underflow), rounded to f32; `None` for the zero vector.
-fn normalise(v: [f64; 3]) -> Option<Vec3> {
+pub(crate) fn normalise(v: [f64; 3]) -> Option<Vec3> {
     let scale = v.iter().fold(0.0f64, |m, c| m.max(c.abs()));
     if scale == 0.0 {
         return None;

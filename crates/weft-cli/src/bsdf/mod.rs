@@ -14,7 +14,7 @@
 //! ```
 
 mod albedo;
-mod eval;
+pub(crate) mod eval;
 mod number;
 
 use anyhow::{Context, Result};
