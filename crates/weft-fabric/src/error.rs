@@ -29,6 +29,12 @@ impl Position {
     }
 }
 
+impl fmt::Display for Position {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}:{}", self.line, self.column)
+    }
+}
+
 /// Why a fabric file (or a `KEY|FILE.toml` argument) was rejected.
 ///
 /// `Display` reads like a compiler message:
