@@ -49,3 +49,126 @@ pub fn scratch(name: &str) -> PathBuf {
     std::fs::create_dir_all(&dir).unwrap();
     dir.join(format!("{}-{name}", std::process::id()))
 }
+
+/// A `weft` process started by [`spawn_weft`] and not waited for yet.
+///
+/// Its stdout and stderr go to files, not pipes, so a chatty process cannot block on a full
+/// pipe while the test polls it. Dropping it kills the process if it still runs, so a failing
+/// test leaves no render behind.
+pub struct Running {
+    child: std::process::Child,
+    stdout: PathBuf,
+    stderr: PathBuf,
+    command: String,
+}
+
+/// Starts `weft args...` without waiting for it; `name` names its output files in scratch.
+pub fn spawn_weft(args: &[&str], name: &str) -> Running {
+    let stdout = scratch(&format!("{name}.stdout"));
+    let stderr = scratch(&format!("{name}.stderr"));
+    let child = Command::new(env!("CARGO_BIN_EXE_weft"))
+        .args(args)
+        .env_remove("RUST_BACKTRACE")
+        .env_remove("RUST_LIB_BACKTRACE")
+        .stdin(Stdio::null())
+        .stdout(std::fs::File::create(&stdout).unwrap())
+        .stderr(std::fs::File::create(&stderr).unwrap())
+        .spawn()
+        .expect("the weft binary runs");
+    Running {
+        child,
+        stdout,
+        stderr,
+        command: format!("weft {}", args.join(" ")),
+    }
+}
+
+impl Running {
+    /// The process id.
+    pub fn pid(&self) -> u32 {
+        self.child.id()
+    }
+
+    /// The command line, for messages.
+    pub fn command(&self) -> &str {
+        &self.command
+    }
+
+    /// What the process wrote to stderr so far.
+    pub fn stderr_so_far(&self) -> String {
+        std::fs::read_to_string(&self.stderr).unwrap_or_default()
+    }
+
+    /// Sends signal `name` (`INT`, `TERM`, `KILL`) with the `kill` command.
+    pub fn signal(&self, name: &str) {
+        let status = Command::new("kill")
+            .arg(format!("-{name}"))
+            .arg(self.pid().to_string())
+            .status()
+            .expect("the kill command runs");
+        assert!(status.success(), "kill -{name} {} failed", self.pid());
+    }
+
+    /// The exit status if the process has ended.
+    pub fn try_status(&mut self) -> Option<std::process::ExitStatus> {
+        self.child.try_wait().unwrap()
+    }
+
+    /// Polls until `path` exists. Panics, with the process's stderr, if the process ends
+    /// first or `timeout` passes.
+    pub fn wait_for_file(&mut self, path: &std::path::Path, timeout: std::time::Duration) {
+        let start = std::time::Instant::now();
+        while !path.exists() {
+            if let Some(status) = self.try_status() {
+                panic!(
+                    "`{}` ended ({status}) before {} appeared; stderr:\n{}",
+                    self.command,
+                    path.display(),
+                    self.stderr_so_far()
+                );
+            }
+            if start.elapsed() > timeout {
+                panic!(
+                    "{} did not appear within {timeout:?} of `{}`; stderr so far:\n{}",
+                    path.display(),
+                    self.command,
+                    self.stderr_so_far()
+                );
+            }
+            std::thread::sleep(std::time::Duration::from_millis(10));
+        }
+    }
+
+    /// Waits for the process to end; panics (after killing it) if it runs longer than
+    /// `timeout`.
+    pub fn wait_timeout(&mut self, timeout: std::time::Duration) -> Run {
+        let start = std::time::Instant::now();
+        let status = loop {
+            if let Some(status) = self.try_status() {
+                break status;
+            }
+            if start.elapsed() > timeout {
+                panic!(
+                    "`{}` still runs after {timeout:?}; stderr so far:\n{}",
+                    self.command,
+                    self.stderr_so_far()
+                );
+            }
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        };
+        Run {
+            status,
+            stdout: std::fs::read_to_string(&self.stdout).unwrap_or_default(),
+            stderr: self.stderr_so_far(),
+        }
+    }
+}
+
+impl Drop for Running {
+    fn drop(&mut self) {
+        if let Ok(None) = self.child.try_wait() {
+            let _ = self.child.kill();
+            let _ = self.child.wait();
+        }
+    }
+}
