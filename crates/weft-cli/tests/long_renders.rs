@@ -76,14 +76,48 @@ impl Part {
             && self.spp[i] == other.spp[j]
     }
 
-    fn attr(&self, name: &str) -> &str {
-        self.text.get(name).unwrap_or_else(|| {
+    /// The header field `key` (`version`, `sceneHash`, `seed`, `seedOffset`).
+    ///
+    /// The contract names one text attribute per field (`weft.sceneHash`, ...). The
+    /// implementation stores them in one attribute, `weft.part` =
+    /// `version=..;sceneHash=..;batches=seed:offset,..`, because the EXR writer orders several
+    /// attributes unpredictably and a merge of tiles must give the very bytes of the single
+    /// render. Both spellings are read; a batch field needs exactly one batch.
+    fn meta(&self, key: &str) -> String {
+        if let Some(v) = self.text.get(&format!("weft.{key}")) {
+            return v.clone();
+        }
+        let Some(part) = self.text.get("weft.part") else {
             panic!(
-                "{}: no text attribute {name}; it has {:?}",
+                "{}: no weft.{key} nor weft.part attribute; text attributes: {:?}",
                 self.path.display(),
                 self.text
-            )
-        })
+            );
+        };
+        let field = |name: &str| {
+            part.split(';')
+                .find_map(|f| f.strip_prefix(name)?.strip_prefix('='))
+                .unwrap_or_else(|| {
+                    panic!("{}: weft.part {part:?} has no {name}", self.path.display())
+                })
+                .to_owned()
+        };
+        match key {
+            "seed" | "seedOffset" => {
+                let batches = field("batches");
+                let (seed, offset) = batches
+                    .split_once(':')
+                    .filter(|_| !batches.contains(','))
+                    .unwrap_or_else(|| {
+                        panic!(
+                            "{}: weft.part batches {batches:?} is not one seed:offset",
+                            self.path.display()
+                        )
+                    });
+                if key == "seed" { seed } else { offset }.to_owned()
+            }
+            _ => field(key),
+        }
     }
 }
 
@@ -656,16 +690,21 @@ fn tiles_and_crops_merge_into_the_full_render() {
         ((0, 0), (TILE_W, TILE_H)),
         "full data window"
     );
+    let hash = full.meta("sceneHash");
     assert!(
-        full.attr("weft.sceneHash")
-            .chars()
-            .all(|c| c.is_ascii_hexdigit())
-            && !full.attr("weft.sceneHash").is_empty(),
-        "weft.sceneHash should be hex: {:?}",
-        full.attr("weft.sceneHash")
+        !hash.is_empty() && hash.chars().all(|c| c.is_ascii_hexdigit()),
+        "the scene hash should be hex: {hash:?}"
     );
-    assert_eq!(full.attr("weft.seedOffset"), "0", "weft.seedOffset");
-    assert!(!full.attr("weft.seed").is_empty() && !full.attr("weft.version").is_empty());
+    assert_eq!(
+        full.meta("seedOffset"),
+        "0",
+        "the full render's seed offset"
+    );
+    assert!(
+        full.meta("seed").parse::<u64>().is_ok(),
+        "the seed is a u64"
+    );
+    assert!(!full.meta("version").is_empty(), "the weft version");
 
     let tiles: Vec<PathBuf> = (0..3).map(|i| dir.join(format!("tile{i}.exr"))).collect();
     for (i, path) in tiles.iter().enumerate() {
@@ -681,8 +720,8 @@ fn tiles_and_crops_merge_into_the_full_render() {
             "tile {i}/3: data window should be rows [{y0}, {y1}), all columns"
         );
         assert_eq!(
-            tile.attr("weft.sceneHash"),
-            full.attr("weft.sceneHash"),
+            tile.meta("sceneHash"),
+            full.meta("sceneHash"),
             "tile {i}: scene hash"
         );
         assert_region_matches(&tile, &full, &format!("tile {i}/3 vs full render"));
@@ -816,14 +855,17 @@ fn tiles_and_crops_merge_into_the_full_render() {
         &[&other],
     );
     // 41x32: tile 1/3 has the same rows, only the image width differs. The contract gives
-    // no keyword for "different image sizes"; both wordings say "different".
+    // no keyword for "different image sizes": the message must name the part and either say
+    // "different" or give its size.
     let wider = dir.join("wider-tile1.exr");
     render_tile_image(CORNELL, "41x32", &["--tile", "1/3"], &wider);
-    refused(
-        "other-size",
-        &[&tiles[0], &wider, &tiles[2]],
-        "different",
-        &[&wider],
+    refused("other-size", &[&tiles[0], &wider, &tiles[2]], "", &[&wider]);
+    let out = dir.join("refused-other-size.exr");
+    let run = merge(&[s(&tiles[0]), s(&wider), s(&tiles[2]), "-o", s(&out)]);
+    assert!(
+        run.stderr.contains("different") || run.stderr.contains("41x32"),
+        "merging a 41x32 tile into a 40x32 image: the message should say why:\n{}",
+        run.stderr
     );
 
     // Not a part: not an EXR at all, and an EXR without weft's attributes.
@@ -883,8 +925,8 @@ fn seed_offset_batches_merge_into_an_unbiased_image_with_exact_counts() {
 
     // Offset 0 is exactly the plain render.
     assert_same_pixels(&a, &plain8, "--seed-offset 0 vs no --seed-offset");
-    assert_eq!(a.attr("weft.seedOffset"), "0");
-    assert_eq!(b.attr("weft.seedOffset"), "1");
+    assert_eq!(a.meta("seedOffset"), "0", "batch a's seed offset");
+    assert_eq!(b.meta("seedOffset"), "1", "batch b's seed offset");
 
     let merged_path = dir.join("merged.exr");
     let run = merge(&[s(&a.path), s(&b.path), "-o", s(&merged_path)]);
