@@ -264,13 +264,20 @@ impl Image {
 }
 
 /// Per-pixel accumulator for one pixel's samples (f64, so long renders stay exact).
-#[derive(Clone, Copy, Debug, Default)]
+///
+/// Samples are added in the order of their index, so a pixel's value depends only on how
+/// many samples it has taken, never on how they were split into passes or sessions.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PixelAccumulator {
-    sum_w: f64,
-    sum_wl: [f64; 3],
-    sum_l: [f64; 3],
-    sum_l2: [f64; 3],
-    n: u32,
+    pub(crate) sum_w: f64,
+    pub(crate) sum_wl: [f64; 3],
+    pub(crate) sum_l: [f64; 3],
+    pub(crate) sum_l2: [f64; 3],
+    /// Finite samples added.
+    pub(crate) n: u32,
+    /// Samples taken, including those dropped for a non-finite value: the index of the
+    /// next sample.
+    pub(crate) taken: u32,
 }
 
 impl PixelAccumulator {
@@ -279,12 +286,25 @@ impl PixelAccumulator {
     pub fn add(&mut self, l: Rgb, w: f32) {
         self.sum_w += w as f64;
         self.n += 1;
+        self.taken += 1;
         for (c, v) in l.to_array().into_iter().enumerate() {
             let v = v as f64;
             self.sum_wl[c] += w as f64 * v;
             self.sum_l[c] += v;
             self.sum_l2[c] += v * v;
         }
+    }
+
+    /// Count a sample that was taken but dropped (its value was not finite).
+    #[inline]
+    pub fn drop_sample(&mut self) {
+        self.taken += 1;
+    }
+
+    /// Samples taken so far (the index of the next one).
+    #[inline]
+    pub fn taken(&self) -> u32 {
+        self.taken
     }
 
     /// Weighted mean and the variance of the mean (estimated from unweighted moments).

@@ -23,8 +23,10 @@
 //! the viewer; every material's `eval` includes the cosine; pdfs are per solid angle.
 
 pub mod accel;
+pub mod atomic;
 pub mod bench_scenes;
 pub mod camera;
+pub mod checkpoint;
 pub mod default_scene;
 pub mod distribution;
 pub mod envmap_io;
@@ -33,16 +35,21 @@ pub mod light;
 pub mod material;
 pub mod math;
 pub mod mesh;
+pub mod part;
+pub mod progressive;
 pub mod render;
 pub mod rng;
 pub mod scene;
 pub mod texture;
 
 pub use camera::{Camera, Projection};
+pub use checkpoint::{Checkpoint, CheckpointError, CheckpointErrorKind};
 pub use film::{Filter, Image, ToneMap};
 pub use light::{Emission, EnvMap, EnvMapError, Light};
 pub use material::{ConductorFresnel, Material};
 pub use mesh::Mesh;
+pub use part::{Batch, MergeError, Part, PartError, PartInfo, merge};
+pub use progressive::{Film, PassStats, Region, Renderer};
 pub use render::{Output, RenderSettings, RenderStats, Strategy, render};
 pub use scene::{Scene, SceneBuilder};
 pub use texture::{ImageTexture, Texture};

@@ -1,17 +1,17 @@
 //! The integrator (unidirectional path tracing with next-event estimation and MIS) and
 //! the parallel, deterministic render loop.
 
-use std::sync::atomic::{AtomicU64, Ordering};
-use std::time::{Duration, Instant};
+use std::sync::atomic::AtomicBool;
+use std::time::Duration;
 
 use glam::{Vec2, Vec3};
-use rayon::prelude::*;
 
 use crate::Rgb;
 use crate::accel::Ray;
-use crate::film::{Filter, FilterSampler, Image, PixelAccumulator};
+use crate::film::{Filter, Image};
 use crate::light::LightTarget;
 use crate::math::{offset_ray_origin, power_heuristic};
+use crate::progressive::{Region, Renderer};
 use crate::rng::Sampler;
 use crate::scene::{Interaction, Scene};
 
@@ -52,6 +52,9 @@ pub struct RenderSettings {
     pub spp: u32,
     /// Scene seed for the random streams.
     pub seed: u64,
+    /// Batch of samples: 0 is the plain render; any other value gives samples independent of
+    /// it for the same pixels (see [`crate::progressive::stream_seed`]).
+    pub seed_offset: u64,
     /// Longest path, in bounces (1 = direct light only).
     pub max_depth: u32,
     /// Bounces before Russian roulette starts.
@@ -74,6 +77,7 @@ impl Default for RenderSettings {
             resolution: (640, 360),
             spp: 16,
             seed: 0,
+            seed_offset: 0,
             max_depth: 8,
             rr_depth: 3,
             strategy: Strategy::Mis,
@@ -122,13 +126,23 @@ pub enum RenderError {
 }
 
 /// A path's state through one sample.
-struct PathTracer<'a> {
+pub(crate) struct PathTracer<'a> {
     scene: &'a Scene,
     settings: &'a RenderSettings,
-    rays: u64,
+    /// Rays traced so far.
+    pub(crate) rays: u64,
 }
 
-impl PathTracer<'_> {
+impl<'a> PathTracer<'a> {
+    /// A tracer that has traced no rays yet.
+    pub(crate) fn new(scene: &'a Scene, settings: &'a RenderSettings) -> PathTracer<'a> {
+        PathTracer {
+            scene,
+            settings,
+            rays: 0,
+        }
+    }
+
     /// Spawn a ray leaving an interaction in direction `d`.
     #[inline]
     fn spawn(it: &Interaction, d: Vec3) -> Ray {
@@ -136,7 +150,7 @@ impl PathTracer<'_> {
     }
 
     /// Radiance along a camera ray.
-    fn li(&mut self, mut ray: Ray, s: &mut Sampler) -> Rgb {
+    pub(crate) fn li(&mut self, mut ray: Ray, s: &mut Sampler) -> Rgb {
         let scene = self.scene;
         let strategy = self.settings.strategy;
         let mut l = Rgb::ZERO;
@@ -300,7 +314,7 @@ impl PathTracer<'_> {
     }
 
     /// Debug outputs: properties of the first hit.
-    fn debug(&mut self, ray: Ray) -> Rgb {
+    pub(crate) fn debug(&mut self, ray: Ray) -> Rgb {
         self.rays += 1;
         let Some(hit) = self.scene.intersect(&ray) else {
             return Rgb::ZERO;
@@ -320,117 +334,25 @@ impl PathTracer<'_> {
     }
 }
 
-/// Render a scene. `progress(done, total)` is called (from worker threads) after each tile.
+/// Render a scene in one pass of `settings.spp` samples per pixel. `progress(done, total)`
+/// is called (from worker threads) after each tile. For passes, time budgets and regions,
+/// use [`crate::progressive::Renderer`].
 pub fn render(
     scene: &Scene,
     settings: &RenderSettings,
     progress: &(dyn Fn(u64, u64) + Sync),
 ) -> Result<(Image, RenderStats), RenderError> {
-    let (w, h) = settings.resolution;
-    if w == 0 || h == 0 {
-        return Err(RenderError::Settings(format!(
-            "resolution {w}x{h} is empty"
-        )));
-    }
     if settings.spp == 0 {
         return Err(RenderError::Settings("0 samples per pixel".into()));
     }
-    let ts = settings.tile_size.max(1);
-    let tiles: Vec<(u32, u32)> = (0..h.div_ceil(ts))
-        .flat_map(|ty| (0..w.div_ceil(ts)).map(move |tx| (tx * ts, ty * ts)))
-        .collect();
-    let total = tiles.len() as u64;
-    let done = AtomicU64::new(0);
-    let mut builder = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = settings.threads {
-        builder = builder.num_threads(n.max(1));
-    }
-    let pool = builder
-        .build()
-        .map_err(|e| RenderError::ThreadPool(e.to_string()))?;
-
-    let filter = FilterSampler::new(settings.filter);
-    let start = Instant::now();
-    let results: Vec<TileResult> = pool.install(|| {
-        tiles
-            .par_iter()
-            .map(|&(x0, y0)| {
-                let r = render_tile(scene, settings, &filter, x0, y0, ts);
-                let n = done.fetch_add(1, Ordering::Relaxed) + 1;
-                progress(n, total);
-                r
-            })
-            .collect()
-    });
-    let time = start.elapsed();
-
-    let mut image = Image {
-        width: w,
-        height: h,
-        pixels: vec![Rgb::ZERO; (w * h) as usize],
-        variance: vec![Rgb::ZERO; (w * h) as usize],
+    let renderer = Renderer::new(scene, settings)?;
+    let mut film = renderer.film(Region::full(settings.resolution))?;
+    let pass = renderer.pass(&mut film, settings.spp, &AtomicBool::new(false), progress)?;
+    let stats = RenderStats {
+        time: pass.time,
+        samples: pass.samples,
+        rays: pass.rays,
+        dropped: pass.dropped,
     };
-    let mut stats = RenderStats {
-        time,
-        ..Default::default()
-    };
-    for (&(x0, y0), (pixels, rays, dropped)) in tiles.iter().zip(results) {
-        stats.rays += rays;
-        stats.dropped += dropped;
-        let tw = ts.min(w - x0);
-        for (i, (m, v)) in pixels.into_iter().enumerate() {
-            let (x, y) = (x0 + i as u32 % tw, y0 + i as u32 / tw);
-            let idx = (y * w + x) as usize;
-            image.pixels[idx] = m;
-            image.variance[idx] = v;
-        }
-    }
-    stats.samples = w as u64 * h as u64 * settings.spp as u64;
-    Ok((image, stats))
-}
-
-/// A tile's (mean, variance) per pixel, rays traced and samples dropped.
-type TileResult = (Vec<(Rgb, Rgb)>, u64, u64);
-
-/// Render one tile.
-fn render_tile(
-    scene: &Scene,
-    settings: &RenderSettings,
-    filter: &FilterSampler,
-    x0: u32,
-    y0: u32,
-    ts: u32,
-) -> TileResult {
-    let (w, h) = settings.resolution;
-    let x1 = (x0 + ts).min(w);
-    let y1 = (y0 + ts).min(h);
-    let mut out = Vec::with_capacity(((x1 - x0) * (y1 - y0)) as usize);
-    let mut pt = PathTracer {
-        scene,
-        settings,
-        rays: 0,
-    };
-    let mut dropped = 0u64;
-    for y in y0..y1 {
-        for x in x0..x1 {
-            let mut acc = PixelAccumulator::default();
-            for i in 0..settings.spp {
-                let mut s = Sampler::new(x, y, i, settings.seed);
-                let (d, weight) = filter.sample(s.next_2d());
-                let film = Vec2::new(x as f32 + 0.5, y as f32 + 0.5) + d;
-                let ray = scene.camera.ray(film, settings.resolution, s.next_2d());
-                let l = match settings.output {
-                    Output::Radiance => pt.li(ray, &mut s),
-                    _ => pt.debug(ray),
-                };
-                if l.is_finite() {
-                    acc.add(l, weight);
-                } else {
-                    dropped += 1;
-                }
-            }
-            out.push(acc.finish());
-        }
-    }
-    (out, pt.rays, dropped)
+    Ok((film.image(), stats))
 }

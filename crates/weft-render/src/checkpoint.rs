@@ -1,0 +1,440 @@
+//! Checkpoints: a progressive render's film and totals on disk, so it can be resumed
+//! exactly.
+//!
+//! The format (all integers little-endian):
+//!
+//! | bytes | field |
+//! |---|---|
+//! | 8 | magic `WEFTCKPT` |
+//! | 4 | format version ([`CHECKPOINT_VERSION`]) |
+//! | 16 | scene hash (the caller's; see [`Checkpoint::scene_hash`]) |
+//! | 8 + n | the job description: its length, then UTF-8 text |
+//! | 8 | image width, height (u32 each) |
+//! | 16 | region x0, y0, x1, y1 (u32 each) |
+//! | 4 | tile size |
+//! | 32 | render time in nanoseconds, samples, rays, dropped samples (u64 each) |
+//! | 88 per pixel | taken, finite samples (u32 each); sum of weights, weighted sums (3), sums (3), sums of squares (3) (f64 each), row-major over the region |
+//! | 8 | xxh3-64 checksum of every byte before it |
+//!
+//! A file that is shorter or longer than its header says, has another magic or version,
+//! or fails its checksum is refused as a whole; nothing is half-loaded.
+
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+use crate::film::PixelAccumulator;
+use crate::progressive::{Film, PassStats, Region};
+
+/// The first bytes of every checkpoint.
+pub const CHECKPOINT_MAGIC: [u8; 8] = *b"WEFTCKPT";
+
+/// The version of the format this build writes and reads.
+pub const CHECKPOINT_VERSION: u32 = 1;
+
+/// Bytes per pixel record.
+const PIXEL_BYTES: usize = 8 + 10 * 8;
+
+/// A progressive render's state.
+#[derive(Clone, Debug)]
+pub struct Checkpoint {
+    /// A hash of everything the pixels depend on (scene content and settings), computed by
+    /// the caller; a resume compares it with the scene at hand.
+    pub scene_hash: [u8; 16],
+    /// The caller's description of the job (how to continue it), kept verbatim.
+    pub job: String,
+    /// The film: each pixel's sums and sample count.
+    pub film: Film,
+    /// Totals of the passes so far.
+    pub stats: PassStats,
+}
+
+/// Why a checkpoint cannot be read.
+#[derive(Debug, thiserror::Error)]
+#[error("checkpoint {}: {kind}", path.display())]
+pub struct CheckpointError {
+    /// The file.
+    pub path: PathBuf,
+    /// What is wrong with it.
+    pub kind: CheckpointErrorKind,
+}
+
+/// What is wrong with a checkpoint.
+#[derive(Debug, thiserror::Error)]
+pub enum CheckpointErrorKind {
+    /// It cannot be read or written.
+    #[error("{0}")]
+    Io(#[from] std::io::Error),
+    /// It does not start with the magic bytes.
+    #[error("not a weft checkpoint (it does not start with WEFTCKPT)")]
+    NotACheckpoint,
+    /// It is shorter than its header says.
+    #[error("truncated: {len} bytes, but its header needs {needed}; it was cut short")]
+    Truncated {
+        /// Bytes in the file.
+        len: usize,
+        /// Bytes needed.
+        needed: usize,
+    },
+    /// It has bytes past its end.
+    #[error("{len} bytes, but its header describes {expected}: extra bytes at the end")]
+    TooLong {
+        /// Bytes in the file.
+        len: usize,
+        /// Bytes expected.
+        expected: usize,
+    },
+    /// It was written in another format version.
+    #[error("format version {found}, but this weft reads version {CHECKPOINT_VERSION}")]
+    Version {
+        /// The file's version.
+        found: u32,
+    },
+    /// The checksum does not match the content.
+    #[error(
+        "checksum mismatch (stored {stored:016x}, computed {computed:016x}): the file is corrupted"
+    )]
+    Checksum {
+        /// Stored.
+        stored: u64,
+        /// Computed.
+        computed: u64,
+    },
+    /// A field is out of range.
+    #[error("{0}")]
+    Invalid(String),
+}
+
+impl Checkpoint {
+    /// The checkpoint as bytes.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let film = &self.film;
+        let region = film.region();
+        let pixels = film.accumulators();
+        let mut b = Vec::with_capacity(128 + self.job.len() + pixels.len() * PIXEL_BYTES);
+        b.extend_from_slice(&CHECKPOINT_MAGIC);
+        b.extend_from_slice(&CHECKPOINT_VERSION.to_le_bytes());
+        b.extend_from_slice(&self.scene_hash);
+        b.extend_from_slice(&(self.job.len() as u64).to_le_bytes());
+        b.extend_from_slice(self.job.as_bytes());
+        let (w, h) = film.resolution();
+        for v in [
+            w,
+            h,
+            region.x0,
+            region.y0,
+            region.x1,
+            region.y1,
+            film.tile_size(),
+        ] {
+            b.extend_from_slice(&v.to_le_bytes());
+        }
+        let s = &self.stats;
+        let nanos = u64::try_from(s.time.as_nanos()).unwrap_or(u64::MAX);
+        for v in [nanos, s.samples, s.rays, s.dropped] {
+            b.extend_from_slice(&v.to_le_bytes());
+        }
+        for p in &pixels {
+            b.extend_from_slice(&p.taken.to_le_bytes());
+            b.extend_from_slice(&p.n.to_le_bytes());
+            let sums = [p.sum_w]
+                .into_iter()
+                .chain(p.sum_wl)
+                .chain(p.sum_l)
+                .chain(p.sum_l2);
+            for v in sums {
+                b.extend_from_slice(&v.to_le_bytes());
+            }
+        }
+        let sum = xxhash_rust::xxh3::xxh3_64(&b);
+        b.extend_from_slice(&sum.to_le_bytes());
+        b
+    }
+
+    /// Read a checkpoint from bytes; every check passes or nothing is returned.
+    pub fn from_bytes(bytes: &[u8]) -> Result<Checkpoint, CheckpointErrorKind> {
+        let mut r = Reader { bytes, at: 0 };
+        let magic = r.take(8).map_err(|e| {
+            // A short prefix of the magic is a cut-short checkpoint, anything else is not one.
+            if CHECKPOINT_MAGIC.starts_with(bytes) {
+                e
+            } else {
+                CheckpointErrorKind::NotACheckpoint
+            }
+        })?;
+        if magic != CHECKPOINT_MAGIC {
+            return Err(CheckpointErrorKind::NotACheckpoint);
+        }
+        let version = r.u32()?;
+        if version != CHECKPOINT_VERSION {
+            return Err(CheckpointErrorKind::Version { found: version });
+        }
+        let scene_hash: [u8; 16] = r.take(16)?.try_into().expect("16 bytes");
+        let job_len = r.u64()?;
+        let job_len = usize::try_from(job_len)
+            .ok()
+            .filter(|&n| n <= bytes.len())
+            .ok_or(CheckpointErrorKind::Truncated {
+                len: bytes.len(),
+                needed: job_len.try_into().unwrap_or(usize::MAX),
+            })?;
+        let job = std::str::from_utf8(r.take(job_len)?)
+            .map_err(|_| CheckpointErrorKind::Invalid("the job description is not UTF-8".into()))?
+            .to_owned();
+        let (w, h) = (r.u32()?, r.u32()?);
+        let region = Region {
+            x0: r.u32()?,
+            y0: r.u32()?,
+            x1: r.u32()?,
+            y1: r.u32()?,
+        };
+        let tile_size = r.u32()?;
+        let (nanos, samples, rays, dropped) = (r.u64()?, r.u64()?, r.u64()?, r.u64()?);
+        if !region.fits((w, h)) || tile_size == 0 {
+            return Err(CheckpointErrorKind::Invalid(format!(
+                "region {region} of a {w}x{h} image with tiles of {tile_size} is not valid"
+            )));
+        }
+        // The whole length is known now: report a short file as cut short, not as corrupt.
+        let needed = (region.area() as usize)
+            .checked_mul(PIXEL_BYTES)
+            .and_then(|n| n.checked_add(r.at + 8))
+            .unwrap_or(usize::MAX);
+        if bytes.len() < needed {
+            return Err(CheckpointErrorKind::Truncated {
+                len: bytes.len(),
+                needed,
+            });
+        }
+        if bytes.len() > needed {
+            return Err(CheckpointErrorKind::TooLong {
+                len: bytes.len(),
+                expected: needed,
+            });
+        }
+        let body = &bytes[..needed - 8];
+        let stored = u64::from_le_bytes(bytes[needed - 8..].try_into().expect("8 bytes"));
+        let computed = xxhash_rust::xxh3::xxh3_64(body);
+        if stored != computed {
+            return Err(CheckpointErrorKind::Checksum { stored, computed });
+        }
+        let mut pixels = Vec::with_capacity(region.area() as usize);
+        for _ in 0..region.area() {
+            let taken = r.u32()?;
+            let n = r.u32()?;
+            let mut f = [0.0f64; 10];
+            for v in &mut f {
+                *v = r.f64()?;
+            }
+            if n > taken || f.iter().any(|v| !v.is_finite()) {
+                return Err(CheckpointErrorKind::Invalid(format!(
+                    "pixel record {} is not valid",
+                    pixels.len()
+                )));
+            }
+            pixels.push(PixelAccumulator {
+                sum_w: f[0],
+                sum_wl: [f[1], f[2], f[3]],
+                sum_l: [f[4], f[5], f[6]],
+                sum_l2: [f[7], f[8], f[9]],
+                n,
+                taken,
+            });
+        }
+        let mut film = Film::new((w, h), region, tile_size)
+            .map_err(|e| CheckpointErrorKind::Invalid(e.to_string()))?;
+        film.set_accumulators(&pixels)
+            .map_err(|e| CheckpointErrorKind::Invalid(e.to_string()))?;
+        Ok(Checkpoint {
+            scene_hash,
+            job,
+            film,
+            stats: PassStats {
+                time: Duration::from_nanos(nanos),
+                samples,
+                rays,
+                dropped,
+                aborted: false,
+            },
+        })
+    }
+
+    /// Write the checkpoint to `path` atomically (temporary file, fsync, rename).
+    pub fn write(&self, path: &Path) -> Result<(), CheckpointError> {
+        crate::atomic::write_atomic(path, &self.to_bytes()).map_err(|e| CheckpointError {
+            path: path.to_owned(),
+            kind: e.into(),
+        })
+    }
+
+    /// Read and check the checkpoint at `path`.
+    pub fn read(path: &Path) -> Result<Checkpoint, CheckpointError> {
+        let error = |kind| CheckpointError {
+            path: path.to_owned(),
+            kind,
+        };
+        let bytes = std::fs::read(path).map_err(|e| error(e.into()))?;
+        Checkpoint::from_bytes(&bytes).map_err(error)
+    }
+}
+
+/// Little-endian reads that report running out of bytes as truncation.
+struct Reader<'a> {
+    bytes: &'a [u8],
+    at: usize,
+}
+
+impl<'a> Reader<'a> {
+    fn take(&mut self, n: usize) -> Result<&'a [u8], CheckpointErrorKind> {
+        let end = self.at.checked_add(n).filter(|&e| e <= self.bytes.len());
+        let Some(end) = end else {
+            return Err(CheckpointErrorKind::Truncated {
+                len: self.bytes.len(),
+                needed: self.at.saturating_add(n),
+            });
+        };
+        let s = &self.bytes[self.at..end];
+        self.at = end;
+        Ok(s)
+    }
+
+    fn u32(&mut self) -> Result<u32, CheckpointErrorKind> {
+        Ok(u32::from_le_bytes(self.take(4)?.try_into().expect("4")))
+    }
+
+    fn u64(&mut self) -> Result<u64, CheckpointErrorKind> {
+        Ok(u64::from_le_bytes(self.take(8)?.try_into().expect("8")))
+    }
+
+    fn f64(&mut self) -> Result<f64, CheckpointErrorKind> {
+        Ok(f64::from_le_bytes(self.take(8)?.try_into().expect("8")))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Rgb;
+
+    fn example() -> Checkpoint {
+        let region = Region {
+            x0: 2,
+            y0: 1,
+            x1: 9,
+            y1: 6,
+        };
+        let mut film = Film::new((12, 8), region, 4).unwrap();
+        let mut pixels = vec![PixelAccumulator::default(); region.area() as usize];
+        for (i, p) in pixels.iter_mut().enumerate() {
+            for k in 0..(i % 5) {
+                p.add(
+                    Rgb::new(i as f32, k as f32 * 0.25, 1.0 / (1.0 + i as f32)),
+                    0.9,
+                );
+            }
+            if i % 7 == 0 {
+                p.drop_sample();
+            }
+        }
+        film.set_accumulators(&pixels).unwrap();
+        Checkpoint {
+            scene_hash: *b"0123456789abcdef",
+            job: "scene = \"a.xml\"\nspp = 64\n".into(),
+            film,
+            stats: PassStats {
+                time: Duration::from_millis(1234),
+                samples: 99,
+                rays: 1000,
+                dropped: 7,
+                aborted: false,
+            },
+        }
+    }
+
+    #[test]
+    fn round_trip_is_exact() {
+        let c = example();
+        let bytes = c.to_bytes();
+        let back = Checkpoint::from_bytes(&bytes).unwrap();
+        assert_eq!(back.scene_hash, c.scene_hash);
+        assert_eq!(back.job, c.job);
+        assert_eq!(back.film.region(), c.film.region());
+        assert_eq!(back.film.resolution(), c.film.resolution());
+        assert_eq!(back.film.accumulators(), c.film.accumulators());
+        assert_eq!(back.stats, c.stats);
+        assert_eq!(back.to_bytes(), bytes);
+    }
+
+    #[test]
+    fn every_truncation_is_refused_as_truncated() {
+        let bytes = example().to_bytes();
+        for len in 0..bytes.len() {
+            match Checkpoint::from_bytes(&bytes[..len]) {
+                Err(CheckpointErrorKind::Truncated { .. }) => {}
+                other => panic!("{len} of {} bytes: {other:?}", bytes.len()),
+            }
+        }
+    }
+
+    #[test]
+    fn every_flipped_byte_is_refused() {
+        let bytes = example().to_bytes();
+        for i in 0..bytes.len() {
+            let mut b = bytes.clone();
+            b[i] ^= 0x10;
+            let r = Checkpoint::from_bytes(&b);
+            assert!(r.is_err(), "flipping byte {i} was not detected");
+        }
+        let mut b = bytes.clone();
+        b[0] = b'X';
+        assert!(matches!(
+            Checkpoint::from_bytes(&b),
+            Err(CheckpointErrorKind::NotACheckpoint)
+        ));
+        let mut b = bytes.clone();
+        b[8] = 2;
+        assert!(matches!(
+            Checkpoint::from_bytes(&b),
+            Err(CheckpointErrorKind::Version { found: 2 })
+        ));
+        let mut b = bytes.clone();
+        let mid = b.len() / 2;
+        b[mid] ^= 1;
+        assert!(matches!(
+            Checkpoint::from_bytes(&b),
+            Err(CheckpointErrorKind::Checksum { .. })
+        ));
+        let mut b = bytes;
+        b.push(0);
+        assert!(matches!(
+            Checkpoint::from_bytes(&b),
+            Err(CheckpointErrorKind::TooLong { .. })
+        ));
+    }
+
+    #[test]
+    fn other_files_are_not_checkpoints() {
+        for text in [
+            &b"PK\x03\x04 a zip file, say"[..],
+            b"v/1\x01",
+            b"WEFTCKPX0000",
+        ] {
+            assert!(matches!(
+                Checkpoint::from_bytes(text),
+                Err(CheckpointErrorKind::NotACheckpoint)
+            ));
+        }
+    }
+
+    #[test]
+    fn errors_name_the_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("render.ckpt");
+        let c = example();
+        c.write(&path).unwrap();
+        assert_eq!(Checkpoint::read(&path).unwrap().job, c.job);
+        let bytes = std::fs::read(&path).unwrap();
+        std::fs::write(&path, &bytes[..bytes.len() / 2]).unwrap();
+        let e = Checkpoint::read(&path).unwrap_err().to_string();
+        assert!(e.contains("render.ckpt") && e.contains("truncated"), "{e}");
+    }
+}
