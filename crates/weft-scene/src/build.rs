@@ -15,6 +15,7 @@ use weft_render::{
 };
 
 use crate::error::{SceneFileError, expected_names};
+use crate::inputs::Inputs;
 use crate::props::{ColorSource, Props, degrees_to_radians};
 use crate::xml::Element;
 
@@ -156,6 +157,8 @@ pub(crate) struct Built {
     pub settings: RenderSettings,
     pub warnings: Vec<String>,
     pub sensor: Option<SensorSpec>,
+    /// The files read: those given to [`Build::run`], then meshes, images and fabrics.
+    pub inputs: Inputs,
 }
 
 pub(crate) struct Build<'e> {
@@ -168,6 +171,7 @@ pub(crate) struct Build<'e> {
     warnings: Vec<String>,
     settings: RenderSettings,
     sensor: Option<SensorSpec>,
+    inputs: Inputs,
 }
 
 fn key(e: &Element) -> usize {
@@ -214,7 +218,9 @@ fn collect_ids<'e>(e: &'e Element, ids: &mut HashMap<String, &'e Element>) -> R<
 }
 
 impl<'e> Build<'e> {
-    pub fn run(root: &'e Element) -> R<Built> {
+    /// Build the scene of `root`; `inputs` holds the files read so far (the XML files),
+    /// to which the build adds every file it reads.
+    pub fn run(root: &'e Element, inputs: Inputs) -> R<Built> {
         let mut ids = HashMap::new();
         collect_ids(root, &mut ids)?;
         let mut s = Build {
@@ -237,6 +243,7 @@ impl<'e> Build<'e> {
                 ..Default::default()
             },
             sensor: None,
+            inputs,
         };
         let (mut integrator, mut sensor) = (None::<&Element>, None::<&Element>);
         for c in &root.children {
@@ -312,6 +319,7 @@ impl<'e> Build<'e> {
             settings: s.settings,
             warnings: s.warnings,
             sensor: s.sensor,
+            inputs: s.inputs,
         })
     }
 
@@ -617,7 +625,7 @@ impl<'e> Build<'e> {
         };
         let path = p.owner.resolve(&name);
         let shown = path.display().to_string();
-        let bytes = std::fs::read(&path).map_err(|err| {
+        let bytes = self.inputs.read(&path, std::fs::read).map_err(|err| {
             p.error(
                 "filename",
                 format!("cannot read the mesh file {shown}: {err}"),
@@ -755,7 +763,10 @@ impl<'e> Build<'e> {
         if let Some(img) = self.images.get(&(path.clone(), raw)) {
             return Ok(img.clone());
         }
-        let img = crate::image_io::load_image(&path, raw).map_err(|m| p.error(prop, m))?;
+        let img = self
+            .inputs
+            .read(&path, |path| crate::image_io::load_image(path, raw))
+            .map_err(|m| p.error(prop, m))?;
         let img = Arc::new(img);
         self.images.insert((path, raw), img.clone());
         Ok(img)
@@ -1000,7 +1011,7 @@ impl<'e> Build<'e> {
 
     /// The base fabric: a preset key or a fabric file (exactly one).
     fn fabric_params(
-        &self,
+        &mut self,
         p: &Props<'e>,
         side: &str,
         preset: Option<String>,
@@ -1037,17 +1048,19 @@ impl<'e> Build<'e> {
                         format!("fabric file {} does not exist", path.display()),
                     ));
                 }
-                weft_fabric::load(&path).map_err(|err| SceneFileError {
-                    file: err.file.clone(),
-                    position: err.position.map(|q| crate::error::Position {
-                        line: q.line,
-                        column: q.column,
-                    }),
-                    message: format!(
-                        "{} (fabric file of {} at {}:{})",
-                        err.kind, p.label, p.owner.file.name, p.owner.pos
-                    ),
-                })
+                self.inputs
+                    .read(&path, weft_fabric::load)
+                    .map_err(|err| SceneFileError {
+                        file: err.file.clone(),
+                        position: err.position.map(|q| crate::error::Position {
+                            line: q.line,
+                            column: q.column,
+                        }),
+                        message: format!(
+                            "{} (fabric file of {} at {}:{})",
+                            err.kind, p.label, p.owner.file.name, p.owner.pos
+                        ),
+                    })
             }
         }
     }

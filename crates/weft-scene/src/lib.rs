@@ -14,6 +14,8 @@
 //! let options = weft_scene::LoadOptions { defines: vec![("fov".into(), "40".into())] };
 //! let loaded = weft_scene::load_str(xml, "inline.xml", std::path::Path::new("."), &options)?;
 //! assert_eq!(loaded.settings.resolution, (32, 24));
+//! // The files the load read (none here: no include, mesh, image or fabric file).
+//! assert!(loaded.inputs().is_empty());
 //!
 //! // A typo is an error at its line and column, with the nearest valid name.
 //! let bad = xml.replace("microcylinder", "microcylindre");
@@ -27,12 +29,13 @@ mod build;
 mod error;
 mod geometry;
 mod image_io;
+mod inputs;
 mod obj;
 mod ply;
 mod props;
 mod xml;
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::rc::Rc;
 
 pub use build::{
@@ -63,6 +66,7 @@ pub struct LoadedScene {
     /// Things worth telling the user that are not errors (e.g. a planar uv fallback).
     pub warnings: Vec<String>,
     sensor: Option<build::SensorSpec>,
+    inputs: Vec<PathBuf>,
 }
 
 impl LoadedScene {
@@ -74,13 +78,24 @@ impl LoadedScene {
             self.scene.camera.projection = build::projection(spec, resolution);
         }
     }
+
+    /// Every file the load read, in the order first read, each once, as the paths the
+    /// loader opened (relative paths of the scene resolved against its file's folder, so
+    /// relative to the working directory when the scene's path was): the scene file, its
+    /// `<include>`d files, OBJ and PLY meshes, bitmap textures and environment maps, and
+    /// fabric files. A file opened under two spellings is listed once, under the first.
+    /// For [`load_str`] the text itself has no entry: the list holds only the files read
+    /// after it. Hashing these files and the `-D` values identifies the scene's content.
+    pub fn inputs(&self) -> &[PathBuf] {
+        &self.inputs
+    }
 }
 
 /// Load the scene file at `path`.
 pub fn load_file(path: &Path, options: &LoadOptions) -> Result<LoadedScene, SceneFileError> {
     let mut reader = xml::XmlReader::new(&options.defines);
     let root = reader.read_file(path)?;
-    finish(&root, &reader)
+    finish(&root, reader)
 }
 
 /// Load a scene from text; `name` names it in messages and `dir` resolves its relative paths.
@@ -97,12 +112,13 @@ pub fn load_str(
         included_from: None,
     });
     let root = reader.read_text(text, file)?;
-    finish(&root, &reader)
+    finish(&root, reader)
 }
 
-fn finish(root: &xml::Element, reader: &xml::XmlReader) -> Result<LoadedScene, SceneFileError> {
-    let mut built = build::Build::run(root)?;
-    for name in reader.unused_defines() {
+fn finish(root: &xml::Element, reader: xml::XmlReader) -> Result<LoadedScene, SceneFileError> {
+    let unused = reader.unused_defines();
+    let mut built = build::Build::run(root, reader.inputs)?;
+    for name in unused {
         built.warnings.push(format!(
             "{}: the parameter '{name}' given with -D is not used by the scene",
             root.file.name
@@ -117,6 +133,7 @@ fn finish(root: &xml::Element, reader: &xml::XmlReader) -> Result<LoadedScene, S
         settings: built.settings,
         warnings: built.warnings,
         sensor: built.sensor,
+        inputs: built.inputs.into_paths(),
     })
 }
 

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use std::rc::Rc;
 
 use crate::error::{Position, SceneFileError};
+use crate::inputs::Inputs;
 
 /// Deepest element nesting accepted (Mitsuba scenes nest a handful of levels).
 const MAX_DEPTH: usize = 64;
@@ -106,6 +107,8 @@ pub(crate) struct XmlReader {
     /// The command-line names, and which of them the files use.
     defined: Vec<String>,
     used: std::cell::RefCell<std::collections::HashSet<String>>,
+    /// The scene files read so far: the one loaded, then its includes.
+    pub inputs: Inputs,
 }
 
 impl XmlReader {
@@ -115,6 +118,7 @@ impl XmlReader {
             stack: Vec::new(),
             defined: defines.iter().map(|(n, _)| n.clone()).collect(),
             used: Default::default(),
+            inputs: Inputs::default(),
         }
     }
 
@@ -129,7 +133,9 @@ impl XmlReader {
         included_from: Option<String>,
     ) -> Result<Element, SceneFileError> {
         let name = path.display().to_string();
-        let bytes = std::fs::read(path)
+        let bytes = self
+            .inputs
+            .read(path, std::fs::read)
             .map_err(|e| SceneFileError::file(&name, format!("cannot read the scene file: {e}")))?;
         let text = String::from_utf8(bytes).map_err(|e| {
             SceneFileError::file(
