@@ -5,6 +5,9 @@ mod bsdf_sample;
 mod fit;
 mod gallery;
 mod help;
+// Parsers of the long-render flags (issue 8), used once `render` takes them.
+#[allow(dead_code)]
+mod parse;
 mod plot;
 mod render;
 

@@ -1,0 +1,428 @@
+//! Parsers of `weft render`'s values for long renders: durations (`--time`,
+//! `--preview-every`, `--checkpoint-every`), `--crop` and `--tile`. They are clap
+//! `value_parser`s: an error is a message that clap prints after its "invalid value" line,
+//! so each one names the input and says what is accepted.
+
+use std::fmt;
+use std::time::Duration;
+
+const NANOS_PER_SEC: u128 = 1_000_000_000;
+
+/// The units of a duration, longest first: the order they must be written in.
+const UNITS: [(&str, u128); 4] = [
+    ("h", 3_600 * NANOS_PER_SEC),
+    ("m", 60 * NANOS_PER_SEC),
+    ("s", NANOS_PER_SEC),
+    ("ms", 1_000_000),
+];
+
+/// What a duration looks like, for error messages.
+const DURATION_FORMS: &str = "a duration is seconds (90) or numbers with the units h, m, s, ms \
+     in that order (90s, 250ms, 30m, 2h, 1h30m, 1h30m15s, 1.5h)";
+
+/// Parse a duration: a bare number of seconds (`90`, `2.5`), or one or more numbers each
+/// followed by a unit, `h`, `m`, `s` or `ms`, in that order and each at most once
+/// (`90s`, `250ms`, `30m`, `1h30m`, `1h30m15s`, `1.5h`; spaces between numbers and units
+/// are allowed). Numbers are decimal, without sign or exponent; fractions are exact to the
+/// nanosecond (finer digits are dropped). `0s` is a zero duration.
+pub fn parse_duration(s: &str) -> Result<Duration, String> {
+    let fail = |why: String| format!("'{s}': {why}; {DURATION_FORMS}");
+    let text = s.trim();
+    if text.is_empty() {
+        return Err(fail("the duration is empty".into()));
+    }
+    if text.starts_with('-') {
+        return Err(fail("a duration cannot be negative".into()));
+    }
+    let word = text.trim_start_matches('+').to_ascii_lowercase();
+    if ["nan", "inf", "infinity"].contains(&word.as_str()) {
+        return Err(fail("a duration must be a finite number".into()));
+    }
+    let is_number = |c: char| c.is_ascii_digit() || c == '.';
+    let nanos = if text.chars().all(is_number) {
+        scaled(text, NANOS_PER_SEC).map_err(fail)?
+    } else {
+        let mut total: u128 = 0;
+        let mut next_unit = 0;
+        let mut rest = text;
+        while !rest.is_empty() {
+            let (number, after) = rest.split_at(rest.find(|c| !is_number(c)).unwrap_or(rest.len()));
+            let after = after.trim_start();
+            let unit_len = after
+                .find(|c: char| !c.is_ascii_alphabetic())
+                .unwrap_or(after.len());
+            let (unit, after) = after.split_at(unit_len);
+            if number.is_empty() {
+                return Err(fail(if unit.is_empty() {
+                    let c = after.chars().next().unwrap_or_default();
+                    format!("unexpected character '{c}'")
+                } else {
+                    format!("the unit '{unit}' has no number before it")
+                }));
+            }
+            if unit.is_empty() {
+                return Err(fail(format!(
+                    "the number '{number}' has no unit (a number alone is seconds only as the whole duration)"
+                )));
+            }
+            let Some(i) = UNITS.iter().position(|(u, _)| *u == unit) else {
+                return Err(fail(format!("unknown unit '{unit}'")));
+            };
+            if i < next_unit {
+                return Err(fail(format!(
+                    "the unit '{unit}' is out of order or repeated"
+                )));
+            }
+            next_unit = i + 1;
+            let part = scaled(number, UNITS[i].1).map_err(fail)?;
+            total = total.checked_add(part).ok_or_else(|| fail(too_long()))?;
+            rest = after.trim_start();
+        }
+        total
+    };
+    let secs = u64::try_from(nanos / NANOS_PER_SEC).map_err(|_| fail(too_long()))?;
+    Ok(Duration::new(secs, (nanos % NANOS_PER_SEC) as u32))
+}
+
+fn too_long() -> String {
+    format!("the duration is too long (at most {} seconds)", u64::MAX)
+}
+
+/// The decimal `number` (digits with at most one '.', at least one digit) times `unit`
+/// nanoseconds, in whole nanoseconds.
+fn scaled(number: &str, unit: u128) -> Result<u128, String> {
+    let (whole, fraction) = number.split_once('.').unwrap_or((number, ""));
+    if fraction.contains('.') || (whole.is_empty() && fraction.is_empty()) {
+        return Err(format!("'{number}' is not a number"));
+    }
+    let mut n: u128 = 0;
+    for d in whole.bytes() {
+        n = n
+            .checked_mul(10)
+            .and_then(|n| n.checked_add(u128::from(d - b'0')))
+            .ok_or_else(too_long)?;
+    }
+    let n = n.checked_mul(unit).ok_or_else(too_long)?;
+    // 18 digits are finer than a nanosecond for every unit, and 10^18 * unit fits u128.
+    let digits = &fraction.as_bytes()[..fraction.len().min(18)];
+    let (mut f, mut scale): (u128, u128) = (0, 1);
+    for d in digits {
+        f = f * 10 + u128::from(d - b'0');
+        scale *= 10;
+    }
+    n.checked_add(f * unit / scale).ok_or_else(too_long)
+}
+
+/// A rectangle of pixels, half-open: the pixels with `x0 <= x < x1` and `y0 <= y < y1`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Crop {
+    /// The first column.
+    pub x0: u32,
+    /// The first row.
+    pub y0: u32,
+    /// One past the last column.
+    pub x1: u32,
+    /// One past the last row.
+    pub y1: u32,
+}
+
+impl fmt::Display for Crop {
+    /// As `--crop` takes it: `x0,y0,x1,y1`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{},{},{},{}", self.x0, self.y0, self.x1, self.y1)
+    }
+}
+
+/// Parse `--crop x0,y0,x1,y1`: four whole numbers (spaces around them allowed) with
+/// `x0 < x1` and `y0 < y1`. Whether the crop lies within the image is for the caller,
+/// which knows the image size.
+pub fn parse_crop(s: &str) -> Result<Crop, String> {
+    let form = "expected x0,y0,x1,y1: four whole numbers, the pixels x0 <= x < x1, y0 <= y < y1 (e.g. 0,0,256,128)";
+    let values: Vec<u32> = s
+        .split(',')
+        .map(|v| v.trim().parse::<u32>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| format!("'{s}': {form}"))?;
+    let [x0, y0, x1, y1] = values[..] else {
+        return Err(format!("'{s}': {form}"));
+    };
+    for (axis, lo, hi) in [("x", x0, x1), ("y", y0, y1)] {
+        if lo >= hi {
+            return Err(format!(
+                "'{s}': {axis}0 ({lo}) must be less than {axis}1 ({hi}): the crop covers {axis}0 <= {axis} < {axis}1"
+            ));
+        }
+    }
+    Ok(Crop { x0, y0, x1, y1 })
+}
+
+/// Tile `index` of `count` horizontal bands of the image (`--tile I/N`), 0-based.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TileSpec {
+    /// Which band, `0 <= index < count`.
+    pub index: u32,
+    /// How many bands the image is cut into, at least 1.
+    pub count: u32,
+}
+
+impl fmt::Display for TileSpec {
+    /// As `--tile` takes it: `I/N`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
+    }
+}
+
+/// Parse `--tile I/N`: tile `I` of `N`, whole numbers (spaces around them allowed) with
+/// `N >= 1` and `I < N` (indices are 0-based).
+pub fn parse_tile(s: &str) -> Result<TileSpec, String> {
+    let form = "expected I/N, tile I of N counted from 0 (e.g. 0/4 to 3/4)";
+    let (index, count) = s
+        .split_once('/')
+        .and_then(|(i, n)| Some((i.trim().parse::<u32>().ok()?, n.trim().parse::<u32>().ok()?)))
+        .ok_or_else(|| format!("'{s}': {form}"))?;
+    if count == 0 {
+        return Err(format!("'{s}': the tile count N must be at least 1"));
+    }
+    if index >= count {
+        return Err(format!(
+            "'{s}': the tile index must be less than {count}: indices are 0-based, from 0 to {}",
+            count - 1
+        ));
+    }
+    Ok(TileSpec { index, count })
+}
+
+impl TileSpec {
+    /// The rows `[y0, y1)` of this tile in an image `height` rows high:
+    /// `[floor(I h / N), floor((I + 1) h / N))`. The bands of `I = 0..N` cover `0..height`
+    /// once, each at least one row (their heights differ by at most one), so `N` must not
+    /// exceed `height`.
+    pub fn rows(&self, height: u32) -> Result<(u32, u32), String> {
+        if self.count == 0 || self.index >= self.count {
+            return Err(format!(
+                "tile {self} does not exist: indices are 0-based and below the tile count"
+            ));
+        }
+        if self.count > height {
+            return Err(format!(
+                "cannot cut an image {height} rows high into {} tiles: each tile needs a row, so use at most {height}",
+                self.count
+            ));
+        }
+        let edge = |i: u32| (u64::from(i) * u64::from(height) / u64::from(self.count)) as u32;
+        Ok((edge(self.index), edge(self.index + 1)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn d(s: &str) -> Duration {
+        parse_duration(s).unwrap_or_else(|e| panic!("{s}: {e}"))
+    }
+
+    fn duration_error(s: &str) -> String {
+        match parse_duration(s) {
+            Ok(v) => panic!("{s} parsed as {v:?}"),
+            Err(e) => e,
+        }
+    }
+
+    #[test]
+    fn durations_of_every_accepted_form() {
+        let secs = Duration::from_secs;
+        assert_eq!(d("90"), secs(90));
+        assert_eq!(d("90s"), secs(90));
+        assert_eq!(d("250ms"), Duration::from_millis(250));
+        assert_eq!(d("30m"), secs(30 * 60));
+        assert_eq!(d("2h"), secs(2 * 3600));
+        assert_eq!(d("1h30m"), secs(5400));
+        assert_eq!(d("1h30m15s"), secs(5415));
+        assert_eq!(d("1.5h"), secs(5400));
+        assert_eq!(d("0s"), Duration::ZERO);
+        assert_eq!(d("0"), Duration::ZERO);
+        // Fractions are exact, not rounded through a float.
+        assert_eq!(d("2.5"), Duration::from_millis(2500));
+        assert_eq!(d("0.1s"), Duration::from_millis(100));
+        assert_eq!(d(".5m"), secs(30));
+        assert_eq!(d("1.m"), secs(60));
+        assert_eq!(d("0.000000001s"), Duration::from_nanos(1));
+        assert_eq!(d("0.0000000019s"), Duration::from_nanos(1));
+        assert_eq!(d("1.0000000000000000000001h"), secs(3600));
+        assert_eq!(d("1h0.5ms"), secs(3600) + Duration::from_micros(500));
+        assert_eq!(d("1s500ms"), Duration::from_millis(1500));
+        // Spaces around the duration and between its parts.
+        assert_eq!(d(" 1h 30m "), secs(5400));
+        assert_eq!(d("1 h 30 m"), secs(5400));
+        assert_eq!(d("007m"), secs(7 * 60));
+        // The longest duration.
+        assert_eq!(d(&u64::MAX.to_string()), secs(u64::MAX));
+        assert_eq!(
+            d(&format!("{}.999999999", u64::MAX)),
+            Duration::new(u64::MAX, 999_999_999)
+        );
+    }
+
+    #[test]
+    fn bad_durations_are_refused_naming_the_input_and_the_forms() {
+        for (s, why) in [
+            ("", "the duration is empty"),
+            ("   ", "the duration is empty"),
+            ("-5s", "cannot be negative"),
+            ("-1", "cannot be negative"),
+            ("5d", "unknown unit 'd'"),
+            ("10sec", "unknown unit 'sec'"),
+            ("1H", "unknown unit 'H'"),
+            ("nan", "finite number"),
+            ("inf", "finite number"),
+            ("+Infinity", "finite number"),
+            ("NaN", "finite number"),
+            ("h", "the unit 'h' has no number before it"),
+            ("1h30", "the number '30' has no unit"),
+            ("1 30", "the number '1' has no unit"),
+            ("30m1h", "the unit 'h' is out of order or repeated"),
+            ("1s1s", "the unit 's' is out of order or repeated"),
+            ("1ms1s", "the unit 's' is out of order or repeated"),
+            ("1.2.3s", "'1.2.3' is not a number"),
+            (".", "'.' is not a number"),
+            ("1e3", "unknown unit 'e'"),
+            ("+5s", "unexpected character '+'"),
+            ("1h,30m", "unexpected character ','"),
+            ("18446744073709551616", "too long"),
+            ("18446744073709551616s", "too long"),
+            ("5124095576030432h", "too long"),
+            ("99999999999999999999999999999999999999999h", "too long"),
+            ("5124095576030431h1h", "out of order"),
+            ("5124095576030431h59m", "too long"),
+        ] {
+            let e = duration_error(s);
+            assert!(e.starts_with(&format!("'{s}': ")), "{s}: {e}");
+            assert!(e.contains(why), "{s}: {e}");
+            assert!(e.ends_with(DURATION_FORMS), "{s}: {e}");
+        }
+        assert_eq!(
+            duration_error("5d"),
+            "'5d': unknown unit 'd'; a duration is seconds (90) or numbers with the units h, m, s, ms \
+             in that order (90s, 250ms, 30m, 2h, 1h30m, 1h30m15s, 1.5h)"
+        );
+    }
+
+    #[test]
+    fn crops_are_four_increasing_corners() {
+        let c = parse_crop("10,20,30,40").unwrap();
+        assert_eq!(
+            c,
+            Crop {
+                x0: 10,
+                y0: 20,
+                x1: 30,
+                y1: 40
+            }
+        );
+        assert_eq!(parse_crop(" 0 , 0,1 ,1 ").unwrap().to_string(), "0,0,1,1");
+        assert_eq!(parse_crop(&c.to_string()).unwrap(), c);
+        let form = "expected x0,y0,x1,y1: four whole numbers, the pixels x0 <= x < x1, y0 <= y < y1 (e.g. 0,0,256,128)";
+        for s in [
+            "",
+            "1,2,3",
+            "1,2,3,4,5",
+            "a,0,1,1",
+            "-1,0,1,1",
+            "0,0,1.5,1",
+            "0 0 1 1",
+        ] {
+            assert_eq!(parse_crop(s).unwrap_err(), format!("'{s}': {form}"));
+        }
+        assert_eq!(
+            parse_crop("5,0,5,10").unwrap_err(),
+            "'5,0,5,10': x0 (5) must be less than x1 (5): the crop covers x0 <= x < x1"
+        );
+        assert_eq!(
+            parse_crop("0,9,10,3").unwrap_err(),
+            "'0,9,10,3': y0 (9) must be less than y1 (3): the crop covers y0 <= y < y1"
+        );
+    }
+
+    #[test]
+    fn tiles_are_counted_from_zero() {
+        assert_eq!(parse_tile("0/4").unwrap(), TileSpec { index: 0, count: 4 });
+        assert_eq!(
+            parse_tile(" 3 / 4 ").unwrap(),
+            TileSpec { index: 3, count: 4 }
+        );
+        assert_eq!(parse_tile("0/1").unwrap().to_string(), "0/1");
+        assert_eq!(
+            parse_tile("4/4").unwrap_err(),
+            "'4/4': the tile index must be less than 4: indices are 0-based, from 0 to 3"
+        );
+        assert_eq!(
+            parse_tile("0/0").unwrap_err(),
+            "'0/0': the tile count N must be at least 1"
+        );
+        for s in ["", "1", "1/", "/4", "1/2/3", "-1/4", "a/4", "1.5/4", "1-4"] {
+            assert_eq!(
+                parse_tile(s).unwrap_err(),
+                format!("'{s}': expected I/N, tile I of N counted from 0 (e.g. 0/4 to 3/4)")
+            );
+        }
+    }
+
+    #[test]
+    fn tile_bands_cover_every_row_once() {
+        for (height, count) in [
+            (1, 1),
+            (10, 1),
+            (10, 3),
+            (10, 10),
+            (7, 4),
+            (576, 7),
+            (1000, 999),
+            (4321, 64),
+        ] {
+            let mut hits = vec![0u32; height as usize];
+            for index in 0..count {
+                let (y0, y1) = TileSpec { index, count }.rows(height).unwrap();
+                // floor(I h / N), independently in floating point (exact at these sizes).
+                assert_eq!(
+                    y0,
+                    (index as f64 * height as f64 / count as f64).floor() as u32
+                );
+                assert!(y1 > y0, "{index}/{count} of {height}: empty band");
+                for y in y0..y1 {
+                    hits[y as usize] += 1;
+                }
+            }
+            assert!(
+                hits.iter().all(|&h| h == 1),
+                "{height} rows, {count} tiles: {hits:?}"
+            );
+        }
+        // I h overflows u32 for tall images: the bands still tile exactly.
+        let (height, count) = (u32::MAX, 7);
+        let mut next = 0;
+        for index in 0..count {
+            let (y0, y1) = TileSpec { index, count }.rows(height).unwrap();
+            assert_eq!(y0, next);
+            assert!(y1 - y0 == height / count || y1 - y0 == height / count + 1);
+            next = y1;
+        }
+        assert_eq!(next, height);
+    }
+
+    #[test]
+    fn more_tiles_than_rows_is_an_error() {
+        assert_eq!(
+            TileSpec { index: 0, count: 5 }.rows(4).unwrap_err(),
+            "cannot cut an image 4 rows high into 5 tiles: each tile needs a row, so use at most 4"
+        );
+        assert_eq!(TileSpec { index: 3, count: 4 }.rows(4), Ok((3, 4)));
+        assert!(
+            TileSpec { index: 4, count: 4 }
+                .rows(100)
+                .unwrap_err()
+                .contains("0-based")
+        );
+        assert!(TileSpec { index: 0, count: 0 }.rows(100).is_err());
+    }
+}
