@@ -79,11 +79,11 @@ impl LoadedScene {
         }
     }
 
-    /// Every file the load read, in the order first read, each once, as the paths the
-    /// loader opened (relative paths of the scene resolved against its file's folder, so
-    /// relative to the working directory when the scene's path was): the scene file, its
+    /// Every file the load read, in the order first read, each once: the scene file, its
     /// `<include>`d files, OBJ and PLY meshes, bitmap textures and environment maps, and
-    /// fabric files. A file opened under two spellings is listed once, under the first.
+    /// fabric files. Paths are as the loader opened them: a name in a file is joined to
+    /// that file's folder, so a relative scene path gives relative inputs. A file opened
+    /// under two spellings (`a/./b.obj`, `a/b.obj`) is listed once, under the first.
     /// For [`load_str`] the text itself has no entry: the list holds only the files read
     /// after it. Hashing these files and the `-D` values identifies the scene's content.
     pub fn inputs(&self) -> &[PathBuf] {
