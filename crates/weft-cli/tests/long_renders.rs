@@ -589,18 +589,17 @@ fn corrupted_checkpoints_and_recorded_flags_are_refused() {
     flipped[len / 2] ^= 0x01;
     refuse("flipped", &flipped, "checksum");
 
-    // A flag that changes pixels is recorded in the checkpoint and refused with --resume.
+    // A flag that changes pixels is recorded in the checkpoint and refused with --resume
+    // (the contract gives no exit code for this one: any failure).
     let out = dir.join("seed-out.exr");
     let run = render(&["--resume", s(&ckpt), "--seed", "7", "-o", s(&out)]);
-    assert_refused(
-        &run,
-        "--seed with --resume",
-        "recorded in the checkpoint",
-        &[],
-    );
     assert!(
-        run.stderr.contains("--seed"),
-        "the message should name --seed:\n{}",
+        !run.status.success()
+            && run.stderr.contains("--seed")
+            && run.stderr.contains("recorded in the checkpoint"),
+        "--seed with --resume should fail naming --seed as recorded in the checkpoint; \
+         it ended {} with stderr:\n{}",
+        run.status,
         run.stderr
     );
     assert_absent(&[&out], "--seed with --resume");
