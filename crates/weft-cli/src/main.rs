@@ -5,11 +5,14 @@ mod bsdf_sample;
 mod fit;
 mod gallery;
 mod help;
-// Parsers of the long-render flags (issue 8), used once `render` takes them.
-#[allow(dead_code)]
+mod job;
+mod merge;
 mod parse;
+mod passes;
 mod plot;
 mod render;
+mod render_job;
+mod signals;
 
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
@@ -32,6 +35,8 @@ enum Command {
     Plot(plot::PlotArgs),
     /// Render each fabric on the same cloth under the same lights: a labelled contact sheet.
     Gallery(gallery::GalleryArgs),
+    /// Merge parts rendered apart (tiles, crops, batches of samples) into one EXR.
+    Merge(merge::MergeArgs),
     /// Fit fabric parameters to BSDF measurements (CSV), or synthesise measurements.
     Fit(fit::FitArgs),
 }
@@ -56,6 +61,7 @@ fn run() -> anyhow::Result<()> {
         Some(Command::Plot(args)) => plot::run(&args),
         Some(Command::Gallery(args)) => gallery::run(&args),
         Some(Command::Fit(args)) => fit::run(&args),
+        Some(Command::Merge(args)) => merge::run(&args),
         // No subcommand: render the default scene.
         None => render::run(&render::RenderArgs::default_cli()),
     }

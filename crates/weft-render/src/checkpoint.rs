@@ -104,10 +104,23 @@ pub enum CheckpointErrorKind {
     Invalid(String),
 }
 
-impl Checkpoint {
+/// A checkpoint to write, borrowing the film of a render in progress.
+#[derive(Clone, Copy, Debug)]
+pub struct CheckpointRef<'a> {
+    /// See [`Checkpoint::scene_hash`].
+    pub scene_hash: [u8; 16],
+    /// See [`Checkpoint::job`].
+    pub job: &'a str,
+    /// See [`Checkpoint::film`].
+    pub film: &'a Film,
+    /// See [`Checkpoint::stats`].
+    pub stats: PassStats,
+}
+
+impl CheckpointRef<'_> {
     /// The checkpoint as bytes.
     pub fn to_bytes(&self) -> Vec<u8> {
-        let film = &self.film;
+        let film = self.film;
         let region = film.region();
         let pixels = film.accumulators();
         let mut b = Vec::with_capacity(128 + self.job.len() + pixels.len() * PIXEL_BYTES);
@@ -148,6 +161,31 @@ impl Checkpoint {
         let sum = xxhash_rust::xxh3::xxh3_64(&b);
         b.extend_from_slice(&sum.to_le_bytes());
         b
+    }
+
+    /// Write the checkpoint to `path` atomically (temporary file, fsync, rename).
+    pub fn write(&self, path: &Path) -> Result<(), CheckpointError> {
+        crate::atomic::write_atomic(path, &self.to_bytes()).map_err(|e| CheckpointError {
+            path: path.to_owned(),
+            kind: e.into(),
+        })
+    }
+}
+
+impl Checkpoint {
+    /// A borrowed view, for writing.
+    pub fn borrowed(&self) -> CheckpointRef<'_> {
+        CheckpointRef {
+            scene_hash: self.scene_hash,
+            job: &self.job,
+            film: &self.film,
+            stats: self.stats,
+        }
+    }
+
+    /// The checkpoint as bytes.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        self.borrowed().to_bytes()
     }
 
     /// Read a checkpoint from bytes; every check passes or nothing is returned.
@@ -260,10 +298,7 @@ impl Checkpoint {
 
     /// Write the checkpoint to `path` atomically (temporary file, fsync, rename).
     pub fn write(&self, path: &Path) -> Result<(), CheckpointError> {
-        crate::atomic::write_atomic(path, &self.to_bytes()).map_err(|e| CheckpointError {
-            path: path.to_owned(),
-            kind: e.into(),
-        })
+        self.borrowed().write(path)
     }
 
     /// Read and check the checkpoint at `path`.

@@ -233,20 +233,33 @@ impl Image {
         out
     }
 
-    /// Write an sRGB PNG.
+    /// The sRGB PNG file's bytes.
+    pub fn png_bytes(&self, exposure: f32, tone_map: ToneMap) -> image::ImageResult<Vec<u8>> {
+        use image::ImageEncoder;
+        let data = self.to_srgb8(exposure, tone_map);
+        let mut bytes = Vec::new();
+        image::codecs::png::PngEncoder::new(&mut bytes).write_image(
+            &data,
+            self.width,
+            self.height,
+            image::ExtendedColorType::Rgb8,
+        )?;
+        Ok(bytes)
+    }
+
+    /// Write an sRGB PNG, atomically: readers see the old file or the new one.
     pub fn write_png(
         &self,
         path: &Path,
         exposure: f32,
         tone_map: ToneMap,
     ) -> Result<(), OutputError> {
-        let data = self.to_srgb8(exposure, tone_map);
-        image::save_buffer(path, &data, self.width, self.height, image::ColorType::Rgb8).map_err(
-            |source| OutputError::Png {
-                path: path.display().to_string(),
-                source,
-            },
-        )
+        let error = |source| OutputError::Png {
+            path: path.display().to_string(),
+            source,
+        };
+        let bytes = self.png_bytes(exposure, tone_map).map_err(error)?;
+        crate::atomic::write_atomic(path, &bytes).map_err(|e| error(image::ImageError::IoError(e)))
     }
 
     /// Write a linear float OpenEXR.

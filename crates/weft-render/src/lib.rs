@@ -43,7 +43,7 @@ pub mod scene;
 pub mod texture;
 
 pub use camera::{Camera, Projection};
-pub use checkpoint::{Checkpoint, CheckpointError, CheckpointErrorKind};
+pub use checkpoint::{Checkpoint, CheckpointError, CheckpointErrorKind, CheckpointRef};
 pub use film::{Filter, Image, ToneMap};
 pub use light::{Emission, EnvMap, EnvMapError, Light};
 pub use material::{ConductorFresnel, Material};

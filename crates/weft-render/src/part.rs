@@ -113,8 +113,8 @@ pub struct Part {
 /// Why a part cannot be written or read.
 #[derive(Debug, thiserror::Error)]
 pub enum PartError {
-    /// The EXR library failed.
-    #[error("{}: {source}", path.display())]
+    /// The EXR library failed (or the file is not an EXR).
+    #[error("{}: not a readable OpenEXR file: {source}", path.display())]
     Exr {
         /// The file.
         path: PathBuf,
