@@ -48,3 +48,55 @@ pub fn assert_close(name: &str, mean: [f64; 3], se: [f64; 3], expected: [f64; 3]
         se[0].max(se[1]).max(se[2])
     );
 }
+
+/// A satin drape on a floor under an area light, a sky and a point light: every kind of
+/// light and the cloth BSDF in one small scene.
+pub fn satin_drape() -> Scene {
+    use std::sync::Arc;
+
+    use glam::{Affine3A, Mat3, Vec3};
+    use weft_bsdf::{Cloth, Fabric};
+    use weft_render::default_scene::sky_image;
+    use weft_render::{Camera, Emission, EnvMap, Light, Material, Mesh, Rgb, SceneBuilder};
+
+    let mut b = SceneBuilder::new();
+    let cloth = b.material(Material::cloth(Cloth::new(
+        Fabric::preset("polyester-satin-charmeuse").unwrap(),
+    )));
+    b.object(Mesh::drape(2.0, 0.6, 24), cloth);
+    let floor = b.material(Material::diffuse(Rgb::splat(0.3)));
+    b.object(
+        Mesh::rectangle(6.0, 6.0).transformed(Affine3A::from_translation(-0.01 * Vec3::Z)),
+        floor,
+    );
+    let black = b.material(Material::Black);
+    b.emitter(
+        Mesh::rectangle(0.5, 0.5).transformed(
+            Affine3A::from_translation(Vec3::new(1.0, -1.0, 2.0)) * Affine3A::from_rotation_x(3.0),
+        ),
+        black,
+        Emission {
+            radiance: Rgb::splat(20.0),
+            two_sided: false,
+        },
+    );
+    b.light(Light::EnvMap(
+        EnvMap::new(
+            Arc::new(sky_image(32, 16, Vec3::new(0.3, 0.5, 0.8).normalize())),
+            Mat3::IDENTITY,
+            1.0,
+        )
+        .unwrap(),
+    ));
+    b.light(Light::Point {
+        position: Vec3::new(-1.0, -1.0, 1.5),
+        intensity: Rgb::splat(2.0),
+    });
+    b.camera(Camera::perspective(
+        Vec3::new(0.0, -4.0, 3.0),
+        Vec3::ZERO,
+        Vec3::Z,
+        40.0,
+    ));
+    b.build().unwrap()
+}
