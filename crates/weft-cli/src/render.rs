@@ -296,6 +296,12 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         .checkpoint
         .clone()
         .unwrap_or_else(|| job.output.with_extension("ckpt"));
+    if checkpoint.exists() {
+        eprintln!(
+            "weft: warning: {} is the checkpoint of an earlier render; this one replaces it (continue that one with --resume {0})",
+            checkpoint.display()
+        );
+    }
     let renderer = renderer(&setup, args)?;
     let film = renderer.film(region).context("setting up the film")?;
     let budget = args.time;
