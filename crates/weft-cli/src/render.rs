@@ -33,7 +33,7 @@ pub struct RenderArgs {
     pub spp: Option<u32>,
     /// Time budget (e.g. 90s, 30m, 1h30m): stop after the last pass that fits, write the image
     /// and a checkpoint. Alone, it renders until the budget is spent.
-    #[arg(long, value_parser = parse_duration)]
+    #[arg(long, value_name = "DURATION", value_parser = parse_duration)]
     pub time: Option<Duration>,
     /// Rewrite the output images (atomically) after a pass when this long has passed.
     #[arg(long, value_name = "DURATION", value_parser = parse_duration)]
@@ -260,7 +260,8 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         time_budget_ms: args
             .time
             .map(|t| t.as_millis().try_into().unwrap_or(u64::MAX)),
-        output: args.output.clone().unwrap_or_else(|| "weft.png".into()),
+        // Absolute, so that a resume from another directory writes to the same place.
+        output: absolute(args.output.as_deref().unwrap_or(Path::new("weft.png"))),
     };
     let outputs = Outputs::new(&job.output, args)?;
     let setup = Setup::new(&job)?;
