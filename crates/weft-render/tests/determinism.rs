@@ -16,11 +16,7 @@ fn bits(s: &Scene, threads: usize, seed: u64) -> Vec<u32> {
         ..Default::default()
     };
     let (img, _) = render(s, &settings, &|_, _| {}).unwrap();
-    img.pixels
-        .iter()
-        .chain(img.variance.iter())
-        .flat_map(|p| p.to_array().map(f32::to_bits))
-        .collect()
+    common::image_bits(&img)
 }
 
 #[test]

@@ -25,21 +25,12 @@ fn settings(threads: usize) -> RenderSettings {
 
 /// The bits of an image's means and variances.
 fn bits(film: &Film) -> Vec<u32> {
-    let img = film.image();
-    img.pixels
-        .iter()
-        .chain(img.variance.iter())
-        .flat_map(|p| p.to_array().map(f32::to_bits))
-        .collect()
+    common::image_bits(&film.image())
 }
 
 fn plain(scene: &Scene) -> Vec<u32> {
     let (img, _) = render(scene, &settings(2), &|_, _| {}).unwrap();
-    img.pixels
-        .iter()
-        .chain(img.variance.iter())
-        .flat_map(|p| p.to_array().map(f32::to_bits))
-        .collect()
+    common::image_bits(&img)
 }
 
 #[test]

@@ -100,3 +100,12 @@ pub fn satin_drape() -> Scene {
     ));
     b.build().unwrap()
 }
+
+/// The bits of an image's means and variances, to compare images exactly.
+pub fn image_bits(img: &weft_render::Image) -> Vec<u32> {
+    img.pixels
+        .iter()
+        .chain(img.variance.iter())
+        .flat_map(|p| p.to_array().map(f32::to_bits))
+        .collect()
+}
