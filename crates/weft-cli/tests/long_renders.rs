@@ -12,9 +12,10 @@ use std::collections::BTreeMap;
 use std::os::unix::process::ExitStatusExt;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
-use common::{Run, scratch, spawn_weft, weft};
+use common::{Run, scratch, spawn_weft};
 
 /// The Cornell box: no assets, cheap, and noisy enough (diffuse walls, a glass ball) that
 /// different samples give different pixels.
@@ -298,18 +299,26 @@ fn s(p: &Path) -> &str {
     p.to_str().expect("scratch paths are UTF-8")
 }
 
+/// Runs `weft args...` to its end, failing the test (and killing the process) if that takes
+/// longer than `timeout`: a render that ignores its budget or target must not hang CI.
+fn weft_within(args: &[&str], timeout: Duration) -> Run {
+    static RUNS: AtomicUsize = AtomicUsize::new(0);
+    let name = format!("run{}", RUNS.fetch_add(1, Ordering::Relaxed));
+    spawn_weft(args, &name).wait_timeout(timeout)
+}
+
 /// `weft render args...`.
 fn render(args: &[&str]) -> Run {
     let mut all = vec!["render"];
     all.extend_from_slice(args);
-    weft(&all, "")
+    weft_within(&all, PATIENCE)
 }
 
 /// `weft merge args...`.
 fn merge(args: &[&str]) -> Run {
     let mut all = vec!["merge"];
     all.extend_from_slice(args);
-    weft(&all, "")
+    weft_within(&all, PATIENCE)
 }
 
 #[track_caller]
@@ -1027,19 +1036,23 @@ fn a_time_budget_ends_the_render_with_a_consistent_image_and_a_checkpoint() {
     clean(&[&out, &ckpt]);
     let target: u32 = 100_000_000;
     let start = Instant::now();
-    let run = render(&[
-        CORNELL,
-        "--resolution",
-        "24x18",
-        "--spp",
-        &target.to_string(),
-        "--time",
-        "1s",
-        "--threads",
-        "2",
-        "-o",
-        s(&out),
-    ]);
+    let run = weft_within(
+        &[
+            "render",
+            CORNELL,
+            "--resolution",
+            "24x18",
+            "--spp",
+            &target.to_string(),
+            "--time",
+            "1s",
+            "--threads",
+            "2",
+            "-o",
+            s(&out),
+        ],
+        Duration::from_secs(20),
+    );
     let took = start.elapsed();
     assert_ok(&run, "--time 1s");
     assert!(took < Duration::from_secs(20), "--time 1s took {took:?}");
