@@ -431,9 +431,9 @@ fn uninterrupted_reference() -> &'static Part {
     })
 }
 
-/// Starts the interrupt tests' render writing `out` and a checkpoint after every pass, and
+/// Starts the interrupt tests' render writing `out` and a checkpoint every `every`, and
 /// waits until the checkpoint exists.
-fn start_checkpointed_render(out: &Path, ckpt: &Path, name: &str) -> common::Running {
+fn start_checkpointed_render(out: &Path, ckpt: &Path, every: &str, name: &str) -> common::Running {
     clean(&[out, ckpt, &out.with_extension("png")]);
     let spp = KILL_SPP.to_string();
     let mut running = spawn_weft(
@@ -447,7 +447,7 @@ fn start_checkpointed_render(out: &Path, ckpt: &Path, name: &str) -> common::Run
             "--threads",
             "2",
             "--checkpoint-every",
-            "0s",
+            every,
             "-o",
             s(out),
         ],
@@ -468,7 +468,14 @@ fn start_checkpointed_render(out: &Path, ckpt: &Path, name: &str) -> common::Run
 fn sigint_then_resume_is_bit_identical_to_an_uninterrupted_render() {
     let out = scratch("sigint.exr");
     let ckpt = scratch("sigint.ckpt");
-    let mut running = start_checkpointed_render(&out, &ckpt, "sigint");
+    // Passes last up to the checkpoint interval. With `0s` every pass would be one sample
+    // (a few ms) followed by a checkpoint write (longer), so the signal would mostly land
+    // between passes and a first signal that wrongly stops the pass in flight would go
+    // unseen; with 250ms passes it lands mid-pass almost always.
+    let mut running = start_checkpointed_render(&out, &ckpt, "250ms", "sigint");
+    // Interrupt hundreds of samples in, not right after the first pass: a checkpoint that
+    // lost precision (say, sums stored as f32) is still exact after one or two samples.
+    std::thread::sleep(Duration::from_millis(300));
     running.signal("INT");
     let run = running.wait_timeout(PATIENCE);
     assert_ok(&run, "the render after SIGINT");
@@ -507,9 +514,11 @@ fn sigint_then_resume_is_bit_identical_to_an_uninterrupted_render() {
 fn sigkill_after_a_checkpoint_then_resume_is_bit_identical() {
     let out = scratch("sigkill.exr");
     let ckpt = scratch("sigkill.ckpt");
-    let mut running = start_checkpointed_render(&out, &ckpt, "sigkill");
-    // Let a few more passes and checkpoint writes happen, so the kill can land in one.
-    std::thread::sleep(Duration::from_millis(300));
+    // A checkpoint after every pass: the kill likely lands in a checkpoint write.
+    let mut running = start_checkpointed_render(&out, &ckpt, "0s", "sigkill");
+    // Let tens of passes and checkpoint writes happen, so the kill can land in one and the
+    // checkpoint holds many samples (see the SIGINT test).
+    std::thread::sleep(Duration::from_millis(1000));
     running.signal("KILL");
     let run = running.wait_timeout(PATIENCE);
     assert_eq!(
