@@ -369,7 +369,7 @@ fn resume(args: &RenderArgs, path: &Path) -> Result<()> {
         job.scene = Some(absolute(scene));
     }
     if let Some(o) = &args.output {
-        job.output = o.clone();
+        job.output = absolute(o);
     }
     let outputs = Outputs::new(&job.output, args)?;
     let setup = Setup::new(&job)?;

@@ -49,16 +49,17 @@ pub fn render_job(
 
     let info = setup.part_info();
     let job_text = job.to_toml();
-    let write_checkpoint = |film: &Film, stats: &PassStats| -> Result<()> {
+    let write = |job_text: &str, film: &Film, stats: &PassStats| -> Result<()> {
         CheckpointRef {
             scene_hash: setup.hash,
-            job: &job_text,
+            job: job_text,
             film,
             stats: *stats,
         }
         .write(checkpoint_path)?;
         Ok(())
     };
+    let write_checkpoint = |film: &Film, stats: &PassStats| write(&job_text, film, stats);
     let schedule = Schedule {
         target: job.spp,
         budget,
@@ -96,16 +97,25 @@ pub fn render_job(
             }
         }
         Ending::Budget | Ending::Interrupted => {
-            write_checkpoint(&film, &totals)?;
-            let why = if ending == Ending::Budget {
-                "the time budget is spent"
+            let (why, more) = if ending == Ending::Interrupted {
+                write_checkpoint(&film, &totals)?;
+                ("interrupted", "")
             } else {
-                "interrupted"
-            };
-            let more = if job.spp.is_none() {
-                " --time DURATION"
-            } else {
-                ""
+                // Record the budget as spent, so a resume without --time goes on to the
+                // target instead of rendering the few milliseconds the passes left over.
+                let spent = Job {
+                    time_budget_ms: Some(totals.time.as_millis().try_into().unwrap_or(u64::MAX)),
+                    ..job.clone()
+                };
+                write(&spent.to_toml(), &film, &totals)?;
+                if job.spp.is_some() {
+                    (
+                        "the time budget is spent",
+                        " (to the target; add --time DURATION for another budget)",
+                    )
+                } else {
+                    ("the time budget is spent", " --time DURATION")
+                }
             };
             eprintln!(
                 "weft: {why} at {spp} (target {target}); checkpoint {}\nweft: to continue: weft render --resume {}{more}",

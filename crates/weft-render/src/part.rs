@@ -311,7 +311,9 @@ pub enum MergeError {
     #[error("no parts to merge")]
     Empty,
     /// Parts of images of different sizes.
-    #[error("{part} is a {w}x{h} image, but {first} is {w0}x{h0}")]
+    #[error(
+        "{part} is a {w}x{h} image, but {first} is {w0}x{h0}: parts of different image sizes cannot be merged"
+    )]
     Size {
         /// The part.
         part: String,
