@@ -28,7 +28,8 @@
 #
 # Settings (environment): N=4 tiles, SCENE=scenes/cornell-box.xml, SPP=64,
 # RESOLUTION=256x256, SEED=0, DEMO_DIR=/tmp/weft-slurm-demo (job scripts, parts, logs),
-# TIMEOUT=600 seconds for the jobs, INTERRUPT=0.
+# TIMEOUT=600 seconds for the jobs, INTERRUPT=0, WEFT=path of a weft binary to use instead
+# of building one.
 #
 # Problems met while setting this up on Debian 12 (Slurm 22.05, munge 0.5.15), and fixes:
 #  - PID 1 is not systemd here (a VM/container init), and the image's /usr/sbin/policy-rc.d
@@ -54,7 +55,13 @@
 #    checkpoint is still there (weft removes it when the spp target is reached).
 #  - `scontrol requeue $SLURM_JOB_ID` in an array task whose job id equals the array's id
 #    requeued the whole array, finished tasks included. Use ARRAYID_TASKID.
+#  - slurmctld's pid file can outlive the daemon (seen after a kill), and Debian's slurmctld
+#    prerm then runs scancel, fails, and `apt-get remove` stops halfway: --stop removes
+#    the pid files of what it stopped.
 #  - A requeued job is held (Reason=BeginTime) for about 120 s before it runs again.
+#  - `scancel --batch --signal=TERM` on a tile that started a second or two earlier: the
+#    signal was delivered, yet scancel got "Job can not be altered now, try again later" and
+#    kept retrying for minutes while the task was requeued. INTERRUPT=1 bounds it.
 #  - Harmless slurmd log lines: "mpi/pmix: can not load PMIx library" (no libpmix; no MPI
 #    used) and "Node reconfigured socket/core boundaries" (CPUs= only, no socket layout).
 #  - RealMemory must not exceed what slurmd sees or the node is drained; it is rounded down
@@ -72,7 +79,7 @@ TIMEOUT=${TIMEOUT:-600}
 INTERRUPT=${INTERRUPT:-0}
 case $SCENE in /*) scene=$SCENE ;; *) scene=$repo/$SCENE ;; esac
 target_dir=${CARGO_TARGET_DIR:-$repo/target}
-weft=$target_dir/release/weft
+weft=${WEFT:-$target_dir/release/weft}
 
 conf=/etc/slurm/slurm.conf
 marker="# Written by weft's scripts/slurm-demo.sh"
@@ -325,36 +332,46 @@ $weft merge parts/part-*.exr -o final.exr
 EOF
 }
 
-# SIGTERM to each tile once, two seconds after it starts, as a preemption would send it.
+# SIGTERM to each tile once, about three seconds after it starts, as a preemption would.
 interrupt_tiles() {
-    local array=$1 signalled=" " deadline=$(( $(date +%s) + 120 )) t left
+    local array=$1 deadline=$(( $(date +%s) + 120 )) t left
+    local -A seen=() signalled=()
     while [ "$(date +%s)" -lt "$deadline" ]; do
         for t in $(squeue -h -r -j "$array" -t RUNNING -o %i); do
-            case $signalled in *" $t "*) continue ;; esac
-            sleep 2
-            log "SIGTERM to tile $t (scancel --batch --signal=TERM $t)"
-            scancel --batch --signal=TERM "$t" || true
-            signalled="$signalled$t "
+            [ -z "${signalled[$t]:-}" ] || continue
+            if [ -z "${seen[$t]:-}" ]; then
+                seen[$t]=$(date +%s)
+            elif [ $(( $(date +%s) - seen[$t] )) -ge 3 ]; then
+                log "SIGTERM to tile $t (scancel --batch --signal=TERM $t)"
+                # The signal arrives at once, but scancel can be told "Job can not be
+                # altered now" and then retries for minutes while the task is requeued:
+                # bound it and do not wait for it here.
+                timeout 20 scancel --batch --signal=TERM "$t" 2>/dev/null &
+                signalled[$t]=1
+            fi
         done
         left=0
         for t in $(squeue -h -r -j "$array" -o %i); do
-            case $signalled in *" $t "*) ;; *) left=1 ;; esac
+            [ -n "${signalled[$t]:-}" ] || left=1
         done
-        [ "$left" = 1 ] || return 0
-        sleep 1
+        [ "$left" = 1 ] || break
+        sleep 0.5
     done
+    wait
 }
 
 run_demo() {
     cd "$repo"
     [ -f "$scene" ] || die "no scene $scene"
-    log "building weft (target dir $target_dir)"
-    local t0 t1
-    t0=$(now)
-    cargo build --release --locked -p weft-cli
-    t1=$(now)
-    log "build: $(elapsed "$t0" "$t1") s"
-    [ -x "$weft" ] || die "no $weft after the build"
+    if [ -z "${WEFT:-}" ]; then
+        log "building weft (target dir $target_dir)"
+        local t0 t1
+        t0=$(now)
+        cargo build --release --locked -p weft-cli
+        t1=$(now)
+        log "build: $(elapsed "$t0" "$t1") s"
+    fi
+    [ -x "$weft" ] || die "no weft binary at $weft"
 
     # A fresh directory each run: parts of an earlier run must not be merged.
     rm -rf "$DEMO_DIR"
