@@ -41,10 +41,10 @@
 #  - sacct answers "Slurm accounting storage is disabled" without slurmdbd (a database we
 #    do not want here), so job states are read from `scontrol show job`; MinJobAge=3600
 #    keeps finished jobs visible to it for an hour.
-#  - kill_invalid_depend is a DependencyParameters option in 22.05; under SchedulerParameters
-#    it is silently ignored. Even with it, a merge job whose array failed sat PENDING with
-#    Reason=DependencyNeverSatisfied for minutes, so the wait loop looks for that reason
-#    itself, cancels the merge job and fails at once.
+#  - A merge job whose array failed stays PENDING (Reason=DependencyNeverSatisfied) for ever
+#    unless slurm.conf has DependencyParameters=kill_invalid_depend (then Slurm cancelled it
+#    within 20 s here). Under SchedulerParameters, where older guides put it, 22.05 ignores
+#    it silently. The wait loop also looks for that reason itself.
 #  - `sbatch --signal=TERM@120` signals job steps (srun) only: a program started directly by
 #    the batch script got nothing before the time limit. `--signal=B:TERM@120` signals the
 #    batch shell only, and bash runs a trap only after its foreground child exits. So the
