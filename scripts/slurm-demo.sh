@@ -26,7 +26,7 @@
 # about a minute with the defaults; INTERRUPT=1 adds about two minutes (Slurm holds a
 # requeued job for about 120 s before it may start again).
 #
-# Settings (environment): N=4 tiles, SCENE=scenes/cornell-box.xml, SPP=64,
+# Settings (environment): N=4 tiles, SCENE=scenes/cornell-box.xml, SPP=128,
 # RESOLUTION=256x256, SEED=0, DEMO_DIR=/tmp/weft-slurm-demo (job scripts, parts, logs),
 # TIMEOUT=600 seconds for the jobs, INTERRUPT=0, WEFT=path of a weft binary to use instead
 # of building one.
@@ -71,7 +71,7 @@ set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 N=${N:-4}
 SCENE=${SCENE:-scenes/cornell-box.xml}
-SPP=${SPP:-64}
+SPP=${SPP:-128}
 RESOLUTION=${RESOLUTION:-256x256}
 SEED=${SEED:-0}
 DEMO_DIR=${DEMO_DIR:-/tmp/weft-slurm-demo}
