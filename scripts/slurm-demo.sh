@@ -49,7 +49,7 @@
 #    the batch script got nothing before the time limit. `--signal=B:TERM@120` signals the
 #    batch shell only, and bash runs a trap only after its foreground child exits. So the
 #    batch script starts weft in the background and forwards SIGTERM to it (tested here:
-#    the signal arrives, weft's stand-in checkpoints, the job ends COMPLETED).
+#    the signal arrives, weft checkpoints and exits 0, the job ends COMPLETED).
 #  - A tile stopped by SIGTERM exits 0, so the task ends COMPLETED and afterok would start
 #    the merge on an unfinished tile. The batch script requeues the task when the
 #    checkpoint is still there (weft removes it when the spp target is reached).
@@ -64,8 +64,9 @@
 #    kept retrying for minutes while the task was requeued. INTERRUPT=1 bounds it.
 #  - Harmless slurmd log lines: "mpi/pmix: can not load PMIx library" (no libpmix; no MPI
 #    used) and "Node reconfigured socket/core boundaries" (CPUs= only, no socket layout).
-#  - RealMemory must not exceed what slurmd sees or the node is drained; it is rounded down
-#    to whole GiB below MemAvailable so that re-runs write the same slurm.conf.
+#  - RealMemory must not exceed what slurmd sees or the node is drained. Taken from
+#    MemAvailable it could differ between runs (other builds share this machine), which
+#    rewrites slurm.conf and restarts the daemons; so it is 90% of MemTotal in whole GiB.
 set -euo pipefail
 
 repo=$(cd "$(dirname "$0")/.." && pwd)
@@ -143,8 +144,9 @@ start_munge() {
 write_conf() {
     local cpus mem new
     cpus=$(nproc)
-    # RealMemory in MB: whole GiB, at least 1 GiB below what is available now.
-    mem=$(awk '/^MemAvailable:/ { g = int($2 / 1048576) - 1; if (g < 1) g = 1; print g * 1024 }' /proc/meminfo)
+    # RealMemory in MB: 90% of the total, in whole GiB, so a bit below what `free` shows
+    # as free on an idle machine, and the same on every run (see the notes above).
+    mem=$(awk '/^MemTotal:/ { g = int($2 * 0.9 / 1048576); if (g < 1) g = 1; print g * 1024 }' /proc/meminfo)
     new=$(mktemp)
     cat >"$new" <<EOF
 $marker: a one-node cluster on this host.
@@ -232,6 +234,13 @@ show_logs() {
     done
 }
 
+# One line per task: job id, array task, state, reason, exit code.
+job_summary() {
+    scontrol -o show job "$1" 2>/dev/null \
+        | grep -oE '^JobId=[0-9]+|ArrayTaskId=[0-9]+|JobState=[A-Z_]+|Reason=[^ ]+|ExitCode=[0-9:]+' \
+        | paste -sd' ' | sed 's/ JobId=/\nJobId=/g' || true
+}
+
 # JobState of every task of a job (one per line).
 job_states() { scontrol -o show job "$1" 2>/dev/null | grep -o 'JobState=[A-Z_]*' | cut -d= -f2; }
 
@@ -248,7 +257,7 @@ wait_for() {
         fi
         if [ "$(date +%s)" -ge "$deadline" ]; then
             squeue || true
-            scontrol -o show job "$job" || true
+            job_summary "$job"
             show_logs
             scancel "$job" || true
             die "job $job not finished after $TIMEOUT s; cancelled it (outputs above)"
@@ -261,7 +270,7 @@ check_completed() {
     local job=$1 what=$2 bad
     bad=$(job_states "$job" | grep -vx COMPLETED || true)
     if [ -n "$bad" ] || [ -z "$(job_states "$job")" ]; then
-        scontrol -o show job "$job" || true
+        job_summary "$job"
         show_logs
         die "$what (job $job) did not complete: $(job_states "$job" | sort | uniq -c | xargs)"
     fi
