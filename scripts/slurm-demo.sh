@@ -21,10 +21,11 @@
 # task, and the task resumes from its checkpoint; the merged image must still be identical.
 #
 # Not run in CI: it needs root, apt-get and long-running daemons. Debian 12, as root.
-# Duration on this machine (2 cores): apt-get about 10 s on the first run; the build of
-# weft-cli a few minutes from a clean target directory, seconds after that; the renders
-# about a minute with the defaults; INTERRUPT=1 adds about two minutes (Slurm holds a
-# requeued job for about 120 s before it may start again).
+# Duration on this machine (2 cores, shared with other builds), measured: apt-get 7 s on
+# the first run; building weft-cli from an empty target directory 248 s, 0.2 s after that;
+# then the 4 tiles and the merge 16 s and the single-machine render 14-20 s. A whole run
+# once weft is built: 33-37 s. INTERRUPT=1: about 3 minutes (Slurm holds each requeued task
+# for about 150 s before it may start again).
 #
 # Settings (environment): N=4 tiles, SCENE=scenes/cornell-box.xml, SPP=128,
 # RESOLUTION=256x256, SEED=0, DEMO_DIR=/tmp/weft-slurm-demo (job scripts, parts, logs),
@@ -337,7 +338,7 @@ EOF
 #SBATCH --cpus-per-task=1
 #SBATCH --output=logs/merge.out
 set -euo pipefail
-$weft merge parts/part-*.exr -o final.exr
+$weft merge parts/part-*.exr -o final.exr --png final.png
 EOF
 }
 
