@@ -232,6 +232,9 @@ fn value_name(v: impl ValueEnum) -> Option<String> {
 
 /// Run `weft render`.
 pub fn run(args: &RenderArgs) -> Result<()> {
+    // Before the scene loads: a scheduler's SIGTERM during loading must still end in a
+    // checkpoint and exit 0 (at 0 samples per pixel), not kill the process.
+    crate::signals::install();
     if let Some(checkpoint) = &args.resume {
         return resume(args, checkpoint);
     }

@@ -34,7 +34,6 @@ pub fn render_job(
     };
     let budget_text = budget.map_or(String::new(), |b| format!(", budget {b:.1?}"));
     eprintln!("weft: {extent}, target {target} spp{budget_text}");
-    crate::signals::install();
 
     let bar = ProgressBar::new(0);
     let template = if job.spp.is_some() {

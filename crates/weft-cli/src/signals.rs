@@ -2,6 +2,7 @@
 //! flight, the second to stop at once (both still write the image and a checkpoint), a
 //! third exits immediately.
 
+use std::io::IsTerminal;
 use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
 
 /// Set by the first signal: stop after the pass in flight.
@@ -16,20 +17,26 @@ pub fn install() {
     if INSTALLED.swap(true, Ordering::SeqCst) {
         return;
     }
-    let result = ctrlc::set_handler(|| match COUNT.fetch_add(1, Ordering::SeqCst) {
+    // On a terminal the message starts on a fresh line, below the progress bar and the ^C.
+    let nl = if std::io::stderr().is_terminal() {
+        "\n"
+    } else {
+        ""
+    };
+    let result = ctrlc::set_handler(move || match COUNT.fetch_add(1, Ordering::SeqCst) {
         0 => {
             STOP.store(true, Ordering::SeqCst);
             eprintln!(
-                "\nweft: interrupted: finishing the pass in flight, then writing the image and a checkpoint (interrupt again to stop at once)"
+                "{nl}weft: interrupted: finishing the pass in flight, then writing the image and a checkpoint (interrupt again to stop at once)"
             );
         }
         1 => {
             STOP.store(true, Ordering::SeqCst);
             ABORT.store(true, Ordering::SeqCst);
-            eprintln!("\nweft: interrupted again: stopping now and writing the checkpoint");
+            eprintln!("{nl}weft: interrupted again: stopping now and writing the checkpoint");
         }
         _ => {
-            eprintln!("\nweft: interrupted three times: exiting without writing");
+            eprintln!("{nl}weft: interrupted three times: exiting without writing");
             std::process::exit(130);
         }
     });
