@@ -63,8 +63,9 @@
 #  - `scancel --batch --signal=TERM` on a tile that started a second or two earlier: the
 #    signal was delivered, yet scancel got "Job can not be altered now, try again later" and
 #    kept retrying for minutes while the task was requeued. INTERRUPT=1 bounds it.
-#  - weft catches SIGTERM only once the scene is loaded: a SIGTERM before that kills it with
-#    status 143 and no checkpoint (seen 10 ms after start). The batch script requeues on 143.
+#  - weft caught SIGTERM only once the scene was loaded: a SIGTERM before that killed it with
+#    status 143 and no checkpoint (seen 10 ms after start). weft now catches it before
+#    loading, which leaves only its first milliseconds; the batch script requeues on 143.
 #  - Harmless slurmd log lines: "mpi/pmix: can not load PMIx library" (no libpmix; no MPI
 #    used) and "Node reconfigured socket/core boundaries" (CPUs= only, no socket layout).
 #  - RealMemory must not exceed what slurmd sees or the node is drained. Taken from
@@ -324,7 +325,7 @@ fi
 pid=\$!
 status=0
 while kill -0 "\$pid" 2>/dev/null; do wait "\$pid" && status=0 || status=\$?; done
-# 143: SIGTERM came before weft could catch it (while it loads the scene); nothing lost.
+# 143: SIGTERM came in weft's first milliseconds, before it catches signals; nothing lost.
 [ "\$status" -eq 0 ] || [ "\$status" -eq 143 ] || exit "\$status"
 # weft removes the checkpoint when the spp target is reached: one left means the tile
 # stopped early. Requeue this task (not \$SLURM_JOB_ID: that can name the whole array).
