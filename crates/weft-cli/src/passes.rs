@@ -43,8 +43,9 @@ const LONGEST_PASS: f64 = 5.0;
 const LOG_EVERY: Duration = Duration::from_secs(10);
 
 /// Samples per pixel for the next pass: as many as fit in `pass_time` (at `secs_per_spp`,
-/// the rate of the last pass) and in the budget left, at most twice the last pass (rates
-/// drift), at least 1. None when a budget is given and not even one more sample fits.
+/// the rate of the last pass), at least 1. With a budget, also no more than the budget
+/// has left and at most twice the last pass (the rate drifts, and a budget should not be
+/// overrun on a guess); None when not even one more sample fits.
 pub fn next_step(
     last_step: u32,
     secs_per_spp: Option<f64>,
@@ -54,15 +55,15 @@ pub fn next_step(
     let Some(rate) = secs_per_spp.filter(|r| *r > 0.0) else {
         return Some(1);
     };
-    let mut fit = pass_time / rate;
-    if let Some(left) = remaining {
-        if left < rate {
-            return None;
-        }
-        fit = fit.min(left / rate);
+    let fit = (pass_time / rate).min(u32::MAX as f64);
+    let Some(left) = remaining else {
+        return Some((fit.floor() as u32).max(1));
+    };
+    if left < rate {
+        return None;
     }
     let most = last_step.saturating_mul(2).max(1);
-    Some((fit.floor() as u32).clamp(1, most))
+    Some(((fit.min(left / rate)).floor() as u32).clamp(1, most))
 }
 
 /// Run passes over `film` until the schedule says stop. `preview` is called when a preview
@@ -163,12 +164,18 @@ mod tests {
     }
 
     #[test]
-    fn passes_grow_at_most_twofold_and_fit_the_pass_time() {
-        // 0.1 s per sample: 50 fit in 5 s, but the last pass was 4.
-        assert_eq!(next_step(4, Some(0.1), 5.0, None), Some(8));
+    fn passes_fill_the_pass_time() {
+        // 0.1 s per sample: 50 fit in 5 s, whatever the last pass was.
+        assert_eq!(next_step(1, Some(0.1), 5.0, None), Some(50));
         assert_eq!(next_step(64, Some(0.1), 5.0, None), Some(50));
         // Slow samples: still one per pass.
         assert_eq!(next_step(1, Some(20.0), 5.0, None), Some(1));
+    }
+
+    #[test]
+    fn with_a_budget_passes_grow_at_most_twofold() {
+        assert_eq!(next_step(4, Some(0.1), 5.0, Some(100.0)), Some(8));
+        assert_eq!(next_step(64, Some(0.1), 5.0, Some(100.0)), Some(50));
     }
 
     #[test]
