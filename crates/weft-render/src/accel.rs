@@ -37,14 +37,12 @@ impl Ray {
     }
 }
 
-/// A triangle in world space, stored in BVH leaf order for cache-friendly traversal.
+/// A triangle in world space, stored in BVH leaf order for cache-friendly traversal: 36
+/// bytes of plain arrays, so that the watertight test's axis permutation is three
+/// indexed loads per vertex (a runtime index into a SIMD vector is a branch per lane).
 #[derive(Clone, Copy, Debug)]
 struct TriRecord {
-    p0: Vec3A,
-    p1: Vec3A,
-    p2: Vec3A,
-    /// Index of the triangle in the scene's global triangle list.
-    prim: u32,
+    p: [[f32; 3]; 3],
 }
 
 /// The closest hit along a ray.
@@ -71,7 +69,8 @@ pub struct TriangleIntersection {
 /// largest and the shear that maps the ray onto +z (computed once per ray).
 #[derive(Clone, Copy, Debug)]
 pub struct RayShear {
-    o: Vec3A,
+    /// The origin, permuted: `(o[kx], o[ky], o[kz])`.
+    o: [f32; 3],
     k: [usize; 3],
     s: Vec3A,
 }
@@ -95,7 +94,7 @@ impl RayShear {
             return None;
         }
         Some(RayShear {
-            o,
+            o: [o[kx], o[ky], o[kz]],
             k: [kx, ky, kz],
             s: Vec3A::new(-d[kx] / dz, -d[ky] / dz, 1.0 / dz),
         })
@@ -126,12 +125,20 @@ pub fn intersect_triangle_sheared(
     p1: Vec3A,
     p2: Vec3A,
 ) -> Option<TriangleIntersection> {
-    // Translate to the ray origin, permute, then shear so the ray runs along +z.
+    intersect_sheared(r, t_max, &[p0.into(), p1.into(), p2.into()])
+}
+
+/// The watertight test on a triangle given as arrays.
+#[inline(always)]
+fn intersect_sheared(r: &RayShear, t_max: f32, p: &[[f32; 3]; 3]) -> Option<TriangleIntersection> {
+    // Permute, translate to the ray origin, then shear so the ray runs along +z (the
+    // same operations as translating first: each component is one subtraction).
     let [kx, ky, kz] = r.k;
-    let perm = |v: Vec3A| Vec3A::new(v[kx], v[ky], v[kz]);
-    let mut a = perm(p0 - r.o);
-    let mut b = perm(p1 - r.o);
-    let mut c = perm(p2 - r.o);
+    let [ox, oy, oz] = r.o;
+    let perm = |v: &[f32; 3]| Vec3A::new(v[kx] - ox, v[ky] - oy, v[kz] - oz);
+    let mut a = perm(&p[0]);
+    let mut b = perm(&p[1]);
+    let mut c = perm(&p[2]);
     let (sx, sy, sz) = (r.s.x, r.s.y, r.s.z);
     a.x += sx * a.z;
     a.y += sy * a.z;
@@ -204,6 +211,8 @@ fn positive_zeros(d: Vec3) -> Vec3A {
 pub struct Bvh {
     bvh: Option<CwBvh>,
     tris: Vec<TriRecord>,
+    /// The global triangle index of each of `tris` (read only for the closest hit).
+    prims: Vec<u32>,
     /// Wall-clock time the build took (triangle setup included).
     pub build_time: Duration,
 }
@@ -216,6 +225,7 @@ impl Bvh {
             return Bvh {
                 bvh: None,
                 tris: Vec::new(),
+                prims: Vec::new(),
                 build_time: start.elapsed(),
             };
         }
@@ -240,14 +250,12 @@ impl Bvh {
             .map(|&i| {
                 let t = &obvhs_tris[i as usize];
                 TriRecord {
-                    p0: t.v0,
-                    p1: t.v1,
-                    p2: t.v2,
-                    prim: i,
+                    p: [t.v0.into(), t.v1.into(), t.v2.into()],
                 }
             })
             .collect();
         Bvh {
+            prims: bvh.primitive_indices.clone(),
             bvh: Some(bvh),
             tris,
             build_time: start.elapsed(),
@@ -260,7 +268,7 @@ impl Bvh {
             b.nodes.len() * std::mem::size_of::<obvhs::cwbvh::node::CwBvhNode>()
                 + b.primitive_indices.len() * 4
         });
-        nodes + self.tris.len() * std::mem::size_of::<TriRecord>()
+        nodes + self.tris.len() * (std::mem::size_of::<TriRecord>() + 4)
     }
 
     /// The closest hit with `t < ray.t_max`.
@@ -271,23 +279,22 @@ impl Bvh {
         let d = positive_zeros(ray.d);
         let r = BvhRay::new(o, d, 0.0, ray.t_max);
         let shear = RayShear::new(o, d)?;
-        let mut best: Option<TriHit> = None;
+        let mut best: Option<(usize, TriangleIntersection)> = None;
         let mut hit = RayHit::none();
         bvh.ray_traverse(r, &mut hit, |r, id| {
-            let tri = &self.tris[id];
-            match intersect_triangle_sheared(&shear, r.tmax, tri.p0, tri.p1, tri.p2) {
+            match intersect_sheared(&shear, r.tmax, &self.tris[id].p) {
                 Some(h) => {
-                    best = Some(TriHit {
-                        prim: tri.prim,
-                        t: h.t,
-                        b: h.b,
-                    });
+                    best = Some((id, h));
                     h.t
                 }
                 None => f32::INFINITY,
             }
         });
-        best
+        best.map(|(id, h)| TriHit {
+            prim: self.prims[id],
+            t: h.t,
+            b: h.b,
+        })
     }
 
     /// Whether anything blocks the ray before `ray.t_max`.
@@ -303,9 +310,7 @@ impl Bvh {
             return false;
         };
         !bvh.ray_traverse_miss(r, |r, id| {
-            let tri = &self.tris[id];
-            intersect_triangle_sheared(&shear, r.tmax, tri.p0, tri.p1, tri.p2)
-                .map_or(f32::INFINITY, |h| h.t)
+            intersect_sheared(&shear, r.tmax, &self.tris[id].p).map_or(f32::INFINITY, |h| h.t)
         })
     }
 }
