@@ -60,7 +60,7 @@ pub use fresnel::{fr_exact, fr_schlick};
 pub use glam::{Vec2, Vec3};
 pub use params::{FabricParams, FresnelMode, Quadrature, SET_NAMES, ThreadParams};
 pub use presets::{PRESET_KEYS, preset};
-pub use sample::{BROAD_COSINE_SHARE, BsdfSample, DEFENSIVE_SHARE, FabricSampler};
+pub use sample::{BROAD_COSINE_SHARE, BsdfSample, ClothSampler, DEFENSIVE_SHARE, FabricSampler};
 
 /// Linear RGB, `x` = red, `y` = green, `z` = blue.
 pub type Rgb = glam::Vec3;

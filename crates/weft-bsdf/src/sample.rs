@@ -173,13 +173,31 @@ impl Fabric {
     /// The sampler of this fabric for one fixed `wo`, with the per-node table built
     /// once: for drawing many directions for the same `wo` (tests, tabulation, tools).
     /// It returns bit for bit what [`Fabric::sample`] and [`Fabric::pdf`] return.
+    ///
+    /// Fabrics of up to 64 nodes keep the table inline (no allocation), so a renderer can
+    /// build one per shading point and share it between light sampling's [`FabricSampler::pdf`]
+    /// and the path's [`FabricSampler::sample`].
     pub fn sampler(&self, wo: Vec3) -> FabricSampler<'_> {
         let out = self.outgoing(wo);
-        let table = match &out {
-            Some(out) => self.node_lobes(out).filter(|l| l.total() > 0.0).collect(),
-            None => Vec::new(),
-        };
-        let totals = mixture_total(table.iter().copied(), out.map_or(0.0, |out| out.gap));
+        let mut table = Table::Inline([NodeLobes::EMPTY; CACHED_NODES], 0);
+        if let Some(out) = &out {
+            let sets = self.sets();
+            let lobes = self.node_lobes(out).filter(|l| l.total() > 0.0);
+            if sets[0].nodes.len() + sets[1].nodes.len() <= CACHED_NODES {
+                if let Table::Inline(cache, len) = &mut table {
+                    for l in lobes {
+                        cache[*len] = l;
+                        *len += 1;
+                    }
+                }
+            } else {
+                table = Table::Heap(lobes.collect());
+            }
+        }
+        let totals = mixture_total(
+            table.as_slice().iter().copied(),
+            out.map_or(0.0, |out| out.gap),
+        );
         FabricSampler {
             fabric: self,
             out,
@@ -316,13 +334,30 @@ fn choose(lobes: impl Iterator<Item = NodeLobes>, gap: f32, totals: Totals, u: f
     }
 }
 
+/// A sampler's per-node table: inline for fabrics of up to [`CACHED_NODES`] nodes.
+#[derive(Debug, Clone)]
+enum Table {
+    Inline([NodeLobes; CACHED_NODES], usize),
+    Heap(Vec<NodeLobes>),
+}
+
+impl Table {
+    #[inline]
+    fn as_slice(&self) -> &[NodeLobes] {
+        match self {
+            Table::Inline(cache, len) => &cache[..*len],
+            Table::Heap(v) => v,
+        }
+    }
+}
+
 /// The sampler of one fabric for one fixed `wo` ([`Fabric::sampler`]).
 #[derive(Debug, Clone)]
 pub struct FabricSampler<'a> {
     fabric: &'a Fabric,
     out: Option<Outgoing>,
     /// The nodes with a non-zero energy, in node order.
-    table: Vec<NodeLobes>,
+    table: Table,
     totals: Totals,
 }
 
@@ -337,14 +372,21 @@ impl FabricSampler<'_> {
     /// The direction [`FabricSampler::sample`] returns, without its pdf and weight.
     pub fn sample_wi(&self, u_lobe: f32, u_dir: Vec2) -> Option<Vec3> {
         let out = self.out.as_ref()?;
-        let choice = choose(self.table.iter().copied(), out.gap, self.totals, u_lobe);
+        let choice = choose(
+            self.table.as_slice().iter().copied(),
+            out.gap,
+            self.totals,
+            u_lobe,
+        );
         self.fabric.draw(choice, u_dir)
     }
 
     /// [`Fabric::pdf`] for this sampler's `wo`.
     pub fn pdf(&self, wi: Vec3) -> f32 {
         match &self.out {
-            Some(out) => self.fabric.mixture_pdf(out, self.table.iter().copied(), wi),
+            Some(out) => self
+                .fabric
+                .mixture_pdf(out, self.table.as_slice().iter().copied(), wi),
             None => 0.0,
         }
     }
@@ -372,6 +414,25 @@ impl Cloth {
         }
     }
 
+    /// The sampler of this cloth for one fixed `wo` in the shading frame: the facing
+    /// fabric's [`Fabric::sampler`], so that the per-node table is built once for any
+    /// number of [`ClothSampler::sample`] and [`ClothSampler::pdf`] calls. It returns bit
+    /// for bit what [`Cloth::sample`] and [`Cloth::pdf`] return for that `wo`.
+    pub fn sampler(&self, wo: Vec3) -> ClothSampler<'_> {
+        let back = wo.z < 0.0;
+        let fabric = if back { &self.back } else { &self.front };
+        let (s, c) = self.rotation.sin_cos();
+        let sign = if back { -1.0 } else { 1.0 };
+        let to_local =
+            |w: Vec3| Vec3::new(c * w.x + s * w.y, sign * (-s * w.x + c * w.y), sign * w.z);
+        ClothSampler {
+            cloth: self,
+            back,
+            sin_cos: (s, c),
+            sampler: fabric.sampler(to_local(wo)),
+        }
+    }
+
     /// The inverse of the map [`Cloth::side`] returns: a direction in the local frame of
     /// the front (`back = false`) or back fabric, in the shading frame.
     pub fn from_local(&self, back: bool, w: Vec3) -> Vec3 {
@@ -379,5 +440,43 @@ impl Cloth {
         let sign = if back { -1.0 } else { 1.0 };
         let y = sign * w.y;
         Vec3::new(c * w.x - s * y, s * w.x + c * y, sign * w.z)
+    }
+}
+
+/// The sampler of one cloth for one fixed `wo` ([`Cloth::sampler`]).
+#[derive(Debug, Clone)]
+pub struct ClothSampler<'a> {
+    cloth: &'a Cloth,
+    /// Whether `wo` is below the surface (the back fabric faces it).
+    back: bool,
+    /// `sin` and `cos` of the cloth's rotation.
+    sin_cos: (f32, f32),
+    sampler: FabricSampler<'a>,
+}
+
+impl ClothSampler<'_> {
+    /// [`Cloth::sample`] for this sampler's `wo`.
+    pub fn sample(&self, u_lobe: f32, u_dir: Vec2) -> Option<BsdfSample> {
+        let s = self.sampler.sample(u_lobe, u_dir)?;
+        Some(BsdfSample {
+            wi: self.cloth.from_local(self.back, s.wi),
+            ..s
+        })
+    }
+
+    /// [`Cloth::pdf`] for this sampler's `wo`.
+    pub fn pdf(&self, wi: Vec3) -> f32 {
+        // Cloth::side: a pair on opposite sides has density 0.
+        if self.back != (wi.z < 0.0) && wi.z != 0.0 {
+            return 0.0;
+        }
+        let (s, c) = self.sin_cos;
+        let sign = if self.back { -1.0 } else { 1.0 };
+        let local = Vec3::new(
+            c * wi.x + s * wi.y,
+            sign * (-s * wi.x + c * wi.y),
+            sign * wi.z,
+        );
+        self.sampler.pdf(local)
     }
 }

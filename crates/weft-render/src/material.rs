@@ -8,7 +8,7 @@
 use std::f32::consts::{FRAC_1_PI, PI};
 
 use glam::{Vec2, Vec3};
-use weft_bsdf::Cloth;
+use weft_bsdf::{Cloth, ClothSampler};
 
 use crate::Rgb;
 use crate::math::{sample_cosine_hemisphere, sample_disk_concentric};
@@ -391,6 +391,86 @@ fn sample_cosine_side(wo: Vec3, u: Vec2) -> (Vec3, f32) {
     (wi, wi.z.abs() * FRAC_1_PI)
 }
 
+/// A BSDF at one shading point together with what it precomputes for that point's `wo`
+/// (for cloth, the per-node sampling table, otherwise built by each of `pdf` and
+/// `sample`). It returns bit for bit what the [`Bsdf`] methods return for that `wo`.
+pub(crate) struct ShadingBsdf<'a> {
+    pub(crate) bsdf: Bsdf<'a>,
+    cloth: Option<ClothSampler<'a>>,
+}
+
+impl<'a> ShadingBsdf<'a> {
+    /// The BSDF `bsdf` seen from `wo` (local frame).
+    #[inline]
+    pub(crate) fn new(bsdf: Bsdf<'a>, wo: Vec3) -> ShadingBsdf<'a> {
+        let cloth = match bsdf {
+            Bsdf::Cloth { cloth, .. } => Some(cloth.sampler(wo)),
+            _ => None,
+        };
+        ShadingBsdf { bsdf, cloth }
+    }
+
+    /// [`Bsdf::eval`].
+    #[inline]
+    pub(crate) fn eval(&self, wi: Vec3, wo: Vec3) -> Rgb {
+        self.bsdf.eval(wi, wo)
+    }
+
+    /// [`Bsdf::pdf`] for this point's `wo`.
+    #[inline]
+    pub(crate) fn pdf(&self, wi: Vec3, wo: Vec3) -> f32 {
+        match &self.cloth {
+            Some(sampler) => {
+                let p = sampler.pdf(wi);
+                if p.is_finite() { p } else { 0.0 }
+            }
+            None => self.bsdf.pdf(wi, wo),
+        }
+    }
+
+    /// [`Bsdf::sample`] for this point's `wo`.
+    #[inline]
+    pub(crate) fn sample(&self, wo: Vec3, u_lobe: f32, u: Vec2) -> Option<BsdfSample> {
+        match (&self.cloth, self.bsdf) {
+            (Some(sampler), Bsdf::Cloth { albedo, .. }) => {
+                if wo.z == 0.0 {
+                    return None;
+                }
+                let s = sampler.sample(u_lobe, u)?;
+                cloth_sample(&self.bsdf, wo, albedo, s)
+            }
+            _ => self.bsdf.sample(wo, u_lobe, u),
+        }
+    }
+}
+
+/// The renderer's sample from weft-bsdf's cloth sample `s` for `wo`.
+#[inline]
+fn cloth_sample(
+    bsdf: &Bsdf,
+    wo: Vec3,
+    albedo: Option<[Rgb; 2]>,
+    s: weft_bsdf::BsdfSample,
+) -> Option<BsdfSample> {
+    if !(s.pdf > 0.0 && s.pdf.is_finite()) {
+        return None;
+    }
+    // Textured albedos change F but not the sampling density.
+    let weight = match albedo {
+        Some(_) => bsdf.eval(s.wi, wo) / s.pdf,
+        None => s.weight,
+    };
+    if !weight.is_finite() {
+        return None;
+    }
+    Some(BsdfSample {
+        wi: s.wi,
+        weight,
+        pdf: s.pdf,
+        specular: false,
+    })
+}
+
 impl Bsdf<'_> {
     /// The kinds of scattering.
     #[inline]
@@ -525,24 +605,7 @@ impl Bsdf<'_> {
             }
             Bsdf::Cloth { cloth, albedo } => {
                 // weft-bsdf's importance sampling of F (its exact mixture pdf).
-                let s = cloth.sample(wo, u_lobe, u)?;
-                if !(s.pdf > 0.0 && s.pdf.is_finite()) {
-                    return None;
-                }
-                // Textured albedos change F but not the sampling density.
-                let weight = match albedo {
-                    Some(_) => self.eval(s.wi, wo) / s.pdf,
-                    None => s.weight,
-                };
-                if !weight.is_finite() {
-                    return None;
-                }
-                Some(BsdfSample {
-                    wi: s.wi,
-                    weight,
-                    pdf: s.pdf,
-                    specular: false,
-                })
+                cloth_sample(self, wo, albedo, cloth.sample(wo, u_lobe, u)?)
             }
             Bsdf::SmoothConductor { fresnel } => Some(BsdfSample {
                 wi: Vec3::new(-wo.x, -wo.y, wo.z),

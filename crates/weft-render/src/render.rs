@@ -10,6 +10,7 @@ use crate::Rgb;
 use crate::accel::Ray;
 use crate::film::{Filter, Image};
 use crate::light::LightTarget;
+use crate::material::ShadingBsdf;
 use crate::math::{offset_ray_origin, power_heuristic};
 use crate::progressive::{Region, Renderer};
 use crate::rng::Sampler;
@@ -208,9 +209,9 @@ impl<'a> PathTracer<'a> {
             }
 
             let material = &scene.materials[scene.objects[it.object as usize].material as usize];
-            let bsdf = material.bsdf(it.uv);
-            let flags = bsdf.flags();
             let wo_local = it.frame.to_local(wo);
+            let bsdf = ShadingBsdf::new(material.bsdf(it.uv), wo_local);
+            let flags = bsdf.bsdf.flags();
 
             // Next-event estimation.
             let u_light = s.next_1d();
@@ -261,7 +262,7 @@ impl<'a> PathTracer<'a> {
         &mut self,
         it: &Interaction,
         wo_local: Vec3,
-        bsdf: &crate::material::Bsdf,
+        bsdf: &ShadingBsdf,
         u_light: f32,
         u: Vec2,
     ) -> Rgb {
