@@ -394,17 +394,25 @@ fn sample_cosine_side(wo: Vec3, u: Vec2) -> (Vec3, f32) {
 /// A BSDF at one shading point together with what it precomputes for that point's `wo`
 /// (for cloth, the per-node sampling table, otherwise built by each of `pdf` and
 /// `sample`). It returns bit for bit what the [`Bsdf`] methods return for that `wo`.
-pub(crate) struct ShadingBsdf<'a> {
+pub(crate) struct ShadingBsdf<'a, 's> {
     pub(crate) bsdf: Bsdf<'a>,
-    cloth: Option<ClothSampler<'a>>,
+    cloth: Option<&'s ClothSampler<'a>>,
 }
 
-impl<'a> ShadingBsdf<'a> {
-    /// The BSDF `bsdf` seen from `wo` (local frame).
+impl<'a, 's> ShadingBsdf<'a, 's> {
+    /// The BSDF `bsdf` seen from `wo` (local frame). A cloth's sampling table is built in
+    /// `slot` (a few kilobytes, so it lives in the caller's frame and is not moved around).
     #[inline]
-    pub(crate) fn new(bsdf: Bsdf<'a>, wo: Vec3) -> ShadingBsdf<'a> {
+    pub(crate) fn new(
+        bsdf: Bsdf<'a>,
+        wo: Vec3,
+        slot: &'s mut Option<ClothSampler<'a>>,
+    ) -> ShadingBsdf<'a, 's> {
         let cloth = match bsdf {
-            Bsdf::Cloth { cloth, .. } => Some(cloth.sampler(wo)),
+            Bsdf::Cloth { cloth, .. } => {
+                *slot = Some(cloth.sampler(wo));
+                slot.as_ref()
+            }
             _ => None,
         };
         ShadingBsdf { bsdf, cloth }
@@ -419,7 +427,7 @@ impl<'a> ShadingBsdf<'a> {
     /// [`Bsdf::pdf`] for this point's `wo`.
     #[inline]
     pub(crate) fn pdf(&self, wi: Vec3, wo: Vec3) -> f32 {
-        match &self.cloth {
+        match self.cloth {
             Some(sampler) => {
                 let p = sampler.pdf(wi);
                 if p.is_finite() { p } else { 0.0 }
@@ -431,7 +439,7 @@ impl<'a> ShadingBsdf<'a> {
     /// [`Bsdf::sample`] for this point's `wo`.
     #[inline]
     pub(crate) fn sample(&self, wo: Vec3, u_lobe: f32, u: Vec2) -> Option<BsdfSample> {
-        match (&self.cloth, self.bsdf) {
+        match (self.cloth, self.bsdf) {
             (Some(sampler), Bsdf::Cloth { albedo, .. }) => {
                 if wo.z == 0.0 {
                     return None;

@@ -160,6 +160,8 @@ impl<'a> PathTracer<'a> {
         let mut prev_pdf = 0.0f32;
         let mut prev_p = Vec3::ZERO;
         let mut depth = 0u32;
+        // Where a cloth hit's sampling table is built (see ShadingBsdf::new).
+        let mut cloth_table = None;
         loop {
             self.rays += 1;
             let Some(hit) = scene.intersect(&ray) else {
@@ -210,7 +212,7 @@ impl<'a> PathTracer<'a> {
 
             let material = &scene.materials[scene.objects[it.object as usize].material as usize];
             let wo_local = it.frame.to_local(wo);
-            let bsdf = ShadingBsdf::new(material.bsdf(it.uv), wo_local);
+            let bsdf = ShadingBsdf::new(material.bsdf(it.uv), wo_local, &mut cloth_table);
             let flags = bsdf.bsdf.flags();
 
             // Next-event estimation.
