@@ -9,8 +9,10 @@
 
 use std::time::{Duration, Instant};
 
-use glam::{Vec3, Vec3A};
-use obvhs::{BvhBuildParams, cwbvh::CwBvh, ray::Ray as BvhRay, ray::RayHit, triangle::Triangle};
+// `UVec2` is named (unqualified) by obvhs's `traverse!` macro.
+use glam::{UVec2, Vec3, Vec3A};
+use obvhs::cwbvh::{Traversal, node::CwBvhNode};
+use obvhs::{BvhBuildParams, ray::Ray as BvhRay, triangle::Triangle};
 
 use crate::math::gamma;
 
@@ -209,7 +211,7 @@ fn positive_zeros(d: Vec3) -> Vec3A {
 
 /// Bounding volume hierarchy over the scene's triangles.
 pub struct Bvh {
-    bvh: Option<CwBvh>,
+    bvh: Option<WideBvh>,
     tris: Vec<TriRecord>,
     /// The global triangle index of each of `tris` (read only for the closest hit).
     prims: Vec<u32>,
@@ -256,7 +258,9 @@ impl Bvh {
             .collect();
         Bvh {
             prims: bvh.primitive_indices.clone(),
-            bvh: Some(bvh),
+            bvh: Some(WideBvh {
+                nodes: bvh.nodes.iter().map(WideNode::new).collect(),
+            }),
             tris,
             build_time: start.elapsed(),
         }
@@ -264,10 +268,10 @@ impl Bvh {
 
     /// Bytes held by the BVH nodes and the reordered triangles.
     pub fn memory_bytes(&self) -> usize {
-        let nodes = self.bvh.as_ref().map_or(0, |b| {
-            b.nodes.len() * std::mem::size_of::<obvhs::cwbvh::node::CwBvhNode>()
-                + b.primitive_indices.len() * 4
-        });
+        let nodes = self
+            .bvh
+            .as_ref()
+            .map_or(0, |b| b.nodes.len() * std::mem::size_of::<WideNode>());
         nodes + self.tris.len() * (std::mem::size_of::<TriRecord>() + 4)
     }
 
@@ -280,14 +284,16 @@ impl Bvh {
         let r = BvhRay::new(o, d, 0.0, ray.t_max);
         let shear = RayShear::new(o, d)?;
         let mut best: Option<(usize, TriangleIntersection)> = None;
-        let mut hit = RayHit::none();
-        bvh.ray_traverse(r, &mut hit, |r, id| {
-            match intersect_sheared(&shear, r.tmax, &self.tris[id].p) {
-                Some(h) => {
-                    best = Some((id, h));
-                    h.t
-                }
-                None => f32::INFINITY,
+        // obvhs's closest-hit traversal (`CwBvh::ray_traverse`) over our node layout: the
+        // same nodes and triangles in the same order, so the same hit.
+        let mut t_max = r.tmax;
+        let mut state = bvh.traversal(r.direction);
+        let mut node;
+        obvhs::traverse!(bvh, node, state, node.hitmask(&r, t_max, state.oct_inv4), {
+            let id = state.primitive_id as usize;
+            if let Some(h) = intersect_sheared(&shear, t_max, &self.tris[id].p) {
+                best = Some((id, h));
+                t_max = h.t;
             }
         });
         best.map(|(id, h)| TriHit {
@@ -309,9 +315,137 @@ impl Bvh {
         let Some(shear) = RayShear::new(o, d) else {
             return false;
         };
-        !bvh.ray_traverse_miss(r, |r, id| {
-            intersect_sheared(&shear, r.tmax, &self.tris[id].p).map_or(f32::INFINITY, |h| h.t)
-        })
+        // Any hit ends the traversal (obvhs's `CwBvh::ray_traverse_miss`).
+        let mut state = bvh.traversal(r.direction);
+        let mut node;
+        let mut hit = false;
+        'traversal: {
+            obvhs::traverse!(
+                bvh,
+                node,
+                state,
+                node.hitmask(&r, r.tmax, state.oct_inv4),
+                {
+                    let id = state.primitive_id as usize;
+                    if intersect_sheared(&shear, r.tmax, &self.tris[id].p).is_some() {
+                        hit = true;
+                        break 'traversal;
+                    }
+                }
+            );
+        }
+        hit
+    }
+}
+
+/// obvhs's compressed wide BVH with each node's child planes dequantised ahead of time
+/// (obvhs's node test converts its 48 bytes to floats one at a time on every visit).
+/// Traversed with obvhs's `traverse!` macro, which reads `nodes` and each node's
+/// `child_base_idx`, `primitive_base_idx` and `imask`.
+struct WideBvh {
+    nodes: Vec<WideNode>,
+}
+
+impl WideBvh {
+    /// obvhs's `CwBvh::new_traversal` (the BVH is not empty).
+    #[inline(always)]
+    fn traversal(&self, direction: Vec3A) -> Traversal {
+        let mut state = Traversal::default();
+        state.reinit(direction);
+        state
+    }
+}
+
+/// A `CwBvhNode` with its quantised child planes as floats (exact: they are bytes).
+#[derive(Clone, Copy, Debug)]
+struct WideNode {
+    /// Child planes: min x, max x, min y, max y, min z, max z, child slot order.
+    q: [[f32; 8]; 6],
+    /// The node's origin and its quantisation step per axis (`CwBvhNode::compute_extent`).
+    p: Vec3A,
+    extent: Vec3A,
+    /// `CwBvhNode::child_meta` as one little-endian word.
+    meta8: u64,
+    child_base_idx: u32,
+    primitive_base_idx: u32,
+    imask: u8,
+}
+
+/// obvhs's `EPSILON`: the least entry distance of its ray-box test.
+const BOX_T_MIN: f32 = 0.0001;
+
+impl WideNode {
+    fn new(n: &CwBvhNode) -> WideNode {
+        let f = |q: &[u8; 8]| q.map(f32::from);
+        WideNode {
+            q: [
+                f(&n.child_min_x),
+                f(&n.child_max_x),
+                f(&n.child_min_y),
+                f(&n.child_max_y),
+                f(&n.child_min_z),
+                f(&n.child_max_z),
+            ],
+            p: n.p.into(),
+            extent: n.compute_extent(),
+            meta8: u64::from_le_bytes(n.child_meta),
+            child_base_idx: n.child_base_idx,
+            primitive_base_idx: n.primitive_base_idx,
+            imask: n.imask,
+        }
+    }
+
+    /// The hit mask of the children for a ray with range end `t_max`: the arithmetic of
+    /// obvhs's `CwBvhNode::intersect_ray_simd` (the same operations in the same order,
+    /// with its `maxps`/`minps` selects), so the same children are hit.
+    #[inline(always)]
+    fn hitmask(&self, ray: &BvhRay, t_max: f32, oct_inv4: u32) -> u32 {
+        let adj_dir = self.extent * ray.inv_direction;
+        let adj_org = (self.p - ray.origin) * ray.inv_direction;
+        let d = ray.direction;
+        let pick = |neg: bool, axis: usize| {
+            let (lo, hi) = (&self.q[2 * axis], &self.q[2 * axis + 1]);
+            if neg { (hi, lo) } else { (lo, hi) }
+        };
+        let (x0, x1) = pick(d.x < 0.0, 0);
+        let (y0, y1) = pick(d.y < 0.0, 1);
+        let (z0, z1) = pick(d.z < 0.0, 2);
+        // `_mm_max_ps(a, b)` and `_mm_min_ps(a, b)`: b unless a is strictly larger (smaller).
+        let max = |a: f32, b: f32| if a > b { a } else { b };
+        let min = |a: f32, b: f32| if a < b { a } else { b };
+        let mut hit = [false; 8];
+        for l in 0..8 {
+            let tx0 = x0[l] * adj_dir.x + adj_org.x;
+            let tx1 = x1[l] * adj_dir.x + adj_org.x;
+            let ty0 = y0[l] * adj_dir.y + adj_org.y;
+            let ty1 = y1[l] * adj_dir.y + adj_org.y;
+            let tz0 = z0[l] * adj_dir.z + adj_org.z;
+            let tz1 = z1[l] * adj_dir.z + adj_org.z;
+            let t0 = max(max(tx0, max(ty0, tz0)), BOX_T_MIN);
+            let t1 = min(min(tx1, min(ty1, tz1)), t_max);
+            hit[l] = t0 <= t1;
+        }
+        let mut lanes = 0u32;
+        for (l, &h) in hit.iter().enumerate() {
+            lanes |= u32::from(h) << l;
+        }
+        // obvhs's `CwBvhNode::get_child_and_index_bits`.
+        let meta8 = self.meta8;
+        let mut oct_inv8 = u64::from(oct_inv4);
+        oct_inv8 |= oct_inv8 << 32;
+        let is_inner8 = (meta8 & (meta8 << 1)) & 0x1010_1010_1010_1010;
+        let inner_mask8 = (is_inner8 >> 4) * 0xff;
+        let bit_index8 = (meta8 ^ (oct_inv8 & inner_mask8)) & 0x1f1f_1f1f_1f1f_1f1f;
+        let child_bits8 = (meta8 >> 5) & 0x0707_0707_0707_0707;
+        let mut mask = 0u32;
+        while lanes != 0 {
+            let l = lanes.trailing_zeros();
+            lanes &= lanes - 1;
+            let child_bits = (child_bits8 >> (8 * l)) as u32 & 0xff;
+            let bit_index = (bit_index8 >> (8 * l)) as u32 & 0xff;
+            mask |= child_bits << bit_index;
+        }
+        mask
     }
 }
 
