@@ -200,14 +200,31 @@ impl SceneBuilder {
             .filter(|(_, l)| matches!(l, Light::ConstantEnv { .. } | Light::EnvMap(_)))
             .map(|(i, _)| i as u32)
             .collect();
+        // What a hit reads, per vertex and per triangle (see `Vertex` and `TriInfo`).
+        let vertices = (0..positions.len())
+            .map(|i| Vertex {
+                p: positions[i],
+                n: normals[i],
+                uv: uvs[i],
+                t: tangents[i],
+            })
+            .collect();
+        let tris = indices
+            .iter()
+            .zip(&tri_object)
+            .map(|(&v, &object)| {
+                let [p0, p1, p2] = v.map(|i| positions[i as usize]);
+                TriInfo {
+                    v,
+                    object,
+                    ng: (p1 - p0).cross(p2 - p0).normalize_or(Vec3::Z),
+                }
+            })
+            .collect();
         Ok(Scene {
             bvh,
-            positions,
-            normals,
-            uvs,
-            tangents,
-            indices,
-            tri_object,
+            vertices,
+            tris,
             objects,
             materials: self.materials,
             lights,
@@ -255,6 +272,28 @@ fn vertex_tangents(m: &Mesh) -> Vec<Vec3> {
     t
 }
 
+/// A vertex: everything a hit interpolates, in one record (one bounds check and one cache
+/// line per vertex instead of four arrays).
+#[derive(Clone, Copy, Debug)]
+struct Vertex {
+    p: Vec3,
+    /// Normal (zero for meshes without normals).
+    n: Vec3,
+    /// Texture coordinates (zero for meshes without them).
+    uv: Vec2,
+    /// Thread direction.
+    t: Vec3,
+}
+
+/// A triangle: its vertices, its object and its geometric normal
+/// `(p1 - p0) x (p2 - p0)`, normalised (+z when degenerate), computed once at build.
+#[derive(Clone, Copy, Debug)]
+struct TriInfo {
+    v: [u32; 3],
+    object: u32,
+    ng: Vec3,
+}
+
 /// What the renderer knows about each object.
 #[derive(Clone, Copy, Debug)]
 pub struct ObjectInfo {
@@ -272,12 +311,8 @@ pub struct ObjectInfo {
 pub struct Scene {
     /// Acceleration structure.
     pub bvh: Bvh,
-    positions: Vec<Vec3>,
-    normals: Vec<Vec3>,
-    uvs: Vec<Vec2>,
-    tangents: Vec<Vec3>,
-    indices: Vec<[u32; 3]>,
-    tri_object: Vec<u32>,
+    vertices: Vec<Vertex>,
+    tris: Vec<TriInfo>,
     /// Objects.
     pub objects: Vec<ObjectInfo>,
     /// Materials.
@@ -316,7 +351,7 @@ pub struct Interaction {
 impl Scene {
     /// Number of triangles.
     pub fn triangle_count(&self) -> usize {
-        self.indices.len()
+        self.tris.len()
     }
 
     /// Closest hit.
@@ -334,27 +369,27 @@ impl Scene {
     /// Surface data at a hit.
     #[inline]
     pub fn interaction(&self, hit: &TriHit) -> Interaction {
-        let tri = self.indices[hit.prim as usize];
-        let [i0, i1, i2] = tri.map(|i| i as usize);
+        let tri = &self.tris[hit.prim as usize];
+        let [v0, v1, v2] = tri.v.map(|i| &self.vertices[i as usize]);
         let [b0, b1, b2] = hit.b;
-        let (p0, p1, p2) = (self.positions[i0], self.positions[i1], self.positions[i2]);
+        let (p0, p1, p2) = (v0.p, v1.p, v2.p);
         let p = p0 * b0 + p1 * b1 + p2 * b2;
         let p_error = gamma(7) * ((p0 * b0).abs() + (p1 * b1).abs() + (p2 * b2).abs());
-        let ng = (p1 - p0).cross(p2 - p0).normalize_or(Vec3::Z);
-        let object = self.tri_object[hit.prim as usize];
+        let ng = tri.ng;
+        let object = tri.object;
         let info = &self.objects[object as usize];
         let ns = if info.smooth {
-            let n = self.normals[i0] * b0 + self.normals[i1] * b1 + self.normals[i2] * b2;
+            let n = v0.n * b0 + v1.n * b1 + v2.n * b2;
             n.normalize_or(ng)
         } else {
             ng
         };
         let uv = if info.has_uv {
-            self.uvs[i0] * b0 + self.uvs[i1] * b1 + self.uvs[i2] * b2
+            v0.uv * b0 + v1.uv * b1 + v2.uv * b2
         } else {
             Vec2::new(b1, b2)
         };
-        let t = self.tangents[i0] * b0 + self.tangents[i1] * b1 + self.tangents[i2] * b2;
+        let t = v0.t * b0 + v1.t * b1 + v2.t * b2;
         Interaction {
             p,
             p_error,
