@@ -178,32 +178,17 @@ impl Fabric {
     /// build one per shading point and share it between light sampling's [`FabricSampler::pdf`]
     /// and the path's [`FabricSampler::sample`].
     pub fn sampler(&self, wo: Vec3) -> FabricSampler<'_> {
-        let out = self.outgoing(wo);
-        let mut table = Table::Inline([NodeLobes::EMPTY; CACHED_NODES], 0);
-        if let Some(out) = &out {
-            let sets = self.sets();
-            let lobes = self.node_lobes(out).filter(|l| l.total() > 0.0);
-            if sets[0].nodes.len() + sets[1].nodes.len() <= CACHED_NODES {
-                if let Table::Inline(cache, len) = &mut table {
-                    for l in lobes {
-                        cache[*len] = l;
-                        *len += 1;
-                    }
-                }
-            } else {
-                table = Table::Heap(lobes.collect());
-            }
-        }
-        let totals = mixture_total(
-            table.as_slice().iter().copied(),
-            out.map_or(0.0, |out| out.gap),
-        );
-        FabricSampler {
+        let mut sampler = FabricSampler {
             fabric: self,
-            out,
-            table,
-            totals,
-        }
+            out: None,
+            table: Table::Inline([NodeLobes::EMPTY; CACHED_NODES], 0),
+            totals: Totals {
+                total: 0.0,
+                broad: 0.0,
+            },
+        };
+        sampler.reset(self, wo);
+        sampler
     }
 
     fn outgoing(&self, wo: Vec3) -> Option<Outgoing> {
@@ -361,6 +346,39 @@ pub struct FabricSampler<'a> {
     totals: Totals,
 }
 
+impl<'a> FabricSampler<'a> {
+    /// Makes this the sampler of `fabric` for `wo` in place: the same as
+    /// `*self = fabric.sampler(wo)`, without building (and copying) a new inline table,
+    /// for a renderer that keeps one sampler and moves it from hit to hit.
+    pub fn reset(&mut self, fabric: &'a Fabric, wo: Vec3) {
+        self.fabric = fabric;
+        self.out = fabric.outgoing(wo);
+        let sets = fabric.sets();
+        let small = sets[0].nodes.len() + sets[1].nodes.len() <= CACHED_NODES;
+        match (&mut self.table, small) {
+            (Table::Inline(_, len), true) => *len = 0,
+            (table, true) => *table = Table::Inline([NodeLobes::EMPTY; CACHED_NODES], 0),
+            (table, false) => *table = Table::Heap(Vec::new()),
+        }
+        if let Some(out) = &self.out {
+            let lobes = fabric.node_lobes(out).filter(|l| l.total() > 0.0);
+            match &mut self.table {
+                Table::Inline(cache, len) => {
+                    for l in lobes {
+                        cache[*len] = l;
+                        *len += 1;
+                    }
+                }
+                Table::Heap(v) => v.extend(lobes),
+            }
+        }
+        self.totals = mixture_total(
+            self.table.as_slice().iter().copied(),
+            self.out.map_or(0.0, |out| out.gap),
+        );
+    }
+}
+
 impl FabricSampler<'_> {
     /// [`Fabric::sample`] for this sampler's `wo`.
     pub fn sample(&self, u_lobe: f32, u_dir: Vec2) -> Option<BsdfSample> {
@@ -419,18 +437,33 @@ impl Cloth {
     /// number of [`ClothSampler::sample`] and [`ClothSampler::pdf`] calls. It returns bit
     /// for bit what [`Cloth::sample`] and [`Cloth::pdf`] return for that `wo`.
     pub fn sampler(&self, wo: Vec3) -> ClothSampler<'_> {
-        let back = wo.z < 0.0;
-        let fabric = if back { &self.back } else { &self.front };
-        let (s, c) = self.rotation.sin_cos();
-        let sign = if back { -1.0 } else { 1.0 };
-        let to_local =
-            |w: Vec3| Vec3::new(c * w.x + s * w.y, sign * (-s * w.x + c * w.y), sign * w.z);
+        let (back, sin_cos, local) = self.facing(wo);
         ClothSampler {
             cloth: self,
             back,
-            sin_cos: (s, c),
-            sampler: fabric.sampler(to_local(wo)),
+            sin_cos,
+            sampler: self.fabric(back).sampler(local),
         }
+    }
+
+    /// The side `wo` is on, `sin` and `cos` of the rotation, and `wo` in the local frame
+    /// of the fabric facing it (the map of [`Cloth::side`]).
+    #[inline]
+    fn facing(&self, wo: Vec3) -> (bool, (f32, f32), Vec3) {
+        let back = wo.z < 0.0;
+        let (s, c) = self.rotation.sin_cos();
+        let sign = if back { -1.0 } else { 1.0 };
+        let local = Vec3::new(
+            c * wo.x + s * wo.y,
+            sign * (-s * wo.x + c * wo.y),
+            sign * wo.z,
+        );
+        (back, (s, c), local)
+    }
+
+    #[inline]
+    fn fabric(&self, back: bool) -> &Fabric {
+        if back { &self.back } else { &self.front }
     }
 
     /// The inverse of the map [`Cloth::side`] returns: a direction in the local frame of
@@ -452,6 +485,18 @@ pub struct ClothSampler<'a> {
     /// `sin` and `cos` of the cloth's rotation.
     sin_cos: (f32, f32),
     sampler: FabricSampler<'a>,
+}
+
+impl<'a> ClothSampler<'a> {
+    /// Makes this the sampler of `cloth` for `wo` in place: the same as
+    /// `*self = cloth.sampler(wo)` (see [`FabricSampler::reset`]).
+    pub fn reset(&mut self, cloth: &'a Cloth, wo: Vec3) {
+        let (back, sin_cos, local) = cloth.facing(wo);
+        self.cloth = cloth;
+        self.back = back;
+        self.sin_cos = sin_cos;
+        self.sampler.reset(cloth.fabric(back), local);
+    }
 }
 
 impl ClothSampler<'_> {

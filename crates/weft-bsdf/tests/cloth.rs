@@ -97,3 +97,40 @@ fn rotation_turns_the_thread_frame() {
         assert!((a - plain.eval(wi, wo)).abs().max_element() > 1e-3 * a.max_element());
     }
 }
+
+#[test]
+fn sampler_returns_the_bits_of_sample_and_pdf_and_reset_rebuilds_it() {
+    // Cloth::sampler(wo) and ClothSampler::reset are caches of Cloth::sample and
+    // Cloth::pdf: the same bits on both sides, for a rotated cloth, after a reset to
+    // another cloth, side and wo.
+    let satin = Cloth {
+        rotation: 0.4,
+        ..satin_cloth()
+    };
+    let velvet = Cloth::new(Fabric::preset("velvet").unwrap());
+    let wos = [
+        (&satin, Vec3::new(0.3, -0.2, 0.9).normalize()),
+        (&satin, Vec3::new(-0.6, 0.1, -0.5).normalize()),
+        (&velvet, Vec3::new(0.1, 0.7, 0.4).normalize()),
+        (&satin, Vec3::new(0.5, 0.5, 0.2).normalize()),
+    ];
+    let mut reused = wos[0].0.sampler(wos[0].1);
+    for (cloth, wo) in wos {
+        reused.reset(cloth, wo);
+        let fresh = cloth.sampler(wo);
+        for k in 0..64 {
+            let (u, v, w) = (
+                (k as f32 + 0.5) / 64.0,
+                ((k * 37 % 64) as f32 + 0.25) / 64.0,
+                ((k * 11 % 64) as f32 + 0.75) / 64.0,
+            );
+            let want = cloth.sample(wo, u, weft_bsdf::Vec2::new(v, w));
+            assert_eq!(fresh.sample(u, weft_bsdf::Vec2::new(v, w)), want);
+            assert_eq!(reused.sample(u, weft_bsdf::Vec2::new(v, w)), want);
+            let wi = Vec3::new(v - 0.5, w - 0.5, u - 0.5).normalize();
+            let pdf = cloth.pdf(wi, wo);
+            assert_eq!(fresh.pdf(wi).to_bits(), pdf.to_bits());
+            assert_eq!(reused.pdf(wi).to_bits(), pdf.to_bits());
+        }
+    }
+}

@@ -401,17 +401,20 @@ pub(crate) struct ShadingBsdf<'a, 's> {
 
 impl<'a, 's> ShadingBsdf<'a, 's> {
     /// The BSDF `bsdf` seen from `wo` (local frame). A cloth's sampling table is built in
-    /// `slot` (a few kilobytes, so it lives in the caller's frame and is not moved around).
+    /// `slot` (a few kilobytes, so it is kept from hit to hit and rebuilt in place).
     #[inline]
     pub(crate) fn new(
         bsdf: Bsdf<'a>,
         wo: Vec3,
-        slot: &'s mut Option<ClothSampler<'a>>,
+        slot: &'s mut Option<Box<ClothSampler<'a>>>,
     ) -> ShadingBsdf<'a, 's> {
         let cloth = match bsdf {
             Bsdf::Cloth { cloth, .. } => {
-                *slot = Some(cloth.sampler(wo));
-                slot.as_ref()
+                match slot {
+                    Some(sampler) => sampler.reset(cloth, wo),
+                    None => *slot = Some(Box::new(cloth.sampler(wo))),
+                }
+                slot.as_deref()
             }
             _ => None,
         };

@@ -132,6 +132,9 @@ pub(crate) struct PathTracer<'a> {
     settings: &'a RenderSettings,
     /// Rays traced so far.
     pub(crate) rays: u64,
+    /// Where cloth hits build their sampling table (see `ShadingBsdf::new`), kept for the
+    /// tracer's life so that it is allocated once.
+    cloth_table: Option<Box<weft_bsdf::ClothSampler<'a>>>,
 }
 
 impl<'a> PathTracer<'a> {
@@ -141,6 +144,7 @@ impl<'a> PathTracer<'a> {
             scene,
             settings,
             rays: 0,
+            cloth_table: None,
         }
     }
 
@@ -160,8 +164,7 @@ impl<'a> PathTracer<'a> {
         let mut prev_pdf = 0.0f32;
         let mut prev_p = Vec3::ZERO;
         let mut depth = 0u32;
-        // Where a cloth hit's sampling table is built (see ShadingBsdf::new).
-        let mut cloth_table = None;
+        let mut cloth_table = self.cloth_table.take();
         loop {
             self.rays += 1;
             let Some(hit) = scene.intersect(&ray) else {
@@ -255,6 +258,7 @@ impl<'a> PathTracer<'a> {
                 }
             }
         }
+        self.cloth_table = cloth_table;
         l
     }
 
