@@ -320,6 +320,9 @@ fn choose(lobes: impl Iterator<Item = NodeLobes>, gap: f32, totals: Totals, u: f
 }
 
 /// A sampler's per-node table: inline for fabrics of up to [`CACHED_NODES`] nodes.
+// The inline variant is large on purpose: a renderer keeps one sampler per thread and
+// rebuilds it in place at every hit, without allocating.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 enum Table {
     Inline([NodeLobes; CACHED_NODES], usize),
