@@ -2,7 +2,7 @@
 //! `perf_probe cornell|default WIDTH HEIGHT SPP [THREADS]`. Prints time, rays and a
 //! checksum of the image so that two builds can be compared bit for bit.
 
-use weft_render::bench_scenes::cornell_box;
+use weft_render::bench_scenes::{big_mesh, cornell_box};
 use weft_render::default_scene::default_scene;
 use weft_render::{RenderSettings, render};
 
@@ -14,6 +14,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (scene, max_depth) = match scene_name {
         "cornell" => (cornell_box()?, 8),
         "default" => (default_scene()?, 6),
+        "sphere" => (big_mesh(100_000)?, 8),
         other => return Err(format!("unknown scene {other}").into()),
     };
     let settings = RenderSettings {
@@ -23,6 +24,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         threads: Some(threads as usize),
         ..Default::default()
     };
+    eprintln!(
+        "{scene_name}: {} triangles, BVH {} bytes ({:.1} per triangle)",
+        scene.triangle_count(),
+        scene.bvh.memory_bytes(),
+        scene.bvh.memory_bytes() as f64 / scene.triangle_count().max(1) as f64
+    );
     let (image, stats) = render(&scene, &settings, &|_, _| {})?;
     let mut hash = 0xcbf2_9ce4_8422_2325u64;
     for p in &image.pixels {
