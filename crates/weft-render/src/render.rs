@@ -10,6 +10,7 @@ use crate::Rgb;
 use crate::accel::Ray;
 use crate::film::{Filter, Image};
 use crate::light::LightTarget;
+use crate::material::ShadingBsdf;
 use crate::math::{offset_ray_origin, power_heuristic};
 use crate::progressive::{Region, Renderer};
 use crate::rng::Sampler;
@@ -131,6 +132,9 @@ pub(crate) struct PathTracer<'a> {
     settings: &'a RenderSettings,
     /// Rays traced so far.
     pub(crate) rays: u64,
+    /// Where cloth hits build their sampling table (see `ShadingBsdf::new`), kept for the
+    /// tracer's life so that it is allocated once.
+    cloth_table: Option<Box<weft_bsdf::ClothSampler<'a>>>,
 }
 
 impl<'a> PathTracer<'a> {
@@ -140,6 +144,7 @@ impl<'a> PathTracer<'a> {
             scene,
             settings,
             rays: 0,
+            cloth_table: None,
         }
     }
 
@@ -159,6 +164,7 @@ impl<'a> PathTracer<'a> {
         let mut prev_pdf = 0.0f32;
         let mut prev_p = Vec3::ZERO;
         let mut depth = 0u32;
+        let mut cloth_table = self.cloth_table.take();
         loop {
             self.rays += 1;
             let Some(hit) = scene.intersect(&ray) else {
@@ -208,9 +214,9 @@ impl<'a> PathTracer<'a> {
             }
 
             let material = &scene.materials[scene.objects[it.object as usize].material as usize];
-            let bsdf = material.bsdf(it.uv);
-            let flags = bsdf.flags();
             let wo_local = it.frame.to_local(wo);
+            let bsdf = ShadingBsdf::new(material.bsdf(it.uv), wo_local, &mut cloth_table);
+            let flags = bsdf.bsdf.flags();
 
             // Next-event estimation.
             let u_light = s.next_1d();
@@ -252,6 +258,7 @@ impl<'a> PathTracer<'a> {
                 }
             }
         }
+        self.cloth_table = cloth_table;
         l
     }
 
@@ -261,7 +268,7 @@ impl<'a> PathTracer<'a> {
         &mut self,
         it: &Interaction,
         wo_local: Vec3,
-        bsdf: &crate::material::Bsdf,
+        bsdf: &ShadingBsdf,
         u_light: f32,
         u: Vec2,
     ) -> Rgb {
