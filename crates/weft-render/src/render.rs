@@ -155,6 +155,10 @@ impl<'a> PathTracer<'a> {
     }
 
     /// Radiance along a camera ray.
+    // Inlined into the sample loop, its one caller, as it was before passes moved that
+    // loop to another module: 7% of wall-clock time on the Cornell box (cachegrind: more
+    // data references and branch misses when it is called).
+    #[inline]
     pub(crate) fn li(&mut self, mut ray: Ray, s: &mut Sampler) -> Rgb {
         let scene = self.scene;
         let strategy = self.settings.strategy;
