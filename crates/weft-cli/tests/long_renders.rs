@@ -1,9 +1,9 @@
-//! Long renders (issue 8), end to end against the CLI contract (docs: /work/issue8-contract.md):
+//! Long renders (issue 8), end to end, as docs/long-renders.md describes them:
 //! interrupt and resume (SIGINT, SIGKILL), refused checkpoints, tiles and crops merged back,
 //! seed-offset batches merged, and `--time` budgets.
 //!
 //! Every image is read back from its EXR "part" (R, G, B as f32, `spp` as u32) and compared
-//! bit for bit where the contract promises bit-identity. Images are small so the whole file runs
+//! bit for bit where docs/long-renders.md promises bit-identity. Images are small so the whole file runs
 //! in seconds in release on two cores; every test writes its own scratch files.
 
 mod common;
@@ -77,20 +77,14 @@ impl Part {
             && self.spp[i] == other.spp[j]
     }
 
-    /// The header field `key` (`version`, `sceneHash`, `seed`, `seedOffset`).
-    ///
-    /// The contract names one text attribute per field (`weft.sceneHash`, ...). The
-    /// implementation stores them in one attribute, `weft.part` =
-    /// `version=..;sceneHash=..;batches=seed:offset,..`, because the EXR writer orders several
-    /// attributes unpredictably and a merge of tiles must give the very bytes of the single
-    /// render. Both spellings are read; a batch field needs exactly one batch.
+    /// The header field `key` (`version`, `sceneHash`, `seed`, `seedOffset`), from the one
+    /// text attribute `weft.part` = `version=..;sceneHash=..;batches=seed:offset,..` (one
+    /// attribute, because the EXR writer orders several unpredictably and a merge of tiles
+    /// must give the very bytes of the single render). A batch field needs exactly one batch.
     fn meta(&self, key: &str) -> String {
-        if let Some(v) = self.text.get(&format!("weft.{key}")) {
-            return v.clone();
-        }
         let Some(part) = self.text.get("weft.part") else {
             panic!(
-                "{}: no weft.{key} nor weft.part attribute; text attributes: {:?}",
+                "{}: no weft.part attribute (looking for {key}); text attributes: {:?}",
                 self.path.display(),
                 self.text
             );
@@ -608,7 +602,7 @@ fn corrupted_checkpoints_and_recorded_flags_are_refused() {
     refuse("flipped", &flipped, "checksum");
 
     // A flag that changes pixels is recorded in the checkpoint and refused with --resume
-    // (the contract gives no exit code for this one: any failure).
+    // (any failure will do: no exit code is promised for this one).
     let out = dir.join("seed-out.exr");
     let run = render(&["--resume", s(&ckpt), "--seed", "7", "-o", s(&out)]);
     assert!(
@@ -871,18 +865,14 @@ fn tiles_and_crops_merge_into_the_full_render() {
         "different scene",
         &[&other],
     );
-    // 41x32: tile 1/3 has the same rows, only the image width differs. The contract gives
-    // no keyword for "different image sizes": the message must name the part and either say
-    // "different" or give its size.
+    // 41x32: tile 1/3 has the same rows, only the image width differs.
     let wider = dir.join("wider-tile1.exr");
     render_tile_image(CORNELL, "41x32", &["--tile", "1/3"], &wider);
-    refused("other-size", &[&tiles[0], &wider, &tiles[2]], "", &[&wider]);
-    let out = dir.join("refused-other-size.exr");
-    let run = merge(&[s(&tiles[0]), s(&wider), s(&tiles[2]), "-o", s(&out)]);
-    assert!(
-        run.stderr.contains("different") || run.stderr.contains("41x32"),
-        "merging a 41x32 tile into a 40x32 image: the message should say why:\n{}",
-        run.stderr
+    refused(
+        "other-size",
+        &[&tiles[0], &wider, &tiles[2]],
+        "different image sizes",
+        &[&wider],
     );
 
     // Not a part: not an EXR at all, and an EXR without weft's attributes.
