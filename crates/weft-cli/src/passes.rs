@@ -67,8 +67,8 @@ pub fn next_step(
 }
 
 /// Run passes over `film` until the schedule says stop. `preview` is called when a preview
-/// is due and `checkpoint` when a checkpoint is, both between passes; `totals` gathers the
-/// passes' figures.
+/// is due and `checkpoint` when a checkpoint is, both between passes; their failures are
+/// warnings, not the end of the render. `totals` gathers the passes' figures.
 pub fn run(
     renderer: &Renderer<'_>,
     film: &mut Film,
@@ -144,11 +144,20 @@ pub fn run(
             .preview_every
             .is_some_and(|every| now - last_preview >= every)
         {
-            preview(film)?;
+            // A failed preview (a full disk, say) must not end a long render: warn, go on.
+            if let Err(e) = preview(film) {
+                bar.suspend(|| eprintln!("weft: warning: the preview was not written: {e:#}"));
+            }
             last_preview = now;
         }
         if now - last_checkpoint >= schedule.checkpoint_every {
-            checkpoint(film, totals)?;
+            if let Err(e) = checkpoint(film, totals) {
+                bar.suspend(|| {
+                    eprintln!(
+                        "weft: warning: the checkpoint was not written: {e:#}; the last one stays"
+                    )
+                });
+            }
             last_checkpoint = now;
         }
     }
