@@ -33,6 +33,7 @@
 //! the tangent lose samples to it, and F is small there (P_o, M_o).
 
 use crate::curve::Node;
+use crate::fastmath::atan2;
 use crate::fresnel::fr;
 use crate::params::{FresnelMode, ThreadParams};
 use crate::sample_math::{TruncatedNormal, cosine_azimuth, cosine_hemisphere};
@@ -172,7 +173,7 @@ impl NodeLobes {
             return lobes;
         }
         let m_o = o.n / cos_theta_o;
-        lobes.theta_o = o.t.atan2(cos_theta_o);
+        lobes.theta_o = atan2(o.t, cos_theta_o);
         // The lobe Gaussian in theta_i (mean -theta_o, width 2 gamma) times exp(-theta_i^2).
         for k in 0..2 {
             let mean = -lobes.theta_o * consts.shrink[k];
@@ -272,10 +273,13 @@ impl NodeLobes {
         let cos_theta_i = i.cos_theta().max(MIN_COS_THETA_I);
         let mut p = self.energy[2] * i.n * FRAC_1_PI;
         if self.energy[0] > 0.0 || self.energy[1] > 0.0 {
-            let theta_i = i.t.atan2(cos_theta_i);
+            // The polynomial atan2 is within 2e-8 rad of std's (below f32 rounding of
+            // theta_i); hypot's overflow care is moot for components of a unit vector
+            // (and cos_theta_i >= MIN_COS_THETA_I), so a plain sqrt of the sum does.
+            let theta_i = atan2(i.t, cos_theta_i);
             // a(theta_i) p_theta p_phi / cos(theta_i), with p_phi = cos(phi_i) / (2 S) =
             // (wi.n_t) / (2 S cos(theta_i)).
-            let sin_theta_i = i.t / i.t.hypot(cos_theta_i);
+            let sin_theta_i = i.t / (i.t * i.t + cos_theta_i * cos_theta_i).sqrt();
             let share = azimuth_share(self.sin_a, self.cos_a, sin_theta_i, cos_theta_i);
             let shared = 0.5 * i.n / (cos_theta_i * cos_theta_i.max(COS_THETA_ACCEPT) * share);
             for k in 0..2 {
