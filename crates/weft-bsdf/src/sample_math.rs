@@ -1,5 +1,6 @@
 //! Warps from the unit square used by the sampler, each with the density it realises.
 
+use crate::fastmath::exp_neg;
 use crate::{Vec2, Vec3};
 use std::f32::consts::TAU;
 
@@ -47,7 +48,8 @@ pub(crate) fn erf(x: f32) -> f32 {
     let poly = t
         * (0.254_829_6
             + t * (-0.284_496_74 + t * (1.421_413_8 + t * (-1.453_152 + t * 1.061_405_4))));
-    (1.0 - poly * (-a * a).exp()).copysign(x)
+    // exp_neg's relative error (below 1e-6 here) is far inside the formula's own.
+    (1.0 - poly * exp_neg(-a * a)).copysign(x)
 }
 
 /// A normal distribution of mean 0 and standard deviation `gamma` truncated to
@@ -91,7 +93,7 @@ impl TruncatedNormal {
     /// The density `g(gamma, x) / mass()` of the truncated distribution at `x` in `[lo, hi]`.
     #[inline]
     pub fn density(&self, x: f32) -> f32 {
-        self.norm * (-x * x * self.inv_two_var).exp()
+        self.norm * exp_neg(-x * x * self.inv_two_var)
     }
 
     /// The mass of the untruncated distribution inside `[lo, hi]`: the density of the
