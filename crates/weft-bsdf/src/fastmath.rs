@@ -1,4 +1,5 @@
-//! Polynomial approximations of the transcendental functions on the evaluation's hot path.
+//! Polynomial approximations of the transcendental functions on the hot paths of the
+//! evaluation and the sampler.
 //!
 //! Pure arithmetic (no libm calls, no tables), so the compiler can inline and schedule
 //! them freely. Coefficients are Chebyshev fits computed in 30-digit arithmetic; the
@@ -45,6 +46,19 @@ const ACOS: [f32; 9] = [
     std::f32::consts::FRAC_PI_2,
 ];
 
+/// `sin(r) / r` in `s = r^2` for |r| <= pi/4: the Taylor series to `r^13`, Chebyshev
+/// economised to degree 7 in `r` (error below 1.3e-9).
+const SIN: [f32; 4] = [
+    -0.000_194_620_58,
+    0.008_331_584,
+    -0.166_666_37,
+    0.999_999_99,
+];
+
+/// `cos(r)` in `s = r^2` for |r| <= pi/4: the Taylor series to `r^14`, economised to
+/// degree 8 (error below 5e-11).
+const COS: [f32; 5] = [0.000_024_379_88, -0.001_388_661_9, 0.041_666_617, -0.5, 1.0];
+
 #[inline(always)]
 fn horner<const N: usize>(x: f32, c: &[f32; N]) -> f32 {
     let mut r = c[0];
@@ -77,6 +91,35 @@ pub fn acos(x: f32) -> f32 {
     let a = x.abs().min(1.0);
     let r = (1.0 - a).sqrt() * horner(a, &ACOS);
     if x < 0.0 { PI - r } else { r }
+}
+
+/// `(sin(x), cos(x))` for |x| up to 1e5, approximation error below 2e-9 (plus f32
+/// rounding of the results); NaN for NaN. The reduction to |r| <= pi/4 runs in f64, so it
+/// is exact enough for any argument in that range.
+#[inline(always)]
+pub fn sin_cos(x: f32) -> (f32, f32) {
+    // 1.5 * 2^52: adding it rounds q to an integer n (for |q| < 2^51), left in the low
+    // bits of the sum, without a float-to-int conversion (f64::round is a library call
+    // on baseline x86-64).
+    const ROUND: f64 = 6_755_399_441_055_744.0;
+    let q = f64::from(x) * std::f64::consts::FRAC_2_PI + ROUND;
+    let n = q - ROUND;
+    let r = (f64::from(x) - n * std::f64::consts::FRAC_PI_2) as f32;
+    let quadrant = q.to_bits();
+    let s2 = r * r;
+    let sin = r * horner(s2, &SIN);
+    let cos = horner(s2, &COS);
+    // x = n pi/2 + r: rotate by the quadrant n mod 4.
+    let (sin, cos) = if quadrant & 1 == 0 {
+        (sin, cos)
+    } else {
+        (cos, -sin)
+    };
+    if quadrant & 2 == 0 {
+        (sin, cos)
+    } else {
+        (-sin, -cos)
+    }
 }
 
 /// `exp(x)` for x <= 0, relative approximation error below 3e-9; 0 below e^-87.
@@ -128,6 +171,37 @@ mod tests {
         assert!(worst < 5e-7, "worst acos error {worst:e}");
         assert_eq!(acos(1.0), 0.0);
         assert!((acos(-1.0) - PI).abs() < 1e-6);
+    }
+
+    #[test]
+    fn sin_cos_matches_std() {
+        // The sampler's angles lie in [-pi, 2 pi]; the wider range checks the reduction.
+        let mut worst = [0.0f64; 2];
+        for i in -200_000..=200_000 {
+            let x = (1e-4 * i as f64) as f32;
+            let (s, c) = sin_cos(x);
+            let x = f64::from(x);
+            let k = usize::from(x.abs() > 7.0);
+            worst[k] = worst[k]
+                .max((f64::from(s) - x.sin()).abs())
+                .max((f64::from(c) - x.cos()).abs());
+        }
+        for i in 0..=10_000 {
+            let x = (-1e5 + 20.0 * i as f64) as f32;
+            let (s, c) = sin_cos(x);
+            let x = f64::from(x);
+            worst[1] = worst[1]
+                .max((f64::from(s) - x.sin()).abs())
+                .max((f64::from(c) - x.cos()).abs());
+        }
+        assert!(
+            worst[0] < 1e-7 && worst[1] < 1e-7,
+            "worst sin_cos errors {worst:?}"
+        );
+        assert_eq!(sin_cos(0.0), (0.0, 1.0));
+        let (s, c) = sin_cos(FRAC_PI_2);
+        assert!((s - 1.0).abs() < 1e-7 && c.abs() < 1e-7);
+        assert!(sin_cos(f32::NAN).0.is_nan());
     }
 
     #[test]

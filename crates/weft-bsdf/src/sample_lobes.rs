@@ -33,7 +33,7 @@
 //! the tangent lose samples to it, and F is small there (P_o, M_o).
 
 use crate::curve::Node;
-use crate::fastmath::atan2;
+use crate::fastmath::{atan2, sin_cos};
 use crate::fresnel::fr;
 use crate::params::{FresnelMode, ThreadParams};
 use crate::sample_math::{TruncatedNormal, cosine_azimuth, cosine_hemisphere};
@@ -196,7 +196,7 @@ impl NodeLobes {
         // visible node keeps its lobes: their tails can reach above the surface), for the
         // cosine lobe about n_t (tilted by a from n) the share (1 + cos(a)) / 2.
         let above = |k: usize| {
-            let (sin_t, cos_t) = lobes.theta_mean[k].sin_cos();
+            let (sin_t, cos_t) = sin_cos(lobes.theta_mean[k]);
             horizon_share(node.sin_a, node.cos_a, sin_t, cos_t).max(MIN_HORIZON_SHARE)
         };
         lobes.energy = [
@@ -231,13 +231,13 @@ impl NodeLobes {
             if theta_i.is_nan() {
                 return None;
             }
-            let (sin_t, cos_t) = theta_i.sin_cos();
+            let (sin_t, cos_t) = sin_cos(theta_i);
             if cos_t < COS_THETA_ACCEPT && accept * COS_THETA_ACCEPT >= cos_t {
                 return None;
             }
             let share = azimuth_share(self.sin_a, self.cos_a, sin_t, cos_t);
             let phi_i = cosine_azimuth(share, u.y);
-            let (sin_p, cos_p) = phi_i.sin_cos();
+            let (sin_p, cos_p) = sin_cos(phi_i);
             (sin_t, cos_t * cos_p, cos_t * sin_p)
         };
         // Back from (t, n_t, b) to the set's (d, e, n) (spec section 2).

@@ -1,6 +1,6 @@
 //! Warps from the unit square used by the sampler, each with the density it realises.
 
-use crate::fastmath::exp_neg;
+use crate::fastmath::{exp_neg, sin_cos};
 use crate::{Vec2, Vec3};
 use std::f32::consts::TAU;
 
@@ -118,7 +118,7 @@ impl TruncatedNormal {
 #[inline]
 pub(crate) fn cosine_hemisphere(u: Vec2) -> Vec3 {
     let r = u.x.sqrt();
-    let (s, c) = (TAU * u.y).sin_cos();
+    let (s, c) = sin_cos(TAU * u.y);
     Vec3::new(r * c, r * s, (1.0 - u.x).max(0.0).sqrt())
 }
 
