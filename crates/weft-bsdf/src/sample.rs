@@ -151,13 +151,13 @@ impl Fabric {
             let totals = mixture_total(lobes.iter().copied(), out.gap);
             let choice = choose(lobes.iter().copied(), out.gap, totals, u_lobe);
             let wi = self.draw(choice, u_dir)?;
-            let pdf = self.mixture_pdf(&out, lobes.iter().copied(), wi);
+            let pdf = self.mixture_pdf(&out, lobes.iter().copied(), Some(totals), wi);
             return Some(self.finish(wo, wi, pdf));
         }
         let totals = mixture_total(self.node_lobes(&out), out.gap);
         let choice = choose(self.node_lobes(&out), out.gap, totals, u_lobe);
         let wi = self.draw(choice, u_dir)?;
-        let pdf = self.mixture_pdf(&out, self.node_lobes(&out), wi);
+        let pdf = self.mixture_pdf(&out, self.node_lobes(&out), Some(totals), wi);
         Some(self.finish(wo, wi, pdf))
     }
 
@@ -165,7 +165,7 @@ impl Fabric {
     /// `wo`: 0 when either is below the surface or not finite.
     pub fn pdf(&self, wi: Vec3, wo: Vec3) -> f32 {
         match self.outgoing(wo) {
-            Some(out) => self.mixture_pdf(&out, self.node_lobes(&out), wi),
+            Some(out) => self.mixture_pdf(&out, self.node_lobes(&out), None, wi),
             None => 0.0,
         }
     }
@@ -228,21 +228,41 @@ impl Fabric {
     }
 
     /// The mixture density at `wi`, summing `lobes` (every node with a non-zero energy,
-    /// in node order).
-    fn mixture_pdf(&self, out: &Outgoing, lobes: impl Iterator<Item = NodeLobes>, wi: Vec3) -> f32 {
+    /// in node order). `totals`, when known, must be [`mixture_total`] of the same
+    /// `lobes`; otherwise they are summed here, in the same order, to the same values.
+    fn mixture_pdf(
+        &self,
+        out: &Outgoing,
+        lobes: impl Iterator<Item = NodeLobes>,
+        totals: Option<Totals>,
+        wi: Vec3,
+    ) -> f32 {
         if !(wi.z >= 0.0 && wi.is_finite()) {
             return 0.0;
         }
         let wi_sets = [set_dir(0, wi), set_dir(1, wi)];
-        let (mut density, mut total, mut broad) = (0.0f32, 0.0f32, 0.0f32);
-        for l in lobes {
-            density += l.density(wi_sets[l.set]);
-            total += l.total();
-            broad += l.broad;
-        }
+        let mut density = 0.0f32;
+        let Totals { total, broad } = match totals {
+            Some(totals) => {
+                for l in lobes {
+                    density += l.density(wi_sets[l.set]);
+                }
+                totals
+            }
+            None => {
+                let (mut total, mut broad) = (0.0f32, 0.0f32);
+                for l in lobes {
+                    density += l.density(wi_sets[l.set]);
+                    total += l.total();
+                    broad += l.broad;
+                }
+                Totals {
+                    total: total + out.gap,
+                    broad: broad + out.gap,
+                }
+            }
+        };
         density += out.gap * wi.z * FRAC_1_PI;
-        total += out.gap;
-        broad += out.gap;
         let cosine = wi.z * FRAC_1_PI;
         let share = cosine_share(total, broad);
         if share >= 1.0 {
@@ -405,9 +425,12 @@ impl FabricSampler<'_> {
     /// [`Fabric::pdf`] for this sampler's `wo`.
     pub fn pdf(&self, wi: Vec3) -> f32 {
         match &self.out {
-            Some(out) => self
-                .fabric
-                .mixture_pdf(out, self.table.as_slice().iter().copied(), wi),
+            Some(out) => self.fabric.mixture_pdf(
+                out,
+                self.table.as_slice().iter().copied(),
+                Some(self.totals),
+                wi,
+            ),
             None => 0.0,
         }
     }
