@@ -495,11 +495,16 @@ impl Cloth {
     /// The inverse of the map [`Cloth::side`] returns: a direction in the local frame of
     /// the front (`back = false`) or back fabric, in the shading frame.
     pub fn from_local(&self, back: bool, w: Vec3) -> Vec3 {
-        let (s, c) = self.rotation.sin_cos();
-        let sign = if back { -1.0 } else { 1.0 };
-        let y = sign * w.y;
-        Vec3::new(c * w.x - s * y, s * w.x + c * y, sign * w.z)
+        rotate_from_local(back, self.rotation.sin_cos(), w)
     }
+}
+
+/// [`Cloth::from_local`] with `sin` and `cos` of the rotation given.
+#[inline]
+fn rotate_from_local(back: bool, (s, c): (f32, f32), w: Vec3) -> Vec3 {
+    let sign = if back { -1.0 } else { 1.0 };
+    let y = sign * w.y;
+    Vec3::new(c * w.x - s * y, s * w.x + c * y, sign * w.z)
 }
 
 /// The sampler of one cloth for one fixed `wo` ([`Cloth::sampler`]).
@@ -530,7 +535,8 @@ impl ClothSampler<'_> {
     pub fn sample(&self, u_lobe: f32, u_dir: Vec2) -> Option<BsdfSample> {
         let s = self.sampler.sample(u_lobe, u_dir)?;
         Some(BsdfSample {
-            wi: self.cloth.from_local(self.back, s.wi),
+            // The rotation's sin and cos from reset: Cloth::from_local without sincos.
+            wi: rotate_from_local(self.back, self.sin_cos, s.wi),
             ..s
         })
     }
