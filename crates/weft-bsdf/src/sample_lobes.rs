@@ -196,7 +196,13 @@ impl NodeLobes {
         // visible node keeps its lobes: their tails can reach above the surface), for the
         // cosine lobe about n_t (tilted by a from n) the share (1 + cos(a)) / 2.
         let above = |k: usize| {
-            let (sin_t, cos_t) = sin_cos(lobes.theta_mean[k]);
+            let mean = lobes.theta_mean[k];
+            // horizon_share is 1 where sin(a) sin(theta) >= 0, and sin(theta) has the sign
+            // of theta in [-pi/2, pi/2] (sin_cos keeps it): no sine needed there.
+            if node.sin_a * mean >= 0.0 {
+                return 1.0;
+            }
+            let (sin_t, cos_t) = sin_cos(mean);
             horizon_share(node.sin_a, node.cos_a, sin_t, cos_t).max(MIN_HORIZON_SHARE)
         };
         lobes.energy = [
