@@ -125,7 +125,6 @@ pub fn run(
             }
         })?;
         totals.add(&pass);
-        totals.aborted = false;
         if pass.aborted {
             return Ok(Ending::Interrupted);
         }
