@@ -1,6 +1,6 @@
 //! Plots of the microcylinder cloth BSDF of `weft-bsdf`, as PNG or SVG.
 //!
-//! Four kinds of plot, each a struct that computes its data (so tests and documents can
+//! Six kinds of plot, each a struct that computes its data (so tests and documents can
 //! check the numbers behind a picture) and implements [`Plot`] to draw it:
 //!
 //! - [`Inplane`]: the projected BSDF F (or the conventional f) against the outgoing polar
