@@ -56,3 +56,6 @@ pub use texture::{ImageTexture, Texture};
 
 /// Linear RGB (x = red, y = green, z = blue), the same type as weft-bsdf's.
 pub type Rgb = glam::Vec3;
+pub use default_scene::{default_scene, default_settings, rotation_to, sky_image};
+pub use envmap_io::{load_hdr_image, write_hdr};
+pub use scene::MaterialId;
