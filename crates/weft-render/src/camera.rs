@@ -67,6 +67,35 @@ impl Camera {
         }
     }
 
+    /// A camera at `origin` with the frame (`right`, `up`, `forward`) and clipping
+    /// distances `clip` (`(0, inf)` clips nothing).
+    ///
+    /// The frame is used exactly as given, not renormalized. A frame computed in f32 (a
+    /// look-at, a scene file's transform) is orthonormal only to rounding: a look-at's
+    /// axes come out a few ulp short of unit length, and renormalizing them moves every
+    /// camera ray by about an ulp, which changes rendered images in their last bits.
+    /// A perspective ray's direction does not depend on the axes' common length (rays
+    /// are normalized where they are shaded), but the clipping distances and the thin
+    /// lens (aperture and focus distance) scale with it, so give axes of unit length up
+    /// to rounding.
+    pub fn from_frame(
+        origin: Vec3,
+        right: Vec3,
+        up: Vec3,
+        forward: Vec3,
+        projection: Projection,
+        clip: (f32, f32),
+    ) -> Camera {
+        Camera {
+            origin,
+            right,
+            up,
+            forward,
+            projection,
+            clip,
+        }
+    }
+
     /// A pinhole perspective camera with vertical field of view in degrees.
     pub fn perspective(origin: Vec3, target: Vec3, up: Vec3, fov_y_deg: f32) -> Camera {
         Camera::look_at(
