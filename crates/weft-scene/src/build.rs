@@ -428,25 +428,23 @@ impl<'e> Build<'e> {
             Vec3::from(m.y_axis),
             Vec3::from(m.z_axis),
         );
-        let camera = if ty == "orthographic" {
-            Camera {
-                origin: Vec3::from(to_world.translation),
-                right: -left.normalize(),
-                up: up.normalize(),
-                forward: forward.normalize(),
-                projection: projection(spec, self.settings.resolution),
-                clip: (near, far),
-            }
+        // The orthographic camera's x axis is scaled to give the visible width, so its
+        // frame is normalized. The perspective one takes the transform's axes as they
+        // are: a look-at's are unit only to rounding (lengths 1 - 2^-24 are common), and
+        // renormalizing them would move every camera ray by an ulp and change images.
+        let (right, up, forward) = if ty == "orthographic" {
+            (-left.normalize(), up.normalize(), forward.normalize())
         } else {
-            Camera {
-                origin: Vec3::from(to_world.translation),
-                right: -left,
-                up,
-                forward,
-                projection: projection(spec, self.settings.resolution),
-                clip: (near, far),
-            }
+            (-left, up, forward)
         };
+        let camera = Camera::from_frame(
+            Vec3::from(to_world.translation),
+            right,
+            up,
+            forward,
+            projection(spec, self.settings.resolution),
+            (near, far),
+        );
         self.b.camera(camera);
         self.sensor = Some(spec);
         Ok(())
