@@ -149,7 +149,8 @@ pub enum ErrorKind {
     },
 }
 
-struct Suggestion<'a>(&'a Option<&'static str>);
+/// `; did you mean 'x'?`, or nothing without a suggestion.
+pub(crate) struct Suggestion<'a>(pub(crate) &'a Option<&'static str>);
 
 impl fmt::Display for Suggestion<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {

@@ -31,15 +31,18 @@
 //! ```
 
 mod error;
+mod keys;
 mod parse;
 mod suggest;
 pub use suggest::nearest as nearest_name;
 mod write;
 
 pub use error::{ErrorKind, FabricFileError, Position};
-pub use parse::{
-    FRESNEL_NAMES, MAX_TANGENT_SAMPLES, QUADRATURE_NAMES, THREAD_KEYS, TOP_KEYS, from_table, parse,
+pub use keys::{
+    FRESNEL_NAMES, MAX_TANGENT_SAMPLES, OVERRIDE_KEYS, OverrideError, OverrideKind, OverrideValue,
+    QUADRATURE_NAMES, THREAD_KEYS, TOP_KEYS, apply_override,
 };
+pub use parse::{from_table, parse};
 pub use write::to_toml;
 
 use std::path::Path;

@@ -2,39 +2,16 @@
 //! problem can be reported at its line and column.
 
 use crate::error::{ErrorKind, FabricFileError, Position};
+use crate::keys::{
+    MAX_TANGENT_SAMPLES, OverrideError, OverrideKind, OverrideValue, THREAD_KEYS, TOP_KEYS,
+    apply_override,
+};
 use crate::suggest::nearest;
 use std::collections::HashMap;
 use std::ops::Range;
 use toml::Spanned;
 use toml::de::{DeTable, DeValue};
 use weft_bsdf::{FabricError, FabricParams, FresnelMode, Quadrature, Rgb, SET_NAMES, ThreadParams};
-
-/// The keys allowed at the top level of a fabric file.
-pub const TOP_KEYS: &[&str] = &[
-    "preset",
-    "gap",
-    "quadrature",
-    "tangent_samples",
-    "fresnel",
-    "warp",
-    "weft",
-];
-
-/// The keys allowed in `[warp]` and `[weft]`.
-pub const THREAD_KEYS: &[&str] = &[
-    "eta", "albedo", "kd", "gamma_s", "gamma_v", "coverage", "offsets", "lengths",
-];
-
-/// The largest `tangent_samples` a file or the command line may ask for: far beyond the
-/// 1024 nodes the spec's convergence check uses, and small enough that building the
-/// quadrature nodes cannot exhaust memory.
-pub const MAX_TANGENT_SAMPLES: u32 = 65_536;
-
-/// The names `quadrature = "..."` accepts, in the order of [`Quadrature`]'s variants.
-pub const QUADRATURE_NAMES: [&str; 2] = ["midpoint", "control-points"];
-
-/// The names `fresnel = "..."` accepts, in the order of [`FresnelMode`]'s variants.
-pub const FRESNEL_NAMES: [&str; 2] = ["exact", "schlick"];
 
 /// Parses one fabric from TOML `text`; `file` names it in error messages.
 ///
@@ -70,19 +47,6 @@ pub fn from_table(
     };
     let params = reader.fabric(table);
     reader.finish(params)
-}
-
-/// The thread parameters a file sets for one thread set; `None` where it sets nothing.
-#[derive(Default)]
-struct ThreadFields {
-    eta: Option<f32>,
-    albedo: Option<Rgb>,
-    kd: Option<f32>,
-    gamma_s: Option<f32>,
-    gamma_v: Option<f32>,
-    coverage: Option<f32>,
-    offsets: Option<Vec<f32>>,
-    lengths: Option<Vec<f32>>,
 }
 
 struct Reader<'a> {
@@ -122,7 +86,9 @@ impl Reader<'_> {
         );
     }
 
-    /// The whole document: the preset first (it is the base), then everything else.
+    /// The whole document: the preset first (it is the base), then every other key set
+    /// on it with [`apply_override`]. Without a preset the keys are set on a blank, and
+    /// every thread parameter but `lengths` must be given; the options default.
     fn fabric(&mut self, table: &DeTable<'_>) -> Option<FabricParams> {
         for (key, _) in table.iter() {
             if !TOP_KEYS.contains(&key.get_ref().as_ref()) {
@@ -138,56 +104,27 @@ impl Reader<'_> {
             }
             None => (None, true),
         };
-        let fields = [0, 1].map(|j| {
-            let name = SET_NAMES[j];
-            match table.get_key_value(name) {
-                Some((key, value)) => self.thread(name, key, value),
-                None => ThreadFields::default(),
+        let mut params = base.clone().unwrap_or_else(blank);
+        for name in SET_NAMES {
+            if let Some((key, value)) = table.get_key_value(name) {
+                self.thread(name, key, value, &mut params);
             }
-        });
-        let gap = table.get("gap").map(|v| self.rgb("gap", v));
-        let quadrature = table.get("quadrature").map(|v| {
-            self.choice("quadrature", v, &QUADRATURE_NAMES)
-                .map(|i| [Quadrature::Midpoint, Quadrature::ControlPoints][i])
-        });
-        let fresnel = table.get("fresnel").map(|v| {
-            self.choice("fresnel", v, &FRESNEL_NAMES)
-                .map(|i| [FresnelMode::Exact, FresnelMode::Schlick][i])
-        });
-        let tangent_samples = table
-            .get("tangent_samples")
-            .map(|v| self.tangent_samples(v));
+        }
+        for name in ["gap", "quadrature", "tangent_samples", "fresnel"] {
+            if let Some(value) = table.get(name) {
+                self.set(name, value, &mut params);
+            }
+        }
         if !base_ok {
             return None;
         }
-
-        let [warp, weft] = fields;
-        let warp = self.merge(0, warp, table.contains_key("warp"), base.as_ref());
-        let weft = self.merge(1, weft, table.contains_key("weft"), base.as_ref());
-        // Options the file leaves out come from the preset, else the spec's defaults.
-        Some(FabricParams {
-            threads: [warp?, weft?],
-            gap: match gap {
-                Some(gap) => gap?,
-                None => base.as_ref().map_or(Rgb::ZERO, |b| b.gap),
-            },
-            quadrature: match quadrature {
-                Some(q) => q?,
-                None => base
-                    .as_ref()
-                    .map_or_else(Quadrature::default, |b| b.quadrature),
-            },
-            tangent_samples: match tangent_samples {
-                Some(n) => Some(n?),
-                None => base.as_ref().and_then(|b| b.tangent_samples),
-            },
-            fresnel: match fresnel {
-                Some(f) => f?,
-                None => base
-                    .as_ref()
-                    .map_or_else(FresnelMode::default, |b| b.fresnel),
-            },
-        })
+        if base.is_none() {
+            let complete = [0, 1].map(|j| self.complete(j, table.contains_key(SET_NAMES[j])));
+            if complete.contains(&false) {
+                return None;
+            }
+        }
+        Some(params)
     }
 
     fn unknown_key(
@@ -231,17 +168,17 @@ impl Reader<'_> {
         }
     }
 
-    /// One `[warp]` or `[weft]` table.
+    /// One `[warp]` or `[weft]` table, set on `params`.
     fn thread(
         &mut self,
         set: &str,
         key: &Spanned<std::borrow::Cow<'_, str>>,
         value: &Value<'_>,
-    ) -> ThreadFields {
-        let mut fields = ThreadFields::default();
+        params: &mut FabricParams,
+    ) {
         let Some(table) = value.get_ref().as_table() else {
             self.wrong_type(set, value, "a table ([warp] or warp = { ... })");
-            return fields;
+            return;
         };
         // From the `[` of a `[warp]` header, or the key of `warp = { ... }`.
         let start = key.span().start.min(value.span().start);
@@ -249,49 +186,70 @@ impl Reader<'_> {
         let section = format!("[{set}]");
         for (key, value) in table.iter() {
             let name = key.get_ref().as_ref();
+            if !THREAD_KEYS.contains(&name) {
+                self.unknown_key(key, &section, THREAD_KEYS);
+                continue;
+            }
             let path = format!("{set}.{name}");
             self.spans.insert(path.clone(), key.span());
-            match name {
-                "eta" => fields.eta = self.number(&path, value),
-                "albedo" => fields.albedo = self.rgb(&path, value),
-                "kd" => fields.kd = self.number(&path, value),
-                "gamma_s" => fields.gamma_s = self.number(&path, value),
-                "gamma_v" => fields.gamma_v = self.number(&path, value),
-                "coverage" => fields.coverage = self.number(&path, value),
-                "offsets" => fields.offsets = self.numbers(&path, value),
-                "lengths" => fields.lengths = self.numbers(&path, value),
-                _ => {
-                    self.spans.remove(&path);
-                    self.unknown_key(key, &section, THREAD_KEYS);
-                }
-            }
+            self.set(&path, value, params);
         }
-        fields
     }
 
-    /// The file's values over the preset's, or, without a preset, the file's values with
-    /// every one but `lengths` required. `present`: the file has a `warp`/`weft` key.
-    fn merge(
-        &mut self,
-        j: usize,
-        fields: ThreadFields,
-        present: bool,
-        base: Option<&FabricParams>,
-    ) -> Option<ThreadParams> {
-        let set = SET_NAMES[j];
-        if let Some(base) = base {
-            let base = base.threads[j].clone();
-            return Some(ThreadParams {
-                eta: fields.eta.unwrap_or(base.eta),
-                albedo: fields.albedo.unwrap_or(base.albedo),
-                kd: fields.kd.unwrap_or(base.kd),
-                gamma_s: fields.gamma_s.unwrap_or(base.gamma_s),
-                gamma_v: fields.gamma_v.unwrap_or(base.gamma_v),
-                coverage: fields.coverage.unwrap_or(base.coverage),
-                offsets: fields.offsets.unwrap_or(base.offsets),
-                lengths: fields.lengths.or(base.lengths),
-            });
+    /// Reads `value` as the type the key `path` takes and sets it on `params`.
+    fn set(&mut self, path: &str, value: &Value<'_>, params: &mut FabricParams) {
+        let read = match OverrideKind::of(path) {
+            Some(OverrideKind::Number) => self.number(path, value).map(OverrideValue::Number),
+            Some(OverrideKind::Rgb) => self.rgb(path, value).map(OverrideValue::Rgb),
+            Some(OverrideKind::Numbers) => self.numbers(path, value).map(OverrideValue::Numbers),
+            Some(OverrideKind::Name(names)) => {
+                self.name(path, value, names).map(OverrideValue::Name)
+            }
+            Some(OverrideKind::Count) => self.count(path, value).map(OverrideValue::Integer),
+            // The callers pass the format's keys only; say so plainly rather than panic.
+            None => {
+                let problem = "not a key of the format (internal error)".to_owned();
+                self.invalid_value(path, value, problem);
+                None
+            }
+        };
+        if let Some(read) = read {
+            if let Err(error) = apply_override(params, path, read) {
+                let problem = match error {
+                    OverrideError::UnknownName { name, expected, .. } => {
+                        format!("expected {}, got \"{name}\"", quoted(expected))
+                    }
+                    OverrideError::OutOfRange { min, max, .. } => {
+                        // The integer as written (`0x10`), as the reader keeps it.
+                        let shown = value.get_ref().as_integer().map(|i| i.to_string());
+                        format!(
+                            "expected an integer from {min} to {max}, got {}",
+                            shown.unwrap_or_default()
+                        )
+                    }
+                    other => other.to_string(),
+                };
+                self.invalid_value(path, value, problem);
+            }
         }
+    }
+
+    fn invalid_value(&mut self, path: &str, value: &Value<'_>, problem: String) {
+        self.error(
+            Some(value.span()),
+            ErrorKind::Invalid {
+                field: path.to_owned(),
+                problem,
+                note: None,
+            },
+        );
+    }
+
+    /// Without a preset: whether the file gives every thread parameter of set `j` but
+    /// `lengths`, recording an error for each it leaves out. `present`: the file has a
+    /// `warp`/`weft` key.
+    fn complete(&mut self, j: usize, present: bool) -> bool {
+        let set = SET_NAMES[j];
         let Some(header) = self.spans.get(set).cloned() else {
             if !present {
                 self.error(
@@ -302,34 +260,18 @@ impl Reader<'_> {
                 );
             }
             // Else the key is there but not a table, an error already recorded.
-            return None;
+            return false;
         };
-        let given = [
-            ("eta", fields.eta.is_some()),
-            ("albedo", fields.albedo.is_some()),
-            ("kd", fields.kd.is_some()),
-            ("gamma_s", fields.gamma_s.is_some()),
-            ("gamma_v", fields.gamma_v.is_some()),
-            ("coverage", fields.coverage.is_some()),
-            ("offsets", fields.offsets.is_some()),
-        ];
-        for (name, is_set) in given {
+        let mut complete = true;
+        for name in THREAD_KEYS.iter().filter(|k| **k != "lengths") {
             let path = format!("{set}.{name}");
             // A key that is there with a bad value has its own error already.
-            if !is_set && !self.spans.contains_key(&path) {
+            if !self.spans.contains_key(&path) {
                 self.error(Some(header.clone()), ErrorKind::Missing { key: path });
+                complete = false;
             }
         }
-        Some(ThreadParams {
-            eta: fields.eta?,
-            albedo: fields.albedo?,
-            kd: fields.kd?,
-            gamma_s: fields.gamma_s?,
-            gamma_v: fields.gamma_v?,
-            coverage: fields.coverage?,
-            offsets: fields.offsets?,
-            lengths: fields.lengths,
-        })
+        complete
     }
 
     /// A number: a TOML float or integer (`kd = 1` means 1.0), converted to f32 with one
@@ -407,51 +349,27 @@ impl Reader<'_> {
         }
     }
 
-    /// A string that must be one of `names`; returns its index.
-    fn choice(&mut self, path: &str, value: &Value<'_>, names: &[&'static str]) -> Option<usize> {
-        let quoted = names
-            .iter()
-            .map(|n| format!("\"{n}\""))
-            .collect::<Vec<_>>()
-            .join(" or ");
+    /// A string for an option that takes one of `names` (checked when it is set).
+    fn name(&mut self, path: &str, value: &Value<'_>, names: &[&'static str]) -> Option<String> {
         let Some(s) = value.get_ref().as_str() else {
-            self.wrong_type(path, value, &quoted);
+            self.wrong_type(path, value, &quoted(names));
             return None;
         };
-        let index = names.iter().position(|n| *n == s);
-        if index.is_none() {
-            self.error(
-                Some(value.span()),
-                ErrorKind::Invalid {
-                    field: path.to_owned(),
-                    problem: format!("expected {quoted}, got \"{s}\""),
-                    note: None,
-                },
-            );
-        }
-        index
+        Some(s.to_owned())
     }
 
-    fn tangent_samples(&mut self, value: &Value<'_>) -> Option<u32> {
+    /// An integer for `tangent_samples` (its range is checked when it is set).
+    fn count(&mut self, path: &str, value: &Value<'_>) -> Option<i64> {
         let expected = format!("an integer from 1 to {MAX_TANGENT_SAMPLES}");
         let Some(i) = value.get_ref().as_integer() else {
-            self.wrong_type("tangent_samples", value, &expected);
+            self.wrong_type(path, value, &expected);
             return None;
         };
-        match i64::from_str_radix(i.as_str(), i.radix()) {
-            Ok(n) if (1..=i64::from(MAX_TANGENT_SAMPLES)).contains(&n) => Some(n as u32),
-            _ => {
-                self.error(
-                    Some(value.span()),
-                    ErrorKind::Invalid {
-                        field: "tangent_samples".into(),
-                        problem: format!("expected {expected}, got {i}"),
-                        note: None,
-                    },
-                );
-                None
-            }
+        let parsed = i64::from_str_radix(i.as_str(), i.radix()).ok();
+        if parsed.is_none() {
+            self.invalid_value(path, value, format!("expected {expected}, got {i}"));
         }
+        parsed
     }
 
     /// The earliest problem in the file, else the model's validation of the result.
@@ -520,6 +438,37 @@ impl Reader<'_> {
             }),
         }
     }
+}
+
+/// What a file without a preset is read onto: its thread parameters must all be given
+/// (all but `lengths`, which is `None` unless given); the options are the spec's defaults.
+fn blank() -> FabricParams {
+    let thread = ThreadParams {
+        eta: f32::NAN,
+        albedo: Rgb::ZERO,
+        kd: f32::NAN,
+        gamma_s: f32::NAN,
+        gamma_v: f32::NAN,
+        coverage: f32::NAN,
+        offsets: Vec::new(),
+        lengths: None,
+    };
+    FabricParams {
+        threads: [thread.clone(), thread],
+        gap: Rgb::ZERO,
+        quadrature: Quadrature::default(),
+        tangent_samples: None,
+        fresnel: FresnelMode::default(),
+    }
+}
+
+/// `"a" or "b"`.
+fn quoted(names: &[&str]) -> String {
+    names
+        .iter()
+        .map(|n| format!("\"{n}\""))
+        .collect::<Vec<_>>()
+        .join(" or ")
 }
 
 /// "a string", "an integer", ... for a TOML value.

@@ -1,8 +1,8 @@
 //! Writing a fabric as TOML, every parameter explicit, so that `parse(to_toml(p)) == p`.
 
-use crate::parse::{FRESNEL_NAMES, QUADRATURE_NAMES};
+use crate::keys::{fresnel_name, quadrature_name};
 use std::fmt::Write;
-use weft_bsdf::{FabricParams, FresnelMode, Quadrature, Rgb, SET_NAMES};
+use weft_bsdf::{FabricParams, Rgb, SET_NAMES};
 
 /// Writes `params` as a fabric file: a header comment, the options, then `[warp]` and
 /// `[weft]` with every parameter. Reading it back gives `params` exactly (each f32 is
@@ -14,14 +14,8 @@ pub fn to_toml(params: &FabricParams) -> String {
          # (Sadeghi et al. 2013). Format: docs/fabric-format.md.\n\
          # Angles in degrees, colours linear RGB. Every parameter is written explicitly.\n\n",
     );
-    let quadrature = match params.quadrature {
-        Quadrature::Midpoint => QUADRATURE_NAMES[0],
-        Quadrature::ControlPoints => QUADRATURE_NAMES[1],
-    };
-    let fresnel = match params.fresnel {
-        FresnelMode::Exact => FRESNEL_NAMES[0],
-        FresnelMode::Schlick => FRESNEL_NAMES[1],
-    };
+    let quadrature = quadrature_name(params.quadrature);
+    let fresnel = fresnel_name(params.fresnel);
     // Writing to a String cannot fail.
     let _ = writeln!(out, "quadrature = \"{quadrature}\"");
     match params.tangent_samples {

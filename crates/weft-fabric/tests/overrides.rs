@@ -74,3 +74,49 @@ fn an_override_of_lengths_only_keeps_the_offsets() {
     want.threads[1].lengths = Some(vec![1.0; 3]);
     assert_eq!(got, want);
 }
+
+#[test]
+fn apply_override_sets_a_key_as_a_file_does() {
+    use weft_fabric::OverrideValue::{Integer, Name, Number, Numbers, Rgb as Colour};
+    use weft_fabric::{OverrideValue, apply_override};
+    let cases: Vec<(&str, Vec<(&str, OverrideValue)>)> = vec![
+        ("[warp]\neta = 1.7", vec![("warp.eta", Number(1.7))]),
+        // An integer is read as a number, as in a file.
+        ("[weft]\ngamma_s = 3", vec![("weft.gamma_s", Integer(3))]),
+        (
+            "[warp]\nalbedo = [0.5, 0.25, 0.125]",
+            vec![("warp.albedo", Colour(Rgb::new(0.5, 0.25, 0.125)))],
+        ),
+        (
+            "[weft]\noffsets = [-10, 10]\nlengths = [2.5]",
+            vec![
+                ("weft.offsets", Numbers(vec![-10.0, 10.0])),
+                ("weft.lengths", Numbers(vec![2.5])),
+            ],
+        ),
+        (
+            "gap = [0.5, 0.5, 0.5]",
+            vec![("gap", Colour(Rgb::splat(0.5)))],
+        ),
+        (
+            "quadrature = \"control-points\"",
+            vec![("quadrature", Name("control-points".into()))],
+        ),
+        ("tangent_samples = 9", vec![("tangent_samples", Integer(9))]),
+        (
+            "fresnel = \"schlick\"",
+            vec![("fresnel", Name("schlick".into()))],
+        ),
+    ];
+    for key in PRESET_KEYS {
+        for (lines, overrides) in &cases {
+            let text = format!("preset = \"{key}\"\n{lines}\n");
+            let want = parse(&text, "over.toml").unwrap();
+            let mut got = preset(key).unwrap();
+            for (k, v) in overrides {
+                apply_override(&mut got, k, v.clone()).unwrap();
+            }
+            assert_eq!(got, want, "{key} with\n{lines}");
+        }
+    }
+}
