@@ -80,7 +80,7 @@ pub(crate) struct Props<'e> {
     /// `<bsdf type="diffuse">` as shown in messages.
     pub label: String,
     props: Vec<Prop<'e>>,
-    read: RefCell<Vec<&'static str>>,
+    read: RefCell<Vec<String>>,
 }
 
 type R<T> = Result<T, SceneFileError>;
@@ -166,14 +166,14 @@ impl<'e> Props<'e> {
         })
     }
 
-    fn note(&self, name: &'static str) {
+    fn note(&self, name: &str) {
         let mut r = self.read.borrow_mut();
-        if !r.contains(&name) {
-            r.push(name);
+        if !r.iter().any(|n| n == name) {
+            r.push(name.to_owned());
         }
     }
 
-    fn get(&self, name: &'static str) -> Option<&Prop<'e>> {
+    fn get(&self, name: &str) -> Option<&Prop<'e>> {
         self.note(name);
         let p = self.props.iter().find(|p| p.name == name)?;
         p.used.set(true);
@@ -202,7 +202,7 @@ impl<'e> Props<'e> {
         self.props.iter().any(|p| p.name == name)
     }
 
-    pub fn float_opt(&self, name: &'static str) -> R<Option<f32>> {
+    pub fn float_opt(&self, name: &str) -> R<Option<f32>> {
         match self.get(name) {
             None => Ok(None),
             Some(p) => match p.value {
@@ -213,19 +213,12 @@ impl<'e> Props<'e> {
         }
     }
 
-    pub fn float(&self, name: &'static str, default: f32) -> R<f32> {
+    pub fn float(&self, name: &str, default: f32) -> R<f32> {
         Ok(self.float_opt(name)?.unwrap_or(default))
     }
 
     /// A float that must lie in `lo..=hi` (`hi` infinite for no upper bound).
-    pub fn float_in(
-        &self,
-        name: &'static str,
-        default: f32,
-        lo: f32,
-        hi: f32,
-        open_lo: bool,
-    ) -> R<f32> {
+    pub fn float_in(&self, name: &str, default: f32, lo: f32, hi: f32, open_lo: bool) -> R<f32> {
         let x = self.float(name, default)?;
         let ok = if open_lo { x > lo } else { x >= lo } && x <= hi;
         if !ok {
@@ -240,7 +233,7 @@ impl<'e> Props<'e> {
         Ok(x)
     }
 
-    pub fn int_opt(&self, name: &'static str) -> R<Option<i64>> {
+    pub fn int_opt(&self, name: &str) -> R<Option<i64>> {
         match self.get(name) {
             None => Ok(None),
             Some(p) => match p.value {
@@ -250,7 +243,7 @@ impl<'e> Props<'e> {
         }
     }
 
-    pub fn bool(&self, name: &'static str, default: bool) -> R<bool> {
+    pub fn bool(&self, name: &str, default: bool) -> R<bool> {
         match self.get(name) {
             None => Ok(default),
             Some(p) => match p.value {
@@ -260,7 +253,7 @@ impl<'e> Props<'e> {
         }
     }
 
-    pub fn string_opt(&self, name: &'static str) -> R<Option<String>> {
+    pub fn string_opt(&self, name: &str) -> R<Option<String>> {
         match self.get(name) {
             None => Ok(None),
             Some(p) => match &p.value {
@@ -271,7 +264,7 @@ impl<'e> Props<'e> {
     }
 
     /// A string from a fixed set of choices.
-    pub fn choice(&self, name: &'static str, default: &'static str, choices: &[&str]) -> R<String> {
+    pub fn choice(&self, name: &str, default: &'static str, choices: &[&str]) -> R<String> {
         let s = self.string_opt(name)?.unwrap_or_else(|| default.to_owned());
         if !choices.contains(&s.as_str()) {
             return Err(self.error(
@@ -283,7 +276,7 @@ impl<'e> Props<'e> {
     }
 
     /// An rgb, a constant spectrum, or a float (grey).
-    pub fn rgb_opt(&self, name: &'static str) -> R<Option<Vec3>> {
+    pub fn rgb_opt(&self, name: &str) -> R<Option<Vec3>> {
         match self.get(name) {
             None => Ok(None),
             Some(p) => match p.value {
@@ -295,7 +288,7 @@ impl<'e> Props<'e> {
         }
     }
 
-    pub fn point_opt(&self, name: &'static str) -> R<Option<Vec3>> {
+    pub fn point_opt(&self, name: &str) -> R<Option<Vec3>> {
         match self.get(name) {
             None => Ok(None),
             Some(p) => match p.value {
@@ -305,7 +298,7 @@ impl<'e> Props<'e> {
         }
     }
 
-    pub fn transform(&self, name: &'static str) -> R<Option<Affine3A>> {
+    pub fn transform(&self, name: &str) -> R<Option<Affine3A>> {
         match self.get(name) {
             None => Ok(None),
             Some(p) => match p.value {
@@ -316,7 +309,7 @@ impl<'e> Props<'e> {
     }
 
     /// A colour or a texture: `Err` for any other type.
-    pub fn color_or_texture(&self, name: &'static str) -> R<Option<ColorSource<'e>>> {
+    pub fn color_or_texture(&self, name: &str) -> R<Option<ColorSource<'e>>> {
         match self.get(name) {
             None => Ok(None),
             Some(p) => match p.value {
@@ -330,7 +323,7 @@ impl<'e> Props<'e> {
     }
 
     /// Every nested (or referenced) object with tag `tag` not read yet.
-    pub fn objects(&self, tag: &'static str) -> Vec<&'e Element> {
+    pub fn objects(&self, tag: &str) -> Vec<&'e Element> {
         self.note(tag);
         let mut out = Vec::new();
         for p in &self.props {
@@ -345,7 +338,7 @@ impl<'e> Props<'e> {
     }
 
     /// At most one nested object of `tag`.
-    pub fn object(&self, tag: &'static str) -> R<Option<&'e Element>> {
+    pub fn object(&self, tag: &str) -> R<Option<&'e Element>> {
         let v = self.objects(tag);
         if v.len() > 1 {
             return Err(v[1].error(format!(
@@ -372,7 +365,7 @@ impl<'e> Props<'e> {
             } else {
                 format!("property '{}'", p.name)
             };
-            let names: Vec<&str> = read.iter().copied().collect();
+            let names: Vec<&str> = read.iter().map(String::as_str).collect();
             return Err(p.el.error(format!(
                 "unused {what} in {}: {} reads{}",
                 self.label,
