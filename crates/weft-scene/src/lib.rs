@@ -33,6 +33,7 @@ mod inputs;
 mod obj;
 mod ply;
 mod props;
+mod tables;
 mod xml;
 
 use std::path::{Path, PathBuf};

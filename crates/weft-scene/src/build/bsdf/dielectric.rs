@@ -1,0 +1,31 @@
+//! `dielectric`: a smooth glass-like interface, reflecting and refracting.
+//!
+//! | property | default | |
+//! | --- | --- | --- |
+//! | `int_ior` | 1.5046 (bk7) | a number > 0 or a name of [`tables::ior`] |
+//! | `ext_ior` | 1.000277 (air) | likewise; must differ from `int_ior` |
+//! | `specular_reflectance`, `specular_transmittance` | 1 | only 1 |
+//!
+//! [`tables::ior`]: crate::tables::ior
+
+use weft_render::Material;
+
+use super::{ior, unit_only};
+use crate::build::{Build, R};
+use crate::props::Props;
+
+/// The dielectric `p` describes.
+pub(super) fn build(_: &mut Build<'_>, p: &Props<'_>) -> R<Material> {
+    let int = ior(p, "int_ior", 1.5046)?;
+    let ext = ior(p, "ext_ior", 1.000277)?;
+    unit_only(p, "specular_reflectance")?;
+    unit_only(p, "specular_transmittance")?;
+    let eta = int / ext;
+    if (eta - 1.0).abs() < 1e-6 {
+        return Err(p.error(
+            "int_ior",
+            "int_ior equals ext_ior: the interface is invisible",
+        ));
+    }
+    Ok(Material::Dielectric { eta })
+}

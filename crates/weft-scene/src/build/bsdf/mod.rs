@@ -1,0 +1,106 @@
+//! `<bsdf>`: one file per bsdf plugin, the table of them, and the checks they share.
+//!
+//! A new bsdf plugin is a file here with a [`Plugin`] function, its `mod` line and its
+//! line in [`PLUGINS`].
+
+mod conductor;
+mod dielectric;
+mod diffuse;
+mod microcylinder;
+mod plastic;
+mod roughconductor;
+mod twosided;
+
+use weft_render::{Material, MaterialId, Rgb, Texture};
+
+use super::{Build, R, key, plugin_index, plugin_names};
+use crate::error::expected_names;
+use crate::props::Props;
+use crate::tables;
+use crate::xml::Element;
+
+/// Builds the material whose properties `p` reads.
+type Plugin = for<'e> fn(&mut Build<'e>, &Props<'e>) -> R<Material>;
+
+/// Every bsdf plugin: its type name and its builder.
+const PLUGINS: [(&str, Plugin); 7] = [
+    ("diffuse", diffuse::build),
+    ("twosided", twosided::build),
+    ("conductor", conductor::build),
+    ("roughconductor", roughconductor::build),
+    ("dielectric", dielectric::build),
+    ("plastic", plastic::build),
+    ("microcylinder", microcylinder::build),
+];
+
+/// BSDF types.
+pub const BSDFS: &[&str] = &plugin_names(&PLUGINS);
+
+impl<'e> Build<'e> {
+    /// The material of bsdf element `e`, added to the scene once however often it is
+    /// referenced.
+    pub(super) fn material(&mut self, e: &'e Element) -> R<MaterialId> {
+        if let Some(&id) = self.materials.get(&key(e)) {
+            return Ok(id);
+        }
+        let m = self.material_desc(e)?;
+        let id = self.b.material(m);
+        self.materials.insert(key(e), id);
+        Ok(id)
+    }
+
+    /// The material bsdf element `e` describes.
+    fn material_desc(&mut self, e: &'e Element) -> R<Material> {
+        let (_, build) = PLUGINS[plugin_index(e, BSDFS)?];
+        let p = self.props(e)?;
+        let m = build(self, &p)?;
+        p.finish()?;
+        Ok(m)
+    }
+}
+
+/// A reflectance (a constant or each colour of a checkerboard) is in [0, 1].
+fn check_albedo(p: &Props<'_>, name: &str, t: &Texture) -> R<()> {
+    match t {
+        Texture::Constant(c) | Texture::Checker { a: c, .. }
+            if c.min_element() < 0.0 || c.max_element() > 1.0 =>
+        {
+            Err(p.error(
+                name,
+                format!("expected a reflectance in [0, 1] per channel, got {c}"),
+            ))
+        }
+        Texture::Checker { b, .. } if b.min_element() < 0.0 || b.max_element() > 1.0 => Err(p
+            .error(
+                name,
+                format!("expected a reflectance in [0, 1] per channel, got {b}"),
+            )),
+        _ => Ok(()),
+    }
+}
+
+/// A Mitsuba scale property weft does not implement: accepted only at its default 1.
+fn unit_only(p: &Props<'_>, name: &str) -> R<()> {
+    if let Some(c) = p.rgb_opt(name)? {
+        if c != Rgb::ONE {
+            return Err(p.error(name, "weft supports only the default 1 here"));
+        }
+    }
+    Ok(())
+}
+
+/// An index of refraction: a number > 0 or a name from [`tables::ior`].
+fn ior(p: &Props<'_>, name: &str, default: f32) -> R<f32> {
+    if let Ok(Some(s)) = p.string_opt(name) {
+        return tables::ior::lookup(&s).ok_or_else(|| {
+            p.error(
+                name,
+                format!(
+                    "unknown material '{s}'{}",
+                    expected_names(&s, &tables::ior::names())
+                ),
+            )
+        });
+    }
+    p.float_in(name, default, 0.0, f32::INFINITY, true)
+}

@@ -1,0 +1,258 @@
+//! `<sensor>`: the `perspective`, `thinlens` and `orthographic` cameras, with the nested
+//! `<film>` (image size and reconstruction filter) and `<sampler>` (samples and seed).
+
+use glam::{Affine3A, Vec3};
+use weft_render::{Camera, Filter, Projection};
+
+use super::{Build, R, plugin_type};
+use crate::xml::Element;
+
+/// Sensor types.
+pub const SENSORS: &[&str] = &["perspective", "thinlens", "orthographic"];
+/// Samplers weft maps onto its independent sampler.
+pub const SAMPLERS: &[&str] = &[
+    "independent",
+    "stratified",
+    "multijitter",
+    "orthogonal",
+    "ldsampler",
+];
+/// Reconstruction filters.
+pub const FILTERS: &[&str] = &[
+    "box",
+    "gaussian",
+    "tent",
+    "lanczos",
+    "mitchell",
+    "catmullrom",
+];
+
+/// How the camera's field of view is given, kept so a new resolution can recompute it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FovAxis {
+    /// Horizontal.
+    X,
+    /// Vertical.
+    Y,
+    /// Diagonal.
+    Diagonal,
+    /// The smaller image axis.
+    Smaller,
+    /// The larger image axis.
+    Larger,
+}
+
+/// The sensor as given, for [`crate::LoadedScene::set_resolution`].
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum SensorSpec {
+    Perspective {
+        fov_deg: f32,
+        axis: FovAxis,
+        lens_radius: f32,
+        focus_distance: f32,
+    },
+    Orthographic {
+        half_width: f32,
+    },
+}
+
+/// The projection of `spec` for an image of `(w, h)` pixels.
+pub(crate) fn projection(spec: SensorSpec, (w, h): (u32, u32)) -> Projection {
+    let aspect = w as f32 / h as f32;
+    match spec {
+        SensorSpec::Perspective {
+            fov_deg,
+            axis,
+            lens_radius,
+            focus_distance,
+        } => {
+            let fov_y = match axis {
+                FovAxis::Y => fov_deg.to_radians(),
+                FovAxis::X => 2.0 * ((fov_deg.to_radians() / 2.0).tan() / aspect).atan(),
+                FovAxis::Diagonal => {
+                    2.0 * ((fov_deg.to_radians() / 2.0).tan() / (1.0 + aspect * aspect).sqrt())
+                        .atan()
+                }
+                FovAxis::Smaller if w < h => {
+                    2.0 * ((fov_deg.to_radians() / 2.0).tan() / aspect).atan()
+                }
+                FovAxis::Larger if w > h => {
+                    2.0 * ((fov_deg.to_radians() / 2.0).tan() / aspect).atan()
+                }
+                FovAxis::Smaller | FovAxis::Larger => fov_deg.to_radians(),
+            };
+            Projection::Perspective {
+                fov_y,
+                lens_radius,
+                focus_distance,
+            }
+        }
+        SensorSpec::Orthographic { half_width } => Projection::Orthographic {
+            height: 2.0 * half_width / aspect,
+        },
+    }
+}
+
+impl<'e> Build<'e> {
+    pub(super) fn sensor(&mut self, e: &'e Element) -> R<()> {
+        let ty = plugin_type(e, SENSORS)?;
+        let p = self.props(e)?;
+        let to_world = p.transform("to_world")?.unwrap_or(Affine3A::IDENTITY);
+        // Film and sampler first: the field of view depends on the image's aspect.
+        if let Some(film) = p.object("film")? {
+            self.film(film)?;
+        }
+        if let Some(sampler) = p.object("sampler")? {
+            self.sampler(sampler)?;
+        }
+        // Mitsuba's defaults are 1e-2 and 1e4; weft clips only where the file asks, so a
+        // scene without them renders like the same scene built in code.
+        let near = p.float_in("near_clip", 0.0, 0.0, f32::INFINITY, false)?;
+        let far = p.float_in("far_clip", f32::INFINITY, 0.0, f32::INFINITY, false)?;
+        if far <= near {
+            return Err(p.error(
+                "far_clip",
+                format!("expected far_clip > near_clip, got {far} and {near}"),
+            ));
+        }
+        let spec = match ty {
+            "orthographic" => SensorSpec::Orthographic {
+                half_width: Vec3::from(to_world.matrix3.x_axis).length(),
+            },
+            _ => {
+                let fov = p.float_in("fov", 39.597_755, 0.0, 180.0, true)?;
+                if fov >= 180.0 {
+                    return Err(p.error("fov", "expected a field of view below 180 degrees"));
+                }
+                let axis = match p
+                    .choice(
+                        "fov_axis",
+                        "x",
+                        &["x", "y", "diagonal", "smaller", "larger"],
+                    )?
+                    .as_str()
+                {
+                    "x" => FovAxis::X,
+                    "y" => FovAxis::Y,
+                    "diagonal" => FovAxis::Diagonal,
+                    "smaller" => FovAxis::Smaller,
+                    _ => FovAxis::Larger,
+                };
+                let (lens_radius, focus_distance) = if ty == "thinlens" {
+                    (
+                        p.float_in("aperture_radius", 0.1, 0.0, f32::INFINITY, false)?,
+                        p.float_in("focus_distance", 1.0, 0.0, f32::INFINITY, true)?,
+                    )
+                } else {
+                    (0.0, 1.0)
+                };
+                SensorSpec::Perspective {
+                    fov_deg: fov,
+                    axis,
+                    lens_radius,
+                    focus_distance,
+                }
+            }
+        };
+        p.finish()?;
+        // Mitsuba's camera looks down its local +z with +x to the image's left and +y up.
+        let m = to_world.matrix3;
+        let (left, up, forward) = (
+            Vec3::from(m.x_axis),
+            Vec3::from(m.y_axis),
+            Vec3::from(m.z_axis),
+        );
+        // The orthographic camera's x axis is scaled to give the visible width, so its
+        // frame is normalized. The perspective one takes the transform's axes as they
+        // are: a look-at's are unit only to rounding (lengths 1 - 2^-24 are common), and
+        // renormalizing them would move every camera ray by an ulp and change images.
+        let (right, up, forward) = if ty == "orthographic" {
+            (-left.normalize(), up.normalize(), forward.normalize())
+        } else {
+            (-left, up, forward)
+        };
+        let camera = Camera::from_frame(
+            Vec3::from(to_world.translation),
+            right,
+            up,
+            forward,
+            projection(spec, self.settings.resolution),
+            (near, far),
+        );
+        self.b.camera(camera);
+        self.sensor = Some(spec);
+        Ok(())
+    }
+
+    fn film(&mut self, e: &'e Element) -> R<()> {
+        plugin_type(e, &["hdrfilm"])?;
+        let p = self.props(e)?;
+        let dim = |name: &'static str, default: i64| -> R<u32> {
+            let v = p.int_opt(name)?.unwrap_or(default);
+            if !(1..=16384).contains(&v) {
+                return Err(p.error(name, format!("expected 1 ..= 16384 pixels, got {v}")));
+            }
+            Ok(v as u32)
+        };
+        self.settings.resolution = (dim("width", 768)?, dim("height", 576)?);
+        p.choice("pixel_format", "rgb", &["rgb", "rgba"])?;
+        p.choice("file_format", "openexr", &["openexr", "exr"])?;
+        if let Some(f) = p.object("rfilter")? {
+            let ty = plugin_type(f, FILTERS)?;
+            let fp = self.props(f)?;
+            self.settings.filter = match ty {
+                "box" => Filter::Box {
+                    radius: fp.float_in("radius", 0.5, 0.0, 16.0, true)?,
+                },
+                "gaussian" => {
+                    let sigma = fp.float_in("stddev", 0.5, 0.0, 4.0, true)?;
+                    Filter::Gaussian {
+                        sigma,
+                        radius: fp.float_in("radius", 4.0 * sigma, 0.0, 16.0, true)?,
+                    }
+                }
+                other => {
+                    self.warnings.push(format!(
+                        "{}:{}: weft has no '{other}' filter; using a Gaussian of standard deviation 0.5",
+                        f.file.name, f.pos
+                    ));
+                    fp.float_opt("radius")?;
+                    fp.float_opt("B")?;
+                    fp.float_opt("C")?;
+                    fp.int_opt("lobes")?;
+                    Filter::Gaussian {
+                        radius: 2.0,
+                        sigma: 0.5,
+                    }
+                }
+            };
+            fp.finish()?;
+        }
+        p.finish()
+    }
+
+    fn sampler(&mut self, e: &'e Element) -> R<()> {
+        let ty = plugin_type(e, SAMPLERS)?;
+        let p = self.props(e)?;
+        let n = p.int_opt("sample_count")?.unwrap_or(4);
+        if !(1..=1 << 20).contains(&n) {
+            return Err(p.error("sample_count", format!("expected 1 ..= 1048576, got {n}")));
+        }
+        self.settings.spp = n as u32;
+        let seed = p.int_opt("seed")?.unwrap_or(0);
+        if seed < 0 {
+            return Err(p.error("seed", format!("expected a seed >= 0, got {seed}")));
+        }
+        self.settings.seed = seed as u64;
+        if ty != "independent" {
+            p.bool("jitter", true)?;
+            p.int_opt("dimension")?;
+            p.int_opt("strength")?;
+            self.warnings.push(format!(
+                "{}:{}: weft has only an independent sampler; '{ty}' is rendered with it",
+                e.file.name, e.pos
+            ));
+        }
+        p.finish()
+    }
+}
