@@ -1,7 +1,21 @@
 //! `microcylinder`: weft's cloth, the microcylinder model of Sadeghi et al. 2013 (the
 //! spec's section 5 parameters; the fabric file format is `docs/fabric-format.md`).
+//!
+//! | property | type | |
+//! | --- | --- | --- |
+//! | `preset` or `fabric` | string | a preset key, or a `.toml` fabric file (exactly one) |
+//! | `warp.albedo`, `weft.albedo` | rgb or texture | a texture makes the albedo vary over the surface (both sides) |
+//! | `warp.eta`, ..., `tangent_samples` | as the fabric file | every other key of [`weft_fabric::OVERRIDE_KEYS`]; lists (`warp.offsets`) as strings `"-25, 25"` |
+//! | `back` | string | the fabric seen from the back, a preset key or a `.toml` file; default: the front's |
+//! | `back.warp.gamma_s`, ... | | every override with `back.` in front applies to the back (constant albedos only) |
+//! | `rotation` | float | degrees (-360 .. 360) the thread frame turns about the normal |
+//!
+//! The overrides are set with [`weft_fabric::apply_override`], so their names, types and
+//! option values are the fabric format's. Invalid values are reported at the override's
+//! property, or at the `bsdf` when they come from the preset or file.
 
-use weft_bsdf::{Cloth, Fabric, FabricParams, FresnelMode, Quadrature};
+use weft_bsdf::{Cloth, Fabric, FabricParams};
+use weft_fabric::{OVERRIDE_KEYS, OverrideKind, OverrideValue, apply_override};
 use weft_render::{Material, Texture};
 
 use super::check_albedo;
@@ -9,28 +23,31 @@ use crate::build::{Build, R};
 use crate::error::{SceneFileError, expected_names};
 use crate::props::{ColorSource, Props, degrees_to_radians};
 
+/// The albedo keys, which may be textures (on the front): read before the other keys.
+const ALBEDO_KEYS: [&str; 2] = ["warp.albedo", "weft.albedo"];
+
 /// The cloth `p` describes.
 pub(super) fn build<'e>(b: &mut Build<'e>, p: &Props<'e>) -> R<Material> {
-    let front = fabric_params(b, p, "", p.string_opt("preset")?, p.string_opt("fabric")?)?;
+    let (preset, file) = (p.string_opt("preset")?, p.string_opt("fabric")?);
+    let mut front = fabric_params(b, p, "", preset, file)?;
     let mut tex: [Option<Texture>; 2] = [None, None];
-    let mut front = front;
-    for (set, names) in [(0usize, WARP_KEYS), (1, WEFT_KEYS)] {
-        if let Some(src) = p.color_or_texture(names.albedo)? {
+    for (set, key) in ALBEDO_KEYS.into_iter().enumerate() {
+        if let Some(src) = p.color_or_texture(key)? {
             match src {
-                ColorSource::Constant(c) => front.threads[set].albedo = c,
+                ColorSource::Constant(c) => set_key(p, &mut front, "", key, OverrideValue::Rgb(c))?,
                 ColorSource::Texture(t) => tex[set] = Some(b.texture(t)?),
             }
         }
     }
-    apply_overrides(p, &mut front, &FRONT_KEYS)?;
+    apply_overrides(p, &mut front, "")?;
     let front_fabric = make_fabric(p, front.clone(), "")?;
-    let back_arg = p.string_opt("back")?;
-    let back_fabric = match back_arg {
+    let back_fabric = match p.string_opt("back")? {
         None => {
-            for k in BACK_KEYS.all() {
-                if p.has(k) {
+            for key in OVERRIDE_KEYS {
+                let prop = format!("back.{key}");
+                if p.has(&prop) {
                     return Err(p.error(
-                        k,
+                        &prop,
                         "a back override needs 'back' (a preset key or a .toml fabric file)",
                     ));
                 }
@@ -44,20 +61,22 @@ pub(super) fn build<'e>(b: &mut Build<'e>, p: &Props<'e>) -> R<Material> {
                 (Some(arg), None)
             };
             let mut back = fabric_params(b, p, "back", preset, file)?;
-            for names in [BACK_WARP_KEYS, BACK_WEFT_KEYS] {
-                if let Some(src) = p.color_or_texture(names.albedo)? {
-                    match src {
-                        ColorSource::Constant(c) => {
-                            let set = if names.albedo.contains("warp") { 0 } else { 1 };
-                            back.threads[set].albedo = c;
-                        }
-                        ColorSource::Texture(_) => {
-                            return Err(p.error(names.albedo, "albedo textures apply to both sides; give them as warp.albedo / weft.albedo"));
-                        }
+            for key in ALBEDO_KEYS {
+                let prop = format!("back.{key}");
+                match p.color_or_texture(&prop)? {
+                    Some(ColorSource::Constant(c)) => {
+                        set_key(p, &mut back, "back.", key, OverrideValue::Rgb(c))?;
                     }
+                    Some(ColorSource::Texture(_)) => {
+                        return Err(p.error(
+                            &prop,
+                            "albedo textures apply to both sides; give them as warp.albedo / weft.albedo",
+                        ));
+                    }
+                    None => {}
                 }
             }
-            apply_overrides(p, &mut back, &BACK_KEYS)?;
+            apply_overrides(p, &mut back, "back.")?;
             make_fabric(p, back, "back.")?
         }
     };
@@ -86,7 +105,8 @@ pub(super) fn build<'e>(b: &mut Build<'e>, p: &Props<'e>) -> R<Material> {
     })
 }
 
-/// The base fabric: a preset key or a fabric file (exactly one).
+/// The base fabric of one side (`side` is "" for the front, "back" for the back): a
+/// preset key or a fabric file, exactly one.
 fn fabric_params<'e>(
     b: &mut Build<'e>,
     p: &Props<'e>,
@@ -127,10 +147,8 @@ fn fabric_params<'e>(
                 .read(&path, weft_fabric::load)
                 .map_err(|err| SceneFileError {
                     file: err.file.clone(),
-                    position: err.position.map(|q| crate::error::Position {
-                        line: q.line,
-                        column: q.column,
-                    }),
+                    // Scene positions are fabric positions.
+                    position: err.position,
                     message: format!(
                         "{} (fabric file of {} at {}:{})",
                         err.kind, p.label, p.owner.file.name, p.owner.pos
@@ -140,6 +158,48 @@ fn fabric_params<'e>(
     }
 }
 
+/// Sets fabric key `key` of `f` to `value`, read from property `prefix` + `key`.
+fn set_key(
+    p: &Props<'_>,
+    f: &mut FabricParams,
+    prefix: &str,
+    key: &str,
+    value: OverrideValue,
+) -> R<()> {
+    apply_override(f, key, value).map_err(|err| p.error(&format!("{prefix}{key}"), err.to_string()))
+}
+
+/// Sets on `f` every override but the albedos (read before) that the element gives,
+/// each fabric key with `prefix` ("" or "back.") in front.
+fn apply_overrides(p: &Props<'_>, f: &mut FabricParams, prefix: &str) -> R<()> {
+    for key in OVERRIDE_KEYS
+        .into_iter()
+        .filter(|k| !ALBEDO_KEYS.contains(k))
+    {
+        let prop = format!("{prefix}{key}");
+        // Every key of OVERRIDE_KEYS has a kind.
+        let Some(kind) = OverrideKind::of(key) else {
+            continue;
+        };
+        let value = match kind {
+            OverrideKind::Number => p.float_opt(&prop)?.map(OverrideValue::Number),
+            OverrideKind::Rgb => p.rgb_opt(&prop)?.map(OverrideValue::Rgb),
+            OverrideKind::Numbers => match p.string_opt(&prop)? {
+                Some(s) => Some(OverrideValue::Numbers(number_list(p, &prop, &s)?)),
+                None => None,
+            },
+            OverrideKind::Name(_) => p.string_opt(&prop)?.map(OverrideValue::Name),
+            OverrideKind::Count => p.int_opt(&prop)?.map(OverrideValue::Integer),
+        };
+        if let Some(value) = value {
+            set_key(p, f, prefix, key, value)?;
+        }
+    }
+    Ok(())
+}
+
+/// The model's validation of one side, reported at the property that set the bad value
+/// (`prefix` "" or "back."), or at the element when it came from the preset or file.
 fn make_fabric(p: &Props<'_>, params: FabricParams, prefix: &str) -> R<Fabric> {
     Fabric::new(params).map_err(|err| {
         let field = err.field().unwrap_or("").to_owned();
@@ -162,159 +222,7 @@ fn make_fabric(p: &Props<'_>, params: FabricParams, prefix: &str) -> R<Fabric> {
     })
 }
 
-/// The override property names of one thread set.
-#[derive(Clone, Copy)]
-struct SetKeys {
-    eta: &'static str,
-    albedo: &'static str,
-    kd: &'static str,
-    gamma_s: &'static str,
-    gamma_v: &'static str,
-    coverage: &'static str,
-    offsets: &'static str,
-    lengths: &'static str,
-}
-
-impl SetKeys {
-    fn all(&self) -> [&'static str; 8] {
-        [
-            self.eta,
-            self.albedo,
-            self.kd,
-            self.gamma_s,
-            self.gamma_v,
-            self.coverage,
-            self.offsets,
-            self.lengths,
-        ]
-    }
-}
-
-struct FabricKeys {
-    sets: [SetKeys; 2],
-    gap: &'static str,
-    quadrature: &'static str,
-    tangent_samples: &'static str,
-    fresnel: &'static str,
-}
-
-impl FabricKeys {
-    fn all(&self) -> Vec<&'static str> {
-        let mut v: Vec<&'static str> = self.sets.iter().flat_map(|s| s.all()).collect();
-        v.extend([
-            self.gap,
-            self.quadrature,
-            self.tangent_samples,
-            self.fresnel,
-        ]);
-        v
-    }
-}
-
-macro_rules! set_keys {
-    ($p:literal) => {
-        SetKeys {
-            eta: concat!($p, "eta"),
-            albedo: concat!($p, "albedo"),
-            kd: concat!($p, "kd"),
-            gamma_s: concat!($p, "gamma_s"),
-            gamma_v: concat!($p, "gamma_v"),
-            coverage: concat!($p, "coverage"),
-            offsets: concat!($p, "offsets"),
-            lengths: concat!($p, "lengths"),
-        }
-    };
-}
-
-const WARP_KEYS: SetKeys = set_keys!("warp.");
-const WEFT_KEYS: SetKeys = set_keys!("weft.");
-const BACK_WARP_KEYS: SetKeys = set_keys!("back.warp.");
-const BACK_WEFT_KEYS: SetKeys = set_keys!("back.weft.");
-const FRONT_KEYS: FabricKeys = FabricKeys {
-    sets: [WARP_KEYS, WEFT_KEYS],
-    gap: "gap",
-    quadrature: "quadrature",
-    tangent_samples: "tangent_samples",
-    fresnel: "fresnel",
-};
-const BACK_KEYS: FabricKeys = FabricKeys {
-    sets: [BACK_WARP_KEYS, BACK_WEFT_KEYS],
-    gap: "back.gap",
-    quadrature: "back.quadrature",
-    tangent_samples: "back.tangent_samples",
-    fresnel: "back.fresnel",
-};
-
-/// Apply the per-parameter overrides (except albedo, read before) to `f`.
-fn apply_overrides(p: &Props<'_>, f: &mut FabricParams, keys: &FabricKeys) -> R<()> {
-    for (set, k) in keys.sets.iter().enumerate() {
-        let t = &mut f.threads[set];
-        for (name, slot) in [
-            (k.eta, &mut t.eta),
-            (k.kd, &mut t.kd),
-            (k.gamma_s, &mut t.gamma_s),
-            (k.gamma_v, &mut t.gamma_v),
-            (k.coverage, &mut t.coverage),
-        ] {
-            if let Some(v) = p.float_opt(name)? {
-                *slot = v;
-            }
-        }
-        if let Some(s) = p.string_opt(k.offsets)? {
-            t.offsets = number_list(p, k.offsets, &s)?;
-        }
-        if let Some(s) = p.string_opt(k.lengths)? {
-            t.lengths = Some(number_list(p, k.lengths, &s)?);
-        }
-    }
-    if let Some(g) = p.rgb_opt(keys.gap)? {
-        f.gap = g;
-    }
-    if let Some(q) = p.string_opt(keys.quadrature)? {
-        f.quadrature = match q.as_str() {
-            "midpoint" => Quadrature::Midpoint,
-            "control-points" => Quadrature::ControlPoints,
-            _ => {
-                return Err(p.error(
-                    keys.quadrature,
-                    format!(
-                        "unknown quadrature '{q}'{}",
-                        expected_names(&q, &weft_fabric::QUADRATURE_NAMES)
-                    ),
-                ));
-            }
-        };
-    }
-    if let Some(fr) = p.string_opt(keys.fresnel)? {
-        f.fresnel = match fr.as_str() {
-            "exact" => FresnelMode::Exact,
-            "schlick" => FresnelMode::Schlick,
-            _ => {
-                return Err(p.error(
-                    keys.fresnel,
-                    format!(
-                        "unknown fresnel '{fr}'{}",
-                        expected_names(&fr, &weft_fabric::FRESNEL_NAMES)
-                    ),
-                ));
-            }
-        };
-    }
-    if let Some(n) = p.int_opt(keys.tangent_samples)? {
-        if !(1..=weft_fabric::MAX_TANGENT_SAMPLES as i64).contains(&n) {
-            return Err(p.error(
-                keys.tangent_samples,
-                format!(
-                    "expected 1 ..= {}, got {n}",
-                    weft_fabric::MAX_TANGENT_SAMPLES
-                ),
-            ));
-        }
-        f.tangent_samples = Some(n as u32);
-    }
-    Ok(())
-}
-
+/// A list of numbers written as a string, separated by commas and/or spaces.
 fn number_list(p: &Props<'_>, name: &str, s: &str) -> R<Vec<f32>> {
     s.split(|c: char| c == ',' || c.is_whitespace())
         .filter(|w| !w.is_empty())
@@ -328,4 +236,16 @@ fn number_list(p: &Props<'_>, name: &str, s: &str) -> R<Vec<f32>> {
             )),
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_albedo_keys_are_fabric_keys_of_colours() {
+        for key in ALBEDO_KEYS {
+            assert_eq!(OverrideKind::of(key), Some(OverrideKind::Rgb), "{key}");
+        }
+    }
 }
