@@ -1,7 +1,6 @@
 //! The `weft` command line.
 
 mod bsdf;
-mod bsdf_sample;
 mod fit;
 mod gallery;
 mod help;

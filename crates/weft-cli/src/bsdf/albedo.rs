@@ -5,7 +5,8 @@
 //! the error estimate); the viewing directions are spread over the cores here, since the
 //! BSDF crate has no threads.
 
-use super::{FabricOverrides, Sig9};
+use crate::bsdf::fabric::FabricOverrides;
+use crate::bsdf::number::Sig9;
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
 use rayon::prelude::*;

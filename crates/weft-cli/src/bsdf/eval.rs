@@ -4,13 +4,17 @@
 //! parallel chunks and written in input order, so memory stays bounded for any input
 //! length. Only splitting the input into lines is sequential.
 
-use super::{FabricArgs, Sig9};
+use std::io::{self, BufRead, BufWriter, Read, Write};
+use std::ops::Range;
+
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use rayon::prelude::*;
-use std::io::{self, BufRead, BufWriter, Read, Write};
-use std::ops::Range;
 use weft_bsdf::{Fabric, Rgb, Vec3};
+
+use crate::bsdf::direction::normalise;
+use crate::bsdf::fabric::FabricArgs;
+use crate::bsdf::number::Sig9;
 
 /// Arguments of `weft bsdf eval`.
 #[derive(Args, Debug)]
@@ -256,34 +260,4 @@ fn parse_row(line: &[u8]) -> Result<(Vec3, Vec3), String> {
     let wi = normalise([x[0], x[1], x[2]]).ok_or("wi is the zero vector; expected a direction")?;
     let wo = normalise([x[3], x[4], x[5]]).ok_or("wo is the zero vector; expected a direction")?;
     Ok((wi, wo))
-}
-
-/// `v / |v|` in f64 (scaled first so that neither huge nor tiny components overflow or
-/// underflow), rounded to f32; `None` for the zero vector.
-pub(crate) fn normalise(v: [f64; 3]) -> Option<Vec3> {
-    let scale = v.iter().fold(0.0f64, |m, c| m.max(c.abs()));
-    if scale == 0.0 {
-        return None;
-    }
-    let s = v.map(|c| c / scale);
-    let length = (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]).sqrt();
-    Some(Vec3::new(
-        (s[0] / length) as f32,
-        (s[1] / length) as f32,
-        (s[2] / length) as f32,
-    ))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::normalise;
-
-    #[test]
-    fn normalise_handles_extreme_scales() {
-        let v = normalise([3e300, 0.0, 4e300]).unwrap();
-        assert_eq!((v.x, v.y, v.z), (0.6, 0.0, 0.8));
-        let v = normalise([0.0, -5e-320, 0.0]).unwrap();
-        assert_eq!((v.x, v.y, v.z), (0.0, -1.0, 0.0));
-        assert!(normalise([0.0, -0.0, 0.0]).is_none());
-    }
 }

@@ -1,42 +1,15 @@
-//! `weft bsdf sample` and `weft bsdf pdf`: the importance sampler of the cloth BSDF and
-//! its density, for checks and teaching (issue 3).
-//!
-//! `sample` draws directions for one `wo` with `Fabric::sample` and writes them with their
-//! pdf and weight; `pdf` reads direction pairs in the format of `weft bsdf eval` and writes
-//! `Fabric::pdf` for each.
+//! `weft bsdf pdf`: the sampler's density `Fabric::pdf` for direction pairs read in the
+//! format of `weft bsdf eval`.
 
-use crate::bsdf::eval::normalise;
-use crate::bsdf::{FabricArgs, Sig9};
+use std::io::{self, BufRead, BufWriter, Write};
+
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use std::io::{self, BufRead, BufWriter, Write};
 use weft_bsdf::Vec3;
-use weft_render::rng::Sampler;
 
-/// Arguments of `weft bsdf sample`.
-#[derive(Args, Debug)]
-#[command(
-    after_help = "Output (stdout): CSV with the header wi_x,wi_y,wi_z,pdf,r,g,b, one row per \
-sampler call that returned a direction: wi in the local frame (u, v, n), its density in solid \
-angle (1/sr) and the weight F(wi, wo) / pdf (linear RGB), 9 significant digits. Calls that \
-fail (the draw left the upper hemisphere) write no row; the number written is reported on \
-stderr. The random numbers come from a PCG32 stream seeded with --seed: the same arguments \
-always give the same rows."
-)]
-pub struct SampleArgs {
-    #[command(flatten)]
-    pub fabric: FabricArgs,
-    /// The outgoing direction (towards the viewer), `x,y,z` in the local frame (u, v, n);
-    /// normalised on read, z >= 0.
-    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
-    pub wo: String,
-    /// Number of sampler calls.
-    #[arg(long, value_name = "N")]
-    pub count: u64,
-    /// Seed of the random number stream.
-    #[arg(long, value_name = "S", default_value_t = 0)]
-    pub seed: u64,
-}
+use crate::bsdf::direction::{normalise, parse_number};
+use crate::bsdf::fabric::FabricArgs;
+use crate::bsdf::number::Sig9;
 
 /// Arguments of `weft bsdf pdf`.
 #[derive(Args, Debug)]
@@ -56,51 +29,8 @@ pub struct PdfArgs {
 /// The input header of `weft bsdf pdf`.
 const PDF_INPUT: [&str; 6] = ["wi_x", "wi_y", "wi_z", "wo_x", "wo_y", "wo_z"];
 
-/// Runs `weft bsdf sample`.
-pub fn run_sample(args: &SampleArgs) -> Result<()> {
-    let fabric = args.fabric.build()?;
-    let wo = parse_vector(&args.wo).with_context(|| format!("--wo '{}'", args.wo))?;
-    if wo.z < 0.0 {
-        bail!(
-            "--wo '{}': the direction is below the surface (z < 0); the fabric reflects \
-             only, expected z >= 0",
-            args.wo
-        );
-    }
-    let sampler = fabric.sampler(wo);
-    let mut rng = Sampler::from_seed(args.seed, 0);
-    let mut out = BufWriter::with_capacity(1 << 16, io::stdout().lock());
-    writeln!(out, "wi_x,wi_y,wi_z,pdf,r,g,b").context("writing stdout")?;
-    let mut written = 0u64;
-    for _ in 0..args.count {
-        let u = rng.next_1d();
-        let v = rng.next_2d();
-        if let Some(s) = sampler.sample(u, v) {
-            writeln!(
-                out,
-                "{},{},{},{},{},{},{}",
-                Sig9(s.wi.x),
-                Sig9(s.wi.y),
-                Sig9(s.wi.z),
-                Sig9(s.pdf),
-                Sig9(s.weight.x),
-                Sig9(s.weight.y),
-                Sig9(s.weight.z)
-            )
-            .context("writing stdout")?;
-            written += 1;
-        }
-    }
-    out.flush().context("writing stdout")?;
-    eprintln!(
-        "{written} of {} sampler calls returned a direction",
-        args.count
-    );
-    Ok(())
-}
-
 /// Runs `weft bsdf pdf` on stdin and stdout.
-pub fn run_pdf(args: &PdfArgs) -> Result<()> {
+pub fn run(args: &PdfArgs) -> Result<()> {
     let fabric = args.fabric.build()?;
     let out = BufWriter::with_capacity(1 << 16, io::stdout().lock());
     pdf_csv(io::stdin().lock(), out, |wi, wo| fabric.pdf(wi, wo))?;
@@ -182,34 +112,6 @@ fn parse_row(line: &str) -> Result<(Vec3, Vec3), String> {
     Ok((wi, wo))
 }
 
-/// `x,y,z` as a unit vector.
-fn parse_vector(text: &str) -> Result<Vec3> {
-    let fields: Vec<&str> = text.split(',').map(str::trim).collect();
-    if fields.len() != 3 {
-        bail!(
-            "expected three numbers x,y,z, got {} field(s)",
-            fields.len()
-        );
-    }
-    let mut v = [0.0f64; 3];
-    for (k, field) in fields.iter().enumerate() {
-        v[k] = parse_number(field)
-            .map_err(|problem| anyhow::anyhow!("component {}: {problem}", ["x", "y", "z"][k]))?;
-    }
-    normalise(v).context("the zero vector is not a direction")
-}
-
-fn parse_number(field: &str) -> Result<f64, String> {
-    let value: f64 = field
-        .parse()
-        .map_err(|_| format!("'{field}' is not a number"))?;
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(format!("'{field}' is not finite; expected a finite number"))
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -257,14 +159,5 @@ mod tests {
         let (result, _) = run("wi_x,wi_y,wi_z,wo_x,wo_y,wo_z\n0,0,1,0,0,inf\n");
         assert!(format!("{:#}", result.unwrap_err()).contains("not finite"));
         assert!(run("").0.is_err());
-    }
-
-    #[test]
-    fn vectors_parse_and_normalise() {
-        let v = parse_vector("3, 0, 4").unwrap();
-        assert_eq!((v.x, v.y, v.z), (0.6, 0.0, 0.8));
-        assert!(parse_vector("1,2").is_err());
-        assert!(parse_vector("0,0,0").is_err());
-        assert!(format!("{:#}", parse_vector("1,y,2").unwrap_err()).contains("component y"));
     }
 }
