@@ -23,10 +23,9 @@ mod sample;
 
 use anyhow::{Context, Result};
 use clap::Subcommand;
-use weft_bsdf::{Fabric, PRESET_KEYS, Vec3};
+use weft_bsdf::PRESET_KEYS;
 
 pub use fabric::{FabricArgs, FabricOverrides};
-use number::Sig9;
 
 /// The subcommands of `weft bsdf`.
 #[derive(Subcommand, Debug)]
@@ -88,35 +87,5 @@ fn show(fabric: &str) -> Result<()> {
         println!("# Preset {fabric}: {description}.");
     }
     print!("{}", weft_fabric::to_toml(&params));
-    Ok(())
-}
-
-/// What `weft` did without arguments before the renderer's default scene took over:
-/// the preset list and F of every preset at one pair of directions. Unused now; kept
-/// for its owner to remove or move under `weft bsdf`.
-#[allow(dead_code)]
-pub fn demo() -> Result<()> {
-    println!("weft: woven cloth with the microcylinder model. Presets:\n");
-    print!("{}", presets_list());
-    // An in-plane specular pair along the warp, 30 degrees from the normal.
-    let (s, c) = 30f32.to_radians().sin_cos();
-    let wi = Vec3::new(s, 0.0, c);
-    let wo = Vec3::new(-s, 0.0, c);
-    println!(
-        "\nF(wi, wo) at wi = ({:.4}, 0, {:.4}), wo = ({:.4}, 0, {:.4}) (linear RGB, projected BSDF):\n",
-        wi.x, wi.z, wo.x, wo.z
-    );
-    let width = PRESET_KEYS.iter().map(|k| k.len()).max().unwrap_or(0);
-    for key in PRESET_KEYS {
-        let fabric = Fabric::preset(key).with_context(|| format!("preset {key}"))?;
-        let f = fabric.eval(wi, wo);
-        println!(
-            "  {key:width$}  r = {}  g = {}  b = {}",
-            Sig9(f.x),
-            Sig9(f.y),
-            Sig9(f.z)
-        );
-    }
-    println!("\nMore: weft --help, weft bsdf eval --help, weft bsdf albedo --help.");
     Ok(())
 }
