@@ -6,6 +6,7 @@ mod gallery;
 mod help;
 mod job;
 mod merge;
+mod mirror;
 mod parse;
 mod passes;
 mod plot;

@@ -1,5 +1,5 @@
 //! Parsers of `weft render`'s values for long renders: durations (`--time`,
-//! `--preview-every`, `--checkpoint-every`), `--crop` and `--tile`. They are clap
+//! `--preview-every`, `--checkpoint-every`) and `--tile` (`--crop`: see `crate::mirror`). They are clap
 //! `value_parser`s: an error is a message that clap prints after its "invalid value" line,
 //! so each one names the input and says what is accepted.
 
@@ -111,49 +111,6 @@ fn scaled(number: &str, unit: u128) -> Result<u128, String> {
         scale *= 10;
     }
     n.checked_add(f * unit / scale).ok_or_else(too_long)
-}
-
-/// A rectangle of pixels, half-open: the pixels with `x0 <= x < x1` and `y0 <= y < y1`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Crop {
-    /// The first column.
-    pub x0: u32,
-    /// The first row.
-    pub y0: u32,
-    /// One past the last column.
-    pub x1: u32,
-    /// One past the last row.
-    pub y1: u32,
-}
-
-impl fmt::Display for Crop {
-    /// As `--crop` takes it: `x0,y0,x1,y1`.
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{},{},{},{}", self.x0, self.y0, self.x1, self.y1)
-    }
-}
-
-/// Parse `--crop x0,y0,x1,y1`: four whole numbers (spaces around them allowed) with
-/// `x0 < x1` and `y0 < y1`. Whether the crop lies within the image is for the caller,
-/// which knows the image size.
-pub fn parse_crop(s: &str) -> Result<Crop, String> {
-    let form = "expected x0,y0,x1,y1: four whole numbers, the pixels x0 <= x < x1, y0 <= y < y1 (e.g. 0,0,256,128)";
-    let values: Vec<u32> = s
-        .split(',')
-        .map(|v| v.trim().parse::<u32>())
-        .collect::<Result<_, _>>()
-        .map_err(|_| format!("'{s}': {form}"))?;
-    let [x0, y0, x1, y1] = values[..] else {
-        return Err(format!("'{s}': {form}"));
-    };
-    for (axis, lo, hi) in [("x", x0, x1), ("y", y0, y1)] {
-        if lo >= hi {
-            return Err(format!(
-                "'{s}': {axis}0 ({lo}) must be less than {axis}1 ({hi}): the crop covers {axis}0 <= {axis} < {axis}1"
-            ));
-        }
-    }
-    Ok(Crop { x0, y0, x1, y1 })
 }
 
 /// Tile `index` of `count` horizontal bands of the image (`--tile I/N`), 0-based.
@@ -305,42 +262,6 @@ mod tests {
             duration_error("5d"),
             "'5d': unknown unit 'd'; a duration is seconds (90) or numbers with the units h, m, s, ms \
              in that order (90s, 250ms, 30m, 2h, 1h30m, 1h30m15s, 1.5h)"
-        );
-    }
-
-    #[test]
-    fn crops_are_four_increasing_corners() {
-        let c = parse_crop("10,20,30,40").unwrap();
-        assert_eq!(
-            c,
-            Crop {
-                x0: 10,
-                y0: 20,
-                x1: 30,
-                y1: 40
-            }
-        );
-        assert_eq!(parse_crop(" 0 , 0,1 ,1 ").unwrap().to_string(), "0,0,1,1");
-        assert_eq!(parse_crop(&c.to_string()).unwrap(), c);
-        let form = "expected x0,y0,x1,y1: four whole numbers, the pixels x0 <= x < x1, y0 <= y < y1 (e.g. 0,0,256,128)";
-        for s in [
-            "",
-            "1,2,3",
-            "1,2,3,4,5",
-            "a,0,1,1",
-            "-1,0,1,1",
-            "0,0,1.5,1",
-            "0 0 1 1",
-        ] {
-            assert_eq!(parse_crop(s).unwrap_err(), format!("'{s}': {form}"));
-        }
-        assert_eq!(
-            parse_crop("5,0,5,10").unwrap_err(),
-            "'5,0,5,10': x0 (5) must be less than x1 (5): the crop covers x0 <= x < x1"
-        );
-        assert_eq!(
-            parse_crop("0,9,10,3").unwrap_err(),
-            "'0,9,10,3': y0 (9) must be less than y1 (3): the crop covers y0 <= y < y1"
         );
     }
 

@@ -5,15 +5,15 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use anyhow::{Context, Result, bail};
-use clap::{Args, ValueEnum};
+use clap::Args;
 use weft_render::default_scene::{default_scene, default_settings};
 use weft_render::{
-    Batch, Checkpoint, Output, PartInfo, PassStats, Region, RenderSettings, Renderer, Scene,
-    Strategy, ToneMap,
+    Batch, Checkpoint, PartInfo, PassStats, Region, RenderSettings, Renderer, Scene, ToneMap,
 };
 
 use crate::job::{Job, hex, scene_hash};
-use crate::parse::{Crop, TileSpec, parse_crop, parse_duration, parse_tile};
+use crate::mirror::{self, OutputKind, StrategyKind, parse_crop};
+use crate::parse::{TileSpec, parse_duration, parse_tile};
 use crate::render_job::{Outputs, render_job};
 
 /// Arguments of `weft render`.
@@ -52,7 +52,7 @@ pub struct RenderArgs {
     pub resume: Option<PathBuf>,
     /// Render only the pixels x0 <= x < x1, y0 <= y < y1.
     #[arg(long, value_name = "X0,Y0,X1,Y1", value_parser = parse_crop)]
-    pub crop: Option<Crop>,
+    pub crop: Option<Region>,
     /// Render tile I of N (0-based): the rows [I*h/N, (I+1)*h/N), for splitting a render across
     /// machines; `weft merge` assembles the tiles.
     #[arg(long, value_name = "I/N", value_parser = parse_tile)]
@@ -88,34 +88,6 @@ pub struct RenderArgs {
     /// Write only the PNG.
     #[arg(long)]
     pub no_exr: bool,
-}
-
-/// Render output selectable on the command line.
-#[derive(Clone, Copy, Debug, ValueEnum, Default, PartialEq, Eq)]
-pub enum OutputKind {
-    /// Radiance.
-    #[default]
-    Radiance,
-    /// First-hit albedo.
-    Albedo,
-    /// Shading normals.
-    Normal,
-    /// Thread direction u.
-    Thread,
-    /// Texture coordinates.
-    Uv,
-}
-
-/// Direct-light strategy selectable on the command line.
-#[derive(Clone, Copy, Debug, ValueEnum, Default, PartialEq, Eq)]
-pub enum StrategyKind {
-    /// Multiple importance sampling.
-    #[default]
-    Mis,
-    /// BSDF sampling only.
-    Bsdf,
-    /// Light sampling only.
-    Light,
 }
 
 fn parse_resolution(s: &str) -> Result<(u32, u32), String> {
@@ -177,21 +149,10 @@ impl Setup {
         }
         settings.seed_offset = job.seed_offset;
         if let Some(kind) = &job.output_kind {
-            settings.output = match OutputKind::from_str(kind, false).map_err(anyhow::Error::msg)? {
-                OutputKind::Radiance => Output::Radiance,
-                OutputKind::Albedo => Output::Albedo,
-                OutputKind::Normal => Output::Normal,
-                OutputKind::Thread => Output::ThreadDirection,
-                OutputKind::Uv => Output::Uv,
-            };
+            settings.output = mirror::parse_output(kind).map_err(anyhow::Error::msg)?;
         }
         if let Some(strategy) = &job.strategy {
-            settings.strategy =
-                match StrategyKind::from_str(strategy, false).map_err(anyhow::Error::msg)? {
-                    StrategyKind::Mis => Strategy::Mis,
-                    StrategyKind::Bsdf => Strategy::BsdfOnly,
-                    StrategyKind::Light => Strategy::LightOnly,
-                };
+            settings.strategy = mirror::parse_strategy(strategy).map_err(anyhow::Error::msg)?;
         }
         let hash = scene_hash(inputs.as_deref(), &job.defines, &settings)?;
         let name = job.scene.as_deref().map_or_else(
@@ -225,11 +186,6 @@ impl Setup {
     }
 }
 
-/// The name clap gives a value of a `ValueEnum`.
-fn value_name(v: impl ValueEnum) -> Option<String> {
-    v.to_possible_value().map(|p| p.get_name().to_owned())
-}
-
 /// Run `weft render`.
 pub fn run(args: &RenderArgs) -> Result<()> {
     // Before the scene loads: a scheduler's SIGTERM during loading must still end in a
@@ -256,8 +212,8 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         max_depth: args.max_depth,
         seed: args.seed,
         seed_offset: args.seed_offset.unwrap_or(0),
-        output_kind: args.output_kind.and_then(value_name),
-        strategy: args.strategy.and_then(value_name),
+        output_kind: args.output_kind.map(|k| mirror::output_name(k.into())),
+        strategy: args.strategy.map(|s| mirror::strategy_name(s.into())),
         region: (0, 0, 0, 0),
         spp: args.spp,
         time_budget_ms: args
@@ -274,16 +230,10 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         job.spp = Some(setup.settings.spp);
     }
     let region = if let Some(c) = args.crop {
-        let r = Region {
-            x0: c.x0,
-            y0: c.y0,
-            x1: c.x1,
-            y1: c.y1,
-        };
-        if !r.fits((w, h)) {
+        if !c.fits((w, h)) {
             bail!("--crop {c} is not inside the {w}x{h} image");
         }
-        r
+        c
     } else if let Some(t) = args.tile {
         let (y0, y1) = t.rows(h).map_err(|e| anyhow::anyhow!("--tile {t}: {e}"))?;
         Region {

@@ -2,9 +2,11 @@
 //! `--fabric KEY|FILE.toml` and the command-line overrides of its evaluation options.
 
 use anyhow::{Context, Result};
-use clap::{Args, ValueEnum};
-use weft_bsdf::{Fabric, FabricParams, FresnelMode, Quadrature};
+use clap::Args;
+use weft_bsdf::{Fabric, FabricParams};
 use weft_fabric::MAX_TANGENT_SAMPLES;
+
+use crate::mirror::{FresnelArg, QuadratureArg};
 
 /// The fabric a subcommand works on: `--fabric KEY|FILE.toml` and the overrides.
 #[derive(Args, Debug, Clone)]
@@ -69,41 +71,5 @@ impl FabricOverrides {
     pub fn build(&self, name: &str, mut params: FabricParams) -> Result<Fabric> {
         self.apply(&mut params);
         Fabric::new(params).with_context(|| format!("invalid fabric {name}"))
-    }
-}
-
-/// `--quadrature` values.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum QuadratureArg {
-    /// Per-segment midpoint rule (the default of spec section 3).
-    Midpoint,
-    /// The control points themselves, equal weights, lengths ignored.
-    ControlPoints,
-}
-
-impl From<QuadratureArg> for Quadrature {
-    fn from(q: QuadratureArg) -> Quadrature {
-        match q {
-            QuadratureArg::Midpoint => Quadrature::Midpoint,
-            QuadratureArg::ControlPoints => Quadrature::ControlPoints,
-        }
-    }
-}
-
-/// `--fresnel` values.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum FresnelArg {
-    /// Exact unpolarised dielectric Fresnel reflectance.
-    Exact,
-    /// Schlick's approximation.
-    Schlick,
-}
-
-impl From<FresnelArg> for FresnelMode {
-    fn from(f: FresnelArg) -> FresnelMode {
-        match f {
-            FresnelArg::Exact => FresnelMode::Exact,
-            FresnelArg::Schlick => FresnelMode::Schlick,
-        }
     }
 }
