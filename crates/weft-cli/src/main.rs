@@ -4,15 +4,10 @@ mod bsdf;
 mod fit;
 mod gallery;
 mod help;
-mod job;
 mod merge;
 mod mirror;
-mod parse;
-mod passes;
 mod plot;
 mod render;
-mod render_job;
-mod signals;
 
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 

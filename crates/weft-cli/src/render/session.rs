@@ -1,29 +1,31 @@
-//! Running a render job: the passes, then the images, the checkpoint and the summary.
+//! One session of a render: the passes of its plan, with a progress bar, then the
+//! images, the checkpoint (kept, removed or left to resume from) and the summary.
 
-use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
-use weft_render::{CheckpointRef, Film, Part, PartInfo, PassStats, Region, Renderer};
+use weft_render::{Film, PassStats, Region, Renderer};
 
-use crate::job::Job;
-use crate::passes::{self, Ending, Schedule};
-use crate::render::{RenderArgs, Setup};
+use crate::render::job::Job;
+use crate::render::outputs::write_checkpoint;
+use crate::render::passes::{self, Ending, Schedule};
+use crate::render::plan::Plan;
+use crate::render::setup::Setup;
 
-/// Run the passes of a job and write what it leaves.
-#[allow(clippy::too_many_arguments)]
-pub fn render_job(
-    job: &Job,
+/// Run the passes of `plan` over `film` (whose figures so far are `totals`) and write what
+/// they leave.
+pub fn run(
+    plan: &Plan,
     setup: &Setup,
     renderer: &Renderer<'_>,
     mut film: Film,
     mut totals: PassStats,
-    budget: Option<Duration>,
-    outputs: &Outputs,
-    checkpoint_path: &Path,
-    args: &RenderArgs,
 ) -> Result<()> {
+    let job = &plan.job;
+    let budget = plan.budget;
+    let outputs = &plan.outputs;
+    let checkpoint_path = plan.checkpoint.path.as_path();
     let region = film.region();
     let (w, h) = setup.settings.resolution;
     let target = job.spp.map_or("no limit".to_owned(), |t| t.to_string());
@@ -35,35 +37,18 @@ pub fn render_job(
     let budget_text = budget.map_or(String::new(), |b| format!(", budget {b:.1?}"));
     eprintln!("weft: {extent}, target {target} spp{budget_text}");
 
-    let bar = ProgressBar::new(0);
-    let template = if job.spp.is_some() {
-        "{bar:40} {percent:>3}% {msg} {elapsed} eta {eta}"
-    } else {
-        "{spinner} {msg} {elapsed}"
-    };
-    bar.set_style(
-        ProgressStyle::with_template(template).unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    bar.enable_steady_tick(Duration::from_millis(200));
-
+    let bar = progress_bar(job.spp.is_some());
     let info = setup.part_info();
     let job_text = job.to_toml();
-    let write = |job_text: &str, film: &Film, stats: &PassStats| -> Result<()> {
-        CheckpointRef {
-            scene_hash: setup.hash,
-            job: job_text,
-            film,
-            stats: *stats,
-        }
-        .write(checkpoint_path)?;
-        Ok(())
+    let write = |job_text: &str, film: &Film, stats: &PassStats| {
+        write_checkpoint(checkpoint_path, setup.hash, job_text, film, stats)
     };
     let write_checkpoint = |film: &Film, stats: &PassStats| write(&job_text, film, stats);
     let schedule = Schedule {
         target: job.spp,
         budget,
-        preview_every: args.preview_every,
-        checkpoint_every: args.checkpoint_every,
+        preview_every: plan.preview_every,
+        checkpoint_every: plan.checkpoint.every,
     };
     let session_start = totals;
     let ending = passes::run(
@@ -72,12 +57,12 @@ pub fn render_job(
         &mut totals,
         &schedule,
         &bar,
-        &mut |film| outputs.write(film, &info, args, false),
+        &mut |film| outputs.write(film, &info, false),
         &mut |film, stats| write_checkpoint(film, stats),
     )?;
     bar.finish_and_clear();
 
-    outputs.write(&film, &info, args, true)?;
+    outputs.write(&film, &info, true)?;
     let (lo, hi) = film.spp_range();
     let spp = if lo == hi {
         format!("{lo} spp")
@@ -86,7 +71,7 @@ pub fn render_job(
     };
     match ending {
         Ending::Done => {
-            if args.keep_checkpoint {
+            if plan.checkpoint.keep {
                 write_checkpoint(&film, &totals)?;
                 eprintln!("weft: kept the checkpoint {}", checkpoint_path.display());
             } else if checkpoint_path.exists() {
@@ -123,11 +108,33 @@ pub fn render_job(
             );
         }
     }
+    print_summary(&spp, &session_start, &totals);
+    Ok(())
+}
+
+/// A progress bar towards the sample target, or a spinner when there is none.
+fn progress_bar(has_target: bool) -> ProgressBar {
+    let bar = ProgressBar::new(0);
+    let template = if has_target {
+        "{bar:40} {percent:>3}% {msg} {elapsed} eta {eta}"
+    } else {
+        "{spinner} {msg} {elapsed}"
+    };
+    bar.set_style(
+        ProgressStyle::with_template(template).unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar.enable_steady_tick(Duration::from_millis(200));
+    bar
+}
+
+/// The figures of this session (from `start` to `totals`) on stderr; `spp` is the
+/// film's sample count.
+fn print_summary(spp: &str, start: &PassStats, totals: &PassStats) {
     let session = PassStats {
-        time: totals.time.saturating_sub(session_start.time),
-        samples: totals.samples - session_start.samples,
-        rays: totals.rays - session_start.rays,
-        dropped: totals.dropped - session_start.dropped,
+        time: totals.time.saturating_sub(start.time),
+        samples: totals.samples - start.samples,
+        rays: totals.rays - start.rays,
+        dropped: totals.dropped - start.dropped,
         aborted: false,
     };
     let secs = session.time.as_secs_f64().max(1e-9);
@@ -139,51 +146,4 @@ pub fn render_job(
         session.rays,
         session.dropped
     );
-    Ok(())
-}
-
-/// Where a render's images go.
-pub struct Outputs {
-    png: PathBuf,
-    exr: Option<PathBuf>,
-}
-
-impl Outputs {
-    /// The PNG and EXR paths for `-o out`; the directory must exist.
-    pub fn new(out: &Path, args: &RenderArgs) -> Result<Outputs> {
-        let is_exr = out
-            .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("exr"));
-        let png = if is_exr {
-            out.with_extension("png")
-        } else {
-            out.to_owned()
-        };
-        if let Some(dir) = png.parent().filter(|d| !d.as_os_str().is_empty()) {
-            if !dir.is_dir() {
-                bail!("output directory {} does not exist", dir.display());
-            }
-        }
-        let exr = (!args.no_exr).then(|| out.with_extension("exr"));
-        Ok(Outputs { png, exr })
-    }
-
-    /// Write the film's image (atomically); `last` says so on stderr.
-    fn write(&self, film: &Film, info: &PartInfo, args: &RenderArgs, last: bool) -> Result<()> {
-        film.image()
-            .write_png(&self.png, args.exposure, args.tonemap)
-            .with_context(|| format!("writing {}", self.png.display()))?;
-        if let Some(exr) = &self.exr {
-            Part::from_film(film, info.clone())
-                .write_exr(exr)
-                .with_context(|| format!("writing {}", exr.display()))?;
-        }
-        if last {
-            eprintln!("weft: wrote {}", self.png.display());
-            if let Some(exr) = &self.exr {
-                eprintln!("weft: wrote {}", exr.display());
-            }
-        }
-        Ok(())
-    }
 }

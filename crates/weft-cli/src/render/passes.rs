@@ -9,7 +9,7 @@ use anyhow::Result;
 use indicatif::ProgressBar;
 use weft_render::{Film, PassStats, Renderer};
 
-use crate::signals;
+use crate::render::signals;
 
 /// When to stop and when to write.
 #[derive(Clone, Copy, Debug)]

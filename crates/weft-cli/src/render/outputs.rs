@@ -1,0 +1,80 @@
+//! What a render leaves on disk: the PNG, the EXR part and the checkpoint. Every write is
+//! atomic (the library writes a temporary file and renames it).
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use weft_render::{CheckpointRef, Film, Part, PartInfo, PassStats, ToneMap};
+
+/// Where a render's images go, and how the PNG is tone mapped.
+pub struct Outputs {
+    png: PathBuf,
+    exr: Option<PathBuf>,
+    exposure: f32,
+    tonemap: ToneMap,
+}
+
+impl Outputs {
+    /// The PNG for `-o out` and, with `exr`, the EXR beside it; the directory must exist.
+    /// The PNG gets `exposure` (in stops) and `tonemap`.
+    pub fn new(out: &Path, exr: bool, exposure: f32, tonemap: ToneMap) -> Result<Outputs> {
+        let is_exr = out
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("exr"));
+        let png = if is_exr {
+            out.with_extension("png")
+        } else {
+            out.to_owned()
+        };
+        if let Some(dir) = png.parent().filter(|d| !d.as_os_str().is_empty()) {
+            if !dir.is_dir() {
+                bail!("output directory {} does not exist", dir.display());
+            }
+        }
+        let exr = exr.then(|| out.with_extension("exr"));
+        Ok(Outputs {
+            png,
+            exr,
+            exposure,
+            tonemap,
+        })
+    }
+
+    /// Write the film's image (atomically); `last` says so on stderr.
+    pub fn write(&self, film: &Film, info: &PartInfo, last: bool) -> Result<()> {
+        film.image()
+            .write_png(&self.png, self.exposure, self.tonemap)
+            .with_context(|| format!("writing {}", self.png.display()))?;
+        if let Some(exr) = &self.exr {
+            Part::from_film(film, info.clone())
+                .write_exr(exr)
+                .with_context(|| format!("writing {}", exr.display()))?;
+        }
+        if last {
+            eprintln!("weft: wrote {}", self.png.display());
+            if let Some(exr) = &self.exr {
+                eprintln!("weft: wrote {}", exr.display());
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Write the checkpoint `path`: the film and figures so far, the job (as TOML) that
+/// continues them, and the scene hash a resume checks.
+pub fn write_checkpoint(
+    path: &Path,
+    scene_hash: [u8; 16],
+    job: &str,
+    film: &Film,
+    stats: &PassStats,
+) -> Result<()> {
+    CheckpointRef {
+        scene_hash,
+        job,
+        film,
+        stats: *stats,
+    }
+    .write(path)?;
+    Ok(())
+}

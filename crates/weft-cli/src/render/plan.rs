@@ -1,0 +1,148 @@
+//! The plan of a render: what to render and how far (the job a checkpoint records), where
+//! the images and the checkpoint go and when, and the time this session may spend. It
+//! holds no clap types. [`Plan::fresh`] builds it from the arguments of a new render,
+//! `resume.rs` from a checkpoint and the flags a resume may change; both check every flag
+//! before the first pass.
+
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+use anyhow::{Result, bail};
+use weft_render::Region;
+
+use crate::mirror;
+use crate::render::args::RenderArgs;
+use crate::render::job::Job;
+use crate::render::outputs::Outputs;
+use crate::render::setup::Setup;
+
+/// A render, checked and ready to run.
+pub struct Plan {
+    /// What to render and how far, as the checkpoint records it.
+    pub job: Job,
+    /// Render time this session may spend; none: no limit.
+    pub budget: Option<Duration>,
+    /// The images.
+    pub outputs: Outputs,
+    /// Where and when the checkpoint is written.
+    pub checkpoint: CheckpointPolicy,
+    /// Rewrite the images after a pass when this long has passed.
+    pub preview_every: Option<Duration>,
+    /// Worker threads; none: all cores.
+    pub threads: Option<usize>,
+}
+
+/// Where and when a render writes its checkpoint.
+pub struct CheckpointPolicy {
+    /// The checkpoint file.
+    pub path: PathBuf,
+    /// Write it after a pass when this long has passed (zero: after every pass).
+    pub every: Duration,
+    /// Keep it when the render completes.
+    pub keep: bool,
+}
+
+impl CheckpointPolicy {
+    /// The checkpoint `path`, written and kept as `--checkpoint-every` and
+    /// `--keep-checkpoint` say.
+    pub fn new(path: PathBuf, args: &RenderArgs) -> CheckpointPolicy {
+        CheckpointPolicy {
+            path,
+            every: args.checkpoint_every,
+            keep: args.keep_checkpoint,
+        }
+    }
+}
+
+impl Plan {
+    /// The plan of a new render, and its scene: the flags are checked, then the scene is
+    /// loaded, whose image size and sample count complete the plan (the region of
+    /// `--crop` or `--tile`, the default target).
+    pub fn fresh(args: &RenderArgs) -> Result<(Plan, Setup)> {
+        if args.spp == Some(0) {
+            bail!("--spp must be at least 1");
+        }
+        if args.threads == Some(0) {
+            bail!("--threads must be at least 1");
+        }
+        if args.crop.is_some() && args.tile.is_some() {
+            bail!("give --crop or --tile, not both");
+        }
+        let mut job = Job {
+            version: env!("CARGO_PKG_VERSION").to_owned(),
+            scene: args.scene.as_deref().map(absolute),
+            defines: args.define.clone(),
+            resolution: args.resolution,
+            max_depth: args.max_depth,
+            seed: args.seed,
+            seed_offset: args.seed_offset.unwrap_or(0),
+            output_kind: args.output_kind.map(|k| mirror::output_name(k.into())),
+            strategy: args.strategy.map(|s| mirror::strategy_name(s.into())),
+            region: (0, 0, 0, 0),
+            spp: args.spp,
+            time_budget_ms: args
+                .time
+                .map(|t| t.as_millis().try_into().unwrap_or(u64::MAX)),
+            // Absolute, so that a resume from another directory writes to the same place.
+            output: absolute(args.output.as_deref().unwrap_or(Path::new("weft.png"))),
+        };
+        let outputs = outputs(&job.output, args)?;
+        let setup = Setup::new(&job)?;
+        // Without --spp, the scene's sample count is the target, unless a budget alone is given.
+        if job.spp.is_none() && job.time_budget_ms.is_none() {
+            job.spp = Some(setup.settings.spp);
+        }
+        let region = region(args, setup.settings.resolution)?;
+        job.region = (region.x0, region.y0, region.x1, region.y1);
+        let path = args.checkpoint.clone();
+        let checkpoint = CheckpointPolicy::new(
+            path.unwrap_or_else(|| job.output.with_extension("ckpt")),
+            args,
+        );
+        if checkpoint.path.exists() {
+            eprintln!(
+                "weft: warning: {} is the checkpoint of an earlier render; this one replaces it (continue that one with --resume {0})",
+                checkpoint.path.display()
+            );
+        }
+        let plan = Plan {
+            job,
+            budget: args.time,
+            outputs,
+            checkpoint,
+            preview_every: args.preview_every,
+            threads: args.threads,
+        };
+        Ok((plan, setup))
+    }
+}
+
+/// The pixels `--crop` or `--tile` select in an image of `(w, h)`, else all of them.
+fn region(args: &RenderArgs, (w, h): (u32, u32)) -> Result<Region> {
+    if let Some(c) = args.crop {
+        if !c.fits((w, h)) {
+            bail!("--crop {c} is not inside the {w}x{h} image");
+        }
+        Ok(c)
+    } else if let Some(t) = args.tile {
+        let (y0, y1) = t.rows(h).map_err(|e| anyhow::anyhow!("--tile {t}: {e}"))?;
+        Ok(Region {
+            x0: 0,
+            y0,
+            x1: w,
+            y1,
+        })
+    } else {
+        Ok(Region::full((w, h)))
+    }
+}
+
+/// The images of `-o output`, as `--no-exr`, `--exposure` and `--tonemap` say.
+pub fn outputs(output: &Path, args: &RenderArgs) -> Result<Outputs> {
+    Outputs::new(output, !args.no_exr, args.exposure, args.tonemap)
+}
+
+/// `path` made absolute (so a resume from elsewhere finds it), or as it is if that fails.
+pub fn absolute(path: &Path) -> PathBuf {
+    std::path::absolute(path).unwrap_or_else(|_| path.to_owned())
+}

@@ -1,0 +1,117 @@
+//! The scene of a render job, loaded, with the job's flags applied to its settings, and
+//! the hash that checkpoints and parts of it carry.
+
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use weft_render::default_scene::{default_scene, default_settings};
+use weft_render::{Batch, PartInfo, RenderSettings, Renderer, Scene};
+
+use crate::mirror;
+use crate::render::job::Job;
+use crate::render::scene_hash::{hex, scene_hash};
+
+/// A scene ready to render, with the settings and the hash its job gives.
+pub struct Setup {
+    /// The scene.
+    pub scene: Scene,
+    /// Its settings with the job's flags applied.
+    pub settings: RenderSettings,
+    /// The scene hash (see [`scene_hash`]).
+    pub hash: [u8; 16],
+    /// The scene's name in messages.
+    pub name: String,
+}
+
+impl Setup {
+    /// Load the job's scene and apply its flags.
+    pub fn new(job: &Job) -> Result<Setup> {
+        let t0 = std::time::Instant::now();
+        let (scene, mut settings, inputs) = match &job.scene {
+            Some(path) => {
+                let l = load_scene_file(path, &job.defines, job.resolution)?;
+                let inputs = l.inputs().to_vec();
+                (l.scene, l.settings, Some(inputs))
+            }
+            None => {
+                let mut settings = default_settings();
+                if let Some(r) = job.resolution {
+                    settings.resolution = r;
+                }
+                let scene = default_scene().context("building the default scene")?;
+                (scene, settings, None)
+            }
+        };
+        if let Some(d) = job.max_depth {
+            settings.max_depth = d;
+        }
+        if let Some(seed) = job.seed {
+            settings.seed = seed;
+        }
+        settings.seed_offset = job.seed_offset;
+        if let Some(kind) = &job.output_kind {
+            settings.output = mirror::parse_output(kind).map_err(anyhow::Error::msg)?;
+        }
+        if let Some(strategy) = &job.strategy {
+            settings.strategy = mirror::parse_strategy(strategy).map_err(anyhow::Error::msg)?;
+        }
+        let hash = scene_hash(inputs.as_deref(), &job.defines, &settings)?;
+        let name = job.scene.as_deref().map_or_else(
+            || "the default scene".to_owned(),
+            |p| p.display().to_string(),
+        );
+        eprintln!(
+            "weft: {name}, {} triangles (BVH {:.2?}, scene {:.2?})",
+            scene.triangle_count(),
+            scene.bvh.build_time,
+            t0.elapsed(),
+        );
+        Ok(Setup {
+            scene,
+            settings,
+            hash,
+            name,
+        })
+    }
+
+    /// The renderer of the scene, on `threads` worker threads (none: all cores).
+    pub fn renderer(&self, threads: Option<usize>) -> Result<Renderer<'_>> {
+        let mut settings = self.settings.clone();
+        if let Some(t) = threads {
+            settings.threads = Some(t);
+        }
+        Renderer::new(&self.scene, &settings).context("setting up the renderer")
+    }
+
+    /// What the parts of this render are parts of.
+    pub fn part_info(&self) -> PartInfo {
+        PartInfo {
+            version: env!("CARGO_PKG_VERSION").to_owned(),
+            scene_hash: hex(&self.hash),
+            batches: vec![Batch {
+                seed: self.settings.seed,
+                seed_offset: self.settings.seed_offset,
+            }],
+        }
+    }
+}
+
+/// Load a scene file, print its warnings, and apply `--resolution` to its camera.
+fn load_scene_file(
+    path: &Path,
+    defines: &[(String, String)],
+    resolution: Option<(u32, u32)>,
+) -> Result<weft_scene::LoadedScene> {
+    let options = weft_scene::LoadOptions {
+        defines: defines.to_vec(),
+    };
+    let mut loaded = weft_scene::load_file(path, &options)
+        .with_context(|| format!("loading the scene {}", path.display()))?;
+    for w in &loaded.warnings {
+        eprintln!("weft: warning: {w}");
+    }
+    if let Some(r) = resolution {
+        loaded.set_resolution(r);
+    }
+    Ok(loaded)
+}
