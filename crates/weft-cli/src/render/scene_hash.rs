@@ -1,47 +1,153 @@
-//! The scene hash: what a checkpoint and a part are checked against before a resume or
-//! a merge mixes their samples.
+//! The scene hash: what a checkpoint and a part are checked against before a resume or a
+//! merge mixes their samples. It covers everything a render's pixels depend on except the
+//! seeds, each input hashed by name with a fixed encoding (never through `Debug`), so that
+//! whether a checkpoint resumes depends on the inputs alone.
+//!
+//! The hash is xxh3-128 over a sequence of fields; a field is its length in bytes (u64,
+//! little-endian) followed by its bytes. Integers are little-endian, an f32 is its bit
+//! pattern, a name is its UTF-8 text. The fields, in order:
+//!
+//! 1. `weft scene hash 2` (the encoding), then the weft version;
+//! 2. `files` and their count, then the content of each file the scene reads, in the
+//!    order the loader lists them (not their paths, so a scene folder may move); or, for
+//!    the built-in scene, `the built-in default scene`;
+//! 3. `defines` and their count, then each `-D` as its name and its value, in the order
+//!    given;
+//! 4. each setting that changes pixels, as its name and its value:
+//!    `resolution` (width, height: u32 each), `max_depth` (u32), `rr_depth` (u32),
+//!    `strategy` (`mis`, `bsdf-only`, `light-only`), `output` (`radiance`, `albedo`,
+//!    `normal`, `thread-direction`, `uv`), `filter` (`box` and its radius, or `gaussian`
+//!    and its radius and sigma: f32 each).
+//!
+//! Not hashed: `spp`, `threads` and `tile_size`, which do not change a pixel's value at a
+//! given sample count; and the seeds (`seed`, `seed_offset`), so that batches of one scene
+//! share the hash (the checkpoint's job and each part record them apart).
+//! docs/long-renders.md lists the same fields.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use weft_render::RenderSettings;
+use weft_render::{Filter, Output, RenderSettings, Strategy};
+use xxhash_rust::xxh3::Xxh3;
 
-/// A hash of everything a render's pixels depend on, except the seeds: the weft version,
-/// the content of every file the scene reads (not their paths, so the scene may move), the
-/// `-D` values, and the settings that change pixels (resolution, depths, strategy, output,
-/// filter). Tiles rendered on different machines share it; a changed scene does not.
+/// The hash of a render's inputs (see the module docs for what it covers and how):
+/// `inputs` are the files the scene reads (none: the built-in scene), `defines` the `-D`
+/// values. Tiles rendered on different machines share it; a changed scene does not.
 pub fn scene_hash(
     inputs: Option<&[PathBuf]>,
     defines: &[(String, String)],
     settings: &RenderSettings,
 ) -> Result<[u8; 16]> {
-    let mut h = xxhash_rust::xxh3::Xxh3::new();
-    let mut field = |bytes: &[u8]| {
-        h.update(&(bytes.len() as u64).to_le_bytes());
-        h.update(bytes);
+    let read = |path: &Path| {
+        std::fs::read(path).with_context(|| format!("reading {} to hash the scene", path.display()))
     };
-    field(b"weft scene hash 1");
-    field(env!("CARGO_PKG_VERSION").as_bytes());
+    digest(env!("CARGO_PKG_VERSION"), inputs, read, defines, settings)
+}
+
+/// [`scene_hash`] as weft `version` computes it, with `read` giving each input file's
+/// content.
+fn digest(
+    version: &str,
+    inputs: Option<&[PathBuf]>,
+    read: impl Fn(&Path) -> Result<Vec<u8>>,
+    defines: &[(String, String)],
+    settings: &RenderSettings,
+) -> Result<[u8; 16]> {
+    let mut h = Fields(Xxh3::new());
+    h.text("weft scene hash 2");
+    h.text(version);
     match inputs {
-        None => field(b"the built-in default scene"),
-        Some(files) => {
-            for path in files {
-                let bytes = std::fs::read(path)
-                    .with_context(|| format!("reading {} to hash the scene", path.display()))?;
-                field(&bytes);
+        None => h.text("the built-in default scene"),
+        Some(paths) => {
+            h.text("files");
+            h.count(paths.len());
+            for path in paths {
+                h.bytes(&read(path)?);
             }
         }
     }
+    h.text("defines");
+    h.count(defines.len());
     for (name, value) in defines {
-        field(format!("{name}={value}").as_bytes());
+        h.text(name);
+        h.text(value);
     }
-    let s = settings;
-    let pixels = format!(
-        "{:?} {} {} {:?} {:?} {:?}",
-        s.resolution, s.max_depth, s.rr_depth, s.strategy, s.output, s.filter
-    );
-    field(pixels.as_bytes());
-    Ok(h.digest128().to_le_bytes())
+    // Every field named, so that a new setting does not compile until it is put on one
+    // side or the other.
+    let RenderSettings {
+        resolution: (width, height),
+        max_depth,
+        rr_depth,
+        strategy,
+        output,
+        filter,
+        spp: _,
+        seed: _,
+        seed_offset: _,
+        threads: _,
+        tile_size: _,
+    } = settings;
+    h.text("resolution");
+    h.u32(*width);
+    h.u32(*height);
+    h.text("max_depth");
+    h.u32(*max_depth);
+    h.text("rr_depth");
+    h.u32(*rr_depth);
+    h.text("strategy");
+    h.text(match strategy {
+        Strategy::Mis => "mis",
+        Strategy::BsdfOnly => "bsdf-only",
+        Strategy::LightOnly => "light-only",
+    });
+    h.text("output");
+    h.text(match output {
+        Output::Radiance => "radiance",
+        Output::Albedo => "albedo",
+        Output::Normal => "normal",
+        Output::ThreadDirection => "thread-direction",
+        Output::Uv => "uv",
+    });
+    h.text("filter");
+    match *filter {
+        Filter::Box { radius } => {
+            h.text("box");
+            h.f32(radius);
+        }
+        Filter::Gaussian { radius, sigma } => {
+            h.text("gaussian");
+            h.f32(radius);
+            h.f32(sigma);
+        }
+    }
+    Ok(h.0.digest128().to_le_bytes())
+}
+
+/// A hash fed with length-prefixed fields, so that no two sequences of fields give the
+/// same bytes.
+struct Fields(Xxh3);
+
+impl Fields {
+    fn bytes(&mut self, bytes: &[u8]) {
+        self.0.update(&(bytes.len() as u64).to_le_bytes());
+        self.0.update(bytes);
+    }
+
+    fn text(&mut self, text: &str) {
+        self.bytes(text.as_bytes());
+    }
+
+    fn count(&mut self, n: usize) {
+        self.bytes(&(n as u64).to_le_bytes());
+    }
+
+    fn u32(&mut self, v: u32) {
+        self.bytes(&v.to_le_bytes());
+    }
+
+    fn f32(&mut self, v: f32) {
+        self.bytes(&v.to_bits().to_le_bytes());
+    }
 }
 
 /// A hash as lowercase hex.
@@ -53,34 +159,225 @@ pub fn hex(hash: &[u8; 16]) -> String {
 mod tests {
     use super::*;
 
+    /// Settings with every field written out (not `Default`, which may change).
+    fn settings() -> RenderSettings {
+        RenderSettings {
+            resolution: (64, 48),
+            spp: 16,
+            seed: 0,
+            seed_offset: 0,
+            max_depth: 8,
+            rr_depth: 3,
+            strategy: Strategy::Mis,
+            output: Output::Radiance,
+            filter: Filter::Gaussian {
+                radius: 1.5,
+                sigma: 0.5,
+            },
+            threads: None,
+            tile_size: 16,
+        }
+    }
+
+    /// The hash of weft 0.1.0 for files whose contents are `files`, without touching the
+    /// disk: each file's path is its content.
+    fn of(files: Option<&[&str]>, defines: &[(&str, &str)], settings: &RenderSettings) -> [u8; 16] {
+        let paths: Option<Vec<PathBuf>> = files.map(|f| f.iter().map(PathBuf::from).collect());
+        let defines: Vec<(String, String)> = defines
+            .iter()
+            .map(|(n, v)| (n.to_string(), v.to_string()))
+            .collect();
+        let read = |path: &Path| Ok(path.as_os_str().as_encoded_bytes().to_vec());
+        digest("0.1.0", paths.as_deref(), read, &defines, settings).unwrap()
+    }
+
+    fn hash(settings: &RenderSettings) -> [u8; 16] {
+        of(Some(&["<scene/>"]), &[], settings)
+    }
+
     #[test]
-    fn the_hash_changes_with_what_changes_pixels_only() {
-        let dir = std::env::temp_dir().join(format!("weft-job-hash-{}", std::process::id()));
+    fn each_setting_that_changes_pixels_changes_the_hash() {
+        let s = settings();
+        let with = |change: fn(&mut RenderSettings)| {
+            let mut changed = s.clone();
+            change(&mut changed);
+            changed
+        };
+        let changed = [
+            ("resolution", with(|s| s.resolution = (65, 48))),
+            ("resolution", with(|s| s.resolution = (64, 49))),
+            ("resolution", with(|s| s.resolution = (48, 64))),
+            ("max_depth", with(|s| s.max_depth = 3)),
+            ("rr_depth", with(|s| s.rr_depth = 4)),
+            ("strategy", with(|s| s.strategy = Strategy::BsdfOnly)),
+            ("strategy", with(|s| s.strategy = Strategy::LightOnly)),
+            ("output", with(|s| s.output = Output::Albedo)),
+            ("output", with(|s| s.output = Output::Normal)),
+            ("output", with(|s| s.output = Output::ThreadDirection)),
+            ("output", with(|s| s.output = Output::Uv)),
+            ("filter", with(|s| s.filter = Filter::Box { radius: 1.5 })),
+            ("filter", with(|s| s.filter = Filter::Box { radius: 0.5 })),
+            (
+                "filter",
+                with(|s| {
+                    s.filter = Filter::Gaussian {
+                        radius: 2.0,
+                        sigma: 0.5,
+                    }
+                }),
+            ),
+            (
+                "filter",
+                with(|s| {
+                    s.filter = Filter::Gaussian {
+                        radius: 1.5,
+                        sigma: 0.6,
+                    }
+                }),
+            ),
+        ];
+        let mut seen = vec![hash(&s)];
+        for (field, settings) in &changed {
+            let h = hash(settings);
+            assert!(
+                !seen.contains(&h),
+                "changing {field} ({settings:?}) gives a hash seen before"
+            );
+            seen.push(h);
+        }
+    }
+
+    #[test]
+    fn settings_that_do_not_change_pixels_leave_the_hash() {
+        let s = settings();
+        let base = hash(&s);
+        let same = [
+            (
+                "spp",
+                RenderSettings {
+                    spp: 1000,
+                    ..s.clone()
+                },
+            ),
+            (
+                "seed",
+                RenderSettings {
+                    seed: 9,
+                    ..s.clone()
+                },
+            ),
+            (
+                "seed_offset",
+                RenderSettings {
+                    seed_offset: 2,
+                    ..s.clone()
+                },
+            ),
+            (
+                "threads",
+                RenderSettings {
+                    threads: Some(1),
+                    ..s.clone()
+                },
+            ),
+            (
+                "tile_size",
+                RenderSettings {
+                    tile_size: 32,
+                    ..s.clone()
+                },
+            ),
+        ];
+        for (field, settings) in &same {
+            assert_eq!(hash(settings), base, "changing {field} changed the hash");
+        }
+    }
+
+    #[test]
+    fn the_hash_covers_file_contents_defines_and_the_version() {
+        let s = settings();
+        let scene = Some(&["<scene/>"][..]);
+        let base = of(scene, &[], &s);
+        let others = [
+            ("another file content", of(Some(&["<scene />"]), &[], &s)),
+            ("one more file", of(Some(&["<scene/>", ""]), &[], &s)),
+            ("no files", of(Some(&[]), &[], &s)),
+            ("the built-in scene", of(None, &[], &s)),
+            ("a -D", of(scene, &[("a", "1")], &s)),
+            ("another -D value", of(scene, &[("a", "2")], &s)),
+            ("a -D value with =", of(scene, &[("a", "b=c")], &s)),
+            ("a -D name with =", of(scene, &[("a=b", "c")], &s)),
+            ("two -D", of(scene, &[("a", "1"), ("b", "1")], &s)),
+            ("two -D swapped", of(scene, &[("b", "1"), ("a", "1")], &s)),
+        ];
+        let mut seen = vec![base];
+        for (what, h) in &others {
+            assert!(!seen.contains(h), "{what} gives a hash seen before");
+            seen.push(*h);
+        }
+        let read = |path: &Path| Ok(path.as_os_str().as_encoded_bytes().to_vec());
+        let paths = [PathBuf::from("<scene/>")];
+        let newer = digest("0.1.1", Some(&paths), read, &[], &s).unwrap();
+        assert!(
+            !seen.contains(&newer),
+            "another weft version gives a hash seen before"
+        );
+    }
+
+    #[test]
+    fn files_are_hashed_by_content_not_path() {
+        let dir = std::env::temp_dir().join(format!("weft-scene-hash-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        let file = dir.join("scene.xml");
-        std::fs::write(&file, "<scene/>").unwrap();
-        let files = vec![file.clone()];
-        let settings = RenderSettings::default();
-        let base = scene_hash(Some(&files), &[], &settings).unwrap();
-        // Seeds, sample counts and threads do not change the hash.
-        let same = RenderSettings {
-            seed: 9,
-            seed_offset: 2,
-            spp: 1000,
-            threads: Some(1),
-            ..settings.clone()
-        };
-        assert_eq!(scene_hash(Some(&files), &[], &same).unwrap(), base);
-        let deeper = RenderSettings {
-            max_depth: 3,
-            ..settings.clone()
-        };
-        assert_ne!(scene_hash(Some(&files), &[], &deeper).unwrap(), base);
-        let defines = [("a".to_owned(), "1".to_owned())];
-        assert_ne!(scene_hash(Some(&files), &defines, &settings).unwrap(), base);
-        assert_ne!(scene_hash(None, &[], &settings).unwrap(), base);
-        std::fs::write(&file, "<scene />").unwrap();
-        assert_ne!(scene_hash(Some(&files), &[], &settings).unwrap(), base);
+        let (a, b) = (dir.join("a.xml"), dir.join("b.xml"));
+        std::fs::write(&a, "<scene/>").unwrap();
+        std::fs::write(&b, "<scene/>").unwrap();
+        let s = settings();
+        let of = |path: &PathBuf| scene_hash(Some(std::slice::from_ref(path)), &[], &s).unwrap();
+        assert_eq!(of(&a), of(&b));
+        std::fs::write(&b, "<scene />").unwrap();
+        assert_ne!(of(&a), of(&b));
+        let error = scene_hash(Some(&[dir.join("missing.xml")]), &[], &s).unwrap_err();
+        assert!(
+            format!("{error:#}").contains("to hash the scene"),
+            "{error:#}"
+        );
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn the_encoding_is_fixed() {
+        // A checkpoint resumes only if this build hashes its scene as the build that
+        // wrote it did: a change here must be deliberate (and bump "weft scene hash N").
+        // The value was computed apart from this code: the fields of the module docs
+        // written out by hand and hashed with `xxh128sum` (whose hex is big-endian; this
+        // is the little-endian byte order the checkpoint stores).
+        let h = of(Some(&["<scene/>"]), &[("a", "1")], &settings());
+        assert_eq!(hex(&h), "42522fbfe986b10c1302e164e177a2cd");
+    }
+
+    #[test]
+    fn the_guide_lists_every_setting_and_whether_it_is_hashed() {
+        let guide = include_str!("../../../../docs/long-renders.md");
+        let start = guide
+            .find("**What counts as the scene.**")
+            .expect("the section on the scene hash");
+        let section = &guide[start..];
+        let section = &section[..section.find("\n#").unwrap_or(section.len())];
+        for field in [
+            "resolution",
+            "max_depth",
+            "rr_depth",
+            "strategy",
+            "output",
+            "filter",
+        ] {
+            assert!(section.contains(&format!("`{field}`")), "hashed: {field}");
+        }
+        for field in ["spp", "threads", "tile_size", "seed", "seed_offset"] {
+            assert!(
+                section.contains(&format!("`{field}`")),
+                "not hashed: {field}"
+            );
+        }
     }
 }
