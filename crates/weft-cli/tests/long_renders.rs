@@ -1,4 +1,4 @@
-//! Long renders (issue 8), end to end, as docs/long-renders.md describes them:
+//! Long renders, end to end, as docs/long-renders.md describes them:
 //! interrupt and resume (SIGINT, SIGKILL), refused checkpoints, tiles and crops merged back,
 //! seed-offset batches merged, and `--time` budgets.
 //!
