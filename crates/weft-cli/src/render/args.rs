@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 use std::time::Duration;
 
-use clap::Args;
+use clap::{Args, Command, FromArgMatches};
 use weft_render::{Region, ToneMap};
 
 use crate::mirror::{OutputKind, StrategyKind, parse_crop};
@@ -12,7 +12,7 @@ use crate::render::duration::parse_duration;
 use crate::render::tile::{TileSpec, parse_tile};
 
 /// Arguments of `weft render`.
-#[derive(Args, Debug, Default)]
+#[derive(Args, Debug)]
 pub struct RenderArgs {
     /// Scene file (Mitsuba 3 XML subset, docs/scene-format.md); without it the built-in scene of the six presets is rendered.
     pub scene: Option<PathBuf>,
@@ -106,12 +106,27 @@ fn parse_resolution(s: &str) -> Result<(u32, u32), String> {
 }
 
 impl RenderArgs {
-    /// The arguments `weft render` gets with no flags.
+    /// The arguments `weft render` gets with no flags: clap's defaults, so that they
+    /// cannot drift from the ones `--help` shows.
     pub fn default_cli() -> RenderArgs {
-        RenderArgs {
-            tonemap: ToneMap::Aces,
-            checkpoint_every: Duration::from_secs(300),
-            ..Default::default()
-        }
+        let matches = RenderArgs::augment_args(Command::new("render"))
+            .try_get_matches_from(["render"])
+            .expect("no flags are valid flags");
+        RenderArgs::from_arg_matches(&matches).expect("no flags are valid flags")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn no_flags_give_the_documented_defaults() {
+        let args = RenderArgs::default_cli();
+        assert_eq!(args.tonemap, ToneMap::Aces);
+        assert_eq!(args.checkpoint_every, Duration::from_secs(300));
+        assert_eq!(args.exposure, 0.0);
+        assert!(args.scene.is_none() && args.output.is_none() && args.spp.is_none());
+        assert!(args.define.is_empty() && !args.no_exr && !args.keep_checkpoint);
     }
 }

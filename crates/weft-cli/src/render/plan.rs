@@ -78,6 +78,7 @@ impl Plan {
             seed_offset: args.seed_offset.unwrap_or(0),
             output_kind: args.output_kind.map(|k| mirror::output_name(k.into())),
             strategy: args.strategy.map(|s| mirror::strategy_name(s.into())),
+            // Set below, once the scene gives the image size.
             region: (0, 0, 0, 0),
             spp: args.spp,
             time_budget_ms: args
