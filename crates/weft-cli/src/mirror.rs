@@ -3,12 +3,21 @@
 //!
 //! To be removed. The library types (`weft_render::Output`, `weft_render::Strategy`,
 //! `weft_render::Region`, `weft_bsdf::Quadrature`, `weft_bsdf::FresnelMode`) are getting
-//! `FromStr` and `Display`, and `clap::ValueEnum` behind a `clap` feature. Then the
-//! arguments take the library types directly (`value_enum`, and `Region`'s `FromStr` for
-//! `--crop`), the job records `to_string()` and reads back with `parse()`, and this
-//! module is deleted. The names and messages here are what the command line and the
-//! checkpoints of this version use; the library's must match them (the tests below
-//! list them).
+//! `FromStr` and `Display`, and `clap::ValueEnum` behind a `clap` feature. Then this
+//! module is deleted and its uses change:
+//! - `render/args.rs`: `--output-kind` and `--strategy` take `Output` and `Strategy`
+//!   (`value_enum`), `--crop` takes `Region` through its `FromStr` (no `value_parser`);
+//! - `render/plan.rs`: the job records `to_string()` of them instead of `output_name`
+//!   and `strategy_name`;
+//! - `render/setup.rs`: it reads them back with `parse()` instead of `parse_output` and
+//!   `parse_strategy`;
+//! - `bsdf/fabric.rs`: `--quadrature` and `--fresnel` take `Quadrature` and
+//!   `FresnelMode`, and `apply` drops its `.into()`.
+//!
+//! The names, the help of each value and the `--crop` messages here are what the command
+//! line shows and what this version's checkpoints record; the library's must match them
+//! for `--help` and old checkpoints to stay as they are (a test in `render/job.rs` lists
+//! the names).
 
 use clap::ValueEnum;
 use weft_bsdf::{FresnelMode, Quadrature};
@@ -176,32 +185,6 @@ pub fn parse_crop(s: &str) -> Result<Region, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn outputs_and_strategies_have_the_names_checkpoints_record() {
-        let outputs = [
-            (Output::Radiance, "radiance"),
-            (Output::Albedo, "albedo"),
-            (Output::Normal, "normal"),
-            (Output::ThreadDirection, "thread"),
-            (Output::Uv, "uv"),
-        ];
-        for (output, name) in outputs {
-            assert_eq!(output_name(output), name);
-            assert_eq!(parse_output(name), Ok(output));
-        }
-        let strategies = [
-            (Strategy::Mis, "mis"),
-            (Strategy::BsdfOnly, "bsdf"),
-            (Strategy::LightOnly, "light"),
-        ];
-        for (strategy, name) in strategies {
-            assert_eq!(strategy_name(strategy), name);
-            assert_eq!(parse_strategy(name), Ok(strategy));
-        }
-        assert!(parse_output("thread-direction").is_err());
-        assert!(parse_strategy("bsdf-only").is_err());
-    }
 
     #[test]
     fn crops_are_four_increasing_corners() {

@@ -65,6 +65,8 @@ impl Job {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::mirror::{output_name, parse_output, parse_strategy, strategy_name};
+    use weft_render::{Output, Strategy};
 
     #[test]
     fn jobs_round_trip_through_toml() {
@@ -84,5 +86,32 @@ mod tests {
         };
         let back = Job::from_toml(&job.to_toml(), Path::new("x.ckpt")).unwrap();
         assert_eq!(back, job);
+    }
+
+    #[test]
+    // Checkpoints written so far hold these names: they must read back.
+    fn jobs_record_outputs_and_strategies_by_these_names() {
+        let outputs = [
+            (Output::Radiance, "radiance"),
+            (Output::Albedo, "albedo"),
+            (Output::Normal, "normal"),
+            (Output::ThreadDirection, "thread"),
+            (Output::Uv, "uv"),
+        ];
+        for (output, name) in outputs {
+            assert_eq!(output_name(output), name);
+            assert_eq!(parse_output(name), Ok(output));
+        }
+        let strategies = [
+            (Strategy::Mis, "mis"),
+            (Strategy::BsdfOnly, "bsdf"),
+            (Strategy::LightOnly, "light"),
+        ];
+        for (strategy, name) in strategies {
+            assert_eq!(strategy_name(strategy), name);
+            assert_eq!(parse_strategy(name), Ok(strategy));
+        }
+        assert!(parse_output("thread-direction").is_err());
+        assert!(parse_strategy("bsdf-only").is_err());
     }
 }
