@@ -1,18 +1,13 @@
 //! The `weft` command line.
 
 mod bsdf;
-mod bsdf_sample;
 mod fit;
 mod gallery;
 mod help;
-mod job;
 mod merge;
-mod parse;
-mod passes;
+mod mirror;
 mod plot;
 mod render;
-mod render_job;
-mod signals;
 
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
