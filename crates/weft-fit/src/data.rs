@@ -12,12 +12,24 @@
 //! report) or the projected F = f cos(theta_i) ([`Quantity::Projected`]).
 
 use crate::FitError;
+use crate::quote::number;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use weft_bsdf::Vec3;
 
 /// The columns every measurement file starts with, in this order.
 pub const COLUMNS: [&str; 7] = ["theta_i", "phi_i", "theta_o", "phi_o", "r", "g", "b"];
+
+/// The columns and the optional weight column.
+pub(crate) const FIELDS: [&str; 8] = [
+    "theta_i", "phi_i", "theta_o", "phi_o", "r", "g", "b", "weight",
+];
+
+/// The largest magnitude of a measured value: far beyond any BSDF a gonioreflectometer
+/// reports (a mirror seen through a 0.1 degree aperture is about 1e6 /sr), and small
+/// enough that no sum of squared residuals over [`crate::MAX_FILE_BYTES`] of rows can
+/// overflow.
+pub const MAX_VALUE: f64 = 1e12;
 
 /// Which BSDF value a measurement file holds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -40,7 +52,8 @@ pub struct Measurement {
     pub wo: Vec3,
     /// Measured linear RGB value, in the file's [`Quantity`].
     pub value: [f64; 3],
-    /// Weight of the row in the fit, finite and >= 0 (1 when the file has no weight column).
+    /// Weight of the row in the fit, finite and >= 0 (1 when the file has no weight
+    /// column); only ratios of weights matter ([`Dataset::relative_weights`]).
     pub weight: f64,
 }
 
@@ -74,123 +87,47 @@ pub fn direction(theta_deg: f64, phi_deg: f64) -> Vec3 {
 }
 
 impl Dataset {
-    /// Reads a measurement file.
-    pub fn load(path: &Path, quantity: Quantity) -> Result<Dataset, FitError> {
-        let text = std::fs::read_to_string(path).map_err(|source| FitError::Io {
-            path: path.to_owned(),
-            source,
-        })?;
-        Dataset::parse(&text, path, quantity)
+    /// Checks what [`Dataset::read`] checks of every row, for a data set built in memory:
+    /// angles in range, values finite and of magnitude at most [`MAX_VALUE`], weights
+    /// finite and >= 0, at least one of them > 0.
+    pub fn validate(&self) -> Result<(), FitError> {
+        if self.points.is_empty() {
+            return Err(FitError::Setup(
+                "the data set has no measurements".to_owned(),
+            ));
+        }
+        for (i, p) in self.points.iter().enumerate() {
+            let a = p.angles;
+            let v = [
+                a[0], a[1], a[2], a[3], p.value[0], p.value[1], p.value[2], p.weight,
+            ];
+            check_row(&v, self.quantity).map_err(|(_, problem)| {
+                FitError::Setup(format!("measurement {}: {problem}", i + 1))
+            })?;
+        }
+        if self.points.iter().all(|p| p.weight == 0.0) {
+            return Err(FitError::Setup(
+                "every measurement has weight 0; nothing to fit".to_owned(),
+            ));
+        }
+        Ok(())
     }
 
-    /// Parses the text of a measurement file; `path` only names it in errors.
-    pub fn parse(text: &str, path: &Path, quantity: Quantity) -> Result<Dataset, FitError> {
-        let err = |line: usize, problem: String| FitError::Data {
-            path: path.to_owned(),
-            line,
-            problem,
-        };
-        let expected = format!(
-            "expected the header '{}' with an optional ',weight'",
-            COLUMNS.join(",")
-        );
-        // A spreadsheet's UTF-8 byte order mark is not part of the header.
-        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        let mut lines = text
-            .lines()
-            .enumerate()
-            .map(|(k, l)| (k + 1, l.trim()))
-            .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
-        let Some((header_line, header)) = lines.next() else {
-            return Err(err(
-                0,
-                format!("the file has no header and no data; {expected}"),
-            ));
-        };
-        let names: Vec<&str> = header.split(',').map(str::trim).collect();
-        let has_weight = match names.as_slice() {
-            n if n == COLUMNS => false,
-            [head @ .., "weight"] if head == COLUMNS => true,
-            _ => return Err(err(header_line, format!("{expected}, got '{header}'"))),
-        };
-        let columns = if has_weight { 8 } else { 7 };
-        let mut points = Vec::new();
-        for (line, row) in lines {
-            let fields: Vec<&str> = row.split(',').map(str::trim).collect();
-            if fields.len() != columns {
-                return Err(err(
-                    line,
-                    format!(
-                        "expected {columns} comma-separated values, got {}",
-                        fields.len()
-                    ),
-                ));
-            }
-            let mut v = [0.0f64; 8];
-            for (k, field) in fields.iter().enumerate() {
-                let name = if k < 7 { COLUMNS[k] } else { "weight" };
-                let x: f64 = field
-                    .parse()
-                    .map_err(|_| err(line, format!("{name}: expected a number, got '{field}'")))?;
-                if !x.is_finite() {
-                    return Err(err(
-                        line,
-                        format!("{name}: expected a finite number, got {x}"),
-                    ));
+    /// The weights divided by the largest one, so each is in [0, 1]: only their ratios
+    /// matter, and no weighted sum over the data can overflow whatever the file's scale
+    /// (1e308 or 5e-324 for every row is weight 1 for every row).
+    pub fn relative_weights(&self) -> Vec<f64> {
+        let largest = self.points.iter().map(|p| p.weight).fold(0.0, f64::max);
+        self.points
+            .iter()
+            .map(|p| {
+                if largest > 0.0 {
+                    p.weight / largest
+                } else {
+                    0.0
                 }
-                v[k] = x;
-            }
-            for k in [0, 2] {
-                if !(0.0..=90.0).contains(&v[k]) {
-                    return Err(err(
-                        line,
-                        format!(
-                            "{}: expected a polar angle in [0, 90] degrees, got {}",
-                            COLUMNS[k], v[k]
-                        ),
-                    ));
-                }
-            }
-            for k in [1, 3] {
-                if !(-360.0..=360.0).contains(&v[k]) {
-                    return Err(err(
-                        line,
-                        format!(
-                            "{}: expected an azimuth in [-360, 360] degrees, got {}",
-                            COLUMNS[k], v[k]
-                        ),
-                    ));
-                }
-            }
-            if quantity == Quantity::Conventional && v[0] >= 90.0 {
-                return Err(err(
-                    line,
-                    "theta_i: the conventional BSDF f = F / cos(theta_i) is undefined at 90 degrees; \
-                     drop the row or give F with --quantity projected"
-                        .to_owned(),
-                ));
-            }
-            let weight = if has_weight { v[7] } else { 1.0 };
-            if weight < 0.0 {
-                return Err(err(
-                    line,
-                    format!("weight: expected a value >= 0, got {weight}"),
-                ));
-            }
-            let mut m = Measurement::new([v[0], v[1], v[2], v[3]], [v[4], v[5], v[6]]);
-            m.weight = weight;
-            points.push(m);
-        }
-        if points.is_empty() {
-            return Err(err(
-                header_line,
-                "the file has a header but no measurements".to_owned(),
-            ));
-        }
-        if points.iter().all(|p| p.weight == 0.0) {
-            return Err(err(0, "every row has weight 0; nothing to fit".to_owned()));
-        }
-        Ok(Dataset { points, quantity })
+            })
+            .collect()
     }
 
     /// The file text: a comment block, the header and one row per measurement
@@ -221,7 +158,75 @@ impl Dataset {
     pub fn save(&self, path: &Path, comment: &str) -> Result<(), FitError> {
         std::fs::write(path, self.to_csv(comment)).map_err(|source| FitError::Io {
             path: PathBuf::from(path),
+            action: "write the measurement file",
             source,
         })
     }
+}
+
+/// Checks one row's finite numbers `[theta_i, phi_i, theta_o, phi_o, r, g, b, weight]`:
+/// the index of the field at fault and what was expected.
+pub(crate) fn check_row(v: &[f64; 8], quantity: Quantity) -> Result<(), (usize, String)> {
+    for (k, x) in v.iter().enumerate() {
+        if !x.is_finite() {
+            return Err((
+                k,
+                format!(
+                    "{}: expected a finite number, got {}",
+                    FIELDS[k],
+                    number(*x)
+                ),
+            ));
+        }
+    }
+    for k in [0, 2] {
+        if !(0.0..=90.0).contains(&v[k]) {
+            return Err((
+                k,
+                format!(
+                    "{}: expected a polar angle in [0, 90] degrees, got {}",
+                    FIELDS[k],
+                    number(v[k])
+                ),
+            ));
+        }
+    }
+    for k in [1, 3] {
+        if !(-360.0..=360.0).contains(&v[k]) {
+            return Err((
+                k,
+                format!(
+                    "{}: expected an azimuth in [-360, 360] degrees, got {}",
+                    FIELDS[k],
+                    number(v[k])
+                ),
+            ));
+        }
+    }
+    if quantity == Quantity::Conventional && v[0] >= 90.0 {
+        return Err((
+            0,
+            "theta_i: the conventional BSDF f = F / cos(theta_i) is undefined at 90 degrees; \
+             drop the row or give F with --quantity projected"
+                .to_owned(),
+        ));
+    }
+    for k in 4..7 {
+        if v[k].abs() > MAX_VALUE {
+            return Err((
+                k,
+                format!(
+                    "{}: expected a value of magnitude at most {MAX_VALUE:e}, got {:e}",
+                    FIELDS[k], v[k]
+                ),
+            ));
+        }
+    }
+    if v[7] < 0.0 {
+        return Err((
+            7,
+            format!("weight: expected a value >= 0, got {}", number(v[7])),
+        ));
+    }
+    Ok(())
 }

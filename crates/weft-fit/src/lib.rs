@@ -26,16 +26,19 @@
 //! # Ok::<(), weft_fit::FitError>(())
 //! ```
 
+mod csv;
 mod data;
 mod error;
 mod fit;
 pub mod lm;
 mod model;
 mod plot;
+mod quote;
 pub mod space;
 mod synth;
 
-pub use data::{COLUMNS, Dataset, Measurement, Quantity, direction};
+pub use csv::{MAX_FILE_BYTES, MAX_LINE_BYTES};
+pub use data::{COLUMNS, Dataset, MAX_VALUE, Measurement, Quantity, direction};
 pub use error::FitError;
 pub use fit::{CORRELATION_THRESHOLD, FitOptions, FitReport, FittedParam, fit};
 pub use model::{HUBER_DELTA, Loss, RELATIVE_STEP, Values, evaluate, freeze_nodes, node_counts};

@@ -177,3 +177,103 @@ fn unfittable_parameters() {
         .to_string();
     assert!(m.contains("no free parameters"), "{m}");
 }
+
+#[test]
+fn invisible_characters_in_the_header_are_shown_escaped() {
+    // A second byte order mark (a tool that adds one to a file that has one), or one
+    // after a comment (files joined with cat): before, the header looked identical.
+    for (text, shown) in [
+        (
+            "\u{feff}\u{feff}theta_i,phi_i,theta_o,phi_o,r,g,b\n",
+            "\\u{feff}theta_i",
+        ),
+        (
+            "# c\n\u{feff}theta_i,phi_i,theta_o,phi_o,r,g,b\n",
+            "\\u{feff}theta_i",
+        ),
+        (
+            "theta_i,phi_i,\u{200b}theta_o,phi_o,r,g,b\n",
+            "\\u{200b}theta_o",
+        ),
+        ("theta_i,phi_i,theta_o,phi_o,r,g,b\u{0}\n", "b\\u{0}"),
+    ] {
+        let m = message(&format!("{text}30,0,30,180,1,1,1\n"));
+        assert!(m.contains(shown), "{m}");
+        assert!(m.contains("invisible"), "{m}");
+    }
+}
+
+#[test]
+fn huge_values_are_quoted_as_a_bounded_excerpt() {
+    // Before: a 50 kB header or field was echoed in full (a longer line is refused
+    // by the line-length limit).
+    let long = "x".repeat(50_000);
+    let m = message(&format!("{long}\n30,0,30,180,1,1,1\n"));
+    assert!(m.len() < 400, "{} bytes of message", m.len());
+    assert!(m.contains("xxx... (50000 bytes)"), "{m}");
+    let m = message(&format!("{HEADER}30,0,30,180,{long},1,1\n"));
+    assert!(m.len() < 400, "{} bytes of message", m.len());
+    assert!(
+        m.contains("r: expected a number") && m.contains("(50000 bytes)"),
+        "{m}"
+    );
+    // Characters are not cut in half.
+    let wide = "\u{e9}".repeat(1000);
+    let m = message(&format!("{HEADER}30,0,30,180,1,{wide},1\n"));
+    assert!(m.contains("(2000 bytes)"), "{m}");
+}
+
+#[test]
+fn field_errors_name_the_field_and_column() {
+    let m = message(&format!("{HEADER}30,0,30,180,1,NaN,1\n"));
+    assert!(
+        m.starts_with("meas.csv:2: g: expected a finite number, got 'NaN'"),
+        "{m}"
+    );
+    assert!(m.contains("field 6, column 15"), "{m}");
+    let m = message(&format!("{HEADER}30,0,30,180,1,,1\n"));
+    assert!(
+        m.contains("g: expected a number, got an empty field"),
+        "{m}"
+    );
+    let m = message(&format!("{HEADER}30,0,30,180,1e999,1,1\n"));
+    assert!(
+        m.contains("r: expected a finite number, got '1e999'"),
+        "{m}"
+    );
+}
+
+#[test]
+fn wrong_column_counts_quote_the_row_and_the_columns() {
+    let m = message(&format!("{HEADER}30,0,30,180,1,1,1,1\n"));
+    assert!(
+        m.starts_with("meas.csv:2: expected 7 comma-separated values"),
+        "{m}"
+    );
+    assert!(m.contains("got 8 in '30,0,30,180,1,1,1,1'"), "{m}");
+    assert!(m.contains("theta_i,phi_i,theta_o,phi_o,r,g,b"), "{m}");
+}
+
+#[test]
+fn other_separators_are_named() {
+    let m = message("theta_i;phi_i;theta_o;phi_o;r;g;b\n30;0;30;180;1;1;1\n");
+    assert!(m.starts_with("meas.csv:1:") && m.contains("';'"), "{m}");
+    let m = message("theta_i\tphi_i\ttheta_o\tphi_o\tr\tg\tb\n30\t0\t30\t180\t1\t1\t1\n");
+    assert!(m.contains("tab"), "{m}");
+    let m = message("30,0,30,180,1,1,1\n");
+    assert!(m.contains("no header line"), "{m}");
+}
+
+#[test]
+fn values_and_weights_beyond_any_measurement_are_refused() {
+    // So that no sum of squares over the file can overflow.
+    let m = message(&format!("{HEADER}30,0,30,180,1e300,1,1\n"));
+    assert!(
+        m.starts_with("meas.csv:2: r: expected a value of magnitude at most 1e12"),
+        "{m}"
+    );
+    let m = message(&format!("{HEADER}1e300,0,30,180,1,1,1\n"));
+    assert!(m.contains("got 1e300") && m.len() < 200, "{m}");
+    let m = message("theta_i,phi_i,theta_o,phi_o,r,g,b,weight\n30,0,30,180,1,1,1,inf\n");
+    assert!(m.contains("weight: expected a finite number"), "{m}");
+}
