@@ -88,6 +88,9 @@ pub struct FitReport {
     pub cost: f64,
     /// Residual variance `sum r^2 / (m - n)` used to scale the covariance.
     pub residual_variance: f64,
+    /// `m - n`: residuals (3 per row of weight > 0) less the parameters not at a bound
+    /// and not undetermined.
+    pub degrees_of_freedom: usize,
 }
 
 impl FitReport {
@@ -99,6 +102,17 @@ impl FitReport {
     /// The named fitted parameter.
     pub fn param(&self, name: &str) -> Option<&FittedParam> {
         self.fitted.iter().find(|p| p.name == name)
+    }
+
+    /// The parameters the data do not determine: inside their bounds, but without an
+    /// uncertainty because `J^T J` is singular (or they do not change the model at the
+    /// data). Their fitted values are arbitrary, whatever the residual.
+    pub fn undetermined(&self) -> Vec<&str> {
+        self.fitted
+            .iter()
+            .filter(|p| p.bound == AtBound::No && p.sigma.is_none())
+            .map(|p| p.name.as_str())
+            .collect()
     }
 }
 
@@ -125,12 +139,20 @@ pub fn fit(
     space: &ParamSpace,
     options: &FitOptions,
 ) -> Result<FitReport, FitError> {
+    data.validate()?;
     let n = space.len();
-    let m = 3 * data.points.iter().filter(|p| p.weight > 0.0).count();
-    if m <= n {
+    let weights = data.relative_weights();
+    let m = 3 * weights.iter().filter(|&&w| w > 0.0).count();
+    // Repeated rows are more data about the noise, not about the parameters: what can
+    // be determined is at most 3 numbers per distinct direction pair.
+    let pairs = distinct_pairs(data, &weights);
+    if 3 * pairs <= n {
         return Err(FitError::Setup(format!(
-            "{m} residuals (3 per measurement with weight > 0) cannot determine {n} free parameters; \
-             give more measurements or fewer free parameters"
+            "{pairs} distinct direction pair{s} with weight > 0 {give} {r} residuals, which cannot \
+             determine {n} free parameters; give more measurements or fewer free parameters",
+            s = if pairs == 1 { "" } else { "s" },
+            give = if pairs == 1 { "gives" } else { "give" },
+            r = 3 * pairs,
         )));
     }
     let truth = Model::new(data, space, space.init.clone(), options.loss, None);
@@ -237,10 +259,10 @@ pub fn fit(
     let mut correlations = Vec::new();
     if let Some(cov) = &cov {
         for (i, &k) in inside.iter().enumerate() {
-            sigma[k] = Some((residual_variance * cov[i][i]).sqrt());
+            sigma[k] = Some((residual_variance * cov[i][i]).sqrt()).filter(|s| s.is_finite());
             for (j, &l) in inside.iter().enumerate().skip(i + 1) {
                 let rho = cov[i][j] / (cov[i][i] * cov[j][j]).sqrt();
-                if rho.abs() > CORRELATION_THRESHOLD {
+                if rho.is_finite() && rho.abs() > CORRELATION_THRESHOLD {
                     correlations.push((space.free[k].name(), space.free[l].name(), rho));
                 }
             }
@@ -262,7 +284,7 @@ pub fn fit(
             range: (space.lower[k], space.upper_at(k, &x)),
         })
         .collect();
-    let (rms, relative_rms) = rms(data, &truth, &x);
+    let (rms, relative_rms) = rms(data, &weights, &truth, &x);
     Ok(FitReport {
         params: space.fabric_params(&x),
         fitted,
@@ -278,23 +300,52 @@ pub fn fit(
         stop: best.stop,
         cost: best.cost,
         residual_variance,
+        degrees_of_freedom: m - inside.len(),
     })
 }
 
-/// The weighted RMS of absolute and relative errors of the model at `x`.
-fn rms(data: &Dataset, model: &Model, x: &[f64]) -> (f64, f64) {
+/// The weighted RMS of absolute and relative errors of the model at `x` (`weights`
+/// relative, in [0, 1], so the sums cannot overflow).
+fn rms(data: &Dataset, weights: &[f64], model: &Model, x: &[f64]) -> (f64, f64) {
     let floor = model::relative_floor(data);
     let values = model.values(x);
-    let (mut abs2, mut rel2, mut weights) = (0.0, 0.0, 0.0);
-    for (v, p) in values.iter().zip(&data.points) {
+    let (mut abs2, mut rel2, mut total) = (0.0, 0.0, 0.0);
+    for ((v, p), &w) in values.iter().zip(&data.points).zip(weights) {
         for c in 0..3 {
             let e = v.rgb[c] - p.value[c];
-            abs2 += p.weight * e * e;
-            rel2 += p.weight * (e / p.value[c].abs().max(floor)).powi(2);
+            abs2 += w * e * e;
+            rel2 += w * (e / p.value[c].abs().max(floor)).powi(2);
         }
-        weights += 3.0 * p.weight;
+        total += 3.0 * w;
     }
-    ((abs2 / weights).sqrt(), (rel2 / weights).sqrt())
+    ((abs2 / total).sqrt(), (rel2 / total).sqrt())
+}
+
+/// The number of distinct direction pairs among rows of weight > 0 (azimuths taken
+/// modulo 360, and ignored at theta = 0 where they do not change the direction).
+fn distinct_pairs(data: &Dataset, weights: &[f64]) -> usize {
+    let key = |theta: f64, phi: f64| {
+        let phi = if theta == 0.0 {
+            0.0
+        } else {
+            phi.rem_euclid(360.0)
+        };
+        // + 0.0 turns -0 into +0.
+        [(theta + 0.0).to_bits(), (phi + 0.0).to_bits()]
+    };
+    let mut pairs: Vec<[[u64; 2]; 2]> = data
+        .points
+        .iter()
+        .zip(weights)
+        .filter(|(_, w)| **w > 0.0)
+        .map(|(p, _)| {
+            let a = p.angles;
+            [key(a[0], a[1]), key(a[2], a[3])]
+        })
+        .collect();
+    pairs.sort_unstable();
+    pairs.dedup();
+    pairs.len()
 }
 
 /// The starts: the given one, then deterministic perturbations of it (lobe widths,
@@ -346,9 +397,19 @@ impl fmt::Display for FitReport {
         )?;
         writeln!(
             f,
-            "residual: RMS {:.4e} (data units), relative RMS {:.4e}",
-            self.rms, self.relative_rms
+            "residual: RMS {:.4e} (data units), relative RMS {:.4e}; {} degrees of freedom",
+            self.rms, self.relative_rms, self.degrees_of_freedom
         )?;
+        let undetermined = self.undetermined();
+        if !undetermined.is_empty() {
+            writeln!(
+                f,
+                "warning: not determined by the data (J^T J is singular): {}; their fitted \
+                 values are arbitrary and the residual says nothing about them: fix them or \
+                 add measurements that depend on them",
+                undetermined.join(", ")
+            )?;
+        }
         writeln!(
             f,
             "iterations: {} (best of {} starts: start {}; {} round{}; stopped: {:?}); {} over all starts",

@@ -119,7 +119,8 @@ pub struct Model<'a> {
     /// The loss.
     pub loss: Loss,
     /// Per residual (3 per point): the factor turning `model - measured` into the residual
-    /// before the Huber function: sqrt(weight), over the relative denominator if relative.
+    /// before the Huber function: sqrt(relative weight) ([`Dataset::relative_weights`]),
+    /// over the relative denominator if relative.
     pub factor: Vec<f64>,
 }
 
@@ -134,12 +135,13 @@ impl<'a> Model<'a> {
         reference: Option<&[Values]>,
     ) -> Model<'a> {
         let floor = relative_floor(data);
+        let weights = data.relative_weights();
         let factor = data
             .points
             .iter()
             .enumerate()
             .flat_map(|(i, p)| {
-                let w = p.weight.sqrt();
+                let w = weights[i].sqrt();
                 let denominator = reference.map_or(p.value, |r| r[i].rgb);
                 denominator.map(|d| match loss {
                     Loss::Absolute => w,
