@@ -44,4 +44,4 @@ pub use fit::{CORRELATION_THRESHOLD, FitOptions, FitReport, FittedParam, fit};
 pub use model::{HUBER_DELTA, Loss, RELATIVE_STEP, Values, evaluate, freeze_nodes, node_counts};
 pub use plot::plot_fit;
 pub use space::{AtBound, Kind, Param, ParamSpace};
-pub use synth::{MAX_THETA, gonio_pattern, standard_normal, synthesize};
+pub use synth::{MAX_NOISE, MAX_THETA, gonio_pattern, standard_normal, synthesize};

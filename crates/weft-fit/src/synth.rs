@@ -3,6 +3,7 @@
 use crate::FitError;
 use crate::data::{Dataset, Measurement, Quantity};
 use crate::model::evaluate;
+use crate::quote::number;
 use weft_bsdf::{Fabric, FabricParams};
 use weft_stats::Pcg32;
 
@@ -44,8 +45,13 @@ pub fn gonio_pattern(step: f64) -> Vec<[f64; 4]> {
     out
 }
 
+/// The largest `noise` of [`synthesize`]: a relative standard deviation of 100%. Beyond
+/// it most values change sign, and far beyond it they overflow.
+pub const MAX_NOISE: f64 = 1.0;
+
 /// Measurements of `params` at `pattern`, each value times `1 + noise z` with z standard
-/// normal (multiplicative noise, one z per channel), seeded.
+/// normal (multiplicative noise, one z per channel, `noise` in [0, [`MAX_NOISE`]]),
+/// seeded. The result passes [`Dataset::validate`], so its CSV reads back.
 pub fn synthesize(
     params: &FabricParams,
     pattern: &[[f64; 4]],
@@ -53,9 +59,10 @@ pub fn synthesize(
     noise: f64,
     seed: u64,
 ) -> Result<Dataset, FitError> {
-    if !(noise.is_finite() && noise >= 0.0) {
+    if !(0.0..=MAX_NOISE).contains(&noise) {
         return Err(FitError::Setup(format!(
-            "--noise: expected a value >= 0, got {noise}"
+            "--noise: expected a relative standard deviation in [0, {MAX_NOISE}], got {}",
+            number(noise)
         )));
     }
     let fabric = Fabric::new(params.clone())?;
@@ -73,6 +80,9 @@ pub fn synthesize(
             p.value[c] = v.rgb[c] * (1.0 + noise * standard_normal(&mut rng));
         }
     }
+    // What is returned can be written and read back (a pattern at grazing light with the
+    // conventional quantity, say, is not).
+    data.validate()?;
     Ok(data)
 }
 
