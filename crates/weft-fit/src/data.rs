@@ -10,6 +10,9 @@
 //! the warp direction `u` towards the weft direction `v`, in [-360, 360]. The values are the
 //! conventional BSDF f in 1/sr ([`Quantity::Conventional`], what gonioreflectometers
 //! report) or the projected F = f cos(theta_i) ([`Quantity::Projected`]).
+//!
+//! Reading is in `csv.rs`; the checks of one row ([`check_row`]) are shared by the reader
+//! and [`Dataset::validate`].
 
 use crate::FitError;
 use crate::quote::number;

@@ -2,7 +2,9 @@
 //! BSDF measurements: how a user gets a new fabric from a gonioreflectometer.
 //!
 //! - [`Dataset`]: measurement CSV files (`theta_i,phi_i,theta_o,phi_o,r,g,b[,weight]`,
-//!   degrees, f in 1/sr or the projected F).
+//!   degrees, f in 1/sr or the projected F), read as a bounded stream of lines (regular
+//!   files and pipes only, at most [`MAX_FILE_BYTES`], lines of at most
+//!   [`MAX_LINE_BYTES`]) with every problem named by file, line and field.
 //! - [`ParamSpace`]: the free parameters of both thread sets as a vector with bounds
 //!   (names such as `warp.gamma_s`, `weft.albedo.g`; groups such as `warp.albedo`).
 //! - [`fit()`]: bounded Levenberg-Marquardt ([`lm`]) with deterministic restarts, and a
