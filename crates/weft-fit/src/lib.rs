@@ -2,7 +2,9 @@
 //! BSDF measurements: how a user gets a new fabric from a gonioreflectometer.
 //!
 //! - [`Dataset`]: measurement CSV files (`theta_i,phi_i,theta_o,phi_o,r,g,b[,weight]`,
-//!   degrees, f in 1/sr or the projected F).
+//!   degrees, f in 1/sr or the projected F), read as a bounded stream of lines (regular
+//!   files and pipes only, at most [`MAX_FILE_BYTES`], lines of at most
+//!   [`MAX_LINE_BYTES`]) with every problem named by file, line and field.
 //! - [`ParamSpace`]: the free parameters of both thread sets as a vector with bounds
 //!   (names such as `warp.gamma_s`, `weft.albedo.g`; groups such as `warp.albedo`).
 //! - [`fit()`]: bounded Levenberg-Marquardt ([`lm`]) with deterministic restarts, and a
@@ -26,19 +28,22 @@
 //! # Ok::<(), weft_fit::FitError>(())
 //! ```
 
+mod csv;
 mod data;
 mod error;
 mod fit;
 pub mod lm;
 mod model;
 mod plot;
+mod quote;
 pub mod space;
 mod synth;
 
-pub use data::{COLUMNS, Dataset, Measurement, Quantity, direction};
+pub use csv::{MAX_FILE_BYTES, MAX_LINE_BYTES};
+pub use data::{COLUMNS, Dataset, MAX_VALUE, Measurement, Quantity, direction};
 pub use error::FitError;
 pub use fit::{CORRELATION_THRESHOLD, FitOptions, FitReport, FittedParam, fit};
 pub use model::{HUBER_DELTA, Loss, RELATIVE_STEP, Values, evaluate, freeze_nodes, node_counts};
 pub use plot::plot_fit;
 pub use space::{AtBound, Kind, Param, ParamSpace};
-pub use synth::{MAX_THETA, gonio_pattern, standard_normal, synthesize};
+pub use synth::{MAX_NOISE, MAX_THETA, gonio_pattern, standard_normal, synthesize};
