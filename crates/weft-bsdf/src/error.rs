@@ -17,7 +17,7 @@ pub enum FabricError {
         problem: String,
     },
     /// A preset key that does not exist.
-    #[error("unknown preset '{key}'; valid presets are: {}", crate::presets::PRESET_KEYS.join(", "))]
+    #[error("unknown preset '{key}'; valid presets are: {}", crate::presets::keys::PRESET_KEYS.join(", "))]
     UnknownPreset {
         /// The key that was asked for.
         key: String,

@@ -1,17 +1,12 @@
 //! The six fabrics of the paper's Table II, as fixed by spec section 5.
 
-use crate::params::{FabricParams, FresnelMode, Quadrature, ThreadParams};
-use crate::{FabricError, Rgb};
+pub(crate) mod keys;
 
-/// The keys of the presets, in the order of spec section 5.
-pub const PRESET_KEYS: [&str; 6] = [
-    "linen-plain",
-    "silk-crepe-de-chine",
-    "polyester-satin-charmeuse",
-    "polyester-satin-charmeuse-back",
-    "silk-shot",
-    "velvet",
-];
+pub use keys::PRESET_KEYS;
+
+use crate::Rgb;
+use crate::error::FabricError;
+use crate::params::{FabricParams, FresnelMode, Quadrature, ThreadParams};
 
 /// The parameters of the preset named `key`.
 #[rustfmt::skip]
