@@ -1,8 +1,9 @@
 //! A fabric: two thread sets compiled for evaluation, and the projected BSDF F (spec section 4).
 
 use crate::curve::{self, Node};
+use crate::frame::{NodeFrame, SetDir};
 use crate::params::FabricParams;
-use crate::thread::{SetDir, SetSums, ThreadSet, scatter};
+use crate::thread::{SetSums, ThreadSet, scatter, visible_length};
 use crate::{FabricError, Rgb, Vec3};
 use std::f32::consts::FRAC_1_PI;
 
@@ -115,7 +116,7 @@ impl Fabric {
             if set.coverage == 0.0 {
                 return SetSums::default();
             }
-            scatter(set, fresnel, set_dir(j, wi), set_dir(j, wo))
+            scatter(set, fresnel, SetDir::new(j, wi), SetDir::new(j, wo))
         });
         let [a1, a2] = [self.sets[0].coverage, self.sets[1].coverage];
         let gap_share = (1.0 - a1 - a2).max(0.0);
@@ -138,34 +139,13 @@ impl Fabric {
         }
         let [a1, a2] = [self.sets[0].coverage, self.sets[1].coverage];
         let visible = |j: usize| {
-            let w = set_dir(j, wo);
+            let w = SetDir::new(j, wo);
             self.sets[j]
                 .nodes
                 .iter()
-                .map(|node| {
-                    node.weight
-                        * crate::thread::visible_length(&crate::thread::NodeDir::new(node, w))
-                })
+                .map(|node| node.weight * visible_length(&NodeFrame::of(node).to_node(w)))
                 .sum::<f32>()
         };
         a1 * visible(0) + a2 * visible(1) + (1.0 - a1 - a2).max(0.0) * wo.z
-    }
-}
-
-/// A local direction in thread set `j`'s frame: the warp runs along u, the weft along v.
-#[inline]
-pub(crate) fn set_dir(j: usize, w: Vec3) -> SetDir {
-    if j == 0 {
-        SetDir {
-            d: w.x,
-            e: w.y,
-            z: w.z,
-        }
-    } else {
-        SetDir {
-            d: w.y,
-            e: w.x,
-            z: w.z,
-        }
     }
 }

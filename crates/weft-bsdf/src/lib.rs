@@ -43,6 +43,7 @@ mod curve;
 mod error;
 mod fabric;
 mod fastmath;
+mod frame;
 mod fresnel;
 mod params;
 mod presets;

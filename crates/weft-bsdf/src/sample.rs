@@ -49,10 +49,9 @@
 //! [`Fabric::sampler`] precomputes the per-node table for one `wo` when many directions
 //! are drawn for it; it returns exactly the same samples.
 
-use crate::fabric::set_dir;
-use crate::sample_lobes::{NodeLobes, SetConsts, from_set_dir};
+use crate::frame::SetDir;
+use crate::sample_lobes::{NodeLobes, SetConsts};
 use crate::sample_math::cosine_hemisphere;
-use crate::thread::SetDir;
 use crate::{Cloth, Fabric, Rgb, Vec2, Vec3};
 use std::f32::consts::FRAC_1_PI;
 
@@ -200,7 +199,7 @@ impl Fabric {
         let gap_share = (1.0 - consts[0].coverage - consts[1].coverage).max(0.0);
         Some(Outgoing {
             wo,
-            dirs: [set_dir(0, wo), set_dir(1, wo)],
+            dirs: [SetDir::new(0, wo), SetDir::new(1, wo)],
             consts,
             gap: gap_share * (params.gap.element_sum() / 3.0) * wo.z,
         })
@@ -218,9 +217,7 @@ impl Fabric {
 
     fn draw(&self, choice: Choice, u: Vec2) -> Option<Vec3> {
         let wi = match choice {
-            Choice::Node(lobes, lobe, accept) => {
-                from_set_dir(lobes.set, lobes.draw(lobe, u, accept)?)
-            }
+            Choice::Node(lobes, lobe, accept) => lobes.draw(lobe, u, accept)?.to_local(lobes.set),
             Choice::Gap => cosine_hemisphere(u),
             Choice::Defensive => cosine_hemisphere(u),
         };
@@ -240,7 +237,7 @@ impl Fabric {
         if !(wi.z >= 0.0 && wi.is_finite()) {
             return 0.0;
         }
-        let wi_sets = [set_dir(0, wi), set_dir(1, wi)];
+        let wi_sets = [SetDir::new(0, wi), SetDir::new(1, wi)];
         let mut density = 0.0f32;
         let Totals { total, broad } = match totals {
             Some(totals) => {

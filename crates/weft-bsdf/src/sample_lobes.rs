@@ -32,13 +32,14 @@
 //! and are bounded by `p_theta / (2 COS_THETA_ACCEPT)`. Only lobes reaching within 10 degrees of
 //! the tangent lose samples to it, and F is small there (P_o, M_o).
 
+use crate::Vec2;
 use crate::curve::Node;
 use crate::fastmath::{atan2, sin_cos};
+use crate::frame::{NodeDir, NodeFrame, SetDir};
 use crate::fresnel::fr;
 use crate::params::{FresnelMode, ThreadParams};
 use crate::sample_math::{TruncatedNormal, cosine_azimuth, cosine_hemisphere};
-use crate::thread::{NodeDir, SetDir, visible_length};
-use crate::{Vec2, Vec3};
+use crate::thread::visible_length;
 use std::f32::consts::{FRAC_1_PI, FRAC_PI_2};
 
 /// Widths (radians) of the `theta_i` distribution between which a Gaussian lobe counts
@@ -77,9 +78,8 @@ const MIN_COS_THETA_O: f32 = 0.05;
 pub(crate) struct NodeLobes {
     /// The thread set (0 or 1).
     pub set: usize,
-    /// `cos(a)` and `sin(a)` of the node's offset.
-    pub cos_a: f32,
-    pub sin_a: f32,
+    /// The node's frame, from its offset `a`.
+    pub frame: NodeFrame,
     pub theta_o: f32,
     /// The distributions of `theta_i` of the surface and volume lobes: their means and
     /// the truncated normals of `theta_i - mean`.
@@ -141,8 +141,10 @@ impl NodeLobes {
     /// A node without energy.
     pub const EMPTY: NodeLobes = NodeLobes {
         set: 0,
-        cos_a: 1.0,
-        sin_a: 0.0,
+        frame: NodeFrame {
+            cos_a: 1.0,
+            sin_a: 0.0,
+        },
         theta_o: 0.0,
         theta_mean: [0.0; 2],
         theta: [TruncatedNormal::UNUSED; 2],
@@ -159,11 +161,11 @@ impl NodeLobes {
         node: &Node,
         wo: SetDir,
     ) -> NodeLobes {
-        let o = NodeDir::new(node, wo);
+        let frame = NodeFrame::of(node);
+        let o = frame.to_node(wo);
         let mut lobes = NodeLobes {
             set,
-            cos_a: node.cos_a,
-            sin_a: node.sin_a,
+            frame,
             ..NodeLobes::EMPTY
         };
         let p_o = visible_length(&o);
@@ -199,16 +201,16 @@ impl NodeLobes {
             let mean = lobes.theta_mean[k];
             // horizon_share is 1 where sin(a) sin(theta) >= 0, and sin(theta) has the sign
             // of theta in [-pi/2, pi/2] (sin_cos keeps it): no sine needed there.
-            if node.sin_a * mean >= 0.0 {
+            if frame.sin_a * mean >= 0.0 {
                 return 1.0;
             }
             let (sin_t, cos_t) = sin_cos(mean);
-            horizon_share(node.sin_a, node.cos_a, sin_t, cos_t).max(MIN_HORIZON_SHARE)
+            horizon_share(frame, sin_t, cos_t).max(MIN_HORIZON_SHARE)
         };
         lobes.energy = [
             common * fr_in * SURFACE_SCALE * cos_half_phi_o * above(0),
             transmitted * (1.0 - consts.kd) * VOLUME_SCALE * above(1),
-            transmitted * consts.kd * DIFFUSE_SCALE * 0.5 * (1.0 + node.cos_a),
+            transmitted * consts.kd * DIFFUSE_SCALE * 0.5 * (1.0 + frame.cos_a),
         ];
         let breadth = consts.breadth;
         lobes.broad = breadth[0] * lobes.energy[0] + breadth[1] * lobes.energy[1] + lobes.energy[2];
@@ -226,10 +228,14 @@ impl NodeLobes {
     /// which `accept` in [0, 1) is the uniform number.
     #[inline]
     pub fn draw(&self, lobe: usize, u: Vec2, accept: f32) -> Option<SetDir> {
-        let (t, n, b) = if lobe == 2 {
+        let w = if lobe == 2 {
             // Cosine-weighted about n_t, with t and b as the tangents.
             let w = cosine_hemisphere(u);
-            (w.x, w.z, w.y)
+            NodeDir {
+                t: w.x,
+                n: w.z,
+                b: w.y,
+            }
         } else {
             // The clamp only catches rounding at the ends of the range.
             let theta_i =
@@ -241,17 +247,16 @@ impl NodeLobes {
             if cos_t < COS_THETA_ACCEPT && accept * COS_THETA_ACCEPT >= cos_t {
                 return None;
             }
-            let share = azimuth_share(self.sin_a, self.cos_a, sin_t, cos_t);
+            let share = azimuth_share(self.frame, sin_t, cos_t);
             let phi_i = cosine_azimuth(share, u.y);
             let (sin_p, cos_p) = sin_cos(phi_i);
-            (sin_t, cos_t * cos_p, cos_t * sin_p)
+            NodeDir {
+                t: sin_t,
+                n: cos_t * cos_p,
+                b: cos_t * sin_p,
+            }
         };
-        // Back from (t, n_t, b) to the set's (d, e, n) (spec section 2).
-        Some(SetDir {
-            d: self.cos_a * t - self.sin_a * n,
-            e: b,
-            z: self.sin_a * t + self.cos_a * n,
-        })
+        Some(self.frame.to_set(w))
     }
 
     /// `sum_l energy_l * p_l(wi)`, `wi` in the set's frame: the node's unnormalised share
@@ -261,15 +266,7 @@ impl NodeLobes {
         if self.total() == 0.0 {
             return 0.0;
         }
-        let i = NodeDir::new(
-            &Node {
-                offset: 0.0,
-                cos_a: self.cos_a,
-                sin_a: self.sin_a,
-                weight: 0.0,
-            },
-            wi,
-        );
+        let i = self.frame.to_node(wi);
         // Every lobe lives where wi.n_t > 0 (M_i > 0).
         if i.n.is_nan() || i.n <= 0.0 {
             return 0.0;
@@ -286,7 +283,7 @@ impl NodeLobes {
             // a(theta_i) p_theta p_phi / cos(theta_i), with p_phi = cos(phi_i) / (2 S) =
             // (wi.n_t) / (2 S cos(theta_i)).
             let sin_theta_i = i.t / (i.t * i.t + cos_theta_i * cos_theta_i).sqrt();
-            let share = azimuth_share(self.sin_a, self.cos_a, sin_theta_i, cos_theta_i);
+            let share = azimuth_share(self.frame, sin_theta_i, cos_theta_i);
             let shared = 0.5 * i.n / (cos_theta_i * cos_theta_i.max(COS_THETA_ACCEPT) * share);
             for k in 0..2 {
                 if self.energy[k] > 0.0 {
@@ -305,9 +302,9 @@ impl NodeLobes {
 /// cos(theta) cos(phi) >= 0`, that is `cos(phi) >= c = -tan(a) tan(theta)`, the range
 /// `|phi| <= acos(c)` of share `sqrt(1 - c^2)` (1 for `c <= 0`, 0 for `c >= 1`).
 #[inline]
-pub(crate) fn horizon_share(sin_a: f32, cos_a: f32, sin_theta: f32, cos_theta: f32) -> f32 {
-    let above = sin_a * sin_theta;
-    let across = cos_a * cos_theta;
+fn horizon_share(frame: NodeFrame, sin_theta: f32, cos_theta: f32) -> f32 {
+    let above = frame.sin_a * sin_theta;
+    let across = frame.cos_a * cos_theta;
     if above >= 0.0 {
         return 1.0;
     }
@@ -324,17 +321,6 @@ pub(crate) fn horizon_share(sin_a: f32, cos_a: f32, sin_theta: f32, cos_theta: f
 /// only a sliver of azimuths is above the surface the range stays wider (and draws
 /// below fail) so that the density stays bounded; the range is continuous in `theta`.
 #[inline]
-pub(crate) fn azimuth_share(sin_a: f32, cos_a: f32, sin_theta: f32, cos_theta: f32) -> f32 {
-    horizon_share(sin_a, cos_a, sin_theta, cos_theta).max(MIN_AZIMUTH_SHARE)
-}
-
-/// A set-frame direction back in the fabric's local frame (the inverse of
-/// `fabric::set_dir`).
-#[inline]
-pub(crate) fn from_set_dir(set: usize, w: SetDir) -> Vec3 {
-    if set == 0 {
-        Vec3::new(w.d, w.e, w.z)
-    } else {
-        Vec3::new(w.e, w.d, w.z)
-    }
+fn azimuth_share(frame: NodeFrame, sin_theta: f32, cos_theta: f32) -> f32 {
+    horizon_share(frame, sin_theta, cos_theta).max(MIN_AZIMUTH_SHARE)
 }

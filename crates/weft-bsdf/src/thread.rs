@@ -6,6 +6,7 @@
 use crate::Rgb;
 use crate::curve::Node;
 use crate::fastmath::{acos, atan2, exp_neg};
+use crate::frame::{NodeDir, NodeFrame, SetDir};
 use crate::fresnel::{fr_exact, fr_schlick};
 use crate::params::{FresnelMode, ThreadParams};
 use std::f32::consts::PI;
@@ -17,49 +18,6 @@ const MIN_COS_SUM: f32 = 1e-4;
 /// Lower clamp of `cos^2(theta_d)`; only guards f32 underflow at directions within about
 /// 1e-15 rad of the thread tangent, where the node's weight `cos(theta_i)` vanishes too.
 const MIN_COS2_THETA_D: f32 = 1e-30;
-
-/// A direction in a thread set's frame: components along `d`, `e` and `n`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SetDir {
-    /// Along the set's base direction `d` (`u` for the warp, `v` for the weft).
-    pub d: f32,
-    /// Along the set's in-plane axis `e` (`v` for the warp, `u` for the weft).
-    pub e: f32,
-    /// Along the normal `n`.
-    pub z: f32,
-}
-
-/// A direction seen from one node: components along the thread tangent `t`, the thread
-/// normal `n_t` and the binormal `b` (spec section 2).
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct NodeDir {
-    pub t: f32,
-    pub n: f32,
-    pub b: f32,
-}
-
-impl NodeDir {
-    #[inline]
-    pub fn new(node: &Node, w: SetDir) -> NodeDir {
-        NodeDir {
-            t: node.cos_a * w.d + node.sin_a * w.z,
-            n: -node.sin_a * w.d + node.cos_a * w.z,
-            b: w.e,
-        }
-    }
-
-    /// `cos(theta)`: the length of the projection onto the normal plane.
-    #[inline]
-    pub fn cos_theta(&self) -> f32 {
-        (self.n * self.n + self.b * self.b).sqrt()
-    }
-
-    /// The length of the projection onto the (t, n_t) plane.
-    #[inline]
-    pub fn len_tn(&self) -> f32 {
-        (self.t * self.t + self.n * self.n).sqrt()
-    }
-}
 
 /// A thread set's parameters, in radians, with the constants its evaluation needs.
 #[derive(Debug, Clone)]
@@ -191,8 +149,7 @@ const MAX_ETA: f32 = 1e30;
 #[inline(always)]
 pub(crate) fn node_terms<const SCHLICK: bool>(
     set: &ThreadSet,
-    cos_a: f32,
-    sin_a: f32,
+    frame: NodeFrame,
     wi: SetDir,
     wo: SetDir,
 ) -> [f32; 3] {
@@ -204,16 +161,16 @@ pub(crate) fn node_terms<const SCHLICK: bool>(
         }
     };
     // Both directions in the node's frame (t, n_t, b).
-    let (it, in_, ib) = (
-        cos_a * wi.d + sin_a * wi.z,
-        -sin_a * wi.d + cos_a * wi.z,
-        wi.e,
-    );
-    let (ot, on, ob) = (
-        cos_a * wo.d + sin_a * wo.z,
-        -sin_a * wo.d + cos_a * wo.z,
-        wo.e,
-    );
+    let NodeDir {
+        t: it,
+        n: in_,
+        b: ib,
+    } = frame.to_node(wi);
+    let NodeDir {
+        t: ot,
+        n: on,
+        b: ob,
+    } = frame.to_node(wo);
 
     // Reweighting by visible length (2.3) from the (t, n_t)-plane projections.
     let (len_i, len_o) = ((it * it + in_ * in_).sqrt(), (ot * ot + on * on).sqrt());
@@ -277,7 +234,11 @@ fn scatter_chunks<const SCHLICK: bool>(set: &ThreadSet, wi: SetDir, wo: SetDir) 
     let mut acc = [[0.0f32; LANES]; 3];
     for chunk in &set.chunks {
         for k in 0..LANES {
-            let terms = node_terms::<SCHLICK>(set, chunk.cos_a[k], chunk.sin_a[k], wi, wo);
+            let frame = NodeFrame {
+                cos_a: chunk.cos_a[k],
+                sin_a: chunk.sin_a[k],
+            };
+            let terms = node_terms::<SCHLICK>(set, frame, wi, wo);
             for (a, t) in acc.iter_mut().zip(terms) {
                 a[k] += chunk.weight[k] * t;
             }
