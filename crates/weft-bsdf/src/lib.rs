@@ -53,7 +53,7 @@ mod sample_math;
 mod thread;
 
 pub use albedo::{Albedo, DEFAULT_RESOLUTION, directional_albedo};
-pub use cloth::Cloth;
+pub use cloth::{Cloth, ClothSampler};
 pub use curve::{DEFAULT_MAX_SPACING_DEG, DEFAULT_NODES_PER_WIDTH, Node, default_node_count};
 pub use error::FabricError;
 pub use fabric::{Fabric, Parts};
@@ -61,7 +61,7 @@ pub use fresnel::{fr_exact, fr_schlick};
 pub use glam::{Vec2, Vec3};
 pub use params::{FabricParams, FresnelMode, Quadrature, SET_NAMES, ThreadParams};
 pub use presets::{PRESET_KEYS, preset};
-pub use sample::{BROAD_COSINE_SHARE, BsdfSample, ClothSampler, DEFENSIVE_SHARE, FabricSampler};
+pub use sample::{BROAD_COSINE_SHARE, BsdfSample, DEFENSIVE_SHARE, FabricSampler};
 
 /// Linear RGB, `x` = red, `y` = green, `z` = blue.
 pub type Rgb = glam::Vec3;

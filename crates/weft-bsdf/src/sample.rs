@@ -52,7 +52,7 @@
 use crate::frame::SetDir;
 use crate::sample_lobes::{NodeLobes, SetConsts};
 use crate::sample_math::cosine_hemisphere;
-use crate::{Cloth, Fabric, Rgb, Vec2, Vec3};
+use crate::{Fabric, Rgb, Vec2, Vec3};
 use std::f32::consts::FRAC_1_PI;
 
 /// The least share of samples drawn cosine-weighted over the hemisphere, whatever the
@@ -430,127 +430,5 @@ impl FabricSampler<'_> {
             ),
             None => 0.0,
         }
-    }
-}
-
-impl Cloth {
-    /// Samples `wi` for `wo` in the shading frame: the side `wo` is on picks the fabric
-    /// ([`Cloth::side`]), the sample is drawn in that fabric's local frame and mapped
-    /// back, so `wi` is on the same side as `wo`. The density is [`Cloth::pdf`].
-    pub fn sample(&self, wo: Vec3, u_lobe: f32, u_dir: Vec2) -> Option<BsdfSample> {
-        let (fabric, to_local) = self.side(wo, wo)?;
-        let back = wo.z < 0.0;
-        let s = fabric.sample(to_local(wo), u_lobe, u_dir)?;
-        Some(BsdfSample {
-            wi: self.from_local(back, s.wi),
-            ..s
-        })
-    }
-
-    /// The density of [`Cloth::sample`] in solid angle; 0 for a pair on opposite sides.
-    pub fn pdf(&self, wi: Vec3, wo: Vec3) -> f32 {
-        match self.side(wi, wo) {
-            Some((fabric, to_local)) => fabric.pdf(to_local(wi), to_local(wo)),
-            None => 0.0,
-        }
-    }
-
-    /// The sampler of this cloth for one fixed `wo` in the shading frame: the facing
-    /// fabric's [`Fabric::sampler`], so that the per-node table is built once for any
-    /// number of [`ClothSampler::sample`] and [`ClothSampler::pdf`] calls. It returns bit
-    /// for bit what [`Cloth::sample`] and [`Cloth::pdf`] return for that `wo`.
-    pub fn sampler(&self, wo: Vec3) -> ClothSampler<'_> {
-        let (back, sin_cos, local) = self.facing(wo);
-        ClothSampler {
-            cloth: self,
-            back,
-            sin_cos,
-            sampler: self.fabric(back).sampler(local),
-        }
-    }
-
-    /// The side `wo` is on, `sin` and `cos` of the rotation, and `wo` in the local frame
-    /// of the fabric facing it (the map of [`Cloth::side`]).
-    #[inline]
-    fn facing(&self, wo: Vec3) -> (bool, (f32, f32), Vec3) {
-        let back = wo.z < 0.0;
-        let (s, c) = self.rotation.sin_cos();
-        let sign = if back { -1.0 } else { 1.0 };
-        let local = Vec3::new(
-            c * wo.x + s * wo.y,
-            sign * (-s * wo.x + c * wo.y),
-            sign * wo.z,
-        );
-        (back, (s, c), local)
-    }
-
-    #[inline]
-    fn fabric(&self, back: bool) -> &Fabric {
-        if back { &self.back } else { &self.front }
-    }
-
-    /// The inverse of the map [`Cloth::side`] returns: a direction in the local frame of
-    /// the front (`back = false`) or back fabric, in the shading frame.
-    pub fn from_local(&self, back: bool, w: Vec3) -> Vec3 {
-        rotate_from_local(back, self.rotation.sin_cos(), w)
-    }
-}
-
-/// [`Cloth::from_local`] with `sin` and `cos` of the rotation given.
-#[inline]
-fn rotate_from_local(back: bool, (s, c): (f32, f32), w: Vec3) -> Vec3 {
-    let sign = if back { -1.0 } else { 1.0 };
-    let y = sign * w.y;
-    Vec3::new(c * w.x - s * y, s * w.x + c * y, sign * w.z)
-}
-
-/// The sampler of one cloth for one fixed `wo` ([`Cloth::sampler`]).
-#[derive(Debug, Clone)]
-pub struct ClothSampler<'a> {
-    cloth: &'a Cloth,
-    /// Whether `wo` is below the surface (the back fabric faces it).
-    back: bool,
-    /// `sin` and `cos` of the cloth's rotation.
-    sin_cos: (f32, f32),
-    sampler: FabricSampler<'a>,
-}
-
-impl<'a> ClothSampler<'a> {
-    /// Makes this the sampler of `cloth` for `wo` in place: the same as
-    /// `*self = cloth.sampler(wo)` (see [`FabricSampler::reset`]).
-    pub fn reset(&mut self, cloth: &'a Cloth, wo: Vec3) {
-        let (back, sin_cos, local) = cloth.facing(wo);
-        self.cloth = cloth;
-        self.back = back;
-        self.sin_cos = sin_cos;
-        self.sampler.reset(cloth.fabric(back), local);
-    }
-}
-
-impl ClothSampler<'_> {
-    /// [`Cloth::sample`] for this sampler's `wo`.
-    pub fn sample(&self, u_lobe: f32, u_dir: Vec2) -> Option<BsdfSample> {
-        let s = self.sampler.sample(u_lobe, u_dir)?;
-        Some(BsdfSample {
-            // The rotation's sin and cos from reset: Cloth::from_local without sincos.
-            wi: rotate_from_local(self.back, self.sin_cos, s.wi),
-            ..s
-        })
-    }
-
-    /// [`Cloth::pdf`] for this sampler's `wo`.
-    pub fn pdf(&self, wi: Vec3) -> f32 {
-        // Cloth::side: a pair on opposite sides has density 0.
-        if self.back != (wi.z < 0.0) && wi.z != 0.0 {
-            return 0.0;
-        }
-        let (s, c) = self.sin_cos;
-        let sign = if self.back { -1.0 } else { 1.0 };
-        let local = Vec3::new(
-            c * wi.x + s * wi.y,
-            sign * (-s * wi.x + c * wi.y),
-            sign * wi.z,
-        );
-        self.sampler.pdf(local)
     }
 }
