@@ -47,21 +47,18 @@ mod frame;
 mod fresnel;
 mod params;
 mod presets;
-mod sample;
-mod sample_lobes;
-mod sample_math;
 mod thread;
+mod warp;
 
 pub use albedo::{Albedo, DEFAULT_RESOLUTION, directional_albedo};
 pub use cloth::{Cloth, ClothSampler};
 pub use curve::{DEFAULT_MAX_SPACING_DEG, DEFAULT_NODES_PER_WIDTH, Node, default_node_count};
 pub use error::FabricError;
-pub use fabric::{Fabric, Parts};
+pub use fabric::{BROAD_COSINE_SHARE, BsdfSample, DEFENSIVE_SHARE, Fabric, FabricSampler, Parts};
 pub use fresnel::{fr_exact, fr_schlick};
 pub use glam::{Vec2, Vec3};
 pub use params::{FabricParams, FresnelMode, Quadrature, SET_NAMES, ThreadParams};
 pub use presets::{PRESET_KEYS, preset};
-pub use sample::{BROAD_COSINE_SHARE, BsdfSample, DEFENSIVE_SHARE, FabricSampler};
 
 /// Linear RGB, `x` = red, `y` = green, `z` = blue.
 pub type Rgb = glam::Vec3;

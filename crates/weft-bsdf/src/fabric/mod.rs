@@ -1,4 +1,16 @@
-//! A fabric: two thread sets compiled for evaluation, and the projected BSDF F (spec section 4).
+//! A fabric: two thread sets compiled for evaluation, the projected BSDF F (spec section
+//! 4), and its importance sampling (`sample`: the mixture of `mixture`, the node lobes of
+//! `lobes`, the per-`wo` table of `table` that a [`FabricSampler`] keeps).
+
+mod lobes;
+mod mixture;
+mod sample;
+mod sampler;
+mod table;
+
+pub use mixture::{BROAD_COSINE_SHARE, DEFENSIVE_SHARE};
+pub use sample::BsdfSample;
+pub use sampler::FabricSampler;
 
 use crate::curve::{self, Node};
 use crate::frame::{NodeFrame, SetDir};
@@ -68,9 +80,9 @@ impl Fabric {
         &self.params
     }
 
-    /// The compiled thread sets, for the sampler (`crate::sample`).
-    pub(crate) fn sets(&self) -> &[ThreadSet; 2] {
-        &self.sets
+    /// The number of quadrature nodes of both sets.
+    fn node_count(&self) -> usize {
+        self.sets[0].nodes.len() + self.sets[1].nodes.len()
     }
 
     /// The quadrature nodes of thread set `j` (0 = warp, 1 = weft).

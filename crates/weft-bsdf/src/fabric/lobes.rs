@@ -38,8 +38,8 @@ use crate::fastmath::{atan2, sin_cos};
 use crate::frame::{NodeDir, NodeFrame, SetDir};
 use crate::fresnel::fr;
 use crate::params::{FresnelMode, ThreadParams};
-use crate::sample_math::{TruncatedNormal, cosine_azimuth, cosine_hemisphere};
 use crate::thread::visible_length;
+use crate::warp::{TruncatedNormal, cosine_azimuth, cosine_hemisphere};
 use std::f32::consts::{FRAC_1_PI, FRAC_PI_2};
 
 /// Widths (radians) of the `theta_i` distribution between which a Gaussian lobe counts
