@@ -1,4 +1,5 @@
-//! Errors raised when a fabric's parameters are invalid.
+//! Errors raised when a fabric's parameters are invalid, and for an unknown name of an
+//! evaluation option.
 
 use thiserror::Error;
 
@@ -39,4 +40,17 @@ impl FabricError {
             FabricError::UnknownPreset { .. } => None,
         }
     }
+}
+
+/// A name that is none of an evaluation option's names ([`crate::Quadrature`],
+/// [`crate::FresnelMode`]), from their `FromStr`.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+#[error("unknown {option} '{name}'; expected one of: {}", expected.join(", "))]
+pub struct ParseOptionError {
+    /// The option, as fabric files name it: `quadrature` or `fresnel`.
+    pub option: &'static str,
+    /// The name that was given.
+    pub name: String,
+    /// The option's names, in the order of its variants.
+    pub expected: &'static [&'static str],
 }

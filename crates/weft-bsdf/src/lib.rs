@@ -53,7 +53,7 @@ mod warp;
 pub use albedo::{Albedo, DEFAULT_RESOLUTION, directional_albedo};
 pub use cloth::{Cloth, ClothSampler};
 pub use curve::{DEFAULT_MAX_SPACING_DEG, DEFAULT_NODES_PER_WIDTH, Node, default_node_count};
-pub use error::FabricError;
+pub use error::{FabricError, ParseOptionError};
 pub use fabric::{BROAD_COSINE_SHARE, BsdfSample, DEFENSIVE_SHARE, Fabric, FabricSampler, Parts};
 pub use fresnel::{fr_exact, fr_schlick};
 pub use glam::{Vec2, Vec3};

@@ -1,27 +1,12 @@
-//! User-facing fabric parameters (spec section 5), in degrees, and their validation.
+//! User-facing fabric parameters (spec section 5), in degrees, and their validation;
+//! the evaluation options and their names are in `options`.
+
+mod options;
+
+pub use options::{FresnelMode, Quadrature};
 
 use crate::Rgb;
 use crate::error::FabricError;
-
-/// How the average over a tangent curve is computed (spec section 3).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Quadrature {
-    /// Per-segment midpoint rule; flat segments get one node, sloped ones `n` nodes.
-    #[default]
-    Midpoint,
-    /// The control points themselves with equal weights, segment lengths ignored.
-    ControlPoints,
-}
-
-/// Which Fresnel reflectance every `F_r` of spec section 2.1 uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum FresnelMode {
-    /// Exact unpolarised dielectric Fresnel reflectance.
-    #[default]
-    Exact,
-    /// Schlick's approximation `F0 + (1 - F0)(1 - c)^5`.
-    Schlick,
-}
 
 /// The parameters of one thread set (spec section 5). Angles are in degrees.
 #[derive(Debug, Clone, PartialEq)]
