@@ -1,5 +1,5 @@
 //! Polynomial approximations of the transcendental functions on the hot paths of the
-//! evaluation and the sampler.
+//! evaluation and of sampling.
 //!
 //! Pure arithmetic (no libm calls, no tables), so the compiler can inline and schedule
 //! them freely. Coefficients are Chebyshev fits computed in 30-digit arithmetic; the
@@ -175,7 +175,7 @@ mod tests {
 
     #[test]
     fn sin_cos_matches_std() {
-        // The sampler's angles lie in [-pi, 2 pi]; the wider range checks the reduction.
+        // The sampling lobes' angles lie in [-pi, 2 pi]; the wider range checks the reduction.
         let mut worst = [0.0f64; 2];
         for i in -200_000..=200_000 {
             let x = (1e-4 * i as f64) as f32;

@@ -1,4 +1,4 @@
-//! Warps from the unit square used by the sampler, each with the density it realises.
+//! Warps from the unit square used by the sampling lobes, each with the density it realises.
 
 use crate::fastmath::{exp_neg, sin_cos};
 use crate::{Vec2, Vec3};
@@ -172,7 +172,7 @@ mod tests {
     }
 
     /// The density realised by a warp is the reciprocal of its derivative; check it by
-    /// central differences against the density the sampler's pdf uses.
+    /// central differences against the density the lobes' pdf uses.
     #[test]
     fn warps_realise_their_densities() {
         let h = 1e-3f64;
