@@ -38,6 +38,7 @@
 //! ```
 
 mod albedo;
+mod bsdf_sample;
 mod cloth;
 mod curve;
 mod error;
@@ -51,10 +52,11 @@ mod thread;
 mod warp;
 
 pub use albedo::{Albedo, DEFAULT_RESOLUTION, directional_albedo};
+pub use bsdf_sample::BsdfSample;
 pub use cloth::{Cloth, ClothSampler};
 pub use curve::{DEFAULT_MAX_SPACING_DEG, DEFAULT_NODES_PER_WIDTH, Node, default_node_count};
 pub use error::{FabricError, ParseOptionError};
-pub use fabric::{BROAD_COSINE_SHARE, BsdfSample, DEFENSIVE_SHARE, Fabric, FabricSampler, Parts};
+pub use fabric::{BROAD_COSINE_SHARE, DEFENSIVE_SHARE, Fabric, FabricSampler, Parts};
 pub use fresnel::{fr_exact, fr_schlick};
 pub use glam::{Vec2, Vec3};
 pub use params::{FabricParams, FresnelMode, Quadrature, SET_NAMES, ThreadParams};

@@ -5,10 +5,9 @@
 
 use super::Fabric;
 use super::lobes::{NodeLobes, SetConsts};
-use super::sample::BsdfSample;
 use crate::frame::SetDir;
 use crate::warp::cosine_hemisphere;
-use crate::{Rgb, Vec2, Vec3};
+use crate::{BsdfSample, Rgb, Vec2, Vec3};
 use std::f32::consts::FRAC_1_PI;
 
 /// The least share of samples drawn cosine-weighted over the hemisphere, whatever the

@@ -9,7 +9,6 @@ mod sampler;
 mod table;
 
 pub use mixture::{BROAD_COSINE_SHARE, DEFENSIVE_SHARE};
-pub use sample::BsdfSample;
 pub use sampler::FabricSampler;
 
 use crate::curve::{self, Node};

@@ -57,19 +57,7 @@ use super::Fabric;
 use super::mixture::{Mixture, Outgoing};
 use super::sampler::FabricSampler;
 use super::table::{INLINE_NODES, InlineLobes};
-use crate::{Rgb, Vec2, Vec3};
-
-/// A sampled incident direction (pbrt-v4's `BSDFSample`).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BsdfSample {
-    /// The incident direction, a unit vector in the frame the BSDF was called in.
-    pub wi: Vec3,
-    /// `F(wi, wo) / pdf`: the projected BSDF (cosine included) over the density; finite,
-    /// >= 0, zero where F is zero.
-    pub weight: Rgb,
-    /// The density of `wi` in solid angle (1/sr), the value [`Fabric::pdf`] returns; > 0.
-    pub pdf: f32,
-}
+use crate::{BsdfSample, Vec2, Vec3};
 
 impl Fabric {
     /// Samples an incident direction for `wo` (local frame, unit, `wo.z >= 0`).
