@@ -13,6 +13,17 @@
 //!
 //! [`Fabric::eval`] returns the *projected* BSDF F: it already contains the cosine, so a
 //! renderer integrates it against incident radiance without another `|wi.n|`.
+//! [`Fabric::sample`] and [`Fabric::pdf`] importance-sample it; a *sampler*
+//! ([`FabricSampler`], [`ClothSampler`]) is the sampling table of one fixed `wo`, built
+//! once for many draws. [`Cloth`] puts a fabric on each side of a surface, in the
+//! shading frame.
+//!
+//! Where things are: `params` (parameters, their validation, and the evaluation options
+//! with their names), `presets`, `curve` (tangent curves and their quadrature nodes),
+//! `frame` (the thread-set and node frames), `thread` (one node's scattering), `fabric`
+//! (F, and in `fabric/` its sampling: the node lobes, the mixture, the per-`wo` table and
+//! the sampler), `cloth` (the two sides, their frame map and the cloth's sampler),
+//! `albedo`, and the numerics `fastmath` and `warp`.
 //!
 //! ```
 //! use weft_bsdf::{Fabric, Vec3};

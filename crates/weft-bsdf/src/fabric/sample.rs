@@ -50,8 +50,8 @@
 //! they compute the nodes' lobes for `wo` once (on the stack, for fabrics of up to
 //! 64 nodes; in each of their passes for larger ones), and `sample` calls `eval` once.
 //! [`Fabric::sampler`] keeps the per-node table for one `wo` when many directions are
-//! drawn for it ([`FabricSampler`](crate::FabricSampler)); it returns exactly the same
-//! samples and densities, for the same mixture goes through the same code.
+//! drawn for it ([`FabricSampler`]); it returns exactly the same samples and densities,
+//! since all of them go through the one `mixture::Mixture`.
 
 use super::Fabric;
 use super::mixture::{Mixture, Outgoing};
@@ -63,9 +63,9 @@ impl Fabric {
     /// Samples an incident direction for `wo` (local frame, unit, `wo.z >= 0`).
     ///
     /// `u_lobe` in [0, 1) picks the component of the mixture (see the module docs of
-    /// `fabric::sample`), `u_dir` in [0, 1)^2 the direction within it. `None` when `wo` is below
-    /// the surface or not finite, or the draw fails (below the horizon); the returned
-    /// samples have the density [`Fabric::pdf`], and `weight = F(wi, wo) / pdf`.
+    /// `fabric::sample`), `u_dir` in [0, 1)^2 the direction within it. `None` when `wo` is
+    /// below the surface or not finite, or the draw fails (below the horizon); the
+    /// returned samples have the density [`Fabric::pdf`], and `weight = F(wi, wo) / pdf`.
     ///
     /// ```
     /// use weft_bsdf::{Fabric, Vec2, Vec3};
@@ -113,8 +113,8 @@ impl Fabric {
     /// It returns bit for bit what [`Fabric::sample`] and [`Fabric::pdf`] return.
     ///
     /// Fabrics of up to 64 nodes keep the table inline (no allocation), so a renderer can
-    /// build one per shading point and share it between light sampling's [`FabricSampler::pdf`]
-    /// and the path's [`FabricSampler::sample`].
+    /// build one per shading point and share it between light sampling's
+    /// [`FabricSampler::pdf`] and the path's [`FabricSampler::sample`].
     pub fn sampler(&self, wo: Vec3) -> FabricSampler<'_> {
         FabricSampler::new(self, wo)
     }
