@@ -1,6 +1,6 @@
 //! The microcylinder cloth BSDF of Sadeghi, Bisker, de Deken and Jensen, "A Practical
 //! Microcylinder Appearance Model for Cloth Rendering", ACM TOG 32(2), 2013, exactly as
-//! weft's specification (`shared/spec/microcylinder.md`, "the spec") defines it.
+//! weft's specification (`docs/model.md`, "the spec") defines it.
 //!
 //! A woven fabric is two orthogonal sets of threads, each thread a microcylinder whose
 //! tangent tilts along the thread by a tangent curve. Each thread sample scatters light
@@ -13,6 +13,17 @@
 //!
 //! [`Fabric::eval`] returns the *projected* BSDF F: it already contains the cosine, so a
 //! renderer integrates it against incident radiance without another `|wi.n|`.
+//! [`Fabric::sample`] and [`Fabric::pdf`] importance-sample it; a *sampler*
+//! ([`FabricSampler`], [`ClothSampler`]) is the sampling table of one fixed `wo`, built
+//! once for many draws. [`Cloth`] puts a fabric on each side of a surface, in the
+//! shading frame.
+//!
+//! Where things are: `params` (parameters, their validation, and the evaluation options
+//! with their names), `presets`, `curve` (tangent curves and their quadrature nodes),
+//! `frame` (the thread-set and node frames), `thread` (one node's scattering), `fabric`
+//! (F, and in `fabric/` its sampling: the node lobes, the mixture, the per-`wo` table and
+//! the sampler), `cloth` (the two sides, their frame map and the cloth's sampler),
+//! `albedo`, and the numerics `fastmath` and `warp`.
 //!
 //! ```
 //! use weft_bsdf::{Fabric, Vec3};
@@ -38,29 +49,29 @@
 //! ```
 
 mod albedo;
+mod bsdf_sample;
 mod cloth;
 mod curve;
 mod error;
 mod fabric;
 mod fastmath;
+mod frame;
 mod fresnel;
 mod params;
 mod presets;
-mod sample;
-mod sample_lobes;
-mod sample_math;
 mod thread;
+mod warp;
 
 pub use albedo::{Albedo, DEFAULT_RESOLUTION, directional_albedo};
-pub use cloth::Cloth;
+pub use bsdf_sample::BsdfSample;
+pub use cloth::{Cloth, ClothSampler};
 pub use curve::{DEFAULT_MAX_SPACING_DEG, DEFAULT_NODES_PER_WIDTH, Node, default_node_count};
-pub use error::FabricError;
-pub use fabric::{Fabric, Parts};
+pub use error::{FabricError, ParseOptionError};
+pub use fabric::{BROAD_COSINE_SHARE, DEFENSIVE_SHARE, Fabric, FabricSampler, Parts};
 pub use fresnel::{fr_exact, fr_schlick};
 pub use glam::{Vec2, Vec3};
 pub use params::{FabricParams, FresnelMode, Quadrature, SET_NAMES, ThreadParams};
 pub use presets::{PRESET_KEYS, preset};
-pub use sample::{BROAD_COSINE_SHARE, BsdfSample, ClothSampler, DEFENSIVE_SHARE, FabricSampler};
 
 /// Linear RGB, `x` = red, `y` = green, `z` = blue.
 pub type Rgb = glam::Vec3;

@@ -1,4 +1,4 @@
-//! Fitting the microcylinder cloth model (weft's spec, `shared/spec/microcylinder.md`) to
+//! Fitting the microcylinder cloth model (weft's spec, `docs/model.md`) to
 //! BSDF measurements: how a user gets a new fabric from a gonioreflectometer.
 //!
 //! - [`Dataset`]: measurement CSV files (`theta_i,phi_i,theta_o,phi_o,r,g,b[,weight]`,

@@ -1,8 +1,20 @@
-//! A fabric: two thread sets compiled for evaluation, and the projected BSDF F (spec section 4).
+//! A fabric: two thread sets compiled for evaluation, the projected BSDF F (spec section
+//! 4), and its importance sampling (`sample`: the mixture of `mixture`, the node lobes of
+//! `lobes`, the per-`wo` table of `table` that a [`FabricSampler`] keeps).
+
+mod lobes;
+mod mixture;
+mod sample;
+mod sampler;
+mod table;
+
+pub use mixture::{BROAD_COSINE_SHARE, DEFENSIVE_SHARE};
+pub use sampler::FabricSampler;
 
 use crate::curve::{self, Node};
+use crate::frame::{NodeFrame, SetDir};
 use crate::params::FabricParams;
-use crate::thread::{SetDir, SetSums, ThreadSet, scatter};
+use crate::thread::{SetSums, ThreadSet, scatter, visible_length};
 use crate::{FabricError, Rgb, Vec3};
 use std::f32::consts::FRAC_1_PI;
 
@@ -67,9 +79,9 @@ impl Fabric {
         &self.params
     }
 
-    /// The compiled thread sets, for the sampler (`crate::sample`).
-    pub(crate) fn sets(&self) -> &[ThreadSet; 2] {
-        &self.sets
+    /// The number of quadrature nodes of both sets.
+    fn node_count(&self) -> usize {
+        self.sets[0].nodes.len() + self.sets[1].nodes.len()
     }
 
     /// The quadrature nodes of thread set `j` (0 = warp, 1 = weft).
@@ -115,7 +127,7 @@ impl Fabric {
             if set.coverage == 0.0 {
                 return SetSums::default();
             }
-            scatter(set, fresnel, set_dir(j, wi), set_dir(j, wo))
+            scatter(set, fresnel, SetDir::new(j, wi), SetDir::new(j, wo))
         });
         let [a1, a2] = [self.sets[0].coverage, self.sets[1].coverage];
         let gap_share = (1.0 - a1 - a2).max(0.0);
@@ -138,34 +150,13 @@ impl Fabric {
         }
         let [a1, a2] = [self.sets[0].coverage, self.sets[1].coverage];
         let visible = |j: usize| {
-            let w = set_dir(j, wo);
+            let w = SetDir::new(j, wo);
             self.sets[j]
                 .nodes
                 .iter()
-                .map(|node| {
-                    node.weight
-                        * crate::thread::visible_length(&crate::thread::NodeDir::new(node, w))
-                })
+                .map(|node| node.weight * visible_length(&NodeFrame::of(node).to_node(w)))
                 .sum::<f32>()
         };
         a1 * visible(0) + a2 * visible(1) + (1.0 - a1 - a2).max(0.0) * wo.z
-    }
-}
-
-/// A local direction in thread set `j`'s frame: the warp runs along u, the weft along v.
-#[inline]
-pub(crate) fn set_dir(j: usize, w: Vec3) -> SetDir {
-    if j == 0 {
-        SetDir {
-            d: w.x,
-            e: w.y,
-            z: w.z,
-        }
-    } else {
-        SetDir {
-            d: w.y,
-            e: w.x,
-            z: w.z,
-        }
     }
 }
