@@ -1,8 +1,8 @@
 //! Command-line copies of library types, and their conversions: the values of
-//! `--output-kind`, `--strategy`, `--quadrature` and `--fresnel`, and the `--crop` parser.
+//! `--output-kind` and `--strategy`, and the `--crop` parser.
 //!
 //! To be removed. The library types (`weft_render::Output`, `weft_render::Strategy`,
-//! `weft_render::Region`, `weft_bsdf::Quadrature`, `weft_bsdf::FresnelMode`) are getting
+//! `weft_render::Region`) are getting
 //! `FromStr` and `Display`, and `clap::ValueEnum` behind a `clap` feature. Then this
 //! module is deleted and its uses change:
 //! - `render/args.rs`: `--output-kind` and `--strategy` take `Output` and `Strategy`
@@ -11,8 +11,6 @@
 //!   and `strategy_name`;
 //! - `render/setup.rs`: it reads them back with `parse()` instead of `parse_output` and
 //!   `parse_strategy`;
-//! - `bsdf/fabric.rs`: `--quadrature` and `--fresnel` take `Quadrature` and
-//!   `FresnelMode`, and `apply` drops its `.into()`.
 //!
 //! The names, the help of each value and the `--crop` messages here are what the command
 //! line shows and what this version's checkpoints record; the library's must match them
@@ -20,7 +18,6 @@
 //! the names).
 
 use clap::ValueEnum;
-use weft_bsdf::{FresnelMode, Quadrature};
 use weft_render::{Output, Region, Strategy};
 
 /// Render output selectable on the command line.
@@ -121,42 +118,6 @@ fn name(value: impl ValueEnum) -> String {
         .to_possible_value()
         .map(|p| p.get_name().to_owned())
         .unwrap_or_default()
-}
-
-/// `--quadrature` values.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum QuadratureArg {
-    /// Per-segment midpoint rule (the default of spec section 3).
-    Midpoint,
-    /// The control points themselves, equal weights, lengths ignored.
-    ControlPoints,
-}
-
-impl From<QuadratureArg> for Quadrature {
-    fn from(q: QuadratureArg) -> Quadrature {
-        match q {
-            QuadratureArg::Midpoint => Quadrature::Midpoint,
-            QuadratureArg::ControlPoints => Quadrature::ControlPoints,
-        }
-    }
-}
-
-/// `--fresnel` values.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum FresnelArg {
-    /// Exact unpolarised dielectric Fresnel reflectance.
-    Exact,
-    /// Schlick's approximation.
-    Schlick,
-}
-
-impl From<FresnelArg> for FresnelMode {
-    fn from(f: FresnelArg) -> FresnelMode {
-        match f {
-            FresnelArg::Exact => FresnelMode::Exact,
-            FresnelArg::Schlick => FresnelMode::Schlick,
-        }
-    }
 }
 
 /// Parse `--crop x0,y0,x1,y1`: four whole numbers (spaces around them allowed) with

@@ -3,10 +3,8 @@
 
 use anyhow::{Context, Result};
 use clap::Args;
-use weft_bsdf::{Fabric, FabricParams};
+use weft_bsdf::{Fabric, FabricParams, FresnelMode, Quadrature};
 use weft_fabric::MAX_TANGENT_SAMPLES;
-
-use crate::mirror::{FresnelArg, QuadratureArg};
 
 /// The fabric a subcommand works on: `--fabric KEY|FILE.toml` and the overrides.
 #[derive(Args, Debug, Clone)]
@@ -46,10 +44,10 @@ pub struct FabricOverrides {
     /// Tangent-curve quadrature: per-segment midpoint rule, or the control points with
     /// equal weights (as several public implementations read the paper). Default: the fabric's.
     #[arg(long, value_enum, value_name = "RULE")]
-    pub quadrature: Option<QuadratureArg>,
+    pub quadrature: Option<Quadrature>,
     /// Fresnel reflectance: exact dielectric, or Schlick's approximation. Default: the fabric's.
     #[arg(long, value_enum, value_name = "MODE")]
-    pub fresnel: Option<FresnelArg>,
+    pub fresnel: Option<FresnelMode>,
 }
 
 impl FabricOverrides {
@@ -59,10 +57,10 @@ impl FabricOverrides {
             params.tangent_samples = Some(n);
         }
         if let Some(q) = self.quadrature {
-            params.quadrature = q.into();
+            params.quadrature = q;
         }
         if let Some(f) = self.fresnel {
-            params.fresnel = f.into();
+            params.fresnel = f;
         }
     }
 
