@@ -43,7 +43,31 @@ mod curve;
 mod error;
 mod fabric;
 mod fastmath;
-mod fresnel;
+/// Dielectric Fresnel reflectance: weft-core's, and the choice between its exact and
+/// Schlick forms that a fabric's [`FresnelMode`] makes.
+mod fresnel {
+    pub(crate) use weft_core::{fr_exact, fr_schlick};
+
+    use crate::params::FresnelMode;
+
+    /// `F_r(eta, c)` in the chosen mode; an infinite `eta` reflects everything.
+    #[inline]
+    pub(crate) fn fr(mode: FresnelMode, eta: f32, cos_i: f32) -> f32 {
+        if !eta.is_finite() {
+            return 1.0;
+        }
+        match mode {
+            FresnelMode::Exact => fr_exact(eta, cos_i),
+            FresnelMode::Schlick => fr_schlick(eta, cos_i),
+        }
+    }
+
+    #[cfg(test)]
+    #[test]
+    fn an_infinite_index_reflects_everything() {
+        assert_eq!(fr(FresnelMode::Exact, f32::INFINITY, 0.7), 1.0);
+    }
+}
 mod params;
 mod presets;
 mod sample;
@@ -56,11 +80,11 @@ pub use cloth::Cloth;
 pub use curve::{DEFAULT_MAX_SPACING_DEG, DEFAULT_NODES_PER_WIDTH, Node, default_node_count};
 pub use error::FabricError;
 pub use fabric::{Fabric, Parts};
-pub use fresnel::{fr_exact, fr_schlick};
 pub use glam::{Vec2, Vec3};
 pub use params::{FabricParams, FresnelMode, Quadrature, SET_NAMES, ThreadParams};
 pub use presets::{PRESET_KEYS, preset};
 pub use sample::{BROAD_COSINE_SHARE, BsdfSample, ClothSampler, DEFENSIVE_SHARE, FabricSampler};
+pub use weft_core::{fr_exact, fr_schlick};
 
 /// Linear RGB, `x` = red, `y` = green, `z` = blue.
 pub type Rgb = glam::Vec3;

@@ -11,7 +11,7 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 use std::io::{self, BufRead, BufWriter, Write};
 use weft_bsdf::Vec3;
-use weft_render::rng::Sampler;
+use weft_render::SampleStream as Sampler;
 
 /// Arguments of `weft bsdf sample`.
 #[derive(Args, Debug)]

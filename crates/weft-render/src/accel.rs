@@ -14,30 +14,9 @@ use glam::{UVec2, Vec3, Vec3A};
 use obvhs::cwbvh::{Traversal, node::CwBvhNode};
 use obvhs::{BvhBuildParams, ray::Ray as BvhRay, triangle::Triangle};
 
+pub use weft_core::Ray;
+
 use crate::math::gamma;
-
-/// A ray: origin, direction (not necessarily unit) and the parametric range end.
-#[derive(Clone, Copy, Debug)]
-pub struct Ray {
-    /// Origin.
-    pub o: Vec3,
-    /// Direction.
-    pub d: Vec3,
-    /// Largest parametric distance considered (exclusive).
-    pub t_max: f32,
-}
-
-impl Ray {
-    /// An unbounded ray.
-    #[inline]
-    pub fn new(o: Vec3, d: Vec3) -> Ray {
-        Ray {
-            o,
-            d,
-            t_max: f32::INFINITY,
-        }
-    }
-}
 
 /// A triangle in world space, stored in BVH leaf order for cache-friendly traversal: 36
 /// bytes of plain arrays, so that the watertight test's axis permutation is three

@@ -3,8 +3,7 @@
 
 use glam::{Vec2, Vec3};
 
-use crate::accel::Ray;
-use crate::math::sample_disk_concentric;
+use weft_core::{Ray, sample_disk_concentric};
 
 /// The kind of projection.
 #[derive(Clone, Copy, Debug)]

@@ -375,7 +375,7 @@ mod tests {
     #[test]
     fn filter_sampler_weights_are_nearly_constant() {
         let s = FilterSampler::new(Filter::default());
-        let mut rng = crate::rng::Sampler::new(0, 0, 0, 0);
+        let mut rng = crate::rng::SampleStream::new(0, 0, 0, 0);
         // Effective sample size (sum w)^2 / sum w^2 close to the sample count.
         let (mut s1, mut s2) = (0.0f64, 0.0f64);
         let n = 10_000;

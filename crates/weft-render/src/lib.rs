@@ -51,8 +51,9 @@ pub use mesh::Mesh;
 pub use part::{Batch, MergeError, Part, PartError, PartInfo, merge};
 pub use progressive::{Film, PassStats, Region, Renderer};
 pub use render::{Output, RenderSettings, RenderStats, Strategy, render};
+pub use rng::SampleStream;
 pub use scene::{Scene, SceneBuilder};
 pub use texture::{ImageTexture, Texture};
 
-/// Linear RGB (x = red, y = green, z = blue), the same type as weft-bsdf's.
-pub type Rgb = glam::Vec3;
+/// Linear RGB (x = red, y = green, z = blue): weft-core's, the same type as weft-bsdf's.
+pub use weft_core::Rgb;

@@ -12,7 +12,9 @@ use glam::{Mat3, Vec2, Vec3};
 
 use crate::Rgb;
 use crate::distribution::{Distribution1D, Distribution2D};
-use crate::math::{Frame, gamma, luminance, sample_uniform_sphere, sample_uniform_triangle};
+use weft_core::{Frame, sample_uniform_sphere, sample_uniform_triangle};
+
+use crate::math::{gamma, luminance};
 use crate::texture::ImageTexture;
 
 /// Emission attached to an object: it becomes an area light.
@@ -562,7 +564,7 @@ mod tests {
         let (d, pdf) = e.sample(Vec2::new(0.3, 0.6)).unwrap();
         assert!((e.pdf(d) - pdf).abs() < 1e-3 * pdf);
         // Monte Carlo integral of the pdf over the sphere.
-        let mut s = crate::rng::Sampler::new(0, 0, 0, 0);
+        let mut s = crate::rng::SampleStream::new(0, 0, 0, 0);
         let n = 200_000;
         let sum: f64 = (0..n)
             .map(|_| e.pdf(sample_uniform_sphere(s.next_2d())) as f64 * 4.0 * std::f64::consts::PI)

@@ -11,8 +11,11 @@ use glam::{Vec2, Vec3};
 use weft_bsdf::{Cloth, ClothSampler};
 
 use crate::Rgb;
-use crate::math::{sample_cosine_hemisphere, sample_disk_concentric};
 use crate::texture::Texture;
+use weft_core::{
+    fr_complex, fr_dielectric, fr_diffuse_reflectance, sample_cosine_hemisphere,
+    sample_disk_concentric,
+};
 
 /// How a conductor's Fresnel reflectance is given.
 #[derive(Clone, Debug)]
@@ -74,27 +77,13 @@ pub enum Material {
     Black,
 }
 
-/// `2 * integral_0^1 F(mu) mu dmu`: the cosine-weighted hemispherical average of the
-/// dielectric Fresnel reflectance for light arriving from the side whose relative index
-/// is `eta` (< 1 from inside a denser coat, where total internal reflection counts as 1).
-pub fn fresnel_diffuse_reflectance(eta: f32) -> f32 {
-    const N: u32 = 4096;
-    let sum: f64 = (0..N)
-        .map(|k| {
-            let mu = (f64::from(k) + 0.5) / f64::from(N);
-            2.0 * mu * f64::from(fresnel_dielectric(mu as f32, eta))
-        })
-        .sum();
-    (sum / f64::from(N)) as f32
-}
-
 impl Material {
     /// Smooth plastic with a diffuse base `albedo` under a coat of index `eta` (> 1).
     pub fn plastic(albedo: Texture, eta: f32, nonlinear: bool) -> Material {
         Material::Plastic {
             albedo,
             eta,
-            fdr_int: fresnel_diffuse_reflectance(1.0 / eta),
+            fdr_int: fr_diffuse_reflectance(1.0 / eta),
             nonlinear,
         }
     }
@@ -232,7 +221,7 @@ pub enum Bsdf<'a> {
 /// Mitsuba weighs it: the coat's Fresnel reflectance against the base's transmitted albedo.
 #[inline]
 fn plastic_specular_probability(cos_o: f32, eta: f32, albedo: Rgb) -> (f32, f32) {
-    let f = fresnel_dielectric(cos_o, eta);
+    let f = fr_dielectric(eta, cos_o);
     let weight = 1.0 / (1.0 + albedo.element_sum() / 3.0);
     let ps = f * weight;
     let pd = (1.0 - f) * (1.0 - weight);
@@ -245,71 +234,15 @@ fn same_side(a: Vec3, b: Vec3) -> bool {
     a.z * b.z > 0.0
 }
 
-/// Unpolarised Fresnel reflectance of a dielectric, `cos_i` signed (negative = inside).
-#[inline]
-pub fn fresnel_dielectric(cos_i: f32, eta: f32) -> f32 {
-    let (cos_i, eta) = if cos_i < 0.0 {
-        (-cos_i, 1.0 / eta)
-    } else {
-        (cos_i, eta)
-    };
-    let cos_i = cos_i.min(1.0);
-    let sin2_t = (1.0 - cos_i * cos_i) / (eta * eta);
-    if sin2_t >= 1.0 {
-        return 1.0;
-    }
-    let cos_t = (1.0 - sin2_t).max(0.0).sqrt();
-    let r_parl = (eta * cos_i - cos_t) / (eta * cos_i + cos_t);
-    let r_perp = (cos_i - eta * cos_t) / (cos_i + eta * cos_t);
-    0.5 * (r_parl * r_parl + r_perp * r_perp)
-}
-
-/// Fresnel reflectance of a conductor with complex index `eta + i k` (pbrt-v4 FrComplex).
-#[inline]
-fn fresnel_complex(cos_i: f32, eta: f32, k: f32) -> f32 {
-    #[derive(Clone, Copy)]
-    struct C(f32, f32);
-    let add = |a: C, b: C| C(a.0 + b.0, a.1 + b.1);
-    let sub = |a: C, b: C| C(a.0 - b.0, a.1 - b.1);
-    let mul = |a: C, b: C| C(a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0);
-    let div = |a: C, b: C| {
-        let s = 1.0 / (b.0 * b.0 + b.1 * b.1);
-        C((a.0 * b.0 + a.1 * b.1) * s, (a.1 * b.0 - a.0 * b.1) * s)
-    };
-    let sqrt = |z: C| {
-        let n = (z.0 * z.0 + z.1 * z.1).sqrt();
-        if n == 0.0 {
-            return C(0.0, 0.0);
-        }
-        let t1 = (0.5 * (n + z.0.abs())).sqrt();
-        let t2 = 0.5 * z.1 / t1;
-        if z.0 >= 0.0 {
-            C(t1, t2)
-        } else {
-            C(t2.abs(), t1.copysign(z.1))
-        }
-    };
-    let norm = |z: C| z.0 * z.0 + z.1 * z.1;
-    let cos_i = cos_i.clamp(0.0, 1.0);
-    let e = C(eta, k);
-    let ci = C(cos_i, 0.0);
-    let sin2_i = C(1.0 - cos_i * cos_i, 0.0);
-    let sin2_t = div(sin2_i, mul(e, e));
-    let cos_t = sqrt(sub(C(1.0, 0.0), sin2_t));
-    let r_parl = div(sub(mul(e, ci), cos_t), add(mul(e, ci), cos_t));
-    let r_perp = div(sub(ci, mul(e, cos_t)), add(ci, mul(e, cos_t)));
-    0.5 * (norm(r_parl) + norm(r_perp))
-}
-
 impl ConductorFresnel {
     /// Reflectance at incidence cosine `cos_i` (>= 0).
     #[inline]
     pub fn eval(&self, cos_i: f32) -> Rgb {
         match self {
             ConductorFresnel::Complex { eta, k } => Rgb::new(
-                fresnel_complex(cos_i, eta.x, k.x),
-                fresnel_complex(cos_i, eta.y, k.y),
-                fresnel_complex(cos_i, eta.z, k.z),
+                fr_complex(eta.x, k.x, cos_i),
+                fr_complex(eta.y, k.y, cos_i),
+                fr_complex(eta.z, k.z, cos_i),
             ),
             ConductorFresnel::Reflectance(f0) => {
                 let m = (1.0 - cos_i.clamp(0.0, 1.0)).powi(5);
@@ -549,7 +482,7 @@ impl Bsdf<'_> {
                 // Through the coat in, scattered by the base, through the coat out; the
                 // 1 / eta^2 is the radiance compression of the coat's solid angle.
                 let (ci, co) = (wi.z.abs(), wo.z.abs());
-                let t = (1.0 - fresnel_dielectric(ci, eta)) * (1.0 - fresnel_dielectric(co, eta));
+                let t = (1.0 - fr_dielectric(eta, ci)) * (1.0 - fr_dielectric(eta, co));
                 base * (t * FRAC_1_PI * ci / (eta * eta))
             }
             Bsdf::SmoothConductor { .. } | Bsdf::Dielectric { .. } | Bsdf::Black => Rgb::ZERO,
@@ -647,7 +580,7 @@ impl Bsdf<'_> {
                 })
             }
             Bsdf::Dielectric { eta } => {
-                let r = fresnel_dielectric(wo.z, eta);
+                let r = fr_dielectric(eta, wo.z);
                 let t = 1.0 - r;
                 if u_lobe < r / (r + t) {
                     Some(BsdfSample {
@@ -727,11 +660,11 @@ impl Bsdf<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::rng::Sampler;
+    use crate::rng::SampleStream;
 
     fn white_furnace(bsdf: &Bsdf, wo: Vec3, n: usize) -> (f64, f64) {
         // Mean of the sample weights, and a quadrature estimate of the integral of eval.
-        let mut s = Sampler::new(1, 2, 3, 4);
+        let mut s = SampleStream::new(1, 2, 3, 4);
         let mut sum = 0.0f64;
         let mut sum_eval = 0.0f64;
         for _ in 0..n {
@@ -747,7 +680,7 @@ mod tests {
                     );
                 }
             }
-            let wi = crate::math::sample_uniform_sphere(s.next_2d());
+            let wi = weft_core::sample_uniform_sphere(s.next_2d());
             sum_eval += bsdf.eval(wi, wo).x as f64 * 4.0 * std::f64::consts::PI;
         }
         (sum / n as f64, sum_eval / n as f64)
@@ -796,36 +729,11 @@ mod tests {
             let (w, _) = white_furnace(&b, wo, 200_000);
             assert!((w - 1.0).abs() < 0.01, "white plastic albedo {w}");
         }
-        // The internal diffuse reflectance of eta = 1.5 is about 0.596 (known value),
-        // and the external one 0.092; their transmittances obey the eta^2 relation.
-        let (int, ext) = (
-            fresnel_diffuse_reflectance(1.0 / 1.5),
-            fresnel_diffuse_reflectance(1.5),
-        );
-        assert!(
-            (int - 0.596).abs() < 0.002 && (ext - 0.092).abs() < 0.002,
-            "{int} {ext}"
-        );
-        assert!(((1.0 - ext) - 2.25 * (1.0 - int)).abs() < 1e-3);
         // A black base leaves only the coat: the mean weight is F(wo).
         let m = Material::plastic(Texture::Constant(Rgb::ZERO), 1.5, true);
         let wo = Vec3::new(0.6, 0.0, 0.8);
         let (w, _) = white_furnace(&m.bsdf(Vec2::ZERO), wo, 10_000);
-        assert!(
-            (w - f64::from(fresnel_dielectric(0.8, 1.5))).abs() < 1e-4,
-            "{w}"
-        );
-    }
-
-    #[test]
-    fn fresnel_limits() {
-        assert!((fresnel_dielectric(1.0, 1.5) - 0.04).abs() < 1e-3);
-        assert_eq!(fresnel_dielectric(0.1, 1.0 / 1.5), 1.0);
-        // A conductor with k = 0 is a dielectric.
-        let c = fresnel_complex(0.7, 1.5, 0.0);
-        assert!((c - fresnel_dielectric(0.7, 1.5)).abs() < 1e-4);
-        let gold = fresnel_complex(1.0, 0.2, 3.0);
-        assert!(gold > 0.9 && gold < 1.0);
+        assert!((w - f64::from(fr_dielectric(1.5, 0.8))).abs() < 1e-4, "{w}");
     }
 
     #[test]

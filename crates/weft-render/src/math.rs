@@ -1,7 +1,7 @@
-//! Small numeric helpers: shading frames, warps from the unit square, MIS weights,
-//! floating-point error bounds and robust ray offsetting (pbrt-v4, section 6.8).
+//! Small numeric helpers: floating-point error bounds and robust ray offsetting (pbrt-v4,
+//! section 6.8), luminance and reflection. Frames, warps and MIS weights are weft-core's.
 
-use glam::{Vec2, Vec3};
+use glam::Vec3;
 
 /// The pbrt-v4 error-bound factor `gamma(n) = n eps / (1 - n eps)`, with `eps` half an ulp of 1.
 #[inline]
@@ -56,124 +56,6 @@ pub fn offset_ray_origin(p: Vec3, p_error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
     po
 }
 
-/// An orthonormal frame; `z` is the normal. Converts between world and local coordinates.
-#[derive(Clone, Copy, Debug)]
-pub struct Frame {
-    /// First tangent (the thread set 1 direction `u` for cloth).
-    pub x: Vec3,
-    /// Second tangent, `z x x`.
-    pub y: Vec3,
-    /// Normal.
-    pub z: Vec3,
-}
-
-impl Frame {
-    /// A frame from a unit normal and a tangent hint; the hint is made orthogonal to `n`
-    /// (Gram-Schmidt). Falls back to an arbitrary tangent when the hint is parallel to `n`.
-    #[inline]
-    pub fn from_normal_tangent(n: Vec3, t: Vec3) -> Frame {
-        let tx = t - n * n.dot(t);
-        let len2 = tx.length_squared();
-        if len2 > 1e-12 && len2.is_finite() {
-            let x = tx / len2.sqrt();
-            Frame {
-                x,
-                y: n.cross(x),
-                z: n,
-            }
-        } else {
-            Frame::from_normal(n)
-        }
-    }
-
-    /// A frame around a unit normal with an arbitrary but deterministic tangent
-    /// (Duff et al. 2017).
-    #[inline]
-    pub fn from_normal(n: Vec3) -> Frame {
-        let sign = 1.0f32.copysign(n.z);
-        let a = -1.0 / (sign + n.z);
-        let b = n.x * n.y * a;
-        let x = Vec3::new(1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x);
-        let y = Vec3::new(b, sign + n.y * n.y * a, -n.y);
-        Frame { x, y, z: n }
-    }
-
-    /// World to local.
-    #[inline]
-    pub fn to_local(&self, v: Vec3) -> Vec3 {
-        Vec3::new(v.dot(self.x), v.dot(self.y), v.dot(self.z))
-    }
-
-    /// Local to world.
-    #[inline]
-    pub fn to_world(&self, v: Vec3) -> Vec3 {
-        self.x * v.x + self.y * v.y + self.z * v.z
-    }
-}
-
-/// Concentric map of the unit square to the unit disk (Shirley and Chiu).
-#[inline]
-pub fn sample_disk_concentric(u: Vec2) -> Vec2 {
-    let o = 2.0 * u - Vec2::ONE;
-    if o.x == 0.0 && o.y == 0.0 {
-        return Vec2::ZERO;
-    }
-    let (r, theta) = if o.x.abs() > o.y.abs() {
-        (o.x, std::f32::consts::FRAC_PI_4 * (o.y / o.x))
-    } else {
-        (
-            o.y,
-            std::f32::consts::FRAC_PI_2 - std::f32::consts::FRAC_PI_4 * (o.x / o.y),
-        )
-    };
-    r * Vec2::new(theta.cos(), theta.sin())
-}
-
-/// Cosine-weighted direction on the upper (z > 0) hemisphere; pdf `z / pi`.
-#[inline]
-pub fn sample_cosine_hemisphere(u: Vec2) -> Vec3 {
-    let d = sample_disk_concentric(u);
-    let z = (1.0 - d.length_squared()).max(0.0).sqrt();
-    Vec3::new(d.x, d.y, z)
-}
-
-/// Uniform direction on the unit sphere; pdf `1 / (4 pi)`.
-#[inline]
-pub fn sample_uniform_sphere(u: Vec2) -> Vec3 {
-    let z = 1.0 - 2.0 * u.x;
-    let r = (1.0 - z * z).max(0.0).sqrt();
-    let phi = 2.0 * std::f32::consts::PI * u.y;
-    Vec3::new(r * phi.cos(), r * phi.sin(), z)
-}
-
-/// Uniform barycentrics on a triangle (Heitz 2019 low-distortion map); returns (b0, b1).
-#[inline]
-pub fn sample_uniform_triangle(u: Vec2) -> (f32, f32) {
-    let (b0, b1);
-    if u.x < u.y {
-        b0 = u.x / 2.0;
-        b1 = u.y - b0;
-    } else {
-        b1 = u.y / 2.0;
-        b0 = u.x - b1;
-    }
-    (b0, b1)
-}
-
-/// The power heuristic with exponent 2 for two strategies with one sample each.
-#[inline]
-pub fn power_heuristic(pdf_f: f32, pdf_g: f32) -> f32 {
-    let f = pdf_f * pdf_f;
-    let g = pdf_g * pdf_g;
-    if f.is_infinite() {
-        return 1.0;
-    }
-    if f + g == 0.0 {
-        return 0.0;
-    }
-    f / (f + g)
-}
-
 /// Rec. 709 luminance of a linear RGB colour.
 #[inline]
 pub fn luminance(c: Vec3) -> f32 {
@@ -197,24 +79,6 @@ mod tests {
         assert!(next_float_up(0.0) > 0.0);
         assert!(next_float_down(0.0) < 0.0);
         assert!(next_float_up(-1.0) > -1.0);
-    }
-
-    #[test]
-    fn frames_are_orthonormal() {
-        for n in [
-            Vec3::Z,
-            -Vec3::Z,
-            Vec3::X,
-            Vec3::new(0.3, -0.4, 0.866).normalize(),
-        ] {
-            let f = Frame::from_normal(n);
-            assert!((f.x.dot(f.y)).abs() < 1e-5 && (f.x.dot(f.z)).abs() < 1e-5);
-            assert!((f.x.cross(f.y) - f.z).length() < 1e-5);
-            let v = Vec3::new(0.1, 0.7, -0.2);
-            assert!((f.to_world(f.to_local(v)) - v).length() < 1e-5);
-        }
-        let f = Frame::from_normal_tangent(Vec3::Z, Vec3::new(1.0, 0.0, 0.5));
-        assert!((f.x - Vec3::X).length() < 1e-6 && (f.y - Vec3::Y).length() < 1e-6);
     }
 
     #[test]

@@ -15,7 +15,7 @@ use rayon::prelude::*;
 use crate::Rgb;
 use crate::film::{FilterSampler, Image, PixelAccumulator};
 use crate::render::{Output, PathTracer, RenderError, RenderSettings};
-use crate::rng::Sampler;
+use crate::rng::SampleStream;
 use crate::scene::Scene;
 
 /// A rectangle of pixels, half-open: x0 <= x < x1, y0 <= y < y1.
@@ -259,7 +259,7 @@ pub fn stream_seed(seed: u64, seed_offset: u64) -> u64 {
     if seed_offset == 0 {
         seed
     } else {
-        crate::rng::mix64(seed ^ crate::rng::mix64(seed_offset ^ 0x5eed_0ff5_e7ba_7c4e))
+        weft_core::mix64(seed ^ weft_core::mix64(seed_offset ^ 0x5eed_0ff5_e7ba_7c4e))
     }
 }
 
@@ -356,7 +356,7 @@ impl<'a> Renderer<'a> {
             }
             let (x, y) = (tile.rect.x0 + i as u32 % tw, tile.rect.y0 + i as u32 / tw);
             for index in acc.taken()..target {
-                let mut s = Sampler::new(x, y, index, self.stream_seed);
+                let mut s = SampleStream::new(x, y, index, self.stream_seed);
                 let (d, weight) = self.filter.sample(s.next_2d());
                 let film = Vec2::new(x as f32 + 0.5, y as f32 + 0.5) + d;
                 let ray = scene.camera.ray(film, settings.resolution, s.next_2d());

@@ -5,15 +5,16 @@ use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
 use glam::{Vec2, Vec3};
+use weft_core::power_heuristic;
 
 use crate::Rgb;
 use crate::accel::Ray;
 use crate::film::{Filter, Image};
 use crate::light::LightTarget;
 use crate::material::ShadingBsdf;
-use crate::math::{offset_ray_origin, power_heuristic};
+use crate::math::offset_ray_origin;
 use crate::progressive::{Region, Renderer};
-use crate::rng::Sampler;
+use crate::rng::SampleStream;
 use crate::scene::{Interaction, Scene};
 
 /// Which estimators of direct light the integrator combines.
@@ -159,7 +160,7 @@ impl<'a> PathTracer<'a> {
     // loop to another module: 7% of wall-clock time on the Cornell box (cachegrind: more
     // data references and branch misses when it is called).
     #[inline]
-    pub(crate) fn li(&mut self, mut ray: Ray, s: &mut Sampler) -> Rgb {
+    pub(crate) fn li(&mut self, mut ray: Ray, s: &mut SampleStream) -> Rgb {
         let scene = self.scene;
         let strategy = self.settings.strategy;
         let mut l = Rgb::ZERO;

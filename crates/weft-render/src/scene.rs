@@ -2,13 +2,14 @@
 //! Build one with [`SceneBuilder`] and compile it into a [`Scene`] for rendering.
 
 use glam::{Vec2, Vec3};
+use weft_core::Frame;
 
 use crate::Rgb;
 use crate::accel::{Bvh, Ray, TriHit};
 use crate::camera::Camera;
 use crate::light::{AreaLight, Emission, Light, LightSampler};
 use crate::material::Material;
-use crate::math::{Frame, gamma};
+use crate::math::gamma;
 use crate::mesh::{Mesh, MeshError};
 
 /// Index of a material in a scene.

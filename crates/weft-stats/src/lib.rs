@@ -1,7 +1,7 @@
 //! Statistical test helpers for weft: chi-square goodness-of-fit tests of samplers
 //! against their densities, z-tests of estimates, a running mean/variance accumulator
-//! and a small seeded random number generator. Depends on nothing (not even on the
-//! rest of weft), so any crate can use it in its tests.
+//! and a small seeded random number generator. Depends on nothing of weft but the
+//! small weft-core (whose PCG32 it re-exports), so any crate can use it in its tests.
 //!
 //! - [`ChiSquareTest`]: goodness of fit of a sampler against its pdf, over directions
 //!   on the sphere ([`ChiSquareTest::run_sphere`]) or points of the unit square

@@ -1,0 +1,81 @@
+//! Orthonormal shading frames.
+
+use glam::Vec3;
+
+/// An orthonormal frame; `z` is the normal. Converts between world and local coordinates.
+#[derive(Clone, Copy, Debug)]
+pub struct Frame {
+    /// First tangent (the thread set 1 direction `u` for cloth).
+    pub x: Vec3,
+    /// Second tangent, `z x x`.
+    pub y: Vec3,
+    /// Normal.
+    pub z: Vec3,
+}
+
+impl Frame {
+    /// A frame from a unit normal and a tangent hint; the hint is made orthogonal to `n`
+    /// (Gram-Schmidt). Falls back to an arbitrary tangent when the hint is parallel to `n`.
+    #[inline]
+    pub fn from_normal_tangent(n: Vec3, t: Vec3) -> Frame {
+        let tx = t - n * n.dot(t);
+        let len2 = tx.length_squared();
+        if len2 > 1e-12 && len2.is_finite() {
+            let x = tx / len2.sqrt();
+            Frame {
+                x,
+                y: n.cross(x),
+                z: n,
+            }
+        } else {
+            Frame::from_normal(n)
+        }
+    }
+
+    /// A frame around a unit normal with an arbitrary but deterministic tangent
+    /// (Duff et al. 2017).
+    #[inline]
+    pub fn from_normal(n: Vec3) -> Frame {
+        let sign = 1.0f32.copysign(n.z);
+        let a = -1.0 / (sign + n.z);
+        let b = n.x * n.y * a;
+        let x = Vec3::new(1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x);
+        let y = Vec3::new(b, sign + n.y * n.y * a, -n.y);
+        Frame { x, y, z: n }
+    }
+
+    /// World to local.
+    #[inline]
+    pub fn to_local(&self, v: Vec3) -> Vec3 {
+        Vec3::new(v.dot(self.x), v.dot(self.y), v.dot(self.z))
+    }
+
+    /// Local to world.
+    #[inline]
+    pub fn to_world(&self, v: Vec3) -> Vec3 {
+        self.x * v.x + self.y * v.y + self.z * v.z
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frames_are_orthonormal() {
+        for n in [
+            Vec3::Z,
+            -Vec3::Z,
+            Vec3::X,
+            Vec3::new(0.3, -0.4, 0.866).normalize(),
+        ] {
+            let f = Frame::from_normal(n);
+            assert!((f.x.dot(f.y)).abs() < 1e-5 && (f.x.dot(f.z)).abs() < 1e-5);
+            assert!((f.x.cross(f.y) - f.z).length() < 1e-5);
+            let v = Vec3::new(0.1, 0.7, -0.2);
+            assert!((f.to_world(f.to_local(v)) - v).length() < 1e-5);
+        }
+        let f = Frame::from_normal_tangent(Vec3::Z, Vec3::new(1.0, 0.0, 0.5));
+        assert!((f.x - Vec3::X).length() < 1e-6 && (f.y - Vec3::Y).length() < 1e-6);
+    }
+}
