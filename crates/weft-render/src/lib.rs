@@ -31,6 +31,7 @@ pub mod default_scene;
 pub mod distribution;
 pub mod envmap_io;
 pub mod film;
+mod interaction;
 pub mod light;
 pub mod material;
 pub mod math;
@@ -46,14 +47,17 @@ pub use camera::{Camera, Projection};
 pub use checkpoint::{Checkpoint, CheckpointError, CheckpointErrorKind, CheckpointRef};
 pub use film::{Filter, Image, ToneMap};
 pub use light::{Emission, EnvMap, EnvMapError, Light};
-pub use material::{ConductorFresnel, Material};
+pub use material::{
+    ClothMaterial, ConductorFresnel, ConductorMaterial, DielectricMaterial, DiffuseMaterial,
+    Material, PlasticMaterial,
+};
 pub use mesh::Mesh;
 pub use part::{Batch, MergeError, Part, PartError, PartInfo, merge};
 pub use progressive::{Film, PassStats, Region, Renderer};
 pub use render::{Output, RenderSettings, RenderStats, Strategy, render};
 pub use rng::SampleStream;
 pub use scene::{Scene, SceneBuilder};
-pub use texture::{ImageTexture, Texture};
+pub use texture::{Checkerboard, ImageTexture, RgbTexture, Texture, TextureContext};
 
 /// Linear RGB (x = red, y = green, z = blue): weft-core's, the same type as weft-bsdf's.
 pub use weft_core::Rgb;

@@ -1,5 +1,5 @@
 //! Small numeric helpers: floating-point error bounds and robust ray offsetting (pbrt-v4,
-//! section 6.8), luminance and reflection. Frames, warps and MIS weights are weft-core's.
+//! section 6.8), and luminance. Frames, warps and MIS weights are weft-core's.
 
 use glam::Vec3;
 
@@ -60,12 +60,6 @@ pub fn offset_ray_origin(p: Vec3, p_error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
 #[inline]
 pub fn luminance(c: Vec3) -> f32 {
     0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z
-}
-
-/// Reflect `w` about `n` (both pointing away from the surface).
-#[inline]
-pub fn reflect(w: Vec3, n: Vec3) -> Vec3 {
-    -w + 2.0 * w.dot(n) * n
 }
 
 #[cfg(test)]

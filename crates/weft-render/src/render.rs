@@ -10,12 +10,11 @@ use weft_core::power_heuristic;
 use crate::Rgb;
 use crate::accel::Ray;
 use crate::film::{Filter, Image};
-use crate::light::LightTarget;
-use crate::material::ShadingBsdf;
-use crate::math::offset_ray_origin;
+use crate::interaction::Interaction;
+use crate::material::{Bsdf, BsdfScratch};
 use crate::progressive::{Region, Renderer};
 use crate::rng::SampleStream;
-use crate::scene::{Interaction, Scene};
+use crate::scene::Scene;
 
 /// Which estimators of direct light the integrator combines.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -133,9 +132,9 @@ pub(crate) struct PathTracer<'a> {
     settings: &'a RenderSettings,
     /// Rays traced so far.
     pub(crate) rays: u64,
-    /// Where cloth hits build their sampling table (see `ShadingBsdf::new`), kept for the
-    /// tracer's life so that it is allocated once.
-    cloth_table: Option<Box<weft_bsdf::ClothSampler<'a>>>,
+    /// Where materials build their tables for a hit's `wo` (cloth's sampling table), kept
+    /// for the tracer's life so that they are allocated once.
+    scratch: BsdfScratch<'a>,
 }
 
 impl<'a> PathTracer<'a> {
@@ -145,14 +144,8 @@ impl<'a> PathTracer<'a> {
             scene,
             settings,
             rays: 0,
-            cloth_table: None,
+            scratch: BsdfScratch::default(),
         }
-    }
-
-    /// Spawn a ray leaving an interaction in direction `d`.
-    #[inline]
-    fn spawn(it: &Interaction, d: Vec3) -> Ray {
-        Ray::new(offset_ray_origin(it.p, it.p_error, it.ng, d), d)
     }
 
     /// Radiance along a camera ray.
@@ -169,7 +162,7 @@ impl<'a> PathTracer<'a> {
         let mut prev_pdf = 0.0f32;
         let mut prev_p = Vec3::ZERO;
         let mut depth = 0u32;
-        let mut cloth_table = self.cloth_table.take();
+        let mut scratch = std::mem::take(&mut self.scratch);
         loop {
             self.rays += 1;
             let Some(hit) = scene.intersect(&ray) else {
@@ -219,24 +212,20 @@ impl<'a> PathTracer<'a> {
             }
 
             let material = &scene.materials[scene.objects[it.object as usize].material as usize];
-            let wo_local = it.frame.to_local(wo);
-            let bsdf = ShadingBsdf::new(material.bsdf(it.uv), wo_local, &mut cloth_table);
-            let flags = bsdf.bsdf.flags();
+            let bsdf = it.bsdf(material, wo, &mut scratch);
+            let flags = bsdf.flags();
 
             // Next-event estimation.
             let u_light = s.next_1d();
             let u_light2 = s.next_2d();
-            if !flags.specular
-                && (flags.reflection || flags.transmission)
-                && !scene.lights.is_empty()
-            {
-                l += beta * self.sample_direct(&it, wo_local, &bsdf, u_light, u_light2);
+            if flags.has_density() && !scene.lights.is_empty() {
+                l += beta * self.sample_direct(&it, &bsdf, u_light, u_light2);
             }
 
             // Continue the path by sampling the BSDF.
             let u_lobe = s.next_1d();
             let u_dir = s.next_2d();
-            let Some(bs) = bsdf.sample(wo_local, u_lobe, u_dir) else {
+            let Some(bs) = bsdf.sample(u_lobe, u_dir) else {
                 break;
             };
             if bs.weight == Rgb::ZERO {
@@ -246,8 +235,7 @@ impl<'a> PathTracer<'a> {
             specular_bounce = bs.specular;
             prev_pdf = bs.pdf;
             prev_p = it.p;
-            let wi = it.frame.to_world(bs.wi);
-            ray = Self::spawn(&it, wi);
+            ray = it.spawn_ray(bs.wi);
             depth += 1;
 
             // Russian roulette.
@@ -263,20 +251,13 @@ impl<'a> PathTracer<'a> {
                 }
             }
         }
-        self.cloth_table = cloth_table;
+        self.scratch = scratch;
         l
     }
 
     /// One light sample, with its MIS weight, for the reflected radiance at `it`.
     #[inline]
-    fn sample_direct(
-        &mut self,
-        it: &Interaction,
-        wo_local: Vec3,
-        bsdf: &ShadingBsdf,
-        u_light: f32,
-        u: Vec2,
-    ) -> Rgb {
+    fn sample_direct(&mut self, it: &Interaction, bsdf: &Bsdf, u_light: f32, u: Vec2) -> Rgb {
         let scene = self.scene;
         let strategy = self.settings.strategy;
         let (li, pmf, _) = scene.light_sampler.sample(u_light);
@@ -290,28 +271,12 @@ impl<'a> PathTracer<'a> {
         if strategy == Strategy::BsdfOnly && !ls.delta {
             return Rgb::ZERO;
         }
-        let wi_local = it.frame.to_local(ls.wi);
-        let f = bsdf.eval(wi_local, wo_local);
+        let f = bsdf.eval(ls.wi);
         if f == Rgb::ZERO {
             return Rgb::ZERO;
         }
         // Shadow ray.
-        let shadow = match ls.target {
-            LightTarget::Point { p, p_error, n } => {
-                let o = offset_ray_origin(it.p, it.p_error, it.ng, p - it.p);
-                let target = if n == Vec3::ZERO {
-                    p
-                } else {
-                    offset_ray_origin(p, p_error, n, o - p)
-                };
-                Ray {
-                    o,
-                    d: target - o,
-                    t_max: 1.0 - 1e-4,
-                }
-            }
-            LightTarget::Infinite => PathTracer::spawn(it, ls.wi),
-        };
+        let shadow = it.spawn_ray_to(&ls.target, ls.wi);
         self.rays += 1;
         if scene.occluded(&shadow) {
             return Rgb::ZERO;
@@ -320,7 +285,7 @@ impl<'a> PathTracer<'a> {
         let w = if ls.delta || strategy == Strategy::LightOnly {
             1.0
         } else {
-            power_heuristic(pdf_light, bsdf.pdf(wi_local, wo_local))
+            power_heuristic(pdf_light, bsdf.pdf(ls.wi))
         };
         f * ls.li * (w / pdf_light)
     }
@@ -336,7 +301,7 @@ impl<'a> PathTracer<'a> {
             Output::Albedo => {
                 let m =
                     &self.scene.materials[self.scene.objects[it.object as usize].material as usize];
-                m.bsdf(it.uv).albedo()
+                it.albedo(m, -ray.d.normalize())
             }
             Output::Normal => it.frame.z * 0.5 + Vec3::splat(0.5),
             Output::ThreadDirection => it.frame.x * 0.5 + Vec3::splat(0.5),

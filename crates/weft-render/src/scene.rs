@@ -7,6 +7,7 @@ use weft_core::Frame;
 use crate::Rgb;
 use crate::accel::{Bvh, Ray, TriHit};
 use crate::camera::Camera;
+use crate::interaction::Interaction;
 use crate::light::{AreaLight, Emission, Light, LightSampler};
 use crate::material::Material;
 use crate::math::gamma;
@@ -330,23 +331,6 @@ pub struct Scene {
     pub center: Vec3,
     /// Radius of the scene bounds.
     pub radius: f32,
-}
-
-/// A ray's hit on a surface, with everything shading needs.
-#[derive(Clone, Copy, Debug)]
-pub struct Interaction {
-    /// Hit point.
-    pub p: Vec3,
-    /// Absolute error bound on `p`.
-    pub p_error: Vec3,
-    /// Geometric normal from the winding (front side).
-    pub ng: Vec3,
-    /// Shading frame: x = thread direction u, z = shading normal.
-    pub frame: Frame,
-    /// Texture coordinates.
-    pub uv: Vec2,
-    /// Object index.
-    pub object: u32,
 }
 
 impl Scene {

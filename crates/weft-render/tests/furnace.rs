@@ -333,19 +333,16 @@ fn glass_mirror_and_white_plastic_spheres_in_constant_environment_are_invisible(
     // reflection need a deep max depth.
     let l = Rgb::new(0.5, 1.0, 2.0);
     for (name, material) in [
-        ("glass", Material::Dielectric { eta: 1.5 }),
+        ("glass", Material::dielectric(1.5)),
         // A white base under a lossless coat reflects all light: F at the coat, the rest
         // through it ((1 - Fdr_ext) = eta^2 (1 - Fdr_int)), so it vanishes too.
         (
             "white plastic",
-            Material::plastic(weft_render::Texture::Constant(Rgb::ONE), 1.5, false),
+            Material::plastic(weft_render::RgbTexture::Constant(Rgb::ONE), 1.5, false),
         ),
         (
             "mirror",
-            Material::Conductor {
-                fresnel: weft_render::ConductorFresnel::Reflectance(Rgb::ONE),
-                roughness: 0.0,
-            },
+            Material::conductor(weft_render::ConductorFresnel::Reflectance(Rgb::ONE), 0.0),
         ),
     ] {
         for strategy in STRATEGIES {

@@ -4,7 +4,8 @@
 use glam::Vec3;
 use weft_bsdf::{Cloth, Fabric};
 use weft_render::{
-    Camera, Light, Material, Mesh, Projection, RenderSettings, Rgb, SceneBuilder, Texture, render,
+    Camera, ClothMaterial, Light, Material, Mesh, Projection, RenderSettings, Rgb, RgbTexture,
+    SceneBuilder, render,
 };
 
 fn down_camera() -> Camera {
@@ -44,12 +45,12 @@ fn non_finite_samples_are_dropped_and_counted() {
 
 #[test]
 fn cloth_albedo_textures_change_the_image() {
-    let render_with = |albedo: Option<Box<[Texture; 2]>>| {
+    let render_with = |albedo: Option<Box<[RgbTexture; 2]>>| {
         let mut b = SceneBuilder::new();
-        let m = b.material(Material::Cloth {
+        let m = b.material(Material::Cloth(ClothMaterial {
             cloth: Box::new(Cloth::new(Fabric::preset("linen-plain").unwrap())),
             albedo,
-        });
+        }));
         b.object(Mesh::rectangle(4.0, 4.0), m);
         b.light(Light::ConstantEnv { radiance: Rgb::ONE });
         b.camera(down_camera());
@@ -65,8 +66,8 @@ fn cloth_albedo_textures_change_the_image() {
     let plain = render_with(None);
     let red = Rgb::new(0.9, 0.0, 0.0);
     let textured = render_with(Some(Box::new([
-        Texture::Constant(red),
-        Texture::Constant(red),
+        RgbTexture::Constant(red),
+        RgbTexture::Constant(red),
     ])));
     // Linen's own albedo is bluish; a red albedo moves energy from blue to red (the
     // white surface reflection stays).

@@ -10,8 +10,8 @@ use weft_render::default_scene::sky_image;
 use weft_render::scene::MaterialId;
 use weft_render::texture::ImageTexture;
 use weft_render::{
-    Camera, ConductorFresnel, Emission, EnvMap, Filter, Light, Material, Mesh, Output, Projection,
-    RenderSettings, Rgb, SceneBuilder, Texture,
+    Camera, Checkerboard, ClothMaterial, ConductorFresnel, Emission, EnvMap, Filter, Light,
+    Material, Mesh, Output, Projection, RenderSettings, Rgb, RgbTexture as Texture, SceneBuilder,
 };
 
 use crate::error::{SceneFileError, expected_names};
@@ -810,11 +810,11 @@ impl<'e> Build<'e> {
             _ => {
                 let c0 = p.rgb_opt("color0")?.unwrap_or(Rgb::splat(0.4));
                 let c1 = p.rgb_opt("color1")?.unwrap_or(Rgb::splat(0.2));
-                Texture::Checker {
+                Texture::Checkerboard(Checkerboard {
                     a: c0,
                     b: c1,
                     scale: 2.0 * scale,
-                }
+                })
             }
         };
         p.finish()?;
@@ -852,7 +852,7 @@ impl<'e> Build<'e> {
                 match albedo {
                     // Reflects nothing: the same as weft's black material, and cheaper.
                     Texture::Constant(c) if c == Rgb::ZERO => Material::Black,
-                    albedo => Material::Diffuse { albedo },
+                    albedo => Material::diffuse(albedo),
                 }
             }
             "twosided" => {
@@ -890,7 +890,7 @@ impl<'e> Build<'e> {
                 } else {
                     0.0
                 };
-                Material::Conductor { fresnel, roughness }
+                Material::conductor(fresnel, roughness)
             }
             "dielectric" => {
                 let int = ior(&p, "int_ior", 1.5046)?;
@@ -904,7 +904,7 @@ impl<'e> Build<'e> {
                         "int_ior equals ext_ior: the interface is invisible",
                     ));
                 }
-                Material::Dielectric { eta }
+                Material::dielectric(eta)
             }
             "plastic" => {
                 let albedo = match p.color_or_texture("diffuse_reflectance")? {
@@ -999,14 +999,14 @@ impl<'e> Build<'e> {
                 check_albedo(p, "warp.albedo", t)?;
             }
         }
-        Ok(Material::Cloth {
+        Ok(Material::Cloth(ClothMaterial {
             cloth: Box::new(Cloth {
                 front: front_fabric,
                 back: back_fabric,
                 rotation: degrees_to_radians(rotation),
             }),
             albedo,
-        })
+        }))
     }
 
     /// The base fabric: a preset key or a fabric file (exactly one).
@@ -1265,7 +1265,7 @@ fn nonnegative(p: &Props<'_>, name: &str, c: Rgb) -> R<()> {
 
 fn check_albedo(p: &Props<'_>, name: &str, t: &Texture) -> R<()> {
     match t {
-        Texture::Constant(c) | Texture::Checker { a: c, .. }
+        Texture::Constant(c) | Texture::Checkerboard(Checkerboard { a: c, .. })
             if c.min_element() < 0.0 || c.max_element() > 1.0 =>
         {
             Err(p.error(
@@ -1273,11 +1273,14 @@ fn check_albedo(p: &Props<'_>, name: &str, t: &Texture) -> R<()> {
                 format!("expected a reflectance in [0, 1] per channel, got {c}"),
             ))
         }
-        Texture::Checker { b, .. } if b.min_element() < 0.0 || b.max_element() > 1.0 => Err(p
-            .error(
+        Texture::Checkerboard(Checkerboard { b, .. })
+            if b.min_element() < 0.0 || b.max_element() > 1.0 =>
+        {
+            Err(p.error(
                 name,
                 format!("expected a reflectance in [0, 1] per channel, got {b}"),
-            )),
+            ))
+        }
         _ => Ok(()),
     }
 }

@@ -4,7 +4,10 @@
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
-use weft_render::{Light, Material, Projection, Rgb};
+use weft_render::{
+    ClothMaterial, DiffuseMaterial, Light, Material, PlasticMaterial, Projection, Rgb, Texture,
+    TextureContext,
+};
 use weft_scene::{LoadOptions, LoadedScene, load_str};
 
 fn load_in(dir: &Path, body: &str) -> LoadedScene {
@@ -102,7 +105,10 @@ fn a_referenced_bsdf_is_one_material() {
     assert_eq!(l.scene.materials.len(), 1);
     assert_eq!(l.scene.objects[0].material, l.scene.objects[1].material);
     match &l.scene.materials[0] {
-        Material::Diffuse { albedo } => assert_eq!(albedo.eval(glam::Vec2::ZERO), Rgb::splat(0.3)),
+        Material::Diffuse(DiffuseMaterial { albedo }) => assert_eq!(
+            albedo.eval(&TextureContext::at_uv(glam::Vec2::ZERO)),
+            Rgb::splat(0.3)
+        ),
         m => panic!("{m:?}"),
     }
 }
@@ -120,7 +126,7 @@ fn microcylinder_overrides_back_and_rotation() {
            <texture name=\"weft.albedo\" type=\"checkerboard\"/>\
          </bsdf></shape>",
     );
-    let Material::Cloth { cloth, albedo } = &l.scene.materials[0] else {
+    let Material::Cloth(ClothMaterial { cloth, albedo }) = &l.scene.materials[0] else {
         panic!("not cloth");
     };
     let satin = weft_bsdf::preset("polyester-satin-charmeuse").unwrap();
@@ -135,11 +141,17 @@ fn microcylinder_overrides_back_and_rotation() {
     // The weft albedo is textured; the warp keeps the front fabric's constant albedo.
     let t = albedo.as_ref().expect("albedo textures");
     assert_eq!(
-        t[0].eval(glam::Vec2::new(0.3, 0.7)),
+        t[0].eval(&TextureContext::at_uv(glam::Vec2::new(0.3, 0.7))),
         satin.threads[0].albedo
     );
-    assert_eq!(t[1].eval(glam::Vec2::new(0.1, 0.1)), Rgb::splat(0.4));
-    assert_eq!(t[1].eval(glam::Vec2::new(0.6, 0.1)), Rgb::splat(0.2));
+    assert_eq!(
+        t[1].eval(&TextureContext::at_uv(glam::Vec2::new(0.1, 0.1))),
+        Rgb::splat(0.4)
+    );
+    assert_eq!(
+        t[1].eval(&TextureContext::at_uv(glam::Vec2::new(0.6, 0.1))),
+        Rgb::splat(0.2)
+    );
 }
 
 #[test]
@@ -154,7 +166,7 @@ fn a_fabric_file_is_read_relative_to_the_scene() {
         &dir,
         "<shape type=\"cube\"><bsdf type=\"microcylinder\"><string name=\"fabric\" value=\"linen.toml\"/></bsdf></shape>",
     );
-    let Material::Cloth { cloth, .. } = &l.scene.materials[0] else {
+    let Material::Cloth(ClothMaterial { cloth, .. }) = &l.scene.materials[0] else {
         panic!()
     };
     assert_eq!(cloth.front.params().threads[1].gamma_v, 21.0);
@@ -229,7 +241,11 @@ fn png_textures_are_decoded_from_srgb_unless_raw() {
             ),
         );
         match &l.scene.materials[0] {
-            Material::Diffuse { albedo } => albedo.eval(glam::Vec2::new(0.5, 0.5)).x,
+            Material::Diffuse(DiffuseMaterial { albedo }) => {
+                albedo
+                    .eval(&TextureContext::at_uv(glam::Vec2::new(0.5, 0.5)))
+                    .x
+            }
             m => panic!("{m:?}"),
         }
     };
@@ -256,8 +272,11 @@ fn plastic_is_a_coated_diffuse_with_the_relative_index() {
          <string name=\"int_ior\" value=\"water\"/><float name=\"ext_ior\" value=\"1.0\"/></bsdf></shape>",
     );
     match &l.scene.materials[0] {
-        Material::Plastic { albedo, eta, .. } => {
-            assert_eq!(albedo.eval(glam::Vec2::ZERO), Rgb::splat(0.2));
+        Material::Plastic(PlasticMaterial { albedo, eta, .. }) => {
+            assert_eq!(
+                albedo.eval(&TextureContext::at_uv(glam::Vec2::ZERO)),
+                Rgb::splat(0.2)
+            );
             assert!((eta - 1.333).abs() < 1e-3, "{eta}");
         }
         m => panic!("{m:?}"),

@@ -1,9 +1,12 @@
-//! Textures: RGB values looked up by texture coordinate.
-
-use std::sync::Arc;
+//! Image textures: an RGB image looked up bilinearly with repeat wrapping.
+//!
+//! Parameters: the image (linear RGB, row-major, top row first). uv (0, 0) is the image's
+//! bottom left and (0, 1) its top left, so an image appears upright on a rectangle; outside
+//! [0, 1) the image repeats. No mipmaps: the lookup is not filtered for its footprint.
 
 use glam::Vec2;
 
+use super::{Texture, TextureContext};
 use crate::Rgb;
 
 /// An RGB image with bilinear lookup and repeat wrapping (an image with fewer pixels
@@ -41,48 +44,19 @@ impl ImageTexture {
     }
 }
 
-/// A texture: constant, an image, or a checkerboard.
-#[derive(Clone, Debug)]
-pub enum Texture {
-    /// The same value everywhere.
-    Constant(Rgb),
-    /// An image (shared, so cloning a material does not copy pixels).
-    Image(Arc<ImageTexture>),
-    /// A checkerboard of `scale x scale` squares per unit of uv.
-    Checker {
-        /// Colour of even squares.
-        a: Rgb,
-        /// Colour of odd squares.
-        b: Rgb,
-        /// Squares per unit uv.
-        scale: f32,
-    },
-}
-
-impl Texture {
-    /// The value at uv.
+impl Texture<Rgb> for ImageTexture {
     #[inline]
-    pub fn eval(&self, uv: Vec2) -> Rgb {
-        match self {
-            Texture::Constant(c) => *c,
-            Texture::Image(img) => img.lookup(uv),
-            Texture::Checker { a, b, scale } => {
-                let s = (uv * *scale).floor();
-                if (s.x + s.y) as i64 % 2 == 0 { *a } else { *b }
-            }
-        }
-    }
-}
-
-impl From<Rgb> for Texture {
-    fn from(c: Rgb) -> Texture {
-        Texture::Constant(c)
+    fn eval(&self, ctx: &TextureContext) -> Rgb {
+        self.lookup(ctx.uv)
     }
 }
 
 #[cfg(test)]
 mod tests {
+    use std::sync::Arc;
+
     use super::*;
+    use crate::texture::RgbTexture;
 
     #[test]
     fn image_lookup_interpolates_and_wraps() {
@@ -91,21 +65,11 @@ mod tests {
             height: 1,
             pixels: vec![Rgb::ZERO, Rgb::ONE],
         };
-        let t = Texture::Image(Arc::new(img));
-        assert!((t.eval(Vec2::new(0.25, 0.5)) - Rgb::ZERO).length() < 1e-6);
-        assert!((t.eval(Vec2::new(0.75, 0.5)) - Rgb::ONE).length() < 1e-6);
-        assert!((t.eval(Vec2::new(0.5, 0.5)) - Rgb::splat(0.5)).length() < 1e-6);
-        assert!((t.eval(Vec2::new(1.25, 0.5)) - Rgb::ZERO).length() < 1e-6);
-    }
-
-    #[test]
-    fn checker_alternates() {
-        let t = Texture::Checker {
-            a: Rgb::ZERO,
-            b: Rgb::ONE,
-            scale: 2.0,
-        };
-        assert_eq!(t.eval(Vec2::new(0.1, 0.1)), Rgb::ZERO);
-        assert_eq!(t.eval(Vec2::new(0.6, 0.1)), Rgb::ONE);
+        let t = RgbTexture::Image(Arc::new(img));
+        let at = |u: f32| t.eval(&TextureContext::at_uv(Vec2::new(u, 0.5)));
+        assert!((at(0.25) - Rgb::ZERO).length() < 1e-6);
+        assert!((at(0.75) - Rgb::ONE).length() < 1e-6);
+        assert!((at(0.5) - Rgb::splat(0.5)).length() < 1e-6);
+        assert!((at(1.25) - Rgb::ZERO).length() < 1e-6);
     }
 }

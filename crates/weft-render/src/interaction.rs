@@ -1,0 +1,101 @@
+//! A ray's hit on a surface, with everything shading needs: the point and its error
+//! bound, the geometric normal and the shading frame, the texture coordinates. The
+//! interaction resolves its material into a [`Bsdf`] and spawns the rays that leave it,
+//! offset by the point's error bound so they cannot re-hit the surface.
+
+use glam::{Vec2, Vec3};
+use weft_core::{Frame, Ray};
+
+use crate::Rgb;
+use crate::light::LightTarget;
+use crate::material::{Bsdf, BsdfScratch, Material};
+use crate::math::offset_ray_origin;
+use crate::texture::TextureContext;
+
+/// A ray's hit on a surface.
+#[derive(Clone, Copy, Debug)]
+pub struct Interaction {
+    /// Hit point.
+    pub p: Vec3,
+    /// Absolute error bound on `p`.
+    pub p_error: Vec3,
+    /// Geometric normal from the winding (front side).
+    pub ng: Vec3,
+    /// Shading frame: x = thread direction u, z = shading normal.
+    pub frame: Frame,
+    /// Texture coordinates.
+    pub uv: Vec2,
+    /// Object index.
+    pub object: u32,
+}
+
+impl Interaction {
+    /// Where textures are looked up at this point.
+    #[inline]
+    pub fn texture_context(&self) -> TextureContext {
+        TextureContext::new(self.uv, self.p, self.frame.z)
+    }
+
+    /// The BSDF of `material` here, seen from world direction `wo`; what it builds for
+    /// `wo` goes into `scratch`.
+    #[inline]
+    pub fn bsdf<'a, 's>(
+        &self,
+        material: &'a Material,
+        wo: Vec3,
+        scratch: &'s mut BsdfScratch<'a>,
+    ) -> Bsdf<'a, 's> {
+        Bsdf::new(
+            material.bxdf(&self.texture_context()),
+            self.frame,
+            wo,
+            scratch,
+        )
+    }
+
+    /// The albedo of `material` here, seen from world direction `wo` (the debug output).
+    pub fn albedo(&self, material: &Material, wo: Vec3) -> Rgb {
+        material
+            .bxdf(&self.texture_context())
+            .albedo(self.frame.to_local(wo))
+    }
+
+    /// A ray leaving this point in direction `d`.
+    #[inline]
+    pub fn spawn_ray(&self, d: Vec3) -> Ray {
+        Ray::new(offset_ray_origin(self.p, self.p_error, self.ng, d), d)
+    }
+
+    /// The shadow ray from this point to a light sample's `target` in direction `wi`: to
+    /// just short of a point on a light (both ends offset by their error bounds), or
+    /// unbounded towards a light at infinity.
+    #[inline]
+    pub fn spawn_ray_to(&self, target: &LightTarget, wi: Vec3) -> Ray {
+        match *target {
+            LightTarget::Point { p, p_error, n } => {
+                let o = offset_ray_origin(self.p, self.p_error, self.ng, p - self.p);
+                let target = if n == Vec3::ZERO {
+                    p
+                } else {
+                    offset_ray_origin(p, p_error, n, o - p)
+                };
+                Ray {
+                    o,
+                    d: target - o,
+                    t_max: 1.0 - 1e-4,
+                }
+            }
+            LightTarget::Infinite => self.spawn_ray(wi),
+        }
+    }
+
+    /// This point as the target of a light sample (for the density of having sampled it).
+    #[inline]
+    pub fn as_light_target(&self) -> LightTarget {
+        LightTarget::Point {
+            p: self.p,
+            p_error: self.p_error,
+            n: self.ng,
+        }
+    }
+}

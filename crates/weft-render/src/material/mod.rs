@@ -1,0 +1,209 @@
+//! Materials: what a scene holds ([`Material`]), resolved at each hit into a model in the
+//! local shading frame ([`Bxdf`], one type per material) and wrapped with the frame into
+//! a [`Bsdf`].
+//!
+//! Every material is two-sided: it scatters on the side `wo` is on. Each lives in its own
+//! file (`diffuse`, `conductor`, `dielectric`, `plastic`, `cloth`; the GGX distribution in
+//! `microfacet`), with its description type, its model and the model's tests. The enums
+//! below dispatch to them statically (no `dyn`, no allocation on the hot path).
+//!
+//! Adding a material: its file here, one line in the `materials!` list below, and its
+//! plugin in the scene loader.
+
+mod bsdf;
+mod bxdf;
+mod cloth;
+mod conductor;
+mod dielectric;
+mod diffuse;
+mod microfacet;
+mod plastic;
+
+use glam::{Vec2, Vec3};
+
+pub use bsdf::Bsdf;
+pub use bxdf::{BsdfFlags, BsdfSample, Bxdf, MaterialModel};
+pub use cloth::{ClothBxdf, ClothMaterial};
+pub use conductor::{ConductorBxdf, ConductorFresnel, ConductorMaterial};
+pub use dielectric::{DielectricBxdf, DielectricMaterial};
+pub use diffuse::{DiffuseBxdf, DiffuseMaterial};
+pub use plastic::{PlasticBxdf, PlasticMaterial};
+
+use crate::Rgb;
+use crate::texture::TextureContext;
+
+/// Defines [`Material`], [`MaterialBxdf`] and [`BsdfScratch`] and their dispatch from one
+/// line per material: the scratch field, the variant and the description type (which
+/// implements [`MaterialModel`]). `Black` (no scattering) is added to both enums.
+macro_rules! materials {
+    ($($(#[$doc:meta])* $field:ident: $variant:ident($model:ty),)*) => {
+        /// A material description, as a scene holds it.
+        #[derive(Clone, Debug)]
+        pub enum Material {
+            $($(#[$doc])* $variant($model),)*
+            /// Scatters nothing (for pure emitters and absorbers).
+            Black,
+        }
+
+        $(impl From<$model> for Material {
+            fn from(m: $model) -> Material {
+                Material::$variant(m)
+            }
+        })*
+
+        /// A material's model at one hit, local frame: the enum over every [`Bxdf`].
+        #[derive(Clone, Copy, Debug)]
+        pub enum MaterialBxdf<'a> {
+            $($(#[$doc])* $variant(<$model as MaterialModel>::Bxdf<'a>),)*
+            /// No scattering.
+            Black,
+        }
+
+        $(impl<'a> From<<$model as MaterialModel>::Bxdf<'a>> for MaterialBxdf<'a> {
+            fn from(b: <$model as MaterialModel>::Bxdf<'a>) -> MaterialBxdf<'a> {
+                MaterialBxdf::$variant(b)
+            }
+        })*
+
+        /// Every model's [`Bxdf::Scratch`], kept by a tracer from hit to hit.
+        #[derive(Debug, Default)]
+        pub struct BsdfScratch<'a> {
+            $($field: <<$model as MaterialModel>::Bxdf<'a> as Bxdf<'a>>::Scratch,)*
+        }
+
+        impl Material {
+            /// The model at the surface point `ctx` (its textures evaluated there).
+            #[inline]
+            pub(crate) fn bxdf(&self, ctx: &TextureContext) -> MaterialBxdf<'_> {
+                match self {
+                    $(Material::$variant(m) => MaterialBxdf::$variant(m.bxdf(ctx)),)*
+                    Material::Black => MaterialBxdf::Black,
+                }
+            }
+        }
+
+        impl<'a> MaterialBxdf<'a> {
+            /// [`Bxdf::flags`].
+            #[inline]
+            pub fn flags(&self) -> BsdfFlags {
+                match self {
+                    $(MaterialBxdf::$variant(b) => b.flags(),)*
+                    MaterialBxdf::Black => BsdfFlags::NONE,
+                }
+            }
+
+            /// [`Bxdf::prepare`], in the model's field of `scratch`.
+            #[inline]
+            pub fn prepare(&self, wo: Vec3, scratch: &mut BsdfScratch<'a>) {
+                match self {
+                    $(MaterialBxdf::$variant(b) => b.prepare(wo, &mut scratch.$field),)*
+                    MaterialBxdf::Black => {}
+                }
+            }
+
+            /// [`Bxdf::eval`].
+            #[inline]
+            pub fn eval(&self, wi: Vec3, wo: Vec3) -> Rgb {
+                match self {
+                    $(MaterialBxdf::$variant(b) => b.eval(wi, wo),)*
+                    MaterialBxdf::Black => Rgb::ZERO,
+                }
+            }
+
+            /// [`Bxdf::pdf`], with what [`MaterialBxdf::prepare`] built for `wo`.
+            #[inline]
+            pub fn pdf(&self, wi: Vec3, wo: Vec3, scratch: &BsdfScratch<'a>) -> f32 {
+                match self {
+                    $(MaterialBxdf::$variant(b) => b.pdf(wi, wo, &scratch.$field),)*
+                    MaterialBxdf::Black => 0.0,
+                }
+            }
+
+            /// [`Bxdf::sample`], with what [`MaterialBxdf::prepare`] built for `wo`.
+            #[inline]
+            pub fn sample(
+                &self,
+                wo: Vec3,
+                u_lobe: f32,
+                u: Vec2,
+                scratch: &BsdfScratch<'a>,
+            ) -> Option<BsdfSample> {
+                match self {
+                    $(MaterialBxdf::$variant(b) => b.sample(wo, u_lobe, u, &scratch.$field),)*
+                    MaterialBxdf::Black => None,
+                }
+            }
+
+            /// [`Bxdf::albedo`].
+            pub fn albedo(&self, wo: Vec3) -> Rgb {
+                match self {
+                    $(MaterialBxdf::$variant(b) => b.albedo(wo),)*
+                    MaterialBxdf::Black => Rgb::ZERO,
+                }
+            }
+        }
+    };
+}
+
+materials! {
+    /// Lambertian reflection (`diffuse.rs`).
+    diffuse: Diffuse(DiffuseMaterial),
+    /// A conductor: a mirror, or GGX microfacets when rough (`conductor.rs`).
+    conductor: Conductor(ConductorMaterial),
+    /// A smooth dielectric interface, glass (`dielectric.rs`).
+    dielectric: Dielectric(DielectricMaterial),
+    /// The microcylinder cloth model of weft-bsdf (`cloth.rs`).
+    cloth: Cloth(ClothMaterial),
+    /// Smooth plastic: a dielectric coat over a diffuse base (`plastic.rs`).
+    plastic: Plastic(PlasticMaterial),
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use crate::rng::SampleStream;
+    use weft_core::Frame;
+
+    /// The local frame as world frame.
+    const IDENTITY: Frame = Frame {
+        x: Vec3::X,
+        y: Vec3::Y,
+        z: Vec3::Z,
+    };
+
+    /// The mean of the sample weights of `bxdf` seen from `wo` (through [`Bsdf`], with its
+    /// guards), and a quadrature estimate of the integral of eval; checks on the way that
+    /// each weight is eval / pdf.
+    pub(crate) fn white_furnace(bxdf: MaterialBxdf, wo: Vec3, n: usize) -> (f64, f64) {
+        let mut scratch = BsdfScratch::default();
+        let bsdf = Bsdf::new(bxdf, IDENTITY, wo, &mut scratch);
+        let mut s = SampleStream::new(1, 2, 3, 4);
+        let mut sum = 0.0f64;
+        let mut sum_eval = 0.0f64;
+        for _ in 0..n {
+            if let Some(bs) = bsdf.sample(s.next_1d(), s.next_2d()) {
+                sum += bs.weight.x as f64;
+                if !bs.specular {
+                    // Consistency of weight with eval / pdf.
+                    let e = bsdf.eval(bs.wi).x / bsdf.pdf(bs.wi);
+                    assert!(
+                        (e - bs.weight.x).abs() <= 1e-3 * e.max(1.0),
+                        "{e} {}",
+                        bs.weight.x
+                    );
+                }
+            }
+            let wi = weft_core::sample_uniform_sphere(s.next_2d());
+            sum_eval += bsdf.eval(wi).x as f64 * 4.0 * std::f64::consts::PI;
+        }
+        (sum / n as f64, sum_eval / n as f64)
+    }
+
+    #[test]
+    fn black_scatters_nothing() {
+        let b = Material::Black.bxdf(&TextureContext::at_uv(Vec2::ZERO));
+        assert_eq!(b.flags(), BsdfFlags::NONE);
+        let (w, e) = white_furnace(b, Vec3::Z, 100);
+        assert_eq!((w, e), (0.0, 0.0));
+    }
+}

@@ -1,0 +1,109 @@
+//! Textures: values that vary over a surface, looked up at a [`TextureContext`].
+//!
+//! [`Texture<T>`] is the interface: one `eval` at a shading context. Each kind of texture
+//! is a type in its own file ([`ImageTexture`] in `image.rs`, [`Checkerboard`] in
+//! `checkerboard.rs`); a constant is the value itself. A material holds an [`RgbTexture`],
+//! the enum over every kind of RGB texture (static dispatch, no allocation on lookup).
+//!
+//! Adding a kind of texture: its file here, one line in the `rgb_textures!` list below,
+//! and its plugin in the scene loader.
+
+mod checkerboard;
+mod image;
+
+use std::sync::Arc;
+
+use glam::{Vec2, Vec3};
+
+pub use checkerboard::Checkerboard;
+pub use image::ImageTexture;
+
+use crate::Rgb;
+
+/// Where a texture is looked up: the texture coordinates, position and shading normal of
+/// a surface point.
+///
+/// The footprint of the lookup (ray differentials) joins these fields when the camera
+/// traces it; the struct is `non_exhaustive` so that adding fields breaks no caller.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub struct TextureContext {
+    /// Texture coordinates.
+    pub uv: Vec2,
+    /// World-space position.
+    pub p: Vec3,
+    /// Unit shading normal.
+    pub n: Vec3,
+}
+
+impl TextureContext {
+    /// The context of the surface point `p` with normal `n` and texture coordinates `uv`.
+    #[inline]
+    pub fn new(uv: Vec2, p: Vec3, n: Vec3) -> TextureContext {
+        TextureContext { uv, p, n }
+    }
+
+    /// A context with only texture coordinates (at the origin, normal +z): for looking up
+    /// textures that depend on uv alone.
+    #[inline]
+    pub fn at_uv(uv: Vec2) -> TextureContext {
+        TextureContext::new(uv, Vec3::ZERO, Vec3::Z)
+    }
+}
+
+/// A texture of values of type `T`.
+pub trait Texture<T> {
+    /// The value at a surface point.
+    fn eval(&self, ctx: &TextureContext) -> T;
+}
+
+/// A constant colour is a texture of itself.
+impl Texture<Rgb> for Rgb {
+    #[inline]
+    fn eval(&self, _ctx: &TextureContext) -> Rgb {
+        *self
+    }
+}
+
+/// A constant number is a texture of itself.
+impl Texture<f32> for f32 {
+    #[inline]
+    fn eval(&self, _ctx: &TextureContext) -> f32 {
+        *self
+    }
+}
+
+/// Defines [`RgbTexture`] from one line per kind: the variant and the type it holds.
+macro_rules! rgb_textures {
+    ($($(#[$doc:meta])* $variant:ident($ty:ty),)*) => {
+        /// An RGB texture of any kind, as materials hold them.
+        #[derive(Clone, Debug)]
+        pub enum RgbTexture {
+            $($(#[$doc])* $variant($ty),)*
+        }
+
+        impl Texture<Rgb> for RgbTexture {
+            #[inline]
+            fn eval(&self, ctx: &TextureContext) -> Rgb {
+                match self {
+                    $(RgbTexture::$variant(t) => t.eval(ctx),)*
+                }
+            }
+        }
+    };
+}
+
+rgb_textures! {
+    /// The same value everywhere.
+    Constant(Rgb),
+    /// An image (shared, so cloning a material does not copy pixels).
+    Image(Arc<ImageTexture>),
+    /// A checkerboard of two colours.
+    Checkerboard(Checkerboard<Rgb>),
+}
+
+impl From<Rgb> for RgbTexture {
+    fn from(c: Rgb) -> RgbTexture {
+        RgbTexture::Constant(c)
+    }
+}
