@@ -6,11 +6,11 @@ use std::time::Duration;
 
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
-use weft_render::default_scene::{default_scene, default_settings};
 use weft_render::{
     Batch, Checkpoint, Output, PartInfo, PassStats, Region, RenderSettings, Renderer, Scene,
     Strategy, ToneMap,
 };
+use weft_render::{default_scene, default_settings};
 
 use crate::job::{Job, hex, scene_hash};
 use crate::parse::{Crop, TileSpec, parse_crop, parse_duration, parse_tile};

@@ -8,11 +8,11 @@ use plotters::prelude::*;
 use std::f32::consts::PI;
 use std::sync::Arc;
 use weft_bsdf::{Cloth, Fabric};
-use weft_render::default_scene::{rotation_to, sky_image};
 use weft_render::{
     Camera, Emission, EnvMap, Image, Light, Material, Mesh, RenderSettings, SceneBuilder, ToneMap,
     render,
 };
+use weft_render::{rotation_to, sky_image};
 
 /// How the gallery renders each tile.
 #[derive(Debug, Clone)]

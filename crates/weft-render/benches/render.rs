@@ -7,7 +7,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use weft_render::bench_scenes::{big_mesh, cornell_box};
-use weft_render::default_scene::default_scene;
+use weft_render::default_scene;
 use weft_render::{RenderSettings, render};
 
 fn benches(c: &mut Criterion) {

@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use glam::{Affine3A, Mat3, Vec3};
 use weft_bsdf::{Cloth, Fabric};
-use weft_render::default_scene::sky_image;
+use weft_render::sky_image;
 use weft_render::{
     Camera, Emission, EnvMap, Light, Material, Mesh, RenderSettings, Rgb, SceneBuilder, ToneMap,
     render,

@@ -7,8 +7,8 @@
 use std::time::Instant;
 
 use weft_render::bench_scenes::{big_mesh, cornell_box, peak_memory_bytes, resident_memory_bytes};
-use weft_render::default_scene::{default_scene, default_settings};
 use weft_render::{RenderSettings, Scene, render};
+use weft_render::{default_scene, default_settings};
 
 fn report(name: &str, scene: &Scene, settings: &RenderSettings, build_s: f64) {
     let (w, h) = settings.resolution;

@@ -3,7 +3,7 @@
 //! checksum of the image so that two builds can be compared bit for bit.
 
 use weft_render::bench_scenes::{big_mesh, cornell_box};
-use weft_render::default_scene::default_scene;
+use weft_render::default_scene;
 use weft_render::{RenderSettings, render};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

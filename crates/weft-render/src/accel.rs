@@ -14,7 +14,7 @@ use glam::{UVec2, Vec3, Vec3A};
 use obvhs::cwbvh::{Traversal, node::CwBvhNode};
 use obvhs::{BvhBuildParams, ray::Ray as BvhRay, triangle::Triangle};
 
-pub use weft_core::Ray;
+use weft_core::Ray;
 
 use crate::math::gamma;
 
@@ -82,11 +82,9 @@ impl RayShear {
     }
 }
 
-/// Watertight ray-triangle intersection (Woop, Benthin and Wald 2013, as in pbrt-v4):
-/// rays through a shared edge or vertex hit at least one of the triangles; `t` is
-/// accepted only when it is provably positive under the error bounds.
-#[inline]
-pub fn intersect_triangle(
+/// The watertight test of one ray against one triangle, for tests.
+#[cfg(test)]
+fn intersect_triangle(
     o: Vec3A,
     d: Vec3A,
     t_max: f32,
@@ -94,22 +92,17 @@ pub fn intersect_triangle(
     p1: Vec3A,
     p2: Vec3A,
 ) -> Option<TriangleIntersection> {
-    intersect_triangle_sheared(&RayShear::new(o, d)?, t_max, p0, p1, p2)
+    intersect_sheared(
+        &RayShear::new(o, d)?,
+        t_max,
+        &[p0.into(), p1.into(), p2.into()],
+    )
 }
 
-/// [`intersect_triangle`] with the per-ray constants precomputed.
-#[inline]
-pub fn intersect_triangle_sheared(
-    r: &RayShear,
-    t_max: f32,
-    p0: Vec3A,
-    p1: Vec3A,
-    p2: Vec3A,
-) -> Option<TriangleIntersection> {
-    intersect_sheared(r, t_max, &[p0.into(), p1.into(), p2.into()])
-}
-
-/// The watertight test on a triangle given as arrays.
+/// Watertight ray-triangle intersection (Woop, Benthin and Wald 2013, as in pbrt-v4) of
+/// a ray's precomputed shear against a triangle given as arrays: rays through a shared
+/// edge or vertex hit at least one of the triangles; `t` is accepted only when it is
+/// provably positive under the error bounds.
 #[inline(always)]
 fn intersect_sheared(r: &RayShear, t_max: f32, p: &[[f32; 3]; 3]) -> Option<TriangleIntersection> {
     // Permute, translate to the ray origin, then shear so the ray runs along +z (the

@@ -1,4 +1,6 @@
-//! Scenes for benchmarks: the Cornell box and a large mesh.
+//! Scenes for benchmarks and examples: the Cornell box and a large mesh, and the process's
+//! memory figures. Public on purpose (the benches, examples and the CLI's figures use
+//! it), as a module so that its names stay out of the crate's root.
 
 use glam::{Affine3A, Vec3};
 

@@ -22,8 +22,8 @@
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-use crate::film::PixelAccumulator;
-use crate::progressive::{Film, PassStats, Region};
+use crate::film::{Film, PixelAccumulator, Region};
+use crate::renderer::PassStats;
 
 /// The first bytes of every checkpoint.
 pub const CHECKPOINT_MAGIC: [u8; 8] = *b"WEFTCKPT";

@@ -10,11 +10,11 @@ use weft_bsdf::{Cloth, Fabric, FabricError, PRESET_KEYS};
 
 use crate::Rgb;
 use crate::camera::Camera;
-use crate::light::{Emission, EnvMap, Light, uv_to_dir};
+use crate::light::{Emission, EnvMap, EnvMapError, Light, uv_to_dir};
 use crate::material::Material;
 use crate::mesh::Mesh;
-use crate::render::RenderSettings;
 use crate::scene::{Scene, SceneBuilder, SceneError};
+use crate::settings::RenderSettings;
 use crate::texture::ImageTexture;
 
 /// Why the default scene could not be built.
@@ -25,7 +25,7 @@ pub enum DefaultSceneError {
     Fabric(#[from] FabricError),
     /// The sky failed to build.
     #[error("sky: {0}")]
-    Sky(#[from] crate::light::EnvMapError),
+    Sky(#[from] EnvMapError),
     /// The scene failed to build.
     #[error(transparent)]
     Scene(#[from] SceneError),

@@ -21,43 +21,70 @@
 //!
 //! Conventions (docs/conventions.md): world up is +z; `wi` points to the light, `wo` to
 //! the viewer; every material's `eval` includes the cosine; pdfs are per solid angle.
+//!
+//! # Where things are
+//!
+//! A render flows scene -> integrator -> film: a [`SceneBuilder`] compiles meshes,
+//! [`Material`]s, [`Light`]s and a [`Camera`] into a [`Scene`] (a BVH over every
+//! triangle); a [`Renderer`] runs passes over the tiles of a [`Film`], tracing each
+//! camera sample's path with the integrator, which sees materials through their BSDF and
+//! lights through one interface; the film's [`Image`] is written as PNG or EXR, or as a
+//! [`Part`] to [`merge`] with others.
+//!
+//! The modules are private; this page is the API. Inside: `material/` (one file per
+//! material), `texture/`, `light/`, `integrator/` (path tracing, debug outputs), `film/`
+//! (filters, pixel sums, tiles, regions, images, parts), `settings`, `renderer` (passes),
+//! `scene` and `interaction` (hits, BSDFs, spawned rays), `accel` (BVH), `camera`, `mesh`,
+//! `checkpoint`, and the shared core in the weft-core crate.
 
-pub mod accel;
-pub mod atomic;
+mod accel;
+mod atomic;
 pub mod bench_scenes;
-pub mod camera;
-pub mod checkpoint;
-pub mod default_scene;
-pub mod distribution;
-pub mod envmap_io;
-pub mod film;
+mod camera;
+mod checkpoint;
+mod default_scene;
+mod distribution;
+mod envmap_io;
+mod error;
+mod film;
+mod integrator;
 mod interaction;
-pub mod light;
-pub mod material;
-pub mod math;
-pub mod mesh;
-pub mod part;
-pub mod progressive;
-pub mod render;
-pub mod rng;
-pub mod scene;
-pub mod texture;
+mod light;
+mod material;
+mod math;
+mod mesh;
+mod renderer;
+mod rng;
+mod scene;
+mod settings;
+mod texture;
 
+pub use accel::Bvh;
 pub use camera::{Camera, Projection};
-pub use checkpoint::{Checkpoint, CheckpointError, CheckpointErrorKind, CheckpointRef};
-pub use film::{Filter, Image, ToneMap};
-pub use light::{Emission, EnvMap, EnvMapError, Light};
+pub use checkpoint::{
+    CHECKPOINT_MAGIC, CHECKPOINT_VERSION, Checkpoint, CheckpointError, CheckpointErrorKind,
+    CheckpointRef,
+};
+pub use default_scene::{
+    DefaultSceneError, default_scene, default_settings, rotation_to, sky_image,
+};
+pub use envmap_io::{LoadError, load_hdr_image, write_hdr};
+pub use error::RenderError;
+pub use film::{
+    Batch, Film, Filter, Image, MergeError, OutputError, PART_ATTRIBUTE, Part, PartError, PartInfo,
+    PixelAccumulator, Region, ToneMap, merge,
+};
+pub use light::{AreaLight, Emission, EnvMap, EnvMapError, Light};
 pub use material::{
     ClothMaterial, ConductorFresnel, ConductorMaterial, DielectricMaterial, DiffuseMaterial,
     Material, PlasticMaterial,
 };
-pub use mesh::Mesh;
-pub use part::{Batch, MergeError, Part, PartError, PartInfo, merge};
-pub use progressive::{Film, PassStats, Region, Renderer};
-pub use render::{Output, RenderSettings, RenderStats, Strategy, render};
+pub use mesh::{Mesh, MeshError};
+pub use renderer::{PassStats, RenderStats, Renderer, render, stream_seed};
 pub use rng::SampleStream;
-pub use scene::{Scene, SceneBuilder};
+pub use scene::{MaterialId, ObjectInfo, Scene, SceneBuilder, SceneError};
+pub use settings::{Output, RenderSettings, Strategy};
 pub use texture::{Checkerboard, ImageTexture, RgbTexture, Texture, TextureContext};
-
 /// Linear RGB (x = red, y = green, z = blue): weft-core's, the same type as weft-bsdf's.
 pub use weft_core::Rgb;
+pub use weft_core::{Frame, Ray};

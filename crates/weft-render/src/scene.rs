@@ -2,10 +2,10 @@
 //! Build one with [`SceneBuilder`] and compile it into a [`Scene`] for rendering.
 
 use glam::{Vec2, Vec3};
-use weft_core::Frame;
+use weft_core::{Frame, Ray};
 
 use crate::Rgb;
-use crate::accel::{Bvh, Ray, TriHit};
+use crate::accel::{Bvh, TriHit};
 use crate::camera::Camera;
 use crate::interaction::Interaction;
 use crate::light::{AreaLight, Emission, Light, LightSampler};
@@ -199,7 +199,7 @@ impl SceneBuilder {
         let infinite_lights = lights
             .iter()
             .enumerate()
-            .filter(|(_, l)| matches!(l, Light::ConstantEnv { .. } | Light::EnvMap(_)))
+            .filter(|(_, l)| l.is_environment())
             .map(|(i, _)| i as u32)
             .collect();
         // What a hit reads, per vertex and per triangle (see `Vertex` and `TriInfo`).
@@ -322,9 +322,9 @@ pub struct Scene {
     /// All lights (area lights first, in object order).
     pub lights: Vec<Light>,
     /// Power-proportional light selection.
-    pub light_sampler: LightSampler,
+    pub(crate) light_sampler: LightSampler,
     /// Indices of the lights a ray can escape to (environment lights).
-    pub infinite_lights: Vec<u32>,
+    pub(crate) infinite_lights: Vec<u32>,
     /// Camera.
     pub camera: Camera,
     /// Centre of the scene bounds.
@@ -341,19 +341,19 @@ impl Scene {
 
     /// Closest hit.
     #[inline]
-    pub fn intersect(&self, ray: &Ray) -> Option<TriHit> {
+    pub(crate) fn intersect(&self, ray: &Ray) -> Option<TriHit> {
         self.bvh.intersect(ray)
     }
 
     /// Whether the segment is blocked.
     #[inline]
-    pub fn occluded(&self, ray: &Ray) -> bool {
+    pub(crate) fn occluded(&self, ray: &Ray) -> bool {
         self.bvh.occluded(ray)
     }
 
     /// Surface data at a hit.
     #[inline]
-    pub fn interaction(&self, hit: &TriHit) -> Interaction {
+    pub(crate) fn interaction(&self, hit: &TriHit) -> Interaction {
         let tri = &self.tris[hit.prim as usize];
         let [v0, v1, v2] = tri.v.map(|i| &self.vertices[i as usize]);
         let [b0, b1, b2] = hit.b;
@@ -385,14 +385,18 @@ impl Scene {
         }
     }
 
-    /// Emitted radiance leaving an interaction towards `wo`, if its object emits.
+    /// Emitted radiance leaving an interaction towards `wo`, with the index of its light,
+    /// if its object emits.
     #[inline]
-    pub fn emitted(&self, it: &Interaction, wo: Vec3) -> Option<(u32, Rgb)> {
+    pub(crate) fn emitted(&self, it: &Interaction, wo: Vec3) -> Option<(u32, Rgb)> {
         let li = self.objects[it.object as usize].light?;
-        match &self.lights[li as usize] {
-            Light::Area(a) => Some((li, a.l(it.ng, wo))),
-            _ => None,
-        }
+        Some((li, self.lights[li as usize].emitted(it.ng, wo)))
+    }
+
+    /// The material of the object an interaction is on.
+    #[inline]
+    pub(crate) fn material(&self, it: &Interaction) -> &Material {
+        &self.materials[self.objects[it.object as usize].material as usize]
     }
 }
 

@@ -9,11 +9,11 @@ use std::sync::Arc;
 
 use common::{assert_close, render_mean, settings};
 use glam::{Affine3A, Mat3, Vec3};
-use weft_render::envmap_io::{load_hdr_image, write_hdr};
 use weft_render::{
     Camera, Emission, EnvMap, ImageTexture, Light, Material, Mesh, Projection, Rgb, SceneBuilder,
     Strategy,
 };
+use weft_render::{load_hdr_image, write_hdr};
 
 const STRATEGIES: [Strategy; 3] = [Strategy::Mis, Strategy::BsdfOnly, Strategy::LightOnly];
 

@@ -6,9 +6,9 @@ use std::sync::Arc;
 
 use glam::{Affine3A, Mat3, Vec3};
 use weft_bsdf::{Cloth, Fabric, FabricParams, FresnelMode, Quadrature};
-use weft_render::default_scene::sky_image;
-use weft_render::scene::MaterialId;
-use weft_render::texture::ImageTexture;
+use weft_render::ImageTexture;
+use weft_render::MaterialId;
+use weft_render::sky_image;
 use weft_render::{
     Camera, Checkerboard, ClothMaterial, ConductorFresnel, Emission, EnvMap, Filter, Light,
     Material, Mesh, Output, Projection, RenderSettings, Rgb, RgbTexture as Texture, SceneBuilder,

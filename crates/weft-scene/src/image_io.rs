@@ -4,8 +4,8 @@
 
 use std::path::Path;
 
+use weft_render::ImageTexture;
 use weft_render::Rgb;
-use weft_render::texture::ImageTexture;
 
 /// The sRGB transfer function's inverse.
 pub fn srgb_to_linear(c: f32) -> f32 {
@@ -29,7 +29,7 @@ pub fn load_image(path: &Path, raw: bool) -> Result<ImageTexture, String> {
         return Err(format!("image file {shown} does not exist"));
     }
     match ext.as_str() {
-        "exr" | "hdr" => weft_render::envmap_io::load_hdr_image(path).map_err(|e| e.to_string()),
+        "exr" | "hdr" => weft_render::load_hdr_image(path).map_err(|e| e.to_string()),
         "png" | "jpg" | "jpeg" => {
             let img =
                 image::open(path).map_err(|e| format!("{shown}: cannot decode the image: {e}"))?;

@@ -176,12 +176,12 @@ fn a_fabric_file_is_read_relative_to_the_scene() {
 fn an_envmap_in_mitsuba_layout_is_stood_up_by_its_rotation() {
     // A 4 x 2 map: top row (Mitsuba's +y) bright, bottom row dark.
     let dir = tmp("envmap");
-    let img = weft_render::texture::ImageTexture {
+    let img = weft_render::ImageTexture {
         width: 4,
         height: 2,
         pixels: [vec![Rgb::splat(5.0); 4], vec![Rgb::splat(0.5); 4]].concat(),
     };
-    weft_render::envmap_io::write_hdr(&dir.join("sky.hdr"), &img).unwrap();
+    weft_render::write_hdr(&dir.join("sky.hdr"), &img).unwrap();
     let env = |rot: &str| {
         let l = load_in(
             &dir,

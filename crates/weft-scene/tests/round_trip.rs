@@ -3,8 +3,8 @@
 
 use std::path::PathBuf;
 
-use weft_render::default_scene::{default_scene, default_settings};
 use weft_render::{RenderSettings, render};
+use weft_render::{default_scene, default_settings};
 use weft_scene::{LoadOptions, load_file};
 
 fn scenes() -> PathBuf {

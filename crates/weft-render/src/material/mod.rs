@@ -23,11 +23,11 @@ use glam::{Vec2, Vec3};
 
 pub use bsdf::Bsdf;
 pub use bxdf::{BsdfFlags, BsdfSample, Bxdf, MaterialModel};
-pub use cloth::{ClothBxdf, ClothMaterial};
-pub use conductor::{ConductorBxdf, ConductorFresnel, ConductorMaterial};
-pub use dielectric::{DielectricBxdf, DielectricMaterial};
-pub use diffuse::{DiffuseBxdf, DiffuseMaterial};
-pub use plastic::{PlasticBxdf, PlasticMaterial};
+pub use cloth::ClothMaterial;
+pub use conductor::{ConductorFresnel, ConductorMaterial};
+pub use dielectric::DielectricMaterial;
+pub use diffuse::DiffuseMaterial;
+pub use plastic::PlasticMaterial;
 
 use crate::Rgb;
 use crate::texture::TextureContext;
@@ -73,7 +73,9 @@ macro_rules! materials {
 
         impl Material {
             /// The model at the surface point `ctx` (its textures evaluated there).
-            #[inline]
+            // Always inlined: called out of line, the context is built in memory for it
+            // at every hit (0.35% of the Cornell box's instructions).
+            #[inline(always)]
             pub(crate) fn bxdf(&self, ctx: &TextureContext) -> MaterialBxdf<'_> {
                 match self {
                     $(Material::$variant(m) => MaterialBxdf::$variant(m.bxdf(ctx)),)*

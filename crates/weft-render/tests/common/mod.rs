@@ -56,7 +56,7 @@ pub fn satin_drape() -> Scene {
 
     use glam::{Affine3A, Mat3, Vec3};
     use weft_bsdf::{Cloth, Fabric};
-    use weft_render::default_scene::sky_image;
+    use weft_render::sky_image;
     use weft_render::{Camera, Emission, EnvMap, Light, Material, Mesh, Rgb, SceneBuilder};
 
     let mut b = SceneBuilder::new();

@@ -20,9 +20,8 @@ use exr::prelude::{
     SmallVec, Text, Vec2, WritableImage, read,
 };
 
+use super::{Film, Image as FilmImage, Region};
 use crate::Rgb;
-use crate::film::Image as FilmImage;
-use crate::progressive::{Film, Region};
 
 /// The name of the EXR attribute that holds a part's description.
 pub const PART_ATTRIBUTE: &str = "weft.part";

@@ -1,0 +1,207 @@
+//! The film of a progressive render: running sums for each pixel of a region of the image,
+//! stored by tile so that the workers of a pass each own a tile outright.
+//!
+//! Sample `i` of pixel (x, y) always uses the same random stream and is added to the
+//! pixel's sums in index order, so the image after `n` samples per pixel is bit-identical
+//! however the samples were split into passes, sessions or threads. That is what makes
+//! interrupting, checkpointing and resuming exact, and tiles merge bit for bit.
+
+use super::{Image, PixelAccumulator, Region};
+use crate::Rgb;
+use crate::error::RenderError;
+
+/// One tile of the film: its rectangle and its pixels' sums, row-major.
+#[derive(Clone, Debug)]
+pub(crate) struct FilmTile {
+    /// The tile's rectangle of the image.
+    pub(crate) rect: Region,
+    /// Its pixels' sums, row-major.
+    pub(crate) pixels: Vec<PixelAccumulator>,
+}
+
+/// The film of a progressive render: running sums for each pixel of a region of the image.
+///
+/// Pixels are stored by tile, so the workers of a pass each own a tile outright.
+#[derive(Clone, Debug)]
+pub struct Film {
+    resolution: (u32, u32),
+    region: Region,
+    tile_size: u32,
+    tiles: Vec<FilmTile>,
+}
+
+impl Film {
+    /// An empty film for `region` of an image of `resolution`, in tiles of `tile_size`.
+    pub fn new(
+        resolution: (u32, u32),
+        region: Region,
+        tile_size: u32,
+    ) -> Result<Film, RenderError> {
+        let (w, h) = resolution;
+        if w == 0 || h == 0 {
+            return Err(RenderError::Settings(format!(
+                "resolution {w}x{h} is empty"
+            )));
+        }
+        if !region.fits(resolution) {
+            return Err(RenderError::Settings(format!(
+                "the region {region} is empty or outside the {w}x{h} image"
+            )));
+        }
+        let ts = tile_size.max(1);
+        let mut tiles = Vec::new();
+        for y0 in (region.y0..region.y1).step_by(ts as usize) {
+            for x0 in (region.x0..region.x1).step_by(ts as usize) {
+                let rect = Region {
+                    x0,
+                    y0,
+                    x1: (x0 + ts).min(region.x1),
+                    y1: (y0 + ts).min(region.y1),
+                };
+                tiles.push(FilmTile {
+                    rect,
+                    pixels: vec![PixelAccumulator::default(); rect.area() as usize],
+                });
+            }
+        }
+        Ok(Film {
+            resolution,
+            region,
+            tile_size: ts,
+            tiles,
+        })
+    }
+
+    /// The size of the whole image.
+    pub fn resolution(&self) -> (u32, u32) {
+        self.resolution
+    }
+
+    /// The edge of its tiles in pixels.
+    pub fn tile_size(&self) -> u32 {
+        self.tile_size
+    }
+
+    /// The pixels this film holds.
+    pub fn region(&self) -> Region {
+        self.region
+    }
+
+    /// The tiles, for the workers of a pass.
+    pub(crate) fn tiles_mut(&mut self) -> &mut [FilmTile] {
+        &mut self.tiles
+    }
+
+    /// Visit every pixel of the region in row-major order with its index in the region.
+    fn for_each_pixel(&self, mut f: impl FnMut(usize, &PixelAccumulator)) {
+        let rw = self.region.width() as usize;
+        for tile in &self.tiles {
+            let tw = tile.rect.width() as usize;
+            for (i, p) in tile.pixels.iter().enumerate() {
+                let x = tile.rect.x0 as usize + i % tw - self.region.x0 as usize;
+                let y = tile.rect.y0 as usize + i / tw - self.region.y0 as usize;
+                f(y * rw + x, p);
+            }
+        }
+    }
+
+    /// The pixels' sums in row-major order of the region.
+    pub fn accumulators(&self) -> Vec<PixelAccumulator> {
+        let mut out = vec![PixelAccumulator::default(); self.region.area() as usize];
+        self.for_each_pixel(|i, p| out[i] = *p);
+        out
+    }
+
+    /// Replace the pixels' sums with `pixels`, given in row-major order of the region.
+    pub fn set_accumulators(&mut self, pixels: &[PixelAccumulator]) -> Result<(), RenderError> {
+        if pixels.len() as u64 != self.region.area() {
+            return Err(RenderError::Settings(format!(
+                "{} pixels given for a region of {}",
+                pixels.len(),
+                self.region.area()
+            )));
+        }
+        let rw = self.region.width() as usize;
+        let (rx, ry) = (self.region.x0 as usize, self.region.y0 as usize);
+        for tile in &mut self.tiles {
+            let tw = tile.rect.width() as usize;
+            for (i, p) in tile.pixels.iter_mut().enumerate() {
+                let x = tile.rect.x0 as usize + i % tw - rx;
+                let y = tile.rect.y0 as usize + i / tw - ry;
+                *p = pixels[y * rw + x];
+            }
+        }
+        Ok(())
+    }
+
+    /// The image of the region so far: each pixel's mean and the variance of that mean.
+    pub fn image(&self) -> Image {
+        let n = self.region.area() as usize;
+        let mut image = Image {
+            width: self.region.width(),
+            height: self.region.height(),
+            pixels: vec![Rgb::ZERO; n],
+            variance: vec![Rgb::ZERO; n],
+        };
+        self.for_each_pixel(|i, p| {
+            let (m, v) = p.finish();
+            image.pixels[i] = m;
+            image.variance[i] = v;
+        });
+        image
+    }
+
+    /// Samples taken by each pixel, row-major over the region.
+    pub fn sample_counts(&self) -> Vec<u32> {
+        let mut out = vec![0; self.region.area() as usize];
+        self.for_each_pixel(|i, p| out[i] = p.taken());
+        out
+    }
+
+    /// The fewest and the most samples any pixel has taken.
+    pub fn spp_range(&self) -> (u32, u32) {
+        let mut lo = u32::MAX;
+        let mut hi = 0;
+        for p in self.tiles.iter().flat_map(|t| &t.pixels) {
+            lo = lo.min(p.taken());
+            hi = hi.max(p.taken());
+        }
+        (lo, hi)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn accumulators_round_trip_through_tiles() {
+        let region = Region {
+            x0: 3,
+            y0: 2,
+            x1: 40,
+            y1: 21,
+        };
+        let mut film = Film::new((50, 30), region, 8).unwrap();
+        let mut pixels = vec![PixelAccumulator::default(); region.area() as usize];
+        for (i, p) in pixels.iter_mut().enumerate() {
+            p.add(Rgb::splat(i as f32), 1.0);
+        }
+        film.set_accumulators(&pixels).unwrap();
+        assert_eq!(film.accumulators(), pixels);
+        let image = film.image();
+        assert_eq!((image.width, image.height), (37, 19));
+        // Row-major order of the region: pixel (x, y) holds the value y * 37 + x.
+        assert_eq!(image.pixels[37 * 5 + 7], Rgb::splat((37 * 5 + 7) as f32));
+    }
+
+    #[test]
+    fn regions_outside_the_image_are_refused() {
+        let r = |x0, y0, x1, y1| Region { x0, y0, x1, y1 };
+        assert!(Film::new((10, 10), r(0, 0, 11, 10), 4).is_err());
+        assert!(Film::new((10, 10), r(5, 0, 5, 10), 4).is_err());
+        assert!(Film::new((10, 10), r(0, 0, 10, 10), 4).is_ok());
+        assert!(r(0, 0, 5, 5).overlaps(&r(4, 4, 6, 6)));
+        assert!(!r(0, 0, 5, 5).overlaps(&r(5, 0, 6, 5)));
+    }
+}

@@ -1,0 +1,38 @@
+//! The integrator: unidirectional path tracing with next-event estimation and multiple
+//! importance sampling (`path.rs`), and the debug outputs that show properties of the
+//! first hit instead of radiance (`debug.rs`).
+//!
+//! It sees materials only through [`Bsdf`](crate::material::Bsdf) and lights only through
+//! the [`Light`](crate::light::Light) interface: no match on a material's or a light's
+//! kind, no frame or ray-offset arithmetic.
+
+mod debug;
+mod path;
+
+use crate::material::BsdfScratch;
+use crate::scene::Scene;
+use crate::settings::RenderSettings;
+
+/// A path tracer for one worker: the scene, the settings, and what it keeps from sample
+/// to sample.
+pub(crate) struct PathTracer<'a> {
+    scene: &'a Scene,
+    settings: &'a RenderSettings,
+    /// Rays traced so far.
+    pub(crate) rays: u64,
+    /// Where materials build their tables for a hit's `wo` (cloth's sampling table), kept
+    /// for the tracer's life so that they are allocated once.
+    scratch: BsdfScratch<'a>,
+}
+
+impl<'a> PathTracer<'a> {
+    /// A tracer that has traced no rays yet.
+    pub(crate) fn new(scene: &'a Scene, settings: &'a RenderSettings) -> PathTracer<'a> {
+        PathTracer {
+            scene,
+            settings,
+            rays: 0,
+            scratch: BsdfScratch::default(),
+        }
+    }
+}

@@ -1,0 +1,163 @@
+//! Unidirectional path tracing: at each hit, one light sample (next-event estimation)
+//! and one BSDF sample to continue the path, the two combined by the power heuristic
+//! (or either alone, [`Strategy`]); Russian roulette after `rr_depth` bounces.
+
+use glam::{Vec2, Vec3};
+use weft_core::{Ray, power_heuristic};
+
+use super::PathTracer;
+use crate::Rgb;
+use crate::interaction::Interaction;
+use crate::light::LightTarget;
+use crate::material::Bsdf;
+use crate::rng::SampleStream;
+use crate::settings::Strategy;
+
+impl PathTracer<'_> {
+    /// Radiance along a camera ray.
+    // Inlined into the sample loop, its one caller, as it was before passes moved that
+    // loop to another module: 7% of wall-clock time on the Cornell box (cachegrind: more
+    // data references and branch misses when it is called).
+    #[inline]
+    pub(crate) fn li(&mut self, mut ray: Ray, s: &mut SampleStream) -> Rgb {
+        let scene = self.scene;
+        let mut l = Rgb::ZERO;
+        let mut beta = Rgb::ONE;
+        let mut specular_bounce = false;
+        let mut prev_pdf = 0.0f32;
+        let mut prev_p = Vec3::ZERO;
+        let mut depth = 0u32;
+        let mut scratch = std::mem::take(&mut self.scratch);
+        loop {
+            self.rays += 1;
+            let Some(hit) = scene.intersect(&ray) else {
+                // Escaped: environment lights.
+                let d = ray.d.normalize();
+                for &li in &scene.infinite_lights {
+                    let light = &scene.lights[li as usize];
+                    let le = light.le(d);
+                    if le == Rgb::ZERO {
+                        continue;
+                    }
+                    let w = self.found_light_weight(depth, specular_bounce, prev_pdf, || {
+                        scene.light_sampler.pmf(li as usize)
+                            * light.pdf_li(prev_p, d, &LightTarget::Infinite)
+                    });
+                    l += beta * le * w;
+                }
+                break;
+            };
+            let it = scene.interaction(&hit);
+            let wo = -ray.d.normalize();
+
+            // Emission found by the path.
+            if let Some((li, le)) = scene.emitted(&it, wo) {
+                if le != Rgb::ZERO {
+                    let w = self.found_light_weight(depth, specular_bounce, prev_pdf, || {
+                        scene.light_sampler.pmf(li as usize)
+                            * scene.lights[li as usize].pdf_li(prev_p, -wo, &it.as_light_target())
+                    });
+                    l += beta * le * w;
+                }
+            }
+            if depth >= self.settings.max_depth {
+                break;
+            }
+
+            let bsdf = it.bsdf(scene.material(&it), wo, &mut scratch);
+            let flags = bsdf.flags();
+
+            // Next-event estimation.
+            let u_light = s.next_1d();
+            let u_light2 = s.next_2d();
+            if flags.has_density() && !scene.lights.is_empty() {
+                l += beta * self.sample_direct(&it, &bsdf, u_light, u_light2);
+            }
+
+            // Continue the path by sampling the BSDF.
+            let u_lobe = s.next_1d();
+            let u_dir = s.next_2d();
+            let Some(bs) = bsdf.sample(u_lobe, u_dir) else {
+                break;
+            };
+            if bs.weight == Rgb::ZERO {
+                break;
+            }
+            beta *= bs.weight;
+            specular_bounce = bs.specular;
+            prev_pdf = bs.pdf;
+            prev_p = it.p;
+            ray = it.spawn_ray(bs.wi);
+            depth += 1;
+
+            // Russian roulette.
+            let u_rr = s.next_1d();
+            if depth > self.settings.rr_depth {
+                let m = beta.max_element();
+                if m < 1.0 {
+                    let q = (1.0 - m).max(0.0);
+                    if u_rr < q {
+                        break;
+                    }
+                    beta /= 1.0 - q;
+                }
+            }
+        }
+        self.scratch = scratch;
+        l
+    }
+
+    /// One light sample, with its MIS weight, for the reflected radiance at `it`.
+    #[inline]
+    fn sample_direct(&mut self, it: &Interaction, bsdf: &Bsdf, u_light: f32, u: Vec2) -> Rgb {
+        let scene = self.scene;
+        let strategy = self.settings.strategy;
+        let (li, pmf, _) = scene.light_sampler.sample(u_light);
+        if pmf == 0.0 {
+            return Rgb::ZERO;
+        }
+        let Some(ls) = scene.lights[li].sample_li(it.p, u) else {
+            return Rgb::ZERO;
+        };
+        if strategy == Strategy::BsdfOnly && !ls.delta {
+            return Rgb::ZERO;
+        }
+        let f = bsdf.eval(ls.wi);
+        if f == Rgb::ZERO {
+            return Rgb::ZERO;
+        }
+        self.rays += 1;
+        if scene.occluded(&it.spawn_ray_to(&ls.target, ls.wi)) {
+            return Rgb::ZERO;
+        }
+        let pdf_light = pmf * ls.pdf;
+        let w = if ls.delta || strategy == Strategy::LightOnly {
+            1.0
+        } else {
+            power_heuristic(pdf_light, bsdf.pdf(ls.wi))
+        };
+        f * ls.li * (w / pdf_light)
+    }
+
+    /// The MIS weight of light a path found by sampling the BSDF (emission it hit, or an
+    /// environment it escaped to) at bounce `depth`, after a bounce of density
+    /// `prev_pdf`. `pdf_light` gives the density with which light sampling would have
+    /// found the same light; it is called only when the weight needs it.
+    #[inline]
+    fn found_light_weight(
+        &self,
+        depth: u32,
+        specular_bounce: bool,
+        prev_pdf: f32,
+        pdf_light: impl FnOnce() -> f32,
+    ) -> f32 {
+        let strategy = self.settings.strategy;
+        if depth == 0 || specular_bounce || strategy == Strategy::BsdfOnly {
+            1.0
+        } else if strategy == Strategy::LightOnly {
+            0.0
+        } else {
+            power_heuristic(prev_pdf, pdf_light())
+        }
+    }
+}

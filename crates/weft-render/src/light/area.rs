@@ -1,0 +1,122 @@
+//! Area lights: the triangles of an emissive object, sampled uniformly by area and
+//! converted to solid angle at the reference point.
+
+use std::f32::consts::PI;
+
+use glam::{Vec2, Vec3};
+use weft_core::sample_uniform_triangle;
+
+use super::{LightSample, LightTarget};
+use crate::Rgb;
+use crate::distribution::Distribution1D;
+use crate::math::{gamma, luminance};
+
+/// Emission attached to an object: it becomes an area light.
+#[derive(Clone, Copy, Debug)]
+pub struct Emission {
+    /// Emitted radiance.
+    pub radiance: Rgb,
+    /// Emit from both sides (otherwise only the front, where the winding's normal points).
+    pub two_sided: bool,
+}
+
+/// An area light: the triangles of one emissive object, sampled uniformly by area.
+#[derive(Clone, Debug)]
+pub struct AreaLight {
+    /// World-space triangles.
+    pub triangles: Vec<[Vec3; 3]>,
+    /// Global triangle index of `triangles[0]` (the object's triangles are contiguous).
+    pub first_prim: u32,
+    /// Area distribution over `triangles`.
+    pub dist: Distribution1D,
+    /// Total area.
+    pub area: f32,
+    /// Emission.
+    pub emission: Emission,
+}
+
+impl AreaLight {
+    /// Build from world triangles starting at global index `first_prim`.
+    pub fn new(triangles: Vec<[Vec3; 3]>, first_prim: u32, emission: Emission) -> AreaLight {
+        let areas: Vec<f32> = triangles.iter().map(tri_area).collect();
+        let area = areas.iter().map(|&a| a as f64).sum::<f64>() as f32;
+        AreaLight {
+            dist: Distribution1D::new(&areas),
+            triangles,
+            first_prim,
+            area,
+            emission,
+        }
+    }
+
+    /// Emitted radiance leaving a point with geometric normal `n` in direction `w`.
+    #[inline]
+    pub fn l(&self, n: Vec3, w: Vec3) -> Rgb {
+        if self.emission.two_sided || n.dot(w) > 0.0 {
+            self.emission.radiance
+        } else {
+            Rgb::ZERO
+        }
+    }
+
+    /// Solid-angle pdf at reference point `p` of sampling the light point `pl` with
+    /// geometric normal `nl`.
+    #[inline]
+    pub fn pdf(&self, p: Vec3, pl: Vec3, nl: Vec3) -> f32 {
+        let d = pl - p;
+        let dist2 = d.length_squared();
+        let cos = nl.dot(d).abs() / dist2.sqrt();
+        if cos == 0.0 || self.area == 0.0 {
+            return 0.0;
+        }
+        dist2 / (cos * self.area)
+    }
+
+    /// Sample a point of the light as seen from reference point `p`.
+    #[inline]
+    pub fn sample_li(&self, p: Vec3, u: Vec2) -> Option<LightSample> {
+        let (i, _, rem) = self.dist.sample_discrete(u.x);
+        let t = &self.triangles[i];
+        let (b0, b1) = sample_uniform_triangle(Vec2::new(rem, u.y));
+        let b2 = 1.0 - b0 - b1;
+        let pl = t[0] * b0 + t[1] * b1 + t[2] * b2;
+        let p_error = gamma(6) * ((t[0] * b0).abs() + (t[1] * b1).abs() + (t[2] * b2).abs());
+        let nl = (t[1] - t[0]).cross(t[2] - t[0]).normalize_or_zero();
+        let d = pl - p;
+        let dist2 = d.length_squared();
+        if dist2 == 0.0 {
+            return None;
+        }
+        let wi = d / dist2.sqrt();
+        let li = self.l(nl, -wi);
+        if li == Rgb::ZERO {
+            return None;
+        }
+        let pdf = self.pdf(p, pl, nl);
+        if !(pdf > 0.0 && pdf.is_finite()) {
+            return None;
+        }
+        Some(LightSample {
+            li,
+            wi,
+            pdf,
+            delta: false,
+            target: LightTarget::Point {
+                p: pl,
+                p_error,
+                n: nl,
+            },
+        })
+    }
+
+    /// Emitted power (luminance, W).
+    pub fn power(&self) -> f32 {
+        let sides = if self.emission.two_sided { 2.0 } else { 1.0 };
+        PI * sides * self.area * luminance(self.emission.radiance)
+    }
+}
+
+#[inline]
+fn tri_area(t: &[Vec3; 3]) -> f32 {
+    0.5 * (t[1] - t[0]).cross(t[2] - t[0]).length()
+}
