@@ -5,7 +5,7 @@ use std::io::{self, BufWriter, Write};
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use weft_render::rng::Sampler;
+use weft_render::SampleStream as Sampler;
 
 use crate::bsdf::direction::parse_vector;
 use crate::bsdf::fabric::FabricArgs;

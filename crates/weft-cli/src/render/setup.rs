@@ -4,8 +4,8 @@
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use weft_render::default_scene::{default_scene, default_settings};
 use weft_render::{Batch, PartInfo, RenderSettings, Renderer, Scene};
+use weft_render::{default_scene, default_settings};
 
 use crate::mirror;
 use crate::render::job::Job;

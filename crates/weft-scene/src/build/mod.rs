@@ -17,7 +17,9 @@ use std::collections::HashMap;
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use weft_render::{Filter, ImageTexture, MaterialId, RenderSettings, SceneBuilder, Texture};
+use weft_render::{
+    Filter, ImageTexture, MaterialId, RenderSettings, RgbTexture as Texture, SceneBuilder,
+};
 
 use crate::error::{SceneFileError, expected_names};
 use crate::inputs::Inputs;

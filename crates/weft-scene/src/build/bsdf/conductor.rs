@@ -19,10 +19,7 @@ use crate::tables;
 
 /// The smooth conductor `p` describes.
 pub(super) fn build(_: &mut Build<'_>, p: &Props<'_>) -> R<Material> {
-    Ok(Material::Conductor {
-        fresnel: fresnel(p)?,
-        roughness: 0.0,
-    })
+    Ok(Material::conductor(fresnel(p)?, 0.0))
 }
 
 /// The Fresnel reflectance of a conductor: `material`, or `eta` and `k`, and

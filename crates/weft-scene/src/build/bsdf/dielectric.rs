@@ -27,5 +27,5 @@ pub(super) fn build(_: &mut Build<'_>, p: &Props<'_>) -> R<Material> {
             "int_ior equals ext_ior: the interface is invisible",
         ));
     }
-    Ok(Material::Dielectric { eta })
+    Ok(Material::dielectric(eta))
 }

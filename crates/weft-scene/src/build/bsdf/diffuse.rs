@@ -4,7 +4,7 @@
 //! | --- | --- | --- |
 //! | `reflectance` | 0.5 | rgb or texture, in [0, 1]; a constant 0 becomes weft's black material |
 
-use weft_render::{Material, Rgb, Texture};
+use weft_render::{Material, Rgb, RgbTexture as Texture};
 
 use super::check_albedo;
 use crate::build::{Build, R};
@@ -20,6 +20,6 @@ pub(super) fn build<'e>(b: &mut Build<'e>, p: &Props<'e>) -> R<Material> {
     Ok(match albedo {
         // Reflects nothing: the same as weft's black material, and cheaper.
         Texture::Constant(c) if c == Rgb::ZERO => Material::Black,
-        albedo => Material::Diffuse { albedo },
+        albedo => Material::diffuse(albedo),
     })
 }

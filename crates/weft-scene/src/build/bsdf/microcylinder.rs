@@ -16,7 +16,7 @@
 
 use weft_bsdf::{Cloth, Fabric, FabricParams};
 use weft_fabric::{OVERRIDE_KEYS, OverrideKind, OverrideValue, apply_override};
-use weft_render::{Material, Texture};
+use weft_render::{ClothMaterial, Material, RgbTexture as Texture};
 
 use super::check_albedo;
 use crate::build::{Build, R};
@@ -95,14 +95,14 @@ pub(super) fn build<'e>(b: &mut Build<'e>, p: &Props<'e>) -> R<Material> {
             check_albedo(p, "warp.albedo", t)?;
         }
     }
-    Ok(Material::Cloth {
+    Ok(Material::Cloth(ClothMaterial {
         cloth: Box::new(Cloth {
             front: front_fabric,
             back: back_fabric,
             rotation: degrees_to_radians(rotation),
         }),
         albedo,
-    })
+    }))
 }
 
 /// The base fabric of one side (`side` is "" for the front, "back" for the back): a

@@ -11,7 +11,7 @@ mod plastic;
 mod roughconductor;
 mod twosided;
 
-use weft_render::{Material, MaterialId, Rgb, Texture};
+use weft_render::{Checkerboard, Material, MaterialId, Rgb, RgbTexture as Texture};
 
 use super::{Build, R, key, plugin_index, plugin_names};
 use crate::error::expected_names;
@@ -62,7 +62,7 @@ impl<'e> Build<'e> {
 /// A reflectance (a constant or each colour of a checkerboard) is in [0, 1].
 fn check_albedo(p: &Props<'_>, name: &str, t: &Texture) -> R<()> {
     match t {
-        Texture::Constant(c) | Texture::Checker { a: c, .. }
+        Texture::Constant(c) | Texture::Checkerboard(Checkerboard { a: c, .. })
             if c.min_element() < 0.0 || c.max_element() > 1.0 =>
         {
             Err(p.error(
@@ -70,11 +70,14 @@ fn check_albedo(p: &Props<'_>, name: &str, t: &Texture) -> R<()> {
                 format!("expected a reflectance in [0, 1] per channel, got {c}"),
             ))
         }
-        Texture::Checker { b, .. } if b.min_element() < 0.0 || b.max_element() > 1.0 => Err(p
-            .error(
+        Texture::Checkerboard(Checkerboard { b, .. })
+            if b.min_element() < 0.0 || b.max_element() > 1.0 =>
+        {
+            Err(p.error(
                 name,
                 format!("expected a reflectance in [0, 1] per channel, got {b}"),
-            )),
+            ))
+        }
         _ => Ok(()),
     }
 }

@@ -9,7 +9,7 @@
 //!
 //! [`tables::ior`]: crate::tables::ior
 
-use weft_render::{Material, Rgb, Texture};
+use weft_render::{Material, Rgb, RgbTexture as Texture};
 
 use super::{check_albedo, ior, unit_only};
 use crate::build::{Build, R};

@@ -30,5 +30,5 @@ pub(super) fn build(_: &mut Build<'_>, p: &Props<'_>) -> R<Material> {
     } else {
         a
     };
-    Ok(Material::Conductor { fresnel, roughness })
+    Ok(Material::conductor(fresnel, roughness))
 }

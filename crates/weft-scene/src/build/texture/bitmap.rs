@@ -9,7 +9,7 @@
 //!
 //! No `to_uv`: scale the mesh's uvs instead.
 
-use weft_render::Texture;
+use weft_render::RgbTexture as Texture;
 
 use crate::build::{Build, R};
 use crate::props::Props;

@@ -6,7 +6,7 @@
 //! | `color0`, `color1` | 0.4, 0.2 | rgb |
 //! | `to_uv` | identity | a uniform `<scale>` only: s gives 2 s squares along u and v |
 
-use weft_render::{Rgb, Texture};
+use weft_render::{Checkerboard, Rgb, RgbTexture as Texture};
 
 use crate::build::{Build, R};
 use crate::props::Props;
@@ -15,9 +15,9 @@ use crate::props::Props;
 pub(super) fn build(_: &mut Build<'_>, p: &Props<'_>, uv_scale: f32) -> R<Texture> {
     let c0 = p.rgb_opt("color0")?.unwrap_or(Rgb::splat(0.4));
     let c1 = p.rgb_opt("color1")?.unwrap_or(Rgb::splat(0.2));
-    Ok(Texture::Checker {
+    Ok(Texture::Checkerboard(Checkerboard {
         a: c0,
         b: c1,
         scale: 2.0 * uv_scale,
-    })
+    }))
 }

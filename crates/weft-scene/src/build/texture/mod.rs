@@ -10,7 +10,7 @@ mod checkerboard;
 use std::sync::Arc;
 
 use glam::Vec3;
-use weft_render::{ImageTexture, Texture};
+use weft_render::{ImageTexture, RgbTexture as Texture};
 
 use super::{Build, R, key, plugin_index, plugin_names};
 use crate::props::{ColorSource, Props};
