@@ -74,7 +74,7 @@ impl AreaLight {
 
     /// Sample a point of the light as seen from reference point `p`.
     #[inline]
-    pub fn sample_li(&self, p: Vec3, u: Vec2) -> Option<LightSample> {
+    pub(crate) fn sample_li(&self, p: Vec3, u: Vec2) -> Option<LightSample> {
         let (i, _, rem) = self.dist.sample_discrete(u.x);
         let t = &self.triangles[i];
         let (b0, b1) = sample_uniform_triangle(Vec2::new(rem, u.y));

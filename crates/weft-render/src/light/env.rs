@@ -130,7 +130,7 @@ impl EnvMap {
 
     /// Sample a direction of incident light (the same from every reference point).
     #[inline]
-    pub fn sample_li(&self, u: Vec2) -> Option<LightSample> {
+    pub(crate) fn sample_li(&self, u: Vec2) -> Option<LightSample> {
         let (wi, pdf) = self.sample(u)?;
         Some(LightSample {
             li: self.le(wi),

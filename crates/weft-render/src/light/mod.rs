@@ -194,7 +194,7 @@ impl Light {
 
     /// Sample incident light at reference point `p`.
     #[inline]
-    pub fn sample_li(&self, p: Vec3, u: Vec2) -> Option<LightSample> {
+    pub(crate) fn sample_li(&self, p: Vec3, u: Vec2) -> Option<LightSample> {
         match self {
             Light::Area(a) => a.sample_li(p, u),
             Light::Point {
@@ -237,7 +237,7 @@ impl Light {
     /// direction `wi` towards `target` (a point on the light's surface, or infinity for
     /// an escaping ray). 0 for delta lights, which no other strategy finds.
     #[inline]
-    pub fn pdf_li(&self, from: Vec3, wi: Vec3, target: &LightTarget) -> f32 {
+    pub(crate) fn pdf_li(&self, from: Vec3, wi: Vec3, target: &LightTarget) -> f32 {
         match (self, *target) {
             (Light::Area(a), LightTarget::Point { p, n, .. }) => a.pdf(from, p, n),
             (Light::ConstantEnv { .. }, LightTarget::Infinite) => 1.0 / (4.0 * PI),
