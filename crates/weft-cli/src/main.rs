@@ -5,7 +5,6 @@ mod fit;
 mod gallery;
 mod help;
 mod merge;
-mod mirror;
 mod plot;
 mod render;
 

@@ -5,9 +5,8 @@ use std::path::PathBuf;
 use std::time::Duration;
 
 use clap::{Args, Command, FromArgMatches};
-use weft_render::{Region, ToneMap};
+use weft_render::{Output, Region, Strategy, ToneMap};
 
-use crate::mirror::{OutputKind, StrategyKind, parse_crop};
 use crate::render::duration::parse_duration;
 use crate::render::tile::{TileSpec, parse_tile};
 
@@ -46,7 +45,7 @@ pub struct RenderArgs {
     #[arg(long, value_name = "CHECKPOINT")]
     pub resume: Option<PathBuf>,
     /// Render only the pixels x0 <= x < x1, y0 <= y < y1.
-    #[arg(long, value_name = "X0,Y0,X1,Y1", value_parser = parse_crop)]
+    #[arg(long, value_name = "X0,Y0,X1,Y1")]
     pub crop: Option<Region>,
     /// Render tile I of N (0-based): the rows [I*h/N, (I+1)*h/N), for splitting a render across
     /// machines; `weft merge` assembles the tiles.
@@ -76,10 +75,10 @@ pub struct RenderArgs {
     pub tonemap: ToneMap,
     /// What to render (default: the scene file's integrator, else radiance).
     #[arg(long, value_enum)]
-    pub output_kind: Option<OutputKind>,
+    pub output_kind: Option<Output>,
     /// Direct-light estimator (default: mis).
     #[arg(long, value_enum)]
-    pub strategy: Option<StrategyKind>,
+    pub strategy: Option<Strategy>,
     /// Write only the PNG.
     #[arg(long)]
     pub no_exr: bool,

@@ -65,7 +65,6 @@ impl Job {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mirror::{output_name, parse_output, parse_strategy, strategy_name};
     use weft_render::{Output, Strategy};
 
     #[test]
@@ -99,8 +98,8 @@ mod tests {
             (Output::Uv, "uv"),
         ];
         for (output, name) in outputs {
-            assert_eq!(output_name(output), name);
-            assert_eq!(parse_output(name), Ok(output));
+            assert_eq!(output.to_string(), name);
+            assert_eq!(name.parse::<Output>(), Ok(output));
         }
         let strategies = [
             (Strategy::Mis, "mis"),
@@ -108,10 +107,10 @@ mod tests {
             (Strategy::LightOnly, "light"),
         ];
         for (strategy, name) in strategies {
-            assert_eq!(strategy_name(strategy), name);
-            assert_eq!(parse_strategy(name), Ok(strategy));
+            assert_eq!(strategy.to_string(), name);
+            assert_eq!(name.parse::<Strategy>(), Ok(strategy));
         }
-        assert!(parse_output("thread-direction").is_err());
-        assert!(parse_strategy("bsdf-only").is_err());
+        assert!("thread-direction".parse::<Output>().is_err());
+        assert!("bsdf-only".parse::<Strategy>().is_err());
     }
 }

@@ -10,7 +10,6 @@ use std::time::Duration;
 use anyhow::{Result, bail};
 use weft_render::Region;
 
-use crate::mirror;
 use crate::render::args::RenderArgs;
 use crate::render::job::Job;
 use crate::render::outputs::Outputs;
@@ -76,8 +75,8 @@ impl Plan {
             max_depth: args.max_depth,
             seed: args.seed,
             seed_offset: args.seed_offset.unwrap_or(0),
-            output_kind: args.output_kind.map(|k| mirror::output_name(k.into())),
-            strategy: args.strategy.map(|s| mirror::strategy_name(s.into())),
+            output_kind: args.output_kind.map(|k| k.to_string()),
+            strategy: args.strategy.map(|s| s.to_string()),
             // Set below, once the scene gives the image size.
             region: (0, 0, 0, 0),
             spp: args.spp,

@@ -7,7 +7,6 @@ use anyhow::{Context, Result};
 use weft_render::{Batch, PartInfo, RenderSettings, Renderer, Scene};
 use weft_render::{default_scene, default_settings};
 
-use crate::mirror;
 use crate::render::job::Job;
 use crate::render::scene_hash::{hex, scene_hash};
 
@@ -50,10 +49,10 @@ impl Setup {
         }
         settings.seed_offset = job.seed_offset;
         if let Some(kind) = &job.output_kind {
-            settings.output = mirror::parse_output(kind).map_err(anyhow::Error::msg)?;
+            settings.output = kind.parse().map_err(anyhow::Error::msg)?;
         }
         if let Some(strategy) = &job.strategy {
-            settings.strategy = mirror::parse_strategy(strategy).map_err(anyhow::Error::msg)?;
+            settings.strategy = strategy.parse().map_err(anyhow::Error::msg)?;
         }
         let hash = scene_hash(inputs.as_deref(), &job.defines, &settings)?;
         let name = job.scene.as_deref().map_or_else(
