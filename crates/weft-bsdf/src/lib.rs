@@ -49,7 +49,6 @@
 //! ```
 
 mod albedo;
-mod bsdf_sample;
 mod cloth;
 mod curve;
 mod error;
@@ -63,7 +62,6 @@ mod thread;
 mod warp;
 
 pub use albedo::{Albedo, DEFAULT_RESOLUTION, directional_albedo};
-pub use bsdf_sample::BsdfSample;
 pub use cloth::{Cloth, ClothSampler};
 pub use curve::{DEFAULT_MAX_SPACING_DEG, DEFAULT_NODES_PER_WIDTH, Node, default_node_count};
 pub use error::{FabricError, ParseOptionError};
@@ -71,7 +69,8 @@ pub use fabric::{BROAD_COSINE_SHARE, DEFENSIVE_SHARE, Fabric, FabricSampler, Par
 pub use glam::{Vec2, Vec3};
 pub use params::{FabricParams, FresnelMode, Quadrature, SET_NAMES, ThreadParams};
 pub use presets::{PRESET_KEYS, preset};
+pub use weft_core::BsdfSample;
 pub use weft_core::{fr_exact, fr_schlick};
 
-/// Linear RGB, `x` = red, `y` = green, `z` = blue.
-pub type Rgb = glam::Vec3;
+/// Linear RGB, `x` = red, `y` = green, `z` = blue: weft-core's, shared by every crate.
+pub use weft_core::Rgb;

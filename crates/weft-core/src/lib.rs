@@ -15,12 +15,14 @@
 //! assert_eq!(power_heuristic(1.0, 0.0), 1.0);
 //! ```
 
+mod bsdf_sample;
 mod frame;
 mod fresnel;
 mod ray;
 mod rng;
 mod sampling;
 
+pub use bsdf_sample::BsdfSample;
 pub use frame::Frame;
 pub use fresnel::{fr_complex, fr_dielectric, fr_diffuse_reflectance, fr_exact, fr_schlick};
 pub use glam::{Vec2, Vec3};

@@ -173,6 +173,7 @@ where
                 Rgb::ZERO
             },
             pdf,
+            specular: false,
         })
     }
 

@@ -59,19 +59,10 @@ impl BsdfFlags {
     }
 }
 
-/// A sampled incident direction.
-#[derive(Clone, Copy, Debug)]
-pub struct BsdfSample {
-    /// The incident direction (towards the light): local frame from a model, world
-    /// space from [`Bsdf::sample`](super::Bsdf::sample).
-    pub wi: Vec3,
-    /// `eval(wi, wo) / pdf`, or the delta lobe's weight.
-    pub weight: Rgb,
-    /// Solid-angle density (for a delta lobe, the probability of choosing it).
-    pub pdf: f32,
-    /// Whether `wi` came from a delta lobe.
-    pub specular: bool,
-}
+/// A sampled incident direction: weft-core's, the type the cloth model returns too. `wi`
+/// is in the local frame from a model and in world space from
+/// [`Bsdf::sample`](super::Bsdf::sample).
+pub use weft_core::BsdfSample;
 
 /// A scattering model at one hit, in the local shading frame. Every material's model
 /// implements it; [`MaterialBxdf`](super::MaterialBxdf) dispatches to them statically.

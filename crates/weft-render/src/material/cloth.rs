@@ -62,7 +62,7 @@ pub struct ClothBxdf<'a> {
 impl ClothBxdf<'_> {
     /// The renderer's sample from weft-bsdf's cloth sample `s` for `wo`.
     #[inline]
-    fn sample_from(&self, wo: Vec3, s: weft_bsdf::BsdfSample) -> Option<BsdfSample> {
+    fn sample_from(&self, wo: Vec3, s: BsdfSample) -> Option<BsdfSample> {
         if !(s.pdf > 0.0 && s.pdf.is_finite()) {
             return None;
         }
@@ -74,12 +74,7 @@ impl ClothBxdf<'_> {
         if !weight.is_finite() {
             return None;
         }
-        Some(BsdfSample {
-            wi: s.wi,
-            weight,
-            pdf: s.pdf,
-            specular: false,
-        })
+        Some(BsdfSample { weight, ..s })
     }
 }
 
