@@ -355,7 +355,47 @@ fn cases() -> Vec<Case> {
             "inc.xml",
             scene("<shape type=\"⟦cub\"/>"),
         ),
+        case(
+            "bsdf referring to itself",
+            "<bsdf type=\"twosided\" id=\"a\">⟦<ref id=\"a\"/></bsdf>",
+            &["cycle of references", "'a' (", "scene.xml:2) -> 'a'"],
+        ),
+        case(
+            "two bsdfs referring to each other",
+            "<bsdf type=\"twosided\" id=\"a\"><ref id=\"b\"/></bsdf>\n\
+             <bsdf type=\"twosided\" id=\"b\">⟦<ref id=\"a\"/></bsdf>\n\
+             <shape type=\"sphere\"><ref id=\"b\"/></shape>",
+            &[
+                "cycle of references",
+                "scene.xml:2) -> 'b' (",
+                "scene.xml:3) -> 'a'",
+            ],
+        ),
+        case(
+            "nested bsdf referring to itself",
+            "<shape type=\"sphere\"><bsdf type=\"twosided\" id=\"n\">⟦<ref id=\"n\"/></bsdf></shape>",
+            &["cycle of references", "'n'"],
+        ),
+        case(
+            "reference chain deeper than the limit",
+            &ref_chain(300, 256),
+            &["deeper than 256 levels", "the path starts at <bsdf>"],
+        ),
     ]
+}
+
+/// A chain of `n` bsdfs, each but the first a `twosided` wrapper of the one before, with
+/// the marker at the `<ref>` of link `mark`.
+fn ref_chain(n: usize, mark: usize) -> String {
+    let mut body = String::from("<bsdf type=\"diffuse\" id=\"b0\"/>\n");
+    for i in 1..n {
+        let m = if i == mark { "⟦" } else { "" };
+        body += &format!(
+            "<bsdf type=\"twosided\" id=\"b{i}\">{m}<ref id=\"b{}\"/></bsdf>\n",
+            i - 1
+        );
+    }
+    body
 }
 
 fn position_of_mark(text: &str) -> Option<(usize, usize)> {

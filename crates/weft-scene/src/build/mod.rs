@@ -9,6 +9,7 @@
 mod bsdf;
 mod emitter;
 mod integrator;
+mod refs;
 mod sensor;
 mod shape;
 mod texture;
@@ -18,7 +19,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use weft_render::{
-    Filter, ImageTexture, MaterialId, RenderSettings, RgbTexture as Texture, SceneBuilder,
+    Filter, ImageTexture, Material, MaterialId, RenderSettings, RgbTexture as Texture, SceneBuilder,
 };
 
 use crate::error::{SceneFileError, expected_names};
@@ -52,6 +53,8 @@ pub(crate) struct Build<'e> {
     b: SceneBuilder,
     /// Materials and textures built so far, by element (a `<ref>` reuses them).
     materials: HashMap<usize, MaterialId>,
+    /// The material each bsdf element describes, for `twosided` wrappers of it.
+    material_descs: HashMap<usize, Material>,
     textures: HashMap<usize, Texture>,
     /// Images by resolved path and `raw`, shared by textures and environment maps.
     images: HashMap<(PathBuf, bool), Arc<ImageTexture>>,
@@ -129,10 +132,12 @@ impl<'e> Build<'e> {
     pub fn run(root: &'e Element, inputs: Inputs) -> R<Built> {
         let mut ids = HashMap::new();
         collect_ids(root, &mut ids)?;
+        refs::check(root, &ids)?;
         let mut s = Build {
             ids,
             b: SceneBuilder::new(),
             materials: HashMap::new(),
+            material_descs: HashMap::new(),
             textures: HashMap::new(),
             images: HashMap::new(),
             default_material: None,
