@@ -1,6 +1,7 @@
 //! The XML layer: parsing with positions, `default` and `$name` substitution, `include`
 //! (with cycle detection), into a tree of [`Element`]s that remember where they came from.
 
+use std::cell::Cell;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::rc::Rc;
@@ -12,6 +13,47 @@ use crate::inputs::Inputs;
 const MAX_DEPTH: usize = 64;
 /// Deepest chain of includes accepted.
 const MAX_INCLUDE_DEPTH: usize = 32;
+
+/// Positions of byte offsets in one file's text, found by counting on from the last one
+/// asked for: the parser asks in document order, so a file costs one pass over its text
+/// (counting from the start for each element made a file of n elements cost n^2).
+struct Positions<'t> {
+    text: &'t str,
+    last: Cell<(usize, Position)>,
+}
+
+impl<'t> Positions<'t> {
+    fn new(text: &'t str) -> Positions<'t> {
+        Positions {
+            text,
+            last: Cell::new((0, Position { line: 1, column: 1 })),
+        }
+    }
+
+    /// The position of byte `offset` (clamped to the end of the text), as
+    /// [`Position::of_offset`] counts it.
+    fn of(&self, offset: usize) -> Position {
+        let mut offset = offset.min(self.text.len());
+        while !self.text.is_char_boundary(offset) {
+            offset -= 1;
+        }
+        let (from, mut p) = self.last.get();
+        if offset < from {
+            p = Position::of_offset(self.text, offset);
+        } else {
+            for c in self.text[from..offset].chars() {
+                if c == '\n' {
+                    p.line += 1;
+                    p.column = 1;
+                } else {
+                    p.column += 1;
+                }
+            }
+        }
+        self.last.set((offset, p));
+        p
+    }
+}
 
 /// A file the scene was read from.
 #[derive(Debug)]
@@ -183,7 +225,8 @@ impl XmlReader {
             )
         })?;
         let root = doc.root_element();
-        let pos_of = |offset: usize| Position::of_offset(text, offset);
+        let positions = Positions::new(text);
+        let pos_of = |offset: usize| positions.of(offset);
         if root.tag_name().name() != "scene" {
             return Err(SceneFileError::at(
                 &file.name,
@@ -222,7 +265,7 @@ impl XmlReader {
         // Defaults first: they apply to the whole document, wherever they are written.
         for child in root.children().filter(|c| c.is_element()) {
             if child.tag_name().name() == "default" {
-                let el = self.convert(child, &file, text, 1, false)?;
+                let el = self.convert(child, &file, &positions, 1, false)?;
                 el.check_attrs(&["name", "value"])?;
                 let name = el.require("name")?.value.clone();
                 let value = el.require("value")?.value.clone();
@@ -235,18 +278,18 @@ impl XmlReader {
                 self.params.entry(name).or_insert(value);
             }
         }
-        self.convert(root, &file, text, 0, true)
+        self.convert(root, &file, &positions, 0, true)
     }
 
     fn convert(
         &mut self,
         node: roxmltree::Node<'_, '_>,
         file: &Rc<SourceFile>,
-        text: &str,
+        text: &Positions<'_>,
         depth: usize,
         expand: bool,
     ) -> Result<Element, SceneFileError> {
-        let pos = Position::of_offset(text, node.range().start);
+        let pos = text.of(node.range().start);
         let tag = node.tag_name().name().to_owned();
         if depth > MAX_DEPTH {
             return Err(SceneFileError::at(
@@ -257,7 +300,7 @@ impl XmlReader {
         }
         let mut attrs = Vec::new();
         for a in node.attributes() {
-            let apos = Position::of_offset(text, a.range_value().start);
+            let apos = text.of(a.range_value().start);
             let value = self.substitute(a.value(), &file.name, apos)?;
             attrs.push(Attr {
                 name: a.name().to_owned(),
@@ -279,7 +322,7 @@ impl XmlReader {
                     let off = child.range().start + (t.len() - t.trim_start().len());
                     return Err(SceneFileError::at(
                         &file.name,
-                        Position::of_offset(text, off),
+                        text.of(off),
                         format!(
                             "unexpected text '{}' inside <{}>; values go in attributes",
                             t.trim(),

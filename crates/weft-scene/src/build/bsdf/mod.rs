@@ -49,12 +49,17 @@ impl<'e> Build<'e> {
         Ok(id)
     }
 
-    /// The material bsdf element `e` describes.
+    /// The material bsdf element `e` describes, built once however often it is
+    /// referenced (a chain of `twosided` wrappers stays linear).
     fn material_desc(&mut self, e: &'e Element) -> R<Material> {
+        if let Some(m) = self.material_descs.get(&key(e)) {
+            return Ok(m.clone());
+        }
         let (_, build) = PLUGINS[plugin_index(e, BSDFS)?];
         let p = self.props(e)?;
         let m = build(self, &p)?;
         p.finish()?;
+        self.material_descs.insert(key(e), m.clone());
         Ok(m)
     }
 }
