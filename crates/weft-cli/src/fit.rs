@@ -129,20 +129,21 @@ pub fn run(args: &FitArgs) -> Result<()> {
     };
     let report = weft_fit::fit(&data, &space, &options)
         .with_context(|| format!("fitting {}", data_path.display()))?;
-    print!("{report}");
+    // Files first, so a closed or full stdout cannot cost the user the fitted file.
     let toml = weft_fabric::to_toml(&report.params);
-    match &args.output {
-        Some(path) => {
-            std::fs::write(path, toml).with_context(|| format!("writing {}", path.display()))?;
-            eprintln!("wrote {}", path.display());
-        }
-        None => println!("\n# fitted fabric (give -o FILE.toml to write it)\n{toml}"),
+    if let Some(path) = &args.output {
+        std::fs::write(path, &toml).with_context(|| format!("writing {}", path.display()))?;
+        eprintln!("wrote {}", path.display());
     }
     if let Some(path) = &args.plot {
         weft_fit::plot_fit(path, &data, &report.params)?;
         eprintln!("wrote {}", path.display());
     }
-    Ok(())
+    let mut text = report.to_string();
+    if args.output.is_none() {
+        text += &format!("\n# fitted fabric (give -o FILE.toml to write it)\n{toml}\n");
+    }
+    crate::stdout::print(&text)
 }
 
 fn synthesize(args: &FitArgs, key: &str, quantity: Quantity) -> Result<()> {

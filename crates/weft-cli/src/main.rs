@@ -7,6 +7,7 @@ mod help;
 mod merge;
 mod plot;
 mod render;
+mod stdout;
 
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
@@ -39,6 +40,8 @@ enum Command {
 fn main() -> std::process::ExitCode {
     match run() {
         Ok(()) => std::process::ExitCode::SUCCESS,
+        // The reader of stdout went away (`weft bsdf presets | head -1`): nobody wants the rest.
+        Err(error) if stdout::is_broken_pipe(&error) => std::process::ExitCode::SUCCESS,
         Err(error) => {
             eprintln!("error: {error:#}");
             std::process::ExitCode::FAILURE

@@ -7,6 +7,7 @@
 
 use crate::bsdf::fabric::FabricOverrides;
 use crate::bsdf::number::Sig9;
+use crate::stdout;
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
 use rayon::prelude::*;
@@ -115,14 +116,10 @@ pub fn run(args: &AlbedoArgs) -> Result<()> {
             entries: albedo_grid(fabric, args.resolution),
         })
         .collect();
-    print!(
-        "{}",
-        match args.format {
-            Format::Markdown => markdown(&tables, args.resolution),
-            Format::Csv => csv(&tables),
-        }
-    );
-    Ok(())
+    stdout::print(&match args.format {
+        Format::Markdown => markdown(&tables, args.resolution),
+        Format::Csv => csv(&tables),
+    })
 }
 
 /// rho on the grid of viewing directions, in parallel over the directions.

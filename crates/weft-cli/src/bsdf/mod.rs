@@ -21,6 +21,7 @@ mod number;
 mod pdf;
 mod sample;
 
+use crate::stdout;
 use anyhow::{Context, Result};
 use clap::Subcommand;
 use weft_bsdf::PRESET_KEYS;
@@ -56,10 +57,7 @@ pub enum BsdfCommand {
 /// Runs one `weft bsdf` subcommand.
 pub fn run(command: BsdfCommand) -> Result<()> {
     match command {
-        BsdfCommand::Presets => {
-            print!("{}", presets_list());
-            Ok(())
-        }
+        BsdfCommand::Presets => stdout::print(&presets_list()),
         BsdfCommand::Show { fabric } => show(&fabric),
         BsdfCommand::Eval(args) => eval::run(&args),
         BsdfCommand::Albedo(args) => albedo::run(&args),
@@ -83,9 +81,10 @@ fn presets_list() -> String {
 /// `weft bsdf show`: the fabric as a file, with the preset named in a comment.
 fn show(fabric: &str) -> Result<()> {
     let params = weft_fabric::resolve(fabric).with_context(|| format!("cannot show {fabric}"))?;
+    let mut text = String::new();
     if let Some(description) = weft_fabric::preset_description(fabric) {
-        println!("# Preset {fabric}: {description}.");
+        text = format!("# Preset {fabric}: {description}.\n");
     }
-    print!("{}", weft_fabric::to_toml(&params));
-    Ok(())
+    text += &weft_fabric::to_toml(&params);
+    stdout::print(&text)
 }
