@@ -10,6 +10,10 @@ use weft_render::{Output, Region, Strategy, ToneMap};
 use crate::render::duration::parse_duration;
 use crate::render::tile::{TileSpec, parse_tile};
 
+/// Most worker threads `--threads` accepts: far beyond the cores of any one machine, and
+/// short of what the OS can spawn (a huge count used to keep spawning until it failed).
+const MAX_THREADS: u64 = 1024;
+
 /// Arguments of `weft render`.
 #[derive(Args, Debug)]
 pub struct RenderArgs {
@@ -55,8 +59,8 @@ pub struct RenderArgs {
     /// batches weighted by their sample counts.
     #[arg(long, value_name = "K")]
     pub seed_offset: Option<u64>,
-    /// Worker threads (default: all cores).
-    #[arg(long)]
+    /// Worker threads, 1 to 1024 (default: all cores).
+    #[arg(long, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=MAX_THREADS))]
     pub threads: Option<usize>,
     /// Seed of the random streams (default: the scene file's sampler seed, else 0).
     #[arg(long)]
