@@ -79,7 +79,7 @@ pub use material::{
     ClothMaterial, ConductorFresnel, ConductorMaterial, DielectricMaterial, DiffuseMaterial,
     Material, PlasticMaterial,
 };
-pub use mesh::{Mesh, MeshError};
+pub use mesh::{MAX_COORDINATE, Mesh, MeshError};
 pub use renderer::{PassStats, RenderStats, Renderer, render, stream_seed};
 pub use rng::SampleStream;
 pub use scene::{MaterialId, ObjectInfo, Scene, SceneBuilder, SceneError};

@@ -35,10 +35,29 @@ pub enum MeshError {
     /// A position, normal or uv is NaN or infinite.
     #[error("vertex {0} has a non-finite attribute")]
     NonFinite(usize),
+    /// A position is farther from the origin than [`MAX_COORDINATE`] on some axis.
+    #[error(
+        "vertex {vertex} lies at {position}, beyond weft's limit of {MAX_COORDINATE:e} on each axis (scale the scene down)"
+    )]
+    TooFar {
+        /// The vertex.
+        vertex: usize,
+        /// Its position.
+        position: Vec3,
+    },
 }
 
+/// The largest coordinate (in absolute value, on each axis) a mesh position may have.
+///
+/// Measured: the BVH builder (obvhs) panics once a box's surface area overflows f32, which
+/// for a cube starts between 1e18 and 1e19 (6 x 1e19^2 > f32::MAX), and 1e20 for any shape.
+/// 1e15 leaves a factor of 1000 below that; f32 positions there are 1e8 apart anyway, so no
+/// scene that renders sensibly is refused.
+pub const MAX_COORDINATE: f32 = 1e15;
+
 /// A triangle mesh. Invariants (checked by [`Mesh::validate`]): `normals` and `uvs` are
-/// either empty or as long as `positions`; every index is `< positions.len()`.
+/// either empty or as long as `positions`; every index is `< positions.len()`; every
+/// attribute is finite and every position within [`MAX_COORDINATE`] on each axis.
 #[derive(Clone, Debug, Default)]
 pub struct Mesh {
     /// Vertex positions.
@@ -86,6 +105,13 @@ impl Mesh {
                 && self.uvs.get(i).is_none_or(|v| v.is_finite());
             if !ok {
                 return Err(MeshError::NonFinite(i));
+            }
+            let position = self.positions[i];
+            if position.abs().max_element() > MAX_COORDINATE {
+                return Err(MeshError::TooFar {
+                    vertex: i,
+                    position,
+                });
             }
         }
         Ok(())

@@ -74,3 +74,29 @@ fn cloth_albedo_textures_change_the_image() {
     assert!(textured[0] > plain[0] * 1.5, "{textured:?} vs {plain:?}");
     assert!(textured[2] < plain[2], "{textured:?} vs {plain:?}");
 }
+
+#[test]
+fn geometry_beyond_the_coordinate_limit_is_an_error_not_a_bvh_panic() {
+    use glam::Affine3A;
+    use weft_render::{MAX_COORDINATE, MeshError, SceneError};
+    // 1e19 and beyond made the BVH builder panic; 1e14 is within the limit and builds.
+    for (scale, ok) in [(1e14f32, true), (1e19, false), (1e20, false), (1e38, false)] {
+        let mut b = SceneBuilder::new();
+        let m = b.material(Material::diffuse(Rgb::splat(0.5)));
+        b.object(
+            Mesh::cube(1.0).transformed(Affine3A::from_scale(Vec3::splat(scale))),
+            m,
+        );
+        match b.build() {
+            Ok(_) => assert!(ok, "a cube scaled by {scale:e} was accepted"),
+            Err(SceneError::Mesh {
+                source: MeshError::TooFar { position, .. },
+                ..
+            }) => {
+                assert!(!ok, "a cube scaled by {scale:e} was refused");
+                assert!(position.abs().max_element() > MAX_COORDINATE);
+            }
+            Err(e) => panic!("scale {scale:e}: {e}"),
+        }
+    }
+}

@@ -377,6 +377,16 @@ fn cases() -> Vec<Case> {
             &["cycle of references", "'n'"],
         ),
         case(
+            "sphere too large for the renderer",
+            "⟦<shape type=\"sphere\"><float name=\"radius\" value=\"1e38\"/></shape>",
+            &["<shape type=\"sphere\">", "beyond weft's limit of 1e15"],
+        ),
+        case(
+            "cube scaled beyond the renderer's limit",
+            "⟦<shape type=\"cube\"><transform name=\"to_world\"><scale value=\"1e20\"/></transform></shape>",
+            &["<shape type=\"cube\">", "beyond weft's limit of 1e15"],
+        ),
+        case(
             "reference chain deeper than the limit",
             &ref_chain(300, 256),
             &["deeper than 256 levels", "the path starts at <bsdf>"],

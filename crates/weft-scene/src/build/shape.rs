@@ -93,6 +93,9 @@ impl<'e> Build<'e> {
             mesh = mesh.flip();
         }
         let mesh = mesh.transformed(to_world);
+        // Placed in the world, it must be within the renderer's bounds (a huge scale or radius).
+        mesh.validate()
+            .map_err(|err| p.owner.error(format!("{}: {err}", p.label)))?;
         let material = match p.object("bsdf")? {
             Some(b) => self.material(b)?,
             None => self.default_material(),
