@@ -31,10 +31,13 @@ enum Seen {
     Done(usize),
 }
 
-/// How an element names itself in a cycle: its id and where it is.
+/// How an element names itself in a message: its id (if it has one) and where it is.
 fn describe(e: &Element) -> String {
-    let id = e.attr("id").map(|a| a.value.as_str()).unwrap_or("");
-    format!("'{id}' ({}:{})", e.file.name, e.pos.line)
+    let at = format!("({}:{})", e.file.name, e.pos.line);
+    match e.attr("id") {
+        Some(id) => format!("'{}' {at}", id.value),
+        None => at,
+    }
 }
 
 /// Refuse a cycle of references and a path of objects deeper than [`MAX_OBJECT_DEPTH`],
@@ -122,7 +125,8 @@ fn too_deep(at: &Element, path: &[Frame<'_>]) -> crate::error::SceneFileError {
     let top = path[0].el;
     at.error(format!(
         "objects nest deeper than {MAX_OBJECT_DEPTH} levels through <ref>s and nested \
-         elements (the path starts at <{}> at {}:{})",
-        top.tag, top.file.name, top.pos.line
+         elements (the path starts at <{}> {})",
+        top.tag,
+        describe(top)
     ))
 }
