@@ -74,7 +74,8 @@ pub fn run(
             if plan.checkpoint.keep {
                 write_checkpoint(&film, &totals)?;
                 eprintln!("weft: kept the checkpoint {}", checkpoint_path.display());
-            } else if checkpoint_path.exists() {
+            } else if checkpoint_path.is_file() {
+                // Only a regular file: `--checkpoint /dev/null` must not delete the device.
                 std::fs::remove_file(checkpoint_path).with_context(|| {
                     format!("removing the checkpoint {}", checkpoint_path.display())
                 })?;
