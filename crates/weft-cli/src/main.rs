@@ -1,6 +1,7 @@
 //! The `weft` command line.
 
 mod bsdf;
+mod files;
 mod fit;
 mod gallery;
 mod help;

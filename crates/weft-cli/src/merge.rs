@@ -6,6 +6,8 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 use weft_render::{Part, ToneMap, merge};
 
+use crate::files::{Role, refuse_clashes};
+
 /// Arguments of `weft merge`.
 #[derive(Args, Debug)]
 pub struct MergeArgs {
@@ -41,6 +43,12 @@ pub fn run(args: &MergeArgs) -> Result<()> {
             args.output.display()
         );
     }
+    let inputs: Vec<Role<'_>> = args.parts.iter().map(|p| Role::new("a part", p)).collect();
+    let mut outputs = vec![Role::new("the merged image (-o)", &args.output)];
+    if let Some(png) = &args.png {
+        outputs.push(Role::new("the PNG (--png)", png));
+    }
+    refuse_clashes(&inputs, &outputs)?;
     let mut parts = Vec::with_capacity(args.parts.len());
     for path in &args.parts {
         let part = Part::read_exr(path).context("reading a part")?;

@@ -32,6 +32,24 @@ fn assert_ok(run: &Run, what: &str) {
     );
 }
 
+/// Panics unless `run` failed with an error naming every one of `words`.
+#[track_caller]
+fn assert_refused(run: &Run, what: &str, words: &[&str]) {
+    assert_eq!(
+        run.status.code(),
+        Some(1),
+        "{what}: stderr:\n{}",
+        run.stderr
+    );
+    for w in words {
+        assert!(
+            run.stderr.contains(w),
+            "{what}: the error should contain '{w}'; stderr:\n{}",
+            run.stderr
+        );
+    }
+}
+
 #[cfg(unix)]
 fn is_char_device(p: &Path) -> bool {
     use std::os::unix::fs::FileTypeExt;
@@ -63,5 +81,140 @@ fn dev_null_as_the_image_or_the_checkpoint_stays_a_device() {
     assert!(
         is_char_device(Path::new("/dev/null")),
         "a kept checkpoint replaced /dev/null"
+    );
+}
+
+/// A part of the Cornell box: tile `i` of `n` at 16x12, 1 spp.
+fn tile(d: &Path, i: u32, n: u32) -> PathBuf {
+    let out = d.join(format!("t{i}.exr"));
+    let spec = format!("{i}/{n}");
+    let run = weft(
+        &[
+            "render",
+            CORNELL,
+            "--resolution",
+            "16x12",
+            "--spp",
+            "1",
+            "--tile",
+            &spec,
+            "-o",
+            s(&out),
+        ],
+        "",
+    );
+    assert_ok(&run, "rendering a tile");
+    out
+}
+
+#[test]
+fn an_output_that_is_an_input_is_refused_naming_both() {
+    let d = dir("clash");
+    let scene = d.join("s.xml");
+    std::fs::copy(CORNELL, &scene).unwrap();
+    let text = std::fs::read(&scene).unwrap();
+    let small = ["render", s(&scene), "--resolution", "8x6", "--spp", "1"];
+    let (a, b) = (d.join("a.png"), d.join("b.png"));
+    let dotted = format!("{}/./s.xml", d.display());
+    let cases: [(&[&str], &[&str]); 4] = [
+        (&["-o", s(&scene)], &["the PNG", "the scene"]),
+        (&["-o", &dotted], &["the PNG", "the scene"]),
+        (
+            &["-o", s(&a), "--checkpoint", s(&scene)],
+            &["the checkpoint", "the scene"],
+        ),
+        (
+            &["-o", s(&b), "--checkpoint", s(&b)],
+            &["the checkpoint", "the PNG"],
+        ),
+    ];
+    for (extra, words) in cases {
+        let run = weft(&[&small[..], extra].concat(), "");
+        assert_refused(&run, &format!("render {extra:?}"), words);
+        assert_eq!(
+            std::fs::read(&scene).unwrap(),
+            text,
+            "render {extra:?} changed the scene"
+        );
+        assert!(!d.join("b.png").exists() && !d.join("a.png").exists());
+    }
+    // A scene named like the EXR of the output.
+    let exr_scene = d.join("a.exr");
+    std::fs::copy(CORNELL, &exr_scene).unwrap();
+    let run = weft(
+        &[
+            "render",
+            s(&exr_scene),
+            "--resolution",
+            "8x6",
+            "--spp",
+            "1",
+            "-o",
+            s(&d.join("a.png")),
+        ],
+        "",
+    );
+    assert_refused(
+        &run,
+        "a scene a.exr with -o a.png",
+        &["the EXR", "the scene"],
+    );
+    assert_eq!(std::fs::read(&exr_scene).unwrap(), text);
+
+    // merge: onto a part, the PNG onto a part, the PNG onto its own EXR.
+    let (t0, t1) = (tile(&d, 0, 2), tile(&d, 1, 2));
+    let t0_bytes = std::fs::read(&t0).unwrap();
+    let merged = d.join("m.exr");
+    let merges: [(&[&str], &[&str]); 3] = [
+        (&["-o", s(&t0)], &["the merged image", "a part"]),
+        (&["-o", s(&merged), "--png", s(&t0)], &["the PNG", "a part"]),
+        (
+            &["-o", s(&merged), "--png", s(&merged)],
+            &["the PNG", "the merged image"],
+        ),
+    ];
+    for (extra, words) in merges {
+        let run = weft(&[&["merge", s(&t0), s(&t1)][..], extra].concat(), "");
+        assert_refused(&run, &format!("merge {extra:?}"), words);
+        assert_eq!(
+            std::fs::read(&t0).unwrap(),
+            t0_bytes,
+            "merge {extra:?} changed a part"
+        );
+        assert!(
+            !merged.exists(),
+            "merge {extra:?} wrote {}",
+            merged.display()
+        );
+    }
+}
+
+#[test]
+fn an_existing_file_that_is_not_a_checkpoint_is_not_called_one() {
+    let d = dir("not-a-checkpoint");
+    let notes = d.join("notes.txt");
+    std::fs::write(&notes, "notes").unwrap();
+    let out = d.join("a.png");
+    let run = weft(
+        &[
+            "render",
+            CORNELL,
+            "--resolution",
+            "8x6",
+            "--spp",
+            "1",
+            "--checkpoint",
+            s(&notes),
+            "-o",
+            s(&out),
+        ],
+        "",
+    );
+    assert_ok(&run, "render --checkpoint notes.txt");
+    assert!(
+        !run.stderr
+            .contains("is the checkpoint of an earlier render"),
+        "notes.txt was called a checkpoint:\n{}",
+        run.stderr
     );
 }

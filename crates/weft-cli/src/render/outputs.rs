@@ -3,6 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::files::Role;
 use anyhow::{Context, Result, bail};
 use weft_render::{CheckpointRef, Film, Part, PartInfo, PassStats, ToneMap};
 
@@ -38,6 +39,15 @@ impl Outputs {
             exposure,
             tonemap,
         })
+    }
+
+    /// The PNG and the EXR in their roles, for [`crate::files::refuse_clashes`].
+    pub fn roles(&self) -> Vec<Role<'_>> {
+        let mut roles = vec![Role::new("the PNG", &self.png)];
+        if let Some(exr) = &self.exr {
+            roles.push(Role::new("the EXR", exr));
+        }
+        roles
     }
 
     /// Write the film's image (atomically); `last` says so on stderr.

@@ -9,6 +9,7 @@ use std::time::Duration;
 use anyhow::{Result, bail};
 use weft_render::{Checkpoint, Film, PassStats};
 
+use crate::files::{Role, refuse_clashes};
 use crate::render::args::RenderArgs;
 use crate::render::job::Job;
 use crate::render::plan::{self, CheckpointPolicy, Plan, absolute};
@@ -81,7 +82,16 @@ pub fn resume(args: &RenderArgs, path: &Path) -> Result<Resumed> {
         "weft: resuming {}: {lo} spp taken (target {target}) in {spent:.2?} of rendering",
         path.display()
     );
-    let path = args.checkpoint.clone().unwrap_or_else(|| path.to_owned());
+    let ckpt_out = args.checkpoint.clone().unwrap_or_else(|| path.to_owned());
+    // The images must not land on the scene, its files or the checkpoint read; the
+    // checkpoint written may be the one read (it is by default), but none of the others.
+    let mut inputs = setup.input_roles();
+    inputs.push(Role::new("the checkpoint resumed", path));
+    refuse_clashes(&inputs, &outputs.roles())?;
+    let mut inputs = setup.input_roles();
+    inputs.extend(outputs.roles());
+    refuse_clashes(&inputs, &[Role::new("the checkpoint", &ckpt_out)])?;
+    let path = ckpt_out;
     let plan = Plan {
         job,
         budget,

@@ -1,12 +1,13 @@
 //! The scene of a render job, loaded, with the job's flags applied to its settings, and
 //! the hash that checkpoints and parts of it carry.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use weft_render::{Batch, PartInfo, RenderSettings, Renderer, Scene};
 use weft_render::{default_scene, default_settings};
 
+use crate::files::Role;
 use crate::render::job::Job;
 use crate::render::scene_hash::{hex, scene_hash};
 
@@ -20,6 +21,8 @@ pub struct Setup {
     pub hash: [u8; 16],
     /// The scene's name in messages.
     pub name: String,
+    /// Every file the scene read (none for the default scene).
+    pub inputs: Vec<PathBuf>,
 }
 
 impl Setup {
@@ -55,6 +58,7 @@ impl Setup {
             settings.strategy = strategy.parse().map_err(anyhow::Error::msg)?;
         }
         let hash = scene_hash(inputs.as_deref(), &job.defines, &settings)?;
+        let inputs = inputs.unwrap_or_default();
         let name = job.scene.as_deref().map_or_else(
             || "the default scene".to_owned(),
             |p| p.display().to_string(),
@@ -70,6 +74,7 @@ impl Setup {
             settings,
             hash,
             name,
+            inputs,
         })
     }
 
@@ -80,6 +85,22 @@ impl Setup {
             settings.threads = Some(t);
         }
         Renderer::new(&self.scene, &settings).context("setting up the renderer")
+    }
+
+    /// The files the scene read, in their roles, for [`crate::files::refuse_clashes`].
+    pub fn input_roles(&self) -> Vec<Role<'_>> {
+        self.inputs
+            .iter()
+            .enumerate()
+            .map(|(i, p)| {
+                let role = if i == 0 {
+                    "the scene"
+                } else {
+                    "a file the scene reads,"
+                };
+                Role::new(role, p)
+            })
+            .collect()
     }
 
     /// What the parts of this render are parts of.
