@@ -6,8 +6,9 @@
 mod common;
 
 use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
 
-use common::{Run, scratch, weft};
+use common::{Run, scratch, spawn_weft, weft};
 
 const CORNELL: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/cornell-box.xml");
 
@@ -217,4 +218,57 @@ fn an_existing_file_that_is_not_a_checkpoint_is_not_called_one() {
         "notes.txt was called a checkpoint:\n{}",
         run.stderr
     );
+}
+
+#[test]
+fn an_interrupt_in_the_first_pass_keeps_the_earlier_images() {
+    let d = dir("first-pass");
+    let out = d.join("out.png");
+    let exr = d.join("out.exr");
+    std::fs::write(&out, "the earlier png").unwrap();
+    std::fs::write(&exr, "the earlier exr").unwrap();
+    // One pass of a megapixel on one thread takes seconds: two interrupts land in it.
+    let mut running = spawn_weft(
+        &[
+            "render",
+            CORNELL,
+            "--resolution",
+            "1024x1024",
+            "--spp",
+            "4",
+            "--threads",
+            "1",
+            "-o",
+            s(&out),
+        ],
+        "first-pass",
+    );
+    let start = Instant::now();
+    while !running.stderr_so_far().contains("target 4 spp") {
+        assert!(running.try_status().is_none(), "the render ended early");
+        assert!(
+            start.elapsed() < Duration::from_secs(120),
+            "the render did not start"
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    running.signal("INT");
+    std::thread::sleep(Duration::from_millis(50));
+    running.signal("INT");
+    let run = running.wait_timeout(Duration::from_secs(120));
+    assert_ok(&run, "the interrupted render");
+    for (path, earlier) in [(&out, "the earlier png"), (&exr, "the earlier exr")] {
+        assert!(
+            std::fs::read(path).unwrap() == earlier.as_bytes(),
+            "{} was replaced; stderr:\n{}",
+            path.display(),
+            run.stderr
+        );
+    }
+    assert!(
+        run.stderr.contains("no image was written"),
+        "{}",
+        run.stderr
+    );
+    assert!(d.join("out.ckpt").exists(), "no checkpoint to resume from");
 }

@@ -62,8 +62,16 @@ pub fn run(
     )?;
     bar.finish_and_clear();
 
-    outputs.write(&film, &info, true)?;
     let (lo, hi) = film.spp_range();
+    if lo == 0 {
+        // Interrupted before the first pass ended: pixels without samples are black, and
+        // such an image must not replace an earlier render's images.
+        eprintln!(
+            "weft: the first pass did not finish, so no image was written (the checkpoint keeps the samples taken)"
+        );
+    } else {
+        outputs.write(&film, &info, true)?;
+    }
     let spp = if lo == hi {
         format!("{lo} spp")
     } else {
