@@ -272,3 +272,20 @@ fn an_interrupt_in_the_first_pass_keeps_the_earlier_images() {
     );
     assert!(d.join("out.ckpt").exists(), "no checkpoint to resume from");
 }
+
+#[test]
+fn a_merge_missing_an_edge_tile_is_refused() {
+    let d = dir("edge-tile");
+    let t: Vec<PathBuf> = (0..3).map(|i| tile(&d, i, 3)).collect();
+    let out = d.join("m.exr");
+    for parts in [[&t[0], &t[1]], [&t[1], &t[2]]] {
+        let run = weft(&["merge", s(parts[0]), s(parts[1]), "-o", s(&out)], "");
+        assert_refused(&run, "merging without an edge tile", &["not covered"]);
+        assert!(!out.exists());
+    }
+    let run = weft(
+        &["merge", s(&t[0]), s(&t[1]), "--allow-gaps", "-o", s(&out)],
+        "",
+    );
+    assert_ok(&run, "--allow-gaps");
+}

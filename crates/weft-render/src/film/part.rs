@@ -425,12 +425,22 @@ pub fn merge(parts: &[(String, Part)], allow_gaps: bool) -> Result<Part, MergeEr
         }
     }
 
-    let region = parts.iter().skip(1).fold(p0.region, |r, (_, p)| Region {
+    let mut region = parts.iter().skip(1).fold(p0.region, |r, (_, p)| Region {
         x0: r.x0.min(p.region.x0),
         y0: r.y0.min(p.region.y0),
         x1: r.x1.max(p.region.x1),
         y1: r.y1.max(p.region.y1),
     });
+    // Tiles are bands of whole rows, and together they are the whole image: a missing
+    // first or last tile is a gap like a missing middle one, not a smaller image.
+    let (w, h) = p0.resolution;
+    if parts
+        .iter()
+        .all(|(_, p)| p.region.x0 == 0 && p.region.x1 == w)
+    {
+        region.y0 = 0;
+        region.y1 = h;
+    }
     let rw = region.width() as usize;
     let n = region.area() as usize;
     // Per pixel: the weighted sums, the count, and the one part seen so far (a pixel
@@ -631,5 +641,22 @@ mod tests {
         assert!(e.contains("10 pixels") && e.contains("(0, 3)"), "{e}");
         let merged = merge(&parts, true).unwrap();
         assert_eq!(merged.spp[30..40], [0; 10]);
+    }
+
+    #[test]
+    fn a_missing_edge_tile_is_a_gap() {
+        let top = part(r(0, 0, 10, 2), 1.0, 2, 0);
+        let middle = part(r(0, 2, 10, 4), 1.0, 2, 0);
+        let bottom = part(r(0, 4, 10, 6), 1.0, 2, 0);
+        for parts in [[&top, &middle], [&middle, &bottom]] {
+            let named: Vec<(String, Part)> = parts
+                .iter()
+                .map(|p| ("t.exr".into(), (*p).clone()))
+                .collect();
+            let e = merge(&named, false).unwrap_err().to_string();
+            assert!(e.contains("20 pixels") && e.contains("0,0,10,6"), "{e}");
+            let merged = merge(&named, true).unwrap();
+            assert_eq!(merged.region, r(0, 0, 10, 6));
+        }
     }
 }
