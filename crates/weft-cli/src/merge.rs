@@ -43,6 +43,12 @@ pub fn run(args: &MergeArgs) -> Result<()> {
             args.output.display()
         );
     }
+    if let Some(png) = args.png.as_ref().filter(|p| !is_png_or_device(p)) {
+        bail!(
+            "--png {}: the name must end in .png, the format written",
+            png.display()
+        );
+    }
     let inputs: Vec<Role<'_>> = args.parts.iter().map(|p| Role::new("a part", p)).collect();
     let mut outputs = vec![Role::new("the merged image (-o)", &args.output)];
     if let Some(png) = &args.png {
@@ -78,4 +84,11 @@ pub fn run(args: &MergeArgs) -> Result<()> {
         eprintln!("weft: wrote {}", png.display());
     }
     Ok(())
+}
+
+/// Whether `path` ends in .png or is a device (which has no extension to go by).
+fn is_png_or_device(path: &std::path::Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"))
+        || std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir())
 }

@@ -118,8 +118,9 @@ fn an_output_that_is_an_input_is_refused_naming_both() {
     let (a, b) = (d.join("a.png"), d.join("b.png"));
     let dotted = format!("{}/./s.xml", d.display());
     let cases: [(&[&str], &[&str]); 4] = [
-        (&["-o", s(&scene)], &["the PNG", "the scene"]),
-        (&["-o", &dotted], &["the PNG", "the scene"]),
+        // Refused for its extension now (finding 18); it overwrote the scene before.
+        (&["-o", s(&scene)], &["s.xml"]),
+        (&["-o", &dotted], &["s.xml"]),
         (
             &["-o", s(&a), "--checkpoint", s(&scene)],
             &["the checkpoint", "the scene"],
@@ -139,6 +140,30 @@ fn an_output_that_is_an_input_is_refused_naming_both() {
         );
         assert!(!d.join("b.png").exists() && !d.join("a.png").exists());
     }
+    // A scene named like the PNG, under another spelling.
+    let png_scene = d.join("v.png");
+    std::fs::copy(CORNELL, &png_scene).unwrap();
+    let dotted_png = format!("{}/./v.png", d.display());
+    let run = weft(
+        &[
+            "render",
+            s(&png_scene),
+            "--resolution",
+            "8x6",
+            "--spp",
+            "1",
+            "-o",
+            &dotted_png,
+        ],
+        "",
+    );
+    assert_refused(
+        &run,
+        "a scene v.png with -o ./v.png",
+        &["the PNG", "the scene"],
+    );
+    assert_eq!(std::fs::read(&png_scene).unwrap(), text);
+
     // A scene named like the EXR of the output.
     let exr_scene = d.join("a.exr");
     std::fs::copy(CORNELL, &exr_scene).unwrap();
@@ -168,11 +193,9 @@ fn an_output_that_is_an_input_is_refused_naming_both() {
     let merged = d.join("m.exr");
     let merges: [(&[&str], &[&str]); 3] = [
         (&["-o", s(&t0)], &["the merged image", "a part"]),
-        (&["-o", s(&merged), "--png", s(&t0)], &["the PNG", "a part"]),
-        (
-            &["-o", s(&merged), "--png", s(&merged)],
-            &["the PNG", "the merged image"],
-        ),
+        // Refused for the extension now (finding 18); both overwrote a file before.
+        (&["-o", s(&merged), "--png", s(&t0)], &["t0.exr"]),
+        (&["-o", s(&merged), "--png", s(&merged)], &["m.exr"]),
     ];
     for (extra, words) in merges {
         let run = weft(&[&["merge", s(&t0), s(&t1)][..], extra].concat(), "");
@@ -288,4 +311,38 @@ fn a_merge_missing_an_edge_tile_is_refused() {
         "",
     );
     assert_ok(&run, "--allow-gaps");
+}
+
+#[test]
+fn an_output_name_weft_cannot_write_is_refused_naming_the_formats() {
+    let d = dir("extensions");
+    for name in ["out.jpg", "out.tga", "out"] {
+        let out = d.join(name);
+        let run = weft(
+            &[
+                "render",
+                CORNELL,
+                "--resolution",
+                "8x6",
+                "--spp",
+                "1",
+                "-o",
+                s(&out),
+            ],
+            "",
+        );
+        assert_refused(&run, &format!("-o {name}"), &[name, ".png", ".exr"]);
+        assert!(!out.exists(), "-o {name} was written");
+    }
+    let (t0, t1) = (tile(&d, 0, 2), tile(&d, 1, 2));
+    let (m, jpg) = (d.join("m.exr"), d.join("m.jpg"));
+    let run = weft(
+        &["merge", s(&t0), s(&t1), "-o", s(&m), "--png", s(&jpg)],
+        "",
+    );
+    assert_refused(&run, "merge --png m.jpg", &["m.jpg", ".png"]);
+    assert!(
+        !jpg.exists() && !m.exists(),
+        "merge --png m.jpg wrote a file"
+    );
 }

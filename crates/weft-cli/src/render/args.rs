@@ -18,8 +18,9 @@ pub struct RenderArgs {
     /// Set a scene parameter `$NAME` (overrides the file's <default>); repeatable.
     #[arg(short = 'D', value_name = "NAME=VALUE", value_parser = weft_scene::parse_define)]
     pub define: Vec<(String, String)>,
-    /// Output path (default weft.png): the PNG and, next to it with the extension .exr, the
-    /// linear EXR with per-pixel sample counts (a part `weft merge` can combine).
+    /// Output path ending in .png or .exr (default weft.png): the PNG and, next to it with the
+    /// extension .exr, the linear EXR with per-pixel sample counts (a part `weft merge` can
+    /// combine).
     #[arg(short, long)]
     pub output: Option<PathBuf>,
     /// Samples per pixel to reach (default: the scene's). With --time, whichever comes first.

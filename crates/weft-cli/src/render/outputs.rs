@@ -19,9 +19,20 @@ impl Outputs {
     /// The PNG for `-o out` and, with `exr`, the EXR beside it; the directory must exist.
     /// The PNG gets `exposure` (in stops) and `tonemap`.
     pub fn new(out: &Path, exr: bool, exposure: f32, tonemap: ToneMap) -> Result<Outputs> {
-        let is_exr = out
-            .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("exr"));
+        let ext = |name: &str| {
+            out.extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case(name))
+        };
+        let is_exr = ext("exr");
+        // A device (`-o /dev/null`) has no extension to go by; any other name must say
+        // what it holds, or a viewer would take the PNG bytes for a JPEG or a TGA.
+        let special = std::fs::metadata(out).is_ok_and(|m| !m.is_file() && !m.is_dir());
+        if !is_exr && !ext("png") && !special {
+            bail!(
+                "-o {}: weft writes a PNG and an EXR, so the name must end in .png (the EXR goes beside it) or .exr (the PNG goes beside it)",
+                out.display()
+            );
+        }
         let png = if is_exr {
             out.with_extension("png")
         } else {
