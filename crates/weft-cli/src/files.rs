@@ -44,6 +44,32 @@ pub fn refuse_clashes(inputs: &[Role<'_>], outputs: &[Role<'_>]) -> Result<()> {
     Ok(())
 }
 
+/// An error unless a file can be written at `path` (in the role `role`): its folder must
+/// exist, and `path` must not be a folder. Checked before the work, so that a bad path is
+/// not found only when the result is written.
+pub fn check_writable(role: &str, path: &Path) -> Result<()> {
+    if path.is_dir() {
+        bail!("{role} {} is a directory, not a file", path.display());
+    }
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    if !dir.is_dir() {
+        let what = if dir.exists() {
+            "is not a directory"
+        } else {
+            "does not exist"
+        };
+        bail!(
+            "{role} {}: its directory {} {what}",
+            path.display(),
+            dir.display()
+        );
+    }
+    Ok(())
+}
+
 /// Whether `a` and `b` name the same file.
 pub fn same_file(a: &Path, b: &Path) -> bool {
     match (std::fs::metadata(a), std::fs::metadata(b)) {

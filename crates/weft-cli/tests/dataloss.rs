@@ -346,3 +346,37 @@ fn an_output_name_weft_cannot_write_is_refused_naming_the_formats() {
         "merge --png m.jpg wrote a file"
     );
 }
+
+#[test]
+fn a_checkpoint_path_that_cannot_be_written_is_refused_before_the_render() {
+    let d = dir("bad-checkpoint");
+    let out = d.join("a.png");
+    let cases = [
+        (d.join("no/such/dir/a.ckpt"), "does not exist"),
+        (d.clone(), "is a directory"),
+    ];
+    for (ckpt, words) in cases {
+        let run = weft(
+            &[
+                "render",
+                CORNELL,
+                "--resolution",
+                "8x6",
+                "--spp",
+                "1000000",
+                "--time",
+                "50ms",
+                "--checkpoint",
+                s(&ckpt),
+                "-o",
+                s(&out),
+            ],
+            "",
+        );
+        assert_refused(&run, &format!("--checkpoint {}", ckpt.display()), &[words]);
+        assert!(
+            !out.exists(),
+            "the render ran before the checkpoint path was checked"
+        );
+    }
+}

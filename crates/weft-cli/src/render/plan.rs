@@ -10,7 +10,7 @@ use std::time::Duration;
 use anyhow::{Result, bail};
 use weft_render::Region;
 
-use crate::files::{Role, is_checkpoint, refuse_clashes};
+use crate::files::{Role, check_writable, is_checkpoint, refuse_clashes};
 use crate::render::args::RenderArgs;
 use crate::render::job::Job;
 use crate::render::outputs::Outputs;
@@ -103,6 +103,7 @@ impl Plan {
         let mut outputs_and_checkpoint = outputs.roles();
         outputs_and_checkpoint.push(Role::new("the checkpoint", &checkpoint.path));
         refuse_clashes(&setup.input_roles(), &outputs_and_checkpoint)?;
+        check_writable("the checkpoint", &checkpoint.path)?;
         if is_checkpoint(&checkpoint.path) {
             eprintln!(
                 "weft: warning: {} is the checkpoint of an earlier render; this one replaces it (continue that one with --resume {0})",

@@ -9,7 +9,7 @@ use std::time::Duration;
 use anyhow::{Result, bail};
 use weft_render::{Checkpoint, Film, PassStats};
 
-use crate::files::{Role, refuse_clashes};
+use crate::files::{Role, check_writable, refuse_clashes};
 use crate::render::args::RenderArgs;
 use crate::render::job::Job;
 use crate::render::plan::{self, CheckpointPolicy, Plan, absolute};
@@ -91,6 +91,7 @@ pub fn resume(args: &RenderArgs, path: &Path) -> Result<Resumed> {
     let mut inputs = setup.input_roles();
     inputs.extend(outputs.roles());
     refuse_clashes(&inputs, &[Role::new("the checkpoint", &ckpt_out)])?;
+    check_writable("the checkpoint", &ckpt_out)?;
     let path = ckpt_out;
     let plan = Plan {
         job,
