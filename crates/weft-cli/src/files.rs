@@ -70,6 +70,19 @@ pub fn check_writable(role: &str, path: &Path) -> Result<()> {
     Ok(())
 }
 
+/// An error unless `path` is a regular file (in the role `role`), saying what it is
+/// instead: missing, a directory, or a device or other special file.
+pub fn check_readable(role: &str, path: &Path) -> Result<()> {
+    let what = match std::fs::metadata(path) {
+        Ok(m) if m.is_file() => return Ok(()),
+        Ok(m) if m.is_dir() => "is a directory",
+        Ok(_) => "is a device or another special file",
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => "does not exist",
+        Err(e) => bail!("{role} {} cannot be read: {e}", path.display()),
+    };
+    bail!("{role} {} {what}, not a file", path.display())
+}
+
 /// Whether `a` and `b` name the same file.
 pub fn same_file(a: &Path, b: &Path) -> bool {
     match (std::fs::metadata(a), std::fs::metadata(b)) {

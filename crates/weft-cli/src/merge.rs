@@ -6,7 +6,7 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 use weft_render::{Part, ToneMap, merge};
 
-use crate::files::{Role, refuse_clashes};
+use crate::files::{Role, check_readable, refuse_clashes};
 
 /// Arguments of `weft merge`.
 #[derive(Args, Debug)]
@@ -55,6 +55,9 @@ pub fn run(args: &MergeArgs) -> Result<()> {
         outputs.push(Role::new("the PNG (--png)", png));
     }
     refuse_clashes(&inputs, &outputs)?;
+    for part in &args.parts {
+        check_readable("the part", part)?;
+    }
     let mut parts = Vec::with_capacity(args.parts.len());
     for path in &args.parts {
         let part = Part::read_exr(path).context("reading a part")?;

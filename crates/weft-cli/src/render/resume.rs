@@ -9,7 +9,7 @@ use std::time::Duration;
 use anyhow::{Result, bail};
 use weft_render::{Checkpoint, Film, PassStats};
 
-use crate::files::{Role, check_writable, refuse_clashes};
+use crate::files::{Role, check_readable, check_writable, refuse_clashes};
 use crate::render::args::RenderArgs;
 use crate::render::job::Job;
 use crate::render::plan::{self, CheckpointPolicy, Plan, absolute};
@@ -34,6 +34,7 @@ pub fn resume(args: &RenderArgs, path: &Path) -> Result<Resumed> {
     if args.threads == Some(0) {
         bail!("--threads must be at least 1");
     }
+    check_readable("the checkpoint", path)?;
     let checkpoint = Checkpoint::read(path)?;
     let mut job = Job::from_toml(&checkpoint.job, path)?;
     let version = env!("CARGO_PKG_VERSION");
