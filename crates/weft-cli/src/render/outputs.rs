@@ -3,6 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::files::Role;
 use anyhow::{Context, Result, bail};
 use weft_render::{CheckpointRef, Film, Part, PartInfo, PassStats, ToneMap};
 
@@ -18,9 +19,20 @@ impl Outputs {
     /// The PNG for `-o out` and, with `exr`, the EXR beside it; the directory must exist.
     /// The PNG gets `exposure` (in stops) and `tonemap`.
     pub fn new(out: &Path, exr: bool, exposure: f32, tonemap: ToneMap) -> Result<Outputs> {
-        let is_exr = out
-            .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("exr"));
+        let ext = |name: &str| {
+            out.extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case(name))
+        };
+        let is_exr = ext("exr");
+        // A device (`-o /dev/null`) has no extension to go by; any other name must say
+        // what it holds, or a viewer would take the PNG bytes for a JPEG or a TGA.
+        let special = std::fs::metadata(out).is_ok_and(|m| !m.is_file() && !m.is_dir());
+        if !is_exr && !ext("png") && !special {
+            bail!(
+                "-o {}: weft writes a PNG and an EXR, so the name must end in .png (the EXR goes beside it) or .exr (the PNG goes beside it)",
+                out.display()
+            );
+        }
         let png = if is_exr {
             out.with_extension("png")
         } else {
@@ -38,6 +50,15 @@ impl Outputs {
             exposure,
             tonemap,
         })
+    }
+
+    /// The PNG and the EXR in their roles, for [`crate::files::refuse_clashes`].
+    pub fn roles(&self) -> Vec<Role<'_>> {
+        let mut roles = vec![Role::new("the PNG", &self.png)];
+        if let Some(exr) = &self.exr {
+            roles.push(Role::new("the EXR", exr));
+        }
+        roles
     }
 
     /// Write the film's image (atomically); `last` says so on stderr.
