@@ -19,6 +19,8 @@ pub struct ObjInfo {
 
 /// Parse OBJ bytes; `file` names the file in errors.
 pub fn read_obj(bytes: &[u8], file: &str) -> Result<(Mesh, ObjInfo), SceneFileError> {
+    // A UTF-8 byte order mark (written by some Windows editors) is not part of the first line.
+    let bytes = bytes.strip_prefix(b"\xef\xbb\xbf").unwrap_or(bytes);
     let text = String::from_utf8_lossy(bytes);
     let mut positions: Vec<Vec3> = Vec::new();
     let mut uvs: Vec<Vec2> = Vec::new();
@@ -258,6 +260,16 @@ impl<'a> Tokens<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_byte_order_mark_does_not_hide_the_first_line() {
+        // Editors on Windows write a UTF-8 BOM; it used to glue onto the first keyword, so
+        // the first vertex was dropped and every index after it shifted.
+        let obj = "\u{feff}v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+        let (m, _) = read_obj(obj.as_bytes(), "bom.obj").unwrap();
+        assert_eq!(m.positions, vec![Vec3::ZERO, Vec3::X, Vec3::Y]);
+        assert_eq!(m.indices, vec![[0, 1, 2]]);
+    }
 
     #[test]
     fn quad_with_uvs_and_normals() {
