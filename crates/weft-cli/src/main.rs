@@ -1,6 +1,7 @@
 //! The `weft` command line.
 
 mod bsdf;
+mod exposure;
 mod files;
 mod fit;
 mod gallery;

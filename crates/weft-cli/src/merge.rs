@@ -23,8 +23,9 @@ pub struct MergeArgs {
     /// Merge even if some pixels are covered by no part (they stay black with 0 samples).
     #[arg(long)]
     pub allow_gaps: bool,
-    /// Exposure of the PNG in stops.
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    /// Exposure of the PNG in stops (-64 to 64).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true,
+          value_parser = crate::exposure::parse_exposure)]
     pub exposure: f32,
     /// Tone map of the PNG: clamp, reinhard or aces.
     #[arg(long, default_value = "aces")]
