@@ -232,6 +232,16 @@ fn cases() -> Vec<Case> {
             &["needs 'preset'"],
         ),
         case(
+            "conductor with eta = k = 0",
+            "<shape type=\"cube\"><bsdf type=\"conductor\">\n  ⟦<rgb name=\"eta\" value=\"0, 0, 0\"/><rgb name=\"k\" value=\"0, 0, 0\"/></bsdf></shape>",
+            &["'eta'", "> 0 in every channel"],
+        ),
+        case(
+            "conductor with a negative k",
+            "<shape type=\"cube\"><bsdf type=\"conductor\"><rgb name=\"eta\" value=\"0.2, 0.9, 1.1\"/>\n  ⟦<rgb name=\"k\" value=\"3, -1, 2\"/></bsdf></shape>",
+            &["'k'", ">= 0 in every channel"],
+        ),
+        case(
             "fabric override out of range",
             "<shape type=\"cube\"><bsdf type=\"microcylinder\"><string name=\"preset\" value=\"velvet\"/>\n  ⟦<float name=\"warp.eta\" value=\"0.9\"/></bsdf></shape>",
             &["warp.eta", "> 1"],

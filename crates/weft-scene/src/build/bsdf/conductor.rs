@@ -36,7 +36,22 @@ pub(super) fn fresnel(p: &Props<'_>) -> R<ConductorFresnel> {
                 "give either 'material' or 'eta' and 'k', not both",
             ));
         }
-        (None, Some(eta), Some(k)) => ConductorFresnel::Complex { eta, k },
+        (None, Some(eta), Some(k)) => {
+            // The Fresnel equations of a conductor divide by eta: eta = k = 0 gave NaN.
+            if !(eta.is_finite() && eta.min_element() > 0.0) {
+                return Err(p.error(
+                    "eta",
+                    format!("expected a real index > 0 in every channel, got {eta}"),
+                ));
+            }
+            if !(k.is_finite() && k.min_element() >= 0.0) {
+                return Err(p.error(
+                    "k",
+                    format!("expected an extinction coefficient >= 0 in every channel, got {k}"),
+                ));
+            }
+            ConductorFresnel::Complex { eta, k }
+        }
         (None, Some(_), None) => return Err(p.error("eta", "'eta' needs 'k' too")),
         (None, None, Some(_)) => return Err(p.error("k", "'k' needs 'eta' too")),
         (None | Some("none"), None, None) => {
