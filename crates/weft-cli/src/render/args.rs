@@ -69,8 +69,8 @@ pub struct RenderArgs {
     /// Image size, WIDTHxHEIGHT.
     #[arg(long, value_parser = parse_resolution)]
     pub resolution: Option<(u32, u32)>,
-    /// Longest path in bounces.
-    #[arg(long)]
+    /// Longest path in bounces, 0 to 1024 (a scene file's max_depth minus one).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(0..=i64::from(weft_scene::UNBOUNDED_DEPTH)))]
     pub max_depth: Option<u32>,
     /// Exposure of the PNG in stops (-64 to 64).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true,
