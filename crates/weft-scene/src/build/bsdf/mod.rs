@@ -64,26 +64,24 @@ impl<'e> Build<'e> {
     }
 }
 
-/// A reflectance (a constant or each colour of a checkerboard) is in [0, 1].
+/// A reflectance (a constant or each colour of a checkerboard) is in [0, 1]. The match is
+/// exhaustive, so a new kind of texture has to say what is checked for it.
 fn check_albedo(p: &Props<'_>, name: &str, t: &Texture) -> R<()> {
-    match t {
-        Texture::Constant(c) | Texture::Checkerboard(Checkerboard { a: c, .. })
-            if c.min_element() < 0.0 || c.max_element() > 1.0 =>
-        {
-            Err(p.error(
-                name,
-                format!("expected a reflectance in [0, 1] per channel, got {c}"),
-            ))
-        }
-        Texture::Checkerboard(Checkerboard { b, .. })
-            if b.min_element() < 0.0 || b.max_element() > 1.0 =>
-        {
-            Err(p.error(
-                name,
-                format!("expected a reflectance in [0, 1] per channel, got {b}"),
-            ))
-        }
-        _ => Ok(()),
+    let colours = match t {
+        Texture::Constant(c) => vec![*c],
+        Texture::Checkerboard(Checkerboard { a, b, .. }) => vec![*a, *b],
+        // Image texels are not checked (a bitmap may hold any value).
+        Texture::Image(_) => vec![],
+    };
+    match colours
+        .into_iter()
+        .find(|c| c.min_element() < 0.0 || c.max_element() > 1.0)
+    {
+        Some(c) => Err(p.error(
+            name,
+            format!("expected a reflectance in [0, 1] per channel, got {c}"),
+        )),
+        None => Ok(()),
     }
 }
 
