@@ -123,6 +123,28 @@ impl PyFabric {
 
 #[pymethods]
 impl PyCloth {
+    /// The fabric seen from the side the normal points to.
+    #[getter]
+    fn front(&self) -> PyFabric {
+        PyFabric {
+            fabric: self.cloth.front.clone(),
+        }
+    }
+
+    /// The fabric seen from the other side.
+    #[getter]
+    fn back(&self) -> PyFabric {
+        PyFabric {
+            fabric: self.cloth.back.clone(),
+        }
+    }
+
+    /// The rotation of the thread frame about the normal, degrees.
+    #[getter]
+    fn rotation(&self) -> f32 {
+        self.cloth.rotation.to_degrees()
+    }
+
     /// A cloth: `front` seen from the side the normal points to, `back` (default: the
     /// front) from the other, the thread frame turned `rotation` degrees about n.
     #[new]

@@ -8,6 +8,7 @@ mod arrays;
 mod fabric;
 mod model;
 mod render;
+mod scene_bsdf;
 
 use pyo3::prelude::*;
 
@@ -41,5 +42,6 @@ fn _weft(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(presets, m)?)?;
     m.add_function(wrap_pyfunction!(cli_sample_numbers, m)?)?;
     m.add_function(wrap_pyfunction!(render::render, m)?)?;
+    m.add_function(wrap_pyfunction!(scene_bsdf::cloth_from_properties, m)?)?;
     Ok(())
 }

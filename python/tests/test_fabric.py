@@ -2,7 +2,7 @@
 equal to the last printed digit (the CLI prints 9 significant digits, which read back to
 the same float32)."""
 
-import tomllib
+
 
 import numpy as np
 import pytest
@@ -40,6 +40,7 @@ def test_presets_are_the_cli_list(weft_cli):
 
 @pytest.mark.parametrize("key", list(weft.presets()))
 def test_params_are_the_fabric_file(weft_cli, key):
+    tomllib = pytest.importorskip("tomllib")  # Python >= 3.11
     params = weft.Fabric.preset(key).params
     shown = tomllib.loads(weft_cli("bsdf", "show", key))
     for name in ("quadrature", "fresnel"):
