@@ -2,7 +2,9 @@
 `microcylinder` with the properties of weft's own scene files (docs/scene-format.md):
 `preset` or `fabric`, every fabric-file override (`warp.gamma_s`, `weft.albedo`,
 `warp.offsets` as a string, `tangent_samples`, ...), `back` and the `back.` overrides,
-`rotation`, and `warp.albedo` / `weft.albedo` as Mitsuba textures. The properties are built
+`rotation`, and `warp.albedo` / `weft.albedo` as Mitsuba textures. In `mi.load_dict`,
+which reserves '.', write `warp_gamma_s` for `warp.gamma_s` (`back_warp_eta` for
+`back.warp.eta`). The properties are built
 by weft's scene loader itself, so they mean what they mean to `weft render`.
 
 Evaluation, pdf and sampling are weft's (`weft.Cloth`), so MIS in Mitsuba's `path`
@@ -49,11 +51,24 @@ def _plugin_class(mi):
     return _CLASSES[variant]
 
 
+def weft_name(name):
+    """The scene-file name of a property: `mi.load_dict` reserves '.', so there
+    `warp_gamma_s` stands for `warp.gamma_s` and `back_weft_kd` for `back.weft.kd`."""
+    out = name
+    if out.startswith("back_") and out != "back_":
+        out = "back." + out[5:]
+    head, _, rest = out.rpartition(".")
+    for side in ("warp_", "weft_"):
+        if rest.startswith(side):
+            rest = rest[:4] + "." + rest[5:]
+    return f"{head}.{rest}" if head else rest
+
+
 def _xml_properties(mi, props):
     """The properties weft's loader takes, as XML elements, and the textured albedos."""
     elements, textures = [], {}
-    for name in props.keys():
-        kind, value = props.type(name), props[name]
+    for key in props.keys():
+        kind, value, name = props.type(key), props[key], weft_name(key)
         T = mi.Properties.Type
         if name in ALBEDO_KEYS and kind == T.Object and isinstance(value, mi.Texture):
             textures[name] = value
