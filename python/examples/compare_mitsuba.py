@@ -85,7 +85,8 @@ def main():
     if args.time_diffuse:
         text = pathlib.Path(args.scene).read_text()
         text = re.sub(r'<bsdf type="microcylinder">.*?</bsdf>', '<bsdf type="diffuse"/>', text, flags=re.S)
-        mi.Thread.thread().file_resolver().prepend(str(pathlib.Path(args.scene).resolve().parent))
+        resolver = mi.file_resolver() if hasattr(mi, "file_resolver") else mi.Thread.thread().file_resolver()
+        resolver.prepend(str(pathlib.Path(args.scene).resolve().parent))
         plain = mi.load_string(text, **{k: str(v) for k, v in defines.items()})
         mitsuba_render(mi, plain, args.passes, args.passes)
         t = time.time()

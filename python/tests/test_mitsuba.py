@@ -130,6 +130,17 @@ def test_bad_properties():
         mi.load_dict({"type": "microcylinder", "preset": "velvet", "warp_eta": 0.5})
 
 
+def test_a_fabric_file_next_to_the_scene(tmp_path):
+    use("scalar_rgb")
+    (tmp_path / "mine.toml").write_text('preset = "silk-shot"\n[weft]\ngamma_v = 21.5\n')
+    (tmp_path / "s.xml").write_text('<scene version="3.0.0"><bsdf type="microcylinder" id="c">'
+                                    '<string name="fabric" value="mine.toml"/></bsdf>'
+                                    '<shape type="rectangle"><ref id="c"/></shape></scene>')
+    scene = mi.load_file(str(tmp_path / "s.xml"))
+    bsdf = scene.shapes()[0].bsdf()
+    assert bsdf.cloth._core.front.params()["weft"]["gamma_v"] == 21.5
+
+
 def test_dict_names():
     assert weft.mitsuba.weft_name("warp_gamma_s") == "warp.gamma_s"
     assert weft.mitsuba.weft_name("back_weft_kd") == "back.weft.kd"

@@ -74,7 +74,8 @@ def _xml_properties(mi, props):
             textures[name] = value
         elif kind == T.String:
             if name == "fabric" or (name == "back" and value.endswith(".toml")):
-                value = str(mi.Thread.thread().file_resolver().resolve(value))
+                resolver = mi.file_resolver() if hasattr(mi, "file_resolver") else mi.Thread.thread().file_resolver()
+                value = str(resolver.resolve(value))
             elements.append(f"<string name={quoteattr(name)} value={quoteattr(value)}/>")
         elif kind == T.Float:
             elements.append(f"<float name={quoteattr(name)} value=\"{float(value)!r}\"/>")
