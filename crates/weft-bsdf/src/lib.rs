@@ -60,6 +60,7 @@ mod params;
 mod presets;
 mod thread;
 mod warp;
+pub mod weave;
 
 pub use albedo::{Albedo, DEFAULT_RESOLUTION, directional_albedo};
 pub use cloth::{Cloth, ClothSampler};
