@@ -35,6 +35,7 @@ mod keys;
 mod parse;
 mod suggest;
 pub use suggest::nearest as nearest_name;
+mod wif;
 mod write;
 
 pub use error::{ErrorKind, FabricFileError, Position};
@@ -43,6 +44,9 @@ pub use keys::{
     QUADRATURE_NAMES, THREAD_KEYS, TOP_KEYS, apply_override,
 };
 pub use parse::{from_table, parse};
+pub use wif::{
+    EncodedColors, MAX_WIF_BYTES, WifDraft, WifError, WifWarning, read_wif, srgb_to_linear,
+};
 pub use write::to_toml;
 
 use std::path::Path;
