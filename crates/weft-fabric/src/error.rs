@@ -135,6 +135,15 @@ pub enum ErrorKind {
         /// Where the value came from when the file does not set it (e.g. from the preset).
         note: Option<String>,
     },
+    /// A problem with a weave key (`[weave]`, `transmission`, a WIF draft); the message
+    /// names the key.
+    #[error("{message}")]
+    Weave {
+        /// Dotted path of the key, e.g. `weave.harness`.
+        key: String,
+        /// What is wrong and what was expected.
+        message: String,
+    },
     /// A `KEY|FILE.toml` argument that is neither a preset key nor a `.toml` path.
     #[error(
         "unknown fabric '{arg}': expected a preset key ({}) or a fabric file ending in .toml{}",
@@ -190,6 +199,7 @@ impl FabricFileError {
             | ErrorKind::WrongType { key, .. }
             | ErrorKind::Missing { key } => Some(key),
             ErrorKind::Invalid { field, .. } => Some(field),
+            ErrorKind::Weave { key, .. } => Some(key),
             ErrorKind::UnknownPreset { .. } => Some("preset"),
             ErrorKind::Read { .. } | ErrorKind::Syntax { .. } | ErrorKind::UnknownFabric { .. } => {
                 None

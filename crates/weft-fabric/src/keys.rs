@@ -19,6 +19,8 @@ pub const TOP_KEYS: &[&str] = &[
     "fresnel",
     "warp",
     "weft",
+    "transmission",
+    "weave",
 ];
 
 /// The keys allowed in `[warp]` and `[weft]`.
@@ -395,11 +397,12 @@ mod tests {
             .collect();
         want.extend(["gap", "quadrature", "fresnel", "tangent_samples"].map(String::from));
         assert_eq!(OVERRIDE_KEYS.to_vec(), want);
-        // The options are the top-level keys other than the preset and the tables.
+        // The options are the top-level keys other than the preset, the tables and the
+        // weave keys (`transmission`, `weave`), which overrides do not set.
         for k in &OVERRIDE_KEYS[16..] {
             assert!(TOP_KEYS.contains(k), "{k}");
         }
-        assert_eq!(TOP_KEYS.len(), OVERRIDE_KEYS.len() - 16 + 3);
+        assert_eq!(TOP_KEYS.len(), OVERRIDE_KEYS.len() - 16 + 5);
     }
 
     #[test]

@@ -35,6 +35,7 @@ mod keys;
 mod parse;
 mod suggest;
 pub use suggest::nearest as nearest_name;
+mod weave;
 mod wif;
 mod write;
 
@@ -44,6 +45,7 @@ pub use keys::{
     QUADRATURE_NAMES, THREAD_KEYS, TOP_KEYS, apply_override,
 };
 pub use parse::{from_table, parse};
+pub use weave::{FabricFile, PATTERN_NAMES, WEAVE_KEYS, load_file, parse_file};
 pub use wif::{
     EncodedColors, MAX_WIF_BYTES, WifDraft, WifError, WifWarning, read_wif, srgb_to_linear,
 };

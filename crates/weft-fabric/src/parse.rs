@@ -18,7 +18,16 @@ use weft_bsdf::{FabricError, FabricParams, FresnelMode, Quadrature, Rgb, SET_NAM
 /// The result has passed the model's validation ([`FabricParams::validate`]), so
 /// `weft_bsdf::Fabric::new` accepts it.
 pub fn parse(text: &str, file: &str) -> Result<FabricParams, FabricFileError> {
-    let document = DeTable::parse(text).map_err(|e| {
+    let document = parse_document(text, file)?;
+    from_table(document.get_ref(), text, file)
+}
+
+/// The TOML document of a fabric file, or its syntax error.
+pub(crate) fn parse_document<'t>(
+    text: &'t str,
+    file: &str,
+) -> Result<Spanned<DeTable<'t>>, FabricFileError> {
+    DeTable::parse(text).map_err(|e| {
         let position = e.span().map(|s| Position::of_offset(text, s.start));
         FabricFileError {
             file: file.to_owned(),
@@ -27,18 +36,51 @@ pub fn parse(text: &str, file: &str) -> Result<FabricParams, FabricFileError> {
                 message: e.message().trim().to_owned(),
             }),
         }
-    })?;
-    from_table(document.get_ref(), text, file)
+    })
 }
 
 /// Reads a fabric from an already parsed TOML table, e.g. a fabric table inside a scene
 /// file. `text` is the whole document the table was parsed from (its spans index into
 /// it) and `file` names it in error messages.
+///
+/// The far-field parameters only: a table with the weave keys (`[weave]`,
+/// `transmission`) is refused here, since dropping them would render a different
+/// fabric; [`crate::parse_file`] reads them.
 pub fn from_table(
     table: &DeTable<'_>,
     text: &str,
     file: &str,
 ) -> Result<FabricParams, FabricFileError> {
+    from_table_with(table, text, file, false)
+}
+
+/// [`from_table`], accepting the weave keys (left to the caller) when `woven`.
+pub(crate) fn from_table_with(
+    table: &DeTable<'_>,
+    text: &str,
+    file: &str,
+    woven: bool,
+) -> Result<FabricParams, FabricFileError> {
+    if !woven {
+        // The first of the weave keys in the file.
+        if let Some((key, _)) = ["weave", "transmission"]
+            .iter()
+            .filter_map(|k| table.get_key_value(*k))
+            .min_by_key(|(key, _)| key.span().start)
+        {
+            let name = key.get_ref().to_string();
+            return Err(FabricFileError {
+                file: file.to_owned(),
+                position: Some(Position::of_offset(text, key.span().start)),
+                kind: Box::new(ErrorKind::Weave {
+                    message: format!(
+                        "'{name}' is a weave key, which this reader of far-field fabrics does not take (the weave is read by weft_fabric::parse_file)"
+                    ),
+                    key: name,
+                }),
+            });
+        }
+    }
     let mut reader = Reader {
         text,
         file,
@@ -472,6 +514,10 @@ fn quoted(names: &[&str]) -> String {
 }
 
 /// "a string", "an integer", ... for a TOML value.
+pub(crate) fn describe_value(value: &DeValue<'_>) -> String {
+    describe(value)
+}
+
 fn describe(value: &DeValue<'_>) -> String {
     match value {
         DeValue::String(s) => format!("the string \"{s}\""),
