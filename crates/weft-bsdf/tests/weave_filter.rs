@@ -74,6 +74,14 @@ fn limits_are_bit_exact() {
                 ] {
                     let got = face.eval(&fp, wi, wo);
                     assert_eq!(bits(got), bits(plain.eval(wi, wo)), "{key} (b)");
+                    // The sampler too: the far field's own, draw for draw.
+                    let (s, p) = (face.sampler(&fp, wo), plain.sampler(wo));
+                    let (ul, ud) = (
+                        rng.next_f32(),
+                        weft_bsdf::Vec2::new(rng.next_f32(), rng.next_f32()),
+                    );
+                    assert_eq!(s.sample(ul, ud), p.sample(ul, ud), "{key} (b) sample");
+                    assert_eq!(s.pdf(wi).to_bits(), p.pdf(wi).to_bits(), "{key} (b) pdf");
                 }
                 // (e) just below one repeat: continuous in beta.
                 let near = face.eval(

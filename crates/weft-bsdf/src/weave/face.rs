@@ -142,6 +142,23 @@ impl WovenFace {
         self.thread_albedo[set][thread]
     }
 
+    pub(crate) fn gap_colour(&self) -> Rgb {
+        self.gap
+    }
+
+    pub(crate) fn highlight_sigma(&self) -> Option<f64> {
+        self.highlight
+    }
+
+    pub(crate) fn fresnel_mode(&self) -> FresnelMode {
+        self.fresnel
+    }
+
+    pub(crate) fn thread_albedo_at(&self, set: usize, stretch: u32) -> Rgb {
+        let thread = self.layout.stretches[set][stretch as usize].thread as usize;
+        self.thread_albedo[set][thread]
+    }
+
     /// The face's layout.
     pub fn layout(&self) -> &Layout {
         &self.layout

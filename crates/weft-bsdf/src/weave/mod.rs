@@ -14,11 +14,13 @@ mod face;
 mod filter;
 mod layout;
 mod pattern;
+mod sample;
 
 pub use face::{PatternPoint, WovenFace};
 pub use filter::{Footprint, FootprintBox};
 pub use layout::{Layout, Region, Stretch, StretchKind, solve_widths};
 pub use pattern::{MAX_REPEAT, SatinFace, TwillDirection, WeaveMatrix};
+pub use sample::{MAX_NODES, WeaveSampler};
 
 use crate::Rgb;
 
