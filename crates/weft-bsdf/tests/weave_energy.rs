@@ -142,7 +142,7 @@ fn point_albedo_table() {
 }
 
 /// The table's first column for linen-plain and silk-shot, from wo at polar 30 degrees
-/// (where both maxima are), in CI.
+/// (the test checks the value there against the column, within 5%), in CI.
 #[test]
 fn point_albedo_near_normal_view() {
     let grid = grid();

@@ -10,6 +10,7 @@ mod merge;
 mod plot;
 mod render;
 mod stdout;
+mod weave;
 
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
@@ -36,6 +37,9 @@ enum Command {
     Merge(merge::MergeArgs),
     /// Fit fabric parameters to BSDF measurements (CSV), or synthesise measurements.
     Fit(fit::FitArgs),
+    /// Inspect a fabric's weave: its matrix (from a fabric file or a WIF draft) and layout.
+    #[command(subcommand)]
+    Weave(weave::WeaveCommand),
 }
 
 /// Runs the command; an error is printed with its chain of causes and exits with 1.
@@ -61,6 +65,7 @@ fn run() -> anyhow::Result<()> {
         Some(Command::Gallery(args)) => gallery::run(&args),
         Some(Command::Fit(args)) => fit::run(&args),
         Some(Command::Merge(args)) => merge::run(&args),
+        Some(Command::Weave(command)) => weave::run(command),
         // No subcommand: render the default scene.
         None => render::run(&render::RenderArgs::default_cli()),
     }
