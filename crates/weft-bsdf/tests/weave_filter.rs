@@ -197,3 +197,38 @@ fn mean_is_preserved_at_every_footprint() {
         }
     }
 }
+
+/// Check 10 (b): the repeat average of tau_pt is tau_far, here on a midpoint grid whose
+/// lines hold the band edges (widths 1/2 and 3/4); and tau_R at mu = 1 is tau_far.
+#[test]
+fn transmission_averages_to_the_far_field() {
+    let twill = WeaveMatrix::twill(2, 1, TwillDirection::Z).unwrap();
+    let widths = [0.5, 0.75];
+    let mut params = weft_bsdf::preset("linen-plain").unwrap();
+    let c = twill.warp_share();
+    params.threads[0].coverage = (widths[0] * (1.0 - (1.0 - c) * widths[1])) as f32;
+    params.threads[1].coverage = (widths[1] * (1.0 - c * widths[0])) as f32;
+    let weave = WeaveParams::new(twill, NU[0], NU[1]);
+    let face = WovenFace::new(&params, &weave, false, Some(widths)).unwrap();
+    let mut rng = Pcg32::new(21);
+    let m = 16;
+    for _ in 0..20 {
+        let wo = hemisphere(&mut rng);
+        let mut sum = 0.0f64;
+        for gy in 0..3 * m {
+            for gx in 0..3 * m {
+                let p = PatternPoint {
+                    x: (gx as f64 + 0.5) / m as f64,
+                    y: (gy as f64 + 0.5) / m as f64,
+                    sigma: [1.0, 1.0],
+                };
+                sum += f64::from(face.transmittance_point(p, wo));
+            }
+        }
+        let mean = sum / (9 * m * m) as f64;
+        let far = f64::from(face.transmittance_far(wo));
+        assert!((mean - far).abs() <= 1e-5 * far, "{wo:?}: {mean} vs {far}");
+        let full = face.transmittance(&footprint(0.1, 0.2, 3.0, 3.0), wo);
+        assert_eq!(full.to_bits(), face.transmittance_far(wo).to_bits());
+    }
+}

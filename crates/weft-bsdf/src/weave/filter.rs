@@ -145,3 +145,57 @@ impl WovenFace {
         }
     }
 }
+
+impl WovenFace {
+    /// The far field's see-through weight tau_far(wo) = g max(wo.n, 0) / Q(wo), g the gap
+    /// share 1 - a_1 - a_2 (weave spec 6.1), before the colour T; `wo` in the front frame.
+    pub fn transmittance_far(&self, wo: Vec3) -> f32 {
+        let q = self.visible_area(wo);
+        if wo.z.is_nan() || wo.z < 0.0 || q.is_nan() || q < 1e-6 {
+            return 0.0;
+        }
+        let [a1, a2] = self.far().params().threads.each_ref().map(|t| t.coverage);
+        (1.0 - a1 - a2).max(0.0) * wo.z / q
+    }
+
+    /// The point's see-through weight tau_pt(x; wo): max(wo.n, 0) / Q in a gap, else 0.
+    pub fn transmittance_point(&self, p: PatternPoint, wo: Vec3) -> f32 {
+        let q = self.visible_area(wo);
+        if wo.z.is_nan()
+            || wo.z < 0.0
+            || q.is_nan()
+            || q < 1e-6
+            || self.region(p) != super::Region::Gap
+        {
+            return 0.0;
+        }
+        wo.z / q
+    }
+
+    /// The filtered see-through weight tau_R(wo) of weave spec 6.1: the nodes' share of
+    /// gap, blended into the far field's.
+    pub fn transmittance(&self, fp: &Footprint, wo: Vec3) -> f32 {
+        let Some(b) = self.footprint_box(fp) else {
+            return self.transmittance_far(wo);
+        };
+        if b.beta >= 1.0 {
+            return self.transmittance_far(wo);
+        }
+        let q = self.visible_area(wo);
+        if wo.z.is_nan() || wo.z < 0.0 || q.is_nan() || q < 1e-6 {
+            return 0.0;
+        }
+        let omega = 1.0 / (b.nodes[0] * b.nodes[1]) as f32;
+        let mut gaps = 0.0;
+        for l in 0..b.nodes[1] {
+            for k in 0..b.nodes[0] {
+                if self.region(b.node(k, l)) == super::Region::Gap {
+                    gaps += omega;
+                }
+            }
+        }
+        let [a1, a2] = self.far().params().threads.each_ref().map(|t| t.coverage);
+        let g = (1.0 - a1 - a2).max(0.0);
+        ((1.0 - b.beta) * gaps + b.beta * g) * wo.z / q
+    }
+}
