@@ -232,3 +232,31 @@ fn transmission_averages_to_the_far_field() {
         assert_eq!(full.to_bits(), face.transmittance_far(wo).to_bits());
     }
 }
+
+/// Check 8, second half: for a warp point, mirroring both directions across the (u, n)
+/// plane and negating h gives the same numerator (the across kernel is symmetric).
+#[test]
+fn across_highlight_mirrors_with_h() {
+    let mut rng = Pcg32::new(31);
+    for key in weft_bsdf::PRESET_KEYS {
+        let params = weft_bsdf::preset(key).unwrap();
+        let weave = WeaveParams::new(WeaveMatrix::plain(), 1.0, 1.0);
+        let face = WovenFace::new(&params, &weave, false, None).unwrap();
+        let albedo = params.threads[0].albedo;
+        let mirror = |w: Vec3| Vec3::new(w.x, -w.y, w.z);
+        for _ in 0..200 {
+            let (wi, wo) = (hemisphere(&mut rng), hemisphere(&mut rng));
+            let (s, h) = (rng.next_f64(), 2.0 * rng.next_f64() - 1.0);
+            let a = face.thread_numerator(0, s, h, albedo, wi, wo).to_array();
+            let b = face
+                .thread_numerator(0, s, -h, albedo, mirror(wi), mirror(wo))
+                .to_array();
+            for c in 0..3 {
+                assert!(
+                    (a[c] - b[c]).abs() <= 1e-6 * a[c].abs() + 1e-12,
+                    "{key}: {a:?} vs mirrored {b:?}"
+                );
+            }
+        }
+    }
+}
