@@ -66,3 +66,26 @@ fn the_documented_messages_are_the_real_ones() {
         assert!(e.starts_with(message), "{e}");
     }
 }
+
+/// The WIF draft of docs/weave.md reads without warnings to the matrix the page prints,
+/// a 2/2 z twill, with its two colours.
+#[test]
+fn the_weave_page_draft_gives_its_matrix() {
+    let doc = include_str!("../../../docs/weave.md");
+    let draft = doc
+        .split("```ini\n")
+        .nth(1)
+        .and_then(|rest| rest.split("```").next())
+        .expect("an ini example");
+    let d = weft_fabric::read_wif(draft.as_bytes(), "twill-2-2.wif", true).unwrap();
+    assert!(d.warnings.is_empty(), "{:?}", d.warnings);
+    let want =
+        weft_bsdf::weave::WeaveMatrix::twill(2, 2, weft_bsdf::weave::TwillDirection::Z).unwrap();
+    assert_eq!(d.matrix, want);
+    for row in want.row_strings() {
+        assert!(doc.contains(&format!("\n{row}\n")), "the page prints {row}");
+    }
+    let [warp, weft] = d.colors.unwrap();
+    assert_eq!(warp[0], Some([40.0 / 255.0, 60.0 / 255.0, 150.0 / 255.0]));
+    assert_eq!(weft[3], Some([230.0 / 255.0, 220.0 / 255.0, 200.0 / 255.0]));
+}
