@@ -77,14 +77,14 @@ pub use film::{
 pub use light::{AreaLight, Emission, EnvMap, EnvMapError, Light};
 pub use material::{
     ClothMaterial, ConductorFresnel, ConductorMaterial, DielectricMaterial, DiffuseMaterial,
-    Material, PlasticMaterial,
+    Material, MicrofacetKind, PlasticMaterial, Roughness,
 };
 pub use mesh::{MAX_COORDINATE, Mesh, MeshError};
 pub use renderer::{PassStats, RenderStats, Renderer, render, stream_seed};
 pub use rng::SampleStream;
 pub use scene::{MaterialId, ObjectInfo, Scene, SceneBuilder, SceneError};
 pub use settings::{Output, RenderSettings, Strategy};
-pub use texture::{Checkerboard, ImageTexture, RgbTexture, Texture, TextureContext};
+pub use texture::{Checkerboard, FloatTexture, ImageTexture, RgbTexture, Texture, TextureContext};
 /// Linear RGB (x = red, y = green, z = blue): weft-core's, the same type as weft-bsdf's.
 pub use weft_core::Rgb;
 pub use weft_core::{Frame, Ray};

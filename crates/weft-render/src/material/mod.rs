@@ -3,8 +3,8 @@
 //! a [`Bsdf`].
 //!
 //! Every material is two-sided: it scatters on the side `wo` is on. Each lives in its own
-//! file (`diffuse`, `conductor`, `dielectric`, `plastic`, `cloth`; the GGX distribution in
-//! `microfacet`), with its description type, its model and the model's tests. The enums
+//! file (`diffuse`, `conductor`, `dielectric`, `plastic`, `cloth`; the Beckmann and GGX
+//! distributions in `microfacet`), with its description type, its model and the model's tests. The enums
 //! below dispatch to them statically (no `dyn`, no allocation on the hot path).
 //!
 //! Adding a material: its file here, one line in the `materials!` list below, and its
@@ -12,10 +12,13 @@
 
 mod bsdf;
 mod bxdf;
+#[cfg(test)]
+mod checks;
 mod cloth;
 mod conductor;
 mod dielectric;
 mod diffuse;
+mod erf;
 mod microfacet;
 mod plastic;
 
@@ -24,9 +27,10 @@ use glam::{Vec2, Vec3};
 pub use bsdf::Bsdf;
 pub use bxdf::{BsdfFlags, BsdfSample, Bxdf, MaterialModel};
 pub use cloth::ClothMaterial;
-pub use conductor::{ConductorFresnel, ConductorMaterial};
+pub use conductor::{ConductorFresnel, ConductorMaterial, Roughness};
 pub use dielectric::DielectricMaterial;
 pub use diffuse::DiffuseMaterial;
+pub use microfacet::MicrofacetKind;
 pub use plastic::PlasticMaterial;
 
 use crate::Rgb;

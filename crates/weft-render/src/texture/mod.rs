@@ -102,6 +102,33 @@ rgb_textures! {
     Checkerboard(Checkerboard<Rgb>),
 }
 
+/// A scalar parameter (a roughness, a weight, an opacity): a constant, or a colour
+/// texture read as its luminance (Mitsuba's weights 0.212671, 0.715160, 0.072169), as Mitsuba's `eval_1` reads a
+/// colour texture.
+#[derive(Clone, Debug)]
+pub enum FloatTexture {
+    /// The same value everywhere.
+    Constant(f32),
+    /// The luminance of a colour texture.
+    Rgb(RgbTexture),
+}
+
+impl Texture<f32> for FloatTexture {
+    #[inline]
+    fn eval(&self, ctx: &TextureContext) -> f32 {
+        match self {
+            FloatTexture::Constant(c) => *c,
+            FloatTexture::Rgb(t) => t.eval(ctx).dot(Rgb::new(0.212_671, 0.715_160, 0.072_169)),
+        }
+    }
+}
+
+impl From<f32> for FloatTexture {
+    fn from(c: f32) -> FloatTexture {
+        FloatTexture::Constant(c)
+    }
+}
+
 impl From<Rgb> for RgbTexture {
     fn from(c: Rgb) -> RgbTexture {
         RgbTexture::Constant(c)

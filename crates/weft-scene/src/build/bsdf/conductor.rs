@@ -2,33 +2,43 @@
 //!
 //! | property | default | |
 //! | --- | --- | --- |
-//! | `material` | `none` | `none` (a mirror of `specular_reflectance`) or a name of [`tables::conductor`] |
-//! | `eta`, `k` | | rgb complex index of refraction instead of `material` |
-//! | `specular_reflectance` | 1 | in [0, 1]; only with `none` (weft has no separate scale) |
+//! | `material` | `none` | `none` (`eta` = 0, `k` = 1: reflects everything) or a name of [`tables::conductor`] |
+//! | `eta`, `k` | 0, 1 | rgb complex index of refraction instead of `material` |
+//! | `specular_reflectance` | 1 | rgb or texture in [0, 1]: a factor on the Fresnel reflectance |
 //!
 //! `roughconductor` reads the same Fresnel properties ([`fresnel`]).
 //!
 //! [`tables::conductor`]: crate::tables::conductor
 
-use weft_render::{ConductorFresnel, Material, Rgb};
+use weft_render::{ConductorFresnel, ConductorMaterial, Material, Rgb, RgbTexture};
 
+use super::{check_albedo, color_texture};
 use crate::build::{Build, R};
 use crate::error::expected_names;
 use crate::props::Props;
 use crate::tables;
 
 /// The smooth conductor `p` describes.
-pub(super) fn build(_: &mut Build<'_>, p: &Props<'_>) -> R<Material> {
-    Ok(Material::conductor(fresnel(p)?, 0.0))
+pub(super) fn build<'e>(b: &mut Build<'e>, p: &Props<'e>) -> R<Material> {
+    Ok(Material::Conductor(ConductorMaterial {
+        fresnel: fresnel(p)?,
+        specular_reflectance: specular_reflectance(b, p)?,
+        roughness: None,
+    }))
 }
 
-/// The Fresnel reflectance of a conductor: `material`, or `eta` and `k`, and
-/// `specular_reflectance`.
+/// `specular_reflectance`, a factor in [0, 1] (rgb or texture).
+pub(super) fn specular_reflectance<'e>(b: &mut Build<'e>, p: &Props<'e>) -> R<RgbTexture> {
+    let t = color_texture(b, p, "specular_reflectance", Rgb::ONE)?;
+    check_albedo(p, "specular_reflectance", &t)?;
+    Ok(t)
+}
+
+/// The Fresnel reflectance of a conductor: `material`, or `eta` and `k`.
 pub(super) fn fresnel(p: &Props<'_>) -> R<ConductorFresnel> {
     let material = p.string_opt("material")?;
     let eta = p.rgb_opt("eta")?;
     let k = p.rgb_opt("k")?;
-    let spec = p.rgb_opt("specular_reflectance")?;
     let fresnel = match (material.as_deref(), eta, k) {
         (Some(_), Some(_), _) | (Some(_), _, Some(_)) => {
             return Err(p.error(
@@ -54,16 +64,11 @@ pub(super) fn fresnel(p: &Props<'_>) -> R<ConductorFresnel> {
         }
         (None, Some(_), None) => return Err(p.error("eta", "'eta' needs 'k' too")),
         (None, None, Some(_)) => return Err(p.error("k", "'k' needs 'eta' too")),
-        (None | Some("none"), None, None) => {
-            let f0 = spec.unwrap_or(Rgb::ONE);
-            if f0.min_element() < 0.0 || f0.max_element() > 1.0 {
-                return Err(p.error(
-                    "specular_reflectance",
-                    format!("expected values in [0, 1], got {f0}"),
-                ));
-            }
-            return Ok(ConductorFresnel::Reflectance(f0));
-        }
+        // Mitsuba's `none`: eta = 0, k = 1, whose reflectance is exactly 1.
+        (None | Some("none"), None, None) => ConductorFresnel::Complex {
+            eta: Rgb::ZERO,
+            k: Rgb::ONE,
+        },
         (Some(m), None, None) => {
             let Some((eta, k)) = tables::conductor::lookup(m) else {
                 let names: Vec<&str> = tables::conductor::names().chain(["none"]).collect();
@@ -75,11 +80,5 @@ pub(super) fn fresnel(p: &Props<'_>) -> R<ConductorFresnel> {
             ConductorFresnel::Complex { eta, k }
         }
     };
-    if spec.is_some_and(|s| s != Rgb::ONE) {
-        return Err(p.error(
-            "specular_reflectance",
-            "weft scales only the 'none' conductor; remove 'specular_reflectance'",
-        ));
-    }
     Ok(fresnel)
 }

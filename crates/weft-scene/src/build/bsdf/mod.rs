@@ -11,7 +11,7 @@ mod plastic;
 mod roughconductor;
 mod twosided;
 
-use weft_render::{Checkerboard, Material, MaterialId, Rgb, RgbTexture as Texture};
+use weft_render::{Checkerboard, FloatTexture, Material, MaterialId, Rgb, RgbTexture as Texture};
 
 use super::{Build, R, key, plugin_index, plugin_names};
 use crate::error::expected_names;
@@ -82,6 +82,31 @@ fn check_albedo(p: &Props<'_>, name: &str, t: &Texture) -> R<()> {
             format!("expected a reflectance in [0, 1] per channel, got {c}"),
         )),
         None => Ok(()),
+    }
+}
+
+/// A scalar property that Mitsuba lets a texture give: a number in `lo..=hi` (`open_lo`
+/// excludes `lo`), or a `<texture>` read as its luminance (texels are not checked).
+fn float_texture<'e>(
+    b: &mut Build<'e>,
+    p: &Props<'e>,
+    name: &str,
+    default: f32,
+    (lo, hi, open_lo): (f32, f32, bool),
+) -> R<FloatTexture> {
+    if let Some(crate::props::ColorSource::Texture(e)) = p.color_or_texture(name).ok().flatten() {
+        return Ok(FloatTexture::Rgb(b.texture(e)?));
+    }
+    Ok(FloatTexture::Constant(
+        p.float_in(name, default, lo, hi, open_lo)?,
+    ))
+}
+
+/// A colour property that Mitsuba lets a texture give, `default` when absent.
+fn color_texture<'e>(b: &mut Build<'e>, p: &Props<'e>, name: &str, default: Rgb) -> R<Texture> {
+    match p.color_or_texture(name)? {
+        None => Ok(Texture::Constant(default)),
+        Some(src) => b.color(src),
     }
 }
 
