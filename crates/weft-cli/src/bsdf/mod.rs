@@ -17,6 +17,7 @@ mod albedo;
 mod direction;
 mod eval;
 mod fabric;
+mod material;
 mod number;
 mod pdf;
 mod sample;
@@ -52,6 +53,10 @@ pub enum BsdfCommand {
     /// The sampler's density pdf(wi, wo) for direction pairs read as CSV on stdin (the
     /// format of `weft bsdf eval`); writes CSV with pdf.
     Pdf(pdf::PdfArgs),
+    /// eval and pdf of a scene material (a Mitsuba `<bsdf>`) for direction pairs on
+    /// stdin: the weft side of scripts/compare-bsdf-mitsuba.py.
+    #[command(hide = true)]
+    Material(material::MaterialArgs),
 }
 
 /// Runs one `weft bsdf` subcommand.
@@ -63,6 +68,7 @@ pub fn run(command: BsdfCommand) -> Result<()> {
         BsdfCommand::Albedo(args) => albedo::run(&args),
         BsdfCommand::Sample(args) => sample::run(&args),
         BsdfCommand::Pdf(args) => pdf::run(&args),
+        BsdfCommand::Material(args) => material::run(&args),
     }
 }
 

@@ -151,6 +151,18 @@ macro_rules! materials {
     };
 }
 
+impl Material {
+    /// eval (value times |cos theta_i|) and pdf of the model at `ctx` for local directions
+    /// `wi`, `wo`: for tools comparing weft's materials with other renderers' (the path
+    /// tracer goes through [`Bsdf`]).
+    pub fn eval_pdf_local(&self, ctx: &TextureContext, wi: Vec3, wo: Vec3) -> (Rgb, f32) {
+        let bxdf = self.bxdf(ctx);
+        let mut scratch = BsdfScratch::default();
+        bxdf.prepare(wo, &mut scratch);
+        (bxdf.eval(wi, wo), bxdf.pdf(wi, wo, &scratch))
+    }
+}
+
 materials! {
     /// Lambertian reflection (`diffuse.rs`).
     diffuse: Diffuse(DiffuseMaterial),

@@ -1,0 +1,175 @@
+#!/usr/bin/env python3
+"""Compare weft's materials with Mitsuba 3's, direction pair by direction pair.
+
+For every case below (a Mitsuba `<bsdf>` element), both renderers evaluate eval (the BSDF
+times |cos theta_i|) and pdf on the same pairs of local directions; the script prints the
+largest relative difference of each, per material and parameter set, and the pair where
+it occurs. Mitsuba runs in its `scalar_rgb` variant, weft through its hidden
+`weft bsdf material` subcommand.
+
+Run by hand (not in CI), from the repository root:
+
+    cargo build --release -p weft-cli
+    python3 scripts/compare-bsdf-mitsuba.py [--weft target/release/weft] [--pairs 2000]
+
+Without mitsuba importable, the script makes a virtual environment in
+target/mitsuba-venv, installs mitsuba and numpy from PyPI there, and runs itself with it.
+
+Mitsuba's materials are one-sided (they scatter from the front, z > 0, only); weft's are
+two-sided, so pairs are drawn with wo (Mitsuba's si.wi) above the surface, and wi on both
+sides for materials that transmit.
+"""
+import argparse
+import math
+import os
+import random
+import subprocess
+import sys
+import venv
+
+VENV = os.path.join("target", "mitsuba-venv")
+
+# (label, transmits, <bsdf> element). Every string parameter form Mitsuba accepts is also
+# what weft's scene loader reads, so the same element goes to both.
+CASES = [
+    ("roughconductor beckmann a=0.1 Cu", False,
+     '<bsdf type="roughconductor"><string name="material" value="Cu"/></bsdf>'),
+    ("roughconductor beckmann a=0.4 Au", False,
+     '<bsdf type="roughconductor"><string name="material" value="Au"/>'
+     '<float name="alpha" value="0.4"/></bsdf>'),
+    ("roughconductor beckmann au=0.05 av=0.3 a-C", False,
+     '<bsdf type="roughconductor"><string name="material" value="a-C"/>'
+     '<float name="alpha_u" value="0.05"/><float name="alpha_v" value="0.3"/></bsdf>'),
+    ("roughconductor beckmann a=0.3 not visible", False,
+     '<bsdf type="roughconductor"><string name="material" value="Al"/>'
+     '<float name="alpha" value="0.3"/><boolean name="sample_visible" value="false"/></bsdf>'),
+    ("roughconductor ggx a=0.2 eta/k", False,
+     '<bsdf type="roughconductor"><string name="distribution" value="ggx"/>'
+     '<float name="alpha" value="0.2"/><rgb name="eta" value="0.2, 0.9, 1.1"/>'
+     '<rgb name="k" value="3.9, 2.4, 2.1"/></bsdf>'),
+    ("roughconductor ggx au=0.4 av=0.1 spec", False,
+     '<bsdf type="roughconductor"><string name="distribution" value="ggx"/>'
+     '<float name="alpha_u" value="0.4"/><float name="alpha_v" value="0.1"/>'
+     '<rgb name="specular_reflectance" value="0.9, 0.6, 0.3"/></bsdf>'),
+    ("roughconductor ggx a=0.7 not visible W", False,
+     '<bsdf type="roughconductor"><string name="distribution" value="ggx"/>'
+     '<string name="material" value="W"/><float name="alpha" value="0.7"/>'
+     '<boolean name="sample_visible" value="false"/></bsdf>'),
+]
+
+
+def ensure_mitsuba():
+    """Import mitsuba, or re-run this script in a venv where it is installed."""
+    try:
+        import mitsuba  # noqa: F401
+        return
+    except ImportError:
+        pass
+    py = os.path.join(VENV, "bin", "python")
+    if os.environ.get("WEFT_COMPARE_IN_VENV"):
+        sys.exit("mitsuba is still not importable in " + VENV)
+    if not os.path.exists(py):
+        print(f"creating {VENV} and installing mitsuba from PyPI ...", file=sys.stderr)
+        venv.create(VENV, with_pip=True)
+        subprocess.check_call([py, "-m", "pip", "install", "-q", "mitsuba", "numpy"])
+    os.environ["WEFT_COMPARE_IN_VENV"] = "1"
+    os.execv(py, [py] + sys.argv)
+
+
+def hemisphere(rng, sign):
+    """A direction uniform over the hemisphere of z's sign, a tenth of them grazing."""
+    z = rng.uniform(0.0, 0.08) if rng.random() < 0.1 else rng.random()
+    z = max(z, 1e-3)
+    r = math.sqrt(max(0.0, 1.0 - z * z))
+    phi = 2.0 * math.pi * rng.random()
+    return (r * math.cos(phi), r * math.sin(phi), sign * z)
+
+
+def pairs(n, transmits, seed):
+    rng = random.Random(seed)
+    out = []
+    for i in range(n):
+        wo = hemisphere(rng, 1.0)
+        wi = hemisphere(rng, -1.0 if transmits and i % 2 else 1.0)
+        out.append((wi, wo, (rng.random(), rng.random())))
+    return out
+
+
+def mitsuba_values(xml, ps):
+    import mitsuba as mi
+
+    bsdf = mi.load_string(xml.replace("<bsdf ", '<bsdf version="3.0.0" ', 1))
+    ctx = mi.BSDFContext()
+    out = []
+    for wi, wo, uv in ps:
+        si = mi.SurfaceInteraction3f()
+        si.wi = mi.Vector3f(*wo)
+        si.uv = mi.Point2f(*uv)
+        si.sh_frame = mi.Frame3f(mi.Vector3f(1, 0, 0), mi.Vector3f(0, 1, 0), mi.Vector3f(0, 0, 1))
+        f = bsdf.eval(ctx, si, mi.Vector3f(*wi))
+        p = bsdf.pdf(ctx, si, mi.Vector3f(*wi))
+        out.append(([float(f[0]), float(f[1]), float(f[2])], float(p)))
+    return out
+
+
+def weft_values(weft, xml, ps):
+    text = "".join(
+        f"{wi[0]!r} {wi[1]!r} {wi[2]!r} {wo[0]!r} {wo[1]!r} {wo[2]!r} {uv[0]!r} {uv[1]!r}\n"
+        for wi, wo, uv in ps
+    )
+    run = subprocess.run(
+        [weft, "bsdf", "material", "--bsdf", xml],
+        input=text, capture_output=True, text=True,
+    )
+    if run.returncode != 0:
+        raise RuntimeError(run.stderr.strip())
+    out = []
+    for line in run.stdout.splitlines():
+        x = [float(t) for t in line.split()]
+        out.append((x[:3], x[3]))
+    return out
+
+
+def rel(a, b):
+    """Relative difference, 0 where both are below 1e-6 (both zero to float precision)."""
+    m = max(abs(a), abs(b))
+    return 0.0 if m < 1e-6 else abs(a - b) / m
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--weft", default=os.path.join("target", "release", "weft"))
+    ap.add_argument("--pairs", type=int, default=2000)
+    ap.add_argument("--only", help="run only the cases whose label contains this")
+    args = ap.parse_args()
+    ensure_mitsuba()
+    import mitsuba as mi
+
+    mi.set_variant("scalar_rgb")
+    print(f"Mitsuba {mi.__version__} scalar_rgb vs {args.weft}, {args.pairs} pairs a case")
+    print(f"{'material and parameters':48} {'eval':>10} {'pdf':>10}  worst pair (eval)")
+    for k, (label, transmits, xml) in enumerate(CASES):
+        if args.only and args.only not in label:
+            continue
+        ps = pairs(args.pairs, transmits, seed=k)
+        try:
+            mv = mitsuba_values(xml, ps)
+            wv = weft_values(args.weft, xml, ps)
+        except Exception as e:  # one broken case must not hide the others
+            print(f"{label:48} error: {e}")
+            continue
+        worst_f, worst_p, where = 0.0, 0.0, None
+        for (wi, wo, _), (mf, mp), (wf, wp) in zip(ps, mv, wv):
+            d = max(rel(a, b) for a, b in zip(mf, wf))
+            if d > worst_f:
+                worst_f, where = d, (wi, wo, mf, wf)
+            worst_p = max(worst_p, rel(mp, wp))
+        note = ""
+        if where:
+            wi, wo, mf, wf = where
+            note = f"wi.z {wi[2]:.3f} wo.z {wo[2]:.3f}: mitsuba {mf[0]:.6g} weft {wf[0]:.6g}"
+        print(f"{label:48} {worst_f:10.2e} {worst_p:10.2e}  {note}")
+
+
+if __name__ == "__main__":
+    main()
