@@ -16,8 +16,9 @@ Without mitsuba importable, the script makes a virtual environment in
 target/mitsuba-venv, installs mitsuba and numpy from PyPI there, and runs itself with it.
 
 Mitsuba's materials are one-sided (they scatter from the front, z > 0, only); weft's are
-two-sided, so pairs are drawn with wo (Mitsuba's si.wi) above the surface, and wi on both
-sides for materials that transmit.
+two-sided, so pairs are drawn with wo (Mitsuba's si.wi) above the surface, except for
+materials that transmit (which Mitsuba evaluates from both sides), whose wi and wo are on
+both sides.
 """
 import argparse
 import math
@@ -55,6 +56,23 @@ CASES = [
      '<bsdf type="roughconductor"><string name="distribution" value="ggx"/>'
      '<string name="material" value="W"/><float name="alpha" value="0.7"/>'
      '<boolean name="sample_visible" value="false"/></bsdf>'),
+    ("roughdielectric beckmann a=0.1 bk7", True,
+     '<bsdf type="roughdielectric"/>'),
+    ("roughdielectric ggx a=0.3 water", True,
+     '<bsdf type="roughdielectric"><string name="distribution" value="ggx"/>'
+     '<float name="alpha" value="0.3"/><string name="int_ior" value="water"/></bsdf>'),
+    ("roughdielectric ggx au=0.05 av=0.4 eta 1.7", True,
+     '<bsdf type="roughdielectric"><string name="distribution" value="ggx"/>'
+     '<float name="alpha_u" value="0.05"/><float name="alpha_v" value="0.4"/>'
+     '<float name="int_ior" value="1.7"/></bsdf>'),
+    ("roughdielectric beckmann a=0.4 not visible", True,
+     '<bsdf type="roughdielectric"><float name="alpha" value="0.4"/>'
+     '<boolean name="sample_visible" value="false"/>'
+     '<rgb name="specular_transmittance" value="0.8, 0.9, 1.0"/></bsdf>'),
+    ("roughdielectric ggx a=0.2 int 1 ext 1.5", True,
+     '<bsdf type="roughdielectric"><string name="distribution" value="ggx"/>'
+     '<float name="alpha" value="0.2"/><float name="int_ior" value="1.0"/>'
+     '<float name="ext_ior" value="1.5"/></bsdf>'),
 ]
 
 
@@ -89,7 +107,8 @@ def pairs(n, transmits, seed):
     rng = random.Random(seed)
     out = []
     for i in range(n):
-        wo = hemisphere(rng, 1.0)
+        # Transmitting materials are seen from inside too (every fourth pair).
+        wo = hemisphere(rng, -1.0 if transmits and i % 4 == 3 else 1.0)
         wi = hemisphere(rng, -1.0 if transmits and i % 2 else 1.0)
         out.append((wi, wo, (rng.random(), rng.random())))
     return out

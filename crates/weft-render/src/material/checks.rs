@@ -42,7 +42,9 @@ pub(crate) fn chi2(bxdf: MaterialBxdf, wo: Vec3, test_count: u32, seed: u64) {
     let test = ChiSquareTest {
         resolution: (31, 61),
         sample_count: 300_000,
-        quadrature: Quadrature::GaussLegendre(4),
+        // 6 x 6 nodes a cell: where a density ends at a curve (microfacets turning
+        // away), fewer nodes can miss the sliver of a cell it covers.
+        quadrature: Quadrature::GaussLegendre(6),
         test_count,
         seed,
         ..Default::default()

@@ -21,6 +21,8 @@ mod diffuse;
 mod erf;
 mod microfacet;
 mod plastic;
+mod roughdielectric;
+mod thindielectric;
 
 use glam::{Vec2, Vec3};
 
@@ -32,6 +34,8 @@ pub use dielectric::DielectricMaterial;
 pub use diffuse::DiffuseMaterial;
 pub use microfacet::MicrofacetKind;
 pub use plastic::PlasticMaterial;
+pub use roughdielectric::RoughDielectricMaterial;
+pub use thindielectric::ThinDielectricMaterial;
 
 use crate::Rgb;
 use crate::texture::TextureContext;
@@ -174,6 +178,10 @@ materials! {
     cloth: Cloth(ClothMaterial),
     /// Smooth plastic: a dielectric coat over a diffuse base (`plastic.rs`).
     plastic: Plastic(PlasticMaterial),
+    /// A rough dielectric interface, frosted glass (`roughdielectric.rs`).
+    rough_dielectric: RoughDielectric(RoughDielectricMaterial),
+    /// A thin dielectric sheet, a window pane (`thindielectric.rs`).
+    thin_dielectric: ThinDielectric(ThinDielectricMaterial),
 }
 
 #[cfg(test)]

@@ -16,10 +16,16 @@ use crate::props::Props;
 
 /// The dielectric `p` describes.
 pub(super) fn build(_: &mut Build<'_>, p: &Props<'_>) -> R<Material> {
-    let int = ior(p, "int_ior", 1.5046)?;
-    let ext = ior(p, "ext_ior", 1.000277)?;
+    let eta = eta(p)?;
     unit_only(p, "specular_reflectance")?;
     unit_only(p, "specular_transmittance")?;
+    Ok(Material::dielectric(eta))
+}
+
+/// `int_ior` over `ext_ior`, the relative index every dielectric plugin reads.
+pub(super) fn eta(p: &Props<'_>) -> R<f32> {
+    let int = ior(p, "int_ior", 1.5046)?;
+    let ext = ior(p, "ext_ior", 1.000277)?;
     let eta = int / ext;
     if (eta - 1.0).abs() < 1e-6 {
         return Err(p.error(
@@ -27,5 +33,5 @@ pub(super) fn build(_: &mut Build<'_>, p: &Props<'_>) -> R<Material> {
             "int_ior equals ext_ior: the interface is invisible",
         ));
     }
-    Ok(Material::dielectric(eta))
+    Ok(eta)
 }

@@ -9,6 +9,8 @@ mod diffuse;
 mod microcylinder;
 mod plastic;
 mod roughconductor;
+mod roughdielectric;
+mod thindielectric;
 mod twosided;
 
 use weft_render::{Checkerboard, FloatTexture, Material, MaterialId, Rgb, RgbTexture as Texture};
@@ -23,12 +25,14 @@ use crate::xml::Element;
 type Plugin = for<'e> fn(&mut Build<'e>, &Props<'e>) -> R<Material>;
 
 /// Every bsdf plugin: its type name and its builder.
-const PLUGINS: [(&str, Plugin); 7] = [
+const PLUGINS: [(&str, Plugin); 9] = [
     ("diffuse", diffuse::build),
     ("twosided", twosided::build),
     ("conductor", conductor::build),
     ("roughconductor", roughconductor::build),
     ("dielectric", dielectric::build),
+    ("roughdielectric", roughdielectric::build),
+    ("thindielectric", thindielectric::build),
     ("plastic", plastic::build),
     ("microcylinder", microcylinder::build),
 ];
@@ -108,6 +112,16 @@ fn color_texture<'e>(b: &mut Build<'e>, p: &Props<'e>, name: &str, default: Rgb)
         None => Ok(Texture::Constant(default)),
         Some(src) => b.color(src),
     }
+}
+
+/// `specular_reflectance` and `specular_transmittance`, factors in [0, 1] (rgb or
+/// texture), default 1.
+fn transmittance<'e>(b: &mut Build<'e>, p: &Props<'e>) -> R<(Texture, Texture)> {
+    let r = color_texture(b, p, "specular_reflectance", Rgb::ONE)?;
+    check_albedo(p, "specular_reflectance", &r)?;
+    let t = color_texture(b, p, "specular_transmittance", Rgb::ONE)?;
+    check_albedo(p, "specular_transmittance", &t)?;
+    Ok((r, t))
 }
 
 /// A Mitsuba scale property weft does not implement: accepted only at its default 1.
