@@ -3,7 +3,8 @@
 //! a [`Bsdf`].
 //!
 //! Every material is two-sided: it scatters on the side `wo` is on. Each lives in its own
-//! file (`diffuse`, `conductor`, `dielectric`, `plastic`, `cloth`; the Beckmann and GGX
+//! file (`diffuse`, `conductor`, `dielectric`, `roughdielectric`, `thindielectric`,
+//! `plastic`, `cloth`; the Beckmann and GGX
 //! distributions in `microfacet`), with its description type, its model and the model's tests. The enums
 //! below dispatch to them statically (no `dyn`, no allocation on the hot path).
 //!
@@ -170,7 +171,7 @@ impl Material {
 materials! {
     /// Lambertian reflection (`diffuse.rs`).
     diffuse: Diffuse(DiffuseMaterial),
-    /// A conductor: a mirror, or GGX microfacets when rough (`conductor.rs`).
+    /// A conductor: a mirror, or Beckmann or GGX microfacets when rough (`conductor.rs`).
     conductor: Conductor(ConductorMaterial),
     /// A smooth dielectric interface, glass (`dielectric.rs`).
     dielectric: Dielectric(DielectricMaterial),

@@ -1,0 +1,115 @@
+//! What the loader builds for Mitsuba 3's rough and thin materials: parameter names,
+//! defaults and the errors of the microfacet properties, each against Mitsuba's
+//! documentation.
+
+use std::path::Path;
+
+use glam::Vec2;
+use weft_render::{
+    ConductorFresnel, ConductorMaterial, FloatTexture, Material, MicrofacetKind,
+    RoughDielectricMaterial, Texture, TextureContext, ThinDielectricMaterial,
+};
+use weft_scene::{LoadOptions, load_str};
+
+fn material(bsdf: &str) -> Result<Material, String> {
+    let text =
+        format!("<scene version=\"3.0.0\">\n<shape type=\"sphere\">\n{bsdf}\n</shape>\n</scene>");
+    load_str(&text, "t.xml", Path::new("."), &LoadOptions::default())
+        .map(|l| l.scene.materials[0].clone())
+        .map_err(|e| e.to_string())
+}
+
+fn constant(t: &FloatTexture) -> f32 {
+    t.eval(&TextureContext::at_uv(Vec2::ZERO))
+}
+
+#[test]
+fn roughconductor_defaults_are_mitsubas() {
+    // Mitsuba: Beckmann, alpha 0.1, visible normals, material `none` (eta 0, k 1).
+    let Material::Conductor(ConductorMaterial {
+        fresnel, roughness, ..
+    }) = material("<bsdf type=\"roughconductor\"/>").unwrap()
+    else {
+        panic!()
+    };
+    let r = roughness.unwrap();
+    assert_eq!(r.kind, MicrofacetKind::Beckmann);
+    assert!(r.sample_visible);
+    assert_eq!((constant(&r.alpha_u), constant(&r.alpha_v)), (0.1, 0.1));
+    match fresnel {
+        ConductorFresnel::Complex { eta, k } => {
+            assert_eq!((eta.x, k.x), (0.0, 1.0));
+        }
+        f => panic!("{f:?}"),
+    }
+}
+
+#[test]
+fn roughconductor_reads_anisotropy_and_a_named_conductor() {
+    let Material::Conductor(ConductorMaterial {
+        fresnel, roughness, ..
+    }) = material(
+        "<bsdf type=\"roughconductor\"><string name=\"material\" value=\"a-C\"/>\
+         <string name=\"distribution\" value=\"ggx\"/><float name=\"alpha_u\" value=\"0.05\"/>\
+         <float name=\"alpha_v\" value=\"0.3\"/><boolean name=\"sample_visible\" value=\"false\"/></bsdf>",
+    )
+    .unwrap()
+    else {
+        panic!()
+    };
+    let r = roughness.unwrap();
+    assert_eq!(r.kind, MicrofacetKind::Ggx);
+    assert!(!r.sample_visible);
+    assert_eq!((constant(&r.alpha_u), constant(&r.alpha_v)), (0.05, 0.3));
+    assert!(matches!(fresnel, ConductorFresnel::Complex { .. }));
+}
+
+#[test]
+fn microfacet_property_errors_name_the_property() {
+    for (bsdf, what) in [
+        (
+            "<bsdf type=\"roughconductor\"><float name=\"alpha\" value=\"0.1\"/><float name=\"alpha_u\" value=\"0.2\"/><float name=\"alpha_v\" value=\"0.2\"/></bsdf>",
+            "alpha",
+        ),
+        (
+            "<bsdf type=\"roughconductor\"><float name=\"alpha_u\" value=\"0.2\"/></bsdf>",
+            "alpha_u",
+        ),
+        (
+            "<bsdf type=\"roughdielectric\"><string name=\"distribution\" value=\"phong\"/></bsdf>",
+            "distribution",
+        ),
+        (
+            "<bsdf type=\"roughdielectric\"><float name=\"alpha\" value=\"-1\"/></bsdf>",
+            "alpha",
+        ),
+        (
+            "<bsdf type=\"thindielectric\"><rgb name=\"specular_transmittance\" value=\"2\"/></bsdf>",
+            "specular_transmittance",
+        ),
+    ] {
+        let err = material(bsdf).expect_err(bsdf);
+        assert!(
+            err.contains("t.xml:3") && err.contains(what),
+            "{bsdf}: {err}"
+        );
+    }
+}
+
+#[test]
+fn dielectrics_take_the_relative_index() {
+    // eta = int_ior / ext_ior, water 1.333 in Mitsuba's table.
+    let Material::RoughDielectric(RoughDielectricMaterial { eta, .. }) =
+        material("<bsdf type=\"roughdielectric\"><string name=\"int_ior\" value=\"water\"/><float name=\"ext_ior\" value=\"1.0\"/></bsdf>")
+            .unwrap()
+    else {
+        panic!()
+    };
+    assert!((eta - 1.333).abs() < 1e-3, "{eta}");
+    let Material::ThinDielectric(ThinDielectricMaterial { eta, .. }) =
+        material("<bsdf type=\"thindielectric\"/>").unwrap()
+    else {
+        panic!()
+    };
+    assert!((eta - 1.5046 / 1.000277).abs() < 1e-5, "{eta}");
+}
