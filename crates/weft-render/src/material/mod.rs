@@ -3,8 +3,9 @@
 //! a [`Bsdf`].
 //!
 //! Every material is two-sided: it scatters on the side `wo` is on. Each lives in its own
-//! file (`diffuse`, `conductor`, `dielectric`, `plastic`, `cloth`; the GGX distribution in
-//! `microfacet`), with its description type, its model and the model's tests. The enums
+//! file (`diffuse`, `conductor`, `dielectric`, `roughdielectric`, `thindielectric`,
+//! `plastic`, `cloth`; the Beckmann and GGX
+//! distributions in `microfacet`), with its description type, its model and the model's tests. The enums
 //! below dispatch to them statically (no `dyn`, no allocation on the hot path).
 //!
 //! Adding a material: its file here, one line in the `materials!` list below, and its
@@ -12,22 +13,30 @@
 
 mod bsdf;
 mod bxdf;
+#[cfg(test)]
+mod checks;
 mod cloth;
 mod conductor;
 mod dielectric;
 mod diffuse;
+mod erf;
 mod microfacet;
 mod plastic;
+mod roughdielectric;
+mod thindielectric;
 
 use glam::{Vec2, Vec3};
 
 pub use bsdf::Bsdf;
 pub use bxdf::{BsdfFlags, BsdfSample, Bxdf, MaterialModel};
 pub use cloth::ClothMaterial;
-pub use conductor::{ConductorFresnel, ConductorMaterial};
+pub use conductor::{ConductorFresnel, ConductorMaterial, Roughness};
 pub use dielectric::DielectricMaterial;
 pub use diffuse::DiffuseMaterial;
+pub use microfacet::MicrofacetKind;
 pub use plastic::PlasticMaterial;
+pub use roughdielectric::RoughDielectricMaterial;
+pub use thindielectric::ThinDielectricMaterial;
 
 use crate::Rgb;
 use crate::texture::TextureContext;
@@ -147,10 +156,22 @@ macro_rules! materials {
     };
 }
 
+impl Material {
+    /// eval (value times |cos theta_i|) and pdf of the model at `ctx` for local directions
+    /// `wi`, `wo`: for tools comparing weft's materials with other renderers' (the path
+    /// tracer goes through [`Bsdf`]).
+    pub fn eval_pdf_local(&self, ctx: &TextureContext, wi: Vec3, wo: Vec3) -> (Rgb, f32) {
+        let bxdf = self.bxdf(ctx);
+        let mut scratch = BsdfScratch::default();
+        bxdf.prepare(wo, &mut scratch);
+        (bxdf.eval(wi, wo), bxdf.pdf(wi, wo, &scratch))
+    }
+}
+
 materials! {
     /// Lambertian reflection (`diffuse.rs`).
     diffuse: Diffuse(DiffuseMaterial),
-    /// A conductor: a mirror, or GGX microfacets when rough (`conductor.rs`).
+    /// A conductor: a mirror, or Beckmann or GGX microfacets when rough (`conductor.rs`).
     conductor: Conductor(ConductorMaterial),
     /// A smooth dielectric interface, glass (`dielectric.rs`).
     dielectric: Dielectric(DielectricMaterial),
@@ -158,6 +179,10 @@ materials! {
     cloth: Cloth(ClothMaterial),
     /// Smooth plastic: a dielectric coat over a diffuse base (`plastic.rs`).
     plastic: Plastic(PlasticMaterial),
+    /// A rough dielectric interface, frosted glass (`roughdielectric.rs`).
+    rough_dielectric: RoughDielectric(RoughDielectricMaterial),
+    /// A thin dielectric sheet, a window pane (`thindielectric.rs`).
+    thin_dielectric: ThinDielectric(ThinDielectricMaterial),
 }
 
 #[cfg(test)]

@@ -9,9 +9,11 @@ mod diffuse;
 mod microcylinder;
 mod plastic;
 mod roughconductor;
+mod roughdielectric;
+mod thindielectric;
 mod twosided;
 
-use weft_render::{Checkerboard, Material, MaterialId, Rgb, RgbTexture as Texture};
+use weft_render::{Checkerboard, FloatTexture, Material, MaterialId, Rgb, RgbTexture as Texture};
 
 use super::{Build, R, key, plugin_index, plugin_names};
 use crate::error::expected_names;
@@ -23,12 +25,14 @@ use crate::xml::Element;
 type Plugin = for<'e> fn(&mut Build<'e>, &Props<'e>) -> R<Material>;
 
 /// Every bsdf plugin: its type name and its builder.
-const PLUGINS: [(&str, Plugin); 7] = [
+const PLUGINS: [(&str, Plugin); 9] = [
     ("diffuse", diffuse::build),
     ("twosided", twosided::build),
     ("conductor", conductor::build),
     ("roughconductor", roughconductor::build),
     ("dielectric", dielectric::build),
+    ("roughdielectric", roughdielectric::build),
+    ("thindielectric", thindielectric::build),
     ("plastic", plastic::build),
     ("microcylinder", microcylinder::build),
 ];
@@ -83,6 +87,41 @@ fn check_albedo(p: &Props<'_>, name: &str, t: &Texture) -> R<()> {
         )),
         None => Ok(()),
     }
+}
+
+/// A scalar property that Mitsuba lets a texture give: a number in `lo..=hi` (`open_lo`
+/// excludes `lo`), or a `<texture>` read as its luminance (texels are not checked).
+fn float_texture<'e>(
+    b: &mut Build<'e>,
+    p: &Props<'e>,
+    name: &str,
+    default: f32,
+    (lo, hi, open_lo): (f32, f32, bool),
+) -> R<FloatTexture> {
+    if let Some(crate::props::ColorSource::Texture(e)) = p.color_or_texture(name).ok().flatten() {
+        return Ok(FloatTexture::Rgb(b.texture(e)?));
+    }
+    Ok(FloatTexture::Constant(
+        p.float_in(name, default, lo, hi, open_lo)?,
+    ))
+}
+
+/// A colour property that Mitsuba lets a texture give, `default` when absent.
+fn color_texture<'e>(b: &mut Build<'e>, p: &Props<'e>, name: &str, default: Rgb) -> R<Texture> {
+    match p.color_or_texture(name)? {
+        None => Ok(Texture::Constant(default)),
+        Some(src) => b.color(src),
+    }
+}
+
+/// `specular_reflectance` and `specular_transmittance`, factors in [0, 1] (rgb or
+/// texture), default 1.
+fn transmittance<'e>(b: &mut Build<'e>, p: &Props<'e>) -> R<(Texture, Texture)> {
+    let r = color_texture(b, p, "specular_reflectance", Rgb::ONE)?;
+    check_albedo(p, "specular_reflectance", &r)?;
+    let t = color_texture(b, p, "specular_transmittance", Rgb::ONE)?;
+    check_albedo(p, "specular_transmittance", &t)?;
+    Ok((r, t))
 }
 
 /// A Mitsuba scale property weft does not implement: accepted only at its default 1.
