@@ -35,6 +35,8 @@
 
     <shape type="obj">
         <string name="filename" value="assets/pillow.obj"/>
+        <!-- uv as written in the file (Mitsuba flips an OBJ's v by default) -->
+        <boolean name="flip_tex_coords" value="false"/>
         <transform name="to_world"><scale value="0.8"/><rotate z="1" angle="-20"/><translate x="1.2" y="0.2"/></transform>
         <bsdf type="twosided">
             <bsdf type="microcylinder"><string name="preset" value="velvet"/><float name="rotation" value="45"/></bsdf>

@@ -33,6 +33,7 @@ mod inputs;
 mod obj;
 mod ply;
 mod props;
+mod serialized;
 mod tables;
 mod xml;
 
@@ -111,6 +112,7 @@ pub fn load_str(
         name: name.to_owned(),
         dir: dir.to_path_buf(),
         included_from: None,
+        search: reader.search_path(dir),
     });
     let root = reader.read_text(text, file)?;
     finish(&root, reader)

@@ -1,7 +1,13 @@
 //! The XML layer: parsing with positions, `default` and `$name` substitution, `include`
-//! (with cycle detection), into a tree of [`Element`]s that remember where they came from.
+//! (with cycle detection) and `path` (the search path for files), into a tree of
+//! [`Element`]s that remember where they came from.
+//!
+//! Files a scene names are found as Mitsuba 3's file resolver finds them: a relative name
+//! is tried in the folder of the file that names it, then in the `<path>` folders (the
+//! last declared first, from whichever file declared them), then in the folder of the
+//! scene file loaded.
 
-use std::cell::Cell;
+use std::cell::{Cell, RefCell};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::rc::Rc;
@@ -64,6 +70,43 @@ pub(crate) struct SourceFile {
     pub dir: PathBuf,
     /// `file:line:column` of the `<include>` that brought it in, if one did.
     pub included_from: Option<String>,
+    /// The search path of the whole load, shared by all its files.
+    pub search: Rc<SearchPath>,
+}
+
+/// The folders relative file names are looked up in after the naming file's own folder:
+/// the `<path>` folders, the last declared first, then the loaded scene's folder.
+#[derive(Debug, Default)]
+pub(crate) struct SearchPath {
+    /// `<path>` folders, in declaration order.
+    declared: RefCell<Vec<PathBuf>>,
+    /// The folder of the scene file loaded (or of the text, for `load_str`).
+    scene_dir: PathBuf,
+}
+
+impl SearchPath {
+    /// A search path whose last resort is `scene_dir`.
+    pub fn new(scene_dir: PathBuf) -> SearchPath {
+        SearchPath {
+            declared: RefCell::new(Vec::new()),
+            scene_dir,
+        }
+    }
+
+    /// Where the relative `name` is found, trying `own_dir` first; `None` when nowhere.
+    pub fn find(&self, own_dir: &Path, name: &Path) -> Option<PathBuf> {
+        let declared = self.declared.borrow();
+        std::iter::once(own_dir)
+            .chain(declared.iter().rev().map(PathBuf::as_path))
+            .chain(std::iter::once(self.scene_dir.as_path()))
+            .map(|d| d.join(name))
+            .find(|p| p.exists())
+    }
+
+    /// Declare a `<path>` folder.
+    fn declare(&self, dir: PathBuf) {
+        self.declared.borrow_mut().push(dir);
+    }
 }
 
 /// An attribute with the position of its value.
@@ -129,14 +172,18 @@ impl Element {
         Ok(())
     }
 
-    /// Resolve a path from this element's file against that file's folder.
+    /// Resolve a file name given in this element's file through the search path (see the
+    /// module docs); a name found nowhere is joined to the file's folder, so the error
+    /// that follows names the first place looked in.
     pub fn resolve(&self, path: &str) -> PathBuf {
         let p = Path::new(path);
         if p.is_absolute() {
-            p.to_path_buf()
-        } else {
-            self.file.dir.join(p)
+            return p.to_path_buf();
         }
+        self.file
+            .search
+            .find(&self.file.dir, p)
+            .unwrap_or_else(|| self.file.dir.join(p))
     }
 }
 
@@ -151,6 +198,8 @@ pub(crate) struct XmlReader {
     used: std::cell::RefCell<std::collections::HashSet<String>>,
     /// The scene files read so far: the one loaded, then its includes.
     pub inputs: Inputs,
+    /// The load's search path, made when the first file is read.
+    search: Option<Rc<SearchPath>>,
 }
 
 impl XmlReader {
@@ -161,7 +210,15 @@ impl XmlReader {
             defined: defines.iter().map(|(n, _)| n.clone()).collect(),
             used: Default::default(),
             inputs: Inputs::default(),
+            search: None,
         }
+    }
+
+    /// The load's search path; the first call fixes the scene folder to `dir`.
+    pub fn search_path(&mut self, dir: &Path) -> Rc<SearchPath> {
+        self.search
+            .get_or_insert_with(|| Rc::new(SearchPath::new(dir.to_path_buf())))
+            .clone()
     }
 
     /// Read the scene file at `path`; the root `<scene>` element.
@@ -190,6 +247,7 @@ impl XmlReader {
         })?;
         let canonical = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        let search = self.search_path(&dir);
         self.stack.push(canonical);
         let result = self.read_text(
             &text,
@@ -197,6 +255,7 @@ impl XmlReader {
                 name,
                 dir,
                 included_from,
+                search,
             }),
         );
         self.stack.pop();
@@ -227,7 +286,10 @@ impl XmlReader {
         let root = doc.root_element();
         let positions = Positions::new(text);
         let pos_of = |offset: usize| positions.of(offset);
-        if root.tag_name().name() != "scene" {
+        let root_tag = root.tag_name().name();
+        let included_object =
+            file.included_from.is_some() && crate::props::OBJECT_TAGS.contains(&root_tag);
+        if root_tag != "scene" && !included_object {
             return Err(SceneFileError::at(
                 &file.name,
                 pos_of(root.range().start),
@@ -278,7 +340,12 @@ impl XmlReader {
                 self.params.entry(name).or_insert(value);
             }
         }
-        self.convert(root, &file, &positions, 0, true)
+        let mut el = self.convert(root, &file, &positions, 0, true)?;
+        if included_object {
+            // The version belongs to the file, not to the object at its root.
+            el.attrs.retain(|a| a.name != "version");
+        }
+        Ok(el)
     }
 
     fn convert(
@@ -345,11 +412,19 @@ impl XmlReader {
             }
             let c = self.convert(child, file, text, depth + 1, expand)?;
             if name == "include" && expand {
-                if depth != 0 {
-                    return Err(c.error("<include> must be a direct child of <scene>"));
-                }
+                // As in Mitsuba, an included <scene>'s children join the element that
+                // includes it; a file whose root is an object becomes one child.
                 let included = self.include(&c)?;
-                el.children.extend(included.children);
+                if included.tag == "scene" {
+                    el.children.extend(included.children);
+                } else {
+                    el.children.push(included);
+                }
+            } else if name == "path" && expand {
+                if depth != 0 {
+                    return Err(c.error("<path> must be a direct child of <scene>"));
+                }
+                self.declare_path(&c)?;
             } else {
                 el.children.push(c);
             }
@@ -357,8 +432,28 @@ impl XmlReader {
         Ok(el)
     }
 
+    /// Add a `<path>` folder to the search path: a relative one is taken from the
+    /// declaring file's folder, else looked up on the search path, as Mitsuba does.
+    fn declare_path(&mut self, el: &Element) -> Result<(), SceneFileError> {
+        el.check_attrs(&["value"])?;
+        let attr = el.require("value")?;
+        let dir = el.resolve(&attr.value);
+        if !dir.is_dir() {
+            return Err(el.attr_error(
+                attr,
+                format!(
+                    "<path>: the folder {} does not exist (a relative path is taken from the folder of {}, then the search path)",
+                    dir.display(),
+                    el.file.name
+                ),
+            ));
+        }
+        el.file.search.declare(dir);
+        Ok(())
+    }
+
     fn include(&mut self, el: &Element) -> Result<Element, SceneFileError> {
-        el.check_attrs(&["filename"])?;
+        el.check_attrs(&["filename", "name"])?;
         let attr = el.require("filename")?;
         let path = el.resolve(&attr.value);
         if !path.is_file() {

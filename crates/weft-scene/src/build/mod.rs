@@ -201,6 +201,14 @@ impl<'e> Build<'e> {
                 "texture" => {
                     s.texture(c)?;
                 }
+                // Declared for a sensor to reference (Mitsuba allows them at the top).
+                "sampler" | "film" | "rfilter" if c.attr("id").is_some() => {}
+                "sampler" | "film" | "rfilter" => {
+                    return Err(c.error(format!(
+                        "a <{}> in <scene> needs an id for a <sensor> to reference it with <ref id=\"...\"/>",
+                        c.tag
+                    )));
+                }
                 other => {
                     let top = [
                         "integrator",

@@ -94,6 +94,12 @@ pub(crate) fn projection(spec: SensorSpec, (w, h): (u32, u32)) -> Projection {
 }
 
 impl<'e> Build<'e> {
+    /// A warning at element `e`: what the file asks for that weft reads but cannot honour.
+    pub(super) fn warn(&mut self, e: &Element, message: &str) {
+        self.warnings
+            .push(format!("{}:{}: {message}", e.file.name, e.pos));
+    }
+
     pub(super) fn sensor(&mut self, e: &'e Element) -> R<()> {
         let ty = plugin_type(e, SENSORS)?;
         let p = self.props(e)?;
@@ -138,14 +144,22 @@ impl<'e> Build<'e> {
                     "smaller" => FovAxis::Smaller,
                     _ => FovAxis::Larger,
                 };
-                let (lens_radius, focus_distance) = if ty == "thinlens" {
-                    (
-                        p.float_in("aperture_radius", 0.1, 0.0, f32::INFINITY, false)?,
-                        p.float_in("focus_distance", 1.0, 0.0, f32::INFINITY, true)?,
-                    )
+                // Mitsuba's perspective camera reads focus_distance too (every projective
+                // camera has one) but a pinhole has no focal plane, so it changes nothing.
+                let focus_distance = p.float_in("focus_distance", 1.0, 0.0, f32::INFINITY, true)?;
+                let lens_radius = if ty == "thinlens" {
+                    p.float_in("aperture_radius", 0.1, 0.0, f32::INFINITY, false)?
                 } else {
-                    (0.0, 1.0)
+                    0.0
                 };
+                for axis in ["principal_point_offset_x", "principal_point_offset_y"] {
+                    if p.float(axis, 0.0)? != 0.0 {
+                        self.warn(
+                            e,
+                            &format!("weft cannot shift the principal point; '{axis}' is ignored"),
+                        );
+                    }
+                }
                 SensorSpec::Perspective {
                     fov_deg: fov,
                     axis,
@@ -195,8 +209,46 @@ impl<'e> Build<'e> {
             Ok(v as u32)
         };
         self.settings.resolution = (dim("width", 768)?, dim("height", 576)?);
-        p.choice("pixel_format", "rgb", &["rgb", "rgba"])?;
+        let format = p.choice(
+            "pixel_format",
+            "rgb",
+            &["rgb", "rgba", "luminance", "luminance_alpha", "xyz", "xyza"],
+        )?;
+        if !matches!(format.as_str(), "rgb" | "rgba") {
+            self.warn(
+                e,
+                &format!("weft writes RGB images; pixel_format '{format}' is not honoured"),
+            );
+        }
+        let component = p.choice(
+            "component_format",
+            "float16",
+            &["float16", "float32", "uint32"],
+        )?;
+        if p.has("component_format") {
+            self.warn(
+                e,
+                &format!(
+                    "weft writes its own EXR layout; component_format '{component}' is not honoured"
+                ),
+            );
+        }
         p.choice("file_format", "openexr", &["openexr", "exr"])?;
+        p.bool("sample_border", false)?;
+        let crop = [
+            "crop_offset_x",
+            "crop_offset_y",
+            "crop_width",
+            "crop_height",
+        ];
+        for name in crop {
+            if p.int_opt(name)?.is_some() {
+                self.warn(
+                    e,
+                    &format!("weft renders the whole film ('{name}' is ignored; weft render --crop crops)"),
+                );
+            }
+        }
         if let Some(f) = p.object("rfilter")? {
             let ty = plugin_type(f, FILTERS)?;
             let fp = self.props(f)?;
@@ -216,10 +268,20 @@ impl<'e> Build<'e> {
                         "{}:{}: weft has no '{other}' filter; using a Gaussian of standard deviation 0.5",
                         f.file.name, f.pos
                     ));
-                    fp.float_opt("radius")?;
-                    fp.float_opt("B")?;
-                    fp.float_opt("C")?;
-                    fp.int_opt("lobes")?;
+                    // The parameters each of Mitsuba's filters reads.
+                    match other {
+                        "tent" => {
+                            fp.float_opt("radius")?;
+                        }
+                        "lanczos" => {
+                            fp.int_opt("lobes")?;
+                        }
+                        "mitchell" | "catmullrom" => {
+                            fp.float_opt("B")?;
+                            fp.float_opt("C")?;
+                        }
+                        _ => {}
+                    }
                     Filter::Gaussian {
                         radius: 2.0,
                         sigma: 0.5,

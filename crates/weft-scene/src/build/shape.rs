@@ -14,6 +14,7 @@ use crate::xml::Element;
 pub const SHAPES: &[&str] = &[
     "obj",
     "ply",
+    "serialized",
     "rectangle",
     "disk",
     "cube",
@@ -45,7 +46,7 @@ impl<'e> Build<'e> {
         let face_normals = p.bool("face_normals", false)?;
         let flip = p.bool("flip_normals", false)?;
         let mut mesh = match ty {
-            "obj" | "ply" => self.mesh_file(&p, ty)?,
+            "obj" | "ply" | "serialized" => self.mesh_file(&p, ty)?,
             "rectangle" => Mesh::rectangle(2.0, 2.0),
             "disk" => Mesh::disk(1.0, DISK_SEGMENTS),
             "cube" => Mesh::cube(2.0),
@@ -124,12 +125,27 @@ impl<'e> Build<'e> {
                 format!("cannot read the mesh file {shown}: {err}"),
             )
         })?;
-        let mut mesh = if ty == "obj" {
-            let (m, info) = crate::obj::read_obj(&bytes, &shown)?;
-            self.warnings.extend(info.warnings);
-            m
-        } else {
-            crate::ply::read_ply(&bytes, &shown)?
+        let mut mesh = match ty {
+            "obj" => {
+                let (mut m, info) = crate::obj::read_obj(&bytes, &shown)?;
+                self.warnings.extend(info.warnings);
+                // Mitsuba's OBJ loader flips v by default (OBJ's v runs up the image).
+                if p.bool("flip_tex_coords", true)? {
+                    m.uvs.iter_mut().for_each(|uv| uv.y = 1.0 - uv.y);
+                }
+                m
+            }
+            "serialized" => {
+                let index = p.int_opt("shape_index")?.unwrap_or(0);
+                if index < 0 {
+                    return Err(p.error(
+                        "shape_index",
+                        format!("expected an index >= 0, got {index}"),
+                    ));
+                }
+                crate::serialized::read_serialized(&bytes, &shown, index as usize)?
+            }
+            _ => crate::ply::read_ply(&bytes, &shown)?,
         };
         mesh.validate()
             .map_err(|err| SceneFileError::file(&shown, err.to_string()))?;

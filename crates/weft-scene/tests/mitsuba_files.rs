@@ -1,0 +1,246 @@
+//! Mitsuba 3 scene files as users have them: `<path>` search folders, `<include>` inside
+//! objects, scene-level samplers referenced by the sensor, sensor and film properties
+//! that weft reads but cannot honour (warnings naming file:line), and `serialized` meshes.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use weft_scene::{LoadOptions, load_file};
+
+fn tmp(name: &str) -> PathBuf {
+    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join("mitsuba-files")
+        .join(name);
+    if d.exists() {
+        std::fs::remove_dir_all(&d).unwrap();
+    }
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// A one-triangle OBJ whose vertices lie at z = `z`.
+fn triangle_obj(z: f32) -> String {
+    format!("v 0 0 {z}\nv 1 0 {z}\nv 0 1 {z}\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n")
+}
+
+const SENSOR: &str = r#"<sensor type="perspective">
+        <float name="focus_distance" value="6"/>
+        <transform name="to_world"><lookat origin="0, 0, 5" target="0, 0, 0" up="0, 1, 0"/></transform>
+        <ref id="smp"/>
+        <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="6"/></film>
+    </sensor>"#;
+
+/// The layout of Mitsuba's documentation scenes: `docs/scenes/x.xml` declares
+/// `../../common` and includes `include/part.xml`, which declares the same relative path
+/// (found from the scene's folder, not its own) and names `meshes/tri.obj`, found in
+/// `common/` through the search path.
+#[test]
+fn path_folders_resolve_files_named_in_included_files() {
+    let root = tmp("layout");
+    let scenes = root.join("docs/scenes");
+    std::fs::create_dir_all(scenes.join("include")).unwrap();
+    std::fs::create_dir_all(root.join("common/meshes")).unwrap();
+    std::fs::write(root.join("common/meshes/tri.obj"), triangle_obj(0.25)).unwrap();
+    std::fs::write(
+        scenes.join("include/part.xml"),
+        format!(
+            r#"<scene version="2.1.0">
+    <path value="../../common"/>
+    {SENSOR}
+    <shape type="obj"><string name="filename" value="meshes/tri.obj"/><ref id="mat"/></shape>
+</scene>"#
+        ),
+    )
+    .unwrap();
+    let main = scenes.join("x.xml");
+    std::fs::write(
+        &main,
+        r#"<scene version="3.0.0">
+    <path value="../../common"/>
+    <sampler type="independent" id="smp"><integer name="sample_count" value="3"/></sampler>
+    <bsdf type="diffuse" id="mat"/>
+    <include filename="include/part.xml"/>
+</scene>"#,
+    )
+    .unwrap();
+    let loaded = load_file(&main, &LoadOptions::default()).unwrap();
+    // The referenced scene-level sampler gives the sample count.
+    assert_eq!(loaded.settings.spp, 3);
+    assert_eq!(loaded.settings.resolution, (8, 6));
+    let names: Vec<String> = loaded
+        .inputs()
+        .iter()
+        .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names, ["x.xml", "part.xml", "tri.obj"]);
+    assert!(loaded.inputs()[2].starts_with(root.join("docs/scenes/../../common")));
+}
+
+/// A name is looked up in the naming file's folder first, then in the `<path>` folders
+/// (the last declared first), then in the scene's folder.
+#[test]
+fn the_naming_files_folder_comes_first_then_the_last_declared_path() {
+    let root = tmp("order");
+    for d in ["a", "b", "inc"] {
+        std::fs::create_dir_all(root.join(d)).unwrap();
+    }
+    std::fs::write(root.join("a/m.obj"), triangle_obj(1.0)).unwrap();
+    std::fs::write(root.join("b/m.obj"), triangle_obj(2.0)).unwrap();
+    let scene = |own: bool| {
+        std::fs::write(
+            root.join("inc/part.xml"),
+            r#"<scene version="3.0.0"><shape type="obj"><string name="filename" value="m.obj"/></shape></scene>"#,
+        )
+        .unwrap();
+        if own {
+            std::fs::write(root.join("inc/m.obj"), triangle_obj(3.0)).unwrap();
+        } else {
+            let _ = std::fs::remove_file(root.join("inc/m.obj"));
+        }
+        let main = root.join("main.xml");
+        std::fs::write(
+            &main,
+            r#"<scene version="3.0.0"><path value="a"/><path value="b"/><include filename="inc/part.xml"/></scene>"#,
+        )
+        .unwrap();
+        let loaded = load_file(&main, &LoadOptions::default()).unwrap();
+        loaded.inputs().last().unwrap().clone()
+    };
+    assert!(scene(false).ends_with("b/m.obj"));
+    assert!(scene(true).ends_with("inc/m.obj"));
+}
+
+#[test]
+fn an_include_inside_an_object_adds_its_children_or_its_root_object() {
+    let dir = tmp("nested-include");
+    std::fs::write(
+        dir.join("film.xml"),
+        r#"<scene version="3.0.0"><integer name="width" value="5"/><integer name="height" value="4"/></scene>"#,
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("sampler.xml"),
+        r#"<sampler type="independent" version="3.0.0"><integer name="sample_count" value="7"/></sampler>"#,
+    )
+    .unwrap();
+    let main = dir.join("main.xml");
+    std::fs::write(
+        &main,
+        r#"<scene version="3.0.0"><sensor type="perspective">
+        <include filename="sampler.xml"/>
+        <film type="hdrfilm"><include filename="film.xml"/></film></sensor></scene>"#,
+    )
+    .unwrap();
+    let loaded = load_file(&main, &LoadOptions::default()).unwrap();
+    assert_eq!(loaded.settings.resolution, (5, 4));
+    assert_eq!(loaded.settings.spp, 7);
+}
+
+#[test]
+fn a_missing_path_folder_is_an_error_at_its_line() {
+    let dir = tmp("missing-path");
+    let main = dir.join("main.xml");
+    std::fs::write(
+        &main,
+        "<scene version=\"3.0.0\">\n  <path value=\"nowhere\"/>\n</scene>",
+    )
+    .unwrap();
+    let e = load_file(&main, &LoadOptions::default()).err().unwrap();
+    assert_eq!(e.line(), Some(2), "{e}");
+    assert!(e.to_string().contains("does not exist"), "{e}");
+}
+
+/// Properties weft reads but cannot honour are warnings naming file:line; unknown ones
+/// stay errors.
+#[test]
+fn unhonoured_sensor_and_film_properties_warn_with_their_line() {
+    let dir = tmp("warnings");
+    let main = dir.join("main.xml");
+    std::fs::write(
+        &main,
+        r#"<scene version="3.0.0">
+    <sensor type="perspective">
+        <float name="principal_point_offset_x" value="0.1"/>
+        <film type="hdrfilm">
+            <string name="pixel_format" value="luminance"/>
+            <string name="component_format" value="float32"/>
+            <integer name="crop_width" value="4"/>
+            <rfilter type="mitchell"><float name="B" value="0.3"/></rfilter>
+        </film>
+    </sensor>
+</scene>"#,
+    )
+    .unwrap();
+    let loaded = load_file(&main, &LoadOptions::default()).unwrap();
+    let w = loaded.warnings.join("\n");
+    for needle in [
+        "main.xml:2:5: weft cannot shift the principal point",
+        "main.xml:4:9: weft writes RGB images",
+        "component_format 'float32'",
+        "'crop_width' is ignored",
+        "main.xml:8:13: weft has no 'mitchell' filter",
+    ] {
+        assert!(w.contains(needle), "missing '{needle}' in:\n{w}");
+    }
+    let bad = std::fs::read_to_string(&main)
+        .unwrap()
+        .replace("crop_width", "crop_widht");
+    std::fs::write(&main, bad).unwrap();
+    let e = load_file(&main, &LoadOptions::default()).err().unwrap();
+    assert!(e.to_string().contains("crop_widht"), "{e}");
+}
+
+/// A two-mesh serialized file (version 4) written from the format description; the
+/// scene picks the second mesh with `shape_index`.
+#[test]
+fn a_serialized_shape_loads_the_mesh_its_index_names() {
+    let dir = tmp("serialized");
+    let mut file = Vec::new();
+    let mut offsets = Vec::new();
+    for z in [0.0f32, 0.5] {
+        offsets.push(file.len() as u64);
+        file.extend_from_slice(&0x041Cu16.to_le_bytes());
+        file.extend_from_slice(&4u16.to_le_bytes());
+        let mut raw = Vec::new();
+        raw.extend_from_slice(&0x1000u32.to_le_bytes());
+        raw.extend_from_slice(b"tri\0");
+        raw.extend_from_slice(&3u64.to_le_bytes());
+        raw.extend_from_slice(&1u64.to_le_bytes());
+        for p in [[0.0, 0.0, z], [1.0, 0.0, z], [0.0, 1.0, z]] {
+            for x in p {
+                raw.extend_from_slice(&f32::to_le_bytes(x));
+            }
+        }
+        for i in [0u32, 1, 2] {
+            raw.extend_from_slice(&i.to_le_bytes());
+        }
+        let mut enc = flate2::write::ZlibEncoder::new(Vec::new(), flate2::Compression::default());
+        enc.write_all(&raw).unwrap();
+        file.extend_from_slice(&enc.finish().unwrap());
+    }
+    for o in &offsets {
+        file.extend_from_slice(&o.to_le_bytes());
+    }
+    file.extend_from_slice(&2u32.to_le_bytes());
+    std::fs::write(dir.join("two.serialized"), file).unwrap();
+    let scene = |index: i32| {
+        let main = dir.join("main.xml");
+        std::fs::write(
+            &main,
+            format!(
+                r#"<scene version="3.0.0"><shape type="serialized">
+                <string name="filename" value="two.serialized"/>
+                <integer name="shape_index" value="{index}"/></shape></scene>"#
+            ),
+        )
+        .unwrap();
+        load_file(&main, &LoadOptions::default())
+    };
+    // A ray down from z = 5 meets the second triangle (z = 0.5) at t = 4.5.
+    let loaded = scene(1).unwrap();
+    let ray = weft_render::Ray::new(glam::Vec3::new(0.2, 0.2, 5.0), glam::Vec3::NEG_Z);
+    let hit = loaded.scene.bvh.intersect(&ray).unwrap();
+    assert!((hit.t - 4.5).abs() < 1e-5, "{hit:?}");
+    let e = scene(2).err().unwrap();
+    assert!(e.to_string().contains("out of range"), "{e}");
+}
