@@ -12,7 +12,8 @@
 #                   in ${XDG_CACHE_HOME:-$HOME/.cache}/weft-mitsuba-venv from PyPI)
 #   MITSUBA_VARIANT scalar_rgb (default) or llvm_ad_rgb (needs libllvm; set
 #                   DRJIT_LIBLLVM_PATH to libLLVM's .so if it is not found)
-#   OUT             folder for the images (default: a new temporary folder)
+#   OUT             folder for the images (default: a new temporary folder); Mitsuba's
+#                   images found there from an earlier run at the same settings are reused
 set -euo pipefail
 
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

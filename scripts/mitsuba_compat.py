@@ -34,7 +34,16 @@ BLOCK = 8
 def mitsuba_render(mi, path, spp, scale):
     """Render `path` in Mitsuba at 1/`scale` film size; an (h, w, 3) float array."""
     config = mi.parser.ParserConfig(mi.variant())
-    state = mi.parser.parse_file(config, path, spp=spp)
+    # Mitsuba's file resolver is global and <path> prepends to it for good: start every
+    # scene from a fresh one, so a scene cannot find files through an earlier one's paths.
+    mi.set_file_resolver(mi.FileResolver())
+    try:
+        state = mi.parser.parse_file(config, path, spp=spp)
+    except RuntimeError as e:
+        # A scene without $spp rejects the parameter as unused.
+        if "unused parameters" not in str(e):
+            raise
+        state = mi.parser.parse_file(config, path)
     # What mi.load_file does between parsing and instantiating (references, upgrades).
     mi.parser.transform_all(config, state)
     size = None
@@ -139,15 +148,24 @@ def main():
         path = os.path.join(scenes_dir, name)
         stem = name[:-4]
         t0 = time.time()
+        cached = os.path.join(args.out, f"{stem}.{args.variant}.spp{args.spp}.scale{args.scale}.exr")
         try:
-            ref, size = mitsuba_render(mi, path, args.spp, args.scale)
-            mi.Bitmap(ref.astype(np.float32)).write(os.path.join(args.out, stem + ".mitsuba.exr"))
+            if os.path.exists(cached):
+                # Mitsuba's image from an earlier run into the same folder (OUT).
+                ref = np.array(mi.Bitmap(cached), dtype=np.float64)[:, :, :3]
+                size = (ref.shape[1], ref.shape[0])
+            else:
+                ref, size = mitsuba_render(mi, path, args.spp, args.scale)
+                mi.Bitmap(ref.astype(np.float32)).write(cached)
         except Exception as e:  # a scene Mitsuba itself cannot render is reported as such
-            print(f"{stem:44} {'-':6} {'':>7} {'':>7}  Mitsuba fails: {str(e).splitlines()[0][:120]}")
+            msg = " ".join(str(e).split())
+            print(f"{stem:44} {'-':6} {'':>7} {'':>7}  Mitsuba fails: {msg[-200:]}", flush=True)
             continue
         t1 = time.time()
         out = os.path.join(args.out, stem + ".weft.exr")
-        cmd = [args.weft, "render", path, "--spp", str(args.spp),
+        # -D spp as Mitsuba's parse_file(spp=...) gets it: some scenes take $spp without a
+        # default.
+        cmd = [args.weft, "render", path, "-D", f"spp={args.spp}", "--spp", str(args.spp),
                "--resolution", f"{size[0]}x{size[1]}", "-o", out]
         try:
             run = subprocess.run(cmd, capture_output=True, text=True, timeout=args.timeout)
@@ -167,7 +185,8 @@ def main():
         mean_diff, blocks = compare(img, ref)
         ok = mean_diff <= MEAN_TOL and blocks >= BLOCK_FRACTION
         matched += ok
-        warn = [l for l in err.splitlines() if "warning" in l.lower()]
+        warn = [l for l in err.splitlines()
+                if "warning" in l.lower() and "given with -D is not used" not in l]
         note = ("match" if ok else "differs") + f"  ({t1 - t0:.1f} s Mitsuba, {t2 - t1:.1f} s weft)"
         if warn:
             note += f"  {len(warn)} warning(s): {warn[0].strip()[:100]}"

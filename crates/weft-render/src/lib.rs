@@ -84,7 +84,9 @@ pub use renderer::{PassStats, RenderStats, Renderer, render, stream_seed};
 pub use rng::SampleStream;
 pub use scene::{MaterialId, ObjectInfo, Scene, SceneBuilder, SceneError};
 pub use settings::{Output, RenderSettings, Strategy};
-pub use texture::{Checkerboard, ImageTexture, RgbTexture, Texture, TextureContext};
+pub use texture::{
+    Bitmap, Checkerboard, ImageTexture, Mapped, RgbTexture, Texture, TextureContext, Wrap,
+};
 /// Linear RGB (x = red, y = green, z = blue): weft-core's, the same type as weft-bsdf's.
 pub use weft_core::Rgb;
 pub use weft_core::{Frame, Ray};

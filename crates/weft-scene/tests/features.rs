@@ -144,12 +144,13 @@ fn microcylinder_overrides_back_and_rotation() {
         t[0].eval(&TextureContext::at_uv(glam::Vec2::new(0.3, 0.7))),
         satin.threads[0].albedo
     );
+    // color0 (0.4) at Mitsuba's uv (0.1, 0.1), which is weft's (0.1, 0.9) (v flipped).
     assert_eq!(
-        t[1].eval(&TextureContext::at_uv(glam::Vec2::new(0.1, 0.1))),
+        t[1].eval(&TextureContext::at_uv(glam::Vec2::new(0.1, 0.9))),
         Rgb::splat(0.4)
     );
     assert_eq!(
-        t[1].eval(&TextureContext::at_uv(glam::Vec2::new(0.6, 0.1))),
+        t[1].eval(&TextureContext::at_uv(glam::Vec2::new(0.6, 0.9))),
         Rgb::splat(0.2)
     );
 }

@@ -10,6 +10,7 @@
 
 mod checkerboard;
 mod image;
+mod mapped;
 
 use std::sync::Arc;
 
@@ -17,6 +18,7 @@ use glam::{Vec2, Vec3};
 
 pub use checkerboard::Checkerboard;
 pub use image::ImageTexture;
+pub use mapped::{Bitmap, Mapped, Wrap};
 
 use crate::Rgb;
 
@@ -100,6 +102,10 @@ rgb_textures! {
     Image(Arc<ImageTexture>),
     /// A checkerboard of two colours.
     Checkerboard(Checkerboard<Rgb>),
+    /// An image with a chosen filter and wrap mode, v down the image.
+    Bitmap(Arc<Bitmap>),
+    /// A texture looked up through an affine map of uv.
+    Mapped(Arc<Mapped>),
 }
 
 impl From<Rgb> for RgbTexture {

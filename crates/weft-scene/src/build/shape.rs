@@ -47,8 +47,8 @@ impl<'e> Build<'e> {
         let flip = p.bool("flip_normals", false)?;
         let mut mesh = match ty {
             "obj" | "ply" | "serialized" => self.mesh_file(&p, ty)?,
-            "rectangle" => Mesh::rectangle(2.0, 2.0),
-            "disk" => Mesh::disk(1.0, DISK_SEGMENTS),
+            "rectangle" => mitsuba_v(Mesh::rectangle(2.0, 2.0)),
+            "disk" => mitsuba_disk(DISK_SEGMENTS),
             "cube" => Mesh::cube(2.0),
             "sphere" => {
                 let r = p.float_in("radius", 1.0, 0.0, f32::INFINITY, true)?;
@@ -64,9 +64,12 @@ impl<'e> Build<'e> {
                 if axis.length() == 0.0 {
                     return Err(p.error("p1", "p0 and p1 coincide"));
                 }
-                let rot = Mat3::from_quat(glam::Quat::from_rotation_arc(Vec3::Z, axis.normalize()));
-                Mesh::cylinder(r, axis.length(), CYLINDER_SEGMENTS)
-                    .transformed(Affine3A::from_mat3_translation(rot, (p0 + p1) / 2.0))
+                // Mitsuba's frame round the axis: u = 0 lies along its first tangent.
+                let n = axis.normalize();
+                let (s, t) = coordinate_system(n);
+                mitsuba_v(Mesh::cylinder(r, axis.length(), CYLINDER_SEGMENTS)).transformed(
+                    Affine3A::from_mat3_translation(Mat3::from_cols(s, t, n), (p0 + p1) / 2.0),
+                )
             }
             "weft_drape" => {
                 let size = p.float_in("size", 2.0, 0.0, f32::INFINITY, true)?;
@@ -147,6 +150,10 @@ impl<'e> Build<'e> {
             }
             _ => crate::ply::read_ply(&bytes, &shown)?,
         };
+        if ty != "obj" {
+            // PLY and serialized uvs are in Mitsuba's convention (v down the image).
+            mesh = mitsuba_v(mesh);
+        }
         mesh.validate()
             .map_err(|err| SceneFileError::file(&shown, err.to_string()))?;
         if mesh.normals.is_empty() {
@@ -160,5 +167,129 @@ impl<'e> Build<'e> {
             ));
         }
         Ok(mesh)
+    }
+}
+
+/// `mesh` with Mitsuba's uvs (v down the image) turned into weft's (v up): v -> 1 - v.
+fn mitsuba_v(mut mesh: Mesh) -> Mesh {
+    mesh.uvs.iter_mut().for_each(|uv| uv.y = 1.0 - uv.y);
+    mesh
+}
+
+/// Mitsuba's unit disk facing +z with its uv: u the radius, v the angle from +x over
+/// 2 pi (counterclockwise), in weft's convention (v flipped).
+fn mitsuba_disk(segments: u32) -> Mesh {
+    let mut m = Mesh::parametric(segments.max(3), 1, |s, t| {
+        let (sin, cos) = (std::f32::consts::TAU * s).sin_cos();
+        // The centre exactly at the origin, so the collapsed triangles have zero area.
+        let r = if t == 0.0 { 0.0 } else { t };
+        (Vec3::new(r * cos, r * sin, 0.0), Vec3::Z)
+    });
+    m.uvs
+        .iter_mut()
+        .for_each(|uv| *uv = glam::Vec2::new(uv.y, uv.x));
+    mitsuba_v(m)
+}
+
+/// Two unit tangents completing the unit normal `n` to a right-handed frame, as Mitsuba
+/// builds its frames (Duff et al. 2017).
+pub(crate) fn coordinate_system(n: Vec3) -> (Vec3, Vec3) {
+    let sign = 1f32.copysign(n.z);
+    let a = -1.0 / (sign + n.z);
+    let b = n.x * n.y * a;
+    (
+        Vec3::new(1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x),
+        Vec3::new(b, sign + n.y * n.y * a, -n.y),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use std::f32::consts::{PI, TAU};
+
+    use glam::Vec2;
+
+    use super::*;
+
+    /// Mitsuba's uv of a point on each shape (hand-written from its documentation: the
+    /// rectangle's ((x + 1) / 2, (y + 1) / 2), the disk's (r, phi / 2 pi), the sphere's
+    /// (phi / 2 pi, theta / pi), the cylinder's (phi / 2 pi, z)), turned into weft's
+    /// (u, 1 - v).
+    fn weft_uv(mitsuba: Vec2) -> Vec2 {
+        Vec2::new(mitsuba.x, 1.0 - mitsuba.y)
+    }
+
+    fn phi(p: Vec3) -> f32 {
+        p.y.atan2(p.x).rem_euclid(TAU) / TAU
+    }
+
+    /// Every vertex away from a seam (where u wraps from 1 to 0) or a pole has the uv
+    /// Mitsuba gives its position.
+    fn check(mesh: &Mesh, expected: impl Fn(Vec3) -> Option<Vec2>) {
+        let mut checked = 0;
+        for (p, uv) in mesh.positions.iter().zip(&mesh.uvs) {
+            if let Some(e) = expected(*p) {
+                assert!(
+                    (weft_uv(e) - *uv).abs().max_element() < 1e-5,
+                    "{p} {uv} {e}"
+                );
+                checked += 1;
+            }
+        }
+        assert!(checked > mesh.positions.len() / 3, "{checked}");
+    }
+
+    fn off_seam(p: Vec3) -> bool {
+        p.y.abs() > 1e-4 || p.x < 0.0
+    }
+
+    #[test]
+    fn rectangle_disk_sphere_and_cylinder_have_mitsubas_uvs() {
+        let rect = mitsuba_v(Mesh::rectangle(2.0, 2.0));
+        check(&rect, |p| {
+            Some(Vec2::new((p.x + 1.0) / 2.0, (p.y + 1.0) / 2.0))
+        });
+        // Named points: Mitsuba's uv (0, 0) is the corner (-1, -1).
+        assert_eq!(rect.positions[0], Vec3::new(-1.0, -1.0, 0.0));
+        assert_eq!(rect.uvs[0], Vec2::new(0.0, 1.0));
+
+        let disk = mitsuba_disk(64);
+        check(&disk, |p| {
+            let r = p.length();
+            (r > 1e-4 && off_seam(p)).then(|| Vec2::new(r, phi(p)))
+        });
+        // (r, phi) = (0.5, 1/4 turn) is (0, 0.5) on the disk, as Mitsuba 3 places it.
+        let quarter = disk
+            .positions
+            .iter()
+            .position(|p| (*p - Vec3::new(0.0, 1.0, 0.0)).length() < 1e-5)
+            .unwrap();
+        assert!((disk.uvs[quarter] - Vec2::new(1.0, 0.75)).length() < 1e-5);
+
+        let sphere = Mesh::uv_sphere(1.0, 32, 16);
+        check(&sphere, |p| {
+            (p.z.abs() < 0.999 && off_seam(p))
+                .then(|| Vec2::new(phi(p), p.z.clamp(-1.0, 1.0).acos() / PI))
+        });
+
+        let (s, t) = coordinate_system(Vec3::Z);
+        assert_eq!((s, t), (Vec3::X, Vec3::Y));
+        let cyl = mitsuba_v(Mesh::cylinder(1.0, 1.0, 32));
+        check(&cyl, |p| off_seam(p).then(|| Vec2::new(phi(p), p.z + 0.5)));
+    }
+
+    #[test]
+    fn coordinate_systems_are_orthonormal_and_right_handed() {
+        for n in [
+            Vec3::Z,
+            -Vec3::Z,
+            Vec3::X,
+            Vec3::new(1.0, 2.0, -3.0).normalize(),
+        ] {
+            let (s, t) = coordinate_system(n);
+            assert!((s.length() - 1.0).abs() < 1e-6 && (t.length() - 1.0).abs() < 1e-6);
+            assert!(s.dot(n).abs() < 1e-6 && t.dot(n).abs() < 1e-6 && s.dot(t).abs() < 1e-6);
+            assert!((s.cross(t) - n).length() < 1e-5, "{n}");
+        }
     }
 }

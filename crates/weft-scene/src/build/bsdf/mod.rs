@@ -71,7 +71,8 @@ fn check_albedo(p: &Props<'_>, name: &str, t: &Texture) -> R<()> {
         Texture::Constant(c) => vec![*c],
         Texture::Checkerboard(Checkerboard { a, b, .. }) => vec![*a, *b],
         // Image texels are not checked (a bitmap may hold any value).
-        Texture::Image(_) => vec![],
+        Texture::Image(_) | Texture::Bitmap(_) => vec![],
+        Texture::Mapped(m) => return check_albedo(p, name, &m.inner),
     };
     match colours
         .into_iter()

@@ -3,22 +3,26 @@
 //!
 //! A new texture plugin is a file here with a [`Plugin`] function and its line in
 //! [`PLUGINS`].
+//!
+//! Texture coordinates: weft's meshes carry uv with v up the image (the OBJ convention,
+//! which weft's image lookup flips), Mitsuba's with v down the image. A plugin that
+//! evaluates in Mitsuba's uv therefore looks up at [`to_mitsuba_uv`] `(u, 1 - v)` before
+//! its `to_uv`, so a scene's textures land where Mitsuba 3 puts them.
 
 mod bitmap;
 mod checkerboard;
 
 use std::sync::Arc;
 
-use glam::Vec3;
+use glam::{Affine2, Vec2};
 use weft_render::{ImageTexture, RgbTexture as Texture};
 
 use super::{Build, R, key, plugin_index, plugin_names};
 use crate::props::{ColorSource, Props};
 use crate::xml::Element;
 
-/// Builds the texture whose properties `p` reads; the `f32` is the uniform scale of its
-/// `to_uv` (1 without one).
-type Plugin = for<'e> fn(&mut Build<'e>, &Props<'e>, f32) -> R<Texture>;
+/// Builds the texture whose properties `p` reads, given its `to_uv` (`None` without one).
+type Plugin = for<'e> fn(&mut Build<'e>, &Props<'e>, Option<Affine2>) -> R<Texture>;
 
 /// Every texture plugin: its type name and its builder.
 const PLUGINS: [(&str, Plugin); 2] = [
@@ -37,8 +41,8 @@ impl<'e> Build<'e> {
         }
         let (_, build) = PLUGINS[plugin_index(e, TEXTURES)?];
         let p = self.props(e)?;
-        let scale = uv_scale(&p)?;
-        let tex = build(self, &p, scale)?;
+        let to_uv = to_uv(&p)?;
+        let tex = build(self, &p, to_uv)?;
         p.finish()?;
         self.textures.insert(key(e), tex.clone());
         Ok(tex)
@@ -74,19 +78,20 @@ impl<'e> Build<'e> {
     }
 }
 
-/// The scale of a texture's `to_uv`: weft takes a uniform `<scale>` only.
-fn uv_scale(p: &Props<'_>) -> R<f32> {
-    Ok(match p.transform("to_uv")? {
-        None => 1.0,
-        Some(t) => {
-            let m = t.matrix3;
-            let s = m.x_axis.x;
-            if m != glam::Mat3A::from_diagonal(Vec3::splat(s))
-                || Vec3::from(t.translation) != Vec3::ZERO
-            {
-                return Err(p.error("to_uv", "weft takes only a uniform <scale> as 'to_uv'"));
-            }
-            s
-        }
-    })
+/// A texture's `to_uv`: the 2D affine part of the transform, as Mitsuba takes it (the
+/// rows and columns of x, y and the translation).
+fn to_uv(p: &Props<'_>) -> R<Option<Affine2>> {
+    Ok(p.transform("to_uv")?.map(|t| {
+        let (m, o) = (t.matrix3, t.translation);
+        Affine2::from_cols(
+            Vec2::new(m.x_axis.x, m.x_axis.y),
+            Vec2::new(m.y_axis.x, m.y_axis.y),
+            Vec2::new(o.x, o.y),
+        )
+    }))
+}
+
+/// The map from weft's uv (v up the image) to Mitsuba's (v down): (u, 1 - v).
+pub(crate) fn to_mitsuba_uv() -> Affine2 {
+    Affine2::from_cols(Vec2::X, Vec2::NEG_Y, Vec2::Y)
 }
