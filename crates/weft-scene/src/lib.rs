@@ -34,6 +34,7 @@ mod obj;
 mod ply;
 mod props;
 mod serialized;
+pub mod spectra;
 mod tables;
 mod xml;
 

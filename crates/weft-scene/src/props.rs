@@ -131,7 +131,8 @@ impl<'e> Props<'e> {
                         return Err(child.error(format!("<{t}> takes no nested elements")));
                     }
                     let name = c.require("name")?.value.clone();
-                    (name, parse_value(c)?, c)
+                    // Mitsuba clamps a spectrum to [0, 1] except inside an emitter.
+                    (name, parse_value(c, owner.tag != "emitter")?, c)
                 }
                 other => {
                     let mut all: Vec<&str> = PROPERTY_TAGS.to_vec();
@@ -433,7 +434,41 @@ fn xyz(el: &Element, default: f32) -> R<Vec3> {
     Ok(out)
 }
 
-fn parse_value<'e>(c: &'e Element) -> R<Value<'e>> {
+/// A `wavelength:value, ...` spectrum as linear sRGB, converted as Mitsuba's RGB variants
+/// do ([`crate::spectra`]); `bounded` clamps it to [0, 1] (a reflectance).
+fn spectrum_list(c: &Element, a: &crate::xml::Attr, bounded: bool) -> R<Vec3> {
+    let mut wavelengths = Vec::new();
+    let mut values = Vec::new();
+    for pair in a.value.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let Some((w, v)) = pair.split_once(':') else {
+            return Err(c.attr_error(
+                a,
+                format!("'{pair}' is not wavelength:value (e.g. 500:0.3)"),
+            ));
+        };
+        let (w, v) = (parse_f32(c, a, w)? as f64, parse_f32(c, a, v)? as f64);
+        if wavelengths.last().is_some_and(|&last| w <= last) {
+            return Err(c.attr_error(
+                a,
+                format!(
+                    "the wavelengths must increase; {w} follows {}",
+                    wavelengths[wavelengths.len() - 1]
+                ),
+            ));
+        }
+        wavelengths.push(w);
+        values.push(v);
+    }
+    if wavelengths.len() < 2 {
+        return Err(c.attr_error(
+            a,
+            "a spectrum list needs at least two wavelength:value pairs",
+        ));
+    }
+    Ok(crate::spectra::spectrum_list_to_srgb(&wavelengths, &values, bounded).rgb)
+}
+
+fn parse_value<'e>(c: &'e Element, bounded: bool) -> R<Value<'e>> {
     let value = || c.require("value");
     Ok(match c.tag.as_str() {
         "integer" => {
@@ -467,10 +502,7 @@ fn parse_value<'e>(c: &'e Element) -> R<Value<'e>> {
         "spectrum" => {
             let a = value()?;
             if a.value.contains(':') {
-                return Err(c.attr_error(
-                    a,
-                    "weft takes only constant spectra (value=\"0.5\"); use <rgb> for colours",
-                ));
+                return Ok(Value::Rgb(spectrum_list(c, a, bounded)?));
             }
             let v = parse_list(c, a)?;
             if v.len() != 1 {

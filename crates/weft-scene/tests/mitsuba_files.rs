@@ -244,3 +244,26 @@ fn a_serialized_shape_loads_the_mesh_its_index_names() {
     let e = scene(2).err().unwrap();
     assert!(e.to_string().contains("out of range"), "{e}");
 }
+
+/// A `wavelength:value` reflectance is its sRGB colour as Mitsuba 3's RGB variants give
+/// it: flat 0.5 from 360 to 830 nm is half the sRGB colour of illuminant E,
+/// (1.20488, 0.948229, 0.909267) (the values Mitsuba 3.9 prints for a flat 1), red
+/// 0.602 within [0, 1].
+#[test]
+fn a_spectrum_list_reflectance_is_its_srgb_colour() {
+    use weft_render::{DiffuseMaterial, Material, Texture, TextureContext};
+    let l = weft_scene::load_str(
+        r#"<scene version="3.0.0"><shape type="sphere"><bsdf type="diffuse">
+        <spectrum name="reflectance" value="360:0.5, 600:0.5, 830:0.5"/></bsdf></shape></scene>"#,
+        "inline.xml",
+        std::path::Path::new("."),
+        &LoadOptions::default(),
+    )
+    .unwrap();
+    let Material::Diffuse(DiffuseMaterial { albedo }) = &l.scene.materials[0] else {
+        panic!("not diffuse");
+    };
+    let c = albedo.eval(&TextureContext::at_uv(glam::Vec2::ZERO));
+    let expected = glam::Vec3::new(1.204_88, 0.948_229, 0.909_267) * 0.5;
+    assert!((c - expected).abs().max_element() < 1e-4, "{c}");
+}
