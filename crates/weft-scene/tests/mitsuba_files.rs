@@ -267,3 +267,51 @@ fn a_spectrum_list_reflectance_is_its_srgb_colour() {
     let expected = glam::Vec3::new(1.204_88, 0.948_229, 0.909_267) * 0.5;
     assert!((c - expected).abs().max_element() < 1e-4, "{c}");
 }
+
+fn settings_of(integrator: &str) -> (weft_render::RenderSettings, Vec<String>) {
+    let l = weft_scene::load_str(
+        &format!(r#"<scene version="3.0.0">{integrator}<shape type="sphere"/></scene>"#),
+        "inline.xml",
+        std::path::Path::new("."),
+        &LoadOptions::default(),
+    )
+    .unwrap();
+    (l.settings, l.warnings)
+}
+
+/// `direct` is one bounce (Mitsuba's max_depth 2), its sample counts choosing the
+/// strategy; `aov` and `moment` render their nested integrator; the integrators that
+/// converge to the path tracer's image render with it and say so.
+#[test]
+fn direct_aov_moment_and_path_like_integrators_map_onto_the_path_tracer() {
+    use weft_render::Strategy;
+    let (s, _) = settings_of(r#"<integrator type="direct"/>"#);
+    assert_eq!((s.max_depth, s.strategy), (1, Strategy::Mis));
+    let (s, _) = settings_of(
+        r#"<integrator type="direct"><integer name="bsdf_samples" value="0"/></integrator>"#,
+    );
+    assert_eq!(s.strategy, Strategy::LightOnly);
+    let (s, _) = settings_of(
+        r#"<integrator type="direct"><integer name="emitter_samples" value="0"/></integrator>"#,
+    );
+    assert_eq!(s.strategy, Strategy::BsdfOnly);
+    let (s, w) = settings_of(
+        r#"<integrator type="aov"><string name="aovs" value="dd.y:depth"/>
+           <integrator type="path" name="image"><integer name="max_depth" value="3"/></integrator>
+           </integrator>"#,
+    );
+    assert_eq!(s.max_depth, 2);
+    assert!(w.iter().any(|w| w.contains("no extra channels")), "{w:?}");
+    let (s, w) =
+        settings_of(r#"<integrator type="moment"><integrator type="direct"/></integrator>"#);
+    assert_eq!(s.max_depth, 1);
+    assert!(w.iter().any(|w| w.contains("'moment'")), "{w:?}");
+    let (s, w) = settings_of(
+        r#"<integrator type="volpath"><integer name="max_depth" value="4"/></integrator>"#,
+    );
+    assert_eq!(s.max_depth, 3);
+    assert!(
+        w.iter().any(|w| w.contains("converges to the same image")),
+        "{w:?}"
+    );
+}

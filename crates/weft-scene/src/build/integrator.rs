@@ -1,13 +1,28 @@
-//! `<integrator>`: `path` (the path tracer, with Mitsuba's depth counting) and
-//! `weft_debug` (an arbitrary output of the first hit).
+//! `<integrator>`: `path` (the path tracer, with Mitsuba's depth counting), `direct`
+//! (the path tracer stopped after one bounce, which converges to Mitsuba's direct
+//! illumination integrator), Mitsuba's integrators that converge to the path tracer's
+//! image (`ptracer`, `volpath`, `volpathmis`, `prb`, `prbvolpath`, rendered by it with a
+//! warning), `aov` and `moment` (their nested integrator's image, with a warning: weft
+//! writes no extra channels), and `weft_debug` (an arbitrary output of the first hit).
 
-use weft_render::Output;
+use weft_render::{Output, Strategy};
 
 use super::{Build, R, plugin_type};
 use crate::xml::Element;
 
 /// Integrator types.
-pub const INTEGRATORS: &[&str] = &["path", "weft_debug"];
+pub const INTEGRATORS: &[&str] = &[
+    "path",
+    "direct",
+    "ptracer",
+    "volpath",
+    "volpathmis",
+    "prb",
+    "prbvolpath",
+    "aov",
+    "moment",
+    "weft_debug",
+];
 
 /// Mitsuba's `max_depth = -1` (unbounded) becomes this many bounces.
 pub const UNBOUNDED_DEPTH: u32 = 1024;
@@ -31,10 +46,76 @@ impl<'e> Build<'e> {
             Ok(d as u32 - 1)
         };
         match ty {
-            "path" => {
+            "path" | "ptracer" | "volpath" | "volpathmis" | "prb" | "prbvolpath" => {
                 self.settings.max_depth = depth("max_depth", -1)?;
                 self.settings.rr_depth = depth("rr_depth", 5)?;
                 self.settings.output = Output::Radiance;
+                if p.bool("hide_emitters", false)? {
+                    self.warn(
+                        e,
+                        "weft shows the emitters a camera ray sees; hide_emitters is not honoured",
+                    );
+                }
+                if ty == "ptracer" {
+                    p.int_opt("samples_per_pass")?;
+                }
+                if ty != "path" {
+                    self.warn(
+                        e,
+                        &format!("weft renders '{ty}' with its path tracer, which converges to the same image (without media)"),
+                    );
+                }
+            }
+            "direct" => {
+                // Direct illumination: emission seen by the camera plus one bounce.
+                self.settings.max_depth = 1;
+                let count = |name: &'static str| -> R<i64> {
+                    let n = p.int_opt(name)?.unwrap_or(1);
+                    if n < 0 {
+                        return Err(p.error(name, format!("expected a count >= 0, got {n}")));
+                    }
+                    Ok(n)
+                };
+                let (emitter, bsdf) = (count("emitter_samples")?, count("bsdf_samples")?);
+                p.int_opt("shading_samples")?;
+                p.bool("hide_emitters", false)?;
+                self.settings.strategy = match (emitter > 0, bsdf > 0) {
+                    (true, true) => Strategy::Mis,
+                    (true, false) => Strategy::LightOnly,
+                    (false, true) => Strategy::BsdfOnly,
+                    (false, false) => {
+                        return Err(p.error(
+                            "emitter_samples",
+                            "emitter_samples and bsdf_samples are both 0: nothing is sampled",
+                        ));
+                    }
+                };
+                if emitter > 1 || bsdf > 1 {
+                    self.warn(
+                        e,
+                        "weft takes one emitter and one bsdf sample per path sample; the counts change only the noise",
+                    );
+                }
+            }
+            "aov" | "moment" => {
+                if ty == "aov" {
+                    p.string_opt("aovs")?;
+                }
+                self.warn(
+                    e,
+                    &format!("weft writes only the image of the integrator nested in '{ty}', no extra channels"),
+                );
+                let inner = p.objects("integrator");
+                if let Some(extra) = inner.get(1) {
+                    return Err(
+                        extra.error(format!("weft renders one integrator nested in '{ty}'"))
+                    );
+                }
+                p.finish()?;
+                return match inner.first() {
+                    Some(i) => self.integrator(i),
+                    None => Ok(()),
+                };
             }
             _ => {
                 let out = p.choice("output", "albedo", &["albedo", "normal", "thread", "uv"])?;
