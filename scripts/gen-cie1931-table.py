@@ -1,7 +1,8 @@
 """Print crates/weft-scene/src/spectra/cie1931.rs: the CIE 1931 2-degree colour matching
 functions at 5 nm from 360 to 830 nm, as Mitsuba 3 tabulates them (read through its Python
 bindings, mitsuba.cie1931_xyz, which interpolates that table linearly), and Mitsuba's Y
-normalisation (MI_CIE_Y_NORMALIZATION, which makes a flat spectrum of 1 have Y = 1).
+normalisation (MI_CIE_Y_NORMALIZATION, which makes a flat spectrum of 1 have Y = 1), and
+the D65 illuminant as mitsuba.cie_d65 gives it (normalised by Mitsuba).
 
 Usage: python scripts/gen-cie1931-table.py > crates/weft-scene/src/spectra/cie1931.rs
 (in a venv with `pip install mitsuba`).
@@ -23,6 +24,12 @@ print("pub const XYZ: [[f64; 3]; 95] = [")
 for i in range(95):
     x, y, z = mi.cie1931_xyz(360.0 + 5.0 * i)
     print(f"    [{float(x)!r}, {float(y)!r}, {float(z)!r}],")
+print("];")
+print("/// The CIE D65 illuminant at MIN + 5 nm * i, times Mitsuba's MI_CIE_D65_NORMALIZATION")
+print("/// (`mitsuba.cie_d65`, which interpolates it linearly).")
+print("pub const D65: [f64; 95] = [")
+for i in range(95):
+    print(f"    {float(mi.cie_d65(360.0 + 5.0 * i))!r},")
 print("];")
 print(f"/// One over the integral of y-bar, Mitsuba's MI_CIE_Y_NORMALIZATION.")
 print(f"pub const Y_NORMALIZATION: f64 = {float(mi.MI_CIE_Y_NORMALIZATION)!r};")

@@ -25,6 +25,8 @@ import numpy as np
 # and measured BSDFs.
 OUT_OF_SCOPE = re.compile(r"polari|pplastic|stokes|hair|curve|sdfgrid|medium|measured")
 
+BASE_RESOLVER = None
+
 MEAN_TOL = 0.03
 BLOCK_TOL = 0.08
 BLOCK_FRACTION = 0.90
@@ -36,7 +38,7 @@ def mitsuba_render(mi, path, spp, scale):
     config = mi.parser.ParserConfig(mi.variant())
     # Mitsuba's file resolver is global and <path> prepends to it for good: start every
     # scene from a fresh one, so a scene cannot find files through an earlier one's paths.
-    mi.set_file_resolver(mi.FileResolver())
+    mi.set_file_resolver(mi.FileResolver(BASE_RESOLVER))
     try:
         state = mi.parser.parse_file(config, path, spp=spp)
     except RuntimeError as e:
@@ -128,6 +130,9 @@ def main():
 
     mi.set_variant(args.variant)
     mi.set_log_level(mi.LogLevel.Error)
+    # The resolver as Mitsuba starts (it finds the plugins too), restored for every scene.
+    global BASE_RESOLVER
+    BASE_RESOLVER = mi.FileResolver(mi.file_resolver())
 
     corpus = os.path.realpath(args.corpus)
     scenes_dir = os.path.join(corpus, "docs", "scenes")

@@ -131,7 +131,7 @@ impl<'e> Props<'e> {
                         return Err(child.error(format!("<{t}> takes no nested elements")));
                     }
                     let name = c.require("name")?.value.clone();
-                    // Mitsuba clamps a spectrum to [0, 1] except inside an emitter.
+                    // Mitsuba converts a spectrum as a reflectance except inside an emitter.
                     (name, parse_value(c, owner.tag != "emitter")?, c)
                 }
                 other => {
@@ -435,7 +435,8 @@ fn xyz(el: &Element, default: f32) -> R<Vec3> {
 }
 
 /// A `wavelength:value, ...` spectrum as linear sRGB, converted as Mitsuba's RGB variants
-/// do ([`crate::spectra`]); `bounded` clamps it to [0, 1] (a reflectance).
+/// do ([`crate::spectra`]); `bounded` takes it as a reflectance (D65-weighted, clamped to
+/// [0, 1]), else as an emission.
 fn spectrum_list(c: &Element, a: &crate::xml::Attr, bounded: bool) -> R<Vec3> {
     let mut wavelengths = Vec::new();
     let mut values = Vec::new();
@@ -511,7 +512,13 @@ fn parse_value<'e>(c: &'e Element, bounded: bool) -> R<Value<'e>> {
                     format!("expected one number, found {} in '{}'", v.len(), a.value),
                 ));
             }
-            Value::Rgb(Vec3::splat(v[0]))
+            if bounded {
+                Value::Rgb(Vec3::splat(v[0]))
+            } else {
+                // Mitsuba 3's RGB variants give a uniform emission spectrum the colour
+                // of the equal-energy white, not sRGB's white.
+                Value::Rgb(crate::spectra::uniform_emission(v[0]))
+            }
         }
         "point" | "vector" => Value::Point(xyz(c, 0.0)?),
         _ => unreachable!("only property tags reach here"),

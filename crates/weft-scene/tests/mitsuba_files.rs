@@ -246,9 +246,8 @@ fn a_serialized_shape_loads_the_mesh_its_index_names() {
 }
 
 /// A `wavelength:value` reflectance is its sRGB colour as Mitsuba 3's RGB variants give
-/// it: flat 0.5 from 360 to 830 nm is half the sRGB colour of illuminant E,
-/// (1.20488, 0.948229, 0.909267) (the values Mitsuba 3.9 prints for a flat 1), red
-/// 0.602 within [0, 1].
+/// it: weighted by D65, flat 0.5 from 360 to 830 nm is half of Mitsuba 3.9's
+/// spectrum_list_to_srgb for a flat 1 with D65, (0.998983, 0.998872, 0.998802).
 #[test]
 fn a_spectrum_list_reflectance_is_its_srgb_colour() {
     use weft_render::{DiffuseMaterial, Material, Texture, TextureContext};
@@ -264,7 +263,7 @@ fn a_spectrum_list_reflectance_is_its_srgb_colour() {
         panic!("not diffuse");
     };
     let c = albedo.eval(&TextureContext::at_uv(glam::Vec2::ZERO));
-    let expected = glam::Vec3::new(1.204_88, 0.948_229, 0.909_267) * 0.5;
+    let expected = glam::Vec3::new(0.998_983, 0.998_872, 0.998_802) * 0.5;
     assert!((c - expected).abs().max_element() < 1e-4, "{c}");
 }
 

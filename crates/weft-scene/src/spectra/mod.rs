@@ -1,10 +1,12 @@
 //! Spectra to linear sRGB as Mitsuba 3's `*_rgb` variants convert them when they read a
 //! scene: a piecewise-linear spectrum (`wavelength:value` pairs) is integrated against the
 //! CIE 1931 matching functions ([`cie1931`], linearly interpolated at 5 nm) with 1000
-//! midpoint-free samples from 360 to 830 nm (zero outside the given wavelengths, no
-//! illuminant weighting), scaled so a flat spectrum of 1 has Y = 1, and taken to linear
-//! sRGB by the XYZ-to-sRGB matrix. A reflectance is then clamped to [0, 1], an emission
-//! to >= 0.
+//! samples from 360 to 830 nm (zero outside the given wavelengths), scaled so a flat
+//! spectrum of 1 has Y = 1, and taken to linear sRGB by the XYZ-to-sRGB matrix. A
+//! reflectance is weighted by the D65 illuminant (so a flat reflectance of 1 is white) and
+//! clamped to [0, 1]; an emission is not weighted and only clamped to >= 0. A uniform
+//! emission spectrum of value c is c times the sRGB colour of XYZ (1, 1, 1), as Mitsuba 3.9
+//! does ([`uniform_emission`]).
 
 pub mod cie1931;
 
@@ -19,6 +21,24 @@ const XYZ_TO_SRGB: [[f64; 3]; 3] = [
     [-0.969256, 1.875991, 0.041556],
     [0.055648, -0.204043, 1.057311],
 ];
+
+/// The D65 illuminant (normalised as Mitsuba's) at `w` nm, linear between the samples.
+pub fn d65(w: f64) -> f64 {
+    if !(cie1931::MIN..=cie1931::MAX).contains(&w) {
+        return 0.0;
+    }
+    let t = (w - cie1931::MIN) / 5.0;
+    let i = (t.floor() as usize).min(cie1931::D65.len() - 2);
+    let f = t - i as f64;
+    cie1931::D65[i] * (1.0 - f) + cie1931::D65[i + 1] * f
+}
+
+/// The linear sRGB of a uniform emission spectrum of value `c`: c times the sRGB of
+/// XYZ (1, 1, 1), a slightly purple white (sRGB's white point is D65, not E).
+pub fn uniform_emission(c: f32) -> Vec3 {
+    let rgb = XYZ_TO_SRGB.map(|row| row[0] + row[1] + row[2]);
+    Vec3::new(rgb[0] as f32, rgb[1] as f32, rgb[2] as f32) * c
+}
 
 /// The matching functions (x-bar, y-bar, z-bar) at `w` nm, linear between the 5 nm
 /// samples, zero outside 360 ..= 830 nm.
@@ -43,9 +63,10 @@ pub struct Converted {
 }
 
 /// Linear sRGB of the piecewise-linear spectrum through (`wavelengths[i]`, `values[i]`):
-/// `wavelengths` strictly increasing, at least two. `bounded` (a reflectance) clamps to
-/// [0, 1]; otherwise (an emission) only negative channels are clamped.
-pub fn spectrum_list_to_srgb(wavelengths: &[f64], values: &[f64], bounded: bool) -> Converted {
+/// `wavelengths` strictly increasing, at least two. A reflectance (`reflectance` true) is
+/// weighted by D65 and clamped to [0, 1]; an emission only has negative channels clamped.
+pub fn spectrum_list_to_srgb(wavelengths: &[f64], values: &[f64], reflectance: bool) -> Converted {
+    let bounded = reflectance;
     assert!(wavelengths.len() >= 2 && wavelengths.len() == values.len());
     let (first, last) = (wavelengths[0], wavelengths[wavelengths.len() - 1]);
     let mut xyz = [0.0f64; 3];
@@ -62,8 +83,9 @@ pub fn spectrum_list_to_srgb(wavelengths: &[f64], values: &[f64], bounded: bool)
         let (w0, w1, v0, v1) = (wavelengths[j], wavelengths[j + 1], values[j], values[j + 1]);
         let v = ((w - w1) * v0 + (w0 - w) * v1) / (w0 - w1);
         let c = cie1931_xyz(w);
+        let weight = if reflectance { d65(w) } else { 1.0 };
         for k in 0..3 {
-            xyz[k] += c[k] * cie1931::Y_NORMALIZATION * v;
+            xyz[k] += c[k] * cie1931::Y_NORMALIZATION * v * weight;
         }
     }
     let scale = (cie1931::MAX - cie1931::MIN) / STEPS as f64;
@@ -116,9 +138,23 @@ mod tests {
             "{c:?}"
         );
         assert!(!c.clamped);
-        // As a reflectance the red channel is clamped to 1.
+        // As a reflectance it is weighted by D65, whose sRGB is white: Mitsuba 3.9 gives
+        // (0.998983, 0.998872, 0.998802).
         let r = spectrum_list_to_srgb(&[360.0, 830.0], &[1.0, 1.0], true);
-        assert!(r.clamped && r.rgb.x == 1.0);
+        assert!(
+            (r.rgb - Vec3::splat(0.9989)).abs().max_element() < 2e-4,
+            "{r:?}"
+        );
+        assert!(!r.clamped);
+        // A uniform emission of 1 is the sRGB of XYZ (1, 1, 1), Mitsuba's (1.20479, 0.948291, 0.908916).
+        let u = uniform_emission(1.0);
+        assert!(
+            (u - Vec3::new(1.204_79, 0.948_291, 0.908_916))
+                .abs()
+                .max_element()
+                < 1e-5,
+            "{u}"
+        );
     }
 
     #[test]
