@@ -12,19 +12,8 @@ use glam::{Affine3A, Mat3, Vec3};
 
 use crate::error::{SceneFileError, expected_names};
 use crate::xml::Element;
+use crate::xml::OBJECT_TAGS;
 
-/// Tags of plugin objects.
-pub(crate) const OBJECT_TAGS: &[&str] = &[
-    "bsdf",
-    "texture",
-    "emitter",
-    "shape",
-    "film",
-    "sampler",
-    "rfilter",
-    "sensor",
-    "integrator",
-];
 const PROPERTY_TAGS: &[&str] = &[
     "integer",
     "float",

@@ -15,6 +15,19 @@ use std::rc::Rc;
 use crate::error::{Position, SceneFileError};
 use crate::inputs::Inputs;
 
+/// Tags of plugin objects.
+pub(crate) const OBJECT_TAGS: &[&str] = &[
+    "bsdf",
+    "texture",
+    "emitter",
+    "shape",
+    "film",
+    "sampler",
+    "rfilter",
+    "sensor",
+    "integrator",
+];
+
 /// Deepest element nesting accepted (Mitsuba scenes nest a handful of levels).
 const MAX_DEPTH: usize = 64;
 /// Deepest chain of includes accepted.
@@ -287,8 +300,7 @@ impl XmlReader {
         let positions = Positions::new(text);
         let pos_of = |offset: usize| positions.of(offset);
         let root_tag = root.tag_name().name();
-        let included_object =
-            file.included_from.is_some() && crate::props::OBJECT_TAGS.contains(&root_tag);
+        let included_object = file.included_from.is_some() && OBJECT_TAGS.contains(&root_tag);
         if root_tag != "scene" && !included_object {
             return Err(SceneFileError::at(
                 &file.name,
