@@ -38,7 +38,10 @@ def mitsuba_render(mi, path, spp, scale):
     config = mi.parser.ParserConfig(mi.variant())
     # Mitsuba's file resolver is global and <path> prepends to it for good: start every
     # scene from a fresh one, so a scene cannot find files through an earlier one's paths.
-    mi.set_file_resolver(mi.FileResolver(BASE_RESOLVER))
+    resolver = mi.FileResolver(BASE_RESOLVER)
+    # What mi.load_file adds: the scene's own folder.
+    resolver.prepend(os.path.dirname(os.path.abspath(path)))
+    mi.set_file_resolver(resolver)
     try:
         state = mi.parser.parse_file(config, path, spp=spp)
     except RuntimeError as e:
