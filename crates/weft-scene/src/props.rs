@@ -12,19 +12,8 @@ use glam::{Affine3A, Mat3, Vec3};
 
 use crate::error::{SceneFileError, expected_names};
 use crate::xml::Element;
+use crate::xml::OBJECT_TAGS;
 
-/// Tags of plugin objects.
-pub(crate) const OBJECT_TAGS: &[&str] = &[
-    "bsdf",
-    "texture",
-    "emitter",
-    "shape",
-    "film",
-    "sampler",
-    "rfilter",
-    "sensor",
-    "integrator",
-];
 const PROPERTY_TAGS: &[&str] = &[
     "integer",
     "float",
@@ -131,7 +120,8 @@ impl<'e> Props<'e> {
                         return Err(child.error(format!("<{t}> takes no nested elements")));
                     }
                     let name = c.require("name")?.value.clone();
-                    (name, parse_value(c)?, c)
+                    // Mitsuba converts a spectrum as a reflectance except inside an emitter.
+                    (name, parse_value(c, owner.tag != "emitter")?, c)
                 }
                 other => {
                     let mut all: Vec<&str> = PROPERTY_TAGS.to_vec();
@@ -433,7 +423,42 @@ fn xyz(el: &Element, default: f32) -> R<Vec3> {
     Ok(out)
 }
 
-fn parse_value<'e>(c: &'e Element) -> R<Value<'e>> {
+/// A `wavelength:value, ...` spectrum as linear sRGB, converted as Mitsuba's RGB variants
+/// do ([`crate::spectra`]); `bounded` takes it as a reflectance (D65-weighted, clamped to
+/// [0, 1]), else as an emission.
+fn spectrum_list(c: &Element, a: &crate::xml::Attr, bounded: bool) -> R<Vec3> {
+    let mut wavelengths = Vec::new();
+    let mut values = Vec::new();
+    for pair in a.value.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let Some((w, v)) = pair.split_once(':') else {
+            return Err(c.attr_error(
+                a,
+                format!("'{pair}' is not wavelength:value (e.g. 500:0.3)"),
+            ));
+        };
+        let (w, v) = (parse_f32(c, a, w)? as f64, parse_f32(c, a, v)? as f64);
+        if wavelengths.last().is_some_and(|&last| w <= last) {
+            return Err(c.attr_error(
+                a,
+                format!(
+                    "the wavelengths must increase; {w} follows {}",
+                    wavelengths[wavelengths.len() - 1]
+                ),
+            ));
+        }
+        wavelengths.push(w);
+        values.push(v);
+    }
+    if wavelengths.len() < 2 {
+        return Err(c.attr_error(
+            a,
+            "a spectrum list needs at least two wavelength:value pairs",
+        ));
+    }
+    Ok(crate::spectra::spectrum_list_to_srgb(&wavelengths, &values, bounded).rgb)
+}
+
+fn parse_value<'e>(c: &'e Element, bounded: bool) -> R<Value<'e>> {
     let value = || c.require("value");
     Ok(match c.tag.as_str() {
         "integer" => {
@@ -467,10 +492,7 @@ fn parse_value<'e>(c: &'e Element) -> R<Value<'e>> {
         "spectrum" => {
             let a = value()?;
             if a.value.contains(':') {
-                return Err(c.attr_error(
-                    a,
-                    "weft takes only constant spectra (value=\"0.5\"); use <rgb> for colours",
-                ));
+                return Ok(Value::Rgb(spectrum_list(c, a, bounded)?));
             }
             let v = parse_list(c, a)?;
             if v.len() != 1 {
@@ -479,7 +501,13 @@ fn parse_value<'e>(c: &'e Element) -> R<Value<'e>> {
                     format!("expected one number, found {} in '{}'", v.len(), a.value),
                 ));
             }
-            Value::Rgb(Vec3::splat(v[0]))
+            if bounded {
+                Value::Rgb(Vec3::splat(v[0]))
+            } else {
+                // Mitsuba 3's RGB variants give a uniform emission spectrum the colour
+                // of the equal-energy white, not sRGB's white.
+                Value::Rgb(crate::spectra::uniform_emission(v[0]))
+            }
         }
         "point" | "vector" => Value::Point(xyz(c, 0.0)?),
         _ => unreachable!("only property tags reach here"),
