@@ -1,6 +1,7 @@
 //! Lights: area lights on shapes (`area.rs`), point, spot and directional lights, and
 //! environment lights, constant or an equirectangular image (`env.rs`); `sampler.rs`
-//! picks lights in proportion to their power.
+//! picks one for each light sample (a fixed share for the lights at infinity, power within
+//! each group).
 //!
 //! One interface for every kind, so the integrator never asks which kind a light is:
 //! [`Light::sample_li`] samples incident light at a point, [`Light::pdf_li`] is its
