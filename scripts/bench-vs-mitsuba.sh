@@ -268,8 +268,10 @@ echo
 # pixel. So the figure is given for the Gaussian (as in `cornell_box()`) and for a box
 # filter, where both renderers give each sample to one pixel.
 sed 's/rfilter type="gaussian"/rfilter type="box"/' "$tmp/cornell.xml" >"$tmp/cornell-box-filter.xml"
+# The scene files ask for the independent sampler (as `cornell_box()` does); weft's Sobol
+# sampler is asked for on the command line.
 samplers=("")
-if "$WEFT" render --help | grep -q -- --sampler; then samplers+=("--sampler independent"); fi
+if "$WEFT" render --help | grep -q -- --sampler; then samplers=("--sampler sobol" "--sampler independent"); fi
 for scene in cornell cornell-box-filter; do
     echo "$scene: references, $ref_spp spp at ${q_res}x$q_res ..."
     weft_render $scene.xml $q_res $ref_spp wref.png >/dev/null
@@ -280,7 +282,7 @@ for scene in cornell cornell-box-filter; do
         m=$(mi_render $scene.xml $q_res $q_spp "$tmp/mq.exr")
         ew=$("$MITSUBA_PYTHON" "$tmp/relmse.py" "$tmp/wq.exr" "$tmp/wref.exr" $q_spp $ref_spp)
         em=$("$MITSUBA_PYTHON" "$tmp/relmse.py" "$tmp/mq.exr" "$tmp/mref.exr" $q_spp $ref_spp)
-        awk -v w="$w" -v m="$m" -v ew="$ew" -v em="$em" -v x="${extra:-default sampler}" 'BEGIN {
+        awk -v w="$w" -v m="$m" -v ew="$ew" -v em="$em" -v x="${extra:-scene sampler}" 'BEGIN {
             printf "  %d spp, weft (%s): relMSE %.3e in %.3f s; mitsuba: relMSE %.3e in %.3f s\n", '"$q_spp"', x, ew, w, em, m
             printf "  time to equal quality, weft/mitsuba speed-up: %.2fx\n", (em * m) / (ew * w) }'
     done

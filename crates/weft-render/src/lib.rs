@@ -83,7 +83,7 @@ pub use mesh::{MAX_COORDINATE, Mesh, MeshError};
 pub use renderer::{PassStats, RenderStats, Renderer, render, stream_seed};
 pub use rng::SampleStream;
 pub use scene::{MaterialId, ObjectInfo, Scene, SceneBuilder, SceneError};
-pub use settings::{Output, RenderSettings, Strategy};
+pub use settings::{Output, RenderSettings, SamplerKind, Strategy};
 pub use texture::{Checkerboard, ImageTexture, RgbTexture, Texture, TextureContext};
 /// Linear RGB (x = red, y = green, z = blue): weft-core's, the same type as weft-bsdf's.
 pub use weft_core::Rgb;

@@ -2,7 +2,7 @@
 //! count in passes, tile by tile on its own thread pool; [`render`] is one pass of a whole
 //! image.
 //!
-//! Sample `i` of pixel (x, y) always uses the same random stream ([`SampleStream::new`])
+//! Sample `i` of pixel (x, y) always uses the same random stream ([`SampleStream::for_sample`])
 //! and is added to the pixel's sums in index order, so the image after `n` samples per
 //! pixel is bit-identical however the samples were split into passes, sessions or threads.
 
@@ -151,7 +151,8 @@ impl<'a> Renderer<'a> {
             }
             let (x, y) = (tile.rect.x0 + i as u32 % tw, tile.rect.y0 + i as u32 / tw);
             for index in acc.taken()..target {
-                let mut s = SampleStream::new(x, y, index, self.stream_seed);
+                let mut s =
+                    SampleStream::for_sample(settings.sampler, x, y, index, self.stream_seed);
                 let (d, weight) = self.filter.sample(s.next_2d());
                 let film = Vec2::new(x as f32 + 0.5, y as f32 + 0.5) + d;
                 let ray = scene.camera.ray(film, settings.resolution, s.next_2d());

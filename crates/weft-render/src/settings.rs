@@ -1,4 +1,5 @@
-//! How to render: [`RenderSettings`] and the choices in it, [`Output`] and [`Strategy`].
+//! How to render: [`RenderSettings`] and the choices in it, [`Output`], [`Strategy`] and
+//! [`SamplerKind`].
 //!
 //! The choices read and print the names the command line uses (`FromStr`, `Display`, and
 //! with the `clap` feature `clap::ValueEnum`), so a front end takes them as they are.
@@ -18,6 +19,16 @@ pub enum Strategy {
     BsdfOnly,
     /// Light sampling only (emission found by BSDF rays counts only after specular bounces).
     LightOnly,
+}
+
+/// Which numbers camera samples draw ([`crate::SampleStream`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum SamplerKind {
+    /// Each pixel's own Owen-scrambled Sobol sequence, padded over dimensions.
+    #[default]
+    Sobol,
+    /// Independent uniform numbers (PCG32).
+    Independent,
 }
 
 /// What each pixel shows.
@@ -101,6 +112,11 @@ named_values!(Output, "output", [
     Uv = "uv": "Texture coordinates",
 ]);
 
+named_values!(SamplerKind, "sampler", [
+    Sobol = "sobol": "Owen-scrambled Sobol sequence per pixel",
+    Independent = "independent": "Independent random numbers",
+]);
+
 named_values!(Strategy, "strategy", [
     Mis = "mis": "Multiple importance sampling",
     BsdfOnly = "bsdf": "BSDF sampling only",
@@ -125,6 +141,8 @@ pub struct RenderSettings {
     pub rr_depth: u32,
     /// Direct-light estimator.
     pub strategy: Strategy,
+    /// The numbers samples draw.
+    pub sampler: SamplerKind,
     /// What to output.
     pub output: Output,
     /// Pixel filter.
@@ -145,6 +163,7 @@ impl Default for RenderSettings {
             max_depth: 8,
             rr_depth: 3,
             strategy: Strategy::Mis,
+            sampler: SamplerKind::Sobol,
             output: Output::Radiance,
             filter: Filter::default(),
             threads: None,

@@ -97,6 +97,26 @@ fn depths_count_bounces_not_segments() {
 }
 
 #[test]
+fn independent_is_independent_and_the_stratified_kinds_and_no_sampler_are_sobol() {
+    let sampler = |ty: &str| {
+        load(&format!(
+            "<sensor type=\"perspective\"><sampler type=\"{ty}\"/></sensor>"
+        ))
+        .settings
+        .sampler
+    };
+    assert_eq!(
+        sampler("independent"),
+        weft_render::SamplerKind::Independent
+    );
+    for ty in ["stratified", "multijitter", "orthogonal", "ldsampler"] {
+        assert_eq!(sampler(ty), weft_render::SamplerKind::Sobol, "{ty}");
+    }
+    let l = load("<sensor type=\"perspective\"/>");
+    assert_eq!(l.settings.sampler, weft_render::SamplerKind::Sobol);
+}
+
+#[test]
 fn a_referenced_bsdf_is_one_material() {
     let l = load(
         "<bsdf type=\"diffuse\" id=\"grey\"><rgb name=\"reflectance\" value=\"0.3\"/></bsdf>\

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::time::Duration;
 
 use clap::{Args, Command, FromArgMatches};
-use weft_render::{Output, Region, Strategy, ToneMap};
+use weft_render::{Output, Region, SamplerKind, Strategy, ToneMap};
 
 use crate::render::duration::parse_duration;
 use crate::render::tile::{TileSpec, parse_tile};
@@ -85,6 +85,10 @@ pub struct RenderArgs {
     /// Direct-light estimator (default: mis).
     #[arg(long, value_enum)]
     pub strategy: Option<Strategy>,
+    /// Sample numbers (default: the scene file's sampler, else sobol; a file's
+    /// `independent` sampler is independent, the stratified kinds sobol).
+    #[arg(long, value_enum)]
+    pub sampler: Option<SamplerKind>,
     /// Write only the PNG.
     #[arg(long)]
     pub no_exr: bool,

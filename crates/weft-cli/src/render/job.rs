@@ -29,6 +29,9 @@ pub struct Job {
     pub output_kind: Option<String>,
     /// `--strategy`, by name.
     pub strategy: Option<String>,
+    /// `--sampler`, by name (none in checkpoints of weft before samplers: the scene's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sampler: Option<String>,
     /// The pixels rendered (from `--crop` or `--tile`, else the whole image).
     pub region: (u32, u32, u32, u32),
     /// The sample target; none: until the time budget is spent.

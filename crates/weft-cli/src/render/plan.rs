@@ -78,6 +78,7 @@ impl Plan {
             seed_offset: args.seed_offset.unwrap_or(0),
             output_kind: args.output_kind.map(|k| k.to_string()),
             strategy: args.strategy.map(|s| s.to_string()),
+            sampler: args.sampler.map(|s| s.to_string()),
             // Set below, once the scene gives the image size.
             region: (0, 0, 0, 0),
             spp: args.spp,

@@ -120,6 +120,7 @@ fn refuse_recorded_flags(args: &RenderArgs, path: &Path) -> Result<()> {
         (args.max_depth.is_some(), "--max-depth"),
         (args.output_kind.is_some(), "--output-kind"),
         (args.strategy.is_some(), "--strategy"),
+        (args.sampler.is_some(), "--sampler"),
         (args.crop.is_some(), "--crop"),
         (args.tile.is_some(), "--tile"),
     ];

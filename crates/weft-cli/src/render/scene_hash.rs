@@ -17,7 +17,8 @@
 //!    `resolution` (width, height: u32 each), `max_depth` (u32), `rr_depth` (u32),
 //!    `strategy` (`mis`, `bsdf-only`, `light-only`), `output` (`radiance`, `albedo`,
 //!    `normal`, `thread-direction`, `uv`), `filter` (`box` and its radius, or `gaussian`
-//!    and its radius and sigma: f32 each).
+//!    and its radius and sigma: f32 each), then, unless it is the independent sampler
+//!    (so that hashes from before samplers stay valid), `sampler` and its name (`sobol`).
 //!
 //! Not hashed: `spp`, `threads` and `tile_size`, which do not change a pixel's value at a
 //! given sample count; and the seeds (`seed`, `seed_offset`), so that batches of one scene
@@ -27,7 +28,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use weft_render::{Filter, Output, RenderSettings, Strategy};
+use weft_render::{Filter, Output, RenderSettings, SamplerKind, Strategy};
 use xxhash_rust::xxh3::Xxh3;
 
 /// The hash of a render's inputs (see the module docs for what it covers and how):
@@ -79,6 +80,7 @@ fn digest(
         max_depth,
         rr_depth,
         strategy,
+        sampler,
         output,
         filter,
         spp: _,
@@ -118,6 +120,13 @@ fn digest(
             h.text("gaussian");
             h.f32(radius);
             h.f32(sigma);
+        }
+    }
+    match sampler {
+        SamplerKind::Independent => {}
+        SamplerKind::Sobol => {
+            h.text("sampler");
+            h.text("sobol");
         }
     }
     Ok(h.0.digest128().to_le_bytes())
@@ -169,6 +178,7 @@ mod tests {
             max_depth: 8,
             rr_depth: 3,
             strategy: Strategy::Mis,
+            sampler: SamplerKind::Independent,
             output: Output::Radiance,
             filter: Filter::Gaussian {
                 radius: 1.5,
@@ -211,6 +221,7 @@ mod tests {
             ("rr_depth", with(|s| s.rr_depth = 4)),
             ("strategy", with(|s| s.strategy = Strategy::BsdfOnly)),
             ("strategy", with(|s| s.strategy = Strategy::LightOnly)),
+            ("sampler", with(|s| s.sampler = SamplerKind::Sobol)),
             ("output", with(|s| s.output = Output::Albedo)),
             ("output", with(|s| s.output = Output::Normal)),
             ("output", with(|s| s.output = Output::ThreadDirection)),
@@ -353,6 +364,11 @@ mod tests {
         // is the little-endian byte order the checkpoint stores).
         let h = of(Some(&["<scene/>"]), &[("a", "1")], &settings());
         assert_eq!(hex(&h), "42522fbfe986b10c1302e164e177a2cd");
+        // The same with the Sobol sampler: two more fields, `sampler` and `sobol`.
+        let mut sobol = settings();
+        sobol.sampler = SamplerKind::Sobol;
+        let h = of(Some(&["<scene/>"]), &[("a", "1")], &sobol);
+        assert_eq!(hex(&h), "a518979215e943912fca7731235670fa");
     }
 
     #[test]
@@ -370,6 +386,7 @@ mod tests {
             "strategy",
             "output",
             "filter",
+            "sampler",
         ] {
             assert!(section.contains(&format!("`{field}`")), "hashed: {field}");
         }

@@ -57,6 +57,9 @@ impl Setup {
         if let Some(strategy) = &job.strategy {
             settings.strategy = strategy.parse().map_err(anyhow::Error::msg)?;
         }
+        if let Some(sampler) = &job.sampler {
+            settings.sampler = sampler.parse().map_err(anyhow::Error::msg)?;
+        }
         let hash = scene_hash(inputs.as_deref(), &job.defines, &settings)?;
         let inputs = inputs.unwrap_or_default();
         let name = job.scene.as_deref().map_or_else(

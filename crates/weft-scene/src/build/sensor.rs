@@ -2,14 +2,14 @@
 //! `<film>` (image size and reconstruction filter) and `<sampler>` (samples and seed).
 
 use glam::{Affine3A, Vec3};
-use weft_render::{Camera, Filter, Projection};
+use weft_render::{Camera, Filter, Projection, SamplerKind};
 
 use super::{Build, R, plugin_type};
 use crate::xml::Element;
 
 /// Sensor types.
 pub const SENSORS: &[&str] = &["perspective", "thinlens", "orthographic"];
-/// Samplers weft maps onto its independent sampler.
+/// Samplers: `independent` is weft's independent sampler, the others its Sobol sampler.
 pub const SAMPLERS: &[&str] = &[
     "independent",
     "stratified",
@@ -244,12 +244,17 @@ impl<'e> Build<'e> {
             return Err(p.error("seed", format!("expected a seed >= 0, got {seed}")));
         }
         self.settings.seed = seed as u64;
+        self.settings.sampler = if ty == "independent" {
+            SamplerKind::Independent
+        } else {
+            SamplerKind::Sobol
+        };
         if ty != "independent" {
             p.bool("jitter", true)?;
             p.int_opt("dimension")?;
             p.int_opt("strength")?;
             self.warnings.push(format!(
-                "{}:{}: weft has only an independent sampler; '{ty}' is rendered with it",
+                "{}:{}: '{ty}' is rendered with weft's Owen-scrambled Sobol sampler",
                 e.file.name, e.pos
             ));
         }
