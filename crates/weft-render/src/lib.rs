@@ -84,7 +84,7 @@ pub use mesh::{MAX_COORDINATE, Mesh, MeshError};
 pub use renderer::{PassStats, RenderStats, Renderer, render, stream_seed};
 pub use rng::SampleStream;
 pub use scene::{MaterialId, ObjectInfo, Scene, SceneBuilder, SceneError};
-pub use settings::{Output, RenderSettings, Strategy};
+pub use settings::{Output, RenderSettings, SamplerKind, Strategy};
 pub use texture::{
     Bitmap, Checkerboard, FloatTexture, ImageTexture, Mapped, RgbTexture, Texture, TextureContext,
     Wrap,
