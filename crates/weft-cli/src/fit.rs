@@ -3,7 +3,9 @@
 
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+
+use crate::files::{Role, check_writable, refuse_clashes};
 use weft_fit::{Dataset, FitOptions, Loss, ParamSpace, Quantity, space};
 
 /// Arguments of `weft fit`.
@@ -102,6 +104,18 @@ pub fn run(args: &FitArgs) -> Result<()> {
     let (Some(data_path), Some(init)) = (&args.data, &args.init) else {
         bail!("weft fit needs DATA.csv and --init KEY|FILE.toml (or --synthesize)");
     };
+    // Every output checked against the inputs and for a place to go before the fit, which
+    // can take minutes.
+    let mut inputs = vec![Role::new("the measurement file", data_path.as_path())];
+    inputs.extend(fabric_file("the starting fabric (--init)", init));
+    let mut outputs = Vec::new();
+    if let Some(path) = &args.output {
+        outputs.push(Role::new("the fitted fabric (-o)", path.as_path()));
+    }
+    if let Some(path) = &args.plot {
+        outputs.push(Role::new("the plot (--plot)", path.as_path()));
+    }
+    check_outputs(&inputs, &outputs)?;
     let data = Dataset::load(data_path, quantity)?;
     let start = weft_fabric::resolve(init).with_context(|| format!("--init {init}"))?;
     let mut free = match &args.free {
@@ -119,7 +133,7 @@ pub fn run(args: &FitArgs) -> Result<()> {
             LossArg::Absolute => Loss::Absolute,
             LossArg::Huber => Loss::Huber,
         },
-        starts: args.starts.max(1),
+        starts: args.starts,
         seed: args.seed,
         settings: weft_fit::lm::Settings {
             max_iterations: args.max_iterations,
@@ -127,6 +141,7 @@ pub fn run(args: &FitArgs) -> Result<()> {
         },
         ..FitOptions::default()
     };
+    options.check()?;
     let report = weft_fit::fit(&data, &space, &options)
         .with_context(|| format!("fitting {}", data_path.display()))?;
     // Files first, so a closed or full stdout cannot cost the user the fitted file.
@@ -146,18 +161,34 @@ pub fn run(args: &FitArgs) -> Result<()> {
     crate::stdout::print(&text)
 }
 
+/// `arg` (a preset key or a fabric file) in the role `role` when it names a file.
+fn fabric_file<'a>(role: &str, arg: &'a str) -> Option<Role<'a>> {
+    arg.ends_with(".toml")
+        .then(|| Role::new(role, Path::new(arg)))
+}
+
+/// An error when an output is an input or another output, or cannot be written.
+fn check_outputs(inputs: &[Role<'_>], outputs: &[Role<'_>]) -> Result<()> {
+    refuse_clashes(inputs, outputs)?;
+    for out in outputs {
+        check_writable(&out.role, out.path)?;
+    }
+    Ok(())
+}
+
 fn synthesize(args: &FitArgs, key: &str, quantity: Quantity) -> Result<()> {
     let Some(path) = &args.output else {
         bail!("--synthesize needs -o DATA.csv");
     };
-    if !(args.step.is_finite() && args.step > 0.0 && args.step <= 45.0) {
-        bail!(
-            "--step: expected an angle in (0, 45] degrees, got {}",
-            args.step
-        );
-    }
+    let pattern = weft_fit::gonio_pattern(args.step)?;
+    let inputs: Vec<_> = fabric_file("the fabric (--synthesize)", key)
+        .into_iter()
+        .collect();
+    check_outputs(
+        &inputs,
+        &[Role::new("the measurement file (-o)", path.as_path())],
+    )?;
     let params = weft_fabric::resolve(key).with_context(|| format!("--synthesize {key}"))?;
-    let pattern = weft_fit::gonio_pattern(args.step);
     let data = weft_fit::synthesize(&params, &pattern, quantity, args.noise, args.seed)?;
     let what = match quantity {
         Quantity::Conventional => "conventional BSDF f (1/sr)",

@@ -39,7 +39,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let step: f64 = args.first().map_or(Ok(2.5), |s| s.parse())?;
     let noise: f64 = args.get(1).map_or(Ok(0.05), |s| s.parse())?;
     let starts: usize = args.get(2).map_or(Ok(4), |s| s.parse())?;
-    let pattern = gonio_pattern(step);
+    let pattern = gonio_pattern(step).unwrap();
     println!(
         "{} points, noise {noise}, {starts} starts, {} rayon threads",
         pattern.len(),

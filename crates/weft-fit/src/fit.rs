@@ -27,6 +27,32 @@ pub struct FitOptions {
     pub max_rounds: usize,
 }
 
+/// The most starts of one fit ([`FitOptions::starts`]).
+pub const MAX_STARTS: usize = 256;
+/// The most solver iterations per start and round ([`Settings::max_iterations`]).
+pub const MAX_ITERATIONS: usize = 10_000;
+
+impl FitOptions {
+    /// An error unless the starts are in 1..=[`MAX_STARTS`] and the iterations in
+    /// 1..=[`MAX_ITERATIONS`]: the work of a fit grows with both, and without a bound a
+    /// mistyped number runs for days.
+    pub fn check(&self) -> Result<(), FitError> {
+        if !(1..=MAX_STARTS).contains(&self.starts) {
+            return Err(FitError::Setup(format!(
+                "--starts: expected 1 to {MAX_STARTS} starts, got {}",
+                self.starts
+            )));
+        }
+        let it = self.settings.max_iterations;
+        if !(1..=MAX_ITERATIONS).contains(&it) {
+            return Err(FitError::Setup(format!(
+                "--max-iterations: expected 1 to {MAX_ITERATIONS} iterations, got {it}"
+            )));
+        }
+        Ok(())
+    }
+}
+
 impl Default for FitOptions {
     fn default() -> FitOptions {
         FitOptions {
@@ -140,6 +166,7 @@ pub fn fit(
     options: &FitOptions,
 ) -> Result<FitReport, FitError> {
     data.validate()?;
+    options.check()?;
     let n = space.len();
     let weights = data.relative_weights();
     let m = 3 * weights.iter().filter(|&&w| w > 0.0).count();

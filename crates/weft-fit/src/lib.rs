@@ -18,7 +18,7 @@
 //! use weft_fit::{FitOptions, ParamSpace, Quantity, fit, gonio_pattern, space, synthesize};
 //!
 //! let truth = weft_bsdf::preset("linen-plain")?;
-//! let data = synthesize(&truth, &gonio_pattern(15.0), Quantity::Conventional, 0.0, 1)?;
+//! let data = synthesize(&truth, &gonio_pattern(15.0)?, Quantity::Conventional, 0.0, 1)?;
 //! let mut start = truth.clone();
 //! start.threads[0].gamma_s = 9.0;
 //! let free = space::parse_list("warp.gamma_s")?;
@@ -42,8 +42,12 @@ mod synth;
 pub use csv::{MAX_FILE_BYTES, MAX_LINE_BYTES};
 pub use data::{COLUMNS, Dataset, MAX_VALUE, Measurement, Quantity, direction};
 pub use error::FitError;
-pub use fit::{CORRELATION_THRESHOLD, FitOptions, FitReport, FittedParam, fit};
+pub use fit::{
+    CORRELATION_THRESHOLD, FitOptions, FitReport, FittedParam, MAX_ITERATIONS, MAX_STARTS, fit,
+};
 pub use model::{HUBER_DELTA, Loss, RELATIVE_STEP, Values, evaluate, freeze_nodes, node_counts};
 pub use plot::plot_fit;
 pub use space::{AtBound, Kind, Param, ParamSpace};
-pub use synth::{MAX_NOISE, MAX_THETA, gonio_pattern, standard_normal, synthesize};
+pub use synth::{
+    MAX_NOISE, MAX_STEP, MAX_THETA, MIN_STEP, gonio_pattern, standard_normal, synthesize,
+};

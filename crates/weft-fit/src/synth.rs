@@ -10,6 +10,11 @@ use weft_stats::Pcg32;
 /// The largest polar angle of the pattern: real devices rarely measure beyond it.
 pub const MAX_THETA: f64 = 85.0;
 
+/// The smallest angular step of [`gonio_pattern`], in degrees.
+pub const MIN_STEP: f64 = 0.1;
+/// The largest angular step of [`gonio_pattern`], in degrees.
+pub const MAX_STEP: f64 = 45.0;
+
 /// A gonioreflectometer pattern, `[theta_i, phi_i, theta_o, phi_o]` in degrees.
 ///
 /// - In-plane sweeps: light at theta_i in {0, 15, 30, 45, 60, 75} in the planes
@@ -19,8 +24,16 @@ pub const MAX_THETA: f64 = 85.0;
 /// - Out-of-plane sweeps: light at theta_i in {30, 60} in the planes phi_i in {0, 90};
 ///   the detector at theta_o in {20, 40, 60, 80} circles in azimuth in steps of `3 step`.
 ///
-/// `step = 5` gives 1014 pairs, `step = 2.5` gives 2010.
-pub fn gonio_pattern(step: f64) -> Vec<[f64; 4]> {
+/// `step = 5` gives 1014 pairs, `step = 2.5` gives 2010. A `step` outside
+/// [[`MIN_STEP`], [`MAX_STEP`]] degrees (or not a number) is an error: the pattern grows as
+/// 1 / step, and at [`MIN_STEP`] already holds about 50,000 pairs.
+pub fn gonio_pattern(step: f64) -> Result<Vec<[f64; 4]>, FitError> {
+    if !(MIN_STEP..=MAX_STEP).contains(&step) {
+        return Err(FitError::Setup(format!(
+            "--step: expected an angle in [{MIN_STEP}, {MAX_STEP}] degrees, got {}",
+            number(step)
+        )));
+    }
     let mut out = Vec::new();
     let count = |range: f64| (range / step).floor() as i64;
     for phi_i in [0.0, 45.0, 90.0] {
@@ -42,7 +55,7 @@ pub fn gonio_pattern(step: f64) -> Vec<[f64; 4]> {
             }
         }
     }
-    out
+    Ok(out)
 }
 
 /// The largest `noise` of [`synthesize`]: a relative standard deviation of 100%. Beyond

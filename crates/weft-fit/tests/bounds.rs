@@ -14,6 +14,7 @@ fn out_of_range_data() -> Dataset {
     let params = linen.params().clone();
     let albedo = [Rgb::new(-0.1, 1.5, 0.3), params.threads[1].albedo];
     let points = gonio_pattern(10.0)
+        .unwrap()
         .into_iter()
         .map(|a| {
             let mut m = Measurement::new(a, [0.0; 3]);
@@ -66,7 +67,7 @@ fn albedo_stops_at_both_bounds_and_says_so() {
 fn coverage_sum_is_kept() {
     let data = weft_fit::synthesize(
         &weft_bsdf::preset("linen-plain").unwrap(),
-        &gonio_pattern(10.0),
+        &gonio_pattern(10.0).unwrap(),
         Quantity::Conventional,
         0.0,
         1,

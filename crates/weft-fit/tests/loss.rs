@@ -17,7 +17,7 @@ fn projected_quantity_and_absolute_loss_recover_noise_free_data() {
         (Quantity::Conventional, Loss::Absolute),
         (Quantity::Projected, Loss::Huber),
     ] {
-        let data = synthesize(&truth, &gonio_pattern(10.0), quantity, 0.0, 1).unwrap();
+        let data = synthesize(&truth, &gonio_pattern(10.0).unwrap(), quantity, 0.0, 1).unwrap();
         let space = ParamSpace::new(perturbed(&truth, &free, 5), free.clone()).unwrap();
         let options = FitOptions {
             starts: 1,
@@ -42,8 +42,14 @@ fn projected_quantity_and_absolute_loss_recover_noise_free_data() {
 #[test]
 fn huber_resists_outliers() {
     let truth = weft_bsdf::preset("linen-plain").unwrap();
-    let mut data =
-        synthesize(&truth, &gonio_pattern(5.0), Quantity::Conventional, 0.02, 4).unwrap();
+    let mut data = synthesize(
+        &truth,
+        &gonio_pattern(5.0).unwrap(),
+        Quantity::Conventional,
+        0.02,
+        4,
+    )
+    .unwrap();
     let mut rng = Pcg32::new(99);
     for p in &mut data.points {
         if rng.next_f64() < 0.05 {
@@ -86,7 +92,7 @@ fn fits_are_deterministic() {
     let truth = weft_bsdf::preset("velvet").unwrap();
     let data = synthesize(
         &truth,
-        &gonio_pattern(10.0),
+        &gonio_pattern(10.0).unwrap(),
         Quantity::Conventional,
         0.05,
         8,

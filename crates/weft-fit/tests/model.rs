@@ -13,7 +13,7 @@ fn frozen_nodes_evaluate_like_the_fabric() {
         assert_eq!(f.nodes(0).len(), g.nodes(0).len(), "{key}");
         assert_eq!(f.nodes(1).len(), g.nodes(1).len(), "{key}");
         let (mut diff, mut total) = (0.0f64, 0.0f64);
-        for a in gonio_pattern(10.0) {
+        for a in gonio_pattern(10.0).unwrap() {
             let (wi, wo) = (direction(a[0], a[1]), direction(a[2], a[3]));
             let (x, y) = (f.eval(wi, wo), g.eval(wi, wo));
             diff += f64::from((x - y).abs().element_sum());
@@ -32,7 +32,7 @@ fn synthetic_data_round_trip() {
     let params = weft_bsdf::preset("silk-shot").unwrap();
     let data = synthesize(
         &params,
-        &gonio_pattern(10.0),
+        &gonio_pattern(10.0).unwrap(),
         Quantity::Conventional,
         0.05,
         9,
@@ -60,9 +60,9 @@ fn synthetic_data_round_trip() {
 
 #[test]
 fn pattern_has_in_plane_and_out_of_plane_sweeps() {
-    let p = gonio_pattern(5.0);
+    let p = gonio_pattern(5.0).unwrap();
     assert_eq!(p.len(), 1014);
-    assert_eq!(gonio_pattern(2.5).len(), 2010);
+    assert_eq!(gonio_pattern(2.5).unwrap().len(), 2010);
     // In the warp plane at theta_i = 30: 35 detector angles from -85 to 85.
     let sweep = p
         .iter()
@@ -80,7 +80,7 @@ fn pattern_has_in_plane_and_out_of_plane_sweeps() {
 #[test]
 fn noise_has_the_asked_for_size() {
     let params = weft_bsdf::preset("linen-plain").unwrap();
-    let pattern = gonio_pattern(2.5);
+    let pattern = gonio_pattern(2.5).unwrap();
     let clean = synthesize(&params, &pattern, Quantity::Projected, 0.0, 1).unwrap();
     let noisy = synthesize(&params, &pattern, Quantity::Projected, 0.05, 1).unwrap();
     let ratios: Vec<f64> = clean
@@ -107,7 +107,7 @@ fn plot_writes_a_png() {
     let params = weft_bsdf::preset("velvet").unwrap();
     let mut data = synthesize(
         &params,
-        &gonio_pattern(10.0),
+        &gonio_pattern(10.0).unwrap(),
         Quantity::Conventional,
         0.05,
         2,

@@ -10,7 +10,14 @@ use weft_fit::{FitOptions, ParamSpace, Quantity, fit, gonio_pattern, synthesize}
 
 fn noise_free(key: &str, fixed: &str, seed: u64) {
     let truth = weft_bsdf::preset(key).unwrap();
-    let data = synthesize(&truth, &gonio_pattern(7.5), Quantity::Conventional, 0.0, 1).unwrap();
+    let data = synthesize(
+        &truth,
+        &gonio_pattern(7.5).unwrap(),
+        Quantity::Conventional,
+        0.0,
+        1,
+    )
+    .unwrap();
     let free = free_without(&truth, fixed);
     let space = ParamSpace::new(perturbed(&truth, &free, seed), free.clone()).unwrap();
     let report = fit(

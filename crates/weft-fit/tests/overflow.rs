@@ -73,7 +73,14 @@ fn repeated_rows_do_not_count_as_more_data() {
 #[test]
 fn an_undetermined_fit_says_so() {
     let truth = weft_bsdf::preset("linen-plain").unwrap();
-    let data = synthesize(&truth, &gonio_pattern(30.0), Quantity::Conventional, 0.0, 1).unwrap();
+    let data = synthesize(
+        &truth,
+        &gonio_pattern(30.0).unwrap(),
+        Quantity::Conventional,
+        0.0,
+        1,
+    )
+    .unwrap();
     let free = space::parse_list("warp.gamma_s,warp.gamma_v").unwrap();
     let space = ParamSpace::new(truth, free).unwrap();
     let mut report = fit(

@@ -23,7 +23,7 @@ fn recover(key: &str, fixed: &str, step: f64, seed: u64) {
     let truth = weft_bsdf::preset(key).unwrap();
     let data = synthesize(
         &truth,
-        &gonio_pattern(step),
+        &gonio_pattern(step).unwrap(),
         Quantity::Conventional,
         NOISE,
         seed,
@@ -128,7 +128,7 @@ fn correlated_parameters_are_flagged() {
     let truth = weft_bsdf::preset("linen-plain").unwrap();
     let data = synthesize(
         &truth,
-        &gonio_pattern(5.0),
+        &gonio_pattern(5.0).unwrap(),
         Quantity::Conventional,
         NOISE,
         3,

@@ -8,7 +8,7 @@ use weft_fit::{Dataset, Quantity, gonio_pattern, synthesize};
 #[test]
 fn noise_is_bounded_and_synthetic_data_read_back() {
     let truth = weft_bsdf::preset("velvet").unwrap();
-    let pattern = gonio_pattern(15.0);
+    let pattern = gonio_pattern(15.0).unwrap();
     for noise in [1e308, 1.5, f64::INFINITY, f64::NAN, -0.1] {
         let m = synthesize(&truth, &pattern, Quantity::Conventional, noise, 1)
             .unwrap_err()

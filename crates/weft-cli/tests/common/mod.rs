@@ -16,9 +16,15 @@ pub struct Run {
     pub stderr: String,
 }
 
+/// The binary under test: this build's, or `$WEFT_BIN` (to check that a new test fails
+/// against an older binary).
+pub fn binary() -> String {
+    std::env::var("WEFT_BIN").unwrap_or_else(|_| env!("CARGO_BIN_EXE_weft").to_owned())
+}
+
 /// Runs `weft args...` with `stdin` as its standard input.
 pub fn weft(args: &[&str], stdin: &str) -> Run {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_weft"))
+    let mut child = Command::new(binary())
         .args(args)
         .env_remove("RUST_BACKTRACE")
         .env_remove("RUST_LIB_BACKTRACE")
@@ -66,7 +72,7 @@ pub struct Running {
 pub fn spawn_weft(args: &[&str], name: &str) -> Running {
     let stdout = scratch(&format!("{name}.stdout"));
     let stderr = scratch(&format!("{name}.stderr"));
-    let child = Command::new(env!("CARGO_BIN_EXE_weft"))
+    let child = Command::new(binary())
         .args(args)
         .env_remove("RUST_BACKTRACE")
         .env_remove("RUST_LIB_BACKTRACE")
