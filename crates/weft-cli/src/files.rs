@@ -45,11 +45,14 @@ pub fn refuse_clashes(inputs: &[Role<'_>], outputs: &[Role<'_>]) -> Result<()> {
 }
 
 /// An error unless a file can be written at `path` (in the role `role`): its folder must
-/// exist, and `path` must not be a folder. Checked before the work, so that a bad path is
-/// not found only when the result is written.
+/// exist and take new files, and `path` must not be a folder. Checked before the work, so
+/// that a bad path is not found only when the result is written. A device or another
+/// special file that exists is written through and not probed.
 pub fn check_writable(role: &str, path: &Path) -> Result<()> {
-    if path.is_dir() {
-        bail!("{role} {} is a directory, not a file", path.display());
+    match std::fs::metadata(path) {
+        Ok(m) if m.is_dir() => bail!("{role} {} is a directory, not a file", path.display()),
+        Ok(m) if !m.is_file() => return Ok(()),
+        _ => {}
     }
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
@@ -67,7 +70,42 @@ pub fn check_writable(role: &str, path: &Path) -> Result<()> {
             dir.display()
         );
     }
+    // Permissions alone do not tell (root passes them; a read-only mount does not show in
+    // them): create and remove a temporary file where the result will go, as the atomic
+    // write will.
+    let probe = dir.join(format!(".weft-probe.{}.tmp", std::process::id()));
+    let created = std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&probe);
+    if let Err(e) = created {
+        if e.kind() == std::io::ErrorKind::AlreadyExists {
+            return Ok(());
+        }
+        bail!(
+            "{role} {} cannot be written: its directory {} takes no new files ({})",
+            path.display(),
+            dir.display(),
+            os_text(&e)
+        );
+    }
+    let _ = std::fs::remove_file(&probe);
     Ok(())
+}
+
+/// Whether `path` exists and is neither a regular file nor a folder: a device, a FIFO or a
+/// socket, which an output is written through.
+pub fn is_special(path: &Path) -> bool {
+    std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir())
+}
+
+/// The text of an OS error without the "(os error N)" that the standard library appends.
+pub fn os_text(e: &std::io::Error) -> String {
+    let text = e.to_string();
+    match text.rfind(" (os error ") {
+        Some(i) => text[..i].to_owned(),
+        None => text,
+    }
 }
 
 /// An error unless `path` is a regular file (in the role `role`), saying what it is

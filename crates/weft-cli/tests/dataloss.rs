@@ -85,6 +85,47 @@ fn dev_null_as_the_image_or_the_checkpoint_stays_a_device() {
     );
 }
 
+/// A device or a FIFO as `-o` takes the PNG, and nothing is written beside it: no EXR and
+/// no checkpoint in its folder (`-o /dev/null` wrote a regular `/dev/null.exr`).
+#[cfg(unix)]
+#[test]
+fn a_device_output_gets_nothing_beside_it() {
+    let d = dir("fifo-out");
+    let fifo = d.join("pipe");
+    let made = std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap();
+    assert!(made.success(), "mkfifo failed");
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || std::fs::read(fifo).unwrap())
+    };
+    let small = ["render", CORNELL, "--resolution", "8x6", "--spp", "1"];
+    let run = weft(&[&small[..], &["-o", s(&fifo)]].concat(), "");
+    assert_ok(&run, "render -o FIFO");
+    let bytes = reader.join().unwrap();
+    assert!(
+        bytes.starts_with(b"\x89PNG"),
+        "the FIFO did not get the PNG"
+    );
+    let beside: Vec<_> = std::fs::read_dir(&d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .filter(|n| n != "pipe")
+        .collect();
+    assert!(
+        beside.is_empty(),
+        "files written beside the FIFO: {beside:?}"
+    );
+
+    let run = weft(&[&small[..], &["-o", "/dev/null"]].concat(), "");
+    assert_ok(&run, "render -o /dev/null");
+    for name in ["/dev/null.exr", "/dev/null.ckpt", "/dev/null.png"] {
+        assert!(!Path::new(name).exists(), "{name} was written");
+    }
+}
+
 /// A part of the Cornell box: tile `i` of `n` at 16x12, 1 spp.
 fn tile(d: &Path, i: u32, n: u32) -> PathBuf {
     let out = d.join(format!("t{i}.exr"));
@@ -395,4 +436,29 @@ fn a_directory_or_a_device_given_as_an_input_is_called_what_it_is() {
         );
         assert_refused(&run, &format!("--resume {input}"), &[input, what]);
     }
+}
+
+/// Resuming a finished render (kept with `--keep-checkpoint`) takes no sample: the
+/// checkpoint is still the only record of the render and stays.
+#[test]
+fn a_resume_that_adds_no_samples_keeps_the_checkpoint() {
+    let d = dir("resume-nothing");
+    let (out, ckpt) = (d.join("a.png"), d.join("a.ckpt"));
+    let small = ["render", CORNELL, "--resolution", "8x6", "--spp", "2"];
+    let args = ["--keep-checkpoint", "--checkpoint", s(&ckpt), "-o", s(&out)];
+    let run = weft(&[&small[..], &args].concat(), "");
+    assert_ok(&run, "render --keep-checkpoint");
+    assert!(ckpt.is_file());
+    let run = weft(&["render", "--resume", s(&ckpt)], "");
+    assert_ok(&run, "render --resume of a finished render");
+    assert!(
+        ckpt.is_file(),
+        "a resume that added no samples deleted the checkpoint; stderr:\n{}",
+        run.stderr
+    );
+    assert!(run.stderr.contains("added no samples"), "{}", run.stderr);
+    // One that adds samples completes the render and removes it, as a fresh render does.
+    let run = weft(&["render", "--resume", s(&ckpt), "--spp", "3"], "");
+    assert_ok(&run, "render --resume --spp 3");
+    assert!(!ckpt.exists(), "{}", run.stderr);
 }

@@ -17,6 +17,7 @@ pub struct Outputs {
 
 impl Outputs {
     /// The PNG for `-o out` and, with `exr`, the EXR beside it; the directory must exist.
+    /// A device or another special file `out` takes the PNG and gets no EXR.
     /// The PNG gets `exposure` (in stops) and `tonemap`.
     pub fn new(out: &Path, exr: bool, exposure: f32, tonemap: ToneMap) -> Result<Outputs> {
         let ext = |name: &str| {
@@ -26,14 +27,14 @@ impl Outputs {
         let is_exr = ext("exr");
         // A device (`-o /dev/null`) has no extension to go by; any other name must say
         // what it holds, or a viewer would take the PNG bytes for a JPEG or a TGA.
-        let special = std::fs::metadata(out).is_ok_and(|m| !m.is_file() && !m.is_dir());
+        let special = crate::files::is_special(out);
         if !is_exr && !ext("png") && !special {
             bail!(
                 "-o {}: weft writes a PNG and an EXR, so the name must end in .png (the EXR goes beside it) or .exr (the PNG goes beside it)",
                 out.display()
             );
         }
-        let png = if is_exr {
+        let png = if is_exr && !special {
             out.with_extension("png")
         } else {
             out.to_owned()
@@ -43,7 +44,9 @@ impl Outputs {
                 bail!("output directory {} does not exist", dir.display());
             }
         }
-        let exr = exr.then(|| out.with_extension("exr"));
+        // A device takes the PNG; nothing is written beside it (`-o /dev/null` must not
+        // leave a regular `/dev/null.exr`).
+        let exr = (exr && !special).then(|| out.with_extension("exr"));
         Ok(Outputs {
             png,
             exr,

@@ -10,7 +10,7 @@ use std::time::Duration;
 use anyhow::{Result, bail};
 use weft_render::Region;
 
-use crate::files::{Role, check_writable, is_checkpoint, refuse_clashes};
+use crate::files::{Role, check_writable, is_checkpoint, is_special, refuse_clashes};
 use crate::render::args::RenderArgs;
 use crate::render::job::Job;
 use crate::render::outputs::Outputs;
@@ -34,8 +34,9 @@ pub struct Plan {
 
 /// Where and when a render writes its checkpoint.
 pub struct CheckpointPolicy {
-    /// The checkpoint file.
-    pub path: PathBuf,
+    /// The checkpoint file; none when `-o` is a device and no `--checkpoint` was given
+    /// (nothing is written beside a device).
+    pub path: Option<PathBuf>,
     /// Write it after a pass when this long has passed (zero: after every pass).
     pub every: Duration,
     /// Keep it when the render completes.
@@ -45,7 +46,7 @@ pub struct CheckpointPolicy {
 impl CheckpointPolicy {
     /// The checkpoint `path`, written and kept as `--checkpoint-every` and
     /// `--keep-checkpoint` say.
-    pub fn new(path: PathBuf, args: &RenderArgs) -> CheckpointPolicy {
+    pub fn new(path: Option<PathBuf>, args: &RenderArgs) -> CheckpointPolicy {
         CheckpointPolicy {
             path,
             every: args.checkpoint_every,
@@ -95,19 +96,21 @@ impl Plan {
         }
         let region = region(args, setup.settings.resolution)?;
         job.region = (region.x0, region.y0, region.x1, region.y1);
-        let path = args.checkpoint.clone();
-        let checkpoint = CheckpointPolicy::new(
-            path.unwrap_or_else(|| job.output.with_extension("ckpt")),
-            args,
-        );
+        // Beside a device (`-o /dev/null`) there is no place for a checkpoint.
+        let beside = (!is_special(&job.output)).then(|| job.output.with_extension("ckpt"));
+        let checkpoint = CheckpointPolicy::new(args.checkpoint.clone().or(beside), args);
         let mut outputs_and_checkpoint = outputs.roles();
-        outputs_and_checkpoint.push(Role::new("the checkpoint", &checkpoint.path));
+        if let Some(path) = &checkpoint.path {
+            outputs_and_checkpoint.push(Role::new("the checkpoint", path));
+        }
         refuse_clashes(&setup.input_roles(), &outputs_and_checkpoint)?;
-        check_writable("the checkpoint", &checkpoint.path)?;
-        if is_checkpoint(&checkpoint.path) {
+        for out in &outputs_and_checkpoint {
+            check_writable(&out.role, out.path)?;
+        }
+        if let Some(path) = checkpoint.path.as_deref().filter(|p| is_checkpoint(p)) {
             eprintln!(
                 "weft: warning: {} is the checkpoint of an earlier render; this one replaces it (continue that one with --resume {0})",
-                checkpoint.path.display()
+                path.display()
             );
         }
         let plan = Plan {

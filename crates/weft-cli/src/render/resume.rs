@@ -98,7 +98,7 @@ pub fn resume(args: &RenderArgs, path: &Path) -> Result<Resumed> {
         job,
         budget,
         outputs,
-        checkpoint: CheckpointPolicy::new(path, args),
+        checkpoint: CheckpointPolicy::new(Some(path), args),
         preview_every: args.preview_every,
         threads: args.threads,
     };

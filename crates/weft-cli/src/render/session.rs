@@ -25,7 +25,7 @@ pub fn run(
     let job = &plan.job;
     let budget = plan.budget;
     let outputs = &plan.outputs;
-    let checkpoint_path = plan.checkpoint.path.as_path();
+    let checkpoint_path = plan.checkpoint.path.as_deref();
     let region = film.region();
     let (w, h) = setup.settings.resolution;
     let target = job.spp.map_or("no limit".to_owned(), |t| t.to_string());
@@ -40,8 +40,9 @@ pub fn run(
     let bar = progress_bar(job.spp.is_some());
     let info = setup.part_info();
     let job_text = job.to_toml();
-    let write = |job_text: &str, film: &Film, stats: &PassStats| {
-        write_checkpoint(checkpoint_path, setup.hash, job_text, film, stats)
+    let write = |job_text: &str, film: &Film, stats: &PassStats| match checkpoint_path {
+        Some(path) => write_checkpoint(path, setup.hash, job_text, film, stats),
+        None => Ok(()),
     };
     let write_checkpoint = |film: &Film, stats: &PassStats| write(&job_text, film, stats);
     let schedule = Schedule {
@@ -77,19 +78,33 @@ pub fn run(
     } else {
         format!("{lo} to {hi} spp")
     };
-    match ending {
-        Ending::Done => {
+    let added = totals.samples > session_start.samples;
+    match (ending, checkpoint_path) {
+        (Ending::Done, None) => {}
+        (Ending::Done, Some(path)) => {
             if plan.checkpoint.keep {
                 write_checkpoint(&film, &totals)?;
-                eprintln!("weft: kept the checkpoint {}", checkpoint_path.display());
-            } else if checkpoint_path.is_file() {
+                eprintln!("weft: kept the checkpoint {}", path.display());
+            } else if !added {
+                // A resume of a finished render that took no sample: the checkpoint is
+                // still the only record of the render; this session has nothing to
+                // replace it with.
+                eprintln!(
+                    "weft: kept the checkpoint {}: the render was already complete and this session added no samples",
+                    path.display()
+                );
+            } else if path.is_file() {
                 // Only a regular file: `--checkpoint /dev/null` must not delete the device.
-                std::fs::remove_file(checkpoint_path).with_context(|| {
-                    format!("removing the checkpoint {}", checkpoint_path.display())
-                })?;
+                std::fs::remove_file(path)
+                    .with_context(|| format!("removing the checkpoint {}", path.display()))?;
             }
         }
-        Ending::Budget | Ending::Interrupted => {
+        (Ending::Budget | Ending::Interrupted, None) => {
+            eprintln!(
+                "weft: stopped at {spp} (target {target}); no checkpoint was written: -o is a device and no --checkpoint FILE was given, so the render cannot be continued"
+            );
+        }
+        (Ending::Budget | Ending::Interrupted, Some(path)) => {
             let (why, more) = if ending == Ending::Interrupted {
                 write_checkpoint(&film, &totals)?;
                 ("interrupted", "")
@@ -112,8 +127,8 @@ pub fn run(
             };
             eprintln!(
                 "weft: {why} at {spp} (target {target}); checkpoint {}\nweft: to continue: weft render --resume {}{more}",
-                checkpoint_path.display(),
-                checkpoint_path.display()
+                path.display(),
+                path.display()
             );
         }
     }
