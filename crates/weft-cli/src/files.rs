@@ -86,7 +86,7 @@ pub fn check_writable(role: &str, path: &Path) -> Result<()> {
             "{role} {} cannot be written: its directory {} takes no new files ({})",
             path.display(),
             dir.display(),
-            os_text(&e)
+            weft_render::input::os_text(&e)
         );
     }
     let _ = std::fs::remove_file(&probe);
@@ -99,26 +99,13 @@ pub fn is_special(path: &Path) -> bool {
     std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir())
 }
 
-/// The text of an OS error without the "(os error N)" that the standard library appends.
-pub fn os_text(e: &std::io::Error) -> String {
-    let text = e.to_string();
-    match text.rfind(" (os error ") {
-        Some(i) => text[..i].to_owned(),
-        None => text,
-    }
-}
-
-/// An error unless `path` is a regular file (in the role `role`), saying what it is
-/// instead: missing, a directory, or a device or other special file.
+/// An error unless `path` is a regular file or a pipe (in the role `role`), saying what
+/// it is instead: missing, a directory, or a device or other special file.
 pub fn check_readable(role: &str, path: &Path) -> Result<()> {
-    let what = match std::fs::metadata(path) {
-        Ok(m) if m.is_file() => return Ok(()),
-        Ok(m) if m.is_dir() => "is a directory",
-        Ok(_) => "is a device or another special file",
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => "does not exist",
-        Err(e) => bail!("{role} {} cannot be read: {e}", path.display()),
-    };
-    bail!("{role} {} {what}, not a file", path.display())
+    match weft_render::input::check_file(path) {
+        Ok(()) => Ok(()),
+        Err(e) => bail!("{role} {} {e}", path.display()),
+    }
 }
 
 /// Whether `a` and `b` name the same file.

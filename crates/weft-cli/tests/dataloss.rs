@@ -427,7 +427,10 @@ fn a_checkpoint_path_that_cannot_be_written_is_refused_before_the_render() {
 fn a_directory_or_a_device_given_as_an_input_is_called_what_it_is() {
     let d = dir("input-kinds");
     let out = d.join("m.exr");
-    for (input, what) in [(s(&d), "is a directory"), ("/dev/null", "is a device")] {
+    for (input, what) in [
+        (s(&d), "is a directory"),
+        ("/dev/null", "is a character device"),
+    ] {
         let run = weft(&["merge", input, "-o", s(&out)], "");
         assert_refused(&run, &format!("merge {input}"), &[input, what]);
         let run = weft(

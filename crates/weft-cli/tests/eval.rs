@@ -321,7 +321,7 @@ fn a_bad_fabric_is_reported_before_reading_input() {
     assert!(!run.status.success());
     assert!(
         run.stderr
-            .contains("no/such/file.toml: cannot read the fabric file"),
+            .contains("no/such/file.toml: the fabric file does not exist"),
         "{}",
         run.stderr
     );

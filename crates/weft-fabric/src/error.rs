@@ -67,10 +67,11 @@ impl fmt::Display for Prefix<'_> {
 #[derive(Debug, Error)]
 pub enum ErrorKind {
     /// The file could not be read.
-    #[error("cannot read the fabric file: {error}")]
+    #[error("the fabric file {problem}")]
     Read {
-        /// The operating system's error.
-        error: std::io::Error,
+        /// What it is instead ("does not exist", "is a directory, not a file", "is a
+        /// device or another special file, not a regular file", too large, not UTF-8).
+        problem: String,
     },
     /// The text is not valid TOML.
     #[error("invalid TOML: {message}")]

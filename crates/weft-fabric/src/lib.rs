@@ -33,6 +33,7 @@
 mod error;
 mod keys;
 mod parse;
+mod read;
 mod suggest;
 pub use suggest::nearest as nearest_name;
 mod write;
@@ -43,19 +44,21 @@ pub use keys::{
     QUADRATURE_NAMES, THREAD_KEYS, TOP_KEYS, apply_override,
 };
 pub use parse::{from_table, parse};
+pub use read::MAX_FILE_BYTES;
 pub use write::to_toml;
 
 use std::path::Path;
 use weft_bsdf::FabricParams;
 
-/// Reads and parses the fabric file at `path` (the crate's only I/O).
+/// Reads and parses the fabric file at `path` (the crate's only I/O): a regular file or a
+/// pipe of at most [`MAX_FILE_BYTES`].
 pub fn load(path: impl AsRef<Path>) -> Result<FabricParams, FabricFileError> {
     let path = path.as_ref();
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|error| FabricFileError {
+    let text = read::read_text(path).map_err(|problem| FabricFileError {
         file: file.clone(),
         position: None,
-        kind: Box::new(ErrorKind::Read { error }),
+        kind: Box::new(ErrorKind::Read { problem }),
     })?;
     parse(&text, &file)
 }

@@ -58,13 +58,40 @@ fn a_toml_path_is_loaded_and_errors_name_it() {
     let missing = scratch("does-not-exist.toml");
     let e = resolve(missing.to_str().unwrap()).unwrap_err();
     assert!(matches!(*e.kind, ErrorKind::Read { .. }));
-    assert!(
-        e.to_string().starts_with(&format!(
-            "{}: cannot read the fabric file",
-            missing.display()
-        )),
-        "{e}"
+    assert_eq!(
+        e.to_string(),
+        format!("{}: the fabric file does not exist", missing.display())
     );
+}
+
+#[test]
+fn a_directory_a_device_or_a_huge_file_is_named_as_such() {
+    let folder = scratch("folder.toml");
+    std::fs::create_dir_all(&folder).unwrap();
+    let says = |path: &std::path::Path, what: &str| {
+        let e = resolve(path.to_str().unwrap()).unwrap_err().to_string();
+        assert_eq!(e, format!("{}: the fabric file {what}", path.display()));
+    };
+    says(&folder, "is a directory, not a file");
+    #[cfg(unix)]
+    for device in ["/dev/zero.toml", "/dev/urandom"] {
+        // resolve() takes a .toml name as a file; load() any name.
+        let e = weft_fabric::load(device.trim_end_matches(".toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.ends_with("the fabric file is a device or another special file, not a regular file"),
+            "{e}"
+        );
+    }
+    let huge = scratch("huge.toml");
+    let f = std::fs::File::create(&huge).unwrap();
+    // Sparse: the size counts, no disk is used.
+    f.set_len(weft_fabric::MAX_FILE_BYTES + 1).unwrap();
+    says(&huge, "is larger than the 16 MiB a fabric file may hold");
+    let latin1 = scratch("latin1.toml");
+    std::fs::write(&latin1, b"# caf\xe9\n").unwrap();
+    says(&latin1, "is not UTF-8 text (invalid byte at offset 5)");
 }
 
 #[test]

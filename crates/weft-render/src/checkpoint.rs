@@ -64,6 +64,9 @@ pub enum CheckpointErrorKind {
     /// It cannot be read or written.
     #[error("{0}")]
     Io(#[from] std::io::Error),
+    /// It is not a file that can be read: missing, a directory, a device, too large.
+    #[error("{0}")]
+    Input(#[from] crate::input::InputError),
     /// It does not start with the magic bytes.
     #[error("not a weft checkpoint (it does not start with WEFTCKPT)")]
     NotACheckpoint,
@@ -307,7 +310,8 @@ impl Checkpoint {
             path: path.to_owned(),
             kind,
         };
-        let bytes = std::fs::read(path).map_err(|e| error(e.into()))?;
+        let bytes = crate::input::read_file(path, crate::input::MAX_CHECKPOINT_BYTES)
+            .map_err(|e| error(e.into()))?;
         Checkpoint::from_bytes(&bytes).map_err(error)
     }
 }

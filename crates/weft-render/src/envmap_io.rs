@@ -14,6 +14,14 @@ pub enum LoadError {
         /// Path.
         path: String,
     },
+    /// The path is not a file that can be read: missing, a directory, a device.
+    #[error("{path} {source}")]
+    Input {
+        /// Path.
+        path: String,
+        /// What it is instead.
+        source: crate::input::InputError,
+    },
     /// The EXR reader failed.
     #[error("{path}: {source}")]
     Exr {
@@ -43,6 +51,10 @@ pub enum LoadError {
 /// Load a linear RGB image from an .exr or .hdr file.
 pub fn load_hdr_image(path: &Path) -> Result<ImageTexture, LoadError> {
     let name = path.display().to_string();
+    crate::input::check_file(path).map_err(|source| LoadError::Input {
+        path: name.clone(),
+        source,
+    })?;
     let ext = path
         .extension()
         .and_then(|e| e.to_str())

@@ -47,6 +47,7 @@ mod distribution;
 mod envmap_io;
 mod error;
 mod film;
+pub mod input;
 mod integrator;
 mod interaction;
 mod light;

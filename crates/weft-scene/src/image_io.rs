@@ -24,9 +24,7 @@ pub fn load_image(path: &Path, raw: bool) -> Result<ImageTexture, String> {
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase)
         .unwrap_or_default();
-    if !path.is_file() {
-        return Err(format!("image file {shown} does not exist"));
-    }
+    weft_render::input::check_file(path).map_err(|e| format!("image file {shown} {e}"))?;
     match ext.as_str() {
         "exr" | "hdr" => weft_render::load_hdr_image(path).map_err(|e| e.to_string()),
         "png" | "jpg" | "jpeg" => {

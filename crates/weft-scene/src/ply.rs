@@ -114,10 +114,16 @@ pub fn read_ply(bytes: &[u8], file: &str) -> Result<Mesh, SceneFileError> {
         };
         if line_no == 1 {
             if line != "ply" {
+                // A byte order mark is invisible in an editor: say it is there.
+                let bom = if line.starts_with('\u{feff}') {
+                    " (this one starts with a UTF-8 byte order mark, which PLY does not allow)"
+                } else {
+                    ""
+                };
                 return Err(at(
                     1,
                     1,
-                    "not a PLY file: the first line must be 'ply'".into(),
+                    format!("not a PLY file: the first line must be 'ply'{bom}"),
                 ));
             }
             continue;

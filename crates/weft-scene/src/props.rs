@@ -469,7 +469,8 @@ fn parse_value<'e>(c: &'e Element) -> R<Value<'e>> {
             if a.value.contains(':') {
                 return Err(c.attr_error(
                     a,
-                    "weft takes only constant spectra (value=\"0.5\"); use <rgb> for colours",
+                    "wavelength:value pairs are not supported: a <spectrum> here is one number \
+                     for every wavelength (value=\"0.5\", say); give a colour as <rgb>",
                 ));
             }
             let v = parse_list(c, a)?;

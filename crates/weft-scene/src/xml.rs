@@ -177,8 +177,10 @@ impl XmlReader {
         let name = path.display().to_string();
         let bytes = self
             .inputs
-            .read(path, std::fs::read)
-            .map_err(|e| SceneFileError::file(&name, format!("cannot read the scene file: {e}")))?;
+            .read(path, |p| {
+                weft_render::input::read_file(p, weft_render::input::MAX_SCENE_BYTES)
+            })
+            .map_err(|e| SceneFileError::file(&name, format!("the scene file {e}")))?;
         let text = String::from_utf8(bytes).map_err(|e| {
             SceneFileError::file(
                 &name,
@@ -263,6 +265,7 @@ impl XmlReader {
             }
         }
         // Defaults first: they apply to the whole document, wherever they are written.
+        self.check_default_order(root, &file, &positions)?;
         for child in root.children().filter(|c| c.is_element()) {
             if child.tag_name().name() == "default" {
                 let el = self.convert(child, &file, &positions, 1, false)?;
@@ -361,10 +364,10 @@ impl XmlReader {
         el.check_attrs(&["filename"])?;
         let attr = el.require("filename")?;
         let path = el.resolve(&attr.value);
-        if !path.is_file() {
+        if let Err(e) = weft_render::input::check_file(&path) {
             return Err(el.attr_error(
                 attr,
-                format!("included file {} does not exist", path.display()),
+                format!("the included scene file {} {e}", path.display()),
             ));
         }
         let canonical = path.canonicalize().unwrap_or_else(|_| path.clone());
@@ -390,6 +393,49 @@ impl XmlReader {
                 e.note(format!("included from {from}"))
             }
         })
+    }
+
+    /// An error when a `<default>` value names a parameter that only a later `<default>`
+    /// defines (or its own): as in Mitsuba 3, a default is substituted when it is read,
+    /// with the `-D` values and the defaults above it, so the message says where the
+    /// parameter is defined and to move it up, instead of calling it undefined.
+    fn check_default_order(
+        &self,
+        root: roxmltree::Node<'_, '_>,
+        file: &SourceFile,
+        text: &Positions<'_>,
+    ) -> Result<(), SceneFileError> {
+        let defaults: Vec<(&str, roxmltree::Attribute<'_, '_>, usize)> = root
+            .children()
+            .filter(|c| c.has_tag_name("default"))
+            .filter_map(|c| {
+                let line = text.of(c.range().start).line;
+                Some((c.attribute("name")?, c.attribute_node("value")?, line))
+            })
+            .collect();
+        for (k, (name, value, _)) in defaults.iter().enumerate() {
+            for used in param_names(value.value()) {
+                let known = self.params.contains_key(used)
+                    || defaults[..k].iter().any(|(n, _, _)| *n == used);
+                if known {
+                    continue;
+                }
+                let pos = text.of(value.range_value().start);
+                let problem = if used == *name {
+                    format!("<default name=\"{name}\"> uses '${used}', its own value")
+                } else if let Some((_, _, line)) =
+                    defaults[k + 1..].iter().find(|(n, _, _)| *n == used)
+                {
+                    format!(
+                        "'${used}' is defined by the <default> at line {line}, below this one; a <default> can use only -D values and the defaults above it (as in Mitsuba 3): move <default name=\"{used}\"> up"
+                    )
+                } else {
+                    continue; // undefined everywhere: the substitution says so
+                };
+                return Err(SceneFileError::at(&file.name, pos, problem));
+            }
+        }
+        Ok(())
     }
 
     /// Replace every `$name` with its parameter value.
@@ -456,4 +502,14 @@ impl XmlReader {
 
 fn is_identifier(s: &str) -> bool {
     !s.is_empty() && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+}
+
+/// The parameter names `$name` in `value`.
+fn param_names(value: &str) -> impl Iterator<Item = &str> {
+    value.split('$').skip(1).map(|after| {
+        let len = after
+            .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+            .unwrap_or(after.len());
+        &after[..len]
+    })
 }

@@ -96,6 +96,17 @@ fn depths_count_bounces_not_segments() {
     assert_eq!((l.settings.spp, l.settings.seed), (9, 5));
 }
 
+/// Mitsuba 3 substitutes a `<default>` value when it reads it, so a default may use the
+/// defaults above it (and -D values).
+#[test]
+fn a_default_may_use_an_earlier_default() {
+    let sensor = "<sensor type=\"perspective\"><sampler type=\"independent\"><integer name=\"sample_count\" value=\"$spp\"/><integer name=\"seed\" value=\"$seed\"/></sampler></sensor>";
+    let l = load(&format!(
+        "<default name=\"base\" value=\"7\"/>\n<default name=\"spp\" value=\"$base\"/>\n<default name=\"seed\" value=\"$spp$base\"/>\n{sensor}"
+    ));
+    assert_eq!((l.settings.spp, l.settings.seed), (7, 77));
+}
+
 #[test]
 fn a_referenced_bsdf_is_one_material() {
     let l = load(

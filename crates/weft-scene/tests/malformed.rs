@@ -169,6 +169,19 @@ fn cases() -> Vec<Case> {
             &["undefined parameter '$spp'", "-D spp="],
         ),
         case(
+            "a default that uses a later default",
+            "<default name=\"spp\" value=\"⟦$base\"/>\n<default name=\"base\" value=\"4\"/>",
+            &[
+                "'$base' is defined by the <default> at line 3, below this one",
+                "move <default name=\"base\"> up",
+            ],
+        ),
+        case(
+            "a default that uses itself",
+            "<default name=\"a\" value=\"⟦x$a\"/>",
+            &["<default name=\"a\"> uses '$a', its own value"],
+        ),
+        case(
             "unknown ref id",
             "<bsdf type=\"diffuse\" id=\"mat\"/>\n<shape type=\"cube\"><ref id=\"⟦mat2\"/></shape>",
             &["no object has id 'mat2'", "did you mean 'mat'?"],
@@ -274,9 +287,26 @@ fn cases() -> Vec<Case> {
             &["nope.toml does not exist"],
         ),
         case(
+            "a spectrum of wavelength:value pairs",
+            "<shape type=\"cube\"><bsdf type=\"diffuse\"><spectrum name=\"reflectance\" value=\"⟦400:0.1, 700:0.5\"/></bsdf></shape>",
+            &[
+                "wavelength:value pairs are not supported",
+                "one number for every wavelength",
+            ],
+        ),
+        with(
+            case(
+                "a PLY file with a byte order mark",
+                &mesh("m.ply"),
+                &["first line must be 'ply'", "byte order mark"],
+            ),
+            "m.ply",
+            format!("⟦\u{feff}{}", ply_header("ascii", 3, 1)),
+        ),
+        case(
             "missing mesh file",
             "<shape type=\"obj\">⟦<string name=\"filename\" value=\"missing/nope.obj\"/></shape>",
-            &["cannot read the mesh file", "missing/nope.obj"],
+            &["the mesh file", "missing/nope.obj does not exist"],
         ),
         case(
             "missing texture",

@@ -120,6 +120,14 @@ pub enum PartError {
         /// The cause.
         source: exr::error::Error,
     },
+    /// The file is not one that can be read: missing, a directory, a device, too large.
+    #[error("{} {source}", path.display())]
+    Input {
+        /// The file.
+        path: PathBuf,
+        /// What it is instead.
+        source: crate::input::InputError,
+    },
     /// The file could not be written.
     #[error("{}: {source}", path.display())]
     Io {
@@ -216,6 +224,19 @@ impl Part {
             path: path.to_owned(),
             reason,
         };
+        let input = |source| PartError::Input {
+            path: path.to_owned(),
+            source,
+        };
+        crate::input::check_file(path).map_err(input)?;
+        let size = std::fs::metadata(path).map_or(0, |m| m.len());
+        let limit = crate::input::MAX_PART_BYTES;
+        if size > limit {
+            return Err(input(crate::input::InputError::TooLarge {
+                size: Some(size),
+                limit,
+            }));
+        }
         let image = read()
             .no_deep_data()
             .largest_resolution_level()

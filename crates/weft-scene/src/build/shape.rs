@@ -118,12 +118,13 @@ impl<'e> Build<'e> {
         };
         let path = p.owner.resolve(&name);
         let shown = path.display().to_string();
-        let bytes = self.inputs.read(&path, std::fs::read).map_err(|err| {
-            p.error(
-                "filename",
-                format!("cannot read the mesh file {shown}: {err}"),
-            )
-        })?;
+        let read = |f: &std::path::Path| {
+            weft_render::input::read_file(f, weft_render::input::MAX_MESH_BYTES)
+        };
+        let bytes = self
+            .inputs
+            .read(&path, read)
+            .map_err(|err| p.error("filename", format!("the mesh file {shown} {err}")))?;
         let mut mesh = if ty == "obj" {
             let (m, info) = crate::obj::read_obj(&bytes, &shown)?;
             self.warnings.extend(info.warnings);

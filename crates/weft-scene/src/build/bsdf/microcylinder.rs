@@ -137,11 +137,8 @@ fn fabric_params<'e>(
         }),
         (None, Some(file)) => {
             let path = p.owner.resolve(&file);
-            if !path.is_file() {
-                return Err(p.error(
-                    prop_file,
-                    format!("fabric file {} does not exist", path.display()),
-                ));
+            if let Err(e) = weft_render::input::check_file(&path) {
+                return Err(p.error(prop_file, format!("the fabric file {} {e}", path.display())));
             }
             b.inputs
                 .read(&path, weft_fabric::load)
