@@ -117,7 +117,7 @@ pub fn run(args: &FitArgs) -> Result<()> {
     }
     check_outputs(&inputs, &outputs)?;
     let data = Dataset::load(data_path, quantity)?;
-    let start = weft_fabric::resolve(init).with_context(|| format!("--init {init}"))?;
+    let start = weft_fabric::resolve(init).context("--init")?;
     let mut free = match &args.free {
         Some(list) => space::parse_list(list).context("--free")?,
         None => space::default_free(&start),
@@ -148,11 +148,11 @@ pub fn run(args: &FitArgs) -> Result<()> {
     let toml = weft_fabric::to_toml(&report.params);
     if let Some(path) = &args.output {
         std::fs::write(path, &toml).with_context(|| format!("writing {}", path.display()))?;
-        eprintln!("wrote {}", path.display());
+        say!("wrote {}", path.display());
     }
     if let Some(path) = &args.plot {
         weft_fit::plot_fit(path, &data, &report.params)?;
-        eprintln!("wrote {}", path.display());
+        say!("wrote {}", path.display());
     }
     let mut text = report.to_string();
     if args.output.is_none() {
@@ -188,7 +188,7 @@ fn synthesize(args: &FitArgs, key: &str, quantity: Quantity) -> Result<()> {
         &inputs,
         &[Role::new("the measurement file (-o)", path.as_path())],
     )?;
-    let params = weft_fabric::resolve(key).with_context(|| format!("--synthesize {key}"))?;
+    let params = weft_fabric::resolve(key).context("--synthesize")?;
     let data = weft_fit::synthesize(&params, &pattern, quantity, args.noise, args.seed)?;
     let what = match quantity {
         Quantity::Conventional => "conventional BSDF f (1/sr)",
@@ -204,7 +204,7 @@ fn synthesize(args: &FitArgs, key: &str, quantity: Quantity) -> Result<()> {
         seed = args.seed,
     );
     data.save(path, &comment)?;
-    eprintln!(
+    say!(
         "wrote {} ({} measurements)",
         path.display(),
         data.points.len()

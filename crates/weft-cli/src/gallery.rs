@@ -106,10 +106,10 @@ pub fn run(args: &GalleryArgs) -> Result<()> {
         std::fs::write(&args.output, png)
             .with_context(|| format!("cannot write {}", args.output.display()))?;
     }
-    eprintln!("wrote {}", args.output.display());
+    say!("wrote {}", args.output.display());
     if let Some(exr) = &args.exr {
         linear().write_exr(exr)?;
-        eprintln!("wrote {}", exr.display());
+        say!("wrote {}", exr.display());
     }
     Ok(())
 }

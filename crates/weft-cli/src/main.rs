@@ -1,5 +1,13 @@
 //! The `weft` command line.
 
+/// `eprintln!` that never panics (see [`stderr`]): a closed or full stderr loses the
+/// message, not the run.
+macro_rules! say {
+    ($($arg:tt)*) => {
+        $crate::stderr::line(&format!($($arg)*))
+    };
+}
+
 mod bsdf;
 mod exposure;
 mod files;
@@ -9,6 +17,7 @@ mod help;
 mod merge;
 mod plot;
 mod render;
+mod stderr;
 mod stdout;
 
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
@@ -45,7 +54,7 @@ fn main() -> std::process::ExitCode {
         // The reader of stdout went away (`weft bsdf presets | head -1`): nobody wants the rest.
         Err(error) if stdout::is_broken_pipe(&error) => std::process::ExitCode::SUCCESS,
         Err(error) => {
-            eprintln!("error: {error:#}");
+            say!("error: {}", stderr::report(&error));
             std::process::ExitCode::FAILURE
         }
     }

@@ -72,7 +72,7 @@ pub fn run(args: &MergeArgs) -> Result<()> {
         .spp
         .iter()
         .fold((u32::MAX, 0), |(lo, hi), &k| (lo.min(k), hi.max(k)));
-    eprintln!(
+    say!(
         "weft: merged {} parts into {} ({}x{}, region {}, {lo} to {hi} spp)",
         parts.len(),
         args.output.display(),
@@ -85,7 +85,7 @@ pub fn run(args: &MergeArgs) -> Result<()> {
             .image()
             .write_png(png, args.exposure, args.tonemap)
             .with_context(|| format!("writing {}", png.display()))?;
-        eprintln!("weft: wrote {}", png.display());
+        say!("weft: wrote {}", png.display());
     }
     Ok(())
 }

@@ -54,7 +54,7 @@ impl Output {
             .unwrap_or_else(|| PathBuf::from(default_name));
         let size = Size::parse(self.size.as_deref().unwrap_or(default_size))?;
         weft_plot::save(plot, &path, size)?;
-        eprintln!("wrote {}", path.display());
+        say!("wrote {}", path.display());
         Ok(())
     }
 }

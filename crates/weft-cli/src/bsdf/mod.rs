@@ -80,7 +80,7 @@ fn presets_list() -> String {
 
 /// `weft bsdf show`: the fabric as a file, with the preset named in a comment.
 fn show(fabric: &str) -> Result<()> {
-    let params = weft_fabric::resolve(fabric).with_context(|| format!("cannot show {fabric}"))?;
+    let params = weft_fabric::resolve(fabric).context("cannot show the fabric")?;
     let mut text = String::new();
     if let Some(description) = weft_fabric::preset_description(fabric) {
         text = format!("# Preset {fabric}: {description}.\n");

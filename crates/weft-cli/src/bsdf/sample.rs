@@ -72,7 +72,7 @@ pub fn run(args: &SampleArgs) -> Result<()> {
         }
     }
     out.flush().context("writing stdout")?;
-    eprintln!(
+    say!(
         "{written} of {} sampler calls returned a direction",
         args.count
     );

@@ -75,9 +75,9 @@ impl Outputs {
                 .with_context(|| format!("writing {}", exr.display()))?;
         }
         if last {
-            eprintln!("weft: wrote {}", self.png.display());
+            say!("weft: wrote {}", self.png.display());
             if let Some(exr) = &self.exr {
-                eprintln!("weft: wrote {}", exr.display());
+                say!("weft: wrote {}", exr.display());
             }
         }
         Ok(())

@@ -136,7 +136,7 @@ pub fn run(
             bar.set_message(format!("{next} spp"));
         } else if now - last_log >= LOG_EVERY {
             // No progress bar (a batch job's log): a line now and then instead.
-            eprintln!("weft: {next} spp after {:.1?} of rendering", totals.time);
+            say!("weft: {next} spp after {:.1?} of rendering", totals.time);
             last_log = now;
         }
         if schedule
@@ -145,15 +145,21 @@ pub fn run(
         {
             // A failed preview (a full disk, say) must not end a long render: warn, go on.
             if let Err(e) = preview(film) {
-                bar.suspend(|| eprintln!("weft: warning: the preview was not written: {e:#}"));
+                bar.suspend(|| {
+                    say!(
+                        "weft: warning: the preview was not written: {}",
+                        crate::stderr::report(&e)
+                    )
+                });
             }
             last_preview = now;
         }
         if now - last_checkpoint >= schedule.checkpoint_every {
             if let Err(e) = checkpoint(film, totals) {
                 bar.suspend(|| {
-                    eprintln!(
-                        "weft: warning: the checkpoint was not written: {e:#}; the last one stays"
+                    say!(
+                        "weft: warning: the checkpoint was not written: {}; the last one stays",
+                        crate::stderr::report(&e)
                     )
                 });
             }

@@ -108,7 +108,7 @@ impl Plan {
             check_writable(&out.role, out.path)?;
         }
         if let Some(path) = checkpoint.path.as_deref().filter(|p| is_checkpoint(p)) {
-            eprintln!(
+            say!(
                 "weft: warning: {} is the checkpoint of an earlier render; this one replaces it (continue that one with --resume {0})",
                 path.display()
             );

@@ -79,7 +79,7 @@ pub fn resume(args: &RenderArgs, path: &Path) -> Result<Resumed> {
     let spent = checkpoint.stats.time;
     let budget = budget(&mut job, args.time, spent, path)?;
     let target = job.spp.map_or("no limit".to_owned(), |t| t.to_string());
-    eprintln!(
+    say!(
         "weft: resuming {}: {lo} spp taken (target {target}) in {spent:.2?} of rendering",
         path.display()
     );

@@ -35,7 +35,7 @@ pub fn run(
         format!("{w}x{h} (region {region})")
     };
     let budget_text = budget.map_or(String::new(), |b| format!(", budget {b:.1?}"));
-    eprintln!("weft: {extent}, target {target} spp{budget_text}");
+    say!("weft: {extent}, target {target} spp{budget_text}");
 
     let bar = progress_bar(job.spp.is_some());
     let info = setup.part_info();
@@ -67,7 +67,7 @@ pub fn run(
     if lo == 0 {
         // Interrupted before the first pass ended: pixels without samples are black, and
         // such an image must not replace an earlier render's images.
-        eprintln!(
+        say!(
             "weft: the first pass did not finish, so no image was written (the checkpoint keeps the samples taken)"
         );
     } else {
@@ -84,12 +84,12 @@ pub fn run(
         (Ending::Done, Some(path)) => {
             if plan.checkpoint.keep {
                 write_checkpoint(&film, &totals)?;
-                eprintln!("weft: kept the checkpoint {}", path.display());
+                say!("weft: kept the checkpoint {}", path.display());
             } else if !added {
                 // A resume of a finished render that took no sample: the checkpoint is
                 // still the only record of the render; this session has nothing to
                 // replace it with.
-                eprintln!(
+                say!(
                     "weft: kept the checkpoint {}: the render was already complete and this session added no samples",
                     path.display()
                 );
@@ -100,7 +100,7 @@ pub fn run(
             }
         }
         (Ending::Budget | Ending::Interrupted, None) => {
-            eprintln!(
+            say!(
                 "weft: stopped at {spp} (target {target}); no checkpoint was written: -o is a device and no --checkpoint FILE was given, so the render cannot be continued"
             );
         }
@@ -125,7 +125,7 @@ pub fn run(
                     ("the time budget is spent", " --time DURATION")
                 }
             };
-            eprintln!(
+            say!(
                 "weft: {why} at {spp} (target {target}); checkpoint {}\nweft: to continue: weft render --resume {}{more}",
                 path.display(),
                 path.display()
@@ -162,7 +162,7 @@ fn print_summary(spp: &str, start: &PassStats, totals: &PassStats) {
         aborted: false,
     };
     let secs = session.time.as_secs_f64().max(1e-9);
-    eprintln!(
+    say!(
         "weft: {spp}, {:.2} s, {:.3} M samples/s, {:.2} M rays/s, {} rays, {} dropped samples",
         session.time.as_secs_f64(),
         session.samples as f64 / secs / 1e6,

@@ -63,7 +63,7 @@ impl Setup {
             || "the default scene".to_owned(),
             |p| p.display().to_string(),
         );
-        eprintln!(
+        say!(
             "weft: {name}, {} triangles (BVH {:.2?}, scene {:.2?})",
             scene.triangle_count(),
             scene.bvh.build_time,
@@ -125,10 +125,9 @@ fn load_scene_file(
     let options = weft_scene::LoadOptions {
         defines: defines.to_vec(),
     };
-    let mut loaded = weft_scene::load_file(path, &options)
-        .with_context(|| format!("loading the scene {}", path.display()))?;
+    let mut loaded = weft_scene::load_file(path, &options).context("loading the scene")?;
     for w in &loaded.warnings {
-        eprintln!("weft: warning: {w}");
+        say!("weft: warning: {w}");
     }
     if let Some(r) = resolution {
         loaded.set_resolution(r);

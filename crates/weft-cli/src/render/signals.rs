@@ -26,22 +26,22 @@ pub fn install() {
     let result = ctrlc::set_handler(move || match COUNT.fetch_add(1, Ordering::SeqCst) {
         0 => {
             STOP.store(true, Ordering::SeqCst);
-            eprintln!(
+            say!(
                 "{nl}weft: interrupted: finishing the pass in flight, then writing the image and a checkpoint (interrupt again to stop at once)"
             );
         }
         1 => {
             STOP.store(true, Ordering::SeqCst);
             ABORT.store(true, Ordering::SeqCst);
-            eprintln!("{nl}weft: interrupted again: stopping now and writing the checkpoint");
+            say!("{nl}weft: interrupted again: stopping now and writing the checkpoint");
         }
         _ => {
-            eprintln!("{nl}weft: interrupted three times: exiting without writing");
+            say!("{nl}weft: interrupted three times: exiting without writing");
             std::process::exit(130);
         }
     });
     if let Err(e) = result {
-        eprintln!(
+        say!(
             "weft: warning: cannot catch interrupts ({e}); an interrupt will lose the pass in flight"
         );
     }
