@@ -49,6 +49,35 @@ pub fn default_node_count(span_deg: f64, gamma_s_deg: f64, gamma_v_deg: f64) -> 
     (n as u32).max(2)
 }
 
+/// The most quadrature nodes of one thread set's tangent curve (see [`node_total`]):
+/// 65,536, the most `tangent_samples` gives one segment. Lobe widths far below a degree
+/// would otherwise ask for nodes without end (1e-6 degrees: about 10^8 of them, 1.3 GB).
+pub const MAX_NODES: f64 = 65_536.0;
+
+/// How many nodes [`nodes`] gives `set`, counted in f64 so that a count far beyond
+/// [`MAX_NODES`] shows as such instead of wrapping.
+pub fn node_total(set: &ThreadParams, quadrature: Quadrature, tangent_samples: Option<u32>) -> f64 {
+    if quadrature == Quadrature::ControlPoints || set.offsets.len() == 1 {
+        return set.offsets.len() as f64;
+    }
+    let width = f64::from(set.gamma_s.min(set.gamma_v));
+    set.offsets
+        .windows(2)
+        .enumerate()
+        .filter(|(k, _)| set.lengths.as_ref().is_none_or(|l| l[*k] != 0.0))
+        .map(|(_, w)| {
+            let span = f64::from(w[1] - w[0]).abs();
+            match tangent_samples {
+                _ if span == 0.0 => 1.0,
+                Some(n) => f64::from(n),
+                None => (DEFAULT_NODES_PER_WIDTH * span / width + span / DEFAULT_MAX_SPACING_DEG)
+                    .ceil()
+                    .max(2.0),
+            }
+        })
+        .sum()
+}
+
 /// The quadrature nodes of one thread set's tangent curve.
 ///
 /// `tangent_samples` overrides the node count of every sloped segment.

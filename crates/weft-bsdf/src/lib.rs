@@ -63,7 +63,10 @@ mod warp;
 
 pub use albedo::{Albedo, DEFAULT_RESOLUTION, directional_albedo};
 pub use cloth::{Cloth, ClothSampler};
-pub use curve::{DEFAULT_MAX_SPACING_DEG, DEFAULT_NODES_PER_WIDTH, Node, default_node_count};
+pub use curve::{
+    DEFAULT_MAX_SPACING_DEG, DEFAULT_NODES_PER_WIDTH, MAX_NODES, Node, default_node_count,
+    node_total,
+};
 pub use error::{FabricError, ParseOptionError};
 pub use fabric::{BROAD_COSINE_SHARE, DEFENSIVE_SHARE, Fabric, FabricSampler, Parts};
 pub use glam::{Vec2, Vec3};

@@ -101,3 +101,41 @@ fn every_preset_is_valid() {
         Fabric::preset(key).unwrap_or_else(|e| panic!("{key}: {e}"));
     }
 }
+
+/// Memory and time grow as 1 / width: tiny widths are refused with the bound, and the
+/// width the message names as the least is accepted (a hand check of the rule
+/// n = ceil(span / width + span / 10) per segment).
+#[test]
+fn lobe_widths_that_need_too_many_nodes_are_refused_with_the_bound() {
+    for width in [1e-6, 1e-30, f32::MIN_POSITIVE] {
+        let mut p = linen();
+        p.threads[0].gamma_s = width;
+        refused(p, "warp.gamma_s", "at most 65536");
+        let mut p = linen();
+        p.threads[1].gamma_v = width;
+        refused(p, "weft.gamma_v", "quadrature nodes");
+    }
+    let mut p = linen();
+    p.threads[0].gamma_s = 1e-6;
+    let text = Fabric::new(p.clone()).unwrap_err().to_string();
+    let least: f32 = text
+        .rsplit("at least about ")
+        .next()
+        .and_then(|t| t.split(' ').next())
+        .and_then(|t| t.parse().ok())
+        .unwrap_or_else(|| panic!("no least width in '{text}'"));
+    p.threads[0].gamma_s = least * 1.01;
+    let n = weft_bsdf::node_total(&p.threads[0], p.quadrature, None);
+    assert!(
+        n <= weft_bsdf::MAX_NODES,
+        "{n} nodes at the least width {least}"
+    );
+    Fabric::new(p).expect("the least width the message names is accepted");
+    // An explicit node count is bounded the same way.
+    let mut p = linen();
+    p.threads[0].offsets = vec![-25.0, 0.0, 25.0];
+    p.tangent_samples = Some(32_768);
+    Fabric::new(p.clone()).expect("2 x 32768 nodes are within the bound");
+    p.tangent_samples = Some(32_769);
+    refused(p, "tangent_samples", "at most 65536");
+}

@@ -169,6 +169,11 @@ fn cases() -> Vec<Case> {
             &["undefined parameter '$spp'", "-D spp="],
         ),
         case(
+            "a lobe width that needs too many nodes",
+            "<shape type=\"cube\"><bsdf type=\"microcylinder\"><string name=\"preset\" value=\"velvet\"/>⟦<float name=\"warp.gamma_s\" value=\"1e-6\"/></bsdf></shape>",
+            &["warp.gamma_s", "at most 65536", "quadrature nodes"],
+        ),
+        case(
             "a default that uses a later default",
             "<default name=\"spp\" value=\"⟦$base\"/>\n<default name=\"base\" value=\"4\"/>",
             &[

@@ -77,6 +77,46 @@ impl FabricParams {
                 "expected at least 1 node per sloped segment, got 0",
             ));
         }
+        self.check_node_counts()
+    }
+
+    /// An error when a set's tangent curve would need more than [`crate::curve::MAX_NODES`]
+    /// quadrature nodes, naming the bound and the lobe width that keeps within it.
+    fn check_node_counts(&self) -> Result<(), FabricError> {
+        use crate::curve::{DEFAULT_MAX_SPACING_DEG, MAX_NODES, node_total};
+        for (set, name) in self.threads.iter().zip(SET_NAMES) {
+            let n = node_total(set, self.quadrature, self.tangent_samples);
+            if n <= MAX_NODES {
+                continue;
+            }
+            if self.tangent_samples.is_some() {
+                return Err(FabricError::invalid(
+                    "tangent_samples",
+                    format!(
+                        "{name}'s tangent curve would get {n} quadrature nodes; at most {MAX_NODES} are allowed per thread set"
+                    ),
+                ));
+            }
+            // n ~ span / width + span / 10: the narrowest width that keeps n in bounds.
+            let span: f64 = set
+                .offsets
+                .windows(2)
+                .map(|w| f64::from(w[1] - w[0]).abs())
+                .sum();
+            let least = span / (MAX_NODES - span / DEFAULT_MAX_SPACING_DEG - 2.0);
+            let field = if set.gamma_s <= set.gamma_v {
+                "gamma_s"
+            } else {
+                "gamma_v"
+            };
+            let width = set.gamma_s.min(set.gamma_v);
+            return Err(FabricError::invalid(
+                format!("{name}.{field}"),
+                format!(
+                    "a lobe width of {width} degrees needs {n:.3e} quadrature nodes over the tangent curve's {span} degrees; at most {MAX_NODES} are allowed per thread set, so the narrower of gamma_s and gamma_v must be at least about {least:.2e} degrees"
+                ),
+            ));
+        }
         Ok(())
     }
 }
