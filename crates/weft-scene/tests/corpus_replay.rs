@@ -1,4 +1,4 @@
-//! Replays the committed fuzz corpus (`fuzz/corpus/{xml,obj,ply}`) through the same
+//! Replays the committed fuzz corpus (`fuzz/corpus/{xml,obj,ply,fabric,checkpoint,part}`) through the same
 //! entry points the fuzz targets use: each input must give Ok or an error, never panic,
 //! and a mesh a reader accepts must be valid. The fuzzers themselves need nightly; this
 //! runs in the normal test suite.
@@ -54,4 +54,51 @@ fn ply_corpus_reads_or_fails_cleanly() {
                 .unwrap_or_else(|e| panic!("{}: {e}", f.display()));
         }
     }
+}
+
+#[test]
+fn fabric_corpus_parses_or_fails_cleanly() {
+    let mut parsed = 0;
+    for f in corpus("fabric") {
+        let bytes = std::fs::read(&f).unwrap();
+        let Ok(text) = std::str::from_utf8(&bytes) else {
+            continue;
+        };
+        if let Ok(params) = weft_fabric::parse(text, "fuzz.toml") {
+            weft_bsdf::Fabric::new(params.clone())
+                .unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+            let again = weft_fabric::parse(&weft_fabric::to_toml(&params), "again.toml").unwrap();
+            assert_eq!(again, params, "{}", f.display());
+            parsed += 1;
+        }
+    }
+    // The presets and the override seed are valid fabrics.
+    assert!(parsed >= 7, "only {parsed} corpus fabrics parsed");
+}
+
+#[test]
+fn checkpoint_corpus_reads_or_fails_cleanly() {
+    let mut read = 0;
+    for f in corpus("checkpoint") {
+        let bytes = std::fs::read(&f).unwrap();
+        if let Ok(c) = weft_render::Checkpoint::from_bytes(&bytes) {
+            assert_eq!(c.to_bytes(), bytes, "{}", f.display());
+            read += 1;
+        }
+    }
+    assert!(read >= 2, "only {read} corpus checkpoints read");
+}
+
+#[test]
+fn part_corpus_reads_or_fails_cleanly() {
+    let mut read = 0;
+    for f in corpus("part") {
+        let bytes = std::fs::read(&f).unwrap();
+        if let Ok(part) = weft_render::Part::from_exr_bytes(&bytes, &f) {
+            let again = part.to_exr_bytes().unwrap();
+            weft_render::Part::from_exr_bytes(&again, &f).unwrap();
+            read += 1;
+        }
+    }
+    assert!(read >= 2, "only {read} corpus parts read");
 }

@@ -218,32 +218,33 @@ impl Part {
         })
     }
 
-    /// Read a part written by [`Part::write_exr`].
+    /// Read a part written by [`Part::write_exr`]: a regular file of at most
+    /// [`crate::input::MAX_PART_BYTES`].
     pub fn read_exr(path: &Path) -> Result<Part, PartError> {
+        let bytes =
+            crate::input::read_file(path, crate::input::MAX_PART_BYTES).map_err(|source| {
+                PartError::Input {
+                    path: path.to_owned(),
+                    source,
+                }
+            })?;
+        Part::from_exr_bytes(&bytes, path)
+    }
+
+    /// The part in the EXR file `bytes`; `path` names it in errors. Any bytes give a part
+    /// or an error, never a panic (a fuzz target checks this).
+    pub fn from_exr_bytes(bytes: &[u8], path: &Path) -> Result<Part, PartError> {
         let not_a_part = |reason: String| PartError::NotAPart {
             path: path.to_owned(),
             reason,
         };
-        let input = |source| PartError::Input {
-            path: path.to_owned(),
-            source,
-        };
-        crate::input::check_file(path).map_err(input)?;
-        let size = std::fs::metadata(path).map_or(0, |m| m.len());
-        let limit = crate::input::MAX_PART_BYTES;
-        if size > limit {
-            return Err(input(crate::input::InputError::TooLarge {
-                size: Some(size),
-                limit,
-            }));
-        }
         let image = read()
             .no_deep_data()
             .largest_resolution_level()
             .all_channels()
             .all_layers()
             .all_attributes()
-            .from_file(path)
+            .from_buffered(std::io::Cursor::new(bytes))
             .map_err(|source| PartError::Exr {
                 path: path.to_owned(),
                 source,
