@@ -239,6 +239,20 @@ impl XmlReader {
                 ),
             ));
         }
+        // As in Mitsuba 3, where <scene> is an object: 'id' and 'name' are allowed too.
+        if let Some(a) = root
+            .attributes()
+            .find(|a| !["version", "id", "name"].contains(&a.name()))
+        {
+            return Err(SceneFileError::at(
+                &file.name,
+                pos_of(a.range().start),
+                format!(
+                    "unknown attribute '{}' on <scene>; it takes 'version' (and 'id', 'name')",
+                    a.name()
+                ),
+            ));
+        }
         match root.attribute("version") {
             None => {
                 return Err(SceneFileError::at(

@@ -168,6 +168,15 @@ fn cases() -> Vec<Case> {
             "<sensor type=\"perspective\"><sampler type=\"independent\"><integer name=\"sample_count\" value=\"⟦$spp\"/></sampler></sensor>",
             &["undefined parameter '$spp'", "-D spp="],
         ),
+        Case {
+            name: "unknown attribute on scene",
+            files: vec![(
+                "scene.xml",
+                b"<scene version=\"3.0.0\" \xe2\x9f\xa6verison=\"3.0.0\">\n</scene>\n".to_vec(),
+            )],
+            says: &["unknown attribute 'verison' on <scene>"],
+            whole_file: None,
+        },
         case(
             "a lobe width that needs too many nodes",
             "<shape type=\"cube\"><bsdf type=\"microcylinder\"><string name=\"preset\" value=\"velvet\"/>⟦<float name=\"warp.gamma_s\" value=\"1e-6\"/></bsdf></shape>",
