@@ -85,6 +85,12 @@ INTERRUPT=${INTERRUPT:-0}
 case $SCENE in /*) scene=$SCENE ;; *) scene=$repo/$SCENE ;; esac
 target_dir=${CARGO_TARGET_DIR:-$repo/target}
 weft=${WEFT:-$target_dir/release/weft}
+# The jobs run in other directories: a relative WEFT, CARGO_TARGET_DIR or DEMO_DIR means
+# relative to where the script was started, so make them absolute now.
+absolute() { case $1 in /*) printf '%s' "$1" ;; *) printf '%s/%s' "$PWD" "$1" ;; esac; }
+target_dir=$(absolute "$target_dir")
+weft=$(absolute "$weft")
+DEMO_DIR=$(absolute "$DEMO_DIR")
 
 conf=/etc/slurm/slurm.conf
 marker="# Written by weft's scripts/slurm-demo.sh"
