@@ -465,3 +465,29 @@ fn a_resume_that_adds_no_samples_keeps_the_checkpoint() {
     assert_ok(&run, "render --resume --spp 3");
     assert!(!ckpt.exists(), "{}", run.stderr);
 }
+
+/// The PNG and the EXR are written as one: when the EXR cannot be written (here it is a
+/// link to /dev/full, a disk that is always full), the earlier PNG stays, so the pair
+/// still belongs together.
+#[cfg(unix)]
+#[test]
+fn a_failed_exr_leaves_the_earlier_png_beside_it() {
+    if !Path::new("/dev/full").exists() {
+        return;
+    }
+    let d = dir("full-disk");
+    let (png, exr) = (d.join("a.png"), d.join("a.exr"));
+    let small = ["render", CORNELL, "--resolution", "8x6", "-o", s(&png)];
+    let run = weft(&[&small[..], &["--spp", "1"]].concat(), "");
+    assert_ok(&run, "the first render");
+    let before = std::fs::read(&png).unwrap();
+    std::fs::remove_file(&exr).unwrap();
+    std::os::unix::fs::symlink("/dev/full", &exr).unwrap();
+    let run = weft(&[&small[..], &["--spp", "4"]].concat(), "");
+    assert_refused(&run, "the EXR on a full disk", &["a.exr", "No space left"]);
+    assert_eq!(
+        std::fs::read(&png).unwrap(),
+        before,
+        "a new PNG was left beside an EXR that was not written"
+    );
+}

@@ -1,5 +1,6 @@
 //! What a render leaves on disk: the PNG, the EXR part and the checkpoint. Every write is
-//! atomic (the library writes a temporary file and renames it).
+//! atomic (the library writes a temporary file and renames it), and the PNG and EXR are
+//! written as one.
 
 use std::path::{Path, PathBuf};
 
@@ -64,16 +65,26 @@ impl Outputs {
         roles
     }
 
-    /// Write the film's image (atomically); `last` says so on stderr.
+    /// Write the film's image, the PNG and the EXR as one (atomically, see
+    /// [`weft_render::write_all_atomic`]: if either cannot be written, both stay as they
+    /// were, so a full disk cannot leave a new PNG beside an old EXR); `last` says so on
+    /// stderr.
     pub fn write(&self, film: &Film, info: &PartInfo, last: bool) -> Result<()> {
-        film.image()
-            .write_png(&self.png, self.exposure, self.tonemap)
-            .with_context(|| format!("writing {}", self.png.display()))?;
+        let png = film
+            .image()
+            .png_bytes(self.exposure, self.tonemap)
+            .with_context(|| format!("encoding {}", self.png.display()))?;
+        let mut files = vec![(self.png.as_path(), png.as_slice())];
+        let exr_bytes;
         if let Some(exr) = &self.exr {
-            Part::from_film(film, info.clone())
-                .write_exr(exr)
-                .with_context(|| format!("writing {}", exr.display()))?;
+            exr_bytes = Part::from_film(film, info.clone())
+                .to_exr_bytes()
+                .with_context(|| format!("encoding {}", exr.display()))?;
+            files.push((exr.as_path(), exr_bytes.as_slice()));
         }
+        weft_render::write_all_atomic(&files).map_err(|(path, e)| {
+            anyhow::Error::new(e).context(format!("writing {}", path.display()))
+        })?;
         if last {
             say!("weft: wrote {}", self.png.display());
             if let Some(exr) = &self.exr {
