@@ -238,6 +238,7 @@ impl Part {
             path: path.to_owned(),
             reason,
         };
+        check_decoded_size(bytes).map_err(not_a_part)?;
         let image = read()
             .no_deep_data()
             .largest_resolution_level()
@@ -394,6 +395,34 @@ pub enum MergeError {
         /// The first uncovered pixel.
         y: u32,
     },
+}
+
+/// How much more the pixels of an EXR may take decoded than its file does: deflate, the
+/// strongest of EXR's lossless compressions, expands at most about 1032 times.
+const MAX_EXPANSION: u64 = 1100;
+
+/// An error when the headers of the EXR `bytes` declare more pixel data than its
+/// compressed bytes can hold: a few hundred forged bytes declaring a huge data window
+/// made the reader allocate gigabytes (found by the `part` fuzz target).
+fn check_decoded_size(bytes: &[u8]) -> Result<(), String> {
+    let Ok(meta) = exr::meta::MetaData::read_from_buffered(bytes, false) else {
+        return Ok(()); // the reader says what is wrong
+    };
+    let declared: u64 = meta
+        .headers
+        .iter()
+        .map(|h| (h.layer_size.area() as u64).saturating_mul(h.channels.bytes_per_pixel as u64))
+        .fold(0, u64::saturating_add);
+    let most = (bytes.len() as u64)
+        .saturating_mul(MAX_EXPANSION)
+        .saturating_add(1 << 20);
+    if declared > most {
+        return Err(format!(
+            "its headers declare {declared} bytes of pixels, more than its {} bytes can hold compressed",
+            bytes.len()
+        ));
+    }
+    Ok(())
 }
 
 /// Merge named parts into one covering the bounding box of their regions. Disjoint parts
