@@ -1,6 +1,6 @@
 //! `weft weave matrix|show`: the weave matrix of a fabric or a WIF draft, and its layout.
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 use clap::{Args, Subcommand, ValueEnum};
 use weft_bsdf::weave::{StretchKind, WeaveMatrix, WeaveParams, WovenFace};
 use weft_fabric::{FabricFile, read_wif};
@@ -53,7 +53,12 @@ pub fn run(command: WeaveCommand) -> Result<()> {
     };
     let mut out = String::new();
     if let Some(path) = &args.wif {
-        let bytes = std::fs::read(path).with_context(|| format!("cannot read the draft {path}"))?;
+        let bytes = weft_fabric::read_bytes(
+            std::path::Path::new(path),
+            weft_fabric::MAX_WIF_BYTES as u64,
+            "a WIF draft",
+        )
+        .map_err(|problem| anyhow::anyhow!("the draft {path} {problem}"))?;
         let draft = read_wif(&bytes, path, true)?;
         print_matrix(&mut out, &draft.matrix);
         if show {

@@ -92,10 +92,10 @@ pub fn parse_file(text: &str, file: &str) -> Result<FabricFile, FabricFileError>
 pub fn load_file(path: impl AsRef<Path>) -> Result<FabricFile, FabricFileError> {
     let path = path.as_ref();
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|error| FabricFileError {
+    let text = crate::read::read_text(path).map_err(|problem| FabricFileError {
         file: file.clone(),
         position: None,
-        kind: Box::new(ErrorKind::Read { error }),
+        kind: Box::new(ErrorKind::Read { problem }),
     })?;
     parse_file(&text, &file)
 }
@@ -402,8 +402,9 @@ impl WeaveReader<'_> {
                 let fail = |message: String| {
                     self.error(v.span(), "weave.wif", format!("in wif '{path}': {message}"))
                 };
-                let bytes = std::fs::read(&resolved)
-                    .map_err(|e| fail(format!("{shown}:1: cannot read the draft: {e}")))?;
+                let bytes =
+                    crate::read::read_bytes(&resolved, crate::MAX_WIF_BYTES as u64, "a WIF draft")
+                        .map_err(|e| fail(format!("{shown}: the draft {e}")))?;
                 let draft = crate::wif::read_wif(&bytes, &shown, use_colors)
                     .map_err(|e| fail(e.to_string()))?;
                 warnings = draft.warnings.iter().map(ToString::to_string).collect();

@@ -1,5 +1,6 @@
 //! What a render leaves on disk: the PNG, the EXR part and the checkpoint. Every write is
-//! atomic (the library writes a temporary file and renames it).
+//! atomic (the library writes a temporary file and renames it), and the PNG and EXR are
+//! written as one.
 
 use std::path::{Path, PathBuf};
 
@@ -17,6 +18,7 @@ pub struct Outputs {
 
 impl Outputs {
     /// The PNG for `-o out` and, with `exr`, the EXR beside it; the directory must exist.
+    /// A device or another special file `out` takes the PNG and gets no EXR.
     /// The PNG gets `exposure` (in stops) and `tonemap`.
     pub fn new(out: &Path, exr: bool, exposure: f32, tonemap: ToneMap) -> Result<Outputs> {
         let ext = |name: &str| {
@@ -26,14 +28,14 @@ impl Outputs {
         let is_exr = ext("exr");
         // A device (`-o /dev/null`) has no extension to go by; any other name must say
         // what it holds, or a viewer would take the PNG bytes for a JPEG or a TGA.
-        let special = std::fs::metadata(out).is_ok_and(|m| !m.is_file() && !m.is_dir());
+        let special = crate::files::is_special(out);
         if !is_exr && !ext("png") && !special {
             bail!(
                 "-o {}: weft writes a PNG and an EXR, so the name must end in .png (the EXR goes beside it) or .exr (the PNG goes beside it)",
                 out.display()
             );
         }
-        let png = if is_exr {
+        let png = if is_exr && !special {
             out.with_extension("png")
         } else {
             out.to_owned()
@@ -43,7 +45,9 @@ impl Outputs {
                 bail!("output directory {} does not exist", dir.display());
             }
         }
-        let exr = exr.then(|| out.with_extension("exr"));
+        // A device takes the PNG; nothing is written beside it (`-o /dev/null` must not
+        // leave a regular `/dev/null.exr`).
+        let exr = (exr && !special).then(|| out.with_extension("exr"));
         Ok(Outputs {
             png,
             exr,
@@ -61,20 +65,30 @@ impl Outputs {
         roles
     }
 
-    /// Write the film's image (atomically); `last` says so on stderr.
+    /// Write the film's image, the PNG and the EXR as one (atomically, see
+    /// [`weft_render::write_all_atomic`]: if either cannot be written, both stay as they
+    /// were, so a full disk cannot leave a new PNG beside an old EXR); `last` says so on
+    /// stderr.
     pub fn write(&self, film: &Film, info: &PartInfo, last: bool) -> Result<()> {
-        film.image()
-            .write_png(&self.png, self.exposure, self.tonemap)
-            .with_context(|| format!("writing {}", self.png.display()))?;
+        let png = film
+            .image()
+            .png_bytes(self.exposure, self.tonemap)
+            .with_context(|| format!("encoding {}", self.png.display()))?;
+        let mut files = vec![(self.png.as_path(), png.as_slice())];
+        let exr_bytes;
         if let Some(exr) = &self.exr {
-            Part::from_film(film, info.clone())
-                .write_exr(exr)
-                .with_context(|| format!("writing {}", exr.display()))?;
+            exr_bytes = Part::from_film(film, info.clone())
+                .to_exr_bytes()
+                .with_context(|| format!("encoding {}", exr.display()))?;
+            files.push((exr.as_path(), exr_bytes.as_slice()));
         }
+        weft_render::write_all_atomic(&files).map_err(|(path, e)| {
+            anyhow::Error::new(e).context(format!("writing {}", path.display()))
+        })?;
         if last {
-            eprintln!("weft: wrote {}", self.png.display());
+            say!("weft: wrote {}", self.png.display());
             if let Some(exr) = &self.exr {
-                eprintln!("weft: wrote {}", exr.display());
+                say!("weft: wrote {}", exr.display());
             }
         }
         Ok(())

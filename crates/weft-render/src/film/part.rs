@@ -120,6 +120,14 @@ pub enum PartError {
         /// The cause.
         source: exr::error::Error,
     },
+    /// The file is not one that can be read: missing, a directory, a device, too large.
+    #[error("{} {source}", path.display())]
+    Input {
+        /// The file.
+        path: PathBuf,
+        /// What it is instead.
+        source: crate::input::InputError,
+    },
     /// The file could not be written.
     #[error("{}: {source}", path.display())]
     Io {
@@ -210,19 +218,34 @@ impl Part {
         })
     }
 
-    /// Read a part written by [`Part::write_exr`].
+    /// Read a part written by [`Part::write_exr`]: a regular file of at most
+    /// [`crate::input::MAX_PART_BYTES`].
     pub fn read_exr(path: &Path) -> Result<Part, PartError> {
+        let bytes =
+            crate::input::read_file(path, crate::input::MAX_PART_BYTES).map_err(|source| {
+                PartError::Input {
+                    path: path.to_owned(),
+                    source,
+                }
+            })?;
+        Part::from_exr_bytes(&bytes, path)
+    }
+
+    /// The part in the EXR file `bytes`; `path` names it in errors. Any bytes give a part
+    /// or an error, never a panic (a fuzz target checks this).
+    pub fn from_exr_bytes(bytes: &[u8], path: &Path) -> Result<Part, PartError> {
         let not_a_part = |reason: String| PartError::NotAPart {
             path: path.to_owned(),
             reason,
         };
+        check_decoded_size(bytes).map_err(not_a_part)?;
         let image = read()
             .no_deep_data()
             .largest_resolution_level()
             .all_channels()
             .all_layers()
             .all_attributes()
-            .from_file(path)
+            .from_buffered(std::io::Cursor::new(bytes))
             .map_err(|source| PartError::Exr {
                 path: path.to_owned(),
                 source,
@@ -372,6 +395,34 @@ pub enum MergeError {
         /// The first uncovered pixel.
         y: u32,
     },
+}
+
+/// How much more the pixels of an EXR may take decoded than its file does: deflate, the
+/// strongest of EXR's lossless compressions, expands at most about 1032 times.
+const MAX_EXPANSION: u64 = 1100;
+
+/// An error when the headers of the EXR `bytes` declare more pixel data than its
+/// compressed bytes can hold: a few hundred forged bytes declaring a huge data window
+/// made the reader allocate gigabytes (found by the `part` fuzz target).
+fn check_decoded_size(bytes: &[u8]) -> Result<(), String> {
+    let Ok(meta) = exr::meta::MetaData::read_from_buffered(bytes, false) else {
+        return Ok(()); // the reader says what is wrong
+    };
+    let declared: u64 = meta
+        .headers
+        .iter()
+        .map(|h| (h.layer_size.area() as u64).saturating_mul(h.channels.bytes_per_pixel as u64))
+        .fold(0, u64::saturating_add);
+    let most = (bytes.len() as u64)
+        .saturating_mul(MAX_EXPANSION)
+        .saturating_add(1 << 20);
+    if declared > most {
+        return Err(format!(
+            "its headers declare {declared} bytes of pixels, more than its {} bytes can hold compressed",
+            bytes.len()
+        ));
+    }
+    Ok(())
 }
 
 /// Merge named parts into one covering the bounding box of their regions. Disjoint parts
