@@ -73,6 +73,31 @@ CASES = [
      '<bsdf type="roughdielectric"><string name="distribution" value="ggx"/>'
      '<float name="alpha" value="0.2"/><float name="int_ior" value="1.0"/>'
      '<float name="ext_ior" value="1.5"/></bsdf>'),
+    ("roughplastic beckmann a=0.1 default", False,
+     '<bsdf type="roughplastic"/>'),
+    ("roughplastic ggx a=0.3 bk7/water", False,
+     '<bsdf type="roughplastic"><string name="distribution" value="ggx"/>'
+     '<float name="alpha" value="0.3"/><string name="int_ior" value="bk7"/>'
+     '<string name="ext_ior" value="water"/>'
+     '<rgb name="diffuse_reflectance" value="0.1, 0.4, 0.8"/></bsdf>'),
+    ("roughplastic beckmann a=0.05 nonlinear", False,
+     '<bsdf type="roughplastic"><float name="alpha" value="0.05"/>'
+     '<boolean name="nonlinear" value="true"/>'
+     '<rgb name="diffuse_reflectance" value="0.9, 0.2, 0.1"/></bsdf>'),
+    ("roughplastic ggx a=0.6 not visible spec", False,
+     '<bsdf type="roughplastic"><string name="distribution" value="ggx"/>'
+     '<float name="alpha" value="0.6"/><boolean name="sample_visible" value="false"/>'
+     '<float name="int_ior" value="1.7"/>'
+     '<rgb name="specular_reflectance" value="0.5, 0.7, 0.9"/></bsdf>'),
+    ("roughplastic ggx a=0.2 checkerboard", False,
+     '<bsdf type="roughplastic"><string name="distribution" value="ggx"/>'
+     '<float name="alpha" value="0.2"/>'
+     '<texture type="checkerboard" name="diffuse_reflectance">'
+     '<rgb name="color0" value="0.1, 0.2, 0.3"/><rgb name="color1" value="0.8, 0.7, 0.2"/>'
+     '</texture></bsdf>'),
+    ("roughplastic beckmann a=0.3 int 1 ext 1.33", False,
+     '<bsdf type="roughplastic"><float name="alpha" value="0.3"/>'
+     '<float name="int_ior" value="1.0"/><float name="ext_ior" value="1.33"/></bsdf>'),
 ]
 
 

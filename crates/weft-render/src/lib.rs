@@ -77,8 +77,8 @@ pub use film::{
 pub use light::{AreaLight, Emission, EnvMap, EnvMapError, Light};
 pub use material::{
     ClothMaterial, ConductorFresnel, ConductorMaterial, DielectricMaterial, DiffuseMaterial,
-    Material, MicrofacetKind, PlasticMaterial, RoughDielectricMaterial, Roughness,
-    ThinDielectricMaterial,
+    Material, MicrofacetKind, PlasticMaterial, RoughDielectricMaterial, RoughPlasticMaterial,
+    Roughness, ThinDielectricMaterial,
 };
 pub use mesh::{MAX_COORDINATE, Mesh, MeshError};
 pub use renderer::{PassStats, RenderStats, Renderer, render, stream_seed};

@@ -113,3 +113,40 @@ fn dielectrics_take_the_relative_index() {
     };
     assert!((eta - 1.5046 / 1.000277).abs() < 1e-5, "{eta}");
 }
+
+#[test]
+fn roughplastic_defaults_names_and_errors() {
+    // Mitsuba: Beckmann, alpha 0.1, polypropylene (1.49) in air, base 0.5, specular 1:
+    // sampling weight 1 / 1.5.
+    let Material::RoughPlastic(m) = material("<bsdf type=\"roughplastic\"/>").unwrap() else {
+        panic!()
+    };
+    assert_eq!(m.distribution.kind, MicrofacetKind::Beckmann);
+    assert_eq!(m.distribution.alpha_u, 0.1);
+    assert!(m.distribution.sample_visible && !m.nonlinear);
+    assert!((m.eta - 1.49 / 1.000277).abs() < 1e-6);
+    assert!((m.specular_sampling_weight - 1.0 / 1.5).abs() < 1e-6);
+    let Material::RoughPlastic(m) = material(
+        "<bsdf type=\"roughplastic\"><string name=\"int_ior\" value=\"bk7\"/>\
+         <float name=\"ext_ior\" value=\"1.5\"/><string name=\"distribution\" value=\"ggx\"/></bsdf>",
+    )
+    .unwrap() else {
+        panic!()
+    };
+    assert!((m.eta - 1.5046 / 1.5).abs() < 1e-6);
+    assert_eq!(m.distribution.kind, MicrofacetKind::Ggx);
+    for (bsdf, needle) in [
+        ("<float name=\"alpha_u\" value=\"0.1\"/>", "alpha_u"),
+        (
+            "<float name=\"int_ior\" value=\"1.2\"/><float name=\"ext_ior\" value=\"1.2\"/>",
+            "differ",
+        ),
+        (
+            "<rgb name=\"diffuse_reflectance\" value=\"1.5\"/>",
+            "diffuse_reflectance",
+        ),
+    ] {
+        let e = material(&format!("<bsdf type=\"roughplastic\">{bsdf}</bsdf>")).unwrap_err();
+        assert!(e.contains(needle) && e.contains("t.xml:3"), "{e}");
+    }
+}

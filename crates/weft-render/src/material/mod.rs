@@ -4,7 +4,7 @@
 //!
 //! Every material is two-sided: it scatters on the side `wo` is on. Each lives in its own
 //! file (`diffuse`, `conductor`, `dielectric`, `roughdielectric`, `thindielectric`,
-//! `plastic`, `cloth`; the Beckmann and GGX
+//! `plastic`, `roughplastic`, `cloth`; the Beckmann and GGX
 //! distributions in `microfacet`), with its description type, its model and the model's tests. The enums
 //! below dispatch to them statically (no `dyn`, no allocation on the hot path).
 //!
@@ -23,6 +23,7 @@ mod erf;
 mod microfacet;
 mod plastic;
 mod roughdielectric;
+mod roughplastic;
 mod thindielectric;
 
 use glam::{Vec2, Vec3};
@@ -36,6 +37,7 @@ pub use diffuse::DiffuseMaterial;
 pub use microfacet::MicrofacetKind;
 pub use plastic::PlasticMaterial;
 pub use roughdielectric::RoughDielectricMaterial;
+pub use roughplastic::RoughPlasticMaterial;
 pub use thindielectric::ThinDielectricMaterial;
 
 use crate::Rgb;
@@ -183,6 +185,8 @@ materials! {
     rough_dielectric: RoughDielectric(RoughDielectricMaterial),
     /// A thin dielectric sheet, a window pane (`thindielectric.rs`).
     thin_dielectric: ThinDielectric(ThinDielectricMaterial),
+    /// Rough plastic: a microfacet coat over a diffuse base (`roughplastic.rs`).
+    rough_plastic: RoughPlastic(RoughPlasticMaterial),
 }
 
 #[cfg(test)]

@@ -10,6 +10,7 @@ mod microcylinder;
 mod plastic;
 mod roughconductor;
 mod roughdielectric;
+mod roughplastic;
 mod thindielectric;
 mod twosided;
 
@@ -25,7 +26,7 @@ use crate::xml::Element;
 type Plugin = for<'e> fn(&mut Build<'e>, &Props<'e>) -> R<Material>;
 
 /// Every bsdf plugin: its type name and its builder.
-const PLUGINS: [(&str, Plugin); 9] = [
+const PLUGINS: [(&str, Plugin); 10] = [
     ("diffuse", diffuse::build),
     ("twosided", twosided::build),
     ("conductor", conductor::build),
@@ -34,6 +35,7 @@ const PLUGINS: [(&str, Plugin); 9] = [
     ("roughdielectric", roughdielectric::build),
     ("thindielectric", thindielectric::build),
     ("plastic", plastic::build),
+    ("roughplastic", roughplastic::build),
     ("microcylinder", microcylinder::build),
 ];
 
