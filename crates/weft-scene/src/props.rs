@@ -109,6 +109,11 @@ impl<'e> Props<'e> {
                     let name = c.require("name")?.value.clone();
                     (name, Value::Transform(parse_transform(c)?), c)
                 }
+                "spectrum" if c.attr("type").is_some() => {
+                    c.check_attrs(&["name", "type"])?;
+                    let name = c.require("name")?.value.clone();
+                    (name, Value::Rgb(typed_spectrum(c, owner)?), c)
+                }
                 t if PROPERTY_TAGS.contains(&t) => {
                     let allowed: &[&str] = if matches!(t, "point" | "vector") {
                         &["name", "value", "x", "y", "z"]
@@ -456,6 +461,46 @@ fn spectrum_list(c: &Element, a: &crate::xml::Attr, bounded: bool) -> R<Vec3> {
         ));
     }
     Ok(crate::spectra::spectrum_list_to_srgb(&wavelengths, &values, bounded).rgb)
+}
+
+/// `<spectrum type="blackbody">` (the only spectrum plugin with nested properties weft
+/// reads) as linear sRGB: an emission only, with one `<float name="temperature">` in kelvin.
+fn typed_spectrum(c: &Element, owner: &Element) -> R<Vec3> {
+    let ty = c.require("type")?;
+    if ty.value != "blackbody" {
+        return Err(c.attr_error(
+            ty,
+            format!(
+                "unknown spectrum type '{}'; expected blackbody (or a value attribute)",
+                ty.value
+            ),
+        ));
+    }
+    if owner.tag != "emitter" {
+        return Err(c.error("a blackbody spectrum is an emission; it belongs inside an <emitter>"));
+    }
+    let mut kelvin = None;
+    for p in &c.children {
+        let is_temperature =
+            p.tag == "float" && p.attr("name").is_some_and(|n| n.value == "temperature");
+        if !is_temperature {
+            return Err(p.error(format!(
+                "a blackbody spectrum takes only <float name=\"temperature\">, not <{}>",
+                p.tag
+            )));
+        }
+        p.check_attrs(&["name", "value"])?;
+        let a = p.require("value")?;
+        let t = parse_f32(p, a, &a.value)?;
+        if !(t.is_finite() && t > 0.0) {
+            return Err(p.attr_error(a, format!("the temperature must be > 0 kelvin, not {t}")));
+        }
+        kelvin = Some(t);
+    }
+    let Some(kelvin) = kelvin else {
+        return Err(c.error("a blackbody spectrum needs <float name=\"temperature\" value=...>"));
+    };
+    Ok(crate::spectra::blackbody_to_srgb(kelvin as f64).rgb)
 }
 
 fn parse_value<'e>(c: &'e Element, bounded: bool) -> R<Value<'e>> {

@@ -267,6 +267,51 @@ fn a_spectrum_list_reflectance_is_its_srgb_colour() {
     assert!((c - expected).abs().max_element() < 1e-4, "{c}");
 }
 
+fn load_inline(xml: &str) -> Result<weft_scene::LoadedScene, weft_scene::SceneFileError> {
+    weft_scene::load_str(
+        xml,
+        "inline.xml",
+        std::path::Path::new("."),
+        &LoadOptions::default(),
+    )
+}
+
+/// `<spectrum type="blackbody">` in an emitter is Planck's law in sRGB; Mitsuba 3.9's
+/// scalar_spectral blackbody at 3000 K, every nm through mi.spectrum_list_to_srgb, is
+/// (733.109, 349.569, 112.711). Outside an emitter, or without a temperature, it is an error.
+#[test]
+fn a_blackbody_emitter_spectrum_is_plancks_law_in_srgb() {
+    let l = load_inline(
+        r#"<scene version="3.0.0"><emitter type="constant"><spectrum type="blackbody"
+        name="radiance"><float name="temperature" value="3000"/></spectrum></emitter>
+        <shape type="sphere"/></scene>"#,
+    )
+    .unwrap();
+    let weft_render::Light::ConstantEnv { radiance } = l.scene.lights[0] else {
+        panic!("not a constant emitter");
+    };
+    let m = glam::Vec3::new(733.109, 349.569, 112.711);
+    assert!(
+        (radiance / m - 1.0).abs().max_element() < 1e-3,
+        "{radiance}"
+    );
+    let Err(e) = load_inline(
+        r#"<scene version="3.0.0"><shape type="sphere"><bsdf type="diffuse"><spectrum
+        type="blackbody" name="reflectance"><float name="temperature" value="3000"/>
+        </spectrum></bsdf></shape></scene>"#,
+    ) else {
+        panic!("loaded");
+    };
+    assert!(e.to_string().contains("inside an <emitter>"), "{e}");
+    let Err(e) = load_inline(
+        r#"<scene version="3.0.0"><emitter type="constant"><spectrum type="blackbody"
+        name="radiance"/></emitter></scene>"#,
+    ) else {
+        panic!("loaded");
+    };
+    assert!(e.to_string().contains("temperature"), "{e}");
+}
+
 fn settings_of(integrator: &str) -> (weft_render::RenderSettings, Vec<String>) {
     let l = weft_scene::load_str(
         &format!(r#"<scene version="3.0.0">{integrator}<shape type="sphere"/></scene>"#),

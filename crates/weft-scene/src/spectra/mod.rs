@@ -66,14 +66,11 @@ pub struct Converted {
 /// `wavelengths` strictly increasing, at least two. A reflectance (`reflectance` true) is
 /// weighted by D65 and clamped to [0, 1]; an emission only has negative channels clamped.
 pub fn spectrum_list_to_srgb(wavelengths: &[f64], values: &[f64], reflectance: bool) -> Converted {
-    let bounded = reflectance;
     assert!(wavelengths.len() >= 2 && wavelengths.len() == values.len());
     let (first, last) = (wavelengths[0], wavelengths[wavelengths.len() - 1]);
-    let mut xyz = [0.0f64; 3];
-    for i in 0..STEPS {
-        let w = cie1931::MIN + (i as f64 / (STEPS - 1) as f64) * (cie1931::MAX - cie1931::MIN);
+    integrate(reflectance, |w| {
         if w < first || w > last {
-            continue;
+            return None;
         }
         // The interval [w0, w1] holding w (the last one for w = last).
         let j = wavelengths
@@ -81,7 +78,18 @@ pub fn spectrum_list_to_srgb(wavelengths: &[f64], values: &[f64], reflectance: b
             .clamp(1, wavelengths.len() - 1)
             - 1;
         let (w0, w1, v0, v1) = (wavelengths[j], wavelengths[j + 1], values[j], values[j + 1]);
-        let v = ((w - w1) * v0 + (w0 - w) * v1) / (w0 - w1);
+        Some(((w - w1) * v0 + (w0 - w) * v1) / (w0 - w1))
+    })
+}
+
+/// The 1000-sample integral of the spectrum `value` (None: zero there) against the
+/// matching functions, to linear sRGB, weighted and clamped as a reflectance or not.
+fn integrate(reflectance: bool, value: impl Fn(f64) -> Option<f64>) -> Converted {
+    let bounded = reflectance;
+    let mut xyz = [0.0f64; 3];
+    for i in 0..STEPS {
+        let w = cie1931::MIN + (i as f64 / (STEPS - 1) as f64) * (cie1931::MAX - cie1931::MIN);
+        let Some(v) = value(w) else { continue };
         let c = cie1931_xyz(w);
         let weight = if reflectance { d65(w) } else { 1.0 };
         for k in 0..3 {
@@ -101,6 +109,23 @@ pub fn spectrum_list_to_srgb(wavelengths: &[f64], values: &[f64], reflectance: b
         rgb: clamped_rgb,
         clamped: clamped_rgb != rgb,
     }
+}
+
+/// Planck's law at `w` nm for `kelvin`, in W m^-2 sr^-1 nm^-1, with the constants
+/// Mitsuba 3's `blackbody` plugin uses.
+pub fn planck(w: f64, kelvin: f64) -> f64 {
+    const C: f64 = 2.997_924_58e8;
+    const H: f64 = 6.626_070_04e-34;
+    const K: f64 = 1.380_648_52e-23;
+    let l = w * 1e-9;
+    1e-9 * 2.0 * H * C * C / (l.powi(5) * ((H * C / (K * l * kelvin)).exp() - 1.0))
+}
+
+/// Linear sRGB of a `<spectrum type="blackbody">` emission at `kelvin`: Planck's law over
+/// 360 ..= 830 nm integrated as an emission spectrum. Mitsuba 3's RGB variants load such a
+/// spectrum but refuse to evaluate it; this is the colour its spectral variants converge to.
+pub fn blackbody_to_srgb(kelvin: f64) -> Converted {
+    integrate(false, |w| Some(planck(w, kelvin)))
 }
 
 #[cfg(test)]
@@ -185,5 +210,25 @@ mod tests {
                 .max_element()
                 < 1e-4
         );
+    }
+
+    #[test]
+    fn a_blackbody_is_plancks_law_integrated_as_mitsuba_spectral_variants_do() {
+        // Planck by hand at 500 nm, 6500 K: hc / (lambda k T) = 1.438777e-2 / 3.25e-3 =
+        // 4.42701, exp - 1 = 82.6905; 2hc^2 / lambda^5 = 1.191043e-16 / 3.125e-32 =
+        // 3.811338e15 W m^-3 sr^-1, so 4.609e4 per nm (Mitsuba's scalar_spectral: 46097.1).
+        assert!((planck(500.0, 6500.0) / 46_097.1 - 1.0).abs() < 1e-4);
+        // Mitsuba 3.9 (scalar_spectral blackbody evaluated every nm from 360 to 830, through
+        // mi.spectrum_list_to_srgb unbounded): 3000 K (733.109, 349.569, 112.711), 6500 K
+        // (43918.5, 41407.1, 43582.7).
+        for (t, m) in [
+            (3000.0, [733.109, 349.569, 112.711]),
+            (6500.0, [43918.5, 41407.1, 43582.7]),
+        ] {
+            let c = blackbody_to_srgb(t);
+            let rel = (c.rgb / Vec3::from(m) - Vec3::ONE).abs().max_element();
+            assert!(rel < 1e-3, "{t} K: {c:?}");
+            assert!(!c.clamped);
+        }
     }
 }
