@@ -133,6 +133,9 @@ pub struct RenderSettings {
     pub threads: Option<usize>,
     /// Tile edge in pixels.
     pub tile_size: u32,
+    /// Emitters (area lights and environments) give no radiance along camera rays, only
+    /// through a bounce, as Mitsuba 3.9's `hide_emitters` (a mirror still shows them).
+    pub hide_emitters: bool,
 }
 
 impl Default for RenderSettings {
@@ -149,6 +152,7 @@ impl Default for RenderSettings {
             filter: Filter::default(),
             threads: None,
             tile_size: 16,
+            hide_emitters: false,
         }
     }
 }

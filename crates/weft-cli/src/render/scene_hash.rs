@@ -86,6 +86,7 @@ fn digest(
         seed_offset: _,
         threads: _,
         tile_size: _,
+        hide_emitters,
     } = settings;
     h.text("resolution");
     h.u32(*width);
@@ -108,6 +109,10 @@ fn digest(
         Output::ThreadDirection => "thread-direction",
         Output::Uv => "uv",
     });
+    // Only when set, so that the hashes of existing renders stay what they were.
+    if *hide_emitters {
+        h.text("hide_emitters");
+    }
     h.text("filter");
     match *filter {
         Filter::Box { radius } => {
@@ -176,6 +181,7 @@ mod tests {
             },
             threads: None,
             tile_size: 16,
+            hide_emitters: false,
         }
     }
 
@@ -215,6 +221,7 @@ mod tests {
             ("output", with(|s| s.output = Output::Normal)),
             ("output", with(|s| s.output = Output::ThreadDirection)),
             ("output", with(|s| s.output = Output::Uv)),
+            ("hide_emitters", with(|s| s.hide_emitters = true)),
             ("filter", with(|s| s.filter = Filter::Box { radius: 1.5 })),
             ("filter", with(|s| s.filter = Filter::Box { radius: 0.5 })),
             (

@@ -28,10 +28,15 @@ impl PathTracer<'_> {
         let mut prev_p = Vec3::ZERO;
         let mut depth = 0u32;
         let mut scratch = std::mem::take(&mut self.scratch);
+        // Emission is counted at every bounce, and at the camera ray unless hidden.
+        let hide = self.settings.hide_emitters;
         loop {
             self.rays += 1;
             let Some(hit) = scene.intersect(&ray) else {
                 // Escaped: environment lights.
+                if hide && depth == 0 {
+                    break;
+                }
                 let d = ray.d.normalize();
                 for &li in &scene.infinite_lights {
                     let light = &scene.lights[li as usize];
@@ -52,7 +57,7 @@ impl PathTracer<'_> {
 
             // Emission found by the path.
             if let Some((li, le)) = scene.emitted(&it, wo) {
-                if le != Rgb::ZERO {
+                if le != Rgb::ZERO && !(hide && depth == 0) {
                     let w = self.found_light_weight(depth, specular_bounce, prev_pdf, || {
                         scene.light_sampler.pmf(li as usize)
                             * scene.lights[li as usize].pdf_li(prev_p, -wo, &it.as_light_target())

@@ -50,12 +50,7 @@ impl<'e> Build<'e> {
                 self.settings.max_depth = depth("max_depth", -1)?;
                 self.settings.rr_depth = depth("rr_depth", 5)?;
                 self.settings.output = Output::Radiance;
-                if p.bool("hide_emitters", false)? {
-                    self.warn(
-                        e,
-                        "weft shows the emitters a camera ray sees; hide_emitters is not honoured",
-                    );
-                }
+                self.settings.hide_emitters = p.bool("hide_emitters", false)?;
                 if ty == "ptracer" {
                     p.int_opt("samples_per_pass")?;
                 }
@@ -78,7 +73,7 @@ impl<'e> Build<'e> {
                 };
                 let (emitter, bsdf) = (count("emitter_samples")?, count("bsdf_samples")?);
                 p.int_opt("shading_samples")?;
-                p.bool("hide_emitters", false)?;
+                self.settings.hide_emitters = p.bool("hide_emitters", false)?;
                 self.settings.strategy = match (emitter > 0, bsdf > 0) {
                     (true, true) => Strategy::Mis,
                     (true, false) => Strategy::LightOnly,
