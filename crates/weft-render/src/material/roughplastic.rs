@@ -104,11 +104,18 @@ fn mean(t: &RgbTexture) -> f32 {
     match t {
         RgbTexture::Constant(c) => m(*c),
         RgbTexture::Checkerboard(c) => 0.5 * (m(c.a) + m(c.b)),
-        RgbTexture::Image(img) => {
-            let n = img.pixels.len().max(1) as f64;
-            (img.pixels.iter().map(|&c| f64::from(m(c))).sum::<f64>() / n) as f32
-        }
+        RgbTexture::Image(img) => image_mean(img),
+        RgbTexture::Bitmap(b) => image_mean(&b.image),
+        // Mitsuba's mean is over the texture's own pixels, whatever maps uv onto it.
+        RgbTexture::Mapped(t) => mean(&t.inner),
     }
+}
+
+/// The mean of an image's channels over its pixels.
+fn image_mean(img: &crate::texture::ImageTexture) -> f32 {
+    let m = |c: Rgb| f64::from(c.element_sum()) / 3.0;
+    let n = img.pixels.len().max(1) as f64;
+    (img.pixels.iter().map(|&c| m(c)).sum::<f64>() / n) as f32
 }
 
 /// Gauss-Legendre nodes and weights of order `n` on [-1, 1] (Newton on the Legendre
