@@ -135,11 +135,6 @@ impl Distribution2D {
         }
     }
 
-    /// Integral of the function over the unit square.
-    pub fn integral(&self) -> f32 {
-        self.marginal.integral
-    }
-
     /// Sample a point (u, v) and its density.
     #[inline]
     pub fn sample(&self, u: Vec2) -> (Vec2, f32) {

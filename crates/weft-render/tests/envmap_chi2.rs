@@ -8,9 +8,11 @@ use weft_render::{EnvMap, ImageTexture, Rgb};
 use weft_stats::{ChiSquareTest, Pcg32};
 
 fn map() -> ImageTexture {
-    // 13 rows (odd) so the histogram's theta cells, which must be odd in number, can
-    // share the texel edges: a step inside a cell would defeat the quadrature.
-    let (w, h) = (24usize, 13usize);
+    // 14 rows, so 13 interpolation cells in theta (rows lie on pi y / 13): the histogram's
+    // theta cells, which must be odd in number, can share the cell edges (a step inside
+    // a histogram cell would defeat the quadrature). Sampling cells in u start half a
+    // texel in, on the edges of 48 histogram columns.
+    let (w, h) = (24usize, 14usize);
     let mut pixels = Vec::with_capacity(w * h);
     for y in 0..h {
         for x in 0..w {
@@ -18,10 +20,11 @@ fn map() -> ImageTexture {
             if (x, y) == (17, 3) {
                 v = 50.0;
             }
-            // A black band is never sampled. The polar rows are black too: there the
+            // A black band is never sampled where the blend is zero. The two rows at
+            // each pole are black too, so no cell touching a pole is sampled: there the
             // solid-angle pdf ~ 1 / sin(theta) is singular in (cos theta, phi), which
             // the harness's quadrature cannot integrate.
-            if y == 8 || y == 0 || y == h - 1 {
+            if y == 8 || y <= 1 || y >= h - 2 {
                 v = 0.0;
             }
             pixels.push(Rgb::new(v, 0.7 * v, 0.3 * v));

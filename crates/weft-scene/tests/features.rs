@@ -220,8 +220,9 @@ fn an_envmap_in_mitsuba_layout_is_stood_up_by_its_rotation() {
     assert_eq!(e.le(-Vec3::Y), Rgb::splat(0.5));
     // ...and +z after a 90 degree turn about x.
     let e = env("<transform name=\"to_world\"><rotate x=\"1\" angle=\"90\"/></transform>");
-    assert_eq!(e.le(Vec3::Z), Rgb::splat(5.0));
-    assert_eq!(e.le(-Vec3::Z), Rgb::splat(0.5));
+    // (The turned pole is a rounding away from the exact pole; the bilinear blend moves.)
+    assert!((e.le(Vec3::Z) - Rgb::splat(5.0)).abs().max_element() < 1e-5);
+    assert!((e.le(-Vec3::Z) - Rgb::splat(0.5)).abs().max_element() < 1e-5);
 }
 
 #[test]
