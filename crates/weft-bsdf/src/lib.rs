@@ -59,6 +59,7 @@ mod fresnel;
 mod params;
 mod presets;
 mod thread;
+mod validate;
 mod warp;
 pub mod weave;
 

@@ -313,9 +313,11 @@ impl XmlReader {
                 ),
             ));
         }
-        // As in Mitsuba 3, where <scene> is an object: 'id' and 'name' are allowed too.
+        // As in Mitsuba 3, where <scene> is an object: 'id' and 'name' are allowed too. An
+        // included object's attributes (its 'type', say) are checked like any object's.
         if let Some(a) = root
             .attributes()
+            .filter(|_| root_tag == "scene")
             .find(|a| !["version", "id", "name"].contains(&a.name()))
         {
             return Err(SceneFileError::at(

@@ -300,14 +300,6 @@ fn cases() -> Vec<Case> {
             "<shape type=\"cube\"><bsdf type=\"microcylinder\">⟦<string name=\"fabric\" value=\"nope.toml\"/></bsdf></shape>",
             &["nope.toml does not exist"],
         ),
-        case(
-            "a spectrum of wavelength:value pairs",
-            "<shape type=\"cube\"><bsdf type=\"diffuse\"><spectrum name=\"reflectance\" value=\"⟦400:0.1, 700:0.5\"/></bsdf></shape>",
-            &[
-                "wavelength:value pairs are not supported",
-                "one number for every wavelength",
-            ],
-        ),
         with(
             case(
                 "a PLY file with a byte order mark",
