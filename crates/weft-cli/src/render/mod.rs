@@ -11,6 +11,7 @@
 mod args;
 mod duration;
 mod job;
+mod memory;
 mod outputs;
 mod passes;
 mod plan;

@@ -13,6 +13,7 @@ use weft_render::Region;
 use crate::files::{Role, check_writable, is_checkpoint, is_special, refuse_clashes};
 use crate::render::args::RenderArgs;
 use crate::render::job::Job;
+use crate::render::memory;
 use crate::render::outputs::Outputs;
 use crate::render::setup::Setup;
 
@@ -97,6 +98,22 @@ impl Plan {
         }
         let region = region(args, setup.settings.resolution)?;
         job.region = (region.x0, region.y0, region.x1, region.y1);
+        if let Some(available) = memory::available() {
+            let (w, h) = setup.settings.resolution;
+            let source = match (&args.resolution, &args.scene) {
+                (Some(_), _) => "--resolution".to_owned(),
+                (None, Some(scene)) => {
+                    format!("the <film> width and height in {}", scene.display())
+                }
+                (None, None) => "the default scene".to_owned(),
+            };
+            let what = if region == Region::full((w, h)) {
+                format!("{w}x{h} (from {source})")
+            } else {
+                format!("the region {region} of {w}x{h} (from {source})")
+            };
+            memory::check(&what, region.area(), available)?;
+        }
         // Beside a device (`-o /dev/null`) there is no place for a checkpoint.
         let beside = (!is_special(&job.output)).then(|| job.output.with_extension("ckpt"));
         let checkpoint = CheckpointPolicy::new(args.checkpoint.clone().or(beside), args);
