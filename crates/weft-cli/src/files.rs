@@ -44,6 +44,15 @@ pub fn refuse_clashes(inputs: &[Role<'_>], outputs: &[Role<'_>]) -> Result<()> {
     Ok(())
 }
 
+/// An error when an output is an input or another output, or cannot be written.
+pub fn check_outputs(inputs: &[Role<'_>], outputs: &[Role<'_>]) -> Result<()> {
+    refuse_clashes(inputs, outputs)?;
+    for out in outputs {
+        check_writable(&out.role, out.path)?;
+    }
+    Ok(())
+}
+
 /// An error unless a file can be written at `path` (in the role `role`): its folder must
 /// exist and take new files, and `path` must not be a folder. Checked before the work, so
 /// that a bad path is not found only when the result is written. A device or another

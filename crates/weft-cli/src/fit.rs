@@ -5,7 +5,7 @@ use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
 use std::path::{Path, PathBuf};
 
-use crate::files::{Role, check_writable, refuse_clashes};
+use crate::files::{Role, check_outputs};
 use weft_fit::{Dataset, FitOptions, Loss, ParamSpace, Quantity, space};
 
 /// Arguments of `weft fit`.
@@ -147,7 +147,8 @@ pub fn run(args: &FitArgs) -> Result<()> {
     // Files first, so a closed or full stdout cannot cost the user the fitted file.
     let toml = weft_fabric::to_toml(&report.params);
     if let Some(path) = &args.output {
-        std::fs::write(path, &toml).with_context(|| format!("writing {}", path.display()))?;
+        weft_render::write_atomic(path, toml.as_bytes())
+            .with_context(|| format!("writing {}", path.display()))?;
         say!("wrote {}", path.display());
     }
     if let Some(path) = &args.plot {
@@ -165,15 +166,6 @@ pub fn run(args: &FitArgs) -> Result<()> {
 fn fabric_file<'a>(role: &str, arg: &'a str) -> Option<Role<'a>> {
     arg.ends_with(".toml")
         .then(|| Role::new(role, Path::new(arg)))
-}
-
-/// An error when an output is an input or another output, or cannot be written.
-fn check_outputs(inputs: &[Role<'_>], outputs: &[Role<'_>]) -> Result<()> {
-    refuse_clashes(inputs, outputs)?;
-    for out in outputs {
-        check_writable(&out.role, out.path)?;
-    }
-    Ok(())
 }
 
 fn synthesize(args: &FitArgs, key: &str, quantity: Quantity) -> Result<()> {

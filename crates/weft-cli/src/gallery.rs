@@ -2,6 +2,7 @@
 //! lights (the library is `weft_plot::render_tiles` and `sheet_png`).
 
 use crate::bsdf::FabricOverrides;
+use crate::files::{Role, check_outputs};
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use std::path::{Path, PathBuf};
@@ -80,6 +81,16 @@ pub fn run(args: &GalleryArgs) -> Result<()> {
     if keys.is_empty() {
         keys = PRESET_KEYS.iter().map(|k| k.to_string()).collect();
     }
+    let inputs: Vec<Role<'_>> = keys
+        .iter()
+        .filter(|k| k.ends_with(".toml"))
+        .map(|k| Role::new("a fabric file", Path::new(k)))
+        .collect();
+    let mut outputs = vec![Role::new("the gallery (-o)", &args.output)];
+    if let Some(exr) = &args.exr {
+        outputs.push(Role::new("the sheet (--exr)", exr));
+    }
+    check_outputs(&inputs, &outputs)?;
     let fabrics = keys
         .iter()
         .map(|k| {

@@ -1,6 +1,7 @@
 //! `weft plot`: BSDF plots as PNG or SVG (the library is `weft-plot`).
 
 use crate::bsdf::{FabricArgs, FabricOverrides};
+use crate::files::{Role, check_outputs};
 use anyhow::{Context, Result, bail};
 use clap::{Args, Subcommand, ValueEnum};
 use std::path::{Path, PathBuf};
@@ -47,11 +48,26 @@ struct Output {
 }
 
 impl Output {
-    fn write(&self, plot: &impl Plot, default_name: &str, default_size: &str) -> Result<()> {
-        let path = self
-            .output
+    fn path(&self, default_name: &str) -> PathBuf {
+        self.output
             .clone()
-            .unwrap_or_else(|| PathBuf::from(default_name));
+            .unwrap_or_else(|| PathBuf::from(default_name))
+    }
+
+    /// Before any work: an error when the output is one of the fabric files read, or has
+    /// no place to go.
+    fn check(&self, default_name: &str, fabrics: &[&str]) -> Result<()> {
+        let path = self.path(default_name);
+        let inputs: Vec<Role<'_>> = fabrics
+            .iter()
+            .filter(|f| f.ends_with(".toml"))
+            .map(|f| Role::new("a fabric file", Path::new(f)))
+            .collect();
+        check_outputs(&inputs, &[Role::new("the plot (-o)", &path)])
+    }
+
+    fn write(&self, plot: &impl Plot, default_name: &str, default_size: &str) -> Result<()> {
+        let path = self.path(default_name);
         let size = Size::parse(self.size.as_deref().unwrap_or(default_size))?;
         weft_plot::save(plot, &path, size)?;
         say!("wrote {}", path.display());
@@ -262,6 +278,7 @@ fn load(args: &FabricArgs) -> Result<(Fabric, String)> {
 pub fn run(args: &PlotArgs) -> Result<()> {
     match &args.kind {
         PlotKind::Inplane(a) => {
+            a.out.check("inplane.png", &[&a.fabric.fabric])?;
             let (fabric, name) = load(&a.fabric)?;
             let plot = Inplane {
                 fabric: &fabric,
@@ -275,6 +292,8 @@ pub fn run(args: &PlotArgs) -> Result<()> {
             a.out.write(&plot, "inplane.png", "1200x900")
         }
         PlotKind::Lobe(a) => {
+            let compare = a.compare.as_deref().unwrap_or("");
+            a.out.check("lobe.png", &[&a.fabric.fabric, compare])?;
             let (fabric, name) = load(&a.fabric)?;
             let second = a
                 .compare
@@ -308,6 +327,8 @@ pub fn run(args: &PlotArgs) -> Result<()> {
             a.out.write(&plot, "lobe.png", size)
         }
         PlotKind::Albedo(a) => {
+            let files: Vec<&str> = a.fabric.iter().map(String::as_str).collect();
+            a.out.check("albedo.png", &files)?;
             let keys: Vec<String> = if a.fabric.is_empty() {
                 PRESET_KEYS.iter().map(|k| k.to_string()).collect()
             } else {
@@ -326,11 +347,13 @@ pub fn run(args: &PlotArgs) -> Result<()> {
             a.out.write(&plot, "albedo.png", "1200x800")
         }
         PlotKind::Curve(a) => {
+            a.out.check("curve.png", &[&a.fabric.fabric])?;
             let (fabric, name) = load(&a.fabric)?;
             let plot = CurvePlot::new(&fabric, name);
             a.out.write(&plot, "curve.png", "900x400")
         }
         PlotKind::Terms(a) => {
+            a.out.check("terms.png", &[&a.fabric.fabric])?;
             let (fabric, name) = load(&a.fabric)?;
             let mut plot = TermsPlot::new(&fabric, name);
             plot.theta_i = a.theta_i;
@@ -340,6 +363,7 @@ pub fn run(args: &PlotArgs) -> Result<()> {
             a.out.write(&plot, "terms.png", "1000x450")
         }
         PlotKind::Fresnel(a) => {
+            a.out.check("fresnel.png", &[])?;
             let plot = FresnelPlot {
                 etas: a.eta.clone(),
                 ..FresnelPlot::default()

@@ -151,3 +151,21 @@ fn the_work_of_a_fit_is_bounded() {
         assert!(!out.exists());
     }
 }
+
+/// `fit -o` writes a new file and renames it over the old one, as the render outputs are
+/// written, so a reader never sees half a fabric file: a hard link to the old file keeps
+/// the old text (an in-place rewrite would change both).
+#[test]
+fn the_fitted_fabric_replaces_the_old_file_whole() {
+    let csv = data("paths-atomic.csv");
+    let out = scratch("paths-atomic.toml");
+    let link = scratch("paths-atomic-link.toml");
+    std::fs::write(&out, "old\n").unwrap();
+    let _ = std::fs::remove_file(&link);
+    std::fs::hard_link(&out, &link).unwrap();
+    let fit = ["fit", s(&csv), "--init", "linen-plain", "--starts", "1"];
+    let run = weft(&[&fit[..], &["-o", s(&out)]].concat(), "");
+    assert!(run.status.success(), "{}", run.stderr);
+    assert!(std::fs::read_to_string(&out).unwrap().contains("[warp]"));
+    assert_eq!(std::fs::read_to_string(&link).unwrap(), "old\n");
+}
