@@ -98,6 +98,23 @@ CASES = [
     ("roughplastic beckmann a=0.3 int 1 ext 1.33", False,
      '<bsdf type="roughplastic"><float name="alpha" value="0.3"/>'
      '<float name="int_ior" value="1.0"/><float name="ext_ior" value="1.33"/></bsdf>'),
+    ("blendbsdf w=0.3 roughconductor Cu / roughplastic", False,
+     '<bsdf type="blendbsdf"><float name="weight" value="0.3"/>'
+     '<bsdf type="roughconductor"><string name="material" value="Cu"/>'
+     '<string name="distribution" value="ggx"/><float name="alpha" value="0.3"/></bsdf>'
+     '<bsdf type="roughplastic"><string name="distribution" value="ggx"/></bsdf></bsdf>'),
+    ("blendbsdf checkerboard weight diffuse / ggx", False,
+     '<bsdf type="blendbsdf"><texture type="checkerboard" name="weight">'
+     '<rgb name="color0" value="0.1, 0.2, 0.3"/><rgb name="color1" value="0.9, 0.8, 0.7"/>'
+     '</texture><bsdf type="diffuse"><rgb name="reflectance" value="0.2, 0.5, 0.8"/></bsdf>'
+     '<bsdf type="roughconductor"><string name="distribution" value="ggx"/>'
+     '<float name="alpha" value="0.2"/></bsdf></bsdf>'),
+    # "transmits": pairs from below too, where the back bsdf answers.
+    ("twosided diffuse front / roughconductor back", True,
+     '<bsdf type="twosided"><bsdf type="diffuse"><rgb name="reflectance" value="0.3, 0.6, 0.9"/>'
+     '</bsdf><bsdf type="roughconductor"><string name="material" value="Au"/>'
+     '<float name="alpha_u" value="0.1"/><float name="alpha_v" value="0.4"/>'
+     '<string name="distribution" value="ggx"/></bsdf></bsdf>'),
 ]
 
 

@@ -78,9 +78,9 @@ pub use film::{
 };
 pub use light::{AreaLight, Emission, EnvMap, EnvMapError, Light};
 pub use material::{
-    ClothMaterial, ConductorFresnel, ConductorMaterial, DielectricMaterial, DiffuseMaterial,
-    Material, MicrofacetKind, PlasticMaterial, RoughDielectricMaterial, RoughPlasticMaterial,
-    Roughness, ThinDielectricMaterial,
+    BlendMaterial, ClothMaterial, ConductorFresnel, ConductorMaterial, DielectricMaterial,
+    DiffuseMaterial, Material, MicrofacetKind, PlasticMaterial, RoughDielectricMaterial,
+    RoughPlasticMaterial, Roughness, ThinDielectricMaterial, TwoSidedMaterial,
 };
 pub use mesh::{MAX_COORDINATE, Mesh, MeshError};
 pub use renderer::{PassStats, RenderStats, Renderer, render, stream_seed};

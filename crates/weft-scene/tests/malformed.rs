@@ -244,9 +244,19 @@ fn cases() -> Vec<Case> {
             &["only an 'area' emitter"],
         ),
         case(
-            "twosided with two bsdfs",
-            "<shape type=\"cube\"><bsdf type=\"twosided\"><bsdf type=\"diffuse\"/>⟦<bsdf type=\"diffuse\"/></bsdf></shape>",
-            &["two-sided"],
+            "twosided with three bsdfs",
+            "<shape type=\"cube\"><bsdf type=\"twosided\"><bsdf type=\"diffuse\"/><bsdf type=\"diffuse\"/>⟦<bsdf type=\"diffuse\"/></bsdf></shape>",
+            &["one or two nested <bsdf>s (front and back), not more"],
+        ),
+        case(
+            "blendbsdf with one bsdf",
+            "<shape type=\"cube\">⟦<bsdf type=\"blendbsdf\"><bsdf type=\"diffuse\"/></bsdf></shape>",
+            &["needs two nested <bsdf>s, found 1"],
+        ),
+        case(
+            "blendbsdf weight out of range",
+            "<shape type=\"cube\"><bsdf type=\"blendbsdf\">⟦<float name=\"weight\" value=\"1.5\"/><bsdf type=\"diffuse\"/><bsdf type=\"diffuse\"/></bsdf></shape>",
+            &["weight"],
         ),
         case(
             "unknown preset",

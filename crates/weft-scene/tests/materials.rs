@@ -150,3 +150,45 @@ fn roughplastic_defaults_names_and_errors() {
         assert!(e.contains(needle) && e.contains("t.xml:3"), "{e}");
     }
 }
+
+#[test]
+fn blendbsdf_reads_weight_and_both_bsdfs_in_order() {
+    let two = "<bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"0.2\"/></bsdf>\
+               <bsdf type=\"conductor\"/>";
+    let Material::Blend(b) = material(&format!("<bsdf type=\"blendbsdf\">{two}</bsdf>")).unwrap()
+    else {
+        panic!()
+    };
+    // Mitsuba's default weight 0.5; the first nested bsdf is the one at weight 0.
+    assert_eq!(constant(&b.weight), 0.5);
+    assert!(matches!(*b.first, Material::Diffuse(_)), "{:?}", b.first);
+    assert!(
+        matches!(*b.second, Material::Conductor(_)),
+        "{:?}",
+        b.second
+    );
+    let Material::Blend(b) = material(&format!(
+        "<bsdf type=\"blendbsdf\"><texture name=\"weight\" type=\"checkerboard\"/>{two}</bsdf>"
+    ))
+    .unwrap() else {
+        panic!()
+    };
+    assert!(matches!(b.weight, FloatTexture::Rgb(_)));
+    let e = material("<bsdf type=\"blendbsdf\"><bsdf type=\"diffuse\"/></bsdf>").unwrap_err();
+    assert!(e.contains("t.xml:3") && e.contains("found 1"), "{e}");
+}
+
+#[test]
+fn twosided_with_two_bsdfs_is_front_and_back() {
+    let Material::TwoSided(t) = material(
+        "<bsdf type=\"twosided\"><bsdf type=\"diffuse\"/><bsdf type=\"roughconductor\"/></bsdf>",
+    )
+    .unwrap() else {
+        panic!()
+    };
+    assert!(matches!(*t.front, Material::Diffuse(_)), "{:?}", t.front);
+    assert!(matches!(*t.back, Material::Conductor(_)), "{:?}", t.back);
+    // One nested bsdf stays that bsdf (weft's materials are two-sided).
+    let m = material("<bsdf type=\"twosided\"><bsdf type=\"diffuse\"/></bsdf>").unwrap();
+    assert!(matches!(m, Material::Diffuse(_)), "{m:?}");
+}

@@ -4,13 +4,14 @@
 //!
 //! Every material is two-sided: it scatters on the side `wo` is on. Each lives in its own
 //! file (`diffuse`, `conductor`, `dielectric`, `roughdielectric`, `thindielectric`,
-//! `plastic`, `roughplastic`, `cloth`; the Beckmann and GGX
+//! `plastic`, `roughplastic`, `cloth`, `blend`, `twosided`; the Beckmann and GGX
 //! distributions in `microfacet`), with its description type, its model and the model's tests. The enums
 //! below dispatch to them statically (no `dyn`, no allocation on the hot path).
 //!
 //! Adding a material: its file here, one line in the `materials!` list below, and its
 //! plugin in the scene loader.
 
+mod blend;
 mod bsdf;
 mod bxdf;
 #[cfg(test)]
@@ -25,9 +26,11 @@ mod plastic;
 mod roughdielectric;
 mod roughplastic;
 mod thindielectric;
+mod twosided;
 
 use glam::{Vec2, Vec3};
 
+pub use blend::BlendMaterial;
 pub use bsdf::Bsdf;
 pub use bxdf::{BsdfFlags, BsdfSample, Bxdf, MaterialModel};
 pub use cloth::ClothMaterial;
@@ -39,6 +42,7 @@ pub use plastic::PlasticMaterial;
 pub use roughdielectric::RoughDielectricMaterial;
 pub use roughplastic::RoughPlasticMaterial;
 pub use thindielectric::ThinDielectricMaterial;
+pub use twosided::TwoSidedMaterial;
 
 use crate::Rgb;
 use crate::texture::TextureContext;
@@ -187,6 +191,10 @@ materials! {
     thin_dielectric: ThinDielectric(ThinDielectricMaterial),
     /// Rough plastic: a microfacet coat over a diffuse base (`roughplastic.rs`).
     rough_plastic: RoughPlastic(RoughPlasticMaterial),
+    /// A blend of two materials by a textured weight (`blend.rs`).
+    blend: Blend(BlendMaterial),
+    /// A different material on each face (`twosided.rs`).
+    two_sided: TwoSided(TwoSidedMaterial),
 }
 
 #[cfg(test)]

@@ -3,6 +3,7 @@
 //! A new bsdf plugin is a file here with a [`Plugin`] function, its `mod` line and its
 //! line in [`PLUGINS`].
 
+mod blendbsdf;
 mod conductor;
 mod dielectric;
 mod diffuse;
@@ -26,7 +27,7 @@ use crate::xml::Element;
 type Plugin = for<'e> fn(&mut Build<'e>, &Props<'e>) -> R<Material>;
 
 /// Every bsdf plugin: its type name and its builder.
-const PLUGINS: [(&str, Plugin); 10] = [
+const PLUGINS: [(&str, Plugin); 11] = [
     ("diffuse", diffuse::build),
     ("twosided", twosided::build),
     ("conductor", conductor::build),
@@ -37,6 +38,7 @@ const PLUGINS: [(&str, Plugin); 10] = [
     ("plastic", plastic::build),
     ("roughplastic", roughplastic::build),
     ("microcylinder", microcylinder::build),
+    ("blendbsdf", blendbsdf::build),
 ];
 
 /// BSDF types.

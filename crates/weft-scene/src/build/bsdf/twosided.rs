@@ -1,13 +1,13 @@
-//! `twosided`: weft's materials scatter on both sides already, so this is its one nested
-//! `<bsdf>`. Two nested bsdfs are an error: cloth with a different back is
-//! `microcylinder`'s `back`.
+//! `twosided`: weft's materials scatter on both sides already, so with one nested `<bsdf>`
+//! it is that material. With two (Mitsuba 3's front and back), the first scatters light
+//! seen from the side the normal points to and the second light seen from the other side.
 
-use weft_render::Material;
+use weft_render::{Material, TwoSidedMaterial};
 
 use crate::build::{Build, R};
 use crate::props::Props;
 
-/// The nested material of the `twosided` plugin `p` describes.
+/// The material of the `twosided` plugin `p` describes.
 pub(super) fn build<'e>(b: &mut Build<'e>, p: &Props<'e>) -> R<Material> {
     let inner = p.objects("bsdf");
     match inner.len() {
@@ -15,11 +15,18 @@ pub(super) fn build<'e>(b: &mut Build<'e>, p: &Props<'e>) -> R<Material> {
             p.finish()?;
             b.material_desc(inner[0])
         }
+        2 => {
+            p.finish()?;
+            Ok(Material::TwoSided(TwoSidedMaterial {
+                front: Box::new(b.material_desc(inner[0])?),
+                back: Box::new(b.material_desc(inner[1])?),
+            }))
+        }
         0 => Err(p
             .owner
             .error("<bsdf type=\"twosided\"> needs a nested <bsdf>")),
-        _ => Err(inner[1].error(
-            "weft's materials are already two-sided and take one nested <bsdf>; for cloth with a different back use microcylinder's 'back'",
+        _ => Err(inner[2].error(
+            "<bsdf type=\"twosided\"> takes one or two nested <bsdf>s (front and back), not more",
         )),
     }
 }
