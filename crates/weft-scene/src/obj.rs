@@ -216,6 +216,10 @@ fn number(
 struct Tokens<'a> {
     rest: std::iter::Peekable<std::str::CharIndices<'a>>,
     line: &'a str,
+    /// Characters consumed so far, so a token's column costs nothing to find (counting
+    /// the characters before each token made a long face line quadratic: 65,535 corners
+    /// took minutes).
+    consumed: usize,
 }
 
 impl<'a> Tokens<'a> {
@@ -223,6 +227,7 @@ impl<'a> Tokens<'a> {
         Tokens {
             rest: line.char_indices().peekable(),
             line,
+            consumed: 0,
         }
     }
 
@@ -230,6 +235,7 @@ impl<'a> Tokens<'a> {
         while let Some(&(_, c)) = self.rest.peek() {
             if c.is_whitespace() {
                 self.rest.next();
+                self.consumed += 1;
             } else {
                 break;
             }
@@ -244,6 +250,7 @@ impl<'a> Tokens<'a> {
     fn next(&mut self) -> Option<(usize, &'a str)> {
         self.skip_space();
         let &(start, _) = self.rest.peek()?;
+        let col = self.consumed + 1;
         let mut end = self.line.len();
         while let Some(&(i, c)) = self.rest.peek() {
             if c.is_whitespace() {
@@ -251,8 +258,8 @@ impl<'a> Tokens<'a> {
                 break;
             }
             self.rest.next();
+            self.consumed += 1;
         }
-        let col = self.line[..start].chars().count() + 1;
         Some((col, &self.line[start..end]))
     }
 }
@@ -297,5 +304,46 @@ mod tests {
         assert_eq!((e.line(), e.column()), (Some(2), Some(5)), "{e}");
         let e = read_obj(b"v 0 0\n", "x.obj").unwrap_err();
         assert_eq!((e.line(), e.column()), (Some(1), Some(6)), "{e}");
+    }
+
+    #[test]
+    fn a_polygon_of_65535_corners_is_fanned() {
+        // A regular polygon on the unit circle as one face line of about 500 KB; the
+        // reader used to spend time quadratic in the line length finding columns.
+        let n = 65_535;
+        let mut obj = String::new();
+        for k in 0..n {
+            let a = std::f64::consts::TAU * k as f64 / n as f64;
+            obj += &format!("v {} {} 0\n", a.cos(), a.sin());
+        }
+        obj += "f";
+        for k in 1..=n {
+            obj += &format!(" {k}");
+        }
+        obj += "\n";
+        let (m, _) = read_obj(obj.as_bytes(), "big.obj").unwrap();
+        assert_eq!(m.indices.len(), n - 2);
+        assert_eq!(m.indices[0], [0, 1, 2]);
+        assert_eq!(m.indices[n - 3], [0, n as u32 - 2, n as u32 - 1]);
+        // A bad last corner of the long line is reported at its column.
+        let bad = format!("{}f{} 0\n", obj, " 1".repeat(n));
+        let e = read_obj(bad.as_bytes(), "big.obj").unwrap_err();
+        assert_eq!(
+            (e.line(), e.column()),
+            (Some(n + 2), Some(2 * n + 3)),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn columns_count_characters_not_bytes() {
+        // U+3000 (ideographic space, three bytes) is whitespace: the bad index 9 is at
+        // character 7.
+        let e = read_obj(
+            "v 0 0 0\nv 1 0 0\nv 0 1 0\nf\u{3000}1 2 9\n".as_bytes(),
+            "x.obj",
+        )
+        .unwrap_err();
+        assert_eq!((e.line(), e.column()), (Some(4), Some(7)), "{e}");
     }
 }
