@@ -11,12 +11,15 @@ use std::time::{Duration, Instant};
 
 // `UVec2` is named (unqualified) by obvhs's `traverse!` macro.
 use glam::{UVec2, Vec3, Vec3A};
+use obvhs::cwbvh::bvh2_to_cwbvh::bvh2_to_cwbvh;
 use obvhs::cwbvh::{Traversal, node::CwBvhNode};
-use obvhs::{BvhBuildParams, ray::Ray as BvhRay, triangle::Triangle};
+use obvhs::{Boundable, BvhBuildParams, aabb::Aabb, ray::Ray as BvhRay, triangle::Triangle};
 
 use weft_core::Ray;
 
 use crate::math::gamma;
+
+mod median;
 
 /// A triangle in world space, stored in BVH leaf order for cache-friendly traversal: 36
 /// bytes of plain arrays, so that the watertight test's axis permutation is three
@@ -211,12 +214,20 @@ impl Bvh {
                 v2: t[2].into(),
             })
             .collect();
-        let mut core = Duration::default();
-        let bvh = obvhs::cwbvh::builder::build_cwbvh_from_tris(
-            &obvhs_tris,
-            BvhBuildParams::medium_build(),
-            &mut core,
-        );
+        let params = BvhBuildParams::medium_build();
+        let boxes: Vec<Aabb> = obvhs_tris.iter().map(Boundable::aabb).collect();
+        let degenerate = median::largest_shared_centroid(&boxes) > median::MAX_SHARED_CENTROID
+            || median::overlap(&boxes) > median::MAX_OVERLAP;
+        let bvh = if degenerate {
+            // PLOC is quadratic here (see `median`); obvhs's conversion to the wide layout
+            // as in `build_cwbvh_from_tris`, without its reinsertion pass, which brings
+            // little on a median-split tree of coincident boxes.
+            let bvh2 = median::build(&boxes);
+            bvh2_to_cwbvh(&bvh2, params.max_prims_per_leaf.clamp(1, 3), true, false)
+        } else {
+            let mut core = Duration::default();
+            obvhs::cwbvh::builder::build_cwbvh_from_tris(&obvhs_tris, params, &mut core)
+        };
         // Store triangles in leaf order so a leaf's triangles are adjacent in memory.
         let tris = bvh
             .primitive_indices
@@ -545,5 +556,126 @@ mod tests {
         let empty = Bvh::build(&[]);
         assert!(empty.intersect(&Ray::new(Vec3::ZERO, Vec3::Z)).is_none());
         assert!(!empty.occluded(&Ray::new(Vec3::ZERO, Vec3::Z)));
+    }
+}
+
+#[cfg(test)]
+mod coincident_tests {
+    use super::*;
+
+    /// Triangles whose boxes all have their centroid at the origin, each at its own
+    /// depth: triangle `i` spans x in [-1, 1] and y in [-1, 1] and lies in the plane
+    /// z = -z_i y with z_i = 1 + i/n, so a ray down the z axis at y = -0.5 meets it at
+    /// z = 0.5 z_i (nearest: the last) and at y = 0.5 at z = -0.5 z_i (nearest: the first).
+    fn slanted(n: usize) -> Vec<[Vec3; 3]> {
+        (0..n)
+            .map(|i| {
+                let z = 1.0 + i as f32 / n as f32;
+                [
+                    Vec3::new(-1.0, -1.0, z),
+                    Vec3::new(1.0, -1.0, z),
+                    Vec3::new(0.0, 1.0, -z),
+                ]
+            })
+            .collect()
+    }
+
+    #[test]
+    fn coincident_centroids_build_and_hit_the_nearest() {
+        let n = 200_000;
+        let tris = slanted(n);
+        let boxes: Vec<Aabb> = tris
+            .iter()
+            .map(|t| Aabb::from_points(&t.map(Vec3A::from)))
+            .collect();
+        assert_eq!(median::largest_shared_centroid(&boxes), n);
+        let bvh = Bvh::build(&tris);
+        let down = -Vec3::Z;
+        let h = bvh
+            .intersect(&Ray::new(Vec3::new(0.0, -0.5, 10.0), down))
+            .unwrap();
+        let z_last = 1.0 + (n - 1) as f32 / n as f32;
+        assert_eq!(h.prim, n as u32 - 1);
+        assert!((h.t - (10.0 - 0.5 * z_last)).abs() < 1e-4, "t = {}", h.t);
+        let h = bvh
+            .intersect(&Ray::new(Vec3::new(0.0, 0.5, 10.0), down))
+            .unwrap();
+        assert_eq!(h.prim, 0);
+        assert!((h.t - 10.5).abs() < 1e-4, "t = {}", h.t);
+        // Outside every triangle (x = 0.9 at y = 0.5 is past the edges), and occlusion.
+        assert!(
+            bvh.intersect(&Ray::new(Vec3::new(0.9, 0.5, 10.0), down))
+                .is_none()
+        );
+        assert!(bvh.occluded(&Ray::new(Vec3::new(0.0, 0.0, 10.0), down)));
+        assert!(!bvh.occluded(&Ray::new(Vec3::new(0.0, 0.0, 10.0), Vec3::Z)));
+    }
+
+    #[test]
+    fn copies_of_one_triangle_build_and_hit() {
+        let t = [
+            Vec3::new(0.0, 0.0, 0.0),
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::new(0.0, 1.0, 0.0),
+        ];
+        let bvh = Bvh::build(&vec![t; 200_000]);
+        let h = bvh
+            .intersect(&Ray::new(Vec3::new(0.25, 0.25, 1.0), -Vec3::Z))
+            .unwrap();
+        assert!(h.prim < 200_000 && (h.t - 1.0).abs() < 1e-6);
+        assert!((h.b[1] - 0.25).abs() < 1e-6 && (h.b[2] - 0.25).abs() < 1e-6);
+        assert!(
+            bvh.intersect(&Ray::new(Vec3::new(0.8, 0.8, 1.0), -Vec3::Z))
+                .is_none()
+        );
+    }
+
+    #[test]
+    fn a_fan_of_65533_triangles_builds_and_hits_the_right_one() {
+        // A regular 65,535-gon fanned from corner 0 (as the OBJ reader does): every box
+        // holds corner 0. Near the middle of the outer edge k..k+1 only fan triangle k-1
+        // is hit.
+        let n = 65_535;
+        let corner = |k: usize| {
+            let a = std::f64::consts::TAU * k as f64 / n as f64;
+            Vec3::new(a.cos() as f32, a.sin() as f32, 0.0)
+        };
+        let tris: Vec<[Vec3; 3]> = (1..n - 1)
+            .map(|k| [corner(0), corner(k), corner(k + 1)])
+            .collect();
+        let boxes: Vec<Aabb> = tris
+            .iter()
+            .map(|t| Aabb::from_points(&t.map(Vec3A::from)))
+            .collect();
+        let overlap = median::overlap(&boxes);
+        assert!(overlap > median::MAX_OVERLAP, "overlap {overlap}");
+        let bvh = Bvh::build(&tris);
+        // (Edges near corner 0 are skipped: those slivers are collinear in f32.)
+        for k in [1000, 20_000, 32_767, 50_000, 64_000] {
+            let mid = 0.5 * (corner(k) + corner(k + 1));
+            let p = mid + 1e-3 * (corner(0) - mid);
+            let h = bvh
+                .intersect(&Ray::new(p + Vec3::Z, -Vec3::Z))
+                .unwrap_or_else(|| panic!("miss near edge {k}"));
+            assert_eq!(h.prim as usize, k - 1, "near edge {k}");
+            assert!((h.t - 1.0).abs() < 1e-5);
+        }
+    }
+
+    #[test]
+    fn ordinary_meshes_stay_below_the_fallback_limits() {
+        let m = crate::mesh::Mesh::drape(2.0, 0.8, 200);
+        let boxes: Vec<Aabb> = m
+            .indices
+            .iter()
+            .map(|t| Aabb::from_points(&t.map(|i| Vec3A::from(m.positions[i as usize]))))
+            .collect();
+        let (shared, overlap) = (
+            median::largest_shared_centroid(&boxes),
+            median::overlap(&boxes),
+        );
+        println!("drape: largest shared centroid {shared}, overlap {overlap}");
+        assert!(shared <= median::MAX_SHARED_CENTROID);
+        assert!(overlap < median::MAX_OVERLAP / 100.0);
     }
 }

@@ -1,0 +1,104 @@
+//! A fallback BVH2 builder for inputs on which obvhs's PLOC builder degrades: many
+//! triangles whose bounding boxes share one centroid, or overlap nearly all alike.
+//!
+//! PLOC sorts primitives by the Morton code of their box centroids and merges a node with
+//! its neighbour only when both pick each other as the cheapest merge. Boxes with one
+//! centroid get one Morton code, and when their merge costs tie, every node of the run
+//! picks a neighbour on the same side (obvhs keeps the last of equal costs), so a pass
+//! over all nodes merges one pair per run: k such triangles take about k passes, a
+//! quadratic build (30,000 copies of a triangle: 26 s; 200,000 did not finish) and a
+//! tree as deep as the run. Here instead: a median split on the longest axis of the
+//! centroid bounds, by index where all centroids coincide, so the depth is log2(n) and
+//! the build O(n log n).
+
+use obvhs::aabb::Aabb;
+use obvhs::bvh2::{Bvh2, node::Bvh2Node};
+
+/// Above this many triangles with one box centroid, `Bvh::build` uses [`build`]: PLOC's
+/// extra passes grow with the largest such group, and up to 64 cost little (a quad's two
+/// triangles share their box, so small groups are common in ordinary meshes, whose BVH
+/// stays PLOC's).
+pub const MAX_SHARED_CENTROID: usize = 64;
+
+/// Above this ratio of the summed half areas of the boxes to the half area of their
+/// union, `Bvh::build` uses [`build`]: boxes that overlap this much (a 65,535-corner
+/// polygon fanned from one corner: every box holds that corner, ratio about 13,000) make
+/// many nodes choose the same cheapest partner in PLOC, one merge per pass again. A
+/// mesh of small triangles sums to a few times its bounding box (the Cornell box: below
+/// 10; printed by the test of this module), so ordinary meshes stay with PLOC.
+pub const MAX_OVERLAP: f64 = 4096.0;
+
+/// The summed half areas of `boxes` over the half area of their union (0 for a
+/// flat or point-like union).
+pub fn overlap(boxes: &[Aabb]) -> f64 {
+    let mut union = Aabb::empty();
+    let mut sum = 0.0f64;
+    for b in boxes {
+        union = union.union(b);
+        sum += f64::from(b.half_area());
+    }
+    let total = f64::from(union.half_area());
+    if total > 0.0 { sum / total } else { 0.0 }
+}
+
+/// The size of the largest group of boxes with bit-identical centroids.
+pub fn largest_shared_centroid(boxes: &[Aabb]) -> usize {
+    let mut keys: Vec<[u32; 3]> = boxes
+        .iter()
+        .map(|b| {
+            let c = b.min + b.max;
+            [c.x.to_bits(), c.y.to_bits(), c.z.to_bits()]
+        })
+        .collect();
+    keys.sort_unstable();
+    keys.chunk_by(|a, b| a == b)
+        .map(<[_]>::len)
+        .max()
+        .unwrap_or(0)
+}
+
+/// A BVH2 over `boxes` (one primitive per leaf, `primitive_indices` in leaf order) by
+/// median splits; `boxes` is not empty.
+pub fn build(boxes: &[Aabb]) -> Bvh2 {
+    let mut indices: Vec<u32> = (0..boxes.len() as u32).collect();
+    let mut nodes = vec![Bvh2Node::default(); 2 * boxes.len() - 1];
+    let mut next = 1;
+    // (node, first primitive, primitive count): an explicit stack, depth log2(n).
+    let mut stack = vec![(0usize, 0usize, boxes.len())];
+    while let Some((node, first, count)) = stack.pop() {
+        let range = &mut indices[first..first + count];
+        let mut bounds = Aabb::empty();
+        let mut centroids = Aabb::empty();
+        for &i in range.iter() {
+            let b = &boxes[i as usize];
+            bounds = bounds.union(b);
+            centroids.extend(b.center());
+        }
+        if count == 1 {
+            nodes[node] = Bvh2Node::new(bounds, 1, first as u32);
+            continue;
+        }
+        let half = count / 2;
+        let extent = centroids.diagonal();
+        if extent.max_element() > 0.0 {
+            // Order by centroid on the longest axis, ties by index, so the tree does not
+            // depend on the sort's internals.
+            let axis = centroids.largest_axis();
+            range.select_nth_unstable_by(half, |&a, &b| {
+                let ca = boxes[a as usize].center_axis(axis);
+                let cb = boxes[b as usize].center_axis(axis);
+                ca.total_cmp(&cb).then(a.cmp(&b))
+            });
+        }
+        nodes[node] = Bvh2Node::new(bounds, 0, next as u32);
+        stack.push((next, first, half));
+        stack.push((next + 1, first + half, count - half));
+        next += 2;
+    }
+    Bvh2 {
+        nodes,
+        primitive_indices: indices,
+        children_are_ordered_after_parents: false,
+        ..Bvh2::default()
+    }
+}
