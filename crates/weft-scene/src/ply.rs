@@ -313,7 +313,13 @@ pub fn read_ply(bytes: &[u8], file: &str) -> Result<Mesh, SceneFileError> {
     mesh.positions.reserve(cap(vertex_count));
     let mut values: Vec<f64> = Vec::new();
     let mut list: Vec<f64> = Vec::new();
-    for (ei, el) in elements.iter().enumerate() {
+    // An element without properties holds no bytes: walking its instances would spin
+    // through a declared count of up to 2^64 reading nothing.
+    for (ei, el) in elements
+        .iter()
+        .enumerate()
+        .filter(|(_, el)| !el.props.is_empty())
+    {
         for instance in 0..el.count {
             values.clear();
             let mut face_corners: Vec<f64> = Vec::new();
@@ -596,5 +602,16 @@ mod tests {
             let e = read_ply(&b[..b.len() - 2], "b.ply").unwrap_err();
             assert!(e.to_string().contains("face 0 of 1"), "{e}");
         }
+    }
+
+    #[test]
+    fn an_element_without_properties_is_skipped_whatever_its_count() {
+        // The fuzzer's hang: 2^64 - 1 instances of nothing were walked one by one.
+        let s = header("ascii", 3, 1).replace(
+            "element face",
+            "element junk 18446744073709551615\nelement face",
+        ) + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+        let m = read_ply(s.as_bytes(), "j.ply").unwrap();
+        assert_eq!(m.indices, vec![[0, 1, 2]]);
     }
 }
