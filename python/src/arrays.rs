@@ -68,22 +68,9 @@ pub fn unit_numbers(name: &str, bytes: &[u8], width: usize) -> PyResult<Vec<f32>
         .collect()
 }
 
-/// `v / |v|` in f64 (scaled first so that neither huge nor tiny components overflow or
-/// underflow), rounded to f32; `None` for the zero vector. The same arithmetic as the
-/// command line's CSV reader, so a direction given here and there is the same f32 vector.
-pub fn normalise(v: [f64; 3]) -> Option<Vec3> {
-    let scale = v.iter().fold(0.0f64, |m, c| m.max(c.abs()));
-    if scale == 0.0 {
-        return None;
-    }
-    let s = v.map(|c| c / scale);
-    let length = (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]).sqrt();
-    Some(Vec3::new(
-        (s[0] / length) as f32,
-        (s[1] / length) as f32,
-        (s[2] / length) as f32,
-    ))
-}
+/// `v / |v|` in f64, rounded to f32: weft-core's rule, the one the command line's CSV
+/// reader uses, so a direction given here and there is the same f32 vector.
+pub use weft_bsdf::normalize_f64 as normalise;
 
 /// f32 values as native-endian bytes, for `numpy.frombuffer`.
 pub fn to_bytes(values: &[f32]) -> Vec<u8> {

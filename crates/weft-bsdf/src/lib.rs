@@ -75,7 +75,7 @@ pub use glam::{Vec2, Vec3};
 pub use params::{FabricParams, FresnelMode, Quadrature, SET_NAMES, ThreadParams};
 pub use presets::{PRESET_KEYS, preset};
 pub use weft_core::BsdfSample;
-pub use weft_core::{fr_exact, fr_schlick};
+pub use weft_core::{fr_exact, fr_schlick, normalize_f64};
 
 /// Linear RGB, `x` = red, `y` = green, `z` = blue: weft-core's, shared by every crate.
 pub use weft_core::Rgb;

@@ -16,6 +16,7 @@
 //! ```
 
 mod bsdf_sample;
+mod direction;
 mod frame;
 mod fresnel;
 mod ray;
@@ -23,6 +24,7 @@ mod rng;
 mod sampling;
 
 pub use bsdf_sample::BsdfSample;
+pub use direction::normalize_f64;
 pub use frame::Frame;
 pub use fresnel::{fr_complex, fr_dielectric, fr_diffuse_reflectance, fr_exact, fr_schlick};
 pub use glam::{Vec2, Vec3};

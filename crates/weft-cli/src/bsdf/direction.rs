@@ -32,21 +32,8 @@ pub fn parse_number(field: &str) -> Result<f64, String> {
     }
 }
 
-/// `v / |v|` in f64 (scaled first so that neither huge nor tiny components overflow or
-/// underflow), rounded to f32; `None` for the zero vector.
-pub fn normalise(v: [f64; 3]) -> Option<Vec3> {
-    let scale = v.iter().fold(0.0f64, |m, c| m.max(c.abs()));
-    if scale == 0.0 {
-        return None;
-    }
-    let s = v.map(|c| c / scale);
-    let length = (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]).sqrt();
-    Some(Vec3::new(
-        (s[0] / length) as f32,
-        (s[1] / length) as f32,
-        (s[2] / length) as f32,
-    ))
-}
+/// `v / |v|` in f64, rounded to f32 (weft-core's rule, shared with the Python package).
+pub use weft_bsdf::normalize_f64 as normalise;
 
 #[cfg(test)]
 mod tests {
