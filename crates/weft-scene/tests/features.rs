@@ -288,6 +288,30 @@ fn png_textures_are_decoded_from_srgb_unless_raw() {
 }
 
 #[test]
+fn a_shape_without_a_bsdf_is_diffuse_half_grey_unless_it_emits_then_black() {
+    // Mitsuba 3 gives a shape that names no bsdf a diffuse 0.5, but a reflectance of 0 when
+    // the shape carries an emitter: a lamp reflects nothing of the light that reaches it.
+    let l = load(
+        "<shape type=\"rectangle\"/>\
+         <shape type=\"rectangle\"><emitter type=\"area\"><rgb name=\"radiance\" value=\"3\"/></emitter></shape>\
+         <shape type=\"rectangle\"><bsdf type=\"diffuse\"/><emitter type=\"area\"><rgb name=\"radiance\" value=\"3\"/></emitter></shape>",
+    );
+    let albedo = |object: usize| {
+        let material = &l.scene.materials[l.scene.objects[object].material as usize];
+        match material {
+            Material::Diffuse(DiffuseMaterial { albedo }) => {
+                albedo.eval(&TextureContext::at_uv(glam::Vec2::ZERO))
+            }
+            Material::Black => Rgb::ZERO,
+            m => panic!("{m:?}"),
+        }
+    };
+    assert_eq!(albedo(0), Rgb::splat(0.5));
+    assert_eq!(albedo(1), Rgb::ZERO);
+    assert_eq!(albedo(2), Rgb::splat(0.5), "a bsdf named on a lamp is kept");
+}
+
+#[test]
 fn an_area_emitter_can_be_referenced() {
     let l = load(
         "<emitter type=\"area\" id=\"lamp\"><rgb name=\"radiance\" value=\"3\"/></emitter>\

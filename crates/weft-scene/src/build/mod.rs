@@ -59,6 +59,8 @@ pub(crate) struct Build<'e> {
     /// Images by resolved path and `raw`, shared by textures and environment maps.
     images: HashMap<(PathBuf, bool), Arc<ImageTexture>>,
     default_material: Option<MaterialId>,
+    /// The black default of emitting shapes without a bsdf.
+    default_emitter_material: Option<MaterialId>,
     warnings: Vec<String>,
     settings: RenderSettings,
     sensor: Option<SensorSpec>,
@@ -141,6 +143,7 @@ impl<'e> Build<'e> {
             textures: HashMap::new(),
             images: HashMap::new(),
             default_material: None,
+            default_emitter_material: None,
             warnings: Vec::new(),
             settings: RenderSettings {
                 resolution: (768, 576),

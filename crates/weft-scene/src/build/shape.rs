@@ -32,11 +32,16 @@ pub const SPHERE_SEGMENTS: (u32, u32) = (128, 64);
 pub const CYLINDER_SEGMENTS: u32 = 128;
 
 impl<'e> Build<'e> {
-    /// Mitsuba's default bsdf: diffuse 0.5, built once.
-    fn default_material(&mut self) -> MaterialId {
-        *self
-            .default_material
-            .get_or_insert_with(|| self.b.material(Material::diffuse(Rgb::splat(0.5))))
+    /// Mitsuba's default bsdf for a shape that names none: diffuse 0.5, or black
+    /// (diffuse 0) on a shape that emits, so that a light reflects nothing, as in Mitsuba 3.
+    /// Each is built once.
+    fn default_material(&mut self, emits: bool) -> MaterialId {
+        let (slot, reflectance) = if emits {
+            (&mut self.default_emitter_material, 0.0)
+        } else {
+            (&mut self.default_material, 0.5)
+        };
+        *slot.get_or_insert_with(|| self.b.material(Material::diffuse(Rgb::splat(reflectance))))
     }
 
     pub(super) fn shape(&mut self, e: &'e Element) -> R<()> {
@@ -100,13 +105,13 @@ impl<'e> Build<'e> {
         // Placed in the world, it must be within the renderer's bounds (a huge scale or radius).
         mesh.validate()
             .map_err(|err| p.owner.error(format!("{}: {err}", p.label)))?;
-        let material = match p.object("bsdf")? {
-            Some(b) => self.material(b)?,
-            None => self.default_material(),
-        };
         let emission = match p.object("emitter")? {
             Some(em) => Some(self.area_emission(em)?),
             None => None,
+        };
+        let material = match p.object("bsdf")? {
+            Some(b) => self.material(b)?,
+            None => self.default_material(emission.is_some()),
         };
         p.finish()?;
         match emission {
