@@ -1,8 +1,8 @@
 //! A small fixed render for profiling (instruction counts under callgrind, wall clock):
-//! `perf_probe cornell|default WIDTH HEIGHT SPP [THREADS]`. Prints time, rays and a
+//! `perf_probe cornell|default|sphere|sheet WIDTH HEIGHT SPP [THREADS]`. Prints time, rays and a
 //! checksum of the image so that two builds can be compared bit for bit.
 
-use weft_render::bench_scenes::{big_mesh, cornell_box};
+use weft_render::bench_scenes::{big_mesh, cornell_box, wavy_sheet};
 use weft_render::default_scene;
 use weft_render::{RenderSettings, render};
 
@@ -15,6 +15,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "cornell" => (cornell_box()?, 8),
         "default" => (default_scene()?, 6),
         "sphere" => (big_mesh(100_000)?, 8),
+        "sheet" => (wavy_sheet(708)?, 8),
         other => return Err(format!("unknown scene {other}").into()),
     };
     let settings = RenderSettings {

@@ -88,6 +88,51 @@ pub fn big_mesh(triangles: usize) -> Result<Scene, SceneError> {
     b.build()
 }
 
+/// The wavy sheet of `scripts/bench-vs-mitsuba.sh`: an `n` x `n` vertex grid over
+/// [-1.5, 1.5]^2 with z = 0.08 sin 9x cos 7y + 0.05 sin 23(x + y/2), 2 (n - 1)^2 flat
+/// triangles (n = 708: 999,698).
+pub fn wavy_sheet_mesh(n: u32) -> Mesh {
+    let n = n.max(2);
+    let mut m = Mesh::default();
+    for i in 0..n {
+        for j in 0..n {
+            let x = -1.5 + 3.0 * j as f32 / (n - 1) as f32;
+            let y = -1.5 + 3.0 * i as f32 / (n - 1) as f32;
+            let z = 0.08 * (9.0 * x).sin() * (7.0 * y).cos() + 0.05 * (23.0 * (x + 0.5 * y)).sin();
+            m.positions.push(Vec3::new(x, y, z));
+        }
+    }
+    let at = |i: u32, j: u32| i * n + j;
+    for (a, b, c) in [(0, 1, 3), (0, 3, 2)] {
+        for i in 0..n - 1 {
+            for j in 0..n - 1 {
+                let corner = [at(i, j), at(i, j + 1), at(i + 1, j), at(i + 1, j + 1)];
+                m.indices.push([corner[a], corner[b], corner[c]]);
+            }
+        }
+    }
+    m
+}
+
+/// The benchmark's sheet scene: [`wavy_sheet_mesh`] (diffuse) under a constant
+/// environment, seen from (0, -2.2, 1.6) as in the script: for BVH build and traversal
+/// figures on a large mesh.
+pub fn wavy_sheet(n: u32) -> Result<Scene, SceneError> {
+    let mut b = SceneBuilder::new();
+    let m = b.material(Material::diffuse(Rgb::new(0.6, 0.5, 0.4)));
+    b.object(wavy_sheet_mesh(n), m);
+    b.light(Light::ConstantEnv {
+        radiance: Rgb::new(0.3, 0.35, 0.4),
+    });
+    b.camera(Camera::perspective(
+        Vec3::new(0.0, -2.2, 1.6),
+        Vec3::ZERO,
+        Vec3::Z,
+        45.0,
+    ));
+    b.build()
+}
+
 /// Peak resident memory of this process in bytes (Linux `VmHWM`), if known.
 pub fn peak_memory_bytes() -> Option<u64> {
     read_status_kib("VmHWM:").map(|k| k * 1024)

@@ -57,6 +57,27 @@ pub fn largest_shared_centroid(boxes: &[Aabb]) -> usize {
         .unwrap_or(0)
 }
 
+/// Orders `range` (indices into `boxes`, at least two) so that its first half holds the
+/// boxes whose centroids are lowest on the longest axis of the centroids' bounds (ties
+/// by index, so the order does not depend on the selection's internals; by index alone
+/// where all centroids coincide), and returns the size of that half.
+pub fn order_by_median(boxes: &[Aabb], range: &mut [u32]) -> usize {
+    let centroids = range.iter().fold(Aabb::empty(), |mut c, &i| {
+        c.extend(boxes[i as usize].center());
+        c
+    });
+    let half = range.len() / 2;
+    if centroids.diagonal().max_element() > 0.0 {
+        let axis = centroids.largest_axis();
+        range.select_nth_unstable_by(half, |&a, &b| {
+            let ca = boxes[a as usize].center_axis(axis);
+            let cb = boxes[b as usize].center_axis(axis);
+            ca.total_cmp(&cb).then(a.cmp(&b))
+        });
+    }
+    half
+}
+
 /// A BVH2 over `boxes` (one primitive per leaf, `primitive_indices` in leaf order) by
 /// median splits; `boxes` is not empty.
 pub fn build(boxes: &[Aabb]) -> Bvh2 {
@@ -67,29 +88,14 @@ pub fn build(boxes: &[Aabb]) -> Bvh2 {
     let mut stack = vec![(0usize, 0usize, boxes.len())];
     while let Some((node, first, count)) = stack.pop() {
         let range = &mut indices[first..first + count];
-        let mut bounds = Aabb::empty();
-        let mut centroids = Aabb::empty();
-        for &i in range.iter() {
-            let b = &boxes[i as usize];
-            bounds = bounds.union(b);
-            centroids.extend(b.center());
-        }
+        let bounds = range
+            .iter()
+            .fold(Aabb::empty(), |u, &i| u.union(&boxes[i as usize]));
         if count == 1 {
             nodes[node] = Bvh2Node::new(bounds, 1, first as u32);
             continue;
         }
-        let half = count / 2;
-        let extent = centroids.diagonal();
-        if extent.max_element() > 0.0 {
-            // Order by centroid on the longest axis, ties by index, so the tree does not
-            // depend on the sort's internals.
-            let axis = centroids.largest_axis();
-            range.select_nth_unstable_by(half, |&a, &b| {
-                let ca = boxes[a as usize].center_axis(axis);
-                let cb = boxes[b as usize].center_axis(axis);
-                ca.total_cmp(&cb).then(a.cmp(&b))
-            });
-        }
+        let half = order_by_median(boxes, range);
         nodes[node] = Bvh2Node::new(bounds, 0, next as u32);
         stack.push((next, first, half));
         stack.push((next + 1, first + half, count - half));

@@ -1,0 +1,153 @@
+//! The wide BVH weft traverses: obvhs's compressed 8-wide nodes with their child planes
+//! dequantised once at build time, and the ray-node test.
+
+use glam::Vec3A;
+use obvhs::aabb::Aabb;
+use obvhs::cwbvh::{Traversal, node::CwBvhNode};
+use obvhs::ray::Ray as BvhRay;
+
+/// obvhs's compressed wide BVH with each node's child planes dequantised ahead of time
+/// (obvhs's node test converts its 48 bytes to floats one at a time on every visit).
+/// Traversed with obvhs's `traverse!` macro, which reads `nodes` and each node's
+/// `child_base_idx`, `primitive_base_idx` and `imask`.
+pub(super) struct WideBvh {
+    pub(super) nodes: Vec<WideNode>,
+}
+
+impl WideBvh {
+    /// The tree's surface-area cost: each node visit costs 1 and each triangle test 1,
+    /// weighted by the area of the box that leads to them (a node's box: the union of its
+    /// children's planes), over the root's area.
+    pub(super) fn sah_cost(&self) -> f64 {
+        let mut cost = 0.0f64;
+        let mut root = 0.0f64;
+        for (k, n) in self.nodes.iter().enumerate() {
+            let mut node_box = Aabb::empty();
+            for slot in 0..8 {
+                let meta = (n.meta8 >> (8 * slot)) as u8;
+                if meta == 0 {
+                    continue;
+                }
+                let q = n.q.map(|q| q[slot]);
+                let lo = Vec3A::new(q[0], q[2], q[4]);
+                let hi = Vec3A::new(q[1], q[3], q[5]);
+                let b = Aabb::new(n.p + lo * n.extent, n.p + hi * n.extent);
+                node_box = node_box.union(&b);
+                if (n.imask >> slot) & 1 == 0 {
+                    cost += f64::from((meta >> 5).count_ones()) * f64::from(b.half_area());
+                }
+            }
+            if k == 0 {
+                root = f64::from(node_box.half_area());
+            }
+            cost += f64::from(node_box.half_area());
+        }
+        if root > 0.0 { cost / root } else { 0.0 }
+    }
+
+    /// obvhs's `CwBvh::new_traversal` (the BVH is not empty).
+    #[inline(always)]
+    pub(super) fn traversal(&self, direction: Vec3A) -> Traversal {
+        let mut state = Traversal::default();
+        state.reinit(direction);
+        state
+    }
+}
+
+/// A `CwBvhNode` with its quantised child planes as floats (exact: they are bytes).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct WideNode {
+    /// Child planes: min x, max x, min y, max y, min z, max z, child slot order.
+    pub(super) q: [[f32; 8]; 6],
+    /// The node's origin and its quantisation step per axis (`CwBvhNode::compute_extent`).
+    pub(super) p: Vec3A,
+    /// The quantisation step per axis.
+    pub(super) extent: Vec3A,
+    /// `CwBvhNode::child_meta` as one little-endian word.
+    pub(super) meta8: u64,
+    /// Index of the first child node.
+    pub(super) child_base_idx: u32,
+    /// Index of the first primitive of the leaf children.
+    pub(super) primitive_base_idx: u32,
+    /// Which children are inner nodes.
+    pub(super) imask: u8,
+}
+
+/// obvhs's `EPSILON`: the least entry distance of its ray-box test.
+const BOX_T_MIN: f32 = 0.0001;
+
+impl WideNode {
+    /// The node with its planes dequantised.
+    pub(super) fn new(n: &CwBvhNode) -> WideNode {
+        let f = |q: &[u8; 8]| q.map(f32::from);
+        WideNode {
+            q: [
+                f(&n.child_min_x),
+                f(&n.child_max_x),
+                f(&n.child_min_y),
+                f(&n.child_max_y),
+                f(&n.child_min_z),
+                f(&n.child_max_z),
+            ],
+            p: n.p.into(),
+            extent: n.compute_extent(),
+            meta8: u64::from_le_bytes(n.child_meta),
+            child_base_idx: n.child_base_idx,
+            primitive_base_idx: n.primitive_base_idx,
+            imask: n.imask,
+        }
+    }
+
+    /// The hit mask of the children for a ray with range end `t_max`: the arithmetic of
+    /// obvhs's `CwBvhNode::intersect_ray_simd` (the same operations in the same order,
+    /// with its `maxps`/`minps` selects), so the same children are hit.
+    #[inline(always)]
+    pub(super) fn hitmask(&self, ray: &BvhRay, t_max: f32, oct_inv4: u32) -> u32 {
+        let adj_dir = self.extent * ray.inv_direction;
+        let adj_org = (self.p - ray.origin) * ray.inv_direction;
+        let d = ray.direction;
+        let pick = |neg: bool, axis: usize| {
+            let (lo, hi) = (&self.q[2 * axis], &self.q[2 * axis + 1]);
+            if neg { (hi, lo) } else { (lo, hi) }
+        };
+        let (x0, x1) = pick(d.x < 0.0, 0);
+        let (y0, y1) = pick(d.y < 0.0, 1);
+        let (z0, z1) = pick(d.z < 0.0, 2);
+        // `_mm_max_ps(a, b)` and `_mm_min_ps(a, b)`: b unless a is strictly larger (smaller).
+        let max = |a: f32, b: f32| if a > b { a } else { b };
+        let min = |a: f32, b: f32| if a < b { a } else { b };
+        let mut hit = [false; 8];
+        for l in 0..8 {
+            let tx0 = x0[l] * adj_dir.x + adj_org.x;
+            let tx1 = x1[l] * adj_dir.x + adj_org.x;
+            let ty0 = y0[l] * adj_dir.y + adj_org.y;
+            let ty1 = y1[l] * adj_dir.y + adj_org.y;
+            let tz0 = z0[l] * adj_dir.z + adj_org.z;
+            let tz1 = z1[l] * adj_dir.z + adj_org.z;
+            let t0 = max(max(tx0, max(ty0, tz0)), BOX_T_MIN);
+            let t1 = min(min(tx1, min(ty1, tz1)), t_max);
+            hit[l] = t0 <= t1;
+        }
+        let mut lanes = 0u32;
+        for (l, &h) in hit.iter().enumerate() {
+            lanes |= u32::from(h) << l;
+        }
+        // obvhs's `CwBvhNode::get_child_and_index_bits`.
+        let meta8 = self.meta8;
+        let mut oct_inv8 = u64::from(oct_inv4);
+        oct_inv8 |= oct_inv8 << 32;
+        let is_inner8 = (meta8 & (meta8 << 1)) & 0x1010_1010_1010_1010;
+        let inner_mask8 = (is_inner8 >> 4) * 0xff;
+        let bit_index8 = (meta8 ^ (oct_inv8 & inner_mask8)) & 0x1f1f_1f1f_1f1f_1f1f;
+        let child_bits8 = (meta8 >> 5) & 0x0707_0707_0707_0707;
+        let mut mask = 0u32;
+        while lanes != 0 {
+            let l = lanes.trailing_zeros();
+            lanes &= lanes - 1;
+            let child_bits = (child_bits8 >> (8 * l)) as u32 & 0xff;
+            let bit_index = (bit_index8 >> (8 * l)) as u32 & 0xff;
+            mask |= child_bits << bit_index;
+        }
+        mask
+    }
+}
