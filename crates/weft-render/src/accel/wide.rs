@@ -5,6 +5,7 @@ use glam::Vec3A;
 use obvhs::aabb::Aabb;
 use obvhs::cwbvh::{Traversal, node::CwBvhNode};
 use obvhs::ray::Ray as BvhRay;
+use wide::{CmpLe, f32x8};
 
 /// obvhs's compressed wide BVH with each node's child planes dequantised ahead of time
 /// (obvhs's node test converts its 48 bytes to floats one at a time on every visit).
@@ -28,7 +29,7 @@ impl WideBvh {
                 if meta == 0 {
                     continue;
                 }
-                let q = n.q.map(|q| q[slot]);
+                let q = n.q.map(|q| q.to_array()[slot]);
                 let lo = Vec3A::new(q[0], q[2], q[4]);
                 let hi = Vec3A::new(q[1], q[3], q[5]);
                 let b = Aabb::new(n.p + lo * n.extent, n.p + hi * n.extent);
@@ -58,7 +59,7 @@ impl WideBvh {
 #[derive(Clone, Copy, Debug)]
 pub(super) struct WideNode {
     /// Child planes: min x, max x, min y, max y, min z, max z, child slot order.
-    pub(super) q: [[f32; 8]; 6],
+    pub(super) q: [f32x8; 6],
     /// The node's origin and its quantisation step per axis (`CwBvhNode::compute_extent`).
     pub(super) p: Vec3A,
     /// The quantisation step per axis.
@@ -79,7 +80,7 @@ const BOX_T_MIN: f32 = 0.0001;
 impl WideNode {
     /// The node with its planes dequantised.
     pub(super) fn new(n: &CwBvhNode) -> WideNode {
-        let f = |q: &[u8; 8]| q.map(f32::from);
+        let f = |q: &[u8; 8]| f32x8::from(q.map(f32::from));
         WideNode {
             q: [
                 f(&n.child_min_x),
@@ -107,31 +108,31 @@ impl WideNode {
         let adj_org = (self.p - ray.origin) * ray.inv_direction;
         let d = ray.direction;
         let pick = |neg: bool, axis: usize| {
-            let (lo, hi) = (&self.q[2 * axis], &self.q[2 * axis + 1]);
+            let (lo, hi) = (self.q[2 * axis], self.q[2 * axis + 1]);
             if neg { (hi, lo) } else { (lo, hi) }
         };
         let (x0, x1) = pick(d.x < 0.0, 0);
         let (y0, y1) = pick(d.y < 0.0, 1);
         let (z0, z1) = pick(d.z < 0.0, 2);
-        // `_mm_max_ps(a, b)` and `_mm_min_ps(a, b)`: b unless a is strictly larger (smaller).
-        let max = |a: f32, b: f32| if a > b { a } else { b };
-        let min = |a: f32, b: f32| if a < b { a } else { b };
-        let mut hit = [false; 8];
-        for l in 0..8 {
-            let tx0 = x0[l] * adj_dir.x + adj_org.x;
-            let tx1 = x1[l] * adj_dir.x + adj_org.x;
-            let ty0 = y0[l] * adj_dir.y + adj_org.y;
-            let ty1 = y1[l] * adj_dir.y + adj_org.y;
-            let tz0 = z0[l] * adj_dir.z + adj_org.z;
-            let tz1 = z1[l] * adj_dir.z + adj_org.z;
-            let t0 = max(max(tx0, max(ty0, tz0)), BOX_T_MIN);
-            let t1 = min(min(tx1, min(ty1, tz1)), t_max);
-            hit[l] = t0 <= t1;
-        }
-        let mut lanes = 0u32;
-        for (l, &h) in hit.iter().enumerate() {
-            lanes |= u32::from(h) << l;
-        }
+        // All eight children at once. `fast_max(a, b)` and `fast_min` are `maxps`/`minps`
+        // (b unless a is strictly larger, smaller), and the product and the sum are
+        // separate operations (no fused multiply-add), so every lane is the scalar test.
+        let (sx, ox) = (f32x8::splat(adj_dir.x), f32x8::splat(adj_org.x));
+        let (sy, oy) = (f32x8::splat(adj_dir.y), f32x8::splat(adj_org.y));
+        let (sz, oz) = (f32x8::splat(adj_dir.z), f32x8::splat(adj_org.z));
+        let tx0 = x0 * sx + ox;
+        let tx1 = x1 * sx + ox;
+        let ty0 = y0 * sy + oy;
+        let ty1 = y1 * sy + oy;
+        let tz0 = z0 * sz + oz;
+        let tz1 = z1 * sz + oz;
+        let t0 = tx0
+            .fast_max(ty0.fast_max(tz0))
+            .fast_max(f32x8::splat(BOX_T_MIN));
+        let t1 = tx1
+            .fast_min(ty1.fast_min(tz1))
+            .fast_min(f32x8::splat(t_max));
+        let mut lanes = t0.cmp_le(t1).move_mask() as u32;
         // obvhs's `CwBvhNode::get_child_and_index_bits`.
         let meta8 = self.meta8;
         let mut oct_inv8 = u64::from(oct_inv4);
