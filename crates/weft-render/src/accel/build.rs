@@ -405,4 +405,27 @@ mod tests {
         }
         assert!(hits > 100 && misses > 100, "{hits} hits, {misses} misses");
     }
+
+    #[test]
+    fn the_grouped_tree_is_the_same_for_any_thread_count() {
+        let m = crate::mesh::Mesh::drape(2.0, 0.8, 40);
+        let tris: Vec<[Vec3; 3]> = m
+            .indices
+            .iter()
+            .map(|t| t.map(|i| m.positions[i as usize]))
+            .collect();
+        let build_with = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| super::build(&tris, 0))
+        };
+        let (one, two) = (build_with(1), build_with(2));
+        assert_eq!(one.primitive_indices, two.primitive_indices);
+        assert!(
+            one.nodes == two.nodes,
+            "trees differ between 1 and 2 threads"
+        );
+    }
 }
