@@ -82,6 +82,10 @@ pub use material::{
     DiffuseMaterial, Material, MicrofacetKind, PlasticMaterial, RoughDielectricMaterial,
     RoughPlasticMaterial, Roughness, ThinDielectricMaterial, TwoSidedMaterial,
 };
+pub use material::{
+    PrincipledMaterial, PrincipledRates, PrincipledThinMaterial, PrincipledThinRates,
+    eta_from_specular, eta_given,
+};
 pub use mesh::{MAX_COORDINATE, Mesh, MeshError};
 pub use renderer::{PassStats, RenderStats, Renderer, render, stream_seed};
 pub use rng::SampleStream;

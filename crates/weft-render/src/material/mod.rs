@@ -23,6 +23,9 @@ mod diffuse;
 mod erf;
 mod microfacet;
 mod plastic;
+mod principled;
+mod principled_lobes;
+mod principledthin;
 mod roughdielectric;
 mod roughplastic;
 mod thindielectric;
@@ -39,6 +42,8 @@ pub use dielectric::DielectricMaterial;
 pub use diffuse::DiffuseMaterial;
 pub use microfacet::MicrofacetKind;
 pub use plastic::PlasticMaterial;
+pub use principled::{PrincipledMaterial, PrincipledRates, eta_from_specular, eta_given};
+pub use principledthin::{PrincipledThinMaterial, PrincipledThinRates};
 pub use roughdielectric::RoughDielectricMaterial;
 pub use roughplastic::RoughPlasticMaterial;
 pub use thindielectric::ThinDielectricMaterial;
@@ -195,6 +200,10 @@ materials! {
     blend: Blend(BlendMaterial),
     /// A different material on each face (`twosided.rs`).
     two_sided: TwoSided(TwoSidedMaterial),
+    /// Mitsuba's Disney-style BSDF (`principled.rs`).
+    principled: Principled(PrincipledMaterial),
+    /// Mitsuba's thin Disney-style BSDF (`principledthin.rs`).
+    principled_thin: PrincipledThin(PrincipledThinMaterial),
 }
 
 #[cfg(test)]

@@ -9,6 +9,7 @@ mod dielectric;
 mod diffuse;
 mod microcylinder;
 mod plastic;
+mod principled;
 mod roughconductor;
 mod roughdielectric;
 mod roughplastic;
@@ -27,7 +28,7 @@ use crate::xml::Element;
 type Plugin = for<'e> fn(&mut Build<'e>, &Props<'e>) -> R<Material>;
 
 /// Every bsdf plugin: its type name and its builder.
-const PLUGINS: [(&str, Plugin); 11] = [
+const PLUGINS: [(&str, Plugin); 13] = [
     ("diffuse", diffuse::build),
     ("twosided", twosided::build),
     ("conductor", conductor::build),
@@ -39,6 +40,8 @@ const PLUGINS: [(&str, Plugin); 11] = [
     ("roughplastic", roughplastic::build),
     ("microcylinder", microcylinder::build),
     ("blendbsdf", blendbsdf::build),
+    ("principled", principled::build),
+    ("principledthin", principled::build_thin),
 ];
 
 /// BSDF types.
