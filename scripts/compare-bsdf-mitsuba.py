@@ -109,6 +109,63 @@ CASES = [
      '</texture><bsdf type="diffuse"><rgb name="reflectance" value="0.2, 0.5, 0.8"/></bsdf>'
      '<bsdf type="roughconductor"><string name="distribution" value="ggx"/>'
      '<float name="alpha" value="0.2"/></bsdf></bsdf>'),
+    ("principled default", False, '<bsdf type="principled"/>'),
+    ("principled rough diffuse, flatness", False,
+     '<bsdf type="principled"><rgb name="base_color" value="0.9, 0.6, 0.3"/>'
+     '<float name="roughness" value="0.9"/><float name="flatness" value="0.5"/></bsdf>'),
+    ("principled metallic", False,
+     '<bsdf type="principled"><rgb name="base_color" value="0.9, 0.6, 0.3"/>'
+     '<float name="metallic" value="1"/><float name="roughness" value="0.3"/></bsdf>'),
+    ("principled half metal, spec_tint, specular", False,
+     '<bsdf type="principled"><rgb name="base_color" value="0.2, 0.5, 0.8"/>'
+     '<float name="metallic" value="0.5"/><float name="spec_tint" value="0.7"/>'
+     '<float name="specular" value="0.8"/></bsdf>'),
+    ("principled clearcoat", False,
+     '<bsdf type="principled"><float name="clearcoat" value="1"/>'
+     '<float name="clearcoat_gloss" value="0.7"/><float name="roughness" value="0.6"/></bsdf>'),
+    ("principled sheen, sheen_tint", False,
+     '<bsdf type="principled"><rgb name="base_color" value="0.9, 0.3, 0.3"/>'
+     '<float name="sheen" value="1"/><float name="sheen_tint" value="0.5"/></bsdf>'),
+    ("principled anisotropic", False,
+     '<bsdf type="principled"><float name="anisotropic" value="0.8"/>'
+     '<float name="roughness" value="0.4"/><float name="metallic" value="0.3"/></bsdf>'),
+    ("principled sampling rates, eta 1.33", False,
+     '<bsdf type="principled"><float name="eta" value="1.33"/><float name="clearcoat" value="0.5"/>'
+     '<float name="clearcoat_sampling_rate" value="3"/>'
+     '<float name="diffuse_reflectance_sampling_rate" value="0.5"/>'
+     '<float name="main_specular_sampling_rate" value="2"/></bsdf>'),
+    ("principled checkerboard base_color", False,
+     '<bsdf type="principled"><texture type="checkerboard" name="base_color">'
+     '<rgb name="color0" value="0.1, 0.2, 0.3"/><rgb name="color1" value="0.8, 0.7, 0.2"/>'
+     '</texture><float name="spec_tint" value="0.5"/><float name="sheen" value="0.5"/>'
+     '<float name="sheen_tint" value="1"/></bsdf>'),
+    ("principled spec_trans glass", True,
+     '<bsdf type="principled"><float name="spec_trans" value="1"/><float name="eta" value="1.5"/>'
+     '<float name="roughness" value="0.3"/><rgb name="base_color" value="0.9, 0.95, 1"/></bsdf>'),
+    ("principled spec_trans 0.6, everything", True,
+     '<bsdf type="principled"><float name="spec_trans" value="0.6"/>'
+     '<rgb name="base_color" value="0.7, 0.5, 0.3"/><float name="metallic" value="0.2"/>'
+     '<float name="roughness" value="0.5"/><float name="anisotropic" value="0.5"/>'
+     '<float name="clearcoat" value="0.5"/><float name="sheen" value="0.5"/>'
+     '<float name="spec_tint" value="0.3"/></bsdf>'),
+    ("principled spec_trans, eta 1", True,
+     '<bsdf type="principled"><float name="spec_trans" value="0.8"/><float name="eta" value="1"/>'
+     '</bsdf>'),
+    ("principledthin default", True, '<bsdf type="principledthin"/>'),
+    ("principledthin diff_trans, sheen", True,
+     '<bsdf type="principledthin"><rgb name="base_color" value="0.3, 0.8, 0.2"/>'
+     '<float name="diff_trans" value="1.2"/><float name="sheen" value="0.5"/>'
+     '<float name="sheen_tint" value="0.5"/></bsdf>'),
+    ("principledthin spec_trans, spec_tint", True,
+     '<bsdf type="principledthin"><rgb name="base_color" value="0.9, 0.6, 0.3"/>'
+     '<float name="spec_trans" value="0.7"/><float name="spec_tint" value="0.5"/>'
+     '<float name="roughness" value="0.6"/></bsdf>'),
+    ("principledthin everything, anisotropic", True,
+     '<bsdf type="principledthin"><float name="spec_trans" value="0.4"/>'
+     '<float name="diff_trans" value="0.6"/><float name="anisotropic" value="0.6"/>'
+     '<float name="flatness" value="0.5"/><float name="roughness" value="0.7"/>'
+     '<float name="eta" value="1.33"/>'
+     '<float name="specular_transmittance_sampling_rate" value="2"/></bsdf>'),
     # "transmits": pairs from below too, where the back bsdf answers.
     ("twosided diffuse front / roughconductor back", True,
      '<bsdf type="twosided"><bsdf type="diffuse"><rgb name="reflectance" value="0.3, 0.6, 0.9"/>'

@@ -15,7 +15,7 @@ use weft_render::TextureContext;
 #[command(
     after_help = "Input (stdin): one pair a line, `wi_x wi_y wi_z wo_x wo_y wo_z` (local frame, \
 z the normal; wi towards the light, wo towards the viewer), then optionally `u v` (the \
-surface point's uv, default 0 0).\n\
+surface point's uv as Mitsuba gives it, v down the image, default 0 0).\n\
 Output (stdout): one line a pair, `r g b pdf`: eval (the BSDF times |cos theta_i|) and the \
 sampling density (1/sr), 9 significant digits."
 )]
@@ -56,10 +56,11 @@ pub fn run(args: &MaterialArgs) -> Result<()> {
         }
         let wi = Vec3::new(x[0], x[1], x[2]).normalize();
         let wo = Vec3::new(x[3], x[4], x[5]).normalize();
+        // Mitsuba's uv (v down the image) in weft's (v up), as the scene loader maps it.
         let uv = if x.len() == 8 {
-            Vec2::new(x[6], x[7])
+            Vec2::new(x[6], 1.0 - x[7])
         } else {
-            Vec2::ZERO
+            Vec2::new(0.0, 1.0)
         };
         let (f, pdf) = material.eval_pdf_local(&TextureContext::at_uv(uv), wi, wo);
         writeln!(out, "{:.9e} {:.9e} {:.9e} {:.9e}", f.x, f.y, f.z, pdf)?;
