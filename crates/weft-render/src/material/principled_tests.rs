@@ -130,31 +130,64 @@ pub(crate) fn check(
         .collect()
 }
 
-/// The opaque sets pass every check (their model is reciprocal), and are two-sided.
-/// Their albedo is not bounded by 1 where the diffuse lobe is on: Burley's diffuse and
-/// the specular lobe are added without sharing energy (see `white_furnace`), so the
-/// bound is asserted for the metal only.
-#[test]
-fn opaque_principled_passes_every_check() {
+/// Opaque set `k` passes every check (the model is reciprocal), and is two-sided. The
+/// albedo is not bounded by 1 where the diffuse lobe is on: Burley's diffuse and the
+/// specular lobe are added without sharing energy (see `white_furnace`), so the bound is
+/// asserted for the metal only. One test per set, so that they run in parallel.
+fn opaque_set_passes_every_check(k: usize) {
     let sets = opaque_sets();
     let n = sets.len() as u32 * checks::TESTS_PER_MODEL;
     let mut failures = Vec::new();
-    for (k, (name, m)) in sets.iter().enumerate() {
-        let b = at_hit(m);
-        assert!(!b.flags().transmission, "{name}");
-        let albedo = check(b.into(), &[0, 1, 2, 3], n, 4 * k as u64, &mut failures);
-        checks::reciprocity(b.into());
-        if *name == "metallic" {
-            for (a, se) in albedo {
-                assert!(a <= 1.0 + 4.0 * se, "{name}: albedo {a} +- {se}");
-            }
+    let (name, m) = &sets[k];
+    let b = at_hit(m);
+    assert!(!b.flags().transmission, "{name}");
+    let albedo = check(b.into(), &[0, 1, 2, 3], n, 4 * k as u64, &mut failures);
+    checks::reciprocity(b.into());
+    if *name == "metallic" {
+        for (a, se) in albedo {
+            assert!(a <= 1.0 + 4.0 * se, "{name}: albedo {a} +- {se}");
         }
-        // Two-sided: the mirrored pair has the same value.
-        let (wi, wo) = (Vec3::new(0.3, 0.2, 0.9), Vec3::new(-0.5, 0.1, 0.4));
-        let flip = Vec3::new(1.0, 1.0, -1.0);
-        assert_eq!(b.eval(wi, wo), b.eval(wi * flip, wo * flip), "{name}");
     }
+    // Two-sided: the mirrored pair has the same value.
+    let (wi, wo) = (Vec3::new(0.3, 0.2, 0.9), Vec3::new(-0.5, 0.1, 0.4));
+    let flip = Vec3::new(1.0, 1.0, -1.0);
+    assert_eq!(b.eval(wi, wo), b.eval(wi * flip, wo * flip), "{name}");
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn opaque_diffuse() {
+    opaque_set_passes_every_check(0);
+}
+
+#[test]
+fn opaque_metallic() {
+    opaque_set_passes_every_check(1);
+}
+
+#[test]
+fn opaque_half_metal_tinted() {
+    opaque_set_passes_every_check(2);
+}
+
+#[test]
+fn opaque_clearcoat() {
+    opaque_set_passes_every_check(3);
+}
+
+#[test]
+fn opaque_sheen() {
+    opaque_set_passes_every_check(4);
+}
+
+#[test]
+fn opaque_anisotropic() {
+    opaque_set_passes_every_check(5);
+}
+
+#[test]
+fn opaque_flat() {
+    opaque_set_passes_every_check(6);
 }
 
 /// The transmitting sets: chi-square from the normal and from below (the other

@@ -79,12 +79,11 @@ fn sets() -> Vec<(&'static str, PrincipledThinMaterial, bool)> {
 /// transmission is not: the half vector mirrors only the light's side). The albedo is
 /// at most 1 where the diffuse reflection is off (Burley's diffuse plus the specular
 /// lobe exceed 1, as in `principled`).
-#[test]
-fn thin_principled_passes_every_check() {
+fn thin_sets_pass_every_check(range: std::ops::Range<usize>) {
     let sets = sets();
     let n = sets.len() as u32 * checks::TESTS_PER_MODEL;
     let mut failures = Vec::new();
-    for (k, (name, m, reciprocal)) in sets.iter().enumerate() {
+    for (k, (name, m, reciprocal)) in sets.iter().enumerate().filter(|(k, _)| range.contains(k)) {
         let b = at_hit(m);
         // The tinted sheet's transmission lobe, seen from below, ends inside a cell
         // whose quadrature nodes all miss it (one sample in 300 000 lands there, an
@@ -114,6 +113,21 @@ fn thin_principled_passes_every_check() {
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn thin_diffuse_sets_pass_every_check() {
+    thin_sets_pass_every_check(0..2);
+}
+
+#[test]
+fn thin_specular_sets_pass_every_check() {
+    thin_sets_pass_every_check(2..4);
+}
+
+#[test]
+fn thin_transmitting_sets_pass_every_check() {
+    thin_sets_pass_every_check(4..6);
 }
 
 /// The sheet looks the same from both sides: the pair reflected through the surface
