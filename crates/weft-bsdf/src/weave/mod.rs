@@ -5,10 +5,12 @@
 //!
 //! `pattern` holds the weave matrix and the built-in patterns; `layout` the band widths,
 //! regions and visible stretches; `curve` the tangent offset along a stretch; `face` the
-//! point model of one face; `filter` the footprint filter. Everything is a pure function
+//! point model of one face; `filter` the footprint filter; `cloth` the two-sided woven
+//! cloth with its see-through gaps, as a renderer uses it. Everything is a pure function
 //! of its inputs: the host passes (u, v), the four uv derivatives and the two
 //! orientation signs.
 
+mod cloth;
 mod curve;
 mod face;
 mod filter;
@@ -16,6 +18,7 @@ mod layout;
 mod pattern;
 mod sample;
 
+pub use cloth::{WovenCloth, WovenClothSampler};
 pub use face::{PatternPoint, WovenFace};
 pub use filter::{Footprint, FootprintBox};
 pub use layout::{Layout, Region, Stretch, StretchKind, solve_widths};
