@@ -26,6 +26,18 @@ pub struct FabricFile {
     pub warnings: Vec<String>,
 }
 
+impl FabricFile {
+    /// A fabric without weave keys: `params`, a black transmission, no weave.
+    pub fn far(params: FabricParams) -> FabricFile {
+        FabricFile {
+            params,
+            transmission: Rgb::ZERO,
+            weave: None,
+            warnings: Vec::new(),
+        }
+    }
+}
+
 /// The keys of `[weave]`.
 pub const WEAVE_KEYS: &[&str] = &[
     "pattern",

@@ -7,6 +7,7 @@ use glam::{Vec2, Vec3};
 use weft_core::{Frame, Ray};
 
 use crate::Rgb;
+use crate::differential::UvFootprint;
 use crate::light::LightTarget;
 use crate::material::{Bsdf, BsdfScratch, Material};
 use crate::math::offset_ray_origin;
@@ -36,21 +37,20 @@ impl Interaction {
         TextureContext::new(self.uv, self.p, self.frame.z)
     }
 
-    /// The BSDF of `material` here, seen from world direction `wo`; what it builds for
-    /// `wo` goes into `scratch`.
+    /// The BSDF of `material` here, seen from world direction `wo`, with the point's
+    /// texture-space footprint from ray differentials (read by the woven cloth; `None`:
+    /// no differentials); what it builds for `wo` goes into `scratch`.
     #[inline]
-    pub fn bsdf<'a, 's>(
+    pub fn bsdf_with_footprint<'a, 's>(
         &self,
         material: &'a Material,
         wo: Vec3,
         scratch: &'s mut BsdfScratch<'a>,
+        footprint: Option<UvFootprint>,
     ) -> Bsdf<'a, 's> {
-        Bsdf::new(
-            material.bxdf(&self.texture_context()),
-            self.frame,
-            wo,
-            scratch,
-        )
+        let mut ctx = self.texture_context();
+        ctx.footprint = footprint;
+        Bsdf::new(material.bxdf(&ctx), self.frame, wo, scratch)
     }
 
     /// The albedo of `material` here, seen from world direction `wo` (the debug output).

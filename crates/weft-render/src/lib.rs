@@ -43,6 +43,7 @@ pub mod bench_scenes;
 mod camera;
 mod checkpoint;
 mod default_scene;
+mod differential;
 mod distribution;
 mod envmap_io;
 mod error;
@@ -70,6 +71,7 @@ pub use checkpoint::{
 pub use default_scene::{
     DefaultSceneError, default_scene, default_settings, rotation_to, sky_image,
 };
+pub use differential::{RayDifferential, UvFootprint};
 pub use envmap_io::{LoadError, load_hdr_image, write_hdr};
 pub use error::RenderError;
 pub use film::{
@@ -80,7 +82,7 @@ pub use light::{AreaLight, Emission, EnvMap, EnvMapError, Light};
 pub use material::{
     BlendMaterial, ClothMaterial, ConductorFresnel, ConductorMaterial, DielectricMaterial,
     DiffuseMaterial, Material, MicrofacetKind, PlasticMaterial, RoughDielectricMaterial,
-    RoughPlasticMaterial, Roughness, ThinDielectricMaterial, TwoSidedMaterial,
+    RoughPlasticMaterial, Roughness, ThinDielectricMaterial, TwoSidedMaterial, WovenClothMaterial,
 };
 pub use mesh::{MAX_COORDINATE, Mesh, MeshError};
 pub use renderer::{PassStats, RenderStats, Renderer, render, stream_seed};

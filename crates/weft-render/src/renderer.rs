@@ -155,9 +155,13 @@ impl<'a> Renderer<'a> {
                     SampleStream::for_sample(settings.sampler, x, y, index, self.stream_seed);
                 let (d, weight) = self.filter.sample(s.next_2d());
                 let film = Vec2::new(x as f32 + 0.5, y as f32 + 0.5) + d;
-                let ray = scene.camera.ray(film, settings.resolution, s.next_2d());
+                let u_lens = s.next_2d();
+                let ray = scene.camera.ray(film, settings.resolution, u_lens);
                 let l = match settings.output {
-                    Output::Radiance => pt.li(ray, &mut s),
+                    Output::Radiance => {
+                        let diff = pt.camera_differential(&ray, film, u_lens);
+                        pt.li(ray, diff, &mut s)
+                    }
                     _ => pt.debug(ray),
                 };
                 if l.is_finite() {

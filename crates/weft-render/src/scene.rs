@@ -385,6 +385,30 @@ impl Scene {
         }
     }
 
+    /// The hit triangle's position derivatives dP/du and dP/dv (world), from its vertex
+    /// positions and texture coordinates (barycentric ones without a uv map), for ray
+    /// differentials; zero for a triangle degenerate in uv.
+    pub(crate) fn position_derivatives(&self, hit: &TriHit) -> (Vec3, Vec3) {
+        let tri = &self.tris[hit.prim as usize];
+        let [v0, v1, v2] = tri.v.map(|i| &self.vertices[i as usize]);
+        let (uv0, uv1, uv2) = if self.objects[tri.object as usize].has_uv {
+            (v0.uv, v1.uv, v2.uv)
+        } else {
+            (Vec2::ZERO, Vec2::X, Vec2::Y)
+        };
+        let (d02, d12) = (uv0 - uv2, uv1 - uv2);
+        let (dp02, dp12) = (v0.p - v2.p, v1.p - v2.p);
+        let det = d02.x * d12.y - d02.y * d12.x;
+        if det.is_nan() || det.abs() <= 1e-12 {
+            return (Vec3::ZERO, Vec3::ZERO);
+        }
+        let inv = 1.0 / det;
+        (
+            (dp02 * d12.y - dp12 * d02.y) * inv,
+            (dp12 * d02.x - dp02 * d12.x) * inv,
+        )
+    }
+
     /// Emitted radiance leaving an interaction towards `wo`, with the index of its light,
     /// if its object emits.
     #[inline]

@@ -1,6 +1,7 @@
 //! The integrator: unidirectional path tracing with next-event estimation and multiple
 //! importance sampling (`path.rs`), and the debug outputs that show properties of the
-//! first hit instead of radiance (`debug.rs`).
+//! first hit instead of radiance (`debug.rs`); what the woven cloth adds, ray
+//! differentials and shadow rays through its gaps (`weave.rs`).
 //!
 //! It sees materials only through [`Bsdf`](crate::material::Bsdf) and lights only through
 //! the [`Light`](crate::light::Light) interface: no match on a material's or a light's
@@ -8,6 +9,7 @@
 
 mod debug;
 mod path;
+mod weave;
 
 use crate::material::BsdfScratch;
 use crate::scene::Scene;
@@ -23,6 +25,11 @@ pub(crate) struct PathTracer<'a> {
     /// Where materials build their tables for a hit's `wo` (cloth's sampling table), kept
     /// for the tracer's life so that they are allocated once.
     scratch: BsdfScratch<'a>,
+    /// Whether the scene has a woven cloth, so that camera rays carry differentials.
+    differentials: bool,
+    /// Whether the scene has a cloth with see-through gaps, so that shadow rays may
+    /// cross cloth.
+    see_through: bool,
 }
 
 impl<'a> PathTracer<'a> {
@@ -33,6 +40,8 @@ impl<'a> PathTracer<'a> {
             settings,
             rays: 0,
             scratch: BsdfScratch::default(),
+            differentials: weave::has_woven_cloth(scene),
+            see_through: weave::has_see_through_cloth(scene),
         }
     }
 }

@@ -7,11 +7,15 @@ use weft_core::{Ray, power_heuristic};
 
 use super::PathTracer;
 use crate::Rgb;
+use crate::differential::RayDifferential;
 use crate::interaction::Interaction;
 use crate::light::LightTarget;
 use crate::material::Bsdf;
 use crate::rng::SampleStream;
 use crate::settings::Strategy;
+
+/// Gap crossings after which a path ends (as a shadow ray's, weave spec 6.3).
+const MAX_GAP_CROSSINGS: u32 = 64;
 
 impl PathTracer<'_> {
     /// Radiance along a camera ray.
@@ -19,7 +23,13 @@ impl PathTracer<'_> {
     // loop to another module: 7% of wall-clock time on the Cornell box (cachegrind: more
     // data references and branch misses when it is called).
     #[inline]
-    pub(crate) fn li(&mut self, mut ray: Ray, s: &mut SampleStream) -> Rgb {
+    /// `diff` is the camera ray's differentials, when the scene has a woven cloth.
+    pub(crate) fn li(
+        &mut self,
+        mut ray: Ray,
+        mut diff: Option<RayDifferential>,
+        s: &mut SampleStream,
+    ) -> Rgb {
         let scene = self.scene;
         let mut l = Rgb::ZERO;
         let mut beta = Rgb::ONE;
@@ -27,6 +37,7 @@ impl PathTracer<'_> {
         let mut prev_pdf = 0.0f32;
         let mut prev_p = Vec3::ZERO;
         let mut depth = 0u32;
+        let mut crossings = 0u32;
         let mut scratch = std::mem::take(&mut self.scratch);
         // Emission is counted at every bounce, and at the camera ray unless hidden.
         let hide = self.settings.hide_emitters;
@@ -69,7 +80,9 @@ impl PathTracer<'_> {
                 break;
             }
 
-            let bsdf = it.bsdf(scene.material(&it), wo, &mut scratch);
+            let material = scene.material(&it);
+            let hd = diff.map(|rd| self.hit_differential(&hit, &it, &rd));
+            let bsdf = it.bsdf_with_footprint(material, wo, &mut scratch, hd.map(|h| h.uv));
             let flags = bsdf.flags();
 
             // Next-event estimation.
@@ -89,10 +102,23 @@ impl PathTracer<'_> {
                 break;
             }
             beta *= bs.weight;
+            if let (Some(rd), Some(hd)) = (&diff, &hd) {
+                diff = self.differential_after(&it, material, rd, hd, wo, &bs);
+            }
+            ray = it.spawn_ray(bs.wi);
+            if self.see_through && Self::is_gap_crossing(material, &bs) {
+                // Through a gap: a crossing, not a bounce. The light it finds is weighed
+                // against light sampling at the vertex before, whose shadow rays cross
+                // the same gap.
+                crossings += 1;
+                if crossings > MAX_GAP_CROSSINGS {
+                    break;
+                }
+                continue;
+            }
             specular_bounce = bs.specular;
             prev_pdf = bs.pdf;
             prev_p = it.p;
-            ray = it.spawn_ray(bs.wi);
             depth += 1;
 
             // Russian roulette.
@@ -132,16 +158,30 @@ impl PathTracer<'_> {
             return Rgb::ZERO;
         }
         self.rays += 1;
-        if scene.occluded(&it.spawn_ray_to(&ls.target, ls.wi)) {
-            return Rgb::ZERO;
-        }
+        let shadow = it.spawn_ray_to(&ls.target, ls.wi);
+        let through = if self.see_through {
+            let t = self.shadow_through_gaps(shadow);
+            if t == Rgb::ZERO {
+                return Rgb::ZERO;
+            }
+            Some(t)
+        } else {
+            if scene.occluded(&shadow) {
+                return Rgb::ZERO;
+            }
+            None
+        };
         let pdf_light = pmf * ls.pdf;
         let w = if ls.delta || strategy == Strategy::LightOnly {
             1.0
         } else {
             power_heuristic(pdf_light, bsdf.pdf(ls.wi))
         };
-        f * ls.li * (w / pdf_light)
+        let l = f * ls.li * (w / pdf_light);
+        match through {
+            Some(t) => l * t,
+            None => l,
+        }
     }
 
     /// The MIS weight of light a path found by sampling the BSDF (emission it hit, or an

@@ -4,7 +4,7 @@
 //!
 //! Every material is two-sided: it scatters on the side `wo` is on. Each lives in its own
 //! file (`diffuse`, `conductor`, `dielectric`, `roughdielectric`, `thindielectric`,
-//! `plastic`, `roughplastic`, `cloth`, `blend`, `twosided`; the Beckmann and GGX
+//! `plastic`, `roughplastic`, `cloth`, `woven`, `blend`, `twosided`; the Beckmann and GGX
 //! distributions in `microfacet`), with its description type, its model and the model's tests. The enums
 //! below dispatch to them statically (no `dyn`, no allocation on the hot path).
 //!
@@ -27,6 +27,7 @@ mod roughdielectric;
 mod roughplastic;
 mod thindielectric;
 mod twosided;
+mod woven;
 
 use glam::{Vec2, Vec3};
 
@@ -43,6 +44,7 @@ pub use roughdielectric::RoughDielectricMaterial;
 pub use roughplastic::RoughPlasticMaterial;
 pub use thindielectric::ThinDielectricMaterial;
 pub use twosided::TwoSidedMaterial;
+pub use woven::WovenClothMaterial;
 
 use crate::Rgb;
 use crate::texture::TextureContext;
@@ -195,6 +197,8 @@ materials! {
     blend: Blend(BlendMaterial),
     /// A different material on each face (`twosided.rs`).
     two_sided: TwoSided(TwoSidedMaterial),
+    /// The cloth with a weave and see-through gaps (`woven.rs`).
+    woven: WovenCloth(WovenClothMaterial),
 }
 
 #[cfg(test)]

@@ -21,12 +21,13 @@ pub use image::ImageTexture;
 pub use mapped::{Bitmap, Mapped, Wrap};
 
 use crate::Rgb;
+use crate::differential::UvFootprint;
 
 /// Where a texture is looked up: the texture coordinates, position and shading normal of
 /// a surface point.
 ///
-/// The footprint of the lookup (ray differentials) joins these fields when the camera
-/// traces it; the struct is `non_exhaustive` so that adding fields breaks no caller.
+/// The footprint of the lookup (from ray differentials) is set when the camera traces
+/// it; the struct is `non_exhaustive` so that adding fields breaks no caller.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[non_exhaustive]
 pub struct TextureContext {
@@ -36,13 +37,21 @@ pub struct TextureContext {
     pub p: Vec3,
     /// Unit shading normal.
     pub n: Vec3,
+    /// The texture-space footprint, when the ray carries differentials (only for
+    /// scenes with a woven cloth, the one model that reads it).
+    pub footprint: Option<UvFootprint>,
 }
 
 impl TextureContext {
     /// The context of the surface point `p` with normal `n` and texture coordinates `uv`.
     #[inline]
     pub fn new(uv: Vec2, p: Vec3, n: Vec3) -> TextureContext {
-        TextureContext { uv, p, n }
+        TextureContext {
+            uv,
+            p,
+            n,
+            footprint: None,
+        }
     }
 
     /// A context with only texture coordinates (at the origin, normal +z): for looking up

@@ -10,12 +10,17 @@
 //! | `back.warp.gamma_s`, ... | | every override with `back.` in front applies to the back (constant albedos only) |
 //! | `rotation` | float | degrees (-360 .. 360) the thread frame turns about the normal |
 //!
+//! A fabric file with a `[weave]` table or a `transmission` gives the woven cloth
+//! (`docs/weave.md`): the threads resolved under the pixel footprint, see-through gaps.
+//! Its back file, if any, must have neither (the back uses the front's weave).
+//!
 //! The overrides are set with [`weft_fabric::apply_override`], so their names, types and
 //! option values are the fabric format's. Invalid values are reported at the override's
 //! property, or at the `bsdf` when they come from the preset or file.
 
+use weft_bsdf::weave::{WeaveParams, WovenCloth};
 use weft_bsdf::{Cloth, Fabric, FabricParams};
-use weft_fabric::{OVERRIDE_KEYS, OverrideKind, OverrideValue, apply_override};
+use weft_fabric::{FabricFile, OVERRIDE_KEYS, OverrideKind, OverrideValue, apply_override};
 use weft_render::{ClothMaterial, Material, RgbTexture as Texture};
 
 use super::check_albedo;
@@ -29,7 +34,11 @@ const ALBEDO_KEYS: [&str; 2] = ["warp.albedo", "weft.albedo"];
 /// The cloth `p` describes.
 pub(super) fn build<'e>(b: &mut Build<'e>, p: &Props<'e>) -> R<Material> {
     let (preset, file) = (p.string_opt("preset")?, p.string_opt("fabric")?);
-    let mut front = fabric_params(b, p, "", preset, file)?;
+    let front_file = fabric_params(b, p, "", preset, file)?;
+    for w in &front_file.warnings {
+        b.warn(p.owner, w);
+    }
+    let mut front = front_file.params;
     let mut tex: [Option<Texture>; 2] = [None, None];
     for (set, key) in ALBEDO_KEYS.into_iter().enumerate() {
         if let Some(src) = p.color_or_texture(key)? {
@@ -60,7 +69,14 @@ pub(super) fn build<'e>(b: &mut Build<'e>, p: &Props<'e>) -> R<Material> {
             } else {
                 (Some(arg), None)
             };
-            let mut back = fabric_params(b, p, "back", preset, file)?;
+            let back_file = fabric_params(b, p, "back", preset, file)?;
+            if back_file.weave.is_some() || back_file.transmission != weft_render::Rgb::ZERO {
+                return Err(p.error(
+                    "back",
+                    "a back fabric file must not contain [weave] or transmission: the back face uses the front's weave with the complement pattern, and the front's transmission",
+                ));
+            }
+            let mut back = back_file.params;
             for key in ALBEDO_KEYS {
                 let prop = format!("back.{key}");
                 match p.color_or_texture(&prop)? {
@@ -95,6 +111,22 @@ pub(super) fn build<'e>(b: &mut Build<'e>, p: &Props<'e>) -> R<Material> {
             check_albedo(p, "warp.albedo", t)?;
         }
     }
+    if front_file.weave.is_some() || front_file.transmission != weft_render::Rgb::ZERO {
+        if albedo.is_some() {
+            return Err(p.error(
+                "warp.albedo",
+                "albedo textures are not supported on a fabric with [weave] or transmission (give constant albedos, or thread colours in the weave)",
+            ));
+        }
+        return woven_cloth(
+            p,
+            &front,
+            back_fabric.params(),
+            front_file.weave.as_ref(),
+            front_file.transmission,
+            degrees_to_radians(rotation),
+        );
+    }
     Ok(Material::Cloth(ClothMaterial {
         cloth: Box::new(Cloth {
             front: front_fabric,
@@ -113,7 +145,7 @@ fn fabric_params<'e>(
     side: &str,
     preset: Option<String>,
     file: Option<String>,
-) -> R<FabricParams> {
+) -> R<FabricFile> {
     let (prop_preset, prop_file) = if side.is_empty() {
         ("preset", "fabric")
     } else {
@@ -126,7 +158,7 @@ fn fabric_params<'e>(
             p.label,
             weft_bsdf::PRESET_KEYS.join(", ")
         ))),
-        (Some(key), None) => weft_bsdf::preset(&key).map_err(|_| {
+        (Some(key), None) => weft_bsdf::preset(&key).map(FabricFile::far).map_err(|_| {
             p.error(
                 prop_preset,
                 format!(
@@ -141,7 +173,7 @@ fn fabric_params<'e>(
                 return Err(p.error(prop_file, format!("the fabric file {} {e}", path.display())));
             }
             b.inputs
-                .read(&path, weft_fabric::load)
+                .read(&path, weft_fabric::load_file)
                 .map_err(|err| SceneFileError {
                     file: err.file.clone(),
                     // Scene positions are fabric positions.
@@ -153,6 +185,21 @@ fn fabric_params<'e>(
                 })
         }
     }
+}
+
+/// The woven cloth of the front's parameters and weave (the back with the complement
+/// pattern), its model errors reported at the element.
+fn woven_cloth(
+    p: &Props<'_>,
+    front: &FabricParams,
+    back: &FabricParams,
+    weave: Option<&WeaveParams>,
+    transmission: weft_render::Rgb,
+    rotation: f32,
+) -> R<Material> {
+    WovenCloth::new(front, back, weave, transmission, rotation)
+        .map(Material::woven_cloth)
+        .map_err(|err| p.owner.error(format!("{}: {err}", p.label)))
 }
 
 /// Sets fabric key `key` of `f` to `value`, read from property `prefix` + `key`.
