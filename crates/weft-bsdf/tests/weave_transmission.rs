@@ -127,3 +127,44 @@ fn far_reflection_and_transmission_stay_below_one() {
     }
     eprintln!("largest rho_far + tau_far: {worst}");
 }
+
+/// Check 10 (a), the faces: a see-through back shares the front's holes; an explicit back
+/// with other coverages is refused with the expected values.
+#[test]
+fn see_through_faces_share_their_holes() {
+    let p = linen(0.1);
+    let weave = WeaveParams::new(
+        WeaveMatrix::twill(2, 1, weft_bsdf::weave::TwillDirection::Z).unwrap(),
+        NU[0],
+        NU[1],
+    );
+    let t = Rgb::splat(0.5);
+    let cloth = WovenCloth::new(&p, &p, Some(&weave), t, 0.0).unwrap();
+    // The back's coverages are the front widths on 1 - W (c = 2/3 on the front).
+    let front = WovenFace::new(&p, &weave, false, None).unwrap();
+    let [l1, l2] = front.layout().lambda;
+    let c = 2.0 / 3.0;
+    let expected = [l1 * (1.0 - c * l2), l2 * (1.0 - (1.0 - c) * l1)];
+    let back = cloth.cloth.back.params();
+    for j in 0..2 {
+        assert!(
+            (f64::from(back.threads[j].coverage) - expected[j]).abs() < 1e-6,
+            "{j}: {} against {}",
+            back.threads[j].coverage,
+            expected[j]
+        );
+    }
+    // Same gap share both ways, so tau is one value for the line.
+    let gap = |q: &weft_bsdf::FabricParams| 1.0 - q.threads[0].coverage - q.threads[1].coverage;
+    assert!((gap(back) - gap(&p)).abs() < 1e-6);
+    // An explicit, different back is refused, naming the expected coverages.
+    let other = weft_bsdf::preset("silk-shot").unwrap();
+    let err = WovenCloth::new(&p, &other, Some(&weave), t, 0.0).unwrap_err();
+    let msg = err.to_string();
+    assert!(msg.contains(&format!("{:.6}", expected[0])), "{msg}");
+    // Opaque cloth keeps each face's own widths.
+    assert!(WovenCloth::new(&p, &other, Some(&weave), Rgb::ZERO, 0.0).is_ok());
+    // Without a weave, the gap shares must agree.
+    assert!(WovenCloth::new(&p, &other, None, t, 0.0).is_err());
+    assert!(WovenCloth::new(&p, &p, None, t, 0.0).is_ok());
+}

@@ -31,6 +31,11 @@ impl WovenCloth {
     /// The cloth of front and back parameters, woven with `weave` (the back with the
     /// complement pattern), its gaps transmitting `transmission`, its thread frame turned
     /// by `rotation` radians.
+    ///
+    /// With a transmission the faces share their holes (weave spec 6.2): a back equal to
+    /// the front gets the coverages the front's widths give on the complement pattern,
+    /// and a different back must already have them (within 1e-4, error otherwise);
+    /// without a weave the faces' gap shares must agree.
     pub fn new(
         front: &FabricParams,
         back: &FabricParams,
@@ -38,10 +43,42 @@ impl WovenCloth {
         transmission: Rgb,
         rotation: f32,
     ) -> Result<WovenCloth, FabricError> {
+        let see_through = transmission != Rgb::ZERO;
+        let gap_share = |p: &FabricParams| {
+            1.0 - f64::from(p.threads[0].coverage) - f64::from(p.threads[1].coverage)
+        };
         let (cloth, faces) = match weave {
             Some(w) => {
                 let f = WovenFace::new(front, w, false, None)?;
-                let b = WovenFace::new(back, w, true, None)?;
+                let b = if see_through && gap_share(front) > 0.0 {
+                    // The holes are shared (weave spec 6.2): the back keeps the front's
+                    // widths, and its coverages are those they give on 1 - W.
+                    let [l1, l2] = f.layout().lambda;
+                    let c = w.matrix.warp_share();
+                    let expected = [l1 * (1.0 - c * l2), l2 * (1.0 - (1.0 - c) * l1)];
+                    let mut back = back.clone();
+                    if back == *front {
+                        for (t, a) in back.threads.iter_mut().zip(expected) {
+                            t.coverage = a as f32;
+                        }
+                    } else {
+                        for (j, name) in ["warp", "weft"].into_iter().enumerate() {
+                            let a = f64::from(back.threads[j].coverage);
+                            if (a - expected[j]).abs() > 1e-4 {
+                                return Err(FabricError::invalid(
+                                    format!("back.{name}.coverage"),
+                                    format!(
+                                        "a see-through cloth's back must share the front's holes: expected coverages {:.6}, {:.6} (the front's widths on the complement pattern), got {a}",
+                                        expected[0], expected[1]
+                                    ),
+                                ));
+                            }
+                        }
+                    }
+                    WovenFace::new(&back, w, true, Some([l1, l2]))?
+                } else {
+                    WovenFace::new(back, w, true, None)?
+                };
                 let cloth = Cloth {
                     front: f.far().clone(),
                     back: b.far().clone(),
@@ -50,6 +87,16 @@ impl WovenCloth {
                 (cloth, Some(Box::new([f, b])))
             }
             None => {
+                if see_through && (gap_share(front) - gap_share(back)).abs() > 1e-4 {
+                    return Err(FabricError::invalid(
+                        "back",
+                        format!(
+                            "a see-through cloth's faces must have the same gap share 1 - a_1 - a_2: front {:.6}, back {:.6}",
+                            gap_share(front),
+                            gap_share(back)
+                        ),
+                    ));
+                }
                 let mut cloth = Cloth::new(crate::Fabric::new(front.clone())?);
                 cloth.back = crate::Fabric::new(back.clone())?;
                 cloth.rotation = rotation;
