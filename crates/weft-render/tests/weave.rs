@@ -318,3 +318,61 @@ fn resolved_and_averaged_shadows_have_the_same_mean() {
     // The resolved shadow is a pattern: noisy where the averaged one is not.
     assert!(se_r[0] > 10.0 * se_a[0], "{se_r:?} {se_a:?}");
 }
+
+/// Check 13's negative control: the s twill puts the diagonal peak on the mirror.
+#[test]
+fn an_s_twill_moves_the_diagonal_peak() {
+    let n = 128usize;
+    let s = WeaveParams::new(
+        WeaveMatrix::twill(2, 1, TwillDirection::S).unwrap(),
+        48.0,
+        24.0,
+    );
+    for (w, z) in [(twill_2_1_z(), true), (s, false)] {
+        let img = close_up(Some(&w), n as u32, 4);
+        let red: Vec<Vec<f64>> = (0..n)
+            .map(|v| {
+                (0..n)
+                    .map(|u| f64::from(img.pixels[(n - 1 - v) * n + u].x))
+                    .collect()
+            })
+            .collect();
+        let p = power_spectrum(&red);
+        let at = |ku: i64, kv: i64| {
+            p[kv.rem_euclid(n as i64) as usize][ku.rem_euclid(n as i64) as usize]
+        };
+        let (diagonal, mirror) = (at(8, -16) + at(-8, 16), at(8, 16) + at(-8, -16));
+        if z {
+            assert!(diagonal > 100.0 * mirror, "z: {diagonal:e} {mirror:e}");
+        } else {
+            assert!(mirror > 100.0 * diagonal, "s: {diagonal:e} {mirror:e}");
+        }
+    }
+}
+
+/// A woven scene renders bit for bit alike on one thread and on two.
+#[test]
+fn woven_renders_do_not_depend_on_the_thread_count() {
+    let (cloth, _) = see_through(24.0, ShadowMode::Resolved);
+    let scene = quad_scene(
+        Material::woven_cloth(cloth),
+        1.0,
+        vec![
+            Light::ConstantEnv {
+                radiance: Rgb::splat(0.5),
+            },
+            Light::Directional {
+                direction: Vec3::new(0.3, 0.2, 0.93).normalize(),
+                irradiance: Rgb::splat(3.0),
+            },
+        ],
+    );
+    let run = |threads| {
+        let s = RenderSettings {
+            threads: Some(threads),
+            ..settings(24, 4)
+        };
+        image_bits(&render(&scene, &s, &|_, _| {}).unwrap().0)
+    };
+    assert_eq!(run(1), run(2));
+}

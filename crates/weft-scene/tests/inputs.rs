@@ -30,7 +30,8 @@ fn attr<'t>(tag: &'t str, name: &str) -> Option<&'t str> {
 
 /// The files a scene text names, in document order: the `filename` of each `<include>`,
 /// and the value of each `<string>` named `filename` or `fabric`, or named `back` with a
-/// `.toml` value (a back fabric file rather than a preset key). A small scanner of its own
+/// `.toml` value (a back fabric file rather than a preset key); a value `$name` is the
+/// scene's `<default name="name">`. A small scanner of its own
 /// rather than the loader's parser; the example scenes need no more.
 fn named_files(text: &str) -> Vec<String> {
     let mut text = text.to_owned();
@@ -39,6 +40,17 @@ fn named_files(text: &str) -> Vec<String> {
         text.replace_range(start..end, "");
     }
     let mut files = Vec::new();
+    let defaults: Vec<(&str, &str)> = text
+        .split('<')
+        .skip(1)
+        .filter_map(|chunk| {
+            let tag = &chunk[..chunk.find('>')?];
+            if !tag.starts_with("default ") {
+                return None;
+            }
+            Some((attr(tag, "name")?, attr(tag, "value")?))
+        })
+        .collect();
     for chunk in text.split('<').skip(1) {
         let tag = &chunk[..chunk.find('>').expect("an unclosed tag")];
         let file = if tag.starts_with("include ") {
@@ -53,9 +65,18 @@ fn named_files(text: &str) -> Vec<String> {
             None
         };
         if let Some(f) = file {
+            // A whole-value parameter takes the scene's own default.
+            let f = match f.strip_prefix('$') {
+                Some(name) => defaults
+                    .iter()
+                    .find(|(n, _)| *n == name)
+                    .map(|(_, v)| *v)
+                    .unwrap_or_else(|| panic!("{f}: a parameter without a default")),
+                None => f,
+            };
             assert!(
                 !f.contains('$'),
-                "{f}: a parameter in a file name; extend the test"
+                "{f}: a parameter inside a file name; extend the test"
             );
             files.push(f.to_owned());
         }
