@@ -133,8 +133,10 @@ impl<'e> Build<'e> {
             "obj" => {
                 let (mut m, info) = crate::obj::read_obj(&bytes, &shown)?;
                 self.warnings.extend(info.warnings);
-                // Mitsuba's OBJ loader flips v by default (OBJ's v runs up the image).
-                if p.bool("flip_tex_coords", true)? {
+                // Mitsuba's OBJ loader flips v by default (OBJ's v runs up the image, as
+                // weft's does): weft keeps the uvs as written then, and flips them when
+                // Mitsuba would not.
+                if !p.bool("flip_tex_coords", true)? {
                     m.uvs.iter_mut().for_each(|uv| uv.y = 1.0 - uv.y);
                 }
                 m
