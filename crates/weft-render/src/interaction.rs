@@ -10,7 +10,7 @@ use crate::Rgb;
 use crate::light::LightTarget;
 use crate::material::{Bsdf, BsdfScratch, Material};
 use crate::math::offset_ray_origin;
-use crate::texture::TextureContext;
+use crate::texture::{LocalGeometry, TextureContext};
 
 /// A ray's hit on a surface.
 #[derive(Clone, Copy, Debug)]
@@ -25,6 +25,9 @@ pub struct Interaction {
     pub frame: Frame,
     /// Texture coordinates.
     pub uv: Vec2,
+    /// dp/du and dp/dv, world space, for bump maps: computed only on objects whose
+    /// material reads them, both zero elsewhere.
+    pub dp_duv: [Vec3; 2],
     /// Object index.
     pub object: u32,
 }
@@ -33,7 +36,32 @@ impl Interaction {
     /// Where textures are looked up at this point.
     #[inline]
     pub fn texture_context(&self) -> TextureContext {
-        TextureContext::new(self.uv, self.p, self.frame.z)
+        let mut ctx = TextureContext::new(self.uv, self.p, self.frame.z);
+        if self.dp_duv != [Vec3::ZERO; 2] {
+            ctx.local = LocalGeometry {
+                dp_du: self.frame.to_local(self.dp_duv[0]),
+                dp_dv: self.frame.to_local(self.dp_duv[1]),
+                ng: self.frame.to_local(self.ng),
+            };
+        }
+        ctx
+    }
+
+    /// The ray that carries on past this point along `ray`'s line, to the same end: for
+    /// a ray that crosses the surface without meeting it (a mask's transparent part).
+    #[inline]
+    pub fn continue_ray(&self, ray: &Ray) -> Ray {
+        let o = offset_ray_origin(self.p, self.p_error, self.ng, ray.d);
+        if ray.t_max.is_finite() {
+            let end = ray.o + ray.d * ray.t_max;
+            Ray {
+                o,
+                d: end - o,
+                t_max: 1.0,
+            }
+        } else {
+            Ray { o, ..*ray }
+        }
     }
 
     /// The BSDF of `material` here, seen from world direction `wo`; what it builds for

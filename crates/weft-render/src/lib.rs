@@ -79,8 +79,9 @@ pub use film::{
 pub use light::{AreaLight, Emission, EnvMap, EnvMapError, Light};
 pub use material::{
     BlendMaterial, ClothMaterial, ConductorFresnel, ConductorMaterial, DielectricMaterial,
-    DiffuseMaterial, Material, MicrofacetKind, PlasticMaterial, RoughDielectricMaterial,
-    RoughPlasticMaterial, Roughness, ThinDielectricMaterial, TwoSidedMaterial,
+    DiffuseMaterial, MaskMaterial, Material, MicrofacetKind, Perturbation, PerturbedMaterial,
+    PlasticMaterial, RoughDielectricMaterial, RoughPlasticMaterial, Roughness,
+    ThinDielectricMaterial, TwoSidedMaterial,
 };
 pub use mesh::{MAX_COORDINATE, Mesh, MeshError};
 pub use renderer::{PassStats, RenderStats, Renderer, render, stream_seed};
@@ -88,8 +89,8 @@ pub use rng::SampleStream;
 pub use scene::{MaterialId, ObjectInfo, Scene, SceneBuilder, SceneError};
 pub use settings::{Output, RenderSettings, SamplerKind, Strategy};
 pub use texture::{
-    Bitmap, Checkerboard, FloatTexture, ImageTexture, Mapped, RgbTexture, Texture, TextureContext,
-    Wrap,
+    Bitmap, Checkerboard, FloatTexture, ImageTexture, LocalGeometry, Mapped, RgbTexture, Texture,
+    TextureContext, Wrap,
 };
 /// Linear RGB (x = red, y = green, z = blue): weft-core's, the same type as weft-bsdf's.
 pub use weft_core::Rgb;

@@ -13,6 +13,11 @@ use crate::material::Material;
 use crate::math::gamma;
 use crate::mesh::{Mesh, MeshError};
 
+/// The most see-through surfaces one ray crosses (a shadow ray, or a path between two
+/// bounces); at the next one, the ray is taken as blocked there (so that a ray grazing
+/// along a stack of masks cannot run for ever).
+pub(crate) const MAX_CROSSINGS: u32 = 1024;
+
 /// Index of a material in a scene.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct MaterialId(pub u32);
@@ -172,6 +177,7 @@ impl SceneBuilder {
                 light,
                 smooth,
                 has_uv,
+                uv_derivatives: self.materials[obj.material.0 as usize].needs_uv_derivatives(),
             });
         }
         if indices.len() >= u32::MAX as usize / 2 {
@@ -223,7 +229,9 @@ impl SceneBuilder {
                 }
             })
             .collect();
+        let pass_through = self.materials.iter().any(Material::has_pass_through);
         Ok(Scene {
+            pass_through,
             bvh,
             vertices,
             tris,
@@ -274,6 +282,23 @@ fn vertex_tangents(m: &Mesh) -> Vec<Vec3> {
     t
 }
 
+/// dp/du and dp/dv of a triangle's uv parameterisation (as Mitsuba's meshes compute
+/// them); for uvs that do not span the plane, two tangents of the normal `ng`.
+fn uv_derivatives(p: [Vec3; 3], uv: [Vec2; 3], ng: Vec3) -> [Vec3; 2] {
+    let (dp0, dp1) = (p[1] - p[0], p[2] - p[0]);
+    let (duv0, duv1) = (uv[1] - uv[0], uv[2] - uv[0]);
+    let det = duv0.x * duv1.y - duv0.y * duv1.x;
+    if det == 0.0 || !det.is_finite() {
+        let f = Frame::from_normal(ng);
+        return [f.x, f.y];
+    }
+    let inv = 1.0 / det;
+    [
+        (dp0 * duv1.y - dp1 * duv0.y) * inv,
+        (dp1 * duv0.x - dp0 * duv1.x) * inv,
+    ]
+}
+
 /// A vertex: everything a hit interpolates, in one record (one bounds check and one cache
 /// line per vertex instead of four arrays).
 #[derive(Clone, Copy, Debug)]
@@ -307,6 +332,8 @@ pub struct ObjectInfo {
     pub smooth: bool,
     /// Whether it has uvs.
     pub has_uv: bool,
+    /// Whether hits on it compute dp/du and dp/dv (its material has a bump map).
+    pub uv_derivatives: bool,
 }
 
 /// A compiled scene, ready to render.
@@ -331,6 +358,9 @@ pub struct Scene {
     pub center: Vec3,
     /// Radius of the scene bounds.
     pub radius: f32,
+    /// Whether some material lets rays through (a mask), so that shadow rays must look
+    /// at what they hit.
+    pass_through: bool,
 }
 
 impl Scene {
@@ -349,6 +379,34 @@ impl Scene {
     #[inline]
     pub(crate) fn occluded(&self, ray: &Ray) -> bool {
         self.bvh.occluded(ray)
+    }
+
+    /// The fraction of light that gets through along a shadow ray's segment: 0 when an
+    /// opaque surface blocks it, 1 when nothing does, and the product of the surfaces'
+    /// [`Material::pass_through`] probabilities (`1 - opacity` of each mask) when only
+    /// see-through surfaces lie on it. The expected value of letting the ray through each
+    /// surface with that probability, without its noise.
+    #[inline]
+    pub(crate) fn shadow_transmittance(&self, ray: &Ray) -> f32 {
+        if !self.pass_through {
+            return if self.occluded(ray) { 0.0 } else { 1.0 };
+        }
+        let mut ray = *ray;
+        let mut tr = 1.0f32;
+        for _ in 0..MAX_CROSSINGS {
+            let Some(hit) = self.intersect(&ray) else {
+                return tr;
+            };
+            let it = self.interaction(&hit);
+            let (pass, _) = self.material(&it).pass_through(|| it.texture_context());
+            tr *= pass;
+            if tr <= 0.0 {
+                return 0.0;
+            }
+            ray = it.continue_ray(&ray);
+        }
+        // More see-through surfaces than any real scene stacks: counted as blocked.
+        0.0
     }
 
     /// Surface data at a hit.
@@ -375,12 +433,23 @@ impl Scene {
             Vec2::new(b1, b2)
         };
         let t = v0.t * b0 + v1.t * b1 + v2.t * b2;
+        let dp_duv = if info.uv_derivatives {
+            let uvs = if info.has_uv {
+                [v0.uv, v1.uv, v2.uv]
+            } else {
+                [Vec2::ZERO, Vec2::X, Vec2::Y]
+            };
+            uv_derivatives([p0, p1, p2], uvs, ng)
+        } else {
+            [Vec3::ZERO; 2]
+        };
         Interaction {
             p,
             p_error,
             ng,
             frame: Frame::from_normal_tangent(ns, t),
             uv,
+            dp_duv,
             object,
         }
     }
@@ -428,6 +497,29 @@ mod tests {
             assert!((a.x.dot(a.z)).abs() < 1e-4, "u not orthogonal to n");
         }
         assert!(worst < 1e-2, "thread direction jumps by {worst}");
+    }
+
+    #[test]
+    fn uv_derivatives_by_hand() {
+        // u runs along x over 2 units, v along y over 3: dp/du = (2, 0, 0), dp/dv =
+        // (0, 3, 0); the order of the vertices does not matter.
+        let p = [
+            Vec3::ZERO,
+            Vec3::new(2.0, 0.0, 0.0),
+            Vec3::new(0.0, 3.0, 0.0),
+        ];
+        let uv = [Vec2::ZERO, Vec2::X, Vec2::Y];
+        assert_eq!(
+            uv_derivatives(p, uv, Vec3::Z),
+            [Vec3::new(2.0, 0.0, 0.0), Vec3::new(0.0, 3.0, 0.0)]
+        );
+        let [du, dv] = uv_derivatives([p[1], p[2], p[0]], [uv[1], uv[2], uv[0]], Vec3::Z);
+        assert!((du - Vec3::new(2.0, 0.0, 0.0)).length() < 1e-6);
+        assert!((dv - Vec3::new(0.0, 3.0, 0.0)).length() < 1e-6);
+        // uvs on a line: two tangents of the normal.
+        let [du, dv] = uv_derivatives(p, [Vec2::ZERO, Vec2::X, Vec2::X * 2.0], Vec3::Z);
+        assert!(du.dot(Vec3::Z).abs() < 1e-6 && dv.dot(Vec3::Z).abs() < 1e-6);
+        assert!((du.cross(dv) - Vec3::Z).length() < 1e-5);
     }
 
     #[test]

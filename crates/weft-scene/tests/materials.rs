@@ -192,3 +192,70 @@ fn twosided_with_two_bsdfs_is_front_and_back() {
     let m = material("<bsdf type=\"twosided\"><bsdf type=\"diffuse\"/></bsdf>").unwrap();
     assert!(matches!(m, Material::Diffuse(_)), "{m:?}");
 }
+
+#[test]
+fn normalmap_bumpmap_and_mask_read_mitsubas_properties() {
+    use weft_render::{MaskMaterial, Perturbation, PerturbedMaterial};
+    let m = material(
+        "<bsdf type=\"normalmap\"><rgb name=\"normalmap\" value=\"0.5, 0.5, 1\"/>\
+         <bsdf type=\"roughplastic\"/></bsdf>",
+    )
+    .unwrap();
+    let Material::Perturbed(PerturbedMaterial {
+        perturbation: Perturbation::Normal(_),
+        nested,
+        flip_invalid_normals: true,
+        use_shadowing_function: true,
+    }) = m
+    else {
+        panic!("{m:?}")
+    };
+    assert!(matches!(*nested, Material::RoughPlastic(_)), "{nested:?}");
+    // The bump map's texture may have any name; scale defaults to 1; flags are read.
+    let m = material(
+        "<bsdf type=\"bumpmap\"><texture type=\"checkerboard\" name=\"anything\"/>\
+         <boolean name=\"flip_invalid_normals\" value=\"false\"/>\
+         <bsdf type=\"diffuse\"/></bsdf>",
+    )
+    .unwrap();
+    let Material::Perturbed(PerturbedMaterial {
+        perturbation: Perturbation::Bump { scale, .. },
+        flip_invalid_normals: false,
+        ..
+    }) = m
+    else {
+        panic!("{m:?}")
+    };
+    assert_eq!(scale, 1.0);
+    // Mitsuba's default opacity 0.5.
+    let m = material("<bsdf type=\"mask\"><bsdf type=\"diffuse\"/></bsdf>").unwrap();
+    let Material::Mask(MaskMaterial { opacity, .. }) = m else {
+        panic!("{m:?}")
+    };
+    assert_eq!(constant(&opacity), 0.5);
+    for (bsdf, needle) in [
+        (
+            "<bsdf type=\"normalmap\"><bsdf type=\"diffuse\"/></bsdf>",
+            "'normalmap'",
+        ),
+        (
+            "<bsdf type=\"bumpmap\"><bsdf type=\"diffuse\"/></bsdf>",
+            "nested <texture>",
+        ),
+        (
+            "<bsdf type=\"mask\"><float name=\"opacity\" value=\"0.3\"/></bsdf>",
+            "nested <bsdf>",
+        ),
+        (
+            "<bsdf type=\"mask\"><float name=\"opacity\" value=\"1.5\"/><bsdf type=\"diffuse\"/></bsdf>",
+            "opacity",
+        ),
+        (
+            "<bsdf type=\"mask\"><bsdf type=\"diffuse\"/><bsdf type=\"diffuse\"/></bsdf>",
+            "not more",
+        ),
+    ] {
+        let e = material(bsdf).unwrap_err();
+        assert!(e.contains(needle) && e.contains("t.xml:3"), "{bsdf}: {e}");
+    }
+}

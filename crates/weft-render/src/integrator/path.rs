@@ -11,6 +11,7 @@ use crate::interaction::Interaction;
 use crate::light::LightTarget;
 use crate::material::Bsdf;
 use crate::rng::SampleStream;
+use crate::scene::MAX_CROSSINGS;
 use crate::settings::Strategy;
 
 impl PathTracer<'_> {
@@ -27,6 +28,7 @@ impl PathTracer<'_> {
         let mut prev_pdf = 0.0f32;
         let mut prev_p = Vec3::ZERO;
         let mut depth = 0u32;
+        let mut crossings = 0u32;
         let mut scratch = std::mem::take(&mut self.scratch);
         // Emission is counted at every bounce, and at the camera ray unless hidden.
         let hide = self.settings.hide_emitters;
@@ -65,11 +67,20 @@ impl PathTracer<'_> {
                     l += beta * le * w;
                 }
             }
+            // A see-through surface (a mask's transparent part) lets the path through
+            // with its probability: no bounce, the path's vertex stays where it was.
+            let (pass, material) = scene.material(&it).pass_through(|| it.texture_context());
+            if pass > 0.0 && crossings < MAX_CROSSINGS && (pass >= 1.0 || s.next_1d() < pass) {
+                crossings += 1;
+                ray = it.continue_ray(&ray);
+                continue;
+            }
+            crossings = 0;
             if depth >= self.settings.max_depth {
                 break;
             }
 
-            let bsdf = it.bsdf(scene.material(&it), wo, &mut scratch);
+            let bsdf = it.bsdf(material, wo, &mut scratch);
             let flags = bsdf.flags();
 
             // Next-event estimation.
@@ -132,7 +143,8 @@ impl PathTracer<'_> {
             return Rgb::ZERO;
         }
         self.rays += 1;
-        if scene.occluded(&it.spawn_ray_to(&ls.target, ls.wi)) {
+        let tr = scene.shadow_transmittance(&it.spawn_ray_to(&ls.target, ls.wi));
+        if tr == 0.0 {
             return Rgb::ZERO;
         }
         let pdf_light = pmf * ls.pdf;
@@ -141,7 +153,8 @@ impl PathTracer<'_> {
         } else {
             power_heuristic(pdf_light, bsdf.pdf(ls.wi))
         };
-        f * ls.li * (w / pdf_light)
+        // tr is 1 unless the segment crosses see-through surfaces.
+        f * ls.li * (w / pdf_light) * tr
     }
 
     /// The MIS weight of light a path found by sampling the BSDF (emission it hit, or an

@@ -4,7 +4,8 @@
 //!
 //! Every material is two-sided: it scatters on the side `wo` is on. Each lives in its own
 //! file (`diffuse`, `conductor`, `dielectric`, `roughdielectric`, `thindielectric`,
-//! `plastic`, `roughplastic`, `cloth`, `blend`, `twosided`; the Beckmann and GGX
+//! `plastic`, `roughplastic`, `cloth`, `blend`, `twosided`, `perturbed` (normal and bump
+//! maps), `mask`; the Beckmann and GGX
 //! distributions in `microfacet`), with its description type, its model and the model's tests. The enums
 //! below dispatch to them statically (no `dyn`, no allocation on the hot path).
 //!
@@ -21,7 +22,9 @@ mod conductor;
 mod dielectric;
 mod diffuse;
 mod erf;
+mod mask;
 mod microfacet;
+mod perturbed;
 mod plastic;
 mod roughdielectric;
 mod roughplastic;
@@ -37,7 +40,9 @@ pub use cloth::ClothMaterial;
 pub use conductor::{ConductorFresnel, ConductorMaterial, Roughness};
 pub use dielectric::DielectricMaterial;
 pub use diffuse::DiffuseMaterial;
+pub use mask::MaskMaterial;
 pub use microfacet::MicrofacetKind;
+pub use perturbed::{Perturbation, PerturbedMaterial};
 pub use plastic::PlasticMaterial;
 pub use roughdielectric::RoughDielectricMaterial;
 pub use roughplastic::RoughPlasticMaterial;
@@ -195,6 +200,51 @@ materials! {
     blend: Blend(BlendMaterial),
     /// A different material on each face (`twosided.rs`).
     two_sided: TwoSided(TwoSidedMaterial),
+    /// A material in a frame tilted by a normal or bump map (`perturbed.rs`).
+    perturbed: Perturbed(PerturbedMaterial),
+    /// A material cut out by an opacity texture (`mask.rs`).
+    mask: Mask(MaskMaterial),
+}
+
+impl Material {
+    /// The probability that a ray crosses this material's surface at a point without
+    /// meeting it (a mask's transparency there; `ctx` gives the point, asked for only by
+    /// a mask), and the material that scatters when the ray does meet it. `(0, self)` for
+    /// every material but a mask; for a mask, its nested material (masks in a chain
+    /// multiply their opacities).
+    #[inline]
+    pub(crate) fn pass_through(&self, ctx: impl FnOnce() -> TextureContext) -> (f32, &Material) {
+        let Material::Mask(m) = self else {
+            return (0.0, self);
+        };
+        let ctx = ctx();
+        let mut opacity = m.opacity(&ctx);
+        let mut inner = &*m.nested;
+        while let Material::Mask(m) = inner {
+            opacity *= m.opacity(&ctx);
+            inner = &m.nested;
+        }
+        (1.0 - opacity, inner)
+    }
+
+    /// Whether a material can let rays through ([`Material::pass_through`] not always 0).
+    pub(crate) fn has_pass_through(&self) -> bool {
+        matches!(self, Material::Mask(_))
+    }
+
+    /// Whether this material (or one nested in it) reads the surface's dp/du and dp/dv
+    /// (a bump map), which hits then compute.
+    pub(crate) fn needs_uv_derivatives(&self) -> bool {
+        match self {
+            Material::Perturbed(m) => m.needs_uv_derivatives() || m.nested.needs_uv_derivatives(),
+            Material::Mask(m) => m.nested.needs_uv_derivatives(),
+            Material::Blend(m) => m.first.needs_uv_derivatives() || m.second.needs_uv_derivatives(),
+            Material::TwoSided(m) => {
+                m.front.needs_uv_derivatives() || m.back.needs_uv_derivatives()
+            }
+            _ => false,
+        }
+    }
 }
 
 #[cfg(test)]

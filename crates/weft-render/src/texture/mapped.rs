@@ -43,7 +43,7 @@ pub enum Wrap {
 impl Wrap {
     /// The pixel index `i` wrapped into `0..n` (`n > 0`).
     #[inline]
-    fn index(self, i: i64, n: i64) -> usize {
+    pub(super) fn index(self, i: i64, n: i64) -> usize {
         (match self {
             Wrap::Repeat => i.rem_euclid(n),
             Wrap::Clamp => i.clamp(0, n - 1),

@@ -9,6 +9,7 @@
 //! and its plugin in the scene loader.
 
 mod checkerboard;
+mod gradient;
 mod image;
 mod mapped;
 
@@ -23,7 +24,7 @@ pub use mapped::{Bitmap, Mapped, Wrap};
 use crate::Rgb;
 
 /// Where a texture is looked up: the texture coordinates, position and shading normal of
-/// a surface point.
+/// a surface point, and the surface's derivatives that a bump map needs.
 ///
 /// The footprint of the lookup (ray differentials) joins these fields when the camera
 /// traces it; the struct is `non_exhaustive` so that adding fields breaks no caller.
@@ -36,13 +37,43 @@ pub struct TextureContext {
     pub p: Vec3,
     /// Unit shading normal.
     pub n: Vec3,
+    /// The surface's derivatives in the shading frame (see [`LocalGeometry`]).
+    pub local: LocalGeometry,
+}
+
+/// dp/du, dp/dv and the geometric normal of a surface point, in the local shading frame
+/// (x = tangent u, z = shading normal): what a bump map perturbs. Hits compute them only
+/// on objects whose material asks for them ([`LocalGeometry::FLAT`] otherwise).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LocalGeometry {
+    /// dp/du, local frame (not normalised).
+    pub dp_du: Vec3,
+    /// dp/dv, local frame (not normalised).
+    pub dp_dv: Vec3,
+    /// Unit geometric normal, local frame.
+    pub ng: Vec3,
+}
+
+impl LocalGeometry {
+    /// A plane parameterised by the shading frame itself: dp/du = x, dp/dv = y, ng = z.
+    pub const FLAT: LocalGeometry = LocalGeometry {
+        dp_du: Vec3::X,
+        dp_dv: Vec3::Y,
+        ng: Vec3::Z,
+    };
 }
 
 impl TextureContext {
-    /// The context of the surface point `p` with normal `n` and texture coordinates `uv`.
+    /// The context of the surface point `p` with normal `n` and texture coordinates `uv`
+    /// (its local geometry [`LocalGeometry::FLAT`]).
     #[inline]
     pub fn new(uv: Vec2, p: Vec3, n: Vec3) -> TextureContext {
-        TextureContext { uv, p, n }
+        TextureContext {
+            uv,
+            p,
+            n,
+            local: LocalGeometry::FLAT,
+        }
     }
 
     /// A context with only texture coordinates (at the origin, normal +z): for looking up
@@ -108,9 +139,12 @@ rgb_textures! {
     Mapped(Arc<Mapped>),
 }
 
+/// Mitsuba's luminance weights of linear RGB, with which `eval_1` reads a colour texture.
+pub(crate) const LUMINANCE: Rgb = Rgb::new(0.212_671, 0.715_160, 0.072_169);
+
 /// A scalar parameter (a roughness, a weight, an opacity): a constant, or a colour
-/// texture read as its luminance (Mitsuba's weights 0.212671, 0.715160, 0.072169), as Mitsuba's `eval_1` reads a
-/// colour texture.
+/// texture read as its luminance ([`LUMINANCE`]), as Mitsuba's `eval_1` reads a colour
+/// texture.
 #[derive(Clone, Debug)]
 pub enum FloatTexture {
     /// The same value everywhere.
@@ -124,7 +158,7 @@ impl Texture<f32> for FloatTexture {
     fn eval(&self, ctx: &TextureContext) -> f32 {
         match self {
             FloatTexture::Constant(c) => *c,
-            FloatTexture::Rgb(t) => t.eval(ctx).dot(Rgb::new(0.212_671, 0.715_160, 0.072_169)),
+            FloatTexture::Rgb(t) => t.eval(ctx).dot(LUMINANCE),
         }
     }
 }

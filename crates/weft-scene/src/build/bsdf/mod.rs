@@ -4,10 +4,13 @@
 //! line in [`PLUGINS`].
 
 mod blendbsdf;
+mod bumpmap;
 mod conductor;
 mod dielectric;
 mod diffuse;
+mod mask;
 mod microcylinder;
+mod normalmap;
 mod plastic;
 mod roughconductor;
 mod roughdielectric;
@@ -15,7 +18,10 @@ mod roughplastic;
 mod thindielectric;
 mod twosided;
 
-use weft_render::{Checkerboard, FloatTexture, Material, MaterialId, Rgb, RgbTexture as Texture};
+use weft_render::{
+    Checkerboard, FloatTexture, Material, MaterialId, Perturbation, PerturbedMaterial, Rgb,
+    RgbTexture as Texture,
+};
 
 use super::{Build, R, key, plugin_index, plugin_names};
 use crate::error::expected_names;
@@ -27,7 +33,7 @@ use crate::xml::Element;
 type Plugin = for<'e> fn(&mut Build<'e>, &Props<'e>) -> R<Material>;
 
 /// Every bsdf plugin: its type name and its builder.
-const PLUGINS: [(&str, Plugin); 11] = [
+const PLUGINS: [(&str, Plugin); 14] = [
     ("diffuse", diffuse::build),
     ("twosided", twosided::build),
     ("conductor", conductor::build),
@@ -39,6 +45,9 @@ const PLUGINS: [(&str, Plugin); 11] = [
     ("roughplastic", roughplastic::build),
     ("microcylinder", microcylinder::build),
     ("blendbsdf", blendbsdf::build),
+    ("normalmap", normalmap::build),
+    ("bumpmap", bumpmap::build),
+    ("mask", mask::build),
 ];
 
 /// BSDF types.
@@ -153,4 +162,36 @@ fn ior(p: &Props<'_>, name: &str, default: f32) -> R<f32> {
         });
     }
     p.float_in(name, default, 0.0, f32::INFINITY, true)
+}
+
+/// The one nested `<bsdf>` of adapter `plugin` (`normalmap`, `bumpmap`, `mask`).
+fn one_nested<'e>(b: &mut Build<'e>, p: &Props<'e>, plugin: &str) -> R<Material> {
+    match p.objects("bsdf").as_slice() {
+        [e] => b.material_desc(e),
+        [] => Err(p
+            .owner
+            .error(format!("<bsdf type=\"{plugin}\"> needs a nested <bsdf>"))),
+        [_, e, ..] => Err(e.error(format!(
+            "<bsdf type=\"{plugin}\"> takes one nested <bsdf>, not more"
+        ))),
+    }
+}
+
+/// A normal- or bump-mapped material: `perturbation` of the one nested `<bsdf>`, with
+/// Mitsuba's `flip_invalid_normals` and `use_shadowing_function` (both default true).
+fn perturbed<'e>(
+    b: &mut Build<'e>,
+    p: &Props<'e>,
+    plugin: &str,
+    perturbation: Perturbation,
+) -> R<Material> {
+    let flip_invalid_normals = p.bool("flip_invalid_normals", true)?;
+    let use_shadowing_function = p.bool("use_shadowing_function", true)?;
+    let nested = one_nested(b, p, plugin)?;
+    Ok(Material::Perturbed(PerturbedMaterial {
+        perturbation,
+        nested: Box::new(nested),
+        flip_invalid_normals,
+        use_shadowing_function,
+    }))
 }
