@@ -115,7 +115,43 @@ CASES = [
      '</bsdf><bsdf type="roughconductor"><string name="material" value="Au"/>'
      '<float name="alpha_u" value="0.1"/><float name="alpha_v" value="0.4"/>'
      '<string name="distribution" value="ggx"/></bsdf></bsdf>'),
+    # Adapters. The normal (0.3, -0.2, 0.9) and (-0.6, 0.1, 0.5), normalised, as colours
+    # (n + 1) / 2; the bump map's height is HEIGHT_EXR, written by the script.
+    ("normalmap roughplastic ggx", False,
+     '<bsdf type="normalmap"><rgb name="normalmap" value="0.6547, 0.3969, 0.9641"/>'
+     '<bsdf type="roughplastic"><string name="distribution" value="ggx"/>'
+     '<float name="alpha" value="0.2"/></bsdf></bsdf>'),
+    ("normalmap roughconductor Au no fold", False,
+     '<bsdf type="normalmap"><rgb name="normalmap" value="0.1190, 0.5635, 0.8175"/>'
+     '<boolean name="flip_invalid_normals" value="false"/>'
+     '<bsdf type="roughconductor"><string name="material" value="Au"/>'
+     '<float name="alpha" value="0.3"/></bsdf></bsdf>'),
+    ("normalmap diffuse no shadowing", False,
+     '<bsdf type="normalmap"><rgb name="normalmap" value="0.6547, 0.3969, 0.9641"/>'
+     '<boolean name="use_shadowing_function" value="false"/>'
+     '<bsdf type="diffuse"/></bsdf>'),
+    ("bumpmap scale 0.05 roughconductor", False,
+     '<bsdf type="bumpmap"><float name="scale" value="0.05"/>'
+     '<texture type="bitmap" name="h"><string name="filename" value="HEIGHT_EXR"/></texture>'
+     '<bsdf type="roughconductor"><string name="distribution" value="ggx"/>'
+     '<float name="alpha" value="0.2"/></bsdf></bsdf>'),
+    ("mask opacity 0.3 roughplastic", False,
+     '<bsdf type="mask"><float name="opacity" value="0.3"/>'
+     '<bsdf type="roughplastic"/></bsdf>'),
 ]
+
+# The bump map case's height field: 5 x 4 grey texels of a smooth bump, linear (EXR).
+HEIGHT_EXR = os.path.join(os.environ.get("TMPDIR", "/tmp"), "weft-compare-height.exr")
+
+
+def write_height():
+    import mitsuba as mi
+    import numpy as np
+
+    y, x = np.mgrid[0:4, 0:5]
+    h = 0.5 + 0.3 * np.sin(1.3 * x) * np.cos(0.9 * y) + 0.02 * x * y
+    rgb = np.repeat(h.astype(np.float32)[:, :, None], 3, axis=2)
+    mi.Bitmap(rgb, mi.Bitmap.PixelFormat.RGB).write(HEIGHT_EXR)
 
 
 def ensure_mitsuba():
@@ -162,11 +198,18 @@ def mitsuba_values(xml, ps):
     bsdf = mi.load_string(xml.replace("<bsdf ", '<bsdf version="3.0.0" ', 1))
     ctx = mi.BSDFContext()
     out = []
+    # weft's uv is Mitsuba's (u, 1 - v) (its bitmaps look up at (u, 1 - v)): a bitmap is
+    # given Mitsuba's uv, and the plane weft parameterises by its frame (dp/du = x,
+    # dp/dv = y in weft's v, for bumpmap) has Mitsuba's dp/dv = -y.
+    flip_v = "bitmap" in xml
     for wi, wo, uv in ps:
         si = mi.SurfaceInteraction3f()
         si.wi = mi.Vector3f(*wo)
-        si.uv = mi.Point2f(*uv)
+        si.uv = mi.Point2f(uv[0], 1.0 - uv[1]) if flip_v else mi.Point2f(*uv)
         si.sh_frame = mi.Frame3f(mi.Vector3f(1, 0, 0), mi.Vector3f(0, 1, 0), mi.Vector3f(0, 0, 1))
+        si.n = mi.Normal3f(0, 0, 1)
+        si.dp_du = mi.Vector3f(1, 0, 0)
+        si.dp_dv = mi.Vector3f(0, -1 if flip_v else 1, 0)
         f = bsdf.eval(ctx, si, mi.Vector3f(*wi))
         p = bsdf.pdf(ctx, si, mi.Vector3f(*wi))
         out.append(([float(f[0]), float(f[1]), float(f[2])], float(p)))
@@ -209,9 +252,11 @@ def main():
     mi.set_variant("scalar_rgb")
     print(f"Mitsuba {mi.__version__} scalar_rgb vs {args.weft}, {args.pairs} pairs a case")
     print(f"{'material and parameters':48} {'eval':>10} {'pdf':>10}  worst pair (eval)")
+    write_height()
     for k, (label, transmits, xml) in enumerate(CASES):
         if args.only and args.only not in label:
             continue
+        xml = xml.replace("HEIGHT_EXR", HEIGHT_EXR)
         ps = pairs(args.pairs, transmits, seed=k)
         try:
             mv = mitsuba_values(xml, ps)
