@@ -259,3 +259,32 @@ fn normalmap_bumpmap_and_mask_read_mitsubas_properties() {
         assert!(e.contains(needle) && e.contains("t.xml:3"), "{bsdf}: {e}");
     }
 }
+
+#[test]
+fn dielectric_reads_textured_specular_factors() {
+    use weft_render::{DielectricMaterial, RgbTexture};
+    let m = material(
+        "<bsdf type=\"dielectric\"><rgb name=\"specular_transmittance\" value=\"0.5, 0.6, 0.7\"/>\
+         <texture name=\"specular_reflectance\" type=\"checkerboard\"/></bsdf>",
+    )
+    .unwrap();
+    let Material::Dielectric(DielectricMaterial {
+        specular_reflectance,
+        specular_transmittance,
+        ..
+    }) = m
+    else {
+        panic!("{m:?}")
+    };
+    assert!(matches!(specular_reflectance, RgbTexture::Mapped(_)));
+    let t = specular_transmittance.eval(&TextureContext::at_uv(Vec2::ZERO));
+    assert_eq!(t.to_array(), [0.5, 0.6, 0.7]);
+    let e = material(
+        "<bsdf type=\"dielectric\"><rgb name=\"specular_reflectance\" value=\"1.5\"/></bsdf>",
+    )
+    .unwrap_err();
+    assert!(
+        e.contains("specular_reflectance") && e.contains("t.xml:3"),
+        "{e}"
+    );
+}

@@ -4,22 +4,25 @@
 //! | --- | --- | --- |
 //! | `int_ior` | 1.5046 (bk7) | a number > 0 or a name of [`tables::ior`] |
 //! | `ext_ior` | 1.000277 (air) | likewise; must differ from `int_ior` |
-//! | `specular_reflectance`, `specular_transmittance` | 1 | only 1 |
+//! | `specular_reflectance`, `specular_transmittance` | 1 | rgb or texture in [0, 1]: factors on the two lobes |
 //!
 //! [`tables::ior`]: crate::tables::ior
 
-use weft_render::Material;
+use weft_render::{DielectricMaterial, Material};
 
-use super::{ior, unit_only};
+use super::{ior, transmittance};
 use crate::build::{Build, R};
 use crate::props::Props;
 
 /// The dielectric `p` describes.
-pub(super) fn build(_: &mut Build<'_>, p: &Props<'_>) -> R<Material> {
+pub(super) fn build<'e>(b: &mut Build<'e>, p: &Props<'e>) -> R<Material> {
     let eta = eta(p)?;
-    unit_only(p, "specular_reflectance")?;
-    unit_only(p, "specular_transmittance")?;
-    Ok(Material::dielectric(eta))
+    let (specular_reflectance, specular_transmittance) = transmittance(b, p)?;
+    Ok(Material::Dielectric(DielectricMaterial {
+        eta,
+        specular_reflectance,
+        specular_transmittance,
+    }))
 }
 
 /// `int_ior` over `ext_ior`, the relative index every dielectric plugin reads.
