@@ -12,6 +12,7 @@ use crate::interaction::Interaction;
 use crate::light::LightTarget;
 use crate::material::Bsdf;
 use crate::rng::SampleStream;
+use crate::scene::MAX_CROSSINGS;
 use crate::settings::Strategy;
 
 /// Gap crossings after which a path ends (as a shadow ray's, weave spec 6.3).
@@ -38,6 +39,7 @@ impl PathTracer<'_> {
         let mut prev_p = Vec3::ZERO;
         let mut depth = 0u32;
         let mut crossings = 0u32;
+        let mut mask_crossings = 0u32;
         let mut scratch = std::mem::take(&mut self.scratch);
         // Emission is counted at every bounce, and at the camera ray unless hidden.
         let hide = self.settings.hide_emitters;
@@ -76,11 +78,19 @@ impl PathTracer<'_> {
                     l += beta * le * w;
                 }
             }
+            // A see-through surface (a mask's transparent part) lets the path through
+            // with its probability: no bounce, the path's vertex stays where it was.
+            let (pass, material) = scene.material(&it).pass_through(|| it.texture_context());
+            if pass > 0.0 && mask_crossings < MAX_CROSSINGS && (pass >= 1.0 || s.next_1d() < pass) {
+                mask_crossings += 1;
+                ray = it.continue_ray(&ray);
+                continue;
+            }
+            mask_crossings = 0;
             if depth >= self.settings.max_depth {
                 break;
             }
 
-            let material = scene.material(&it);
             let hd = diff.map(|rd| self.hit_differential(&hit, &it, &rd));
             let bsdf = it.bsdf_with_footprint(material, wo, &mut scratch, hd.map(|h| h.uv));
             let flags = bsdf.flags();
@@ -159,17 +169,20 @@ impl PathTracer<'_> {
         }
         self.rays += 1;
         let shadow = it.spawn_ray_to(&ls.target, ls.wi);
+        // Through the gaps of a see-through cloth, or through masks (1 unless the segment
+        // crosses a mask's transparent part).
         let through = if self.see_through {
             let t = self.shadow_through_gaps(shadow);
             if t == Rgb::ZERO {
                 return Rgb::ZERO;
             }
-            Some(t)
+            t
         } else {
-            if scene.occluded(&shadow) {
+            let tr = scene.shadow_transmittance(&shadow);
+            if tr == 0.0 {
                 return Rgb::ZERO;
             }
-            None
+            Rgb::splat(tr)
         };
         let pdf_light = pmf * ls.pdf;
         let w = if ls.delta || strategy == Strategy::LightOnly {
@@ -177,11 +190,7 @@ impl PathTracer<'_> {
         } else {
             power_heuristic(pdf_light, bsdf.pdf(ls.wi))
         };
-        let l = f * ls.li * (w / pdf_light);
-        match through {
-            Some(t) => l * t,
-            None => l,
-        }
+        f * ls.li * (w / pdf_light) * through
     }
 
     /// The MIS weight of light a path found by sampling the BSDF (emission it hit, or an
