@@ -108,19 +108,31 @@ pub fn run(args: &GalleryArgs) -> Result<()> {
         .collect::<Result<Vec<_>>>()?;
     let named: Vec<(&Fabric, String)> = fabrics.iter().map(|(f, n)| (f, n.clone())).collect();
     let tiles = render_tiles(&named, &settings)?;
-    let linear = || sheet_linear(&tiles, &settings);
-    if out_ext.as_deref() == Some("exr") {
-        linear().write_exr(&args.output)?;
+    let linear = || {
+        let path = &args.output;
+        sheet_linear(&tiles, &settings)
+            .exr_bytes()
+            .with_context(|| format!("encoding {}", path.display()))
+    };
+    let main = if out_ext.as_deref() == Some("exr") {
+        linear()?
     } else {
         let names: Vec<String> = named.iter().map(|(_, n)| n.clone()).collect();
-        let png = sheet_png(&tiles, &names, &settings)?;
-        std::fs::write(&args.output, png)
-            .with_context(|| format!("cannot write {}", args.output.display()))?;
-    }
-    say!("wrote {}", args.output.display());
+        sheet_png(&tiles, &names, &settings)?
+    };
+    let mut files = vec![(args.output.as_path(), main.as_slice())];
+    let sheet;
     if let Some(exr) = &args.exr {
-        linear().write_exr(exr)?;
-        say!("wrote {}", exr.display());
+        sheet = linear()?;
+        files.push((exr.as_path(), sheet.as_slice()));
+    }
+    // Both files or neither, each atomically, as `weft render` writes its PNG and EXR: a
+    // failed write leaves the earlier files as they were, and a device is written through.
+    weft_render::write_all_atomic(&files).map_err(|(path, e)| {
+        anyhow::Error::new(e).context(format!("cannot write {}", path.display()))
+    })?;
+    for (path, _) in &files {
+        say!("wrote {}", path.display());
     }
     Ok(())
 }

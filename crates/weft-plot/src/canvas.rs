@@ -153,11 +153,14 @@ pub(crate) fn encode_png(pixels: &[u8], width: u32, height: u32) -> Result<Vec<u
     Ok(png)
 }
 
-/// Renders `plot` into the file at `path`, in the format its extension names.
+/// Renders `plot` into the file at `path`, in the format its extension names. The file is
+/// written atomically, as the renderer writes its images ([`weft_render::write_atomic`]):
+/// an earlier file stays whole if the write fails, and a device is written through, never
+/// replaced.
 pub fn save(plot: &impl Plot, path: &Path, size: Size) -> Result<(), PlotError> {
     let format = Format::from_path(path)?;
     let bytes = render(plot, format, size)?;
-    std::fs::write(path, bytes).map_err(|source| PlotError::Io {
+    weft_render::write_atomic(path, &bytes).map_err(|source| PlotError::Io {
         path: path.display().to_string(),
         source,
     })

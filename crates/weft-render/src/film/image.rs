@@ -154,17 +154,28 @@ impl Image {
         crate::atomic::write_atomic(path, &bytes).map_err(|e| error(image::ImageError::IoError(e)))
     }
 
-    /// Write a linear float OpenEXR.
-    pub fn write_exr(&self, path: &Path) -> Result<(), OutputError> {
+    /// The bytes of a linear float OpenEXR of the image (R, G, B).
+    pub fn exr_bytes(&self) -> Result<Vec<u8>, exr::error::Error> {
+        use exr::prelude::{Image as ExrImage, SpecificChannels, Vec2, WritableImage};
         let w = self.width as usize;
-        exr::prelude::write_rgb_file(path, w, self.height as usize, |x, y| {
-            let p = self.pixels[y * w + x];
+        let channels = SpecificChannels::rgb(|Vec2(x, y)| {
+            let p: Rgb = self.pixels[y * w + x];
             (p.x, p.y, p.z)
-        })
-        .map_err(|source| OutputError::Exr {
+        });
+        let image = ExrImage::from_channels((w, self.height as usize), channels);
+        let mut bytes = std::io::Cursor::new(Vec::new());
+        image.write().to_buffered(&mut bytes)?;
+        Ok(bytes.into_inner())
+    }
+
+    /// Write a linear float OpenEXR, atomically as [`Image::write_png`] does.
+    pub fn write_exr(&self, path: &Path) -> Result<(), OutputError> {
+        let error = |source| OutputError::Exr {
             path: path.display().to_string(),
             source,
-        })
+        };
+        let bytes = self.exr_bytes().map_err(error)?;
+        crate::atomic::write_atomic(path, &bytes).map_err(|e| error(exr::error::Error::Io(e)))
     }
 }
 
