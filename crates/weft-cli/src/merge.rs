@@ -64,6 +64,11 @@ pub fn run(args: &MergeArgs) -> Result<()> {
         let part = Part::read_exr(path).context("reading a part")?;
         parts.push((path.display().to_string(), part));
     }
+    if let Some((name, _)) = parts.iter().find(|(_, p)| p.info.whole.is_none()) {
+        say!(
+            "weft: warning: {name} was written by an older weft, which does not record the region its render covers: a missing tile at an edge is found only when every part spans the image's width"
+        );
+    }
     let merged = merge(&parts, args.allow_gaps)?;
     merged
         .write_exr(&args.output)

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
-use weft_render::Region;
+use weft_render::{PartInfo, Region};
 
 /// The flags of a render that decide its pixels, its extent and its goal.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -34,6 +34,15 @@ pub struct Job {
     pub sampler: Option<String>,
     /// The pixels rendered (from `--crop` or `--tile`, else the whole image).
     pub region: (u32, u32, u32, u32),
+    /// The region the render's parts belong to, which holds `region`: the whole image for
+    /// a tile or a full render, the crop for a crop. The EXR records it so that `weft merge`
+    /// knows which pixels the parts must cover. None in checkpoints of weft before it was
+    /// recorded (their parts do not record it either).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub whole: Option<(u32, u32, u32, u32)>,
+    /// `--tile I/N` as `(I, N)`: `region` is band I of N of `whole`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tile: Option<(u32, u32)>,
     /// The sample target; none: until the time budget is spent.
     pub spp: Option<u32>,
     /// The time budget in milliseconds, over all sessions of the job.
@@ -47,6 +56,47 @@ impl Job {
     pub fn region(&self) -> Region {
         let (x0, y0, x1, y1) = self.region;
         Region { x0, y0, x1, y1 }
+    }
+
+    /// The region the render's parts belong to ([`Job::whole`]) as a [`Region`].
+    pub fn whole(&self) -> Option<Region> {
+        self.whole.map(|(x0, y0, x1, y1)| Region { x0, y0, x1, y1 })
+    }
+
+    /// What the render's images are a part of: `info` (the scene's) with the region the
+    /// job covers and, for a tile, which tile it is.
+    pub fn part_info(&self, info: PartInfo) -> PartInfo {
+        PartInfo {
+            whole: self.whole(),
+            tile: self.tile,
+            ..info
+        }
+    }
+
+    /// An error unless `whole` fits the image of `resolution` and holds `region`, and a
+    /// tile's region is its band of `whole` (a checkpoint could say otherwise).
+    pub fn check_whole(&self, resolution: (u32, u32)) -> Result<(), String> {
+        let region = self.region();
+        let Some(whole) = self.whole() else {
+            return match self.tile {
+                Some(_) => Err("it names a tile but not the region it is a tile of".into()),
+                None => Ok(()),
+            };
+        };
+        if !whole.fits(resolution) || !whole.contains(&region) {
+            return Err(format!(
+                "its whole {whole} does not hold its region {region} inside the {}x{} image",
+                resolution.0, resolution.1
+            ));
+        }
+        if let Some((i, n)) = self.tile {
+            if whole.band(i, n) != Some(region) {
+                return Err(format!(
+                    "its region {region} is not tile {i}/{n} of {whole}"
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// The job as TOML text.
@@ -81,6 +131,8 @@ mod tests {
             seed_offset: 3,
             output_kind: Some("albedo".into()),
             region: (0, 16, 64, 32),
+            whole: Some((0, 0, 64, 48)),
+            tile: Some((1, 3)),
             spp: Some(128),
             time_budget_ms: Some(90_000),
             output: "out/x.exr".into(),
@@ -88,6 +140,44 @@ mod tests {
         };
         let back = Job::from_toml(&job.to_toml(), Path::new("x.ckpt")).unwrap();
         assert_eq!(back, job);
+        assert_eq!(job.check_whole((64, 48)), Ok(()));
+        // A job of a weft that did not record the whole reads as none.
+        let older: String = job
+            .to_toml()
+            .lines()
+            .filter(|l| !l.starts_with("whole") && !l.starts_with("tile"))
+            .map(|l| format!("{l}\n"))
+            .collect();
+        let back = Job::from_toml(&older, Path::new("x.ckpt")).unwrap();
+        assert_eq!((back.whole, back.tile), (None, None));
+    }
+
+    #[test]
+    fn a_whole_that_does_not_fit_the_region_is_refused() {
+        let job = |whole, tile| Job {
+            region: (0, 16, 64, 32),
+            whole,
+            tile,
+            ..Default::default()
+        };
+        assert_eq!(
+            job(Some((0, 0, 64, 20)), None).check_whole((64, 48)),
+            Err(
+                "its whole 0,0,64,20 does not hold its region 0,16,64,32 inside the 64x48 image"
+                    .into()
+            )
+        );
+        assert!(
+            job(Some((0, 0, 64, 48)), None)
+                .check_whole((64, 40))
+                .is_err()
+        );
+        assert_eq!(
+            job(Some((0, 0, 64, 48)), Some((2, 3))).check_whole((64, 48)),
+            Err("its region 0,16,64,32 is not tile 2/3 of 0,0,64,48".into())
+        );
+        assert!(job(None, Some((1, 3))).check_whole((64, 48)).is_err());
+        assert_eq!(job(None, None).check_whole((64, 48)), Ok(()));
     }
 
     #[test]

@@ -83,6 +83,8 @@ impl Plan {
             sampler: args.sampler.map(|s| s.to_string()),
             // Set below, once the scene gives the image size.
             region: (0, 0, 0, 0),
+            whole: None,
+            tile: args.tile.map(|t| (t.index, t.count)),
             spp: args.spp,
             time_budget_ms: args
                 .time
@@ -98,6 +100,9 @@ impl Plan {
         }
         let region = region(args, setup.settings.resolution)?;
         job.region = (region.x0, region.y0, region.x1, region.y1);
+        // A crop's parts are parts of the crop; a tile's, like a full render's, of the image.
+        let whole = args.crop.unwrap_or(Region::full(setup.settings.resolution));
+        job.whole = Some((whole.x0, whole.y0, whole.x1, whole.y1));
         if let Some(available) = memory::available() {
             let (w, h) = setup.settings.resolution;
             let source = match (&args.resolution, &args.scene) {
@@ -151,13 +156,8 @@ fn region(args: &RenderArgs, (w, h): (u32, u32)) -> Result<Region> {
         }
         Ok(c)
     } else if let Some(t) = args.tile {
-        let (y0, y1) = t.rows(h).map_err(|e| anyhow::anyhow!("--tile {t}: {e}"))?;
-        Ok(Region {
-            x0: 0,
-            y0,
-            x1: w,
-            y1,
-        })
+        t.band((w, h))
+            .map_err(|e| anyhow::anyhow!("--tile {t}: {e}"))
     } else {
         Ok(Region::full((w, h)))
     }

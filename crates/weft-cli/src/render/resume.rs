@@ -69,6 +69,9 @@ pub fn resume(args: &RenderArgs, path: &Path) -> Result<Resumed> {
             film.region()
         );
     }
+    if let Err(e) = job.check_whole(film.resolution()) {
+        bail!("checkpoint {}: {e}", path.display());
+    }
     let (lo, hi) = film.spp_range();
     if let Some(spp) = args.spp {
         if spp < hi {

@@ -38,7 +38,7 @@ pub fn run(
     say!("weft: {extent}, target {target} spp{budget_text}");
 
     let bar = progress_bar(job.spp.is_some());
-    let info = setup.part_info();
+    let info = job.part_info(setup.part_info());
     let job_text = job.to_toml();
     let write = |job_text: &str, film: &Film, stats: &PassStats| match checkpoint_path {
         Some(path) => write_checkpoint(path, setup.hash, job_text, film, stats),

@@ -106,7 +106,8 @@ impl Setup {
             .collect()
     }
 
-    /// What the parts of this render are parts of.
+    /// What the parts of this render are parts of, as far as the scene says: the region
+    /// they cover is the job's ([`crate::render::job::Job::part_info`]).
     pub fn part_info(&self) -> PartInfo {
         PartInfo {
             version: env!("CARGO_PKG_VERSION").to_owned(),
@@ -115,6 +116,8 @@ impl Setup {
                 seed: self.settings.seed,
                 seed_offset: self.settings.seed_offset,
             }],
+            whole: None,
+            tile: None,
         }
     }
 }

@@ -4,6 +4,8 @@
 
 use std::fmt;
 
+use weft_render::Region;
+
 /// Tile `index` of `count` horizontal bands of the image (`--tile I/N`), 0-based.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct TileSpec {
@@ -41,30 +43,39 @@ pub fn parse_tile(s: &str) -> Result<TileSpec, String> {
 }
 
 impl TileSpec {
-    /// The rows `[y0, y1)` of this tile in an image `height` rows high:
-    /// `[floor(I h / N), floor((I + 1) h / N))`. The bands of `I = 0..N` cover `0..height`
-    /// once, each at least one row (their heights differ by at most one), so `N` must not
-    /// exceed `height`.
-    pub fn rows(&self, height: u32) -> Result<(u32, u32), String> {
+    /// This tile of an image of `resolution` ([`Region::band`] of the whole image): all
+    /// columns, the rows `[floor(I h / N), floor((I + 1) h / N))` for the height `h`. The
+    /// bands of `I = 0..N` cover the image once, each at least one row (their heights
+    /// differ by at most one), so `N` must not exceed `h`.
+    pub fn band(&self, resolution: (u32, u32)) -> Result<Region, String> {
         if self.count == 0 || self.index >= self.count {
             return Err(format!(
                 "tile {self} does not exist: indices are 0-based and below the tile count"
             ));
         }
-        if self.count > height {
-            return Err(format!(
-                "cannot cut an image {height} rows high into {} tiles: each tile needs a row, so use at most {height}",
-                self.count
-            ));
-        }
-        let edge = |i: u32| (u64::from(i) * u64::from(height) / u64::from(self.count)) as u32;
-        Ok((edge(self.index), edge(self.index + 1)))
+        Region::full(resolution)
+            .band(self.index, self.count)
+            .ok_or_else(|| {
+                let height = resolution.1;
+                format!(
+                    "cannot cut an image {height} rows high into {} tiles: each tile needs a row, so use at most {height}",
+                    self.count
+                )
+            })
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    impl TileSpec {
+        /// The rows `[y0, y1)` of this tile in an image `height` rows high.
+        fn rows(&self, height: u32) -> Result<(u32, u32), String> {
+            let band = self.band((1, height))?;
+            Ok((band.y0, band.y1))
+        }
+    }
 
     #[test]
     fn tiles_are_counted_from_zero() {

@@ -1,18 +1,23 @@
 //! The film: pixel filters (`filter.rs`), each pixel's running sums (`pixel.rs`), the
 //! accumulator of a render in tiles over a region (`tiles.rs`, `region.rs`), finished
-//! images and their PNG and EXR output (`image.rs`), and parts, EXR files of a region
-//! that merge into one image (`part.rs`).
+//! images and their PNG and EXR output (`image.rs`), parts, EXR files of a region that
+//! merge into one image (`part.rs`, what each is a part of in `part_info.rs`), and their
+//! merge (`merge.rs`).
 
 mod filter;
 mod image;
+mod merge;
 mod part;
+mod part_info;
 mod pixel;
 mod region;
 mod tiles;
 
 pub use filter::{Filter, FilterSampler};
 pub use image::{Image, OutputError, ToneMap};
-pub use part::{Batch, MergeError, PART_ATTRIBUTE, Part, PartError, PartInfo, merge};
+pub use merge::{MergeError, merge};
+pub use part::{Part, PartError};
+pub use part_info::{Batch, PART_ATTRIBUTE, PartInfo};
 pub use pixel::PixelAccumulator;
 pub use region::Region;
 pub use tiles::Film;

@@ -51,6 +51,38 @@ impl Region {
     pub fn overlaps(&self, other: &Region) -> bool {
         self.x0 < other.x1 && other.x0 < self.x1 && self.y0 < other.y1 && other.y0 < self.y1
     }
+
+    /// Band `index` of `count` horizontal bands of the region (a tile, `--tile I/N`): all
+    /// its columns, rows `[y0 + floor(I h / N), y0 + floor((I + 1) h / N))` for its height
+    /// `h`. The bands of `I = 0..N` cover the region once, each at least one row high; none
+    /// if `index >= count` or `count` exceeds the height.
+    pub fn band(&self, index: u32, count: u32) -> Option<Region> {
+        let h = self.height();
+        if index >= count || count > h {
+            return None;
+        }
+        let edge = |i: u32| self.y0 + (u64::from(i) * u64::from(h) / u64::from(count)) as u32;
+        Some(Region {
+            y0: edge(index),
+            y1: edge(index + 1),
+            ..*self
+        })
+    }
+
+    /// The smallest region holding both.
+    pub fn union(&self, other: &Region) -> Region {
+        Region {
+            x0: self.x0.min(other.x0),
+            y0: self.y0.min(other.y0),
+            x1: self.x1.max(other.x1),
+            y1: self.y1.max(other.y1),
+        }
+    }
+
+    /// Whether every pixel of `other` is in this region.
+    pub fn contains(&self, other: &Region) -> bool {
+        self.x0 <= other.x0 && self.y0 <= other.y0 && other.x1 <= self.x1 && other.y1 <= self.y1
+    }
 }
 
 impl fmt::Display for Region {
@@ -90,6 +122,28 @@ impl FromStr for Region {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn bands_cover_the_region_once() {
+        let r = Region {
+            x0: 3,
+            y0: 5,
+            x1: 9,
+            y1: 12,
+        };
+        // Height 7 in 3 bands: floor(7 i / 3) = 0, 2, 4, 7, offset by y0 = 5.
+        let bands: Vec<(u32, u32)> = (0..3)
+            .map(|i| r.band(i, 3).map(|b| (b.y0, b.y1)).unwrap())
+            .collect();
+        assert_eq!(bands, [(5, 7), (7, 9), (9, 12)]);
+        assert!((0..3).all(|i| r.band(i, 3).is_some_and(|b| b.x0 == 3 && b.x1 == 9)));
+        assert_eq!(r.band(0, 1), Some(r));
+        assert_eq!(r.band(3, 3), None);
+        assert_eq!(r.band(0, 8), None);
+        assert_eq!(r.band(0, 0), None);
+        let tall = Region::full((1, u32::MAX));
+        assert_eq!(tall.band(6, 7).unwrap().y1, u32::MAX);
+    }
 
     #[test]
     fn regions_parse_as_the_command_line_writes_them() {
