@@ -491,3 +491,73 @@ fn a_failed_exr_leaves_the_earlier_png_beside_it() {
         "a new PNG was left beside an EXR that was not written"
     );
 }
+
+/// Each interrupt weft receives counts: the first asks to finish the pass, the second to
+/// stop at once, the third exits at once with 130, writing nothing. The render is held in
+/// its scene load (the scene is a FIFO that gets no bytes), and each signal is sent once
+/// the message of the one before is out, so the test does not depend on timing. (Signals
+/// sent faster than the process is scheduled can merge in the kernel, which keeps one
+/// pending SIGINT, not a count: then fewer arrive, and weft does the milder thing.)
+#[cfg(unix)]
+#[test]
+fn three_interrupts_received_exit_at_once_without_writing() {
+    use std::os::unix::fs::OpenOptionsExt;
+    let d = dir("three-interrupts");
+    let scene = d.join("scene.xml");
+    let made = std::process::Command::new("mkfifo")
+        .arg(&scene)
+        .status()
+        .unwrap();
+    assert!(made.success(), "mkfifo failed");
+    let out = d.join("out.png");
+    let mut running = spawn_weft(
+        &["render", s(&scene), "--spp", "1", "-o", s(&out)],
+        "three-interrupts",
+    );
+    let start = Instant::now();
+    let deadline = |what: &str| {
+        assert!(
+            start.elapsed() < Duration::from_secs(120),
+            "waited two minutes for {what}"
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    };
+    // A non-blocking open for writing succeeds once weft has the FIFO open for reading:
+    // its handler is installed by then (before the scene loads).
+    const O_NONBLOCK: i32 = 0o4000; // Linux
+    let _writer = loop {
+        let opened = std::fs::OpenOptions::new()
+            .write(true)
+            .custom_flags(O_NONBLOCK)
+            .open(&scene);
+        if let Ok(f) = opened {
+            break f;
+        }
+        assert!(running.try_status().is_none(), "weft ended before reading");
+        deadline("weft to open its scene");
+    };
+    for message in [
+        "weft: interrupted: finishing the pass in flight",
+        "weft: interrupted again: stopping now",
+    ] {
+        running.signal("INT");
+        while !running.stderr_so_far().contains(message) {
+            assert!(running.try_status().is_none(), "weft ended early");
+            deadline(message);
+        }
+    }
+    running.signal("INT");
+    let run = running.wait_timeout(Duration::from_secs(120));
+    assert_eq!(run.status.code(), Some(130), "stderr:\n{}", run.stderr);
+    assert!(
+        run.stderr
+            .contains("weft: interrupted three times: exiting without writing"),
+        "{}",
+        run.stderr
+    );
+    let names: Vec<_> = std::fs::read_dir(&d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(names, ["scene.xml"], "weft wrote files");
+}
