@@ -367,3 +367,35 @@ fn a_bad_row_deep_in_a_block_stops_exactly_there() {
         "the last row written is the one before the bad row"
     );
 }
+
+/// A stream without line ends (`/dev/zero`) on stdin is refused after one over-long line,
+/// for every `bsdf` command that reads stdin, instead of growing one line until memory
+/// runs out.
+#[test]
+fn stdin_without_line_ends_is_refused_after_one_long_line() {
+    if !std::path::Path::new("/dev/zero").exists() {
+        return;
+    }
+    for args in [
+        &["bsdf", "eval", "--fabric", "velvet"][..],
+        &["bsdf", "pdf", "--fabric", "velvet"],
+        &["bsdf", "material", "--bsdf", "<bsdf type=\"diffuse\"/>"],
+    ] {
+        let output = std::process::Command::new(common::binary())
+            .args(args)
+            .stdin(std::fs::File::open("/dev/zero").unwrap())
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(1), "{args:?}: {stderr}");
+        assert!(
+            stderr.contains("line 1 is longer than 65536 bytes"),
+            "{args:?}: {stderr}"
+        );
+        assert!(
+            stderr.len() < 1000,
+            "{args:?}: {} bytes of stderr",
+            stderr.len()
+        );
+    }
+}

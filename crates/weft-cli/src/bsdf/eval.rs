@@ -14,6 +14,7 @@ use weft_bsdf::{Fabric, Rgb, Vec3};
 
 use crate::bsdf::direction::normalise;
 use crate::bsdf::fabric::FabricArgs;
+use crate::bsdf::line_limit::LineLimited;
 use crate::bsdf::number::Sig9;
 
 /// Arguments of `weft bsdf eval`.
@@ -21,7 +22,8 @@ use crate::bsdf::number::Sig9;
 #[command(
     after_help = "Input (stdin): CSV with the header wi_x,wi_y,wi_z,wo_x,wo_y,wo_z, one \
 direction pair per row in the local frame (u, v, n) = (warp, weft, normal); wi points to the \
-light, wo to the viewer; vectors are normalised on read.\n\
+light, wo to the viewer; vectors are normalised on read; a line may hold at most 65536 \
+bytes.\n\
 Output (stdout): CSV with the header wi_x,wi_y,wi_z,wo_x,wo_y,wo_z,r,g,b: the normalised \
 vectors and F (linear RGB, the projected BSDF, which already contains the cosine), each with \
 9 significant digits.\n\
@@ -192,7 +194,7 @@ fn write_row(text: &mut Vec<u8>, wi: Vec3, wo: Vec3, f: Rgb) {
 /// The non-blank lines of a byte stream with their 1-based line numbers, read into one
 /// reused buffer.
 struct Lines<R> {
-    reader: io::BufReader<R>,
+    reader: LineLimited<io::BufReader<R>>,
     buffer: Vec<u8>,
     line: u64,
 }
@@ -200,7 +202,7 @@ struct Lines<R> {
 impl<R: Read> Lines<R> {
     fn new(input: R) -> Self {
         Lines {
-            reader: io::BufReader::with_capacity(1 << 16, input),
+            reader: LineLimited::new(io::BufReader::with_capacity(1 << 16, input)),
             buffer: Vec::with_capacity(256),
             line: 0,
         }

@@ -10,6 +10,8 @@ use clap::Args;
 use weft_bsdf::{Vec2, Vec3};
 use weft_render::TextureContext;
 
+use crate::bsdf::line_limit::LineLimited;
+
 /// Arguments of `weft bsdf material`.
 #[derive(Args, Debug)]
 #[command(
@@ -37,7 +39,7 @@ pub fn run(args: &MaterialArgs) -> Result<()> {
     let object = scene.objects.first().context("the scene has no object")?;
     let material = &scene.materials[object.material as usize];
     let mut out = BufWriter::new(io::stdout().lock());
-    for (n, line) in io::stdin().lock().lines().enumerate() {
+    for (n, line) in LineLimited::new(io::stdin().lock()).lines().enumerate() {
         let line = line.context("reading stdin")?;
         if line.trim().is_empty() {
             continue;

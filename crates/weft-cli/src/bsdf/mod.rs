@@ -17,6 +17,7 @@ mod albedo;
 mod direction;
 mod eval;
 mod fabric;
+mod line_limit;
 mod material;
 mod number;
 mod pdf;

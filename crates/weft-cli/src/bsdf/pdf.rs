@@ -9,6 +9,7 @@ use weft_bsdf::Vec3;
 
 use crate::bsdf::direction::{normalise, parse_number};
 use crate::bsdf::fabric::FabricArgs;
+use crate::bsdf::line_limit::LineLimited;
 use crate::bsdf::number::Sig9;
 
 /// Arguments of `weft bsdf pdf`.
@@ -33,7 +34,9 @@ const PDF_INPUT: [&str; 6] = ["wi_x", "wi_y", "wi_z", "wo_x", "wo_y", "wo_z"];
 pub fn run(args: &PdfArgs) -> Result<()> {
     let fabric = args.fabric.build()?;
     let out = BufWriter::with_capacity(1 << 16, io::stdout().lock());
-    pdf_csv(io::stdin().lock(), out, |wi, wo| fabric.pdf(wi, wo))?;
+    pdf_csv(LineLimited::new(io::stdin().lock()), out, |wi, wo| {
+        fabric.pdf(wi, wo)
+    })?;
     Ok(())
 }
 
