@@ -561,3 +561,33 @@ fn three_interrupts_received_exit_at_once_without_writing() {
         .collect();
     assert_eq!(names, ["scene.xml"], "weft wrote files");
 }
+
+/// A killed render leaves the temporary of the checkpoint it was writing; the next render
+/// of the same output finishes without writing a checkpoint, and must remove it all the
+/// same (pid 99999999 is above Linux's largest, so no process of it runs).
+#[test]
+fn a_finished_render_removes_the_checkpoint_temporary_a_killed_one_left() {
+    let d = dir("stale-checkpoint-temporary");
+    let stale = d.join(".k.ckpt.99999999.a1B2c3.tmp");
+    std::fs::write(&stale, "half a checkpoint").unwrap();
+    let out = d.join("k.png");
+    let run = weft(
+        &[
+            "render",
+            CORNELL,
+            "--resolution",
+            "8x6",
+            "--spp",
+            "1",
+            "-o",
+            s(&out),
+        ],
+        "",
+    );
+    assert_ok(&run, "the render");
+    assert!(
+        !stale.exists(),
+        "the killed render's temporary is still there"
+    );
+    assert!(!d.join("k.ckpt").exists());
+}

@@ -55,7 +55,7 @@ pub fn write_all_atomic(files: &[(&Path, &[u8])]) -> Result<(), (PathBuf, std::i
         if let Ok(d) = std::fs::File::open(dir) {
             let _ = d.sync_all();
         }
-        remove_stale_temporaries(dir, &file_name(path));
+        remove_stale_in(dir, &file_name(path));
     }
     Ok(())
 }
@@ -93,11 +93,17 @@ fn stage(path: &Path, bytes: &[u8]) -> std::io::Result<tempfile::NamedTempFile> 
     Ok(tmp)
 }
 
-/// Remove the temporaries `.{name}.{pid}.XXXXXX.tmp` in `dir` whose writer is no longer
-/// running (on systems with `/proc`; elsewhere nothing is removed). Hidden files of that
-/// exact pattern are ours; a running writer's (another process writing the same file) are
-/// left alone.
-fn remove_stale_temporaries(dir: &Path, name: &str) {
+/// Remove the temporaries `.{name}.{pid}.XXXXXX.tmp` beside `path` (named `name`) whose
+/// writer is no longer running (on systems with `/proc`; elsewhere nothing is removed).
+/// Hidden files of that exact pattern are ours; a running writer's (another process writing
+/// the same file) are left alone. Every atomic write does this after its rename; a file
+/// that is not written again (a finished render's checkpoint) needs it called.
+pub fn remove_stale_temporaries(path: &Path) {
+    remove_stale_in(folder(path), &file_name(path));
+}
+
+/// [`remove_stale_temporaries`] of the file `name` in `dir`.
+fn remove_stale_in(dir: &Path, name: &str) {
     let proc = Path::new("/proc");
     if !proc.join("self").exists() {
         return;

@@ -61,7 +61,7 @@ mod settings;
 mod texture;
 
 pub use accel::Bvh;
-pub use atomic::{write_all_atomic, write_atomic};
+pub use atomic::{remove_stale_temporaries, write_all_atomic, write_atomic};
 pub use camera::{Camera, Projection};
 pub use checkpoint::{
     CHECKPOINT_MAGIC, CHECKPOINT_VERSION, Checkpoint, CheckpointError, CheckpointErrorKind,

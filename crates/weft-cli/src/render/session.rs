@@ -98,6 +98,9 @@ pub fn run(
                 std::fs::remove_file(path)
                     .with_context(|| format!("removing the checkpoint {}", path.display()))?;
             }
+            // A finished render may never write its checkpoint: the temporaries of one a
+            // killed render was writing would stay for good.
+            weft_render::remove_stale_temporaries(path);
         }
         (Ending::Budget | Ending::Interrupted, None) => {
             say!(
