@@ -38,7 +38,7 @@ pub fn run(
     say!("weft: {extent}, target {target} spp{budget_text}");
 
     let bar = progress_bar(job.spp.is_some());
-    let info = setup.part_info();
+    let info = job.part_info(setup.part_info());
     let job_text = job.to_toml();
     let write = |job_text: &str, film: &Film, stats: &PassStats| match checkpoint_path {
         Some(path) => write_checkpoint(path, setup.hash, job_text, film, stats),
@@ -98,6 +98,9 @@ pub fn run(
                 std::fs::remove_file(path)
                     .with_context(|| format!("removing the checkpoint {}", path.display()))?;
             }
+            // A finished render may never write its checkpoint: the temporaries of one a
+            // killed render was writing would stay for good.
+            weft_render::remove_stale_temporaries(path);
         }
         (Ending::Budget | Ending::Interrupted, None) => {
             say!(
