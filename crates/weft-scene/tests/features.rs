@@ -135,7 +135,7 @@ fn a_referenced_bsdf_is_one_material() {
     );
     assert_eq!(l.scene.materials.len(), 1);
     assert_eq!(l.scene.objects[0].material, l.scene.objects[1].material);
-    match &l.scene.materials[0] {
+    match front(&l.scene.materials[0]) {
         Material::Diffuse(DiffuseMaterial { albedo }) => assert_eq!(
             albedo.eval(&TextureContext::at_uv(glam::Vec2::ZERO)),
             Rgb::splat(0.3)
@@ -273,7 +273,7 @@ fn png_textures_are_decoded_from_srgb_unless_raw() {
                  <string name=\"filename\" value=\"grey.png\"/>{raw}</texture></bsdf></shape>"
             ),
         );
-        match &l.scene.materials[0] {
+        match front(&l.scene.materials[0]) {
             Material::Diffuse(DiffuseMaterial { albedo }) => {
                 albedo
                     .eval(&TextureContext::at_uv(glam::Vec2::new(0.5, 0.5)))
@@ -304,7 +304,7 @@ fn plastic_is_a_coated_diffuse_with_the_relative_index() {
         "<shape type=\"sphere\"><bsdf type=\"plastic\"><rgb name=\"diffuse_reflectance\" value=\"0.2\"/>\
          <string name=\"int_ior\" value=\"water\"/><float name=\"ext_ior\" value=\"1.0\"/></bsdf></shape>",
     );
-    match &l.scene.materials[0] {
+    match front(&l.scene.materials[0]) {
         Material::Plastic(PlasticMaterial { albedo, eta, .. }) => {
             assert_eq!(
                 albedo.eval(&TextureContext::at_uv(glam::Vec2::ZERO)),
@@ -350,4 +350,13 @@ fn clip_distances_reach_the_camera_and_must_be_ordered() {
     };
     let err = err.to_string();
     assert!(err.contains("t.xml:3") && err.contains("far_clip"), "{err}");
+}
+
+/// The model of a one-sided Mitsuba plugin, which the loader puts on the front face of a
+/// `twosided` with a black back.
+fn front(m: &Material) -> &Material {
+    match m {
+        Material::TwoSided(t) if matches!(*t.back, Material::Black) => &t.front,
+        m => m,
+    }
 }

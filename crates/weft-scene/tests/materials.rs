@@ -4,9 +4,9 @@
 
 use std::path::Path;
 
-use glam::Vec2;
+use glam::{Vec2, Vec3};
 use weft_render::{
-    ConductorFresnel, ConductorMaterial, FloatTexture, Material, MicrofacetKind,
+    ConductorFresnel, ConductorMaterial, FloatTexture, Material, MicrofacetKind, Rgb,
     RoughDielectricMaterial, Texture, TextureContext, ThinDielectricMaterial,
 };
 use weft_scene::{LoadOptions, load_str};
@@ -19,6 +19,20 @@ fn material(bsdf: &str) -> Result<Material, String> {
         .map_err(|e| e.to_string())
 }
 
+/// The model of a one-sided Mitsuba plugin, which the loader puts on the front face of a
+/// `twosided` with a black back.
+fn front(m: &Material) -> &Material {
+    match m {
+        Material::TwoSided(t) if matches!(*t.back, Material::Black) => &t.front,
+        m => m,
+    }
+}
+
+/// The model `bsdf` describes, without the black back of a one-sided plugin.
+fn plain(bsdf: &str) -> Material {
+    front(&material(bsdf).unwrap()).clone()
+}
+
 fn constant(t: &FloatTexture) -> f32 {
     t.eval(&TextureContext::at_uv(Vec2::ZERO))
 }
@@ -28,7 +42,7 @@ fn roughconductor_defaults_are_mitsubas() {
     // Mitsuba: Beckmann, alpha 0.1, visible normals, material `none` (eta 0, k 1).
     let Material::Conductor(ConductorMaterial {
         fresnel, roughness, ..
-    }) = material("<bsdf type=\"roughconductor\"/>").unwrap()
+    }) = plain("<bsdf type=\"roughconductor\"/>")
     else {
         panic!()
     };
@@ -48,12 +62,11 @@ fn roughconductor_defaults_are_mitsubas() {
 fn roughconductor_reads_anisotropy_and_a_named_conductor() {
     let Material::Conductor(ConductorMaterial {
         fresnel, roughness, ..
-    }) = material(
+    }) = plain(
         "<bsdf type=\"roughconductor\"><string name=\"material\" value=\"a-C\"/>\
          <string name=\"distribution\" value=\"ggx\"/><float name=\"alpha_u\" value=\"0.05\"/>\
          <float name=\"alpha_v\" value=\"0.3\"/><boolean name=\"sample_visible\" value=\"false\"/></bsdf>",
     )
-    .unwrap()
     else {
         panic!()
     };
@@ -118,7 +131,7 @@ fn dielectrics_take_the_relative_index() {
 fn roughplastic_defaults_names_and_errors() {
     // Mitsuba: Beckmann, alpha 0.1, polypropylene (1.49) in air, base 0.5, specular 1:
     // sampling weight 1 / 1.5.
-    let Material::RoughPlastic(m) = material("<bsdf type=\"roughplastic\"/>").unwrap() else {
+    let Material::RoughPlastic(m) = plain("<bsdf type=\"roughplastic\"/>") else {
         panic!()
     };
     assert_eq!(m.distribution.kind, MicrofacetKind::Beckmann);
@@ -126,11 +139,10 @@ fn roughplastic_defaults_names_and_errors() {
     assert!(m.distribution.sample_visible && !m.nonlinear);
     assert!((m.eta - 1.49 / 1.000277).abs() < 1e-6);
     assert!((m.specular_sampling_weight - 1.0 / 1.5).abs() < 1e-6);
-    let Material::RoughPlastic(m) = material(
+    let Material::RoughPlastic(m) = plain(
         "<bsdf type=\"roughplastic\"><string name=\"int_ior\" value=\"bk7\"/>\
          <float name=\"ext_ior\" value=\"1.5\"/><string name=\"distribution\" value=\"ggx\"/></bsdf>",
-    )
-    .unwrap() else {
+    ) else {
         panic!()
     };
     assert!((m.eta - 1.5046 / 1.5).abs() < 1e-6);
@@ -161,9 +173,13 @@ fn blendbsdf_reads_weight_and_both_bsdfs_in_order() {
     };
     // Mitsuba's default weight 0.5; the first nested bsdf is the one at weight 0.
     assert_eq!(constant(&b.weight), 0.5);
-    assert!(matches!(*b.first, Material::Diffuse(_)), "{:?}", b.first);
     assert!(
-        matches!(*b.second, Material::Conductor(_)),
+        matches!(front(&b.first), Material::Diffuse(_)),
+        "{:?}",
+        b.first
+    );
+    assert!(
+        matches!(front(&b.second), Material::Conductor(_)),
         "{:?}",
         b.second
     );
@@ -188,7 +204,122 @@ fn twosided_with_two_bsdfs_is_front_and_back() {
     };
     assert!(matches!(*t.front, Material::Diffuse(_)), "{:?}", t.front);
     assert!(matches!(*t.back, Material::Conductor(_)), "{:?}", t.back);
-    // One nested bsdf stays that bsdf (weft's materials are two-sided).
+    // One nested bsdf of a one-sided plugin is weft's model of it (symmetric already).
     let m = material("<bsdf type=\"twosided\"><bsdf type=\"diffuse\"/></bsdf>").unwrap();
     assert!(matches!(m, Material::Diffuse(_)), "{m:?}");
+}
+
+/// eval and pdf of `m` at local directions `wi`, `wo` (uv 0).
+fn eval_pdf(m: &Material, wi: Vec3, wo: Vec3) -> (Rgb, f32) {
+    m.eval_pdf_local(&TextureContext::at_uv(Vec2::ZERO), wi, wo)
+}
+
+/// A light direction and a view direction above the surface (local frame, z the normal),
+/// and Lambert's cos(theta_i) / pi for them.
+fn above() -> (Vec3, Vec3, f32) {
+    let wi = Vec3::new(0.3, -0.2, 0.8).normalize();
+    let wo = Vec3::new(-0.4, 0.1, 0.6).normalize();
+    (wi, wo, wi.z / std::f32::consts::PI)
+}
+
+#[test]
+fn mitsubas_one_sided_plugins_are_black_from_behind() {
+    // Mitsuba's diffuse, conductors and plastics need cos(theta_o) > 0: seen from behind
+    // (both directions below the surface) they scatter nothing and sample nothing.
+    let (wi, wo, _) = above();
+    for ty in [
+        "diffuse",
+        "conductor",
+        "roughconductor",
+        "plastic",
+        "roughplastic",
+    ] {
+        let m = material(&format!("<bsdf type=\"{ty}\"/>")).unwrap();
+        assert_eq!(eval_pdf(&m, -wi, -wo), (Rgb::ZERO, 0.0), "{ty}");
+    }
+    // From the front a diffuse is Lambert, reflectance 0.5 by default, to the bit of
+    // the unwrapped model.
+    let (_, _, lambert) = above();
+    let m = material("<bsdf type=\"diffuse\"/>").unwrap();
+    let (e, p) = eval_pdf(&m, wi, wo);
+    assert!(
+        (e - Rgb::splat(0.5 * lambert)).abs().max_element() < 1e-6,
+        "{e}"
+    );
+    assert!((p - lambert).abs() < 1e-6, "{p}");
+    assert_eq!(
+        (e, p),
+        eval_pdf(&Material::diffuse(Rgb::splat(0.5)), wi, wo)
+    );
+    // Mitsuba's default bsdf (a shape without one) is a one-sided diffuse too.
+    let m = material("").unwrap();
+    assert_eq!(eval_pdf(&m, -wi, -wo), (Rgb::ZERO, 0.0));
+    assert!(eval_pdf(&m, wi, wo).0.x > 0.0);
+}
+
+#[test]
+fn twosided_makes_one_sided_plugins_scatter_on_both_faces() {
+    let (wi, wo, lambert) = above();
+    let m = material(
+        "<bsdf type=\"twosided\"><bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"0.2\"/></bsdf></bsdf>",
+    )
+    .unwrap();
+    for (a, b) in [(wi, wo), (-wi, -wo)] {
+        let (e, p) = eval_pdf(&m, a, b);
+        assert!(
+            (e - Rgb::splat(0.2 * lambert)).abs().max_element() < 1e-6,
+            "{e}"
+        );
+        assert!((p - lambert).abs() < 1e-6);
+    }
+    // A blend of two one-sided diffuses (0.2 and 0.6, weight 0.5) is their mean, 0.4,
+    // on both faces inside `twosided`, and black from behind without it.
+    let blend = "<bsdf type=\"blendbsdf\">\
+        <bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"0.2\"/></bsdf>\
+        <bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"0.6\"/></bsdf></bsdf>";
+    let m = material(&format!("<bsdf type=\"twosided\">{blend}</bsdf>")).unwrap();
+    for (a, b) in [(wi, wo), (-wi, -wo)] {
+        let e = eval_pdf(&m, a, b).0;
+        assert!(
+            (e - Rgb::splat(0.4 * lambert)).abs().max_element() < 1e-6,
+            "{e}"
+        );
+    }
+    let m = material(blend).unwrap();
+    assert_eq!(eval_pdf(&m, -wi, -wo).0, Rgb::ZERO);
+    let e = eval_pdf(&m, wi, wo).0;
+    assert!(
+        (e - Rgb::splat(0.4 * lambert)).abs().max_element() < 1e-6,
+        "{e}"
+    );
+    // Front and back: the back diffuse (0.6) seen from below.
+    let m = material(
+        "<bsdf type=\"twosided\"><bsdf type=\"conductor\"/>\
+         <bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"0.6\"/></bsdf></bsdf>",
+    )
+    .unwrap();
+    let e = eval_pdf(&m, -wi, -wo).0;
+    assert!(
+        (e - Rgb::splat(0.6 * lambert)).abs().max_element() < 1e-6,
+        "{e}"
+    );
+}
+
+#[test]
+fn dielectrics_and_cloth_keep_both_faces() {
+    // Light through a rough glass from below still gets through, and weft's cloth is
+    // not wrapped: Mitsuba's dielectrics are two-sided, and the cloth has its own rules.
+    for bsdf in [
+        "<bsdf type=\"dielectric\"/>",
+        "<bsdf type=\"roughdielectric\"/>",
+        "<bsdf type=\"thindielectric\"/>",
+        "<bsdf type=\"microcylinder\"><string name=\"preset\" value=\"linen-plain\"/></bsdf>",
+    ] {
+        let m = material(bsdf).unwrap();
+        assert!(!matches!(m, Material::TwoSided(_)), "{bsdf}: {m:?}");
+    }
+    // Reflection seen from below, at the mirror direction (the half vector the normal).
+    let (_, wo, _) = above();
+    let m = material("<bsdf type=\"roughdielectric\"/>").unwrap();
+    assert!(eval_pdf(&m, Vec3::new(wo.x, wo.y, -wo.z), -wo).0.x > 0.0);
 }

@@ -259,7 +259,10 @@ fn a_spectrum_list_reflectance_is_its_srgb_colour() {
         &LoadOptions::default(),
     )
     .unwrap();
-    let Material::Diffuse(DiffuseMaterial { albedo }) = &l.scene.materials[0] else {
+    let Material::TwoSided(t) = &l.scene.materials[0] else {
+        panic!("not one-sided");
+    };
+    let Material::Diffuse(DiffuseMaterial { albedo }) = &*t.front else {
         panic!("not diffuse");
     };
     let c = albedo.eval(&TextureContext::at_uv(glam::Vec2::ZERO));

@@ -32,11 +32,12 @@ pub const SPHERE_SEGMENTS: (u32, u32) = (128, 64);
 pub const CYLINDER_SEGMENTS: u32 = 128;
 
 impl<'e> Build<'e> {
-    /// Mitsuba's default bsdf: diffuse 0.5, built once.
+    /// Mitsuba's default bsdf: diffuse 0.5, one-sided as Mitsuba's, built once.
     fn default_material(&mut self) -> MaterialId {
-        *self
-            .default_material
-            .get_or_insert_with(|| self.b.material(Material::diffuse(Rgb::splat(0.5))))
+        *self.default_material.get_or_insert_with(|| {
+            self.b
+                .material(super::bsdf::one_sided(Material::diffuse(Rgb::splat(0.5))))
+        })
     }
 
     pub(super) fn shape(&mut self, e: &'e Element) -> R<()> {

@@ -15,7 +15,9 @@ mod roughplastic;
 mod thindielectric;
 mod twosided;
 
-use weft_render::{Checkerboard, FloatTexture, Material, MaterialId, Rgb, RgbTexture as Texture};
+use weft_render::{
+    Checkerboard, FloatTexture, Material, MaterialId, Rgb, RgbTexture as Texture, TwoSidedMaterial,
+};
 
 use super::{Build, R, key, plugin_index, plugin_names};
 use crate::error::expected_names;
@@ -57,9 +59,17 @@ impl<'e> Build<'e> {
         Ok(id)
     }
 
-    /// The material bsdf element `e` describes, built once however often it is
-    /// referenced (a chain of `twosided` wrappers stays linear).
+    /// The material bsdf element `e` describes, as Mitsuba's plugin scatters: black from
+    /// behind for the [`ONE_SIDED`] plugins.
     fn material_desc(&mut self, e: &'e Element) -> R<Material> {
+        let m = self.material_both_sides(e)?;
+        Ok(if is_one_sided(e)? { one_sided(m) } else { m })
+    }
+
+    /// The material bsdf element `e` describes with weft's model seen from both sides
+    /// (what a `twosided` wrapper makes of it), built once however often it is referenced
+    /// (a chain of `twosided` wrappers stays linear).
+    fn material_both_sides(&mut self, e: &'e Element) -> R<Material> {
         if let Some(m) = self.material_descs.get(&key(e)) {
             return Ok(m.clone());
         }
@@ -70,6 +80,34 @@ impl<'e> Build<'e> {
         self.material_descs.insert(key(e), m.clone());
         Ok(m)
     }
+}
+
+/// The plugins Mitsuba 3 makes one-sided: they scatter only light seen from the side the
+/// shading normal points to and are black from behind (their `eval` needs both cosines
+/// positive). weft's models of them are symmetric, so the loader turns their back face
+/// black. The dielectrics scatter on both sides in Mitsuba too, `blendbsdf` takes the
+/// sides of its two materials, and `microcylinder` (weft's cloth) keeps its own rules for
+/// the back of the fabric.
+pub const ONE_SIDED: [&str; 5] = [
+    "diffuse",
+    "conductor",
+    "roughconductor",
+    "plastic",
+    "roughplastic",
+];
+
+/// Whether bsdf element `e` is one of the [`ONE_SIDED`] plugins.
+fn is_one_sided(e: &Element) -> R<bool> {
+    Ok(ONE_SIDED.contains(&PLUGINS[plugin_index(e, BSDFS)?].0))
+}
+
+/// `m` on the front face, black on the back: weft's `twosided` with a black back, which
+/// leaves what the front scatters unchanged to the bit.
+pub(crate) fn one_sided(m: Material) -> Material {
+    Material::TwoSided(TwoSidedMaterial {
+        front: Box::new(m),
+        back: Box::new(Material::Black),
+    })
 }
 
 /// A reflectance (a constant or each colour of a checkerboard) is in [0, 1]. The match is
