@@ -24,6 +24,18 @@ pub enum Projection {
     },
 }
 
+/// The image as a window of a larger film: Mitsuba's film crop and perspective principal
+/// point shift. Camera rays are those of the whole film, through the film point under
+/// each image point. Both fields are in units of the image's size, so the window is the
+/// same whatever resolution the image is rendered at.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FilmWindow {
+    /// The film's size over the image's, per axis (1 when the image is the whole film).
+    pub scale: Vec2,
+    /// The film point under the image's top left corner (x right, y down).
+    pub offset: Vec2,
+}
+
 /// A camera placed with look-at.
 #[derive(Clone, Copy, Debug)]
 pub struct Camera {
@@ -40,6 +52,8 @@ pub struct Camera {
     /// Clipping distances `(near, far)` along `forward`: camera rays start at the near
     /// plane and end at the far one. `(0, inf)` clips nothing.
     pub clip: (f32, f32),
+    /// The window of the film the image shows; `None` for the whole film.
+    pub window: Option<FilmWindow>,
 }
 
 impl Camera {
@@ -63,6 +77,7 @@ impl Camera {
             forward,
             projection,
             clip: (0.0, f32::INFINITY),
+            window: None,
         }
     }
 
@@ -92,6 +107,7 @@ impl Camera {
             forward,
             projection,
             clip,
+            window: None,
         }
     }
 
@@ -129,7 +145,16 @@ impl Camera {
 
     #[inline]
     fn unclipped_ray(&self, film: Vec2, resolution: (u32, u32), u_lens: Vec2) -> Ray {
-        let (w, h) = (resolution.0 as f32, resolution.1 as f32);
+        let (mut w, mut h) = (resolution.0 as f32, resolution.1 as f32);
+        // The point on the whole film, and the film's size.
+        let film = match self.window {
+            None => film,
+            Some(win) => {
+                let size = Vec2::new(w, h);
+                (w, h) = (size * win.scale).into();
+                film + win.offset * size
+            }
+        };
         // Screen coordinates: y in [-1, 1] up, x scaled by aspect.
         let sx = (2.0 * film.x - w) / h;
         let sy = (h - 2.0 * film.y) / h;
@@ -191,6 +216,43 @@ mod tests {
     }
 
     use super::*;
+
+    /// A window's ray is the whole film's ray through the film point under it: a 40x30
+    /// film cropped to its 10x15 block at (20, 6), shifted by a principal point offset of
+    /// (0.1, -0.2) of the window (1 and -3 pixels).
+    #[test]
+    fn a_window_sees_its_part_of_the_film() {
+        let whole = |p| Camera::look_at(Vec3::ZERO, Vec3::Y, Vec3::Z, p);
+        let mut lens = Camera::perspective(Vec3::ZERO, Vec3::Y, Vec3::Z, 50.0);
+        lens.projection = Projection::Perspective {
+            fov_y: 0.8,
+            lens_radius: 0.3,
+            focus_distance: 2.0,
+        };
+        for full in [
+            lens,
+            Camera::perspective(Vec3::ZERO, Vec3::Y, Vec3::Z, 50.0),
+            whole(Projection::Orthographic { height: 3.0 }),
+        ] {
+            let mut crop = full;
+            crop.window = Some(FilmWindow {
+                scale: Vec2::new(4.0, 2.0),
+                offset: Vec2::new(2.0 + 0.1, 0.4 - 0.2),
+            });
+            for (p, u) in [
+                (Vec2::new(0.0, 0.0), Vec2::new(0.3, 0.6)),
+                (Vec2::new(5.5, 7.25), Vec2::new(0.9, 0.1)),
+                (Vec2::new(10.0, 15.0), Vec2::new(0.5, 0.5)),
+            ] {
+                let a = crop.ray(p, (10, 15), u);
+                let b = full.ray(p + Vec2::new(21.0, 3.0), (40, 30), u);
+                assert!(
+                    (a.o - b.o).length() < 1e-5 && (a.d - b.d).length() < 1e-5,
+                    "{a:?} {b:?}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn centre_ray_looks_at_target() {

@@ -27,13 +27,17 @@ pub struct Interaction {
     pub uv: Vec2,
     /// Object index.
     pub object: u32,
+    /// The scene triangle hit.
+    pub prim: u32,
+    /// The hit's barycentric weights of the triangle's second and third corners.
+    pub bary: Vec2,
 }
 
 impl Interaction {
     /// Where textures are looked up at this point.
     #[inline]
     pub fn texture_context(&self) -> TextureContext {
-        TextureContext::new(self.uv, self.p, self.frame.z)
+        TextureContext::new(self.uv, self.p, self.frame.z).on_triangle(self.prim, self.bary)
     }
 
     /// The BSDF of `material` here, seen from world direction `wo`; what it builds for

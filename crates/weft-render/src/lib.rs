@@ -62,7 +62,7 @@ mod texture;
 
 pub use accel::Bvh;
 pub use atomic::{write_all_atomic, write_atomic};
-pub use camera::{Camera, Projection};
+pub use camera::{Camera, FilmWindow, Projection};
 pub use checkpoint::{
     CHECKPOINT_MAGIC, CHECKPOINT_VERSION, Checkpoint, CheckpointError, CheckpointErrorKind,
     CheckpointRef,
@@ -88,8 +88,8 @@ pub use rng::SampleStream;
 pub use scene::{MaterialId, ObjectInfo, Scene, SceneBuilder, SceneError};
 pub use settings::{Output, RenderSettings, SamplerKind, Strategy};
 pub use texture::{
-    Bitmap, Checkerboard, FloatTexture, ImageTexture, Mapped, RgbTexture, Texture, TextureContext,
-    Wrap,
+    Bitmap, Checkerboard, FloatTexture, ImageTexture, Mapped, MeshAttribute, NO_TRIANGLE,
+    RgbTexture, Texture, TextureContext, Wrap,
 };
 /// Linear RGB (x = red, y = green, z = blue): weft-core's, the same type as weft-bsdf's.
 pub use weft_core::Rgb;

@@ -382,6 +382,8 @@ impl Scene {
             frame: Frame::from_normal_tangent(ns, t),
             uv,
             object,
+            prim: hit.prim,
+            bary: Vec2::new(b1, b2),
         }
     }
 

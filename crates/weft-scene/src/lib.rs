@@ -32,6 +32,7 @@ mod image_io;
 mod inputs;
 mod obj;
 mod ply;
+mod ply_attributes;
 mod props;
 mod serialized;
 pub mod spectra;
@@ -49,7 +50,8 @@ pub use error::{Position, SceneFileError};
 pub use geometry::{planar_uvs, vertex_normals};
 pub use image_io::{load_image, srgb_to_linear};
 pub use obj::{ObjInfo, read_obj};
-pub use ply::read_ply;
+pub use ply::{read_ply, read_ply_with_attributes};
+pub use ply_attributes::MeshAttributes;
 
 use weft_render::{RenderSettings, Scene};
 
@@ -74,11 +76,13 @@ pub struct LoadedScene {
 
 impl LoadedScene {
     /// Change the image size, recomputing the camera's field of view where the file gives
-    /// it along an axis that depends on the aspect ratio (Mitsuba's `fov_axis`).
+    /// it along an axis that depends on the aspect ratio (Mitsuba's `fov_axis`). With a
+    /// film crop the image stays the same window of the film, which grows with it.
     pub fn set_resolution(&mut self, resolution: (u32, u32)) {
         self.settings.resolution = resolution;
         if let Some(spec) = self.sensor {
-            self.scene.camera.projection = build::projection(spec, resolution);
+            let film = build::film_size(resolution, self.scene.camera.window);
+            self.scene.camera.projection = build::projection(spec, film);
         }
     }
 

@@ -1,14 +1,15 @@
 //! PLY reader: ASCII, binary little endian and binary big endian, as Blender and Mitsuba
 //! write them. Reads `vertex` (`x y z`, optional `nx ny nz`, uvs as `u v`, `s t`,
 //! `texture_u texture_v` or `texture_s texture_t`) and `face` (`vertex_indices` or
-//! `vertex_index`, polygons fan-triangulated); every other element and property is
-//! skipped. Header and ASCII problems name the line and column; binary ones the byte offset
+//! `vertex_index`, polygons fan-triangulated); the other vertex and face properties
+//! become attributes ([`crate::ply_attributes`]), other elements are skipped. Header and ASCII problems name the line and column; binary ones the byte offset
 //! and the element.
 
 use glam::{Vec2, Vec3};
 use weft_render::Mesh;
 
 use crate::error::{Position, SceneFileError};
+use crate::ply_attributes::{self, Group, MeshAttributes};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Scalar {
@@ -75,6 +76,15 @@ const SCALAR_NAMES: &str =
 
 /// Parse PLY bytes; `file` names the file in errors.
 pub fn read_ply(bytes: &[u8], file: &str) -> Result<Mesh, SceneFileError> {
+    read_ply_with_attributes(bytes, file).map(|(mesh, _)| mesh)
+}
+
+/// Parse PLY bytes, with the vertex and face attributes Mitsuba makes of the other
+/// properties ([`crate::ply_attributes`]); `file` names the file in errors.
+pub fn read_ply_with_attributes(
+    bytes: &[u8],
+    file: &str,
+) -> Result<(Mesh, MeshAttributes), SceneFileError> {
     let at = |line: usize, column: usize, msg: String| {
         SceneFileError::at(file, Position { line, column }, msg)
     };
@@ -298,6 +308,29 @@ pub fn read_ply(bytes: &[u8], file: &str) -> Result<Mesh, SceneFileError> {
         None => None,
     };
 
+    // The other properties of the vertex and face elements, grouped into attributes.
+    let mut reserved: Vec<usize> = vec![px, py, pz];
+    reserved.extend(normal_idx.into_iter().flatten());
+    reserved.extend(uv_idx.into_iter().flatten());
+    let names = |props: &[Property], reserved: &[usize]| -> Vec<Option<String>> {
+        props
+            .iter()
+            .enumerate()
+            .map(|(k, p)| (p.list.is_none() && !reserved.contains(&k)).then(|| p.name.clone()))
+            .collect()
+    };
+    let group = |element: &str, names: &[Option<String>]| {
+        let names: Vec<Option<&str>> = names.iter().map(|n| n.as_deref()).collect();
+        ply_attributes::groups(element, &names)
+    };
+    let vgroups = group("vertex", &names(vprops, &reserved));
+    let fgroups = match fi {
+        Some(fi) => group("face", &names(&elements[fi].props, &[])),
+        None => Vec::new(),
+    };
+    let mut vvalues: Vec<Vec<Vec3>> = vec![Vec::new(); vgroups.len()];
+    let mut fvalues: Vec<Vec<Vec3>> = vec![Vec::new(); fgroups.len()];
+
     let mut mesh = Mesh::default();
     let body = &bytes[pos..];
     let mut reader = Body {
@@ -390,6 +423,9 @@ pub fn read_ply(bytes: &[u8], file: &str) -> Result<Mesh, SceneFileError> {
                     }
                     mesh.uvs.push(uv);
                 }
+                for (g, out) in vgroups.iter().zip(&mut vvalues) {
+                    out.push(attribute(g, &values, &el.props));
+                }
             } else if face_list.is_some_and(|(f, _)| f == ei) {
                 let ctx = Ctx {
                     element: "face",
@@ -418,13 +454,48 @@ pub fn read_ply(bytes: &[u8], file: &str) -> Result<Mesh, SceneFileError> {
                 for k in 1..idx.len() - 1 {
                     mesh.indices.push([idx[0], idx[k], idx[k + 1]]);
                 }
+                for (g, out) in fgroups.iter().zip(&mut fvalues) {
+                    let v = attribute(g, &values, &el.props);
+                    out.extend(std::iter::repeat_n(v, idx.len() - 2));
+                }
             }
         }
     }
     if mesh.indices.is_empty() {
         return Err(SceneFileError::file(file, "the PLY file has no faces"));
     }
-    Ok(mesh)
+    let named = |groups: Vec<Group>, values: Vec<Vec<Vec3>>| {
+        groups.into_iter().map(|g| g.name).zip(values).collect()
+    };
+    let attributes = MeshAttributes {
+        vertex: named(vgroups, vvalues),
+        face: named(fgroups, fvalues),
+    };
+    Ok((mesh, attributes))
+}
+
+/// The value of attribute `g` in one element instance's `values`: integer fields
+/// normalised to [0, 1] and decoded from sRGB (Mitsuba's PLY reader), one field spread
+/// over the three channels.
+fn attribute(g: &Group, values: &[f64], props: &[Property]) -> Vec3 {
+    let field = |k: usize| {
+        let v = values[k];
+        let max = match props[k].ty {
+            Scalar::I8 => i8::MAX as f64,
+            Scalar::U8 => u8::MAX as f64,
+            Scalar::I16 => i16::MAX as f64,
+            Scalar::U16 => u16::MAX as f64,
+            Scalar::I32 => i32::MAX as f64,
+            Scalar::U32 => u32::MAX as f64,
+            Scalar::F32 | Scalar::F64 => return v as f32,
+        };
+        crate::image_io::srgb_to_linear((v / max) as f32)
+    };
+    match g.props[..] {
+        [a, b, c] => Vec3::new(field(a), field(b), field(c)),
+        [a] => Vec3::splat(field(a)),
+        _ => unreachable!("attributes have 1 or 3 fields"),
+    }
 }
 
 struct Ctx<'a> {

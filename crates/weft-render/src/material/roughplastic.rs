@@ -108,6 +108,10 @@ fn mean(t: &RgbTexture) -> f32 {
         RgbTexture::Bitmap(b) => image_mean(&b.image),
         // Mitsuba's mean is over the texture's own pixels, whatever maps uv onto it.
         RgbTexture::Mapped(t) => mean(&t.inner),
+        RgbTexture::MeshAttribute(t) => {
+            let n = t.values.len().max(1) as f64;
+            (t.values.iter().map(|&c| f64::from(m(c))).sum::<f64>() / n) as f32
+        }
     }
 }
 

@@ -2,12 +2,13 @@
 //!
 //! [`Texture<T>`] is the interface: one `eval` at a shading context. Each kind of texture
 //! is a type in its own file ([`ImageTexture`] in `image.rs`, [`Checkerboard`] in
-//! `checkerboard.rs`); a constant is the value itself. A material holds an [`RgbTexture`],
+//! `checkerboard.rs`, [`MeshAttribute`] in `attribute.rs`); a constant is the value itself. A material holds an [`RgbTexture`],
 //! the enum over every kind of RGB texture (static dispatch, no allocation on lookup).
 //!
 //! Adding a kind of texture: its file here, one line in the `rgb_textures!` list below,
 //! and its plugin in the scene loader.
 
+mod attribute;
 mod checkerboard;
 mod image;
 mod mapped;
@@ -16,6 +17,7 @@ use std::sync::Arc;
 
 use glam::{Vec2, Vec3};
 
+pub use attribute::MeshAttribute;
 pub use checkerboard::Checkerboard;
 pub use image::ImageTexture;
 pub use mapped::{Bitmap, Mapped, Wrap};
@@ -36,13 +38,35 @@ pub struct TextureContext {
     pub p: Vec3,
     /// Unit shading normal.
     pub n: Vec3,
+    /// The scene triangle hit ([`NO_TRIANGLE`] for a point on none), for textures stored
+    /// with a mesh.
+    pub prim: u32,
+    /// The hit's barycentric weights of the triangle's second and third corners (the
+    /// first has `1 - x - y`).
+    pub bary: Vec2,
 }
+
+/// [`TextureContext::prim`] of a point on no triangle.
+pub const NO_TRIANGLE: u32 = u32::MAX;
 
 impl TextureContext {
     /// The context of the surface point `p` with normal `n` and texture coordinates `uv`.
     #[inline]
     pub fn new(uv: Vec2, p: Vec3, n: Vec3) -> TextureContext {
-        TextureContext { uv, p, n }
+        TextureContext {
+            uv,
+            p,
+            n,
+            prim: NO_TRIANGLE,
+            bary: Vec2::ZERO,
+        }
+    }
+
+    /// This context on scene triangle `prim` at barycentric weights `bary` of its second
+    /// and third corners.
+    #[inline]
+    pub fn on_triangle(self, prim: u32, bary: Vec2) -> TextureContext {
+        TextureContext { prim, bary, ..self }
     }
 
     /// A context with only texture coordinates (at the origin, normal +z): for looking up
@@ -106,6 +130,8 @@ rgb_textures! {
     Bitmap(Arc<Bitmap>),
     /// A texture looked up through an affine map of uv.
     Mapped(Arc<Mapped>),
+    /// Values stored with a mesh, per vertex or per face.
+    MeshAttribute(Arc<MeshAttribute>),
 }
 
 /// A scalar parameter (a roughness, a weight, an opacity): a constant, or a colour

@@ -6,6 +6,7 @@
 //! plugin and the table of their plugins in their `mod.rs`. Every plugin reads its
 //! properties through [`Props`], so an unread property is an error at its line.
 
+mod attributes;
 mod bsdf;
 mod emitter;
 mod integrator;
@@ -19,7 +20,8 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use weft_render::{
-    Filter, ImageTexture, Material, MaterialId, RenderSettings, RgbTexture as Texture, SceneBuilder,
+    FilmWindow, Filter, ImageTexture, Material, MaterialId, RenderSettings, RgbTexture as Texture,
+    SceneBuilder,
 };
 
 use crate::error::{SceneFileError, expected_names};
@@ -31,7 +33,7 @@ pub use bsdf::BSDFS;
 pub use emitter::EMITTERS;
 pub use integrator::{INTEGRATORS, UNBOUNDED_DEPTH};
 pub use sensor::{FILTERS, FovAxis, SAMPLERS, SENSORS};
-pub(crate) use sensor::{SensorSpec, projection};
+pub(crate) use sensor::{SensorSpec, film_size, projection};
 pub use shape::{CYLINDER_SEGMENTS, DISK_SEGMENTS, SHAPES, SPHERE_SEGMENTS};
 pub use texture::TEXTURES;
 
@@ -62,6 +64,12 @@ pub(crate) struct Build<'e> {
     warnings: Vec<String>,
     settings: RenderSettings,
     sensor: Option<SensorSpec>,
+    /// The film's crop window, from `<film>` for the sensor that holds it.
+    crop: Option<FilmWindow>,
+    /// The attributes of the shape whose material is being built, for `mesh_attribute`.
+    shape_attributes: Option<attributes::ShapeAttributes>,
+    /// Triangles added to the scene so far (the next shape's first scene triangle).
+    prims: u64,
     inputs: Inputs,
 }
 
@@ -154,6 +162,9 @@ impl<'e> Build<'e> {
                 ..Default::default()
             },
             sensor: None,
+            crop: None,
+            shape_attributes: None,
+            prims: 0,
             inputs,
         };
         let (mut integrator, mut sensor) = (None::<&Element>, None::<&Element>);
@@ -195,6 +206,8 @@ impl<'e> Build<'e> {
                         }
                     }
                 }
+                // One that reads a shape's mesh is built for the shapes that use it.
+                "bsdf" | "texture" if s.uses_mesh_attribute(c) => {}
                 "bsdf" => {
                     s.material(c)?;
                 }

@@ -1,8 +1,8 @@
 //! `<sensor>`: the `perspective`, `thinlens` and `orthographic` cameras, with the nested
 //! `<film>` (image size and reconstruction filter) and `<sampler>` (samples and seed).
 
-use glam::{Affine3A, Vec3};
-use weft_render::{Camera, Filter, Projection, SamplerKind};
+use glam::{Affine3A, Vec2, Vec3};
+use weft_render::{Camera, FilmWindow, Filter, Projection, SamplerKind};
 
 use super::{Build, R, plugin_type};
 use crate::xml::Element;
@@ -56,9 +56,9 @@ pub(crate) enum SensorSpec {
     },
 }
 
-/// The projection of `spec` for an image of `(w, h)` pixels.
-pub(crate) fn projection(spec: SensorSpec, (w, h): (u32, u32)) -> Projection {
-    let aspect = w as f32 / h as f32;
+/// The projection of `spec` for a film of `(w, h)` pixels.
+pub(crate) fn projection(spec: SensorSpec, (w, h): (f32, f32)) -> Projection {
+    let aspect = w / h;
     match spec {
         SensorSpec::Perspective {
             fov_deg,
@@ -93,6 +93,12 @@ pub(crate) fn projection(spec: SensorSpec, (w, h): (u32, u32)) -> Projection {
     }
 }
 
+/// The size of the film an image of `resolution` is the `window` of.
+pub(crate) fn film_size((w, h): (u32, u32), window: Option<FilmWindow>) -> (f32, f32) {
+    let size = Vec2::new(w as f32, h as f32);
+    window.map_or(size, |win| size * win.scale).into()
+}
+
 impl<'e> Build<'e> {
     /// A warning at element `e`: what the file asks for that weft reads but cannot honour.
     pub(super) fn warn(&mut self, e: &Element, message: &str) {
@@ -121,6 +127,7 @@ impl<'e> Build<'e> {
                 format!("expected far_clip > near_clip, got {far} and {near}"),
             ));
         }
+        let mut principal_point = Vec2::ZERO;
         let spec = match ty {
             "orthographic" => SensorSpec::Orthographic {
                 half_width: Vec3::from(to_world.matrix3.x_axis).length(),
@@ -152,12 +159,22 @@ impl<'e> Build<'e> {
                 } else {
                     0.0
                 };
-                for axis in ["principal_point_offset_x", "principal_point_offset_y"] {
-                    if p.float(axis, 0.0)? != 0.0 {
-                        self.warn(
-                            e,
-                            &format!("weft cannot shift the principal point; '{axis}' is ignored"),
-                        );
+                // Mitsuba's perspective camera shifts the position on the film by the
+                // offset, in units of the whole film's size (also with a crop, as Mitsuba
+                // 3.9.1 renders it), x right, y down; its thin lens does not read it.
+                let axes = ["principal_point_offset_x", "principal_point_offset_y"];
+                if ty == "perspective" {
+                    principal_point = Vec2::new(p.float(axes[0], 0.0)?, p.float(axes[1], 0.0)?);
+                } else {
+                    for axis in axes {
+                        if p.float(axis, 0.0)? != 0.0 {
+                            self.warn(
+                                e,
+                                &format!(
+                                    "Mitsuba's thinlens has no principal point shift; '{axis}' is ignored"
+                                ),
+                            );
+                        }
                     }
                 }
                 SensorSpec::Perspective {
@@ -185,14 +202,28 @@ impl<'e> Build<'e> {
         } else {
             (-left, up, forward)
         };
-        let camera = Camera::from_frame(
+        // The image is the film's crop window, shifted by the principal point; the field
+        // of view is the whole film's.
+        let crop = self.crop.take();
+        let window = (crop.is_some() || principal_point != Vec2::ZERO).then(|| {
+            let crop = crop.unwrap_or(FilmWindow {
+                scale: Vec2::ONE,
+                offset: Vec2::ZERO,
+            });
+            FilmWindow {
+                scale: crop.scale,
+                offset: crop.offset + principal_point * crop.scale,
+            }
+        });
+        let mut camera = Camera::from_frame(
             Vec3::from(to_world.translation),
             right,
             up,
             forward,
-            projection(spec, self.settings.resolution),
+            projection(spec, film_size(self.settings.resolution, window)),
             (near, far),
         );
+        camera.window = window;
         self.b.camera(camera);
         self.sensor = Some(spec);
         Ok(())
@@ -235,19 +266,46 @@ impl<'e> Build<'e> {
         }
         p.choice("file_format", "openexr", &["openexr", "exr"])?;
         p.bool("sample_border", false)?;
-        let crop = [
-            "crop_offset_x",
-            "crop_offset_y",
-            "crop_width",
-            "crop_height",
-        ];
-        for name in crop {
-            if p.int_opt(name)?.is_some() {
-                self.warn(
-                    e,
-                    &format!("weft renders the whole film ('{name}' is ignored; weft render --crop crops)"),
-                );
+        // The crop window, as Mitsuba's film: the image is the window, the camera the
+        // whole film's.
+        let (w, h) = self.settings.resolution;
+        let crop_int = |name: &'static str, default: u32, max: u32, lo: i64| -> R<u32> {
+            let v = p.int_opt(name)?.unwrap_or(default as i64);
+            if v < lo || v > max as i64 {
+                return Err(p.error(name, format!("expected {lo} ..= {max} pixels, got {v}")));
             }
+            Ok(v as u32)
+        };
+        let (x0, y0) = (
+            crop_int("crop_offset_x", 0, w - 1, 0)?,
+            crop_int("crop_offset_y", 0, h - 1, 0)?,
+        );
+        let (cw, ch) = (
+            crop_int("crop_width", w, w, 1)?,
+            crop_int("crop_height", h, h, 1)?,
+        );
+        if x0 + cw > w || y0 + ch > h {
+            let name = if x0 + cw > w {
+                "crop_width"
+            } else {
+                "crop_height"
+            };
+            return Err(p.error(
+                name,
+                format!(
+                    "the crop window ({cw}x{ch} at {x0}, {y0}) goes past the {w}x{h} film (Mitsuba's 'invalid crop window')"
+                ),
+            ));
+        }
+        if (x0, y0, cw, ch) != (0, 0, w, h) {
+            self.settings.resolution = (cw, ch);
+            let size = Vec2::new(cw as f32, ch as f32);
+            self.crop = Some(FilmWindow {
+                scale: Vec2::new(w as f32, h as f32) / size,
+                offset: Vec2::new(x0 as f32, y0 as f32) / size,
+            });
+        } else {
+            self.crop = None;
         }
         if let Some(f) = p.object("rfilter")? {
             let ty = plugin_type(f, FILTERS)?;

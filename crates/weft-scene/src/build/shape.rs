@@ -46,8 +46,13 @@ impl<'e> Build<'e> {
         let to_world = p.transform("to_world")?.unwrap_or(Affine3A::IDENTITY);
         let face_normals = p.bool("face_normals", false)?;
         let flip = p.bool("flip_normals", false)?;
+        let mut attrs = crate::MeshAttributes::default();
         let mut mesh = match ty {
-            "obj" | "ply" | "serialized" => self.mesh_file(&p, ty)?,
+            "obj" | "ply" | "serialized" => {
+                let (m, a) = self.mesh_file(&p, ty)?;
+                attrs = a;
+                m
+            }
             "rectangle" => mitsuba_v(Mesh::rectangle(2.0, 2.0)),
             "disk" => mitsuba_disk(DISK_SEGMENTS),
             "cube" => Mesh::cube(2.0),
@@ -101,7 +106,11 @@ impl<'e> Build<'e> {
         // Placed in the world, it must be within the renderer's bounds (a huge scale or radius).
         mesh.validate()
             .map_err(|err| p.owner.error(format!("{}: {err}", p.label)))?;
+        let first_prim = u32::try_from(self.prims).unwrap_or(u32::MAX);
         let material = match p.object("bsdf")? {
+            Some(b) if self.uses_mesh_attribute(b) => {
+                self.material_on_mesh(b, &mesh, attrs, first_prim, &p.label)?
+            }
             Some(b) => self.material(b)?,
             None => self.default_material(),
         };
@@ -110,6 +119,7 @@ impl<'e> Build<'e> {
             None => None,
         };
         p.finish()?;
+        self.prims += mesh.indices.len() as u64;
         match emission {
             Some(em) => self.b.emitter(mesh, material, em),
             None => self.b.object(mesh, material),
@@ -117,7 +127,8 @@ impl<'e> Build<'e> {
         Ok(())
     }
 
-    fn mesh_file(&mut self, p: &Props<'e>, ty: &str) -> R<Mesh> {
+    /// The mesh file a shape names, with its attributes (PLY only).
+    fn mesh_file(&mut self, p: &Props<'e>, ty: &str) -> R<(Mesh, crate::MeshAttributes)> {
         let Some(name) = p.string_opt("filename")? else {
             return Err(p.error("filename", "a mesh shape needs 'filename'"));
         };
@@ -130,6 +141,7 @@ impl<'e> Build<'e> {
             .inputs
             .read(&path, read)
             .map_err(|err| p.error("filename", format!("the mesh file {shown} {err}")))?;
+        let mut attrs = crate::MeshAttributes::default();
         let mut mesh = match ty {
             "obj" => {
                 let (mut m, info) = crate::obj::read_obj(&bytes, &shown)?;
@@ -150,7 +162,11 @@ impl<'e> Build<'e> {
                 }
                 crate::serialized::read_serialized(&bytes, &shown, index as usize)?
             }
-            _ => crate::ply::read_ply(&bytes, &shown)?,
+            _ => {
+                let (m, a) = crate::ply::read_ply_with_attributes(&bytes, &shown)?;
+                attrs = a;
+                m
+            }
         };
         if ty != "obj" {
             // PLY and serialized uvs are in Mitsuba's convention (v down the image).
@@ -168,7 +184,7 @@ impl<'e> Build<'e> {
                 "{shown}: the mesh has no texture coordinates; using a planar projection onto its {plane} plane (u along its longest side)"
             ));
         }
-        Ok(mesh)
+        Ok((mesh, attrs))
     }
 }
 

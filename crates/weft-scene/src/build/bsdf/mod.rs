@@ -116,8 +116,8 @@ fn check_albedo(p: &Props<'_>, name: &str, t: &Texture) -> R<()> {
     let colours = match t {
         Texture::Constant(c) => vec![*c],
         Texture::Checkerboard(Checkerboard { a, b, .. }) => vec![*a, *b],
-        // Image texels are not checked (a bitmap may hold any value).
-        Texture::Image(_) | Texture::Bitmap(_) => vec![],
+        // Image texels and mesh values are not checked (a bitmap may hold any value).
+        Texture::Image(_) | Texture::Bitmap(_) | Texture::MeshAttribute(_) => vec![],
         Texture::Mapped(m) => return check_albedo(p, name, &m.inner),
     };
     match colours

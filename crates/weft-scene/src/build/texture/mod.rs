@@ -25,9 +25,10 @@ use crate::xml::Element;
 type Plugin = for<'e> fn(&mut Build<'e>, &Props<'e>, Option<Affine2>) -> R<Texture>;
 
 /// Every texture plugin: its type name and its builder.
-const PLUGINS: [(&str, Plugin); 2] = [
+const PLUGINS: [(&str, Plugin); 3] = [
     ("bitmap", bitmap::build),
     ("checkerboard", checkerboard::build),
+    ("mesh_attribute", super::attributes::build),
 ];
 
 /// Texture types.
