@@ -76,7 +76,7 @@ pub use film::{
     Batch, Film, Filter, Image, MergeError, OutputError, PART_ATTRIBUTE, Part, PartError, PartInfo,
     PixelAccumulator, Region, ToneMap, merge,
 };
-pub use light::{AreaLight, Emission, EnvMap, EnvMapError, Light};
+pub use light::{AreaLight, Emission, EnvMap, EnvMapError, Light, ProjectiveKind, ProjectiveLight};
 pub use material::{
     BlendMaterial, ClothMaterial, ConductorFresnel, ConductorMaterial, DielectricMaterial,
     DiffuseMaterial, Material, MicrofacetKind, PlasticMaterial, RoughDielectricMaterial,

@@ -1,4 +1,4 @@
-//! Bitmaps for textures and environment maps: PNG and JPEG through `image` (8- or 16-bit
+//! Bitmaps for textures and environment maps: PNG, JPEG and BMP through `image` (8- or 16-bit
 //! values, decoded from sRGB unless `raw`, as Mitsuba does for such files), OpenEXR and
 //! Radiance .hdr through weft-render's loader (linear).
 
@@ -27,7 +27,7 @@ pub fn load_image(path: &Path, raw: bool) -> Result<ImageTexture, String> {
     weft_render::input::check_file(path).map_err(|e| format!("image file {shown} {e}"))?;
     match ext.as_str() {
         "exr" | "hdr" => weft_render::load_hdr_image(path).map_err(|e| e.to_string()),
-        "png" | "jpg" | "jpeg" => {
+        "png" | "jpg" | "jpeg" | "bmp" => {
             let img =
                 image::open(path).map_err(|e| format!("{shown}: cannot decode the image: {e}"))?;
             let rgb = img.into_rgb32f();

@@ -1,5 +1,6 @@
-//! Lights: area lights on shapes (`area.rs`), point, spot and directional lights, and
-//! environment lights, constant or an equirectangular image (`env.rs`); `sampler.rs`
+//! Lights: area lights on shapes (`area.rs`), point, spot and directional lights,
+//! point lights with a textured field of view (`projective.rs`), and environment lights,
+//! constant or an equirectangular image (`env.rs`); `sampler.rs`
 //! picks one for each light sample (a fixed share for the lights at infinity, power within
 //! each group).
 //!
@@ -13,6 +14,7 @@
 
 mod area;
 mod env;
+mod projective;
 mod sampler;
 
 use std::f32::consts::PI;
@@ -22,6 +24,7 @@ use weft_core::{Frame, sample_uniform_sphere};
 
 pub use area::{AreaLight, Emission};
 pub use env::{EnvMap, EnvMapError, uv_to_dir};
+pub use projective::{ProjectiveKind, ProjectiveLight};
 pub use sampler::LightSampler;
 
 use crate::Rgb;
@@ -67,6 +70,8 @@ pub enum Light {
     },
     /// An image environment.
     EnvMap(EnvMap),
+    /// A point light with a textured field of view: Mitsuba's textured spot, projector.
+    Projective(Box<ProjectiveLight>),
 }
 
 /// Where a light sample lies.
@@ -165,7 +170,8 @@ impl Light {
             Light::Area(_)
             | Light::Point { .. }
             | Light::Spot { .. }
-            | Light::Directional { .. } => false,
+            | Light::Directional { .. }
+            | Light::Projective(_) => false,
         }
     }
 
@@ -189,6 +195,7 @@ impl Light {
             Light::Directional { irradiance, .. } => disk * luminance(*irradiance),
             Light::ConstantEnv { radiance } => disk * 4.0 * PI * luminance(*radiance),
             Light::EnvMap(e) => disk * e.integral_luminance(),
+            Light::Projective(l) => l.power(),
         };
         if p.is_finite() { p.max(0.0) } else { 0.0 }
     }
@@ -231,6 +238,7 @@ impl Light {
                 target: LightTarget::Infinite,
             }),
             Light::EnvMap(e) => e.sample_li(u),
+            Light::Projective(l) => point_sample(l.position, p, |_, _| l.li(p)),
         }
     }
 
@@ -245,7 +253,13 @@ impl Light {
             (Light::EnvMap(e), LightTarget::Infinite) => e.pdf(wi),
             (Light::Area(_), LightTarget::Infinite)
             | (Light::ConstantEnv { .. } | Light::EnvMap(_), LightTarget::Point { .. })
-            | (Light::Point { .. } | Light::Spot { .. } | Light::Directional { .. }, _) => 0.0,
+            | (
+                Light::Point { .. }
+                | Light::Spot { .. }
+                | Light::Directional { .. }
+                | Light::Projective(_),
+                _,
+            ) => 0.0,
         }
     }
 
@@ -258,7 +272,8 @@ impl Light {
             Light::Area(_)
             | Light::Point { .. }
             | Light::Spot { .. }
-            | Light::Directional { .. } => Rgb::ZERO,
+            | Light::Directional { .. }
+            | Light::Projective(_) => Rgb::ZERO,
         }
     }
 
@@ -272,7 +287,8 @@ impl Light {
             | Light::Spot { .. }
             | Light::Directional { .. }
             | Light::ConstantEnv { .. }
-            | Light::EnvMap(_) => Rgb::ZERO,
+            | Light::EnvMap(_)
+            | Light::Projective(_) => Rgb::ZERO,
         }
     }
 }

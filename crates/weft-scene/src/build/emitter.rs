@@ -1,10 +1,13 @@
 //! `<emitter>`: the `area` emitter of a shape, and the lights of the scene: `point`,
-//! `spot`, `directional`, `constant`, `envmap` and weft's procedural sky `weft_sky`.
+//! `spot` (textured too), `projector`, `directional`, `constant`, `envmap` and weft's
+//! procedural sky `weft_sky`.
 
 use std::sync::Arc;
 
 use glam::{Affine3A, Mat3, Vec3};
-use weft_render::{Emission, EnvMap, Light, Rgb, sky_image};
+use weft_render::{
+    Emission, EnvMap, Light, ProjectiveKind, ProjectiveLight, Rgb, RgbTexture as Texture, sky_image,
+};
 
 use super::{Build, R, plugin_type};
 use crate::props::Props;
@@ -15,6 +18,7 @@ pub const EMITTERS: &[&str] = &[
     "area",
     "point",
     "spot",
+    "projector",
     "directional",
     "constant",
     "envmap",
@@ -56,7 +60,62 @@ impl<'e> Build<'e> {
                 let beam = p.float_in("beam_width", cutoff * 0.75, 0.0, cutoff, false)?;
                 let pos = Vec3::from(t.translation);
                 let dir = Vec3::from(t.matrix3.z_axis).normalize();
-                Light::spot(pos, pos + dir, intensity, beam, cutoff)
+                match p.color_or_texture("texture")? {
+                    // Mitsuba multiplies by the texture only where it varies.
+                    Some(crate::props::ColorSource::Texture(e)) => {
+                        Light::Projective(Box::new(ProjectiveLight {
+                            position: pos,
+                            to_local: rotation_of(&p, to_world)?.transpose(),
+                            texture: self.texture(e)?,
+                            kind: ProjectiveKind::Spot {
+                                intensity,
+                                cutoff: cutoff.to_radians(),
+                                beam: beam.to_radians(),
+                            },
+                        }))
+                    }
+                    Some(_) => {
+                        self.warn(
+                            e,
+                            "Mitsuba's spot ignores a constant 'texture' (it multiplies by textures that vary only); so does weft",
+                        );
+                        Light::spot(pos, pos + dir, intensity, beam, cutoff)
+                    }
+                    None => Light::spot(pos, pos + dir, intensity, beam, cutoff),
+                }
+            }
+            "projector" => {
+                let t = to_world.unwrap_or(Affine3A::IDENTITY);
+                let scale = p.float_in("scale", 1.0, 0.0, f32::INFINITY, false)?;
+                let texture = match p.color_or_texture("irradiance")? {
+                    None => Texture::Constant(Rgb::ONE),
+                    Some(src) => self.color(src)?,
+                };
+                if let Texture::Constant(c) = texture {
+                    nonnegative(&p, "irradiance", c)?;
+                }
+                // The field of view spans the texture's width (Mitsuba's fov_axis x) at
+                // its aspect; a constant is one pixel, square.
+                p.choice("fov_axis", "x", &["x"])?;
+                let Some(fov) = p.float_opt("fov")? else {
+                    return Err(p.error("fov", "a projector needs 'fov' (degrees, horizontal)"));
+                };
+                if !(fov > 0.0 && fov < 180.0) {
+                    return Err(
+                        p.error("fov", format!("expected 0 < fov < 180 degrees, got {fov}"))
+                    );
+                }
+                let (w, h) = resolution(&texture);
+                Light::Projective(Box::new(ProjectiveLight {
+                    position: Vec3::from(t.translation),
+                    to_local: rotation_of(&p, to_world)?.transpose(),
+                    texture,
+                    kind: ProjectiveKind::Projector {
+                        scale,
+                        tan_half_fov: (fov.to_radians() / 2.0).tan(),
+                        aspect: w as f32 / h as f32,
+                    },
+                }))
             }
             "directional" => {
                 let d = match (p.point_opt("direction")?, to_world) {
@@ -146,6 +205,17 @@ impl<'e> Build<'e> {
     }
 }
 
+/// The pixel size of texture `t` as Mitsuba's `resolution()` gives it: an image's, else
+/// one pixel.
+fn resolution(t: &Texture) -> (usize, usize) {
+    match t {
+        Texture::Image(i) => (i.width, i.height),
+        Texture::Bitmap(b) => (b.image.width, b.image.height),
+        Texture::Mapped(m) => resolution(&m.inner),
+        Texture::Constant(_) | Texture::Checkerboard(_) | Texture::MeshAttribute(_) => (1, 1),
+    }
+}
+
 /// `c` has no negative channel.
 fn nonnegative(p: &Props<'_>, name: &str, c: Rgb) -> R<()> {
     if c.min_element() < 0.0 {
@@ -168,7 +238,7 @@ fn rotation_of(p: &Props<'_>, t: Option<Affine3A>) -> R<Mat3> {
     if err > 1e-4 || m.determinant() < 0.0 {
         return Err(p.error(
             "to_world",
-            "an environment's to_world must be a rotation (no scale or mirror)",
+            "this emitter's to_world must be a rotation (no scale or mirror)",
         ));
     }
     Ok(m)
