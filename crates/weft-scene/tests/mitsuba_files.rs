@@ -151,7 +151,7 @@ fn a_missing_path_folder_is_an_error_at_its_line() {
 }
 
 /// Properties weft reads but cannot honour are warnings naming file:line; unknown ones
-/// stay errors.
+/// stay errors. (A crop is honoured: `tests/film_window.rs`.)
 #[test]
 fn unhonoured_sensor_and_film_properties_warn_with_their_line() {
     let dir = tmp("warnings");
@@ -159,7 +159,7 @@ fn unhonoured_sensor_and_film_properties_warn_with_their_line() {
     std::fs::write(
         &main,
         r#"<scene version="3.0.0">
-    <sensor type="perspective">
+    <sensor type="thinlens">
         <float name="principal_point_offset_x" value="0.1"/>
         <film type="hdrfilm">
             <string name="pixel_format" value="luminance"/>
@@ -174,10 +174,9 @@ fn unhonoured_sensor_and_film_properties_warn_with_their_line() {
     let loaded = load_file(&main, &LoadOptions::default()).unwrap();
     let w = loaded.warnings.join("\n");
     for needle in [
-        "main.xml:2:5: weft cannot shift the principal point",
+        "main.xml:2:5: Mitsuba's thinlens has no principal point shift",
         "main.xml:4:9: weft writes RGB images",
         "component_format 'float32'",
-        "'crop_width' is ignored",
         "main.xml:8:13: weft has no 'mitchell' filter",
     ] {
         assert!(w.contains(needle), "missing '{needle}' in:\n{w}");
