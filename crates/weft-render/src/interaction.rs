@@ -31,13 +31,18 @@ pub struct Interaction {
     pub dp_duv: [Vec3; 2],
     /// Object index.
     pub object: u32,
+    /// The scene triangle hit.
+    pub prim: u32,
+    /// The hit's barycentric weights of the triangle's second and third corners.
+    pub bary: Vec2,
 }
 
 impl Interaction {
     /// Where textures are looked up at this point.
     #[inline]
     pub fn texture_context(&self) -> TextureContext {
-        let mut ctx = TextureContext::new(self.uv, self.p, self.frame.z);
+        let mut ctx =
+            TextureContext::new(self.uv, self.p, self.frame.z).on_triangle(self.prim, self.bary);
         if self.dp_duv != [Vec3::ZERO; 2] {
             ctx.local = LocalGeometry {
                 dp_du: self.frame.to_local(self.dp_duv[0]),

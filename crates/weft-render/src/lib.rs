@@ -63,7 +63,7 @@ mod texture;
 
 pub use accel::Bvh;
 pub use atomic::{remove_stale_temporaries, write_all_atomic, write_atomic};
-pub use camera::{Camera, Projection};
+pub use camera::{Camera, FilmWindow, Projection};
 pub use checkpoint::{
     CHECKPOINT_MAGIC, CHECKPOINT_VERSION, Checkpoint, CheckpointError, CheckpointErrorKind,
     CheckpointRef,
@@ -78,7 +78,7 @@ pub use film::{
     Batch, Film, Filter, Image, MergeError, OutputError, PART_ATTRIBUTE, Part, PartError, PartInfo,
     PixelAccumulator, Region, ToneMap, merge,
 };
-pub use light::{AreaLight, Emission, EnvMap, EnvMapError, Light};
+pub use light::{AreaLight, Emission, EnvMap, EnvMapError, Light, ProjectiveKind, ProjectiveLight};
 pub use material::{
     BlendMaterial, ClothMaterial, ConductorFresnel, ConductorMaterial, DielectricMaterial,
     DiffuseMaterial, MaskMaterial, Material, MicrofacetKind, Perturbation, PerturbedMaterial,
@@ -95,8 +95,8 @@ pub use rng::SampleStream;
 pub use scene::{MaterialId, ObjectInfo, Scene, SceneBuilder, SceneError};
 pub use settings::{Output, RenderSettings, SamplerKind, Strategy};
 pub use texture::{
-    Bitmap, Checkerboard, FloatTexture, ImageTexture, LocalGeometry, Mapped, RgbTexture, Texture,
-    TextureContext, Wrap,
+    Bitmap, Checkerboard, FloatTexture, ImageTexture, LocalGeometry, Mapped, MeshAttribute,
+    NO_TRIANGLE, RgbTexture, Texture, TextureContext, Wrap,
 };
 /// Linear RGB (x = red, y = green, z = blue): weft-core's, the same type as weft-bsdf's.
 pub use weft_core::Rgb;

@@ -451,6 +451,8 @@ impl Scene {
             uv,
             dp_duv,
             object,
+            prim: hit.prim,
+            bary: Vec2::new(b1, b2),
         }
     }
 

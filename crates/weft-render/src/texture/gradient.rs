@@ -17,6 +17,9 @@ impl RgbTexture {
     pub fn luminance_gradient(&self, ctx: &TextureContext) -> Vec2 {
         match self {
             RgbTexture::Constant(_) | RgbTexture::Checkerboard(_) => Vec2::ZERO,
+            // Interpolated over the triangle's corners, not over uv: taken as flat (a bump
+            // map of a mesh attribute does not tilt the normal).
+            RgbTexture::MeshAttribute(_) => Vec2::ZERO,
             RgbTexture::Image(img) => image_gradient(img, ctx.uv),
             RgbTexture::Bitmap(b) => bitmap_gradient(b, ctx.uv),
             RgbTexture::Mapped(m) => {

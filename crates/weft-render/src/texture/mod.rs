@@ -2,12 +2,13 @@
 //!
 //! [`Texture<T>`] is the interface: one `eval` at a shading context. Each kind of texture
 //! is a type in its own file ([`ImageTexture`] in `image.rs`, [`Checkerboard`] in
-//! `checkerboard.rs`); a constant is the value itself. A material holds an [`RgbTexture`],
+//! `checkerboard.rs`, [`MeshAttribute`] in `attribute.rs`); a constant is the value itself. A material holds an [`RgbTexture`],
 //! the enum over every kind of RGB texture (static dispatch, no allocation on lookup).
 //!
 //! Adding a kind of texture: its file here, one line in the `rgb_textures!` list below,
 //! and its plugin in the scene loader.
 
+mod attribute;
 mod checkerboard;
 mod gradient;
 mod image;
@@ -17,6 +18,7 @@ use std::sync::Arc;
 
 use glam::{Vec2, Vec3};
 
+pub use attribute::MeshAttribute;
 pub use checkerboard::Checkerboard;
 pub use image::ImageTexture;
 pub use mapped::{Bitmap, Mapped, Wrap};
@@ -43,6 +45,12 @@ pub struct TextureContext {
     pub footprint: Option<UvFootprint>,
     /// The surface's derivatives in the shading frame (see [`LocalGeometry`]).
     pub local: LocalGeometry,
+    /// The scene triangle hit ([`NO_TRIANGLE`] for a point on none), for textures stored
+    /// with a mesh.
+    pub prim: u32,
+    /// The hit's barycentric weights of the triangle's second and third corners (the
+    /// first has `1 - x - y`).
+    pub bary: Vec2,
 }
 
 /// dp/du, dp/dv and the geometric normal of a surface point, in the local shading frame
@@ -67,6 +75,9 @@ impl LocalGeometry {
     };
 }
 
+/// [`TextureContext::prim`] of a point on no triangle.
+pub const NO_TRIANGLE: u32 = u32::MAX;
+
 impl TextureContext {
     /// The context of the surface point `p` with normal `n` and texture coordinates `uv`
     /// (its local geometry [`LocalGeometry::FLAT`]).
@@ -78,7 +89,16 @@ impl TextureContext {
             n,
             footprint: None,
             local: LocalGeometry::FLAT,
+            prim: NO_TRIANGLE,
+            bary: Vec2::ZERO,
         }
+    }
+
+    /// This context on scene triangle `prim` at barycentric weights `bary` of its second
+    /// and third corners.
+    #[inline]
+    pub fn on_triangle(self, prim: u32, bary: Vec2) -> TextureContext {
+        TextureContext { prim, bary, ..self }
     }
 
     /// A context with only texture coordinates (at the origin, normal +z): for looking up
@@ -142,6 +162,8 @@ rgb_textures! {
     Bitmap(Arc<Bitmap>),
     /// A texture looked up through an affine map of uv.
     Mapped(Arc<Mapped>),
+    /// Values stored with a mesh, per vertex or per face.
+    MeshAttribute(Arc<MeshAttribute>),
 }
 
 /// Mitsuba's luminance weights of linear RGB, with which `eval_1` reads a colour texture.

@@ -32,16 +32,19 @@ pub const SPHERE_SEGMENTS: (u32, u32) = (128, 64);
 pub const CYLINDER_SEGMENTS: u32 = 128;
 
 impl<'e> Build<'e> {
-    /// Mitsuba's default bsdf for a shape that names none: diffuse 0.5, or black
-    /// (diffuse 0) on a shape that emits, so that a light reflects nothing, as in Mitsuba 3.
-    /// Each is built once.
+    /// Mitsuba's default bsdf for a shape that names none: diffuse 0.5, one-sided as
+    /// Mitsuba's, or black (diffuse 0) on a shape that emits, so that a light reflects
+    /// nothing, as in Mitsuba 3. Each is built once.
     fn default_material(&mut self, emits: bool) -> MaterialId {
-        let (slot, reflectance) = if emits {
-            (&mut self.default_emitter_material, 0.0)
-        } else {
-            (&mut self.default_material, 0.5)
-        };
-        *slot.get_or_insert_with(|| self.b.material(Material::diffuse(Rgb::splat(reflectance))))
+        if emits {
+            return *self
+                .default_emitter_material
+                .get_or_insert_with(|| self.b.material(Material::diffuse(Rgb::ZERO)));
+        }
+        *self.default_material.get_or_insert_with(|| {
+            self.b
+                .material(super::bsdf::one_sided(Material::diffuse(Rgb::splat(0.5))))
+        })
     }
 
     pub(super) fn shape(&mut self, e: &'e Element) -> R<()> {
@@ -50,8 +53,13 @@ impl<'e> Build<'e> {
         let to_world = p.transform("to_world")?.unwrap_or(Affine3A::IDENTITY);
         let face_normals = p.bool("face_normals", false)?;
         let flip = p.bool("flip_normals", false)?;
+        let mut attrs = crate::MeshAttributes::default();
         let mut mesh = match ty {
-            "obj" | "ply" | "serialized" => self.mesh_file(&p, ty)?,
+            "obj" | "ply" | "serialized" => {
+                let (m, a) = self.mesh_file(&p, ty)?;
+                attrs = a;
+                m
+            }
             "rectangle" => mitsuba_v(Mesh::rectangle(2.0, 2.0)),
             "disk" => mitsuba_disk(DISK_SEGMENTS),
             "cube" => Mesh::cube(2.0),
@@ -109,11 +117,16 @@ impl<'e> Build<'e> {
             Some(em) => Some(self.area_emission(em)?),
             None => None,
         };
+        let first_prim = u32::try_from(self.prims).unwrap_or(u32::MAX);
         let material = match p.object("bsdf")? {
+            Some(b) if self.uses_mesh_attribute(b) => {
+                self.material_on_mesh(b, &mesh, attrs, first_prim, &p.label)?
+            }
             Some(b) => self.material(b)?,
             None => self.default_material(emission.is_some()),
         };
         p.finish()?;
+        self.prims += mesh.indices.len() as u64;
         match emission {
             Some(em) => self.b.emitter(mesh, material, em),
             None => self.b.object(mesh, material),
@@ -121,7 +134,8 @@ impl<'e> Build<'e> {
         Ok(())
     }
 
-    fn mesh_file(&mut self, p: &Props<'e>, ty: &str) -> R<Mesh> {
+    /// The mesh file a shape names, with its attributes (PLY only).
+    fn mesh_file(&mut self, p: &Props<'e>, ty: &str) -> R<(Mesh, crate::MeshAttributes)> {
         let Some(name) = p.string_opt("filename")? else {
             return Err(p.error("filename", "a mesh shape needs 'filename'"));
         };
@@ -134,6 +148,7 @@ impl<'e> Build<'e> {
             .inputs
             .read(&path, read)
             .map_err(|err| p.error("filename", format!("the mesh file {shown} {err}")))?;
+        let mut attrs = crate::MeshAttributes::default();
         let mut mesh = match ty {
             "obj" => {
                 let (mut m, info) = crate::obj::read_obj(&bytes, &shown)?;
@@ -156,7 +171,11 @@ impl<'e> Build<'e> {
                 }
                 crate::serialized::read_serialized(&bytes, &shown, index as usize)?
             }
-            _ => crate::ply::read_ply(&bytes, &shown)?,
+            _ => {
+                let (m, a) = crate::ply::read_ply_with_attributes(&bytes, &shown)?;
+                attrs = a;
+                m
+            }
         };
         if ty != "obj" {
             // PLY and serialized uvs are in Mitsuba's convention (v down the image).
@@ -174,7 +193,7 @@ impl<'e> Build<'e> {
                 "{shown}: the mesh has no texture coordinates; using a planar projection onto its {plane} plane (u along its longest side)"
             ));
         }
-        Ok(mesh)
+        Ok((mesh, attrs))
     }
 }
 
