@@ -296,19 +296,21 @@ fn a_shape_without_a_bsdf_is_diffuse_half_grey_unless_it_emits_then_black() {
          <shape type=\"rectangle\"><emitter type=\"area\"><rgb name=\"radiance\" value=\"3\"/></emitter></shape>\
          <shape type=\"rectangle\"><bsdf type=\"diffuse\"/><emitter type=\"area\"><rgb name=\"radiance\" value=\"3\"/></emitter></shape>",
     );
+    // What each object's material reflects from the front, as a fraction of Lambert's.
+    let wi = glam::Vec3::new(0.3, -0.2, 0.8).normalize();
+    let wo = glam::Vec3::new(-0.4, 0.1, 0.6).normalize();
     let albedo = |object: usize| {
         let material = &l.scene.materials[l.scene.objects[object].material as usize];
-        match material {
-            Material::Diffuse(DiffuseMaterial { albedo }) => {
-                albedo.eval(&TextureContext::at_uv(glam::Vec2::ZERO))
-            }
-            Material::Black => Rgb::ZERO,
-            m => panic!("{m:?}"),
-        }
+        let (f, _) = material.eval_pdf_local(&TextureContext::at_uv(glam::Vec2::ZERO), wi, wo);
+        f / (wi.z / std::f32::consts::PI)
     };
-    assert_eq!(albedo(0), Rgb::splat(0.5));
+    let close = |a: Rgb, b: Rgb| (a - b).abs().max_element() < 1e-6;
+    assert!(close(albedo(0), Rgb::splat(0.5)), "{}", albedo(0));
     assert_eq!(albedo(1), Rgb::ZERO);
-    assert_eq!(albedo(2), Rgb::splat(0.5), "a bsdf named on a lamp is kept");
+    assert!(
+        close(albedo(2), Rgb::splat(0.5)),
+        "a bsdf named on a lamp is kept"
+    );
 }
 
 #[test]
