@@ -226,7 +226,12 @@ fn normalmap_bumpmap_and_mask_read_mitsubas_properties() {
     else {
         panic!("{m:?}")
     };
-    assert!(matches!(*nested, Material::RoughPlastic(_)), "{nested:?}");
+    // The nested roughplastic is one-sided, as Mitsuba's: its front, and black behind.
+    assert!(
+        matches!(&*nested, Material::TwoSided(t)
+            if matches!(*t.front, Material::RoughPlastic(_)) && matches!(*t.back, Material::Black)),
+        "{nested:?}"
+    );
     // The bump map's texture may have any name; scale defaults to 1; flags are read.
     let m = material(
         "<bsdf type=\"bumpmap\"><texture type=\"checkerboard\" name=\"anything\"/>\
