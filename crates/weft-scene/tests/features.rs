@@ -386,3 +386,41 @@ fn front(m: &Material) -> &Material {
         m => m,
     }
 }
+
+#[test]
+fn obj_texture_coordinates_follow_mitsubas_flip_tex_coords() {
+    // An OBJ's v runs up the image. Mitsuba's uv runs down it, so its OBJ loader flips v by
+    // default (`flip_tex_coords` true) and a vertex at v = 0.9 looks up near the image's
+    // top; with `flip_tex_coords` false it reads v = 0.9 from the top, near the bottom.
+    // weft's uv runs up the image, like the OBJ's: 0.9 near the top, 0.1 near the bottom.
+    let dir = tmp("objuv");
+    std::fs::write(
+        dir.join("q.obj"),
+        "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nvt 0.3 0.9\nf 1/1 2/1 3/1\nf 1/1 3/1 4/1\n",
+    )
+    .unwrap();
+    let v_seen = |flip: &str| {
+        let l = load_in(
+            &dir,
+            &format!(
+                "<integrator type=\"weft_debug\"><string name=\"output\" value=\"uv\"/></integrator>\
+                 <sensor type=\"perspective\"><float name=\"fov\" value=\"20\"/>\
+                 <transform name=\"to_world\"><lookat origin=\"0, 0, 2\" target=\"0, 0, 0\" up=\"0, 1, 0\"/></transform>\
+                 <film type=\"hdrfilm\"><integer name=\"width\" value=\"4\"/><integer name=\"height\" value=\"4\"/></film></sensor>\
+                 <shape type=\"obj\"><string name=\"filename\" value=\"q.obj\"/>{flip}</shape>"
+            ),
+        );
+        let (img, _) = weft_render::render(&l.scene, &l.settings, &|_, _| {}).unwrap();
+        img.mean()
+    };
+    let default = v_seen("");
+    let unflipped = v_seen("<boolean name=\"flip_tex_coords\" value=\"false\"/>");
+    assert!(
+        (default[0] - 0.3).abs() < 1e-5 && (default[1] - 0.9).abs() < 1e-5,
+        "{default:?}"
+    );
+    assert!(
+        (unflipped[0] - 0.3).abs() < 1e-5 && (unflipped[1] - 0.1).abs() < 1e-5,
+        "{unflipped:?}"
+    );
+}
