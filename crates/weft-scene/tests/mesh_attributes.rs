@@ -17,11 +17,17 @@ element face 1\nproperty list uchar int vertex_indices\n\
 property uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n\
 0 0 0 1 0 0\n1 0 0 0 1 0\n1 1 0 0 0 1\n0 1 0 1 1 1\n4 0 1 2 3 255 0 128\n";
 
+/// The folder holding `quad.ply`, written once per test run: the tests run in parallel,
+/// and rewriting the file in each let one test read it while another had it truncated.
 fn dir() -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("mesh_attributes");
-    std::fs::create_dir_all(&d).unwrap();
-    std::fs::write(d.join("quad.ply"), PLY).unwrap();
-    d
+    static DIR: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    DIR.get_or_init(|| {
+        let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("mesh_attributes");
+        std::fs::create_dir_all(&d).unwrap();
+        std::fs::write(d.join("quad.ply"), PLY).unwrap();
+        d
+    })
+    .clone()
 }
 
 /// The error loading `body` gives.
