@@ -463,18 +463,32 @@ fn spectrum_list(c: &Element, a: &crate::xml::Attr, bounded: bool) -> R<Vec3> {
     Ok(crate::spectra::spectrum_list_to_srgb(&wavelengths, &values, bounded).rgb)
 }
 
-/// `<spectrum type="blackbody">` (the only spectrum plugin with nested properties weft
-/// reads) as linear sRGB: an emission only, with one `<float name="temperature">` in kelvin.
+/// `<spectrum type="blackbody">` (an emission only, with one `<float name="temperature">`
+/// in kelvin) or `<spectrum type="d65">` as linear sRGB, as Mitsuba's RGB variants give them.
 fn typed_spectrum(c: &Element, owner: &Element) -> R<Vec3> {
     let ty = c.require("type")?;
-    if ty.value != "blackbody" {
-        return Err(c.attr_error(
-            ty,
-            format!(
-                "unknown spectrum type '{}'; expected blackbody (or a value attribute)",
-                ty.value
-            ),
-        ));
+    match ty.value.as_str() {
+        "blackbody" => {}
+        "d65" => return d65_spectrum(c),
+        "regular" | "irregular" => {
+            return Err(c.attr_error(
+                ty,
+                format!(
+                    "a '{}' spectrum cannot be rendered in RGB (Mitsuba 3's RGB variants cannot \
+                     evaluate it either); give it as value=\"wavelength:value, ...\"",
+                    ty.value
+                ),
+            ));
+        }
+        other => {
+            return Err(c.attr_error(
+                ty,
+                format!(
+                    "unknown spectrum type '{other}'; expected blackbody or d65 (or a value \
+                     attribute)"
+                ),
+            ));
+        }
     }
     if owner.tag != "emitter" {
         return Err(c.error("a blackbody spectrum is an emission; it belongs inside an <emitter>"));
@@ -501,6 +515,39 @@ fn typed_spectrum(c: &Element, owner: &Element) -> R<Vec3> {
         return Err(c.error("a blackbody spectrum needs <float name=\"temperature\" value=...>"));
     };
     Ok(crate::spectra::blackbody_to_srgb(kelvin as f64).rgb)
+}
+
+/// `<spectrum type="d65">`: in Mitsuba's RGB variants, its `color` (white by default) times
+/// its `scale` (1 by default); the illuminant's own shape belongs to spectral rendering.
+fn d65_spectrum(c: &Element) -> R<Vec3> {
+    let (mut color, mut scale) = (Vec3::ONE, 1.0f32);
+    for p in &c.children {
+        let name = p.attr("name").map(|n| n.value.as_str());
+        match (p.tag.as_str(), name) {
+            ("rgb", Some("color")) => {
+                p.check_attrs(&["name", "value"])?;
+                color = parse_vec3(p, p.require("value")?, true)?;
+            }
+            ("float", Some("scale")) => {
+                p.check_attrs(&["name", "value"])?;
+                let a = p.require("value")?;
+                scale = parse_f32(p, a, &a.value)?;
+            }
+            _ => {
+                return Err(p.error(format!(
+                    "a d65 spectrum takes <rgb name=\"color\"> and <float name=\"scale\">, not <{}>",
+                    p.tag
+                )));
+            }
+        }
+    }
+    let rgb = color * scale;
+    if !rgb.is_finite() || rgb.min_element() < 0.0 {
+        return Err(c.error(format!(
+            "a d65 spectrum needs a finite colour and scale >= 0, got {rgb}"
+        )));
+    }
+    Ok(rgb)
 }
 
 fn parse_value<'e>(c: &'e Element, bounded: bool) -> R<Value<'e>> {

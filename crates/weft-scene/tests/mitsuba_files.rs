@@ -314,6 +314,49 @@ fn a_blackbody_emitter_spectrum_is_plancks_law_in_srgb() {
     assert!(e.to_string().contains("temperature"), "{e}");
 }
 
+/// `<spectrum type="d65">` in Mitsuba 3.9.1's scalar_rgb (`mi.traverse` of a constant
+/// emitter): 1 by default, 2 with `scale` 2, (0.2, 0.4, 0.6) with that `color`: its colour
+/// times its scale. `regular` and `irregular` fail to evaluate there ("not implemented"),
+/// so weft refuses them, saying how to write the spectrum instead.
+#[test]
+fn a_d65_spectrum_is_its_colour_times_its_scale_and_regular_spectra_are_refused() {
+    let radiance = |spectrum: &str| {
+        let l = load_inline(&format!(
+            r#"<scene version="3.0.0"><emitter type="constant">{spectrum}</emitter></scene>"#
+        ))
+        .unwrap();
+        let weft_render::Light::ConstantEnv { radiance } = l.scene.lights[0] else {
+            panic!("not a constant emitter");
+        };
+        radiance
+    };
+    assert_eq!(
+        radiance(r#"<spectrum type="d65" name="radiance"/>"#),
+        glam::Vec3::ONE
+    );
+    assert_eq!(
+        radiance(
+            r#"<spectrum type="d65" name="radiance"><float name="scale" value="2"/></spectrum>"#
+        ),
+        glam::Vec3::splat(2.0)
+    );
+    assert_eq!(
+        radiance(
+            r#"<spectrum type="d65" name="radiance"><rgb name="color" value="0.2, 0.4, 0.6"/></spectrum>"#
+        ),
+        glam::Vec3::new(0.2, 0.4, 0.6)
+    );
+    for ty in ["regular", "irregular"] {
+        let Err(e) = load_inline(&format!(
+            r#"<scene version="3.0.0"><emitter type="constant"><spectrum type="{ty}"
+            name="radiance"/></emitter></scene>"#
+        )) else {
+            panic!("loaded");
+        };
+        assert!(e.to_string().contains("wavelength:value"), "{e}");
+    }
+}
+
 fn settings_of(integrator: &str) -> (weft_render::RenderSettings, Vec<String>) {
     let l = weft_scene::load_str(
         &format!(r#"<scene version="3.0.0">{integrator}<shape type="sphere"/></scene>"#),
