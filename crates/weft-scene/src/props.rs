@@ -117,6 +117,8 @@ impl<'e> Props<'e> {
                 t if PROPERTY_TAGS.contains(&t) => {
                     let allowed: &[&str] = if matches!(t, "point" | "vector") {
                         &["name", "value", "x", "y", "z"]
+                    } else if t == "spectrum" {
+                        &["name", "value", "filename"]
                     } else {
                         &["name", "value"]
                     };
@@ -463,6 +465,58 @@ fn spectrum_list(c: &Element, a: &crate::xml::Attr, bounded: bool) -> R<Vec3> {
     Ok(crate::spectra::spectrum_list_to_srgb(&wavelengths, &values, bounded).rgb)
 }
 
+/// Largest `.spd` spectrum file read (a measured spectrum is a few kilobytes).
+const MAX_SPD_BYTES: u64 = 1 << 20;
+
+/// `<spectrum filename="x.spd">`: a file of `wavelength value` lines (nm, increasing; `#`
+/// starts a comment line), found on the search path and converted as a list is.
+fn spectrum_file(c: &Element, f: &crate::xml::Attr, bounded: bool) -> R<Vec3> {
+    let path = c.resolve(&f.value);
+    let shown = path.display().to_string();
+    let bytes = weft_render::input::read_file(&path, MAX_SPD_BYTES)
+        .map_err(|err| c.attr_error(f, format!("the spectrum file {shown} {err}")))?;
+    let text = std::str::from_utf8(&bytes)
+        .map_err(|_| c.attr_error(f, format!("the spectrum file {shown} is not text")))?;
+    let at = |line: usize, what: String| c.attr_error(f, format!("{shown}:{line}: {what}"));
+    let (mut wavelengths, mut values) = (Vec::new(), Vec::new());
+    for (i, line) in text.lines().enumerate() {
+        let line = line.trim();
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let numbers: Vec<&str> = line.split_whitespace().collect();
+        let [w, v] = numbers[..] else {
+            return Err(at(
+                i + 1,
+                format!("expected 'wavelength value', found '{line}'"),
+            ));
+        };
+        let number = |t: &str| match t.parse::<f64>() {
+            Ok(x) if x.is_finite() => Ok(x),
+            _ => Err(at(i + 1, format!("'{t}' is not a finite number"))),
+        };
+        let (w, v) = (number(w)?, number(v)?);
+        if wavelengths.last().is_some_and(|&last| w <= last) {
+            return Err(at(
+                i + 1,
+                format!(
+                    "the wavelengths must increase; {w} follows {}",
+                    wavelengths[wavelengths.len() - 1]
+                ),
+            ));
+        }
+        wavelengths.push(w);
+        values.push(v);
+    }
+    if wavelengths.len() < 2 {
+        return Err(c.attr_error(
+            f,
+            format!("the spectrum file {shown} needs at least two wavelength value lines"),
+        ));
+    }
+    Ok(crate::spectra::spectrum_list_to_srgb(&wavelengths, &values, bounded).rgb)
+}
+
 /// `<spectrum type="blackbody">` (an emission only, with one `<float name="temperature">`
 /// in kelvin) or `<spectrum type="d65">` as linear sRGB, as Mitsuba's RGB variants give them.
 fn typed_spectrum(c: &Element, owner: &Element) -> R<Vec3> {
@@ -582,6 +636,12 @@ fn parse_value<'e>(c: &'e Element, bounded: bool) -> R<Value<'e>> {
         "string" => Value::Str(value()?.value.clone()),
         "rgb" => Value::Rgb(parse_vec3(c, value()?, true)?),
         "spectrum" => {
+            if let Some(f) = c.attr("filename") {
+                if let Some(v) = c.attr("value") {
+                    return Err(c.attr_error(v, "give either value or filename, not both"));
+                }
+                return Ok(Value::Rgb(spectrum_file(c, f, bounded)?));
+            }
             let a = value()?;
             if a.value.contains(':') {
                 return Ok(Value::Rgb(spectrum_list(c, a, bounded)?));

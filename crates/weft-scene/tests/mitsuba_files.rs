@@ -357,6 +357,58 @@ fn a_d65_spectrum_is_its_colour_times_its_scale_and_regular_spectra_are_refused(
     }
 }
 
+/// `<spectrum filename="t.spd">` reads `wavelength value` lines and converts them as the
+/// same list would be. Mitsuba 3.9.1's scalar_rgb gives this file (400 0.2, 550 0.5,
+/// 700 0.8) the reflectance (0.681557, 0.485825, 0.280607) and, in an emitter, the
+/// radiance (0.804123, 0.462736, 0.248906) (`mi.traverse`). A malformed line is named by
+/// file and line.
+#[test]
+fn an_spd_spectrum_file_is_read_as_its_list() {
+    use weft_render::{DiffuseMaterial, Material, Texture, TextureContext};
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("spd");
+    std::fs::create_dir_all(&dir).unwrap();
+    let spd = dir.join("t.spd");
+    std::fs::write(&spd, "# measured\n400 0.2\n550 0.5\n\n700 0.8\n").unwrap();
+    let spd = spd.display();
+    let l = load_inline(&format!(
+        r#"<scene version="3.0.0"><shape type="sphere"><bsdf type="diffuse">
+        <spectrum name="reflectance" filename="{spd}"/></bsdf></shape>
+        <emitter type="constant"><spectrum name="radiance" filename="{spd}"/></emitter></scene>"#
+    ))
+    .unwrap();
+    let Material::TwoSided(t) = &l.scene.materials[0] else {
+        panic!("not one-sided");
+    };
+    let Material::Diffuse(DiffuseMaterial { albedo }) = &*t.front else {
+        panic!("not diffuse");
+    };
+    let c = albedo.eval(&TextureContext::at_uv(glam::Vec2::ZERO));
+    let expected = glam::Vec3::new(0.681_557, 0.485_825, 0.280_607);
+    assert!((c - expected).abs().max_element() < 1e-4, "{c}");
+    let weft_render::Light::ConstantEnv { radiance } = l.scene.lights[0] else {
+        panic!("not a constant emitter");
+    };
+    let expected = glam::Vec3::new(0.804_123, 0.462_736, 0.248_906);
+    assert!(
+        (radiance - expected).abs().max_element() < 1e-4,
+        "{radiance}"
+    );
+
+    let bad = dir.join("bad.spd");
+    std::fs::write(&bad, "400 0.2\n550 x\n").unwrap();
+    let Err(e) = load_inline(&format!(
+        r#"<scene version="3.0.0"><emitter type="constant"><spectrum name="radiance"
+        filename="{}"/></emitter></scene>"#,
+        bad.display()
+    )) else {
+        panic!("loaded");
+    };
+    assert!(
+        e.to_string().contains("bad.spd:2") && e.to_string().contains("'x'"),
+        "{e}"
+    );
+}
+
 fn settings_of(integrator: &str) -> (weft_render::RenderSettings, Vec<String>) {
     let l = weft_scene::load_str(
         &format!(r#"<scene version="3.0.0">{integrator}<shape type="sphere"/></scene>"#),
