@@ -30,12 +30,14 @@ mod error;
 mod geometry;
 mod image_io;
 mod inputs;
+mod numbers;
 mod obj;
 mod ply;
 mod ply_attributes;
 mod props;
 mod serialized;
 pub mod spectra;
+mod spectrum_values;
 mod tables;
 mod xml;
 
