@@ -8,48 +8,9 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use common::{Run, scratch, spawn_weft, weft};
+use common::{assert_ok, assert_refused, dir, s, spawn_weft, weft};
 
 const CORNELL: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/cornell-box.xml");
-
-fn s(p: &Path) -> &str {
-    p.to_str().expect("scratch paths are UTF-8")
-}
-
-fn dir(name: &str) -> PathBuf {
-    let d = scratch(name);
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-#[track_caller]
-fn assert_ok(run: &Run, what: &str) {
-    assert!(
-        run.status.success(),
-        "{what}: expected success, got {}; stderr:\n{}",
-        run.status,
-        run.stderr
-    );
-}
-
-/// Panics unless `run` failed with an error naming every one of `words`.
-#[track_caller]
-fn assert_refused(run: &Run, what: &str, words: &[&str]) {
-    assert_eq!(
-        run.status.code(),
-        Some(1),
-        "{what}: stderr:\n{}",
-        run.stderr
-    );
-    for w in words {
-        assert!(
-            run.stderr.contains(w),
-            "{what}: the error should contain '{w}'; stderr:\n{}",
-            run.stderr
-        );
-    }
-}
 
 #[cfg(unix)]
 fn is_char_device(p: &Path) -> bool {

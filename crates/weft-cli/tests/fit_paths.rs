@@ -7,11 +7,7 @@ mod common;
 
 use std::path::Path;
 
-use common::{Run, scratch, weft};
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
+use common::{Run, s, scratch, weft};
 
 /// Panics unless `run` failed before fitting, with an error naming every one of `words`.
 #[track_caller]

@@ -6,11 +6,7 @@ mod common;
 
 use std::path::Path;
 
-use common::{scratch, weft};
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
+use common::{dir, s, scratch, weft};
 
 fn assert_refused(run: &common::Run, words: &[&str]) {
     assert!(!run.status.success(), "{}", run.stderr);
@@ -65,14 +61,6 @@ fn a_plot_or_gallery_with_no_place_to_go_is_refused() {
         assert_refused(&run, &["the plot (-o)"]);
         assert!(!Path::new("/sys/weft-plot.png").exists());
     }
-}
-
-/// A scratch directory of its own, empty.
-fn dir(name: &str) -> std::path::PathBuf {
-    let d = scratch(name);
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
 }
 
 /// The names in `d`, sorted (hidden temporaries included).

@@ -3,7 +3,7 @@
 #![allow(dead_code)]
 
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
 /// What a run of `weft` gave.
@@ -176,5 +176,47 @@ impl Drop for Running {
             let _ = self.child.kill();
             let _ = self.child.wait();
         }
+    }
+}
+
+/// `p` as the `&str` an argument list takes (scratch paths are UTF-8).
+pub fn s(p: &Path) -> &str {
+    p.to_str().expect("scratch paths are UTF-8")
+}
+
+/// A scratch directory of its own, empty.
+pub fn dir(name: &str) -> PathBuf {
+    let d = scratch(name);
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Panics unless `run` succeeded.
+#[track_caller]
+pub fn assert_ok(run: &Run, what: &str) {
+    assert!(
+        run.status.success(),
+        "{what}: expected success, got {}; stderr:\n{}",
+        run.status,
+        run.stderr
+    );
+}
+
+/// Panics unless `run` failed (exit 1) with an error naming every one of `words`.
+#[track_caller]
+pub fn assert_refused(run: &Run, what: &str, words: &[&str]) {
+    assert_eq!(
+        run.status.code(),
+        Some(1),
+        "{what}: stderr:\n{}",
+        run.stderr
+    );
+    for w in words {
+        assert!(
+            run.stderr.contains(w),
+            "{what}: the error should contain '{w}'; stderr:\n{}",
+            run.stderr
+        );
     }
 }
