@@ -83,7 +83,12 @@ impl Interaction {
     ) -> Bsdf<'a, 's> {
         let mut ctx = self.texture_context();
         ctx.footprint = footprint;
-        Bsdf::new(material.bxdf(&ctx), self.frame, wo, scratch)
+        match material {
+            Material::TwoSided(t) if matches!(*t.back, Material::Black) => {
+                Bsdf::one_sided(t.front.bxdf(&ctx), self.frame, wo, scratch)
+            }
+            _ => Bsdf::new(material.bxdf(&ctx), self.frame, wo, scratch),
+        }
     }
 
     /// The albedo of `material` here, seen from world direction `wo` (the debug output).

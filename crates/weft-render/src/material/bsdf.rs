@@ -18,6 +18,8 @@ pub struct Bsdf<'a, 's> {
     /// The outgoing direction, local frame.
     wo: Vec3,
     scratch: &'s BsdfScratch<'a>,
+    /// Black: a one-sided model seen from behind (or exactly edge-on).
+    black: bool,
 }
 
 impl<'a, 's> Bsdf<'a, 's> {
@@ -37,24 +39,62 @@ impl<'a, 's> Bsdf<'a, 's> {
             frame,
             wo,
             scratch,
+            black: false,
+        }
+    }
+
+    /// The BSDF of `front` on the side the normal points to and black on the other: what
+    /// the material `twosided(front, black)` gives (Mitsuba's one-sided plugins, as
+    /// weft-scene loads them), value for value (its flags are those of the face seen), with `front` resolved
+    /// once at the hit instead of at every call (16% of the Cornell box's instructions).
+    #[inline]
+    pub fn one_sided(
+        front: MaterialBxdf<'a>,
+        frame: Frame,
+        wo: Vec3,
+        scratch: &'s mut BsdfScratch<'a>,
+    ) -> Bsdf<'a, 's> {
+        let wo_local = frame.to_local(wo);
+        if wo_local.z > 0.0 {
+            front.prepare(wo_local, scratch);
+        }
+        Bsdf {
+            bxdf: front,
+            frame,
+            wo: wo_local,
+            scratch,
+            black: wo_local.z <= 0.0,
         }
     }
 
     /// The kinds of scattering.
     #[inline]
     pub fn flags(&self) -> BsdfFlags {
-        self.bxdf.flags()
+        // The face seen: `twosided(front, black)` would report the union of both faces',
+        // which is not specular for a mirror front (so light sampling at a mirror, whose
+        // eval is 0, was traced for nothing; the image is the same).
+        if self.black {
+            BsdfFlags::NONE
+        } else {
+            self.bxdf.flags()
+        }
     }
 
     /// BSDF times |cos theta_i| for world direction `wi`.
     #[inline]
     pub fn eval(&self, wi: Vec3) -> Rgb {
+        if self.black {
+            return Rgb::ZERO;
+        }
         self.bxdf.eval(self.frame.to_local(wi), self.wo)
     }
 
     /// Solid-angle density with which [`Bsdf::sample`] returns world direction `wi`.
     #[inline]
     pub fn pdf(&self, wi: Vec3) -> f32 {
+        if self.black {
+            return 0.0;
+        }
         self.bxdf
             .pdf(self.frame.to_local(wi), self.wo, self.scratch)
     }
@@ -64,7 +104,7 @@ impl<'a, 's> Bsdf<'a, 's> {
     /// zero density.
     #[inline]
     pub fn sample(&self, u_lobe: f32, u: Vec2) -> Option<BsdfSample> {
-        if self.wo.z == 0.0 {
+        if self.black || self.wo.z == 0.0 {
             return None;
         }
         let mut s = self.bxdf.sample(self.wo, u_lobe, u, self.scratch)?;
@@ -73,5 +113,65 @@ impl<'a, 's> Bsdf<'a, 's> {
         }
         s.wi = self.frame.to_world(s.wi);
         Some(s)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::material::{ConductorFresnel, Material, TwoSidedMaterial};
+    use crate::texture::TextureContext;
+    use weft_core::Pcg32;
+
+    /// `Bsdf::one_sided(front)` is `twosided(front, black)` through the general wrapper,
+    /// to the bit, seen from either face and edge-on: eval, pdf and samples; its flags
+    /// are the front's from the front and none from behind.
+    #[test]
+    fn one_sided_is_twosided_with_a_black_back() {
+        let ctx = TextureContext::at_uv(Vec2::new(0.3, 0.7));
+        let fronts = [
+            Material::diffuse(Rgb::new(0.8, 0.5, 0.2)),
+            Material::conductor(ConductorFresnel::Reflectance(Rgb::new(1.0, 0.8, 0.3)), 0.3),
+            Material::conductor(ConductorFresnel::Reflectance(Rgb::ONE), 0.0),
+        ];
+        let frame = Frame::from_normal(Vec3::new(0.3, -0.2, 0.9).normalize());
+        let mut rng = Pcg32::new(7);
+        let dir = |rng: &mut Pcg32| {
+            let v = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 2.0 - 1.0;
+            v.normalize()
+        };
+        for front in fronts {
+            let two = Material::TwoSided(TwoSidedMaterial {
+                front: Box::new(front.clone()),
+                back: Box::new(Material::Black),
+            });
+            let edge = frame.to_world(Vec3::new(0.6, 0.8, 0.0));
+            for k in 0..200 {
+                let wo = if k == 0 { edge } else { dir(&mut rng) };
+                let (mut s1, mut s2) = (BsdfScratch::default(), BsdfScratch::default());
+                let a = Bsdf::new(two.bxdf(&ctx), frame, wo, &mut s1);
+                let b = Bsdf::one_sided(front.bxdf(&ctx), frame, wo, &mut s2);
+                let local = frame.to_local(wo);
+                if local.z > 0.0 {
+                    assert_eq!(b.flags(), front.bxdf(&ctx).flags());
+                } else {
+                    assert_eq!(b.flags(), BsdfFlags::NONE);
+                }
+                for _ in 0..20 {
+                    let wi = dir(&mut rng);
+                    assert_eq!(a.eval(wi).to_array(), b.eval(wi).to_array(), "{wo} {wi}");
+                    assert_eq!(a.pdf(wi).to_bits(), b.pdf(wi).to_bits(), "{wo} {wi}");
+                    let (ul, u) = (rng.next_f32(), Vec2::new(rng.next_f32(), rng.next_f32()));
+                    let (sa, sb) = (a.sample(ul, u), b.sample(ul, u));
+                    assert_eq!(sa.is_some(), sb.is_some(), "{wo}");
+                    if let (Some(sa), Some(sb)) = (sa, sb) {
+                        assert_eq!(sa.wi.to_array(), sb.wi.to_array());
+                        assert_eq!(sa.weight.to_array(), sb.weight.to_array());
+                        assert_eq!(sa.pdf.to_bits(), sb.pdf.to_bits());
+                        assert_eq!(sa.specular, sb.specular);
+                    }
+                }
+            }
+        }
     }
 }
