@@ -9,7 +9,8 @@
 //!
 //! Modules: `build` (the tree, in parallel for large meshes), `median` (the fallback
 //! builder where PLOC degrades), `wide` (the node layout and the ray-node test),
-//! `triangle` (the ray-triangle test).
+//! `triangle` (the ray-triangle test), `instances` (the top level of instancing: a tree
+//! over placed copies of groups, each group with its own [`Bvh`]).
 
 use std::time::{Duration, Instant};
 
@@ -24,9 +25,15 @@ use triangle::{RayShear, TriRecord, TriangleIntersection, intersect_sheared};
 use wide::{WideBvh, WideNode};
 
 mod build;
+mod instances;
 mod median;
 mod triangle;
 mod wide;
+
+pub(crate) use instances::{GroupAccel, Instance, Instances};
+
+/// [`TriHit::instance`] of a hit on the scene's own triangles (not in an instance).
+pub const NO_INSTANCE: u32 = u32::MAX;
 
 /// The closest hit along a ray.
 #[derive(Clone, Copy, Debug)]
@@ -37,6 +44,9 @@ pub struct TriHit {
     pub t: f32,
     /// Barycentric coordinates of the hit (b0 + b1 + b2 = 1).
     pub b: [f32; 3],
+    /// The instance whose group holds the triangle (its point and normals are in the
+    /// group's space), or [`NO_INSTANCE`].
+    pub instance: u32,
 }
 
 /// The direction with -0.0 components turned into +0.0. obvhs's traversal takes the
@@ -94,6 +104,13 @@ impl Bvh {
         }
     }
 
+    /// The same tree with every global triangle index shifted by `base` (a group's
+    /// triangles, built from 0, placed after the scene's own).
+    pub(crate) fn offset_prims(mut self, base: u32) -> Bvh {
+        self.prims.iter_mut().for_each(|p| *p += base);
+        self
+    }
+
     /// The surface-area cost of the tree (node visits and triangle tests, each costing 1,
     /// weighted by the area of the box leading to them, over the root's area); 0 when
     /// empty. For comparing builders: lower is a tree that rays cross with less work.
@@ -135,6 +152,7 @@ impl Bvh {
             prim: self.prims[id],
             t: h.t,
             b: h.b,
+            instance: NO_INSTANCE,
         })
     }
 

@@ -25,8 +25,9 @@
 //! # Where things are
 //!
 //! A render flows scene -> integrator -> film: a [`SceneBuilder`] compiles meshes,
-//! [`Material`]s, [`Light`]s and a [`Camera`] into a [`Scene`] (a BVH over every
-//! triangle); a [`Renderer`] runs passes over the tiles of a [`Film`], tracing each
+//! [`Material`]s, [`Light`]s and a [`Camera`] into a [`Scene`] (a BVH over its
+//! triangles, and for instanced groups one BVH per group under a tree of the instances);
+//! a [`Renderer`] runs passes over the tiles of a [`Film`], tracing each
 //! camera sample's path with the integrator, which sees materials through their BSDF and
 //! lights through one interface; the film's [`Image`] is written as PNG or EXR, or as a
 //! [`Part`] to [`merge`] with others.
@@ -92,7 +93,7 @@ pub use material::{
 pub use mesh::{MAX_COORDINATE, Mesh, MeshError};
 pub use renderer::{PassStats, RenderStats, Renderer, render, stream_seed};
 pub use rng::SampleStream;
-pub use scene::{MaterialId, ObjectInfo, Scene, SceneBuilder, SceneError};
+pub use scene::{GroupId, MAX_INSTANCES, MaterialId, ObjectInfo, Scene, SceneBuilder, SceneError};
 pub use settings::{Output, RenderSettings, SamplerKind, Strategy};
 pub use texture::{
     Bitmap, Checkerboard, FloatTexture, ImageTexture, LocalGeometry, Mapped, MeshAttribute,

@@ -101,6 +101,26 @@ fn build_one(tris: &[Triangle], boxes: &[Aabb]) -> WideTree {
     }
 }
 
+/// The tree over boxes (not empty), for the top level of instancing: obvhs's PLOC tree
+/// over the boxes themselves, or the median-split tree where PLOC degrades (many
+/// instances in one place), as [`build_one`] chooses for triangles.
+pub(super) fn build_boxes(boxes: &[Aabb]) -> WideTree {
+    let params = BvhBuildParams::medium_build();
+    let degenerate = median::largest_shared_centroid(boxes) > median::MAX_SHARED_CENTROID
+        || median::overlap(boxes) > median::MAX_OVERLAP;
+    let bvh = if degenerate {
+        let bvh2 = median::build(boxes);
+        bvh2_to_cwbvh(&bvh2, params.max_prims_per_leaf.clamp(1, 3), true, false)
+    } else {
+        let mut core = std::time::Duration::default();
+        obvhs::cwbvh::builder::build_cwbvh(boxes, params, &mut core)
+    };
+    WideTree {
+        nodes: bvh.nodes,
+        primitive_indices: bvh.primitive_indices,
+    }
+}
+
 /// Cuts `indices` (the triangles from `first` on) into 2^`levels` groups of nearly equal
 /// size by median splits, appending each group's (first, count) to `out`.
 fn split_groups(

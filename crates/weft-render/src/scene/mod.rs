@@ -1,11 +1,11 @@
 //! Scenes: objects (a mesh, a material and optional emission), lights and a camera.
 //! Build one with [`SceneBuilder`] and compile it into a [`Scene`] for rendering.
 
-use glam::{Vec2, Vec3};
+use glam::{Affine3A, Vec2, Vec3};
 use weft_core::{Frame, Ray};
 
 use crate::Rgb;
-use crate::accel::{Bvh, TriHit};
+use crate::accel::{Bvh, GroupAccel, Instance, Instances, NO_INSTANCE, TriHit};
 use crate::camera::Camera;
 use crate::interaction::Interaction;
 use crate::light::{AreaLight, Emission, Light, LightSampler};
@@ -13,10 +13,22 @@ use crate::material::Material;
 use crate::math::gamma;
 use crate::mesh::{Mesh, MeshError};
 
+use geometry::{Geometry, TriInfo, Vertex, check_object, uv_derivatives};
+
+mod geometry;
+
 /// The most see-through surfaces one ray crosses (a shadow ray, or a path between two
 /// bounces); at the next one, the ray is taken as blocked there (so that a ray grazing
 /// along a stack of masks cannot run for ever).
 pub(crate) const MAX_CROSSINGS: u32 = 1024;
+
+/// The most instances a scene may place (each costs about 200 bytes of memory, its
+/// group's triangles none).
+pub const MAX_INSTANCES: usize = 1 << 20;
+
+/// Index of a group of objects for instancing (see [`SceneBuilder::group`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct GroupId(pub u32);
 
 /// Index of a material in a scene.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -46,6 +58,42 @@ pub enum SceneError {
     /// The scene has more triangles than indices can address.
     #[error("the scene has too many triangles ({0})")]
     TooLarge(usize),
+    /// An object of a group is malformed or names an unknown material.
+    #[error("group {group}, {source}")]
+    GroupObject {
+        /// Which group.
+        group: usize,
+        /// The problem, with the object's index in the group.
+        source: Box<SceneError>,
+    },
+    /// An instance names a group that was never added.
+    #[error("instance {instance} places group {group}, but the scene has {count} groups")]
+    UnknownGroup {
+        /// Which instance.
+        instance: usize,
+        /// The group index.
+        group: u32,
+        /// Number of groups.
+        count: usize,
+    },
+    /// An instance's transform is not finite or not invertible.
+    #[error("instance {instance}: its transform is not invertible (or not finite)")]
+    SingularTransform {
+        /// Which instance.
+        instance: usize,
+    },
+    /// An instance places triangles beyond [`crate::MAX_COORDINATE`].
+    #[error(
+        "instance {instance} places triangles beyond weft's limit of {:e} on some axis",
+        crate::MAX_COORDINATE
+    )]
+    InstanceTooFar {
+        /// Which instance.
+        instance: usize,
+    },
+    /// More instances than [`MAX_INSTANCES`].
+    #[error("the scene places {0} instances; at most {MAX_INSTANCES} are supported")]
+    TooManyInstances(usize),
 }
 
 struct PendingObject {
@@ -57,6 +105,10 @@ struct PendingObject {
 /// Collects the parts of a scene.
 pub struct SceneBuilder {
     objects: Vec<PendingObject>,
+    /// The objects of each group, in group space.
+    groups: Vec<Vec<(Mesh, MaterialId)>>,
+    /// Each instance's group and transform.
+    instances: Vec<(GroupId, Affine3A)>,
     materials: Vec<Material>,
     lights: Vec<Light>,
     camera: Camera,
@@ -73,6 +125,8 @@ impl SceneBuilder {
     pub fn new() -> SceneBuilder {
         SceneBuilder {
             objects: Vec::new(),
+            groups: Vec::new(),
+            instances: Vec::new(),
             materials: Vec::new(),
             lights: Vec::new(),
             camera: Camera::perspective(Vec3::new(0.0, -5.0, 0.0), Vec3::ZERO, Vec3::Z, 40.0),
@@ -110,6 +164,37 @@ impl SceneBuilder {
         self
     }
 
+    /// A new, empty group of objects for instancing (Mitsuba's `shapegroup`): not
+    /// rendered itself, only where [`SceneBuilder::instance`] places it.
+    pub fn group(&mut self) -> GroupId {
+        self.groups.push(Vec::new());
+        GroupId(self.groups.len() as u32 - 1)
+    }
+
+    /// Add an object to a group (its mesh in group space; emitters cannot be grouped,
+    /// as in Mitsuba). Its triangles are numbered from 0 within the group, in the order
+    /// its objects are added: that is the triangle index face-attribute textures see.
+    /// A group id that was never returned by [`SceneBuilder::group`] is ignored.
+    pub fn group_object(
+        &mut self,
+        group: GroupId,
+        mesh: Mesh,
+        material: MaterialId,
+    ) -> &mut SceneBuilder {
+        if let Some(g) = self.groups.get_mut(group.0 as usize) {
+            g.push((mesh, material));
+        }
+        self
+    }
+
+    /// Place a group in the world under `to_world` (Mitsuba's `instance`). The group's
+    /// triangles are stored and built into a BVH once, whatever the number of its
+    /// instances.
+    pub fn instance(&mut self, group: GroupId, to_world: Affine3A) -> &mut SceneBuilder {
+        self.instances.push((group, to_world));
+        self
+    }
+
     /// Add a light that is not an object (point, spot, directional, environment).
     pub fn light(&mut self, light: Light) -> &mut SceneBuilder {
         self.lights.push(light);
@@ -124,45 +209,15 @@ impl SceneBuilder {
 
     /// Validate, build the BVH and the light sampler.
     pub fn build(self) -> Result<Scene, SceneError> {
-        let mut positions = Vec::new();
-        let mut normals = Vec::new();
-        let mut uvs = Vec::new();
-        let mut tangents = Vec::new();
-        let mut indices: Vec<[u32; 3]> = Vec::new();
-        let mut tri_object = Vec::new();
+        let mut geo = Geometry::default();
         let mut objects = Vec::new();
         let mut lights = Vec::new();
 
         for (oi, obj) in self.objects.into_iter().enumerate() {
-            obj.mesh
-                .validate()
-                .map_err(|source| SceneError::Mesh { object: oi, source })?;
-            if obj.material.0 as usize >= self.materials.len() {
-                return Err(SceneError::UnknownMaterial {
-                    object: oi,
-                    material: obj.material.0,
-                    count: self.materials.len(),
-                });
-            }
+            check_object(&obj.mesh, obj.material, &self.materials, oi)?;
             let m = &obj.mesh;
-            let base = positions.len() as u32;
-            let first_prim = indices.len() as u32;
-            let smooth = !m.normals.is_empty();
-            let has_uv = !m.uvs.is_empty();
-            positions.extend_from_slice(&m.positions);
-            if smooth {
-                normals.extend_from_slice(&m.normals);
-            } else {
-                normals.extend(std::iter::repeat_n(Vec3::ZERO, m.positions.len()));
-            }
-            if has_uv {
-                uvs.extend_from_slice(&m.uvs);
-            } else {
-                uvs.extend(std::iter::repeat_n(Vec2::ZERO, m.positions.len()));
-            }
-            tangents.extend(vertex_tangents(m));
-            indices.extend(m.indices.iter().map(|t| t.map(|i| i + base)));
-            tri_object.extend(std::iter::repeat_n(oi as u32, m.indices.len()));
+            let first_prim = geo.indices.len() as u32;
+            let (smooth, has_uv) = geo.add(m, oi as u32);
             let light = obj.emission.map(|e| {
                 let tris = m
                     .indices
@@ -180,23 +235,89 @@ impl SceneBuilder {
                 uv_derivatives: self.materials[obj.material.0 as usize].needs_uv_derivatives(),
             });
         }
-        if indices.len() >= u32::MAX as usize / 2 {
-            return Err(SceneError::TooLarge(indices.len()));
+        // The scene's own triangles and vertices come first; groups' follow.
+        let (own_tris, own_vertices) = (geo.indices.len(), geo.positions.len());
+        let mut group_ranges = Vec::with_capacity(self.groups.len());
+        for (gi, group) in self.groups.iter().enumerate() {
+            let first = geo.indices.len();
+            for (k, (mesh, material)) in group.iter().enumerate() {
+                check_object(mesh, *material, &self.materials, k).map_err(|e| {
+                    SceneError::GroupObject {
+                        group: gi,
+                        source: Box::new(e),
+                    }
+                })?;
+                let (smooth, has_uv) = geo.add(mesh, objects.len() as u32);
+                objects.push(ObjectInfo {
+                    material: material.0,
+                    light: None,
+                    smooth,
+                    has_uv,
+                    uv_derivatives: self.materials[material.0 as usize].needs_uv_derivatives(),
+                });
+            }
+            group_ranges.push(first..geo.indices.len());
+        }
+        if geo.indices.len() >= u32::MAX as usize / 2 {
+            return Err(SceneError::TooLarge(geo.indices.len()));
+        }
+        if self.instances.len() > MAX_INSTANCES {
+            return Err(SceneError::TooManyInstances(self.instances.len()));
         }
         lights.extend(self.lights);
 
-        let tri_positions: Vec<[Vec3; 3]> = indices
-            .iter()
-            .map(|t| t.map(|i| positions[i as usize]))
-            .collect();
-        let bvh = Bvh::build(&tri_positions);
+        let Geometry {
+            positions,
+            normals,
+            uvs,
+            tangents,
+            indices,
+            tri_object,
+        } = geo;
+        let corners = |range: std::ops::Range<usize>| -> Vec<[Vec3; 3]> {
+            indices[range]
+                .iter()
+                .map(|t| t.map(|i| positions[i as usize]))
+                .collect()
+        };
+        let bvh = Bvh::build(&corners(0..own_tris));
+        let instances = if self.instances.is_empty() {
+            None
+        } else {
+            let mut list = Vec::with_capacity(self.instances.len());
+            for (k, &(g, to_world)) in self.instances.iter().enumerate() {
+                if g.0 as usize >= self.groups.len() {
+                    return Err(SceneError::UnknownGroup {
+                        instance: k,
+                        group: g.0,
+                        count: self.groups.len(),
+                    });
+                }
+                list.push(
+                    Instance::new(g.0, to_world)
+                        .ok_or(SceneError::SingularTransform { instance: k })?,
+                );
+            }
+            let groups = group_ranges
+                .iter()
+                .map(|r| GroupAccel::new(&corners(r.clone()), r.start as u32))
+                .collect();
+            let placed = Instances::new(groups, list)
+                .map_err(|instance| SceneError::InstanceTooFar { instance })?;
+            Some(placed)
+        };
 
         let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
-        for p in &positions {
+        for p in &positions[..own_vertices] {
             lo = lo.min(*p);
             hi = hi.max(*p);
         }
-        let (center, radius) = if positions.is_empty() {
+        let placed = instances.as_ref().and_then(Instances::bounds);
+        if let Some((a, b)) = placed {
+            lo = lo.min(a);
+            hi = hi.max(b);
+        }
+        let (center, radius) = if own_vertices == 0 && placed.is_none() {
             (Vec3::ZERO, 1.0)
         } else {
             ((lo + hi) / 2.0, ((hi - lo).length() / 2.0).max(1e-3))
@@ -233,6 +354,7 @@ impl SceneBuilder {
         Ok(Scene {
             pass_through,
             bvh,
+            instances,
             vertices,
             tris,
             objects,
@@ -245,80 +367,6 @@ impl SceneBuilder {
             radius,
         })
     }
-}
-
-/// Per-vertex thread directions: dP/du of each triangle's uv parameterisation, averaged
-/// at shared vertices (weighted by area), so that the interpolated direction is continuous
-/// across the edges of a smooth mesh. Without uvs, an arbitrary frame of the normal.
-fn vertex_tangents(m: &Mesh) -> Vec<Vec3> {
-    let mut t = vec![Vec3::ZERO; m.positions.len()];
-    if !m.uvs.is_empty() {
-        for tri in &m.indices {
-            let [a, b, c] = tri.map(|i| i as usize);
-            let (p0, p1, p2) = (m.positions[a], m.positions[b], m.positions[c]);
-            let (uv0, uv1, uv2) = (m.uvs[a], m.uvs[b], m.uvs[c]);
-            let (duv02, duv12) = (uv0 - uv2, uv1 - uv2);
-            let (dp02, dp12) = (p0 - p2, p1 - p2);
-            let det = duv02.x * duv12.y - duv02.y * duv12.x;
-            if det.abs() < 1e-12 {
-                continue;
-            }
-            let dpdu = (duv12.y * dp02 - duv02.y * dp12) / det;
-            let area = 0.5 * (p1 - p0).cross(p2 - p0).length();
-            let dir = dpdu.normalize_or_zero() * area;
-            t[a] += dir;
-            t[b] += dir;
-            t[c] += dir;
-        }
-    }
-    for (i, v) in t.iter_mut().enumerate() {
-        if v.length_squared() == 0.0 {
-            let n = m.normals.get(i).copied().unwrap_or(Vec3::Z);
-            *v = Frame::from_normal(n.normalize_or(Vec3::Z)).x;
-        } else {
-            *v = v.normalize();
-        }
-    }
-    t
-}
-
-/// dp/du and dp/dv of a triangle's uv parameterisation (as Mitsuba's meshes compute
-/// them); for uvs that do not span the plane, two tangents of the normal `ng`.
-fn uv_derivatives(p: [Vec3; 3], uv: [Vec2; 3], ng: Vec3) -> [Vec3; 2] {
-    let (dp0, dp1) = (p[1] - p[0], p[2] - p[0]);
-    let (duv0, duv1) = (uv[1] - uv[0], uv[2] - uv[0]);
-    let det = duv0.x * duv1.y - duv0.y * duv1.x;
-    if det == 0.0 || !det.is_finite() {
-        let f = Frame::from_normal(ng);
-        return [f.x, f.y];
-    }
-    let inv = 1.0 / det;
-    [
-        (dp0 * duv1.y - dp1 * duv0.y) * inv,
-        (dp1 * duv0.x - dp0 * duv1.x) * inv,
-    ]
-}
-
-/// A vertex: everything a hit interpolates, in one record (one bounds check and one cache
-/// line per vertex instead of four arrays).
-#[derive(Clone, Copy, Debug)]
-struct Vertex {
-    p: Vec3,
-    /// Normal (zero for meshes without normals).
-    n: Vec3,
-    /// Texture coordinates (zero for meshes without them).
-    uv: Vec2,
-    /// Thread direction.
-    t: Vec3,
-}
-
-/// A triangle: its vertices, its object and its geometric normal
-/// `(p1 - p0) x (p2 - p0)`, normalised (+z when degenerate), computed once at build.
-#[derive(Clone, Copy, Debug)]
-struct TriInfo {
-    v: [u32; 3],
-    object: u32,
-    ng: Vec3,
 }
 
 /// What the renderer knows about each object.
@@ -338,8 +386,10 @@ pub struct ObjectInfo {
 
 /// A compiled scene, ready to render.
 pub struct Scene {
-    /// Acceleration structure.
+    /// Acceleration structure over the scene's own triangles (not its instances').
     pub bvh: Bvh,
+    /// The instances and their groups' trees (`None` without instances).
+    instances: Option<Instances>,
     vertices: Vec<Vertex>,
     tris: Vec<TriInfo>,
     /// Objects.
@@ -364,21 +414,63 @@ pub struct Scene {
 }
 
 impl Scene {
-    /// Number of triangles.
+    /// Number of triangles stored: the scene's own and each group's once (a group's
+    /// instances add none).
     pub fn triangle_count(&self) -> usize {
         self.tris.len()
+    }
+
+    /// Number of instances.
+    pub fn instance_count(&self) -> usize {
+        self.instances.as_ref().map_or(0, Instances::len)
+    }
+
+    /// Number of BVHs: the scene's own, and one per group when the scene has instances.
+    pub fn bvh_count(&self) -> usize {
+        1 + self.instances.as_ref().map_or(0, Instances::group_count)
+    }
+
+    /// Triangles the instances place in the world (a group's triangles once per
+    /// instance), which are not stored again.
+    pub fn instanced_triangle_count(&self) -> u64 {
+        self.instances
+            .as_ref()
+            .map_or(0, Instances::placed_triangles)
+    }
+
+    /// Bytes held by the acceleration structures: the scene's BVH, the instances and
+    /// their top-level tree, and the groups' BVHs.
+    pub fn accel_memory_bytes(&self) -> usize {
+        self.bvh.memory_bytes() + self.instances.as_ref().map_or(0, Instances::memory_bytes)
     }
 
     /// Closest hit.
     #[inline]
     pub(crate) fn intersect(&self, ray: &Ray) -> Option<TriHit> {
-        self.bvh.intersect(ray)
+        let hit = self.bvh.intersect(ray);
+        match &self.instances {
+            None => hit,
+            Some(inst) => inst.intersect(ray, hit),
+        }
     }
 
     /// Whether the segment is blocked.
     #[inline]
     pub(crate) fn occluded(&self, ray: &Ray) -> bool {
-        self.bvh.occluded(ray)
+        self.bvh.occluded(ray) || self.instances.as_ref().is_some_and(|i| i.occluded(ray))
+    }
+
+    /// The instance a hit is in, if any.
+    #[inline]
+    fn instance_of(&self, hit: &TriHit) -> Option<(&Instance, u32)> {
+        if hit.instance == NO_INSTANCE {
+            return None;
+        }
+        let inst = self.instances.as_ref()?;
+        Some((
+            inst.get(hit.instance),
+            inst.group_of(hit.instance).first_prim,
+        ))
     }
 
     /// The fraction of light that gets through along a shadow ray's segment: 0 when an
@@ -416,12 +508,12 @@ impl Scene {
         let [v0, v1, v2] = tri.v.map(|i| &self.vertices[i as usize]);
         let [b0, b1, b2] = hit.b;
         let (p0, p1, p2) = (v0.p, v1.p, v2.p);
-        let p = p0 * b0 + p1 * b1 + p2 * b2;
-        let p_error = gamma(7) * ((p0 * b0).abs() + (p1 * b1).abs() + (p2 * b2).abs());
-        let ng = tri.ng;
+        let mut p = p0 * b0 + p1 * b1 + p2 * b2;
+        let mut p_error = gamma(7) * ((p0 * b0).abs() + (p1 * b1).abs() + (p2 * b2).abs());
+        let mut ng = tri.ng;
         let object = tri.object;
         let info = &self.objects[object as usize];
-        let ns = if info.smooth {
+        let mut ns = if info.smooth {
             let n = v0.n * b0 + v1.n * b1 + v2.n * b2;
             n.normalize_or(ng)
         } else {
@@ -432,8 +524,8 @@ impl Scene {
         } else {
             Vec2::new(b1, b2)
         };
-        let t = v0.t * b0 + v1.t * b1 + v2.t * b2;
-        let dp_duv = if info.uv_derivatives {
+        let mut t = v0.t * b0 + v1.t * b1 + v2.t * b2;
+        let mut dp_duv = if info.uv_derivatives {
             let uvs = if info.has_uv {
                 [v0.uv, v1.uv, v2.uv]
             } else {
@@ -443,6 +535,16 @@ impl Scene {
         } else {
             [Vec3::ZERO; 2]
         };
+        let mut prim = hit.prim;
+        if let Some((inst, first_prim)) = self.instance_of(hit) {
+            // Computed in group space: to the world; triangles numbered within the group.
+            (p, p_error) = inst.point(p, p_error);
+            ng = inst.normal(ng);
+            ns = inst.normal(ns);
+            t = inst.vector(t);
+            dp_duv = dp_duv.map(|v| inst.vector(v));
+            prim -= first_prim;
+        }
         Interaction {
             p,
             p_error,
@@ -451,7 +553,7 @@ impl Scene {
             uv,
             dp_duv,
             object,
-            prim: hit.prim,
+            prim,
             bary: Vec2::new(b1, b2),
         }
     }
@@ -474,10 +576,12 @@ impl Scene {
             return (Vec3::ZERO, Vec3::ZERO);
         }
         let inv = 1.0 / det;
-        (
-            (dp02 * d12.y - dp12 * d02.y) * inv,
-            (dp12 * d02.x - dp02 * d12.x) * inv,
-        )
+        let dpdu = (dp02 * d12.y - dp12 * d02.y) * inv;
+        let dpdv = (dp12 * d02.x - dp02 * d12.x) * inv;
+        match self.instance_of(hit) {
+            None => (dpdu, dpdv),
+            Some((inst, _)) => (inst.vector(dpdu), inst.vector(dpdv)),
+        }
     }
 
     /// Emitted radiance leaving an interaction towards `wo`, with the index of its light,
@@ -496,68 +600,4 @@ impl Scene {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::material::Material;
-
-    #[test]
-    fn thread_direction_is_continuous_across_triangle_edges() {
-        // Rays hitting a curved smooth mesh just either side of shared edges see
-        // (nearly) the same thread direction: no seams in the highlight direction.
-        let mut b = SceneBuilder::new();
-        let m = b.material(Material::diffuse(Rgb::ONE));
-        b.object(Mesh::drape(2.0, 0.8, 12), m);
-        let scene = b.build().unwrap();
-        let mut worst = 0.0f32;
-        for i in 0..200 {
-            let x = -0.9 + 1.8 * i as f32 / 199.0;
-            let y = 0.37 * x + 0.05;
-            let frame_at = |x: f32| {
-                let hit = scene
-                    .intersect(&Ray::new(Vec3::new(x, y, 5.0), -Vec3::Z))
-                    .unwrap_or_else(|| panic!("miss at ({x}, {y})"));
-                scene.interaction(&hit).frame
-            };
-            let (a, c) = (frame_at(x), frame_at(x + 1e-4));
-            worst = worst.max((a.x - c.x).length());
-            assert!((a.x.dot(a.z)).abs() < 1e-4, "u not orthogonal to n");
-        }
-        assert!(worst < 1e-2, "thread direction jumps by {worst}");
-    }
-
-    #[test]
-    fn uv_derivatives_by_hand() {
-        // u runs along x over 2 units, v along y over 3: dp/du = (2, 0, 0), dp/dv =
-        // (0, 3, 0); the order of the vertices does not matter.
-        let p = [
-            Vec3::ZERO,
-            Vec3::new(2.0, 0.0, 0.0),
-            Vec3::new(0.0, 3.0, 0.0),
-        ];
-        let uv = [Vec2::ZERO, Vec2::X, Vec2::Y];
-        assert_eq!(
-            uv_derivatives(p, uv, Vec3::Z),
-            [Vec3::new(2.0, 0.0, 0.0), Vec3::new(0.0, 3.0, 0.0)]
-        );
-        let [du, dv] = uv_derivatives([p[1], p[2], p[0]], [uv[1], uv[2], uv[0]], Vec3::Z);
-        assert!((du - Vec3::new(2.0, 0.0, 0.0)).length() < 1e-6);
-        assert!((dv - Vec3::new(0.0, 3.0, 0.0)).length() < 1e-6);
-        // uvs on a line: two tangents of the normal.
-        let [du, dv] = uv_derivatives(p, [Vec2::ZERO, Vec2::X, Vec2::X * 2.0], Vec3::Z);
-        assert!(du.dot(Vec3::Z).abs() < 1e-6 && dv.dot(Vec3::Z).abs() < 1e-6);
-        assert!((du.cross(dv) - Vec3::Z).length() < 1e-5);
-    }
-
-    #[test]
-    fn bad_objects_are_errors() {
-        let mut b = SceneBuilder::new();
-        b.object(Mesh::rectangle(1.0, 1.0), MaterialId(3));
-        assert!(matches!(b.build(), Err(SceneError::UnknownMaterial { .. })));
-        let mut b = SceneBuilder::new();
-        let m = b.material(Material::Black);
-        let mut mesh = Mesh::rectangle(1.0, 1.0);
-        mesh.indices.push([0, 1, 7]);
-        b.object(mesh, m);
-        assert!(matches!(b.build(), Err(SceneError::Mesh { .. })));
-    }
-}
+mod tests;

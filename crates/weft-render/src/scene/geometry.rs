@@ -1,0 +1,141 @@
+//! The scene's geometry as it is gathered and stored: vertices and triangles in one
+//! record each, per-vertex thread directions and dP/du, dP/dv of a triangle.
+
+use glam::{Vec2, Vec3};
+use weft_core::Frame;
+
+use super::{MaterialId, SceneError};
+use crate::material::Material;
+use crate::mesh::Mesh;
+
+/// An object's mesh must be valid and its material known; `oi` names it in the error.
+pub(super) fn check_object(
+    mesh: &Mesh,
+    material: MaterialId,
+    materials: &[Material],
+    oi: usize,
+) -> Result<(), SceneError> {
+    mesh.validate()
+        .map_err(|source| SceneError::Mesh { object: oi, source })?;
+    if material.0 as usize >= materials.len() {
+        return Err(SceneError::UnknownMaterial {
+            object: oi,
+            material: material.0,
+            count: materials.len(),
+        });
+    }
+    Ok(())
+}
+
+/// The scene's vertices and triangles as they are gathered, object after object.
+#[derive(Default)]
+pub(super) struct Geometry {
+    pub(super) positions: Vec<Vec3>,
+    pub(super) normals: Vec<Vec3>,
+    pub(super) uvs: Vec<Vec2>,
+    pub(super) tangents: Vec<Vec3>,
+    pub(super) indices: Vec<[u32; 3]>,
+    pub(super) tri_object: Vec<u32>,
+}
+
+impl Geometry {
+    /// Append object `object`'s mesh; returns whether it has normals and uvs.
+    pub(super) fn add(&mut self, m: &Mesh, object: u32) -> (bool, bool) {
+        let base = self.positions.len() as u32;
+        let smooth = !m.normals.is_empty();
+        let has_uv = !m.uvs.is_empty();
+        self.positions.extend_from_slice(&m.positions);
+        if smooth {
+            self.normals.extend_from_slice(&m.normals);
+        } else {
+            self.normals
+                .extend(std::iter::repeat_n(Vec3::ZERO, m.positions.len()));
+        }
+        if has_uv {
+            self.uvs.extend_from_slice(&m.uvs);
+        } else {
+            self.uvs
+                .extend(std::iter::repeat_n(Vec2::ZERO, m.positions.len()));
+        }
+        self.tangents.extend(vertex_tangents(m));
+        self.indices
+            .extend(m.indices.iter().map(|t| t.map(|i| i + base)));
+        self.tri_object
+            .extend(std::iter::repeat_n(object, m.indices.len()));
+        (smooth, has_uv)
+    }
+}
+
+/// Per-vertex thread directions: dP/du of each triangle's uv parameterisation, averaged
+/// at shared vertices (weighted by area), so that the interpolated direction is continuous
+/// across the edges of a smooth mesh. Without uvs, an arbitrary frame of the normal.
+fn vertex_tangents(m: &Mesh) -> Vec<Vec3> {
+    let mut t = vec![Vec3::ZERO; m.positions.len()];
+    if !m.uvs.is_empty() {
+        for tri in &m.indices {
+            let [a, b, c] = tri.map(|i| i as usize);
+            let (p0, p1, p2) = (m.positions[a], m.positions[b], m.positions[c]);
+            let (uv0, uv1, uv2) = (m.uvs[a], m.uvs[b], m.uvs[c]);
+            let (duv02, duv12) = (uv0 - uv2, uv1 - uv2);
+            let (dp02, dp12) = (p0 - p2, p1 - p2);
+            let det = duv02.x * duv12.y - duv02.y * duv12.x;
+            if det.abs() < 1e-12 {
+                continue;
+            }
+            let dpdu = (duv12.y * dp02 - duv02.y * dp12) / det;
+            let area = 0.5 * (p1 - p0).cross(p2 - p0).length();
+            let dir = dpdu.normalize_or_zero() * area;
+            t[a] += dir;
+            t[b] += dir;
+            t[c] += dir;
+        }
+    }
+    for (i, v) in t.iter_mut().enumerate() {
+        if v.length_squared() == 0.0 {
+            let n = m.normals.get(i).copied().unwrap_or(Vec3::Z);
+            *v = Frame::from_normal(n.normalize_or(Vec3::Z)).x;
+        } else {
+            *v = v.normalize();
+        }
+    }
+    t
+}
+
+/// dp/du and dp/dv of a triangle's uv parameterisation (as Mitsuba's meshes compute
+/// them); for uvs that do not span the plane, two tangents of the normal `ng`.
+pub(super) fn uv_derivatives(p: [Vec3; 3], uv: [Vec2; 3], ng: Vec3) -> [Vec3; 2] {
+    let (dp0, dp1) = (p[1] - p[0], p[2] - p[0]);
+    let (duv0, duv1) = (uv[1] - uv[0], uv[2] - uv[0]);
+    let det = duv0.x * duv1.y - duv0.y * duv1.x;
+    if det == 0.0 || !det.is_finite() {
+        let f = Frame::from_normal(ng);
+        return [f.x, f.y];
+    }
+    let inv = 1.0 / det;
+    [
+        (dp0 * duv1.y - dp1 * duv0.y) * inv,
+        (dp1 * duv0.x - dp0 * duv1.x) * inv,
+    ]
+}
+
+/// A vertex: everything a hit interpolates, in one record (one bounds check and one cache
+/// line per vertex instead of four arrays).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Vertex {
+    pub(super) p: Vec3,
+    /// Normal (zero for meshes without normals).
+    pub(super) n: Vec3,
+    /// Texture coordinates (zero for meshes without them).
+    pub(super) uv: Vec2,
+    /// Thread direction.
+    pub(super) t: Vec3,
+}
+
+/// A triangle: its vertices, its object and its geometric normal
+/// `(p1 - p0) x (p2 - p0)`, normalised (+z when degenerate), computed once at build.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct TriInfo {
+    pub(super) v: [u32; 3],
+    pub(super) object: u32,
+    pub(super) ng: Vec3,
+}

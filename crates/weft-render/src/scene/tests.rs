@@ -1,0 +1,225 @@
+//! Tests of scene building and hits.
+
+use super::*;
+use crate::material::Material;
+
+#[test]
+fn thread_direction_is_continuous_across_triangle_edges() {
+    // Rays hitting a curved smooth mesh just either side of shared edges see
+    // (nearly) the same thread direction: no seams in the highlight direction.
+    let mut b = SceneBuilder::new();
+    let m = b.material(Material::diffuse(Rgb::ONE));
+    b.object(Mesh::drape(2.0, 0.8, 12), m);
+    let scene = b.build().unwrap();
+    let mut worst = 0.0f32;
+    for i in 0..200 {
+        let x = -0.9 + 1.8 * i as f32 / 199.0;
+        let y = 0.37 * x + 0.05;
+        let frame_at = |x: f32| {
+            let hit = scene
+                .intersect(&Ray::new(Vec3::new(x, y, 5.0), -Vec3::Z))
+                .unwrap_or_else(|| panic!("miss at ({x}, {y})"));
+            scene.interaction(&hit).frame
+        };
+        let (a, c) = (frame_at(x), frame_at(x + 1e-4));
+        worst = worst.max((a.x - c.x).length());
+        assert!((a.x.dot(a.z)).abs() < 1e-4, "u not orthogonal to n");
+    }
+    assert!(worst < 1e-2, "thread direction jumps by {worst}");
+}
+
+#[test]
+fn uv_derivatives_by_hand() {
+    // u runs along x over 2 units, v along y over 3: dp/du = (2, 0, 0), dp/dv =
+    // (0, 3, 0); the order of the vertices does not matter.
+    let p = [
+        Vec3::ZERO,
+        Vec3::new(2.0, 0.0, 0.0),
+        Vec3::new(0.0, 3.0, 0.0),
+    ];
+    let uv = [Vec2::ZERO, Vec2::X, Vec2::Y];
+    assert_eq!(
+        uv_derivatives(p, uv, Vec3::Z),
+        [Vec3::new(2.0, 0.0, 0.0), Vec3::new(0.0, 3.0, 0.0)]
+    );
+    let [du, dv] = uv_derivatives([p[1], p[2], p[0]], [uv[1], uv[2], uv[0]], Vec3::Z);
+    assert!((du - Vec3::new(2.0, 0.0, 0.0)).length() < 1e-6);
+    assert!((dv - Vec3::new(0.0, 3.0, 0.0)).length() < 1e-6);
+    // uvs on a line: two tangents of the normal.
+    let [du, dv] = uv_derivatives(p, [Vec2::ZERO, Vec2::X, Vec2::X * 2.0], Vec3::Z);
+    assert!(du.dot(Vec3::Z).abs() < 1e-6 && dv.dot(Vec3::Z).abs() < 1e-6);
+    assert!((du.cross(dv) - Vec3::Z).length() < 1e-5);
+}
+
+#[test]
+fn bad_objects_are_errors() {
+    let mut b = SceneBuilder::new();
+    b.object(Mesh::rectangle(1.0, 1.0), MaterialId(3));
+    assert!(matches!(b.build(), Err(SceneError::UnknownMaterial { .. })));
+    let mut b = SceneBuilder::new();
+    let m = b.material(Material::Black);
+    let mut mesh = Mesh::rectangle(1.0, 1.0);
+    mesh.indices.push([0, 1, 7]);
+    b.object(mesh, m);
+    assert!(matches!(b.build(), Err(SceneError::Mesh { .. })));
+}
+
+/// A unit square at z = 0 over [0, 1]^2 with uv = (x, y), flat, counter-clockwise from +z.
+fn unit_square() -> Mesh {
+    Mesh {
+        positions: vec![
+            Vec3::ZERO,
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::new(1.0, 1.0, 0.0),
+            Vec3::new(0.0, 1.0, 0.0),
+        ],
+        normals: Vec::new(),
+        uvs: vec![Vec2::ZERO, Vec2::X, Vec2::ONE, Vec2::Y],
+        indices: vec![[0, 1, 2], [0, 2, 3]],
+    }
+}
+
+/// The square placed by T(1, 2, 3) Rx(90 deg) S(2, 3, 1): (x, y, 0) goes to
+/// (2x + 1, 2, 3y + 3), so it stands in the plane y = 2 over x in [1, 3], z in [3, 6];
+/// its normal +z goes to -y, dP/du = (1, 0, 0) to (2, 0, 0) and dP/dv = (0, 1, 0) to
+/// (0, 0, 3). A tilted triangle in the plane x + z = 1 (normal (1, 0, 1) / sqrt 2),
+/// stretched by 2 along x: the plane x / 2 + z = 1, normal (1, 0, 2) / sqrt 5 by the
+/// inverse transpose (the transform itself would give (2, 0, 1) / sqrt 5).
+fn placed_groups() -> Scene {
+    let mut b = SceneBuilder::new();
+    let m = b.material(Material::diffuse(Rgb::ONE));
+    // One object of the scene's own, far away, so that scene triangle numbers shift.
+    b.object(
+        Mesh::rectangle(1.0, 1.0).transformed(Affine3A::from_translation(Vec3::Z * -50.0)),
+        m,
+    );
+    let square = b.group();
+    b.group_object(square, unit_square(), m);
+    b.instance(
+        square,
+        Affine3A::from_translation(Vec3::new(1.0, 2.0, 3.0))
+            * Affine3A::from_rotation_x(std::f32::consts::FRAC_PI_2)
+            * Affine3A::from_scale(Vec3::new(2.0, 3.0, 1.0)),
+    );
+    let tilted = b.group();
+    let tri = Mesh {
+        positions: vec![
+            Vec3::new(1.0, -5.0, 0.0),
+            Vec3::new(1.0, 5.0, 0.0),
+            Vec3::new(0.0, 0.0, 1.0),
+        ],
+        normals: Vec::new(),
+        uvs: Vec::new(),
+        indices: vec![[0, 1, 2]],
+    };
+    b.group_object(tilted, tri, m);
+    b.instance(tilted, Affine3A::from_scale(Vec3::new(2.0, 1.0, 1.0)));
+    b.build().unwrap()
+}
+
+#[test]
+fn rays_hit_instanced_groups_where_derived_by_hand() {
+    let scene = placed_groups();
+    assert_eq!((scene.instance_count(), scene.bvh_count()), (2, 3));
+    assert_eq!(scene.triangle_count(), 2 + 2 + 1);
+    let close = |a: Vec3, b: Vec3| (a - b).length() < 1e-5;
+    // (2, -1, 4.2) along +y: t = 3 at (2, 2, 4.2), uv ((2 - 1) / 2, (4.2 - 3) / 3).
+    let ray = Ray::new(Vec3::new(2.0, -1.0, 4.2), Vec3::Y);
+    let hit = scene.intersect(&ray).unwrap();
+    assert!((hit.t - 3.0).abs() < 1e-5, "{}", hit.t);
+    let it = scene.interaction(&hit);
+    assert!(close(it.p, Vec3::new(2.0, 2.0, 4.2)), "{}", it.p);
+    assert!(
+        close(it.ng, -Vec3::Y) && close(it.frame.z, -Vec3::Y),
+        "{}",
+        it.ng
+    );
+    assert!((it.uv - Vec2::new(0.5, 0.4)).length() < 1e-5, "{}", it.uv);
+    // The group's first triangle (y < x), numbered within the group.
+    assert_eq!(it.prim, 0);
+    let (dpdu, dpdv) = scene.position_derivatives(&hit);
+    assert!(close(dpdu, Vec3::new(2.0, 0.0, 0.0)) && close(dpdv, Vec3::new(0.0, 0.0, 3.0)));
+    assert!(it.frame.x.dot(it.frame.z).abs() < 1e-5);
+    // A direction of length 2: t = 1.5, at (1.5, 2, 5.7), uv (0.25, 0.9), second triangle.
+    let hit = scene
+        .intersect(&Ray::new(Vec3::new(1.5, -1.0, 5.7), Vec3::Y * 2.0))
+        .unwrap();
+    assert!((hit.t - 1.5).abs() < 1e-5, "{}", hit.t);
+    let it = scene.interaction(&hit);
+    assert!(close(it.p, Vec3::new(1.5, 2.0, 5.7)), "{}", it.p);
+    assert!((it.uv - Vec2::new(0.25, 0.9)).length() < 1e-5, "{}", it.uv);
+    assert_eq!(it.prim, 1);
+    // Beyond the placed square (x > 3), and where the square is before placing: nothing.
+    assert!(
+        scene
+            .intersect(&Ray::new(Vec3::new(3.5, -1.0, 4.2), Vec3::Y))
+            .is_none()
+    );
+    assert!(!scene.occluded(&Ray::new(Vec3::new(3.5, -1.0, 4.2), Vec3::Y)));
+    // (Below the tilted triangle, which lies at z = 0.65 there.)
+    assert!(
+        scene
+            .intersect(&Ray::new(Vec3::new(0.7, 0.6, 0.3), -Vec3::Z))
+            .is_none()
+    );
+    // A segment that ends before the square is not blocked; one past it is.
+    let seg = |t_max| Ray {
+        o: Vec3::new(2.0, -1.0, 4.2),
+        d: Vec3::Y,
+        t_max,
+    };
+    assert!(!scene.occluded(&seg(2.9)) && scene.occluded(&seg(3.1)));
+    // The stretched tilted triangle: (1, 0, 5) down -z meets x / 2 + z = 1 at z = 0.5.
+    let hit = scene
+        .intersect(&Ray::new(Vec3::new(1.0, 0.0, 5.0), -Vec3::Z))
+        .unwrap();
+    assert!((hit.t - 4.5).abs() < 1e-5, "{}", hit.t);
+    let it = scene.interaction(&hit);
+    assert!(close(it.p, Vec3::new(1.0, 0.0, 0.5)), "{}", it.p);
+    let n = Vec3::new(1.0, 0.0, 2.0) / 5f32.sqrt();
+    assert!(close(it.ng, n) && close(it.frame.z, n), "{}", it.ng);
+    // The scene's own rectangle is still there, at its own triangle numbers.
+    let own = scene
+        .intersect(&Ray::new(Vec3::new(0.1, 0.1, -40.0), -Vec3::Z))
+        .unwrap();
+    assert!(own.prim < 2 && (own.t - 10.0).abs() < 1e-4);
+}
+
+#[test]
+fn rays_spawned_on_a_far_instance_do_not_hit_it_again() {
+    // An instance 1e4 away, turned and stretched: the point's error bound must cover the
+    // transform's rounding both ways, or rays leaving it re-hit it.
+    let mut b = SceneBuilder::new();
+    let m = b.material(Material::diffuse(Rgb::ONE));
+    let g = b.group();
+    b.group_object(g, unit_square(), m);
+    let xf = Affine3A::from_translation(Vec3::new(1.0e4, -3.0e3, 7.0e3))
+        * Affine3A::from_rotation_z(0.3)
+        * Affine3A::from_rotation_x(1.1)
+        * Affine3A::from_scale(Vec3::new(700.0, 900.0, 1.0));
+    b.instance(g, xf);
+    let scene = b.build().unwrap();
+    let mut hits = 0;
+    for i in 0..40 {
+        for j in 0..40 {
+            let target = xf.transform_point3(Vec3::new(
+                (i as f32 + 0.5) / 40.0,
+                (j as f32 + 0.5) / 40.0,
+                0.0,
+            ));
+            let o = target + Vec3::new(-300.0, -2000.0, 500.0) + Vec3::X * (i * j) as f32;
+            let ray = Ray::new(o, target - o);
+            let Some(hit) = scene.intersect(&ray) else {
+                continue;
+            };
+            hits += 1;
+            let it = scene.interaction(&hit);
+            // On through the surface, and back to where the ray came from.
+            assert!(scene.intersect(&it.continue_ray(&ray)).is_none(), "{i} {j}");
+            let back = it.spawn_ray(-ray.d);
+            assert!(scene.intersect(&back).is_none(), "{i} {j}");
+            assert!(!scene.occluded(&back), "{i} {j}");
+        }
+    }
+    assert!(hits > 1500, "{hits}");
+}
