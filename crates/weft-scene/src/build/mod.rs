@@ -2,13 +2,14 @@
 //! which hands each plugin to the file of its kind.
 //!
 //! One file per plugin kind: [`integrator`], [`sensor`] (with its film and sampler),
-//! [`shape`], [`emitter`], and the folders [`texture`] and [`bsdf`] with one file per
+//! [`shape`] (with [`instance`] for shapegroups and instances), [`emitter`], and the folders [`texture`] and [`bsdf`] with one file per
 //! plugin and the table of their plugins in their `mod.rs`. Every plugin reads its
 //! properties through [`Props`], so an unread property is an error at its line.
 
 mod attributes;
 mod bsdf;
 mod emitter;
+mod instance;
 mod integrator;
 mod refs;
 mod sensor;
@@ -72,6 +73,10 @@ pub(crate) struct Build<'e> {
     shape_attributes: Option<attributes::ShapeAttributes>,
     /// Triangles added to the scene so far (the next shape's first scene triangle).
     prims: u64,
+    /// Shapegroups built so far, by element.
+    groups: HashMap<usize, instance::BuiltGroup>,
+    /// Instances placed so far.
+    instances: usize,
     inputs: Inputs,
 }
 
@@ -168,6 +173,8 @@ impl<'e> Build<'e> {
             crop: None,
             shape_attributes: None,
             prims: 0,
+            groups: HashMap::new(),
+            instances: 0,
             inputs,
         };
         let (mut integrator, mut sensor) = (None::<&Element>, None::<&Element>);

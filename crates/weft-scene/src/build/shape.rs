@@ -3,7 +3,7 @@
 //! emitter.
 
 use glam::{Affine3A, Mat3, Vec3};
-use weft_render::{Material, MaterialId, Mesh, Rgb};
+use weft_render::{Emission, Material, MaterialId, Mesh, Rgb};
 
 use super::{Build, R, plugin_type};
 use crate::error::SceneFileError;
@@ -22,6 +22,8 @@ pub const SHAPES: &[&str] = &[
     "cylinder",
     "weft_drape",
     "weft_cushion",
+    "shapegroup",
+    "instance",
 ];
 
 /// Tessellation of the analytic shapes.
@@ -49,6 +51,32 @@ impl<'e> Build<'e> {
 
     pub(super) fn shape(&mut self, e: &'e Element) -> R<()> {
         let ty = plugin_type(e, SHAPES)?;
+        match ty {
+            "shapegroup" => return self.shapegroup(e).map(|_| ()),
+            "instance" => return self.instance(e),
+            _ => {}
+        }
+        let first_prim = u32::try_from(self.prims).unwrap_or(u32::MAX);
+        let (mesh, material, emission) = self.shape_mesh(e, ty, first_prim, None)?;
+        self.prims += mesh.indices.len() as u64;
+        match emission {
+            Some(em) => self.b.emitter(mesh, material, em),
+            None => self.b.object(mesh, material),
+        };
+        Ok(())
+    }
+
+    /// The mesh of shape `e` of type `ty` (not a group or an instance) placed by its
+    /// `to_world`, its material and its emission; `first_prim` is the index its first
+    /// triangle will have (for face attributes). `group` is the `shapegroup` that holds
+    /// it, if any: an emitter there is refused, as in Mitsuba.
+    pub(super) fn shape_mesh(
+        &mut self,
+        e: &'e Element,
+        ty: &str,
+        first_prim: u32,
+        group: Option<&'e Element>,
+    ) -> R<(Mesh, MaterialId, Option<Emission>)> {
         let p = self.props(e)?;
         let to_world = p.transform("to_world")?.unwrap_or(Affine3A::IDENTITY);
         let face_normals = p.bool("face_normals", false)?;
@@ -113,11 +141,16 @@ impl<'e> Build<'e> {
         // Placed in the world, it must be within the renderer's bounds (a huge scale or radius).
         mesh.validate()
             .map_err(|err| p.owner.error(format!("{}: {err}", p.label)))?;
-        let emission = match p.object("emitter")? {
-            Some(em) => Some(self.area_emission(em)?),
-            None => None,
+        let emission = match (p.object("emitter")?, group) {
+            (Some(em), Some(g)) => {
+                return Err(em.error(format!(
+                    "an emitter on a shape in the shapegroup at line {} cannot be instanced (Mitsuba 3 refuses it too: \"Instancing of emitters is not supported\"); put the emitting shape outside the group",
+                    g.pos.line
+                )));
+            }
+            (Some(em), None) => Some(self.area_emission(em)?),
+            (None, _) => None,
         };
-        let first_prim = u32::try_from(self.prims).unwrap_or(u32::MAX);
         let material = match p.object("bsdf")? {
             Some(b) if self.uses_mesh_attribute(b) => {
                 self.material_on_mesh(b, &mesh, attrs, first_prim, &p.label)?
@@ -126,12 +159,7 @@ impl<'e> Build<'e> {
             None => self.default_material(emission.is_some()),
         };
         p.finish()?;
-        self.prims += mesh.indices.len() as u64;
-        match emission {
-            Some(em) => self.b.emitter(mesh, material, em),
-            None => self.b.object(mesh, material),
-        };
-        Ok(())
+        Ok((mesh, material, emission))
     }
 
     /// The mesh file a shape names, with its attributes (PLY only).
