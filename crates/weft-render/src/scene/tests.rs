@@ -187,17 +187,22 @@ fn rays_hit_instanced_groups_where_derived_by_hand() {
 
 #[test]
 fn rays_spawned_on_a_far_instance_do_not_hit_it_again() {
-    // An instance 1e4 away, turned and stretched: the point's error bound must cover the
-    // transform's rounding both ways, or rays leaving it re-hit it.
+    // A group far from its own origin (a square 700 x 900 at (4e3, -3e3, 2.5e3)) brought
+    // near the world's origin by a turned instance: the hit point's error is the group
+    // space's (coordinates of thousands) and the world offset must cover it carried
+    // through the transform, and the rounding of the transform both ways; the world's own
+    // rounding is small there, so nothing else hides a re-hit.
     let mut b = SceneBuilder::new();
     let m = b.material(Material::diffuse(Rgb::ONE));
     let g = b.group();
-    b.group_object(g, unit_square(), m);
-    let xf = Affine3A::from_translation(Vec3::new(1.0e4, -3.0e3, 7.0e3))
-        * Affine3A::from_rotation_z(0.3)
-        * Affine3A::from_rotation_x(1.1)
+    let local = Affine3A::from_translation(Vec3::new(4.0e3, -3.0e3, 2.5e3))
         * Affine3A::from_scale(Vec3::new(700.0, 900.0, 1.0));
-    b.instance(g, xf);
+    b.group_object(g, unit_square().transformed(local), m);
+    let place = Affine3A::from_rotation_z(0.3)
+        * Affine3A::from_rotation_x(1.1)
+        * Affine3A::from_translation(Vec3::new(-4.3e3, 3.4e3, -2.5e3));
+    b.instance(g, place);
+    let xf = place * local;
     let scene = b.build().unwrap();
     let mut hits = 0;
     for i in 0..40 {
@@ -207,8 +212,10 @@ fn rays_spawned_on_a_far_instance_do_not_hit_it_again() {
                 (j as f32 + 0.5) / 40.0,
                 0.0,
             ));
-            let o = target + Vec3::new(-300.0, -2000.0, 500.0) + Vec3::X * (i * j) as f32;
-            let ray = Ray::new(o, target - o);
+            let o = target + Vec3::new(-30.0, -200.0, 50.0) + Vec3::X * (i * j) as f32 * 0.1;
+            // Unit directions: obvhs's boxes are entered from t = 1e-4 on, which for a long
+            // direction would hide a re-hit near the origin.
+            let ray = Ray::new(o, (target - o).normalize());
             let Some(hit) = scene.intersect(&ray) else {
                 continue;
             };
