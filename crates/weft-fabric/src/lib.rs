@@ -47,11 +47,11 @@ pub use keys::{
 };
 pub use parse::{from_table, parse};
 pub use read::{MAX_FILE_BYTES, read_bytes};
-pub use weave::{FabricFile, PATTERN_NAMES, WEAVE_KEYS, load_file, parse_file};
+pub use weave::{FabricFile, PATTERN_NAMES, PatternSource, WEAVE_KEYS, load_file, parse_file};
 pub use wif::{
     EncodedColors, MAX_WIF_BYTES, WifDraft, WifError, WifWarning, read_wif, srgb_to_linear,
 };
-pub use write::to_toml;
+pub use write::{file_to_toml, to_toml};
 
 use std::path::Path;
 use weft_bsdf::FabricParams;
@@ -83,6 +83,15 @@ pub fn resolve(arg: &str) -> Result<FabricParams, FabricFileError> {
             suggestion: suggest::nearest(arg, &weft_bsdf::PRESET_KEYS),
         }),
     })
+}
+
+/// [`resolve`] for the readers of woven fabrics: a fabric file with its weave keys
+/// ([`load_file`]), or a preset without them.
+pub fn resolve_file(arg: &str) -> Result<FabricFile, FabricFileError> {
+    if arg.ends_with(".toml") {
+        return load_file(arg);
+    }
+    resolve(arg).map(FabricFile::far)
 }
 
 /// A one-line description of the preset `key`, or `None` for an unknown key.

@@ -6,7 +6,7 @@ use crate::error::{ErrorKind, FabricFileError, Position};
 use crate::parse::{describe_value, parse_document};
 use crate::suggest::nearest;
 use std::ops::Range;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use toml::Spanned;
 use toml::de::{DeTable, DeValue};
 use weft_bsdf::weave::{SatinFace, ShadowMode, TwillDirection, WeaveMatrix, WeaveParams};
@@ -22,6 +22,9 @@ pub struct FabricFile {
     pub transmission: Rgb,
     /// The `[weave]` table, when the file has one.
     pub weave: Option<WeaveParams>,
+    /// How `[weave]` named its pattern (present exactly when `weave` is), so that the
+    /// table is written back as it was read ([`crate::file_to_toml`]).
+    pub pattern: Option<PatternSource>,
     /// The warnings of a WIF draft the weave was read from.
     pub warnings: Vec<String>,
 }
@@ -33,9 +36,58 @@ impl FabricFile {
             params,
             transmission: Rgb::ZERO,
             weave: None,
+            pattern: None,
             warnings: Vec::new(),
         }
     }
+
+    /// Whether the file says more than the far field: a `[weave]` or a non-black
+    /// `transmission`.
+    pub fn is_woven(&self) -> bool {
+        self.weave.is_some() || self.transmission != Rgb::ZERO
+    }
+}
+
+/// The pattern of a `[weave]` table as the file names it (weave spec 8.1): the key
+/// values that built the matrix, the satin move resolved.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PatternSource {
+    /// `pattern = "plain"`.
+    Plain,
+    /// `pattern = "twill"` with `over`, `under` and `direction`.
+    Twill {
+        /// Wefts the warp floats over.
+        over: u32,
+        /// Wefts it passes under.
+        under: u32,
+        /// z or s.
+        direction: TwillDirection,
+    },
+    /// `pattern = "satin"` with `harness`, `move` (resolved when the file left it out)
+    /// and `face`.
+    Satin {
+        /// n.
+        harness: u32,
+        /// k.
+        step: u32,
+        /// Warp- or weft-faced.
+        face: SatinFace,
+    },
+    /// `pattern = "basket"` with `size`.
+    Basket {
+        /// m.
+        size: u32,
+    },
+    /// `pattern = "matrix"`: the rows are the weave's matrix.
+    Matrix,
+    /// `pattern = "wif"`.
+    Wif {
+        /// The draft, as an absolute path (it was read from there), so that a fabric
+        /// written elsewhere still finds it.
+        path: PathBuf,
+        /// `wif_colors`.
+        colors: bool,
+    },
 }
 
 /// The keys of `[weave]`.
@@ -85,17 +137,18 @@ pub fn parse_file(text: &str, file: &str) -> Result<FabricFile, FabricFileError>
         Some(value) => reader.transmission(value, &params)?,
         None => Rgb::ZERO,
     };
-    let (weave, warnings) = match table.get_key_value("weave") {
+    let (weave, pattern, warnings) = match table.get_key_value("weave") {
         Some((key, value)) => {
-            let (weave, warnings) = reader.weave(key, value)?;
-            (Some(weave), warnings)
+            let (weave, pattern, warnings) = reader.weave(key, value)?;
+            (Some(weave), Some(pattern), warnings)
         }
-        None => (None, Vec::new()),
+        None => (None, None, Vec::new()),
     };
     Ok(FabricFile {
         params,
         transmission,
         weave,
+        pattern,
         warnings,
     })
 }
@@ -259,7 +312,7 @@ impl WeaveReader<'_> {
         &mut self,
         key: &Spanned<std::borrow::Cow<'_, str>>,
         value: &Value<'_>,
-    ) -> Result<(WeaveParams, Vec<String>), FabricFileError> {
+    ) -> Result<(WeaveParams, PatternSource, Vec<String>), FabricFileError> {
         let Some(table) = value.get_ref().as_table() else {
             return Err(self.wrong_type("weave", value, "a table ([weave])"));
         };
@@ -323,8 +376,12 @@ impl WeaveReader<'_> {
         };
         let mut warnings = Vec::new();
         let mut colors = None;
+        let source;
         let matrix = match pattern {
-            "plain" => WeaveMatrix::plain(),
+            "plain" => {
+                source = PatternSource::Plain;
+                WeaveMatrix::plain()
+            }
             "twill" => {
                 let over = self.integer("weave.over", required("over")?, 1, 63)?;
                 let under = self.integer("weave.under", required("under")?, 1, 63)?;
@@ -334,6 +391,11 @@ impl WeaveReader<'_> {
                         _ => TwillDirection::Z,
                     },
                     None => TwillDirection::Z,
+                };
+                source = PatternSource::Twill {
+                    over,
+                    under,
+                    direction,
                 };
                 WeaveMatrix::twill(over, under, direction).map_err(|e| bsdf(e, pattern_value))?
             }
@@ -350,13 +412,23 @@ impl WeaveReader<'_> {
                     },
                     None => SatinFace::Warp,
                 };
-                WeaveMatrix::satin(harness, step, face).map_err(|e| bsdf(e, pattern_value))?
+                let matrix =
+                    WeaveMatrix::satin(harness, step, face).map_err(|e| bsdf(e, pattern_value))?;
+                // Built, so a left-out move has its default.
+                let step = step.or_else(|| WeaveMatrix::default_satin_move(harness));
+                source = PatternSource::Satin {
+                    harness,
+                    step: step.unwrap_or(1),
+                    face,
+                };
+                matrix
             }
             "basket" => {
                 let size = match get("size") {
                     Some(v) => self.integer("weave.size", v, 1, 32)?,
                     None => 2,
                 };
+                source = PatternSource::Basket { size };
                 WeaveMatrix::basket(size).map_err(|e| bsdf(e, pattern_value))?
             }
             "matrix" => {
@@ -376,6 +448,7 @@ impl WeaveReader<'_> {
                     };
                     rows.push(s.to_owned());
                 }
+                source = PatternSource::Matrix;
                 WeaveMatrix::from_strings(&rows, "weave.matrix").map_err(|e| {
                     let field = e.field().unwrap_or("weave.matrix").to_owned();
                     let index = field
@@ -421,6 +494,12 @@ impl WeaveReader<'_> {
                     .map_err(|e| fail(e.to_string()))?;
                 warnings = draft.warnings.iter().map(ToString::to_string).collect();
                 colors = draft.thread_colors();
+                // It was just read, so it exists; the absolute path is what a fabric
+                // written elsewhere needs.
+                source = PatternSource::Wif {
+                    path: std::fs::canonicalize(&resolved).unwrap_or(resolved),
+                    colors: use_colors,
+                };
                 draft.matrix
             }
         };
@@ -450,7 +529,7 @@ impl WeaveReader<'_> {
             };
         }
         weave.validate().map_err(|e| bsdf(e, pattern_value))?;
-        Ok((weave, warnings))
+        Ok((weave, source, warnings))
     }
 }
 
