@@ -117,7 +117,20 @@ pub fn run(args: &FitArgs) -> Result<()> {
     }
     check_outputs(&inputs, &outputs)?;
     let data = Dataset::load(data_path, quantity)?;
-    let start = weft_fabric::resolve(init).context("--init")?;
+    // A woven --init keeps its [weave] and transmission in the fitted file: the fit is of
+    // the far field, which a weave leaves as it is (weave spec 0).
+    let init_file = weft_fabric::resolve_file(init).context("--init")?;
+    for warning in &init_file.warnings {
+        say!("warning: {warning}");
+    }
+    if init_file.weave.as_ref().is_some_and(|w| w.colors.is_some()) {
+        say!(
+            "warning: --init {init}: the weave's WIF thread colours are left out of the fit, \
+             which fits the threads' own albedos; the fitted file keeps the colours, so its \
+             far field differs from the fitted one (set wif_colors = false to fit what renders)"
+        );
+    }
+    let start = init_file.params.clone();
     let mut free = match &args.free {
         Some(list) => space::parse_list(list).context("--free")?,
         None => space::default_free(&start),
@@ -145,7 +158,17 @@ pub fn run(args: &FitArgs) -> Result<()> {
     let report = weft_fit::fit(&data, &space, &options)
         .with_context(|| format!("fitting {}", data_path.display()))?;
     // Files first, so a closed or full stdout cannot cost the user the fitted file.
-    let toml = weft_fabric::to_toml(&report.params);
+    let fitted = weft_fabric::FabricFile {
+        params: report.params.clone(),
+        ..init_file
+    };
+    if fitted.is_woven() {
+        // The fitted coverages must still give the back the front's holes, and so on.
+        let p = &fitted.params;
+        weft_bsdf::weave::WovenCloth::new(p, p, fitted.weave.as_ref(), fitted.transmission, 0.0)
+            .context("the fitted fabric with the weave of --init")?;
+    }
+    let toml = weft_fabric::file_to_toml(&fitted);
     if let Some(path) = &args.output {
         weft_render::write_atomic(path, toml.as_bytes())
             .with_context(|| format!("writing {}", path.display()))?;

@@ -276,7 +276,7 @@ fn a_missing_or_wrong_header_is_an_error() {
     assert!(!run.status.success());
     assert!(
         run.stderr.contains(
-            "stdin line 1: expected the header wi_x,wi_y,wi_z,wo_x,wo_y,wo_z, got '0,0,1,0,0,1'"
+            "stdin line 1: expected the header wi_x,wi_y,wi_z,wo_x,wo_y,wo_z (optionally followed by u,v and then dudx,dvdx,dudy,dvdy), got '0,0,1,0,0,1'"
         ),
         "{}",
         run.stderr

@@ -10,11 +10,12 @@ use std::ops::Range;
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use rayon::prelude::*;
-use weft_bsdf::{Fabric, Rgb, Vec3};
+use weft_bsdf::Rgb;
 
-use crate::bsdf::direction::normalise;
+use crate::bsdf::columns::{Columns, Row, parse_row};
 use crate::bsdf::fabric::FabricArgs;
 use crate::bsdf::line_limit::LineLimited;
+use crate::bsdf::model::Model;
 use crate::bsdf::number::Sig9;
 
 /// Arguments of `weft bsdf eval`.
@@ -23,24 +24,24 @@ use crate::bsdf::number::Sig9;
     after_help = "Input (stdin): CSV with the header wi_x,wi_y,wi_z,wo_x,wo_y,wo_z, one \
 direction pair per row in the local frame (u, v, n) = (warp, weft, normal); wi points to the \
 light, wo to the viewer; vectors are normalised on read; a line may hold at most 65536 \
-bytes.\n\
-Output (stdout): CSV with the header wi_x,wi_y,wi_z,wo_x,wo_y,wo_z,r,g,b: the normalised \
-vectors and F (linear RGB, the projected BSDF, which already contains the cosine), each with \
-9 significant digits.\n\
+bytes. For a fabric with a [weave] (docs/weave.md) the header may go on with u,v (texture \
+coordinates: the point model, the single thread at that point) and then with \
+dudx,dvdx,dudy,dvdy (their screen derivatives: the model filtered over that pixel \
+footprint); without them it is the far field. A fabric without a weave gives the far field \
+whatever the columns.\n\
+Output (stdout): CSV with the input's header and r,g,b: the normalised vectors, the other \
+columns as read, and F (linear RGB, the projected BSDF, which already contains the cosine, \
+of the front face: 0 when wi or wo is below the surface), each with 9 significant digits. \
+A fabric with a transmission adds t_r,t_g,t_b: the colour tau T of light passing straight \
+through the gaps along the line through wo.\n\
 A malformed row (wrong column count, not a number, NaN or infinite, a zero vector) stops \
-the run with an error naming its line; the rows before it are written, it is not, and the \
-exit code is non-zero."
+the run with an error naming its line and column; the rows before it are written, it is \
+not, and the exit code is non-zero."
 )]
 pub struct EvalArgs {
     #[command(flatten)]
     pub fabric: FabricArgs,
 }
-
-/// The input header, and the names of its columns in errors.
-pub const INPUT_COLUMNS: [&str; 6] = ["wi_x", "wi_y", "wi_z", "wo_x", "wo_y", "wo_z"];
-
-/// The output header.
-pub const OUTPUT_HEADER: &str = "wi_x,wi_y,wi_z,wo_x,wo_y,wo_z,r,g,b";
 
 /// Rows read, then evaluated and written together: large enough to spread over the
 /// cores, small enough to keep memory flat (a few hundred bytes a row).
@@ -51,10 +52,10 @@ const CHUNK: usize = 512;
 
 /// Runs `weft bsdf eval` on stdin and stdout.
 pub fn run(args: &EvalArgs) -> Result<()> {
-    let fabric = args.fabric.build()?;
+    let model = args.fabric.model()?;
     let stdout = io::stdout().lock();
     let output = BufWriter::with_capacity(1 << 16, stdout);
-    match eval_csv(&fabric, io::stdin().lock(), output) {
+    match eval_csv(&model, io::stdin().lock(), output) {
         Ok(_) => Ok(()),
         // The reader went away (`weft bsdf eval ... | head`): nobody wants the rest.
         Err(e) if is_broken_pipe(&e) => Ok(()),
@@ -75,25 +76,24 @@ fn is_broken_pipe(error: &anyhow::Error) -> bool {
 ///
 /// The input is plain CSV of numbers: fields are split at commas and trimmed, blank lines
 /// are skipped (and counted), `\r\n` line ends are accepted; quoted fields are not.
-pub fn eval_csv(fabric: &Fabric, input: impl Read, mut output: impl Write) -> Result<u64> {
+pub fn eval_csv(model: &Model, input: impl Read, mut output: impl Write) -> Result<u64> {
     let mut lines = Lines::new(input);
 
     // The header.
     let Some((line, header)) = lines.next_line().context("reading stdin")? else {
         bail!(
             "stdin is empty: expected CSV with the header {}",
-            INPUT_COLUMNS.join(",")
+            Columns::Directions.header()
         );
     };
-    let names: Vec<&[u8]> = fields(header).collect();
-    if names != INPUT_COLUMNS.map(str::as_bytes) {
-        bail!(
-            "stdin line {line}: expected the header {}, got '{}'",
-            INPUT_COLUMNS.join(","),
-            String::from_utf8_lossy(header).trim(),
-        );
+    let columns =
+        Columns::from_header(header).map_err(|e| anyhow::anyhow!("stdin line {line}: {e}"))?;
+    let see_through = model.is_see_through();
+    let mut output_header = columns.header() + ",r,g,b";
+    if see_through {
+        output_header += ",t_r,t_g,t_b";
     }
-    writeln!(output, "{OUTPUT_HEADER}").context("writing stdout")?;
+    writeln!(output, "{output_header}").context("writing stdout")?;
 
     // A block of raw lines (their bytes, and each line's number and range), parsed,
     // evaluated and formatted in parallel chunks, then written in order.
@@ -132,9 +132,12 @@ pub fn eval_csv(fabric: &Fabric, input: impl Read, mut output: impl Write) -> Re
                     error: None,
                 };
                 for (line, range) in chunk {
-                    match parse_row(&bytes[range.clone()]) {
-                        Ok((wi, wo)) => {
-                            write_row(&mut out.text, wi, wo, fabric.eval(wi, wo));
+                    match parse_row(&bytes[range.clone()], columns) {
+                        Ok(row) => {
+                            let fp = row.footprint.as_ref();
+                            let f = model.eval(row.wi, row.wo, fp);
+                            let t = see_through.then(|| model.transmission(row.wo, fp));
+                            write_row(&mut out.text, &row, columns, f, t);
                             out.rows += 1;
                         }
                         Err(message) => {
@@ -173,22 +176,46 @@ struct Chunk {
     error: Option<String>,
 }
 
-/// One output row.
-fn write_row(text: &mut Vec<u8>, wi: Vec3, wo: Vec3, f: Rgb) {
+/// One output row: the directions, the footprint columns of the input, F and, for a
+/// see-through fabric, tau T.
+fn write_row(text: &mut Vec<u8>, row: &Row, columns: Columns, f: Rgb, t: Option<Rgb>) {
+    let (wi, wo) = (row.wi, row.wo);
     // Writing to a Vec cannot fail.
-    let _ = writeln!(
+    let _ = write!(
         text,
-        "{},{},{},{},{},{},{},{},{}",
+        "{},{},{},{},{},{}",
         Sig9(wi.x),
         Sig9(wi.y),
         Sig9(wi.z),
         Sig9(wo.x),
         Sig9(wo.y),
         Sig9(wo.z),
-        Sig9(f.x),
-        Sig9(f.y),
-        Sig9(f.z)
     );
+    write_footprint(text, row, columns);
+    let _ = write!(text, ",{},{},{}", Sig9(f.x), Sig9(f.y), Sig9(f.z));
+    if let Some(t) = t {
+        let _ = write!(text, ",{},{},{}", Sig9(t.x), Sig9(t.y), Sig9(t.z));
+    }
+    text.push(b'\n');
+}
+
+/// The footprint columns of a row as read: u and v (f64, shortest form that reads back
+/// to them), the derivatives (f32, 9 significant digits).
+pub fn write_footprint(text: &mut Vec<u8>, row: &Row, columns: Columns) {
+    let Some(fp) = &row.footprint else {
+        return;
+    };
+    let _ = write!(text, ",{},{}", fp.u, fp.v);
+    if let (Columns::Filtered, Some(d)) = (columns, fp.duv) {
+        let _ = write!(
+            text,
+            ",{},{},{},{}",
+            Sig9(d[0]),
+            Sig9(d[1]),
+            Sig9(d[2]),
+            Sig9(d[3])
+        );
+    }
 }
 
 /// The non-blank lines of a byte stream with their 1-based line numbers, read into one
@@ -222,44 +249,4 @@ impl<R: Read> Lines<R> {
             }
         }
     }
-}
-
-/// The comma-separated fields of a line, trimmed.
-fn fields(line: &[u8]) -> impl Iterator<Item = &[u8]> {
-    line.split(|&b| b == b',').map(<[u8]>::trim_ascii)
-}
-
-/// Six finite numbers making two non-zero vectors, normalised.
-fn parse_row(line: &[u8]) -> Result<(Vec3, Vec3), String> {
-    let count = fields(line).count();
-    if count != 6 {
-        return Err(format!(
-            "expected 6 columns ({}), got {count}",
-            INPUT_COLUMNS.join(","),
-        ));
-    }
-    let mut x = [0.0f64; 6];
-    for (k, field) in fields(line).enumerate() {
-        let text = std::str::from_utf8(field).unwrap_or("");
-        let value: f64 = text.parse().map_err(|_| {
-            format!(
-                "column {} ({}): '{}' is not a number",
-                k + 1,
-                INPUT_COLUMNS[k],
-                String::from_utf8_lossy(field)
-            )
-        })?;
-        if !value.is_finite() {
-            return Err(format!(
-                "column {} ({}): '{}' is not finite; expected a finite number",
-                k + 1,
-                INPUT_COLUMNS[k],
-                text
-            ));
-        }
-        x[k] = value;
-    }
-    let wi = normalise([x[0], x[1], x[2]]).ok_or("wi is the zero vector; expected a direction")?;
-    let wo = normalise([x[3], x[4], x[5]]).ok_or("wo is the zero vector; expected a direction")?;
-    Ok((wi, wo))
 }

@@ -3,6 +3,9 @@
 
 use anyhow::{Context, Result};
 use clap::Args;
+
+use crate::bsdf::model::Model;
+use weft_bsdf::weave::WovenCloth;
 use weft_bsdf::{Fabric, FabricParams, FresnelMode, Quadrature};
 use weft_fabric::MAX_TANGENT_SAMPLES;
 
@@ -18,17 +21,23 @@ pub struct FabricArgs {
 }
 
 impl FabricArgs {
-    /// The fabric's parameters with the overrides applied (not yet validated).
-    pub fn params(&self) -> Result<FabricParams> {
-        // The error names the file and line, or lists the presets: no context needed.
-        let mut params = weft_fabric::resolve(&self.fabric)?;
-        self.overrides.apply(&mut params);
-        Ok(params)
-    }
-
-    /// Builds the fabric, ready to evaluate.
-    pub fn build(&self) -> Result<Fabric> {
-        self.overrides.build(&self.fabric, self.params()?)
+    /// Builds the fabric with its weave keys (`weft bsdf eval|sample|pdf`, weave spec
+    /// 8.4): the far field exactly as before the weave existed when the file has neither a
+    /// `[weave]` nor a transmission, else the woven cloth; a WIF draft's warnings go to
+    /// stderr.
+    pub fn model(&self) -> Result<Model> {
+        let mut file = weft_fabric::resolve_file(&self.fabric)?;
+        for warning in &file.warnings {
+            say!("warning: {warning}");
+        }
+        if !file.is_woven() {
+            return Ok(Model::Far(self.overrides.build(&self.fabric, file.params)?));
+        }
+        self.overrides.apply(&mut file.params);
+        let p = &file.params;
+        let cloth = WovenCloth::new(p, p, file.weave.as_ref(), file.transmission, 0.0)
+            .with_context(|| format!("invalid fabric {}", self.fabric))?;
+        Ok(Model::Woven(Box::new(cloth)))
     }
 }
 

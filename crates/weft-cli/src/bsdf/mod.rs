@@ -14,11 +14,13 @@
 //! ```
 
 mod albedo;
+mod columns;
 mod direction;
 mod eval;
 mod fabric;
 mod line_limit;
 mod material;
+mod model;
 mod number;
 mod pdf;
 mod sample;
@@ -36,14 +38,16 @@ pub enum BsdfCommand {
     /// List the fabric presets, each with a one-line description.
     Presets,
     /// Print a fabric (a preset key, or a .toml file) as a fabric file with every
-    /// parameter written out; save it, edit it, pass it to --fabric.
+    /// parameter written out, its transmission and [weave] too; save it, edit it, pass it
+    /// to --fabric.
     Show {
         /// The preset key (see `weft bsdf presets`) or a fabric file ending in .toml.
         #[arg(value_name = "KEY|FILE.toml")]
         fabric: String,
     },
     /// Evaluate the projected BSDF F(wi, wo) for direction pairs read as CSV on stdin
-    /// (header wi_x,wi_y,wi_z,wo_x,wo_y,wo_z, local frame (u, v, n)); writes CSV with r,g,b.
+    /// (header wi_x,wi_y,wi_z,wo_x,wo_y,wo_z, local frame (u, v, n), then optionally u,v
+    /// and dudx,dvdx,dudy,dvdy for a woven fabric); writes CSV with r,g,b.
     Eval(eval::EvalArgs),
     /// Print the directional albedo rho(wo) = integral of F(wi, wo) dwi on a grid of
     /// viewing directions (spec section 7), with its integration error estimate.
@@ -85,13 +89,17 @@ fn presets_list() -> String {
         .collect()
 }
 
-/// `weft bsdf show`: the fabric as a file, with the preset named in a comment.
+/// `weft bsdf show`: the fabric as a file, with the preset named in a comment; a woven
+/// fabric with its `transmission` and `[weave]` (weave spec 8.1).
 fn show(fabric: &str) -> Result<()> {
-    let params = weft_fabric::resolve(fabric).context("cannot show the fabric")?;
+    let file = weft_fabric::resolve_file(fabric).context("cannot show the fabric")?;
+    for warning in &file.warnings {
+        say!("warning: {warning}");
+    }
     let mut text = String::new();
     if let Some(description) = weft_fabric::preset_description(fabric) {
         text = format!("# Preset {fabric}: {description}.\n");
     }
-    text += &weft_fabric::to_toml(&params);
+    text += &weft_fabric::file_to_toml(&file);
     stdout::print(&text)
 }

@@ -3,23 +3,24 @@
 
 use std::io::{self, BufRead, BufWriter, Write};
 
-use anyhow::{Context, Result, bail};
-use clap::Args;
-use weft_bsdf::Vec3;
-
-use crate::bsdf::direction::{normalise, parse_number};
+use crate::bsdf::columns::{Columns, Row, parse_row};
+use crate::bsdf::eval::write_footprint;
 use crate::bsdf::fabric::FabricArgs;
 use crate::bsdf::line_limit::LineLimited;
 use crate::bsdf::number::Sig9;
+use anyhow::{Context, Result, bail};
+use clap::Args;
 
 /// Arguments of `weft bsdf pdf`.
 #[derive(Args, Debug)]
 #[command(
     after_help = "Input (stdin): CSV with the header wi_x,wi_y,wi_z,wo_x,wo_y,wo_z, as for \
-`weft bsdf eval`; vectors are normalised on read.\n\
-Output (stdout): CSV with the header wi_x,wi_y,wi_z,wo_x,wo_y,wo_z,pdf: the normalised vectors \
-and the density in solid angle (1/sr) with which `weft bsdf sample` draws wi for wo (0 when \
-either is below the surface).\n\
+`weft bsdf eval`, optionally followed by u,v and then dudx,dvdx,dudy,dvdy for a fabric \
+with a [weave]; vectors are normalised on read.\n\
+Output (stdout): CSV with the input's header and pdf: the normalised vectors, the other \
+columns as read, and the density in solid angle (1/sr) with which `weft bsdf sample` draws \
+wi for wo (0 when either is below the surface; for a fabric with a transmission, the \
+density of reflection samples, which is 1 - P_T times the reflection sampler's).\n\
 A malformed row stops the run with an error naming its line; the rows before it are written."
 )]
 pub struct PdfArgs {
@@ -27,26 +28,19 @@ pub struct PdfArgs {
     pub fabric: FabricArgs,
 }
 
-/// The input header of `weft bsdf pdf`.
-const PDF_INPUT: [&str; 6] = ["wi_x", "wi_y", "wi_z", "wo_x", "wo_y", "wo_z"];
-
 /// Runs `weft bsdf pdf` on stdin and stdout.
 pub fn run(args: &PdfArgs) -> Result<()> {
-    let fabric = args.fabric.build()?;
+    let model = args.fabric.model()?;
     let out = BufWriter::with_capacity(1 << 16, io::stdout().lock());
-    pdf_csv(LineLimited::new(io::stdin().lock()), out, |wi, wo| {
-        fabric.pdf(wi, wo)
+    pdf_csv(LineLimited::new(io::stdin().lock()), out, |row| {
+        model.pdf(row.wi, row.wo, row.footprint.as_ref())
     })?;
     Ok(())
 }
 
 /// Reads direction pairs from `input`, writes them with `pdf(wi, wo)`; returns the row
 /// count. A malformed row: the rows before it are written and the error names its line.
-fn pdf_csv(
-    input: impl BufRead,
-    mut output: impl Write,
-    pdf: impl Fn(Vec3, Vec3) -> f32,
-) -> Result<u64> {
+fn pdf_csv(input: impl BufRead, mut output: impl Write, pdf: impl Fn(&Row) -> f32) -> Result<u64> {
     let mut lines = input.lines().enumerate().filter(|(_, l)| {
         // Blank lines are skipped (and counted); read errors are kept.
         l.as_ref().map_or(true, |l| !l.trim().is_empty())
@@ -54,65 +48,42 @@ fn pdf_csv(
     let Some((index, header)) = lines.next() else {
         bail!(
             "stdin is empty: expected CSV with the header {}",
-            PDF_INPUT.join(",")
+            Columns::Directions.header()
         );
     };
     let header = header.context("reading stdin")?;
-    let names: Vec<&str> = header.split(',').map(str::trim).collect();
-    if names != PDF_INPUT {
-        bail!(
-            "stdin line {}: expected the header {}, got '{}'",
-            index + 1,
-            PDF_INPUT.join(","),
-            header.trim()
-        );
-    }
-    writeln!(output, "{},pdf", PDF_INPUT.join(",")).context("writing stdout")?;
+    let columns = Columns::from_header(header.trim_end().as_bytes())
+        .map_err(|e| anyhow::anyhow!("stdin line {}: {e}", index + 1))?;
+    writeln!(output, "{},pdf", columns.header()).context("writing stdout")?;
+    let mut text = Vec::with_capacity(256);
     let mut rows = 0u64;
     for (index, line) in lines {
         let line = line.context("reading stdin")?;
-        let row = parse_row(&line).map_err(|message| {
+        let row = parse_row(line.trim_end().as_bytes(), columns).map_err(|message| {
             // Keep what was written so far.
             let _ = output.flush();
             anyhow::anyhow!("stdin line {}: {message}", index + 1)
         })?;
-        let (wi, wo) = row;
-        writeln!(
-            output,
-            "{},{},{},{},{},{},{}",
+        let (wi, wo) = (row.wi, row.wo);
+        text.clear();
+        // Writing to a Vec cannot fail.
+        let _ = write!(
+            text,
+            "{},{},{},{},{},{}",
             Sig9(wi.x),
             Sig9(wi.y),
             Sig9(wi.z),
             Sig9(wo.x),
             Sig9(wo.y),
             Sig9(wo.z),
-            Sig9(pdf(wi, wo))
-        )
-        .context("writing stdout")?;
+        );
+        write_footprint(&mut text, &row, columns);
+        let _ = writeln!(text, ",{}", Sig9(pdf(&row)));
+        output.write_all(&text).context("writing stdout")?;
         rows += 1;
     }
     output.flush().context("writing stdout")?;
     Ok(rows)
-}
-
-/// Six finite numbers making two non-zero vectors, normalised.
-fn parse_row(line: &str) -> Result<(Vec3, Vec3), String> {
-    let fields: Vec<&str> = line.split(',').map(str::trim).collect();
-    if fields.len() != 6 {
-        return Err(format!(
-            "expected 6 columns ({}), got {}",
-            PDF_INPUT.join(","),
-            fields.len()
-        ));
-    }
-    let mut x = [0.0f64; 6];
-    for (k, field) in fields.iter().enumerate() {
-        x[k] = parse_number(field)
-            .map_err(|problem| format!("column {} ({}): {problem}", k + 1, PDF_INPUT[k]))?;
-    }
-    let wi = normalise([x[0], x[1], x[2]]).ok_or("wi is the zero vector; expected a direction")?;
-    let wo = normalise([x[3], x[4], x[5]]).ok_or("wo is the zero vector; expected a direction")?;
-    Ok((wi, wo))
 }
 
 #[cfg(test)]
@@ -121,7 +92,7 @@ mod tests {
 
     fn run(input: &str) -> (Result<u64>, String) {
         let mut out = Vec::new();
-        let result = pdf_csv(input.as_bytes(), &mut out, |wi, wo| wi.z + 10.0 * wo.z);
+        let result = pdf_csv(input.as_bytes(), &mut out, |r| r.wi.z + 10.0 * r.wo.z);
         (result, String::from_utf8(out).unwrap())
     }
 
