@@ -164,3 +164,56 @@ fn bad_rows_and_names_fail_with_the_place() {
         run.stderr
     );
 }
+
+#[test]
+fn a_woven_start_keeps_its_weave_and_transmission() {
+    let data = scratch("fit-woven.csv");
+    let run = weft(
+        &[
+            "fit",
+            "--synthesize",
+            "linen-plain",
+            "--step",
+            "15",
+            "-o",
+            path_str(&data),
+        ],
+        "",
+    );
+    assert!(run.status.success(), "{}", run.stderr);
+    // linen-plain with lobes 20% too wide, woven as a 2/1 s twill that lets light through.
+    let init = scratch("fit-woven-start.toml");
+    std::fs::write(
+        &init,
+        "preset = \"linen-plain\"\ntransmission = [0.6, 0.5, 0.4]\n[warp]\ngamma_s = 14.4\n\
+         [weft]\ngamma_s = 14.4\n[weave]\npattern = \"twill\"\nover = 2\nunder = 1\n\
+         direction = \"s\"\nwarp_density = 80.0\nweft_density = 60.0\nshadows = \"resolved\"\n",
+    )
+    .unwrap();
+    let fitted = scratch("fit-woven-fitted.toml");
+    let run = weft(
+        &[
+            "fit",
+            path_str(&data),
+            "--init",
+            path_str(&init),
+            "--free",
+            "gamma_s",
+            "--starts",
+            "1",
+            "-o",
+            path_str(&fitted),
+        ],
+        "",
+    );
+    assert!(run.status.success(), "{}", run.stderr);
+    let start = weft_fabric::load_file(&init).unwrap();
+    let back = weft_fabric::load_file(&fitted).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(back.weave, start.weave);
+    assert_eq!(back.pattern, start.pattern);
+    assert_eq!(back.transmission, start.transmission);
+    // The far field was fitted: linen's own 12 degrees, from 14.4.
+    for t in &back.params.threads {
+        assert!((t.gamma_s - 12.0).abs() < 0.3, "{}", t.gamma_s);
+    }
+}
