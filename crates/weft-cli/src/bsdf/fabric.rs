@@ -31,7 +31,9 @@ impl FabricArgs {
             say!("warning: {warning}");
         }
         if !file.is_woven() {
-            return Ok(Model::Far(self.overrides.build(&self.fabric, file.params)?));
+            return Ok(Model::Far(Box::new(
+                self.overrides.build(&self.fabric, file.params)?,
+            )));
         }
         self.overrides.apply(&mut file.params);
         let p = &file.params;

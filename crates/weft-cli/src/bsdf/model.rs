@@ -12,7 +12,7 @@ use weft_bsdf::{BsdfSample, Fabric, Rgb, Vec2, Vec3};
 pub enum Model {
     /// No weave, no transmission: [`Fabric`] exactly as before the weave existed; the
     /// footprint columns change nothing.
-    Far(Fabric),
+    Far(Box<Fabric>),
     /// A woven or see-through fabric (the back implicit: the front's parameters).
     Woven(Box<WovenCloth>),
 }
@@ -74,7 +74,7 @@ impl Model {
     /// A sampler for one `wo` on the front (`wo.z >= 0`).
     pub fn sampler(&self, wo: Vec3, footprint: Option<&Footprint>) -> Sampler<'_> {
         match self {
-            Model::Far(fabric) => Sampler::Far(fabric.sampler(wo)),
+            Model::Far(fabric) => Sampler::Far(Box::new(fabric.sampler(wo))),
             Model::Woven(cloth) => Sampler::Woven(Box::new(
                 cloth.sampler(footprint.unwrap_or(&far_footprint()), wo),
             )),
@@ -82,10 +82,10 @@ impl Model {
     }
 }
 
-/// A [`Model`]'s sampler for one `wo`.
+/// A [`Model`]'s sampler for one `wo` (one per run: both are boxed, being large).
 pub enum Sampler<'a> {
     /// The far field's.
-    Far(weft_bsdf::FabricSampler<'a>),
+    Far(Box<weft_bsdf::FabricSampler<'a>>),
     /// The woven cloth's: the straight-through lobe (wi = -wo, its discrete probability
     /// as pdf) or a reflection.
     Woven(Box<WovenClothSampler<'a>>),
