@@ -91,4 +91,30 @@ fn scenes_without_a_weave_render_alike_with_the_weave_paths_on() {
         ..weft_render::default_settings()
     };
     renders_alike_with_the_weave_paths_on("the default scene", default_scene().unwrap(), &settings);
+
+    // Negative control: the same comparison sees the default scene's cloth woven (a
+    // coarse plain weave, seen up close).
+    let mut scene = default_scene().unwrap();
+    let before = render_bits(&scene, &settings);
+    let mut replaced = 0;
+    for m in &mut scene.materials {
+        if let Material::Cloth(c) = m {
+            let w = WeaveParams::new(WeaveMatrix::plain(), 3.0, 3.0);
+            let (front, back) = (c.cloth.front.params(), c.cloth.back.params());
+            let woven = WovenCloth::new(front, back, Some(&w), Rgb::ZERO, c.cloth.rotation);
+            *m = Material::woven_cloth(woven.unwrap());
+            replaced += 1;
+        }
+    }
+    assert!(replaced > 0, "the default scene has cloth");
+    let after = render_bits(&scene, &settings);
+    let differ = before.iter().zip(&after).filter(|(a, b)| a != b).count();
+    assert!(
+        differ > 0,
+        "weaving the default scene's cloth changes no pixel"
+    );
+    eprintln!(
+        "negative control: {differ} of {} pixels change",
+        before.len()
+    );
 }
