@@ -1,11 +1,19 @@
-//! Evaluates F for a million random pairs per preset and prints the CPU time per node, for
-//! quick comparisons on a busy machine (user CPU time, unlike wall time, is not inflated by
-//! other processes). The criterion bench `benches/eval.rs` gives the reported figures.
+//! Evaluates F for a million random pairs per preset and prints the time per node, for
+//! quick comparisons on a busy machine: on Linux the thread's own time on a CPU (from
+//! `/proc/thread-self/schedstat`, in nanoseconds), which other processes do not inflate
+//! (they still slow it through shared caches and clocks); elsewhere wall time. The
+//! criterion bench `benches/eval.rs` gives wall-clock figures for an idle machine.
 //!
-//! `cargo run --release -p weft-bsdf --example eval_throughput`
+//! `cargo run --release -p weft-bsdf --example eval_throughput [PAIRS]`
 
 use std::hint::black_box;
 use std::time::Instant;
+
+/// Nanoseconds this thread has run on a CPU, when the system says.
+fn cpu_ns() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    text.split_whitespace().next()?.parse().ok()
+}
 use weft_bsdf::{Fabric, PRESET_KEYS, Vec3};
 
 fn main() {
@@ -31,14 +39,18 @@ fn main() {
     for key in PRESET_KEYS {
         let fabric = Fabric::preset(key).unwrap();
         let nodes = fabric.nodes(0).len() + fabric.nodes(1).len();
-        let start = Instant::now();
+        let (start, cpu_start) = (Instant::now(), cpu_ns());
         let mut sum = Vec3::ZERO;
         for &(wi, wo) in &pairs {
             sum += fabric.eval(black_box(wi), black_box(wo));
         }
-        let ns = start.elapsed().as_secs_f64() * 1e9 / pairs.len() as f64;
+        let (elapsed, clock) = match (cpu_start, cpu_ns()) {
+            (Some(a), Some(b)) => ((b - a) as f64, "CPU"),
+            _ => (start.elapsed().as_secs_f64() * 1e9, "wall"),
+        };
+        let ns = elapsed / pairs.len() as f64;
         println!(
-            "{key:<32} {nodes:>3} nodes  {ns:>7.1} ns/eval  {:>5.1} ns/node  (checksum {:.3})",
+            "{key:<32} {nodes:>3} nodes  {ns:>7.1} ns/eval  {:>5.1} ns/node {clock}  (checksum {:.3})",
             ns / nodes as f64,
             sum.x
         );

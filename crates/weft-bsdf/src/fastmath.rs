@@ -7,6 +7,7 @@
 //! f32 rounding of the results for the ranges the model uses. Tests compare each against
 //! the f64 standard library.
 
+use crate::lanes::Lane;
 use std::f32::consts::{FRAC_PI_2, PI};
 
 /// `atan(z) / z` for `z^2 = s` in [0, 1], Chebyshev fit of 9 terms (Horner, highest first).
@@ -30,6 +31,18 @@ const EXP2: [f32; 7] = [
     0.055_480_63,
     0.240_230_45,
     0.693_146_93,
+    1.0,
+];
+
+/// `2^f` for f in [-1/2, 1/2], 7 terms: a least-squares fit at Chebyshev points, relative
+/// error below 2e-8 with these f32 coefficients (9e-8 evaluated in f32).
+const EXP2_CENTRED: [f32; 7] = [
+    0.000_153_375_76,
+    0.001_339_986,
+    0.009_618_52,
+    0.055_503_29,
+    0.240_226_46,
+    std::f32::consts::LN_2,
     1.0,
 ];
 
@@ -60,37 +73,48 @@ const SIN: [f32; 4] = [
 const COS: [f32; 5] = [0.000_024_379_88, -0.001_388_661_9, 0.041_666_617, -0.5, 1.0];
 
 #[inline(always)]
-fn horner<const N: usize>(x: f32, c: &[f32; N]) -> f32 {
-    let mut r = c[0];
+fn horner<L: Lane, const N: usize>(x: L, c: &[f32; N]) -> L {
+    let mut r = L::splat(c[0]);
     for &k in &c[1..] {
         // Not mul_add: without a target FMA unit that is a slow library call.
-        r = r * x + k;
+        r = r * x + L::splat(k);
     }
     r
 }
 
 /// `atan2(y, x)` in [-pi, pi], approximation error below 2e-8 rad.
 #[inline(always)]
-pub fn atan2(y: f32, x: f32) -> f32 {
+pub fn atan2<L: Lane>(y: L, x: L) -> L {
     let (ax, ay) = (x.abs(), y.abs());
-    let (num, den) = if ay > ax { (ax, ay) } else { (ay, ax) };
-    let z = if den > 0.0 { num / den } else { 0.0 };
-    let mut r = z * horner(z * z, &ATAN);
-    if ay > ax {
-        r = FRAC_PI_2 - r;
-    }
-    if x < 0.0 {
-        r = PI - r;
-    }
+    let swap = ay.gt(ax);
+    let (num, den) = (L::select(swap, ax, ay), L::select(swap, ay, ax));
+    // 0 / 0 where both are 0: the selection discards it.
+    let z = L::select(den.gt(L::splat(0.0)), num / den, L::splat(0.0));
+    let r = z * horner(z * z, &ATAN);
+    let r = L::select(swap, L::splat(FRAC_PI_2) - r, r);
+    let r = L::select(x.lt(L::splat(0.0)), L::splat(PI) - r, r);
     r.copysign(y)
+}
+
+/// `atan2(|y|, x)` in [0, pi] from `|y|`, for the node kernel: [`atan2`] without the
+/// sign, with minimum and maximum in place of the swap and one fewer selection
+/// (approximation error below 2e-8 rad).
+#[inline(always)]
+pub fn atan2_abs<L: Lane>(y_abs: L, x: L) -> L {
+    let ax = x.abs();
+    // 0 / TINY = 0 where both are 0.
+    let z = y_abs.fast_min(ax) / y_abs.fast_max(ax).fast_max(L::splat(f32::MIN_POSITIVE));
+    let r = z * horner(z * z, &ATAN);
+    let r = L::select(y_abs.gt(ax), L::splat(FRAC_PI_2) - r, r);
+    L::select(x.lt(L::splat(0.0)), L::splat(PI) - r, r)
 }
 
 /// `acos(x)` for x in [-1, 1] (clamped), approximation error below 6e-9 rad.
 #[inline(always)]
-pub fn acos(x: f32) -> f32 {
-    let a = x.abs().min(1.0);
-    let r = (1.0 - a).sqrt() * horner(a, &ACOS);
-    if x < 0.0 { PI - r } else { r }
+pub fn acos<L: Lane>(x: L) -> L {
+    let a = x.abs().min(L::splat(1.0));
+    let r = (L::splat(1.0) - a).sqrt() * horner(a, &ACOS);
+    L::select(x.lt(L::splat(0.0)), L::splat(PI) - r, r)
 }
 
 /// `(sin(x), cos(x))` for |x| up to 1e5, approximation error below 2e-9 (plus f32
@@ -124,20 +148,37 @@ pub fn sin_cos(x: f32) -> (f32, f32) {
 
 /// `exp(x)` for x <= 0, relative approximation error below 3e-9; 0 below e^-87.
 #[inline(always)]
-pub fn exp_neg(x: f32) -> f32 {
-    let t = x * std::f32::consts::LOG2_E;
-    let underflow = t < -126.0;
-    let t = t.max(-126.0);
-    // floor(t) by truncation (f32::floor is a library call on baseline x86-64, which
-    // would keep this from vectorising); t <= 0, so truncation rounds up when inexact.
-    let mut n = t as i32;
-    if n as f32 > t {
-        n -= 1;
-    }
-    let p = horner(t - n as f32, &EXP2);
+pub fn exp_neg<L: Lane>(x: L) -> L {
+    // 1.5 * 2^23: adding and subtracting it rounds |t| < 2^22 to an integer, in f32
+    // arithmetic alone (f32::floor is a library call on baseline x86-64, and SSE2 has no
+    // rounding instruction).
+    const ROUND: f32 = 12_582_912.0;
+    let t = x * L::splat(std::f32::consts::LOG2_E);
+    let underflow = t.lt(L::splat(-126.0));
+    let t = t.max(L::splat(-126.0));
+    let nearest = (t + L::splat(ROUND)) - L::splat(ROUND);
+    // floor(t): one less where rounding went up.
+    let n = nearest - L::select(nearest.gt(t), L::splat(1.0), L::splat(0.0));
+    let p = horner(t - n, &EXP2);
     // 2^n from the exponent bits; n is in [-126, 0].
-    let r = p * f32::from_bits(((n + 127) as u32) << 23);
-    if underflow { 0.0 } else { r }
+    L::select(underflow, L::splat(0.0), p * n.exp2_int())
+}
+
+/// `exp(x)` for x <= 0 (and NaN-free), relative approximation error below 1e-7 evaluated
+/// in f32; 0 below 2^-126. The node kernel's exponential: rounding `x log2(e)` to the
+/// nearest integer `n` and reading `2^n` from the bits of the same sum saves the floor
+/// correction of [`exp_neg`].
+#[inline(always)]
+pub fn exp_neg_nearest<L: Lane>(x: L) -> L {
+    // 1.5 * 2^23 + 127: t + SHIFT rounds t in [-126, 0] to an integer n and leaves n + 127
+    // in the low mantissa bits, the exponent field of 2^n once shifted left by 23.
+    const SHIFT: f32 = 12_583_039.0;
+    let t = x * L::splat(std::f32::consts::LOG2_E);
+    let underflow = t.lt(L::splat(-126.0));
+    let shifted = t.fast_max(L::splat(-126.0)) + L::splat(SHIFT);
+    let n = shifted - L::splat(SHIFT);
+    let p = horner(t - n, &EXP2_CENTRED);
+    L::select(underflow, L::splat(0.0), p * shifted.biased_exp2())
 }
 
 #[cfg(test)]
@@ -157,8 +198,8 @@ mod tests {
             }
         }
         assert!(worst < 5e-7, "worst atan2 error {worst:e}");
-        assert_eq!(atan2(0.0, 1.0), 0.0);
-        assert!((atan2(1.0, 0.0) - FRAC_PI_2).abs() < 1e-7);
+        assert_eq!(atan2(0.0f32, 1.0), 0.0);
+        assert!((atan2(1.0f32, 0.0) - FRAC_PI_2).abs() < 1e-7);
     }
 
     #[test]
@@ -169,8 +210,8 @@ mod tests {
             worst = worst.max((f64::from(acos(x)) - f64::from(x).acos()).abs());
         }
         assert!(worst < 5e-7, "worst acos error {worst:e}");
-        assert_eq!(acos(1.0), 0.0);
-        assert!((acos(-1.0) - PI).abs() < 1e-6);
+        assert_eq!(acos(1.0f32), 0.0);
+        assert!((acos(-1.0f32) - PI).abs() < 1e-6);
     }
 
     #[test]
@@ -205,6 +246,38 @@ mod tests {
     }
 
     #[test]
+    fn kernel_variants_match_std() {
+        let mut worst = 0.0f64;
+        for i in 0..=400 {
+            for j in 0..=400 {
+                let (y, x) = (0.005 * i as f64, -2.0 + 0.01 * j as f64);
+                let err = (f64::from(atan2_abs(y as f32, x as f32))
+                    - (y as f32 as f64).atan2(x as f32 as f64))
+                .abs();
+                worst = worst.max(err);
+            }
+        }
+        assert!(worst < 5e-7, "worst atan2_abs error {worst:e}");
+        assert_eq!(atan2_abs(0.0f32, 0.0), 0.0);
+        let mut worst = [0.0f64; 2];
+        for i in 0..=87000 {
+            let x = -1e-3 * i as f64;
+            let want = x.exp();
+            let err = (f64::from(exp_neg_nearest(x as f32)) - want).abs() / want;
+            let k = usize::from(x < -10.0);
+            worst[k] = worst[k].max(err);
+        }
+        // As for exp_neg: rounding x to f32 costs |x| * 6e-8 relative.
+        assert!(
+            worst[0] < 1e-6 && worst[1] < 1e-5,
+            "worst relative exp errors {worst:?}"
+        );
+        assert_eq!(exp_neg_nearest(0.0f32), 1.0);
+        assert_eq!(exp_neg_nearest(-200.0f32), 0.0);
+        assert_eq!(exp_neg_nearest(f32::NEG_INFINITY), 0.0);
+    }
+
+    #[test]
     fn exp_matches_std_relatively() {
         // Rounding x * log2(e) to f32 costs |x| * 6e-8 relative, so the bound grows with |x|;
         // the model's large arguments give contributions of e^-10 and below.
@@ -220,7 +293,7 @@ mod tests {
             worst[0] < 1e-6 && worst[1] < 1e-5,
             "worst relative exp errors {worst:?}"
         );
-        assert_eq!(exp_neg(0.0), 1.0);
-        assert_eq!(exp_neg(-200.0), 0.0);
+        assert_eq!(exp_neg(0.0f32), 1.0);
+        assert_eq!(exp_neg(-200.0f32), 0.0);
     }
 }

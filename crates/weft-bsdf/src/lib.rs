@@ -20,7 +20,9 @@
 //!
 //! Where things are: `params` (parameters, their validation, and the evaluation options
 //! with their names), `presets`, `curve` (tangent curves and their quadrature nodes),
-//! `frame` (the thread-set and node frames), `thread` (one node's scattering), `fabric`
+//! `frame` (the thread-set and node frames), `thread` (the sets compiled for evaluation,
+//! their nodes packed eight to a chunk, and the sums over them), `kernel` (the scattering
+//! of eight nodes at once, or one) on the lane types of `lanes`, `fabric`
 //! (F, and in `fabric/` its sampling: the node lobes, the mixture, the per-`wo` table and
 //! the sampler), `cloth` (the two sides, their frame map and the cloth's sampler),
 //! `albedo`, and the numerics `fastmath` and `warp`.
@@ -56,6 +58,8 @@ mod fabric;
 mod fastmath;
 mod frame;
 mod fresnel;
+mod kernel;
+mod lanes;
 mod params;
 mod presets;
 mod thread;

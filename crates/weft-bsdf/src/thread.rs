@@ -1,74 +1,53 @@
-//! One thread sample: its frame, angles and scattering (spec sections 2, 2.1-2.3).
+//! The thread sets of a fabric compiled for evaluation (spec sections 2-4): each set's
+//! constants, both sets' quadrature nodes packed eight to a chunk, and the sums over them;
+//! the scattering of the nodes themselves is the kernel of `kernel`.
 //!
 //! Everything here works on directions already expressed in a thread set's own frame
-//! `(d, e, n)`: `d` the set's base direction, `e` its in-plane axis (spec section 2).
+//! `(d, e, n)`: `d` the set's base direction, `e` its in-plane axis (spec section 2); a
+//! chunk's lanes of the weft take the fabric's local directions with `u` and `v` swapped.
 
-use crate::Rgb;
 use crate::curve::Node;
-use crate::fastmath::{acos, atan2, exp_neg};
 use crate::frame::{NodeDir, NodeFrame, SetDir};
-use crate::fresnel::{fr_exact, fr_schlick};
+use crate::kernel::{DirLanes, SetLanes, node_lanes};
+use crate::lanes::sum_lanes;
 use crate::params::{FresnelMode, ThreadParams};
-use std::f32::consts::PI;
-
-/// Width of the shadowing/masking and reweighting blend `u(x)` (spec section 2.2): 20 degrees.
-const SIGMA_U: f32 = 20.0 * PI / 180.0;
-/// Lower clamp of the volume term's denominator `cos(theta_i) + cos(theta_o)`.
-const MIN_COS_SUM: f32 = 1e-4;
-/// Lower clamp of `cos^2(theta_d)`; only guards f32 underflow at directions within about
-/// 1e-15 rad of the thread tangent, where the node's weight `cos(theta_i)` vanishes too.
-const MIN_COS2_THETA_D: f32 = 1e-30;
+use crate::{Rgb, Vec3};
+use wide::f32x8;
 
 /// A thread set's parameters, in radians, with the constants its evaluation needs.
 #[derive(Debug, Clone)]
 pub(crate) struct ThreadSet {
-    pub eta: f32,
     pub albedo: Rgb,
-    pub kd: f32,
     pub coverage: f32,
     pub nodes: Vec<Node>,
-    /// The same nodes packed for evaluation.
-    pub chunks: Vec<NodeChunk>,
-    /// `1 / (2 gamma_s^2)` and `1 / (gamma_s sqrt(2 pi))`.
-    pub surface_lobe: Gaussian,
-    /// The same for `gamma_v`.
-    pub volume_lobe: Gaussian,
-}
-
-/// The normalised Gaussian `g(gamma, x)` of spec section 2.1, with its constants.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Gaussian {
-    inv_two_var: f32,
-    norm: f32,
-}
-
-impl Gaussian {
-    pub fn new(gamma: f32) -> Gaussian {
-        let g = f64::from(gamma);
-        Gaussian {
-            // Capped so that 0 * inv_two_var stays 0 for absurdly narrow lobes.
-            inv_two_var: ((0.5 / (g * g)) as f32).min(f32::MAX),
-            norm: (1.0 / (g * (2.0 * std::f64::consts::PI).sqrt())) as f32,
-        }
-    }
-
-    #[inline]
-    pub fn eval(&self, x: f32) -> f32 {
-        self.norm * exp_neg(-x * x * self.inv_two_var)
-    }
+    /// The kernel's constants of this set.
+    pub consts: SetLanes<f32>,
 }
 
 impl ThreadSet {
     pub fn new(p: &ThreadParams, nodes: Vec<Node>) -> ThreadSet {
+        let eta2 = p.eta * p.eta;
+        let [surface, volume] = [p.gamma_s, p.gamma_v].map(|gamma| {
+            let g = f64::from(gamma.to_radians());
+            (
+                (1.0 / (g * (2.0 * std::f64::consts::PI).sqrt())) as f32,
+                // Capped so that 0 * (-1 / (2 gamma^2)) stays 0 for absurdly narrow lobes.
+                ((-0.5 / (g * g)) as f32).max(-f32::MAX),
+            )
+        });
         ThreadSet {
-            eta: p.eta,
             albedo: p.albedo,
-            kd: p.kd,
             coverage: p.coverage,
-            chunks: chunks(&nodes),
             nodes,
-            surface_lobe: Gaussian::new(p.gamma_s.to_radians()),
-            volume_lobe: Gaussian::new(p.gamma_v.to_radians()),
+            consts: SetLanes {
+                eta2,
+                inv_eta2: 1.0 / eta2,
+                f0: ((p.eta - 1.0) / (p.eta + 1.0)).powi(2),
+                kd: p.kd,
+                one_minus_kd: 1.0 - p.kd,
+                norm: [surface.0, volume.0],
+                neg_inv_two_var: [surface.1, volume.1],
+            },
         }
     }
 }
@@ -84,19 +63,6 @@ pub(crate) struct SetSums {
     pub visible: f32,
 }
 
-/// The unnormalised blend `u(x) = exp(-x^2 / (2 sigma^2))` of spec sections 2.2 and 2.3.
-#[inline]
-fn blend(x: f32) -> f32 {
-    exp_neg(-x * x * (0.5 / (SIGMA_U * SIGMA_U)))
-}
-
-/// `(1 - u(x)) a b + u(x) min(a, b)`, the shape shared by M and P.
-#[inline]
-fn mix(x: f32, a: f32, b: f32) -> f32 {
-    let u = blend(x);
-    (1.0 - u) * a * b + u * a.min(b)
-}
-
 /// The visible length `P_o` of a node seen from `o` alone (spec sections 2.3, 4).
 #[inline]
 pub(crate) fn visible_length(o: &NodeDir) -> f32 {
@@ -104,48 +70,9 @@ pub(crate) fn visible_length(o: &NodeDir) -> f32 {
     if len > 0.0 { (o.n / len).max(0.0) } else { 0.0 }
 }
 
-/// Nodes are evaluated in chunks of this many lanes, laid out so the compiler can
-/// vectorise the per-node arithmetic across them.
-pub(crate) const LANES: usize = 4;
-
-/// A chunk of [`LANES`] quadrature nodes in structure-of-arrays layout; the last chunk of a
-/// set is padded with weight-0 nodes.
-#[derive(Debug, Clone, Copy, Default)]
-pub(crate) struct NodeChunk {
-    pub cos_a: [f32; LANES],
-    pub sin_a: [f32; LANES],
-    pub weight: [f32; LANES],
-}
-
-/// Packs nodes into chunks.
-pub(crate) fn chunks(nodes: &[Node]) -> Vec<NodeChunk> {
-    nodes
-        .chunks(LANES)
-        .map(|part| {
-            let mut chunk = NodeChunk::default();
-            for (k, node) in part.iter().enumerate() {
-                chunk.cos_a[k] = node.cos_a;
-                chunk.sin_a[k] = node.sin_a;
-                chunk.weight[k] = node.weight;
-            }
-            chunk
-        })
-        .collect()
-}
-
-/// Guards divisions by lengths that can be exactly 0: every numerator divided by such a
-/// length is then 0 as well, which gives the spec's convention cos = 0 (section 2).
-const TINY: f32 = f32::MIN_POSITIVE;
-/// Caps the Bravais exit index as cos(theta_o) -> 0, where F_r -> 1; this keeps the
-/// Fresnel arithmetic finite while changing F_r by less than 1e-29.
-const MAX_ETA: f32 = 1e30;
-
 /// The scattering of one node, `(P M cos(theta_i) f_surface / cos^2(theta_d),
-/// P M cos(theta_i) f_volume / (A cos^2(theta_d)), P_o)` (spec sections 2-4).
-///
-/// Branch-free so that the compiler vectorises it across a chunk: it evaluates every term
-/// and then keeps `f_s` only where `P M cos(theta_i) > 0`, which is the spec's rule that
-/// such a node contributes 0 (the discarded values may be infinite; they never leave).
+/// P M cos(theta_i) f_volume / (A cos^2(theta_d)), P_o)` (spec sections 2-4): the kernel on
+/// one lane, as the weave's point model uses it.
 #[inline(always)]
 pub(crate) fn node_terms<const SCHLICK: bool>(
     set: &ThreadSet,
@@ -153,101 +80,111 @@ pub(crate) fn node_terms<const SCHLICK: bool>(
     wi: SetDir,
     wo: SetDir,
 ) -> [f32; 3] {
-    let fr = |eta: f32, c: f32| {
-        if SCHLICK {
-            fr_schlick(eta, c)
-        } else {
-            fr_exact(eta, c)
-        }
+    let dir = |w: SetDir| DirLanes {
+        d: w.d,
+        e: w.e,
+        z: w.z,
     };
-    // Both directions in the node's frame (t, n_t, b).
-    let NodeDir {
-        t: it,
-        n: in_,
-        b: ib,
-    } = frame.to_node(wi);
-    let NodeDir {
-        t: ot,
-        n: on,
-        b: ob,
-    } = frame.to_node(wo);
-
-    // Reweighting by visible length (2.3) from the (t, n_t)-plane projections.
-    let (len_i, len_o) = ((it * it + in_ * in_).sqrt(), (ot * ot + on * on).sqrt());
-    let p_i = (in_ / len_i.max(TINY)).max(0.0);
-    let p_o = (on / len_o.max(TINY)).max(0.0);
-    let cos_psi_d = ((it * ot + in_ * on) / (len_i * len_o).max(TINY)).clamp(-1.0, 1.0);
-
-    // Shadowing and masking (2.2) from the normal-plane projections, whose lengths are
-    // cos(theta).
-    let (cos_theta_i, cos_theta_o) = ((in_ * in_ + ib * ib).sqrt(), (on * on + ob * ob).sqrt());
-    let m_i = (in_ / cos_theta_i.max(TINY)).max(0.0);
-    let m_o = (on / cos_theta_o.max(TINY)).max(0.0);
-    let cos_phi_d = ((in_ * on + ib * ob) / (cos_theta_i * cos_theta_o).max(TINY)).clamp(-1.0, 1.0);
-
-    let weight = mix(acos(cos_psi_d), p_i, p_o) * mix(acos(cos_phi_d), m_i, m_o) * cos_theta_i;
-
-    // Longitudinal half and difference angles from sin(theta) = w.t and cos(theta): one
-    // atan2 for theta_i + theta_o, and the half-angle identities for theta_d and phi_d / 2
-    // (both halves lie in [-pi/2, pi/2], where the cosine is the non-negative root).
-    let theta_h = 0.5
-        * atan2(
-            it * cos_theta_o + cos_theta_i * ot,
-            cos_theta_i * cos_theta_o - it * ot,
-        );
-    let cos2_theta_d = (0.5 * (1.0 + cos_theta_i * cos_theta_o + it * ot)).max(0.0);
-    let cos_half_phi_d = (0.5 * (1.0 + cos_phi_d)).sqrt();
-
-    // Surface reflection, white (2.1).
-    let fr_in = fr(set.eta, cos2_theta_d.sqrt() * cos_half_phi_d);
-    let f_surface = fr_in * cos_half_phi_d * set.surface_lobe.eval(theta_h);
-
-    // Volume scattering: entry at the surface term's incidence, exit through the
-    // Bravais index eta'(theta_o) at incidence phi_o.
-    let eta_exit =
-        ((set.eta * set.eta - ot * ot).max(0.0).sqrt() / cos_theta_o.max(TINY)).min(MAX_ETA);
-    let ft_out = 1.0 - fr(eta_exit, m_o);
-    let lobe = (1.0 - set.kd) * set.volume_lobe.eval(theta_h) + set.kd;
-    let f_volume = (1.0 - fr_in) * ft_out * lobe / (cos_theta_i + cos_theta_o).max(MIN_COS_SUM);
-
-    let k = weight / cos2_theta_d.max(MIN_COS2_THETA_D);
-    let keep = weight > 0.0;
-    [
-        if keep { k * f_surface } else { 0.0 },
-        if keep { k * f_volume } else { 0.0 },
-        p_o,
-    ]
+    node_lanes::<f32, SCHLICK>(&set.consts, frame.cos_a, frame.sin_a, dir(wi), dir(wo))
 }
 
-/// Sums one thread set's nodes for the pair (wi, wo), both in the set's frame.
+/// Nodes are evaluated this many at a time, one per lane of a `wide::f32x8`.
+pub(crate) const LANES: usize = 8;
+
+/// [`LANES`] quadrature nodes of either thread set, one per lane, with their sets'
+/// constants. The nodes of both sets follow each other (the warp's first), so only one
+/// chunk mixes the two; the last chunk is padded with weight-0 nodes of offset 0.
+#[derive(Debug, Clone)]
+pub(crate) struct NodeChunk {
+    pub cos_a: f32x8,
+    pub sin_a: f32x8,
+    /// Each lane's node weight in the sums of the warp (0 for the weft's lanes) and in
+    /// those of the weft.
+    pub weight: [f32x8; 2],
+    /// The lanes of the weft (all bits set), whose set frame swaps `u` and `v`.
+    pub weft: f32x8,
+    pub consts: SetLanes<f32x8>,
+}
+
+/// Packs the nodes of both sets into chunks, leaving out a set of coverage 0 (its sums
+/// are 0).
+pub(crate) fn chunks(sets: &[ThreadSet; 2]) -> Vec<NodeChunk> {
+    let lanes: Vec<(usize, &Node)> = (0..2)
+        .filter(|&j| sets[j].coverage != 0.0)
+        .flat_map(|j| sets[j].nodes.iter().map(move |n| (j, n)))
+        .collect();
+    lanes
+        .chunks(LANES)
+        .map(|part| {
+            let lane = |f: &dyn Fn(usize, &Node) -> f32, pad: f32| {
+                f32x8::new(std::array::from_fn(|k| {
+                    part.get(k).map_or(pad, |&(j, node)| f(j, node))
+                }))
+            };
+            let consts = |f: &dyn Fn(&SetLanes<f32>) -> f32| {
+                lane(&|j, _| f(&sets[j].consts), f(&sets[0].consts))
+            };
+            NodeChunk {
+                cos_a: lane(&|_, n| n.cos_a, 1.0),
+                sin_a: lane(&|_, n| n.sin_a, 0.0),
+                weight: [0, 1].map(|set| lane(&|j, n| if j == set { n.weight } else { 0.0 }, 0.0)),
+                weft: lane(&|j, _| if j == 1 { f32::from_bits(!0) } else { 0.0 }, 0.0),
+                consts: SetLanes {
+                    eta2: consts(&|c| c.eta2),
+                    inv_eta2: consts(&|c| c.inv_eta2),
+                    f0: consts(&|c| c.f0),
+                    kd: consts(&|c| c.kd),
+                    one_minus_kd: consts(&|c| c.one_minus_kd),
+                    norm: [0, 1].map(|k| consts(&|c| c.norm[k])),
+                    neg_inv_two_var: [0, 1].map(|k| consts(&|c| c.neg_inv_two_var[k])),
+                },
+            }
+        })
+        .collect()
+}
+
+/// Sums both thread sets' nodes for the pair (wi, wo) in the fabric's local frame.
 #[inline]
-pub(crate) fn scatter(set: &ThreadSet, fresnel: FresnelMode, wi: SetDir, wo: SetDir) -> SetSums {
+pub(crate) fn scatter(
+    chunks: &[NodeChunk],
+    fresnel: FresnelMode,
+    wi: Vec3,
+    wo: Vec3,
+) -> [SetSums; 2] {
     match fresnel {
-        FresnelMode::Exact => scatter_chunks::<false>(set, wi, wo),
-        FresnelMode::Schlick => scatter_chunks::<true>(set, wi, wo),
+        FresnelMode::Exact => scatter_chunks::<false>(chunks, wi, wo),
+        FresnelMode::Schlick => scatter_chunks::<true>(chunks, wi, wo),
     }
 }
 
-fn scatter_chunks<const SCHLICK: bool>(set: &ThreadSet, wi: SetDir, wo: SetDir) -> SetSums {
-    // One accumulator per lane: the lanes stay independent, so the loop vectorises
-    // without reassociating any float sum.
-    let mut acc = [[0.0f32; LANES]; 3];
-    for chunk in &set.chunks {
-        for k in 0..LANES {
-            let frame = NodeFrame {
-                cos_a: chunk.cos_a[k],
-                sin_a: chunk.sin_a[k],
-            };
-            let terms = node_terms::<SCHLICK>(set, frame, wi, wo);
-            for (a, t) in acc.iter_mut().zip(terms) {
-                a[k] += chunk.weight[k] * t;
+fn scatter_chunks<const SCHLICK: bool>(chunks: &[NodeChunk], wi: Vec3, wo: Vec3) -> [SetSums; 2] {
+    let splat = |w: Vec3| [w.x, w.y, w.z].map(f32x8::splat);
+    let ([ix, iy, iz], [ox, oy, oz]) = (splat(wi), splat(wo));
+    // One accumulator per set, term and lane; the lanes are summed in lane order at the end.
+    let mut acc = [[f32x8::ZERO; 3]; 2];
+    for chunk in chunks {
+        // The warp's set frame is (u, v, n), the weft's (v, u, n).
+        let dir = |x: f32x8, y: f32x8, z: f32x8| DirLanes {
+            d: chunk.weft.blend(y, x),
+            e: chunk.weft.blend(x, y),
+            z,
+        };
+        let terms = node_lanes::<f32x8, SCHLICK>(
+            &chunk.consts,
+            chunk.cos_a,
+            chunk.sin_a,
+            dir(ix, iy, iz),
+            dir(ox, oy, oz),
+        );
+        for (set, weight) in acc.iter_mut().zip(chunk.weight) {
+            for (a, t) in set.iter_mut().zip(terms) {
+                *a += weight * t;
             }
         }
     }
-    let [surface, volume, visible] = acc.map(|lanes| lanes.iter().sum());
-    SetSums {
-        surface,
-        volume,
-        visible,
-    }
+    acc.map(|[surface, volume, visible]| SetSums {
+        surface: sum_lanes(surface),
+        volume: sum_lanes(volume),
+        visible: sum_lanes(visible),
+    })
 }

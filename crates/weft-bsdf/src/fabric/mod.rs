@@ -14,7 +14,7 @@ pub use sampler::FabricSampler;
 use crate::curve::{self, Node};
 use crate::frame::{NodeFrame, SetDir};
 use crate::params::FabricParams;
-use crate::thread::{SetSums, ThreadSet, scatter, visible_length};
+use crate::thread::{NodeChunk, ThreadSet, chunks, scatter, visible_length};
 use crate::{FabricError, Rgb, Vec3};
 use std::f32::consts::FRAC_1_PI;
 
@@ -29,6 +29,8 @@ const MIN_Q: f32 = 1e-6;
 pub struct Fabric {
     params: FabricParams,
     sets: [ThreadSet; 2],
+    /// Both sets' nodes packed for evaluation.
+    chunks: Vec<NodeChunk>,
 }
 
 /// The parts F is made of at one pair of directions, before the albedos are applied.
@@ -66,7 +68,12 @@ impl Fabric {
                 curve::nodes(p, params.quadrature, params.tangent_samples),
             )
         });
-        Ok(Fabric { params, sets })
+        let chunks = chunks(&sets);
+        Ok(Fabric {
+            params,
+            sets,
+            chunks,
+        })
     }
 
     /// The preset named `key` (see [`crate::PRESET_KEYS`]).
@@ -121,14 +128,7 @@ impl Fabric {
         if !(wi.z >= 0.0 && wo.z >= 0.0 && wi.is_finite() && wo.is_finite()) {
             return Parts::default();
         }
-        let fresnel = self.params.fresnel;
-        let sums: [SetSums; 2] = [0, 1].map(|j| {
-            let set = &self.sets[j];
-            if set.coverage == 0.0 {
-                return SetSums::default();
-            }
-            scatter(set, fresnel, SetDir::new(j, wi), SetDir::new(j, wo))
-        });
+        let sums = scatter(&self.chunks, self.params.fresnel, wi, wo);
         let [a1, a2] = [self.sets[0].coverage, self.sets[1].coverage];
         let gap_share = (1.0 - a1 - a2).max(0.0);
         let q = a1 * sums[0].visible + a2 * sums[1].visible + gap_share * wo.z;

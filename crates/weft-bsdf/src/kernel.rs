@@ -1,0 +1,341 @@
+//! The scattering of quadrature nodes (spec sections 2, 2.1-2.3), written once for any
+//! [`Lane`] type: `f32x8` evaluates eight nodes at once (the far field; the lanes of one
+//! chunk may belong to either thread set), `f32` one node (the weave's point model), with
+//! the same bits per node.
+//!
+//! Per node the kernel takes four square roots for the projection lengths and one
+//! reciprocal per plane for their products; two `acos` and two `exp` for the blends of M
+//! and P, one `atan2` for `theta_h` (without its sign, which the even lobes ignore) and two
+//! `exp` for the lobes. The Fresnel terms are written in `1 / eta^2` with one division each
+//! (see [`fresnel_exact`]), so the exit's Bravais index needs no square root, and one
+//! division serves both `1 / cos^2(theta_d)` and the volume term's
+//! `1 / (cos(theta_i) + cos(theta_o))`: seven divisions and ten square roots in all.
+
+use crate::fastmath::{acos, atan2_abs, exp_neg_nearest};
+use crate::lanes::Lane;
+use std::f32::consts::PI;
+
+/// Width of the shadowing/masking and reweighting blend `u(x)` (spec section 2.2): 20 degrees.
+const SIGMA_U: f32 = 20.0 * PI / 180.0;
+/// Lower clamp of the volume term's denominator `cos(theta_i) + cos(theta_o)`.
+const MIN_COS_SUM: f32 = 1e-4;
+/// Lower clamp of `cos^2(theta_d)`; only guards f32 underflow at directions within about
+/// 1e-15 rad of the thread tangent, where the node's weight `cos(theta_i)` vanishes too.
+const MIN_COS2_THETA_D: f32 = 1e-30;
+/// Lower clamp of each projection length before the products whose reciprocals the
+/// kernel takes (the products stay at least 1e-36, far from f32 underflow). A numerator
+/// divided by such a length is at most the length itself, so a zero length gives the
+/// spec's convention cos = 0 (section 2); lengths below 1e-18, directions within 1e-18
+/// rad of the thread tangent or binormal, are the only ones it changes.
+const MIN_LENGTH: f32 = 1e-18;
+/// Lower clamp of `1 / eta'^2` at the exit as `cos(theta_o) -> 0`, where `eta' -> inf`
+/// and `F_r -> 1`: it caps `eta'` at 1e15, which changes `F_r` by less than
+/// `2e-15 / cos(phi_o)`.
+const MIN_INV_ETA2: f32 = 1e-30;
+
+/// The constants of one thread set that the kernel needs, one value per lane.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct SetLanes<L> {
+    /// `eta^2`, for the exit's Bravais index.
+    pub eta2: L,
+    /// `1 / eta^2`, for the entry's exact Fresnel term.
+    pub inv_eta2: L,
+    /// Schlick's `F0 = ((eta - 1) / (eta + 1))^2`.
+    pub f0: L,
+    /// `k_d` and `1 - k_d`.
+    pub kd: L,
+    pub one_minus_kd: L,
+    /// The lobes `g(gamma, x) = norm exp(x^2 neg_inv_two_var)` (surface, volume).
+    pub norm: [L; 2],
+    pub neg_inv_two_var: [L; 2],
+}
+
+/// A direction in a thread set's frame `(d, e, n)`, one per lane.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct DirLanes<L> {
+    pub d: L,
+    pub e: L,
+    pub z: L,
+}
+
+/// The unnormalised blend `u(x) = exp(-x^2 / (2 sigma^2))` of spec sections 2.2 and 2.3.
+#[inline(always)]
+fn blend<L: Lane>(x: L) -> L {
+    exp_neg_nearest(x * x * L::splat(-0.5 / (SIGMA_U * SIGMA_U)))
+}
+
+/// `(1 - u(x)) a b + u(x) min(a, b)`, the shape shared by M and P, as
+/// `a b + u(x) (min(a, b) - a b)`.
+#[inline(always)]
+fn mix<L: Lane>(x: L, a: L, b: L) -> L {
+    let ab = a * b;
+    ab + blend(x) * (a.fast_min(b) - ab)
+}
+
+/// The exact unpolarised Fresnel reflectance `F_r(eta, c)` of spec section 2.1, from
+/// `nu = 1 / eta^2` (at least [`MIN_INV_ETA2`]) and the incidence cosine `c` in [0, 1].
+///
+/// With `g = eta cos(theta_t) = sqrt(eta^2 - 1 + c^2)` the textbook amplitudes are
+/// `r_s = (c - g) / (c + g)` and `r_p = (eta^2 c - g) / (eta^2 c + g)`; dividing both
+/// fractions by `eta^2` gives them in `h = g / eta^2 = sqrt(nu (1 - nu (1 - c^2)))`:
+/// `r_s = (c nu - h) / (c nu + h)`, `r_p = (c - h) / (c + h)`, which stay finite as
+/// `eta -> inf` (`nu -> 0`), over the one denominator `(c nu + h) (c + h) >= h^2 >= nu
+/// (1 - nu)`. `c = 0` gives `r_s = r_p = -1`, so `F_r = 1`.
+#[inline(always)]
+fn fresnel_exact<L: Lane>(nu: L, c: L) -> L {
+    let one = L::splat(1.0);
+    let h = (nu * (one - nu * (one - c * c))).sqrt();
+    let cn = c * nu;
+    let (s_plus, p_plus) = (cn + h, c + h);
+    let q = one / (s_plus * p_plus);
+    let rs = (cn - h) * p_plus * q;
+    let rp = (c - h) * s_plus * q;
+    L::splat(0.5) * (rs * rs + rp * rp)
+}
+
+/// Schlick's `F0 + (1 - F0) (1 - c)^5`, `c` in [0, 1].
+#[inline(always)]
+fn fresnel_schlick<L: Lane>(f0: L, c: L) -> L {
+    let one = L::splat(1.0);
+    let m = one - c;
+    let m2 = m * m;
+    f0 + (one - f0) * m2 * m2 * m
+}
+
+/// The scattering of the nodes of offsets `a` (given as `cos(a)` and `sin(a)`, one node
+/// per lane) with their sets' constants `set`, for the pair (wi, wo) in each lane's set
+/// frame: `(P M cos(theta_i) f_surface / cos^2(theta_d), P M cos(theta_i) f_volume /
+/// (A cos^2(theta_d)), P_o)` per lane (spec sections 2-4).
+///
+/// Branch-free: it evaluates every term and keeps `f_s` only where `P M cos(theta_i) > 0`,
+/// which is the spec's rule that such a node contributes 0.
+#[inline(always)]
+pub(crate) fn node_lanes<L: Lane, const SCHLICK: bool>(
+    set: &SetLanes<L>,
+    cos_a: L,
+    sin_a: L,
+    wi: DirLanes<L>,
+    wo: DirLanes<L>,
+) -> [L; 3] {
+    let s = L::splat;
+    let (zero, one, half) = (s(0.0), s(1.0), s(0.5));
+    // Both directions in the node's frame (t, n_t, b), as `NodeFrame::to_node`.
+    let it = cos_a * wi.d + sin_a * wi.z;
+    let in_ = -sin_a * wi.d + cos_a * wi.z;
+    let ib = wi.e;
+    let ot = cos_a * wo.d + sin_a * wo.z;
+    let on = -sin_a * wo.d + cos_a * wo.z;
+    let ob = wo.e;
+
+    // The normal-plane projections have lengths cos(theta). Longitudinal half and
+    // difference angles from sin(theta) = w.t and cos(theta): one atan2 for
+    // |theta_i + theta_o| (the lobes are even in theta_h), and the half-angle identity for
+    // theta_d (theta_d lies in [-pi/2, pi/2], where the cosine is the non-negative root).
+    // Computed first, so that the node-frame components die early.
+    let cos2_theta_o = on * on + ob * ob;
+    let (cos_theta_i, cos_theta_o) = ((in_ * in_ + ib * ib).sqrt(), cos2_theta_o.sqrt());
+    let (cc, it_ot) = (cos_theta_i * cos_theta_o, it * ot);
+    let theta_h = half * atan2_abs((it * cos_theta_o + cos_theta_i * ot).abs(), cc - it_ot);
+    let cos2_theta_d = (half * (one + cc + it_ot)).fast_max(zero);
+    // The exit's Bravais index eta'(theta_o): 1 / eta'^2 = cos^2(theta_o) / (eta^2 -
+    // sin^2(theta_o)), where eta^2 - sin^2 >= eta^2 - 1 > 0.
+    let inv_eta_exit2 = (cos2_theta_o / (set.eta2 - ot * ot)).fast_max(s(MIN_INV_ETA2));
+    let theta_h2 = theta_h * theta_h;
+    let surface_lobe = set.norm[0] * exp_neg_nearest(theta_h2 * set.neg_inv_two_var[0]);
+    let volume_lobe = set.norm[1] * exp_neg_nearest(theta_h2 * set.neg_inv_two_var[1]);
+
+    // Reweighting by visible length (2.3) from the (t, n_t)-plane projections, of
+    // lengths len_i and len_o: P_i = in / len_i, P_o = on / len_o and cos(psi_d) =
+    // (it ot + in on) / (len_i len_o), all from the one reciprocal of the product.
+    let len_i = (it * it + in_ * in_).sqrt().fast_max(s(MIN_LENGTH));
+    let len_o = (ot * ot + on * on).sqrt().fast_max(s(MIN_LENGTH));
+    let inv_len = one / (len_i * len_o);
+    let p_i = (in_ * len_o * inv_len).fast_max(zero);
+    let p_o = (on * len_i * inv_len).fast_max(zero);
+    let visible = mix(acos((it_ot + in_ * on) * inv_len), p_i, p_o);
+
+    // Shadowing and masking (2.2) from the normal-plane projections, the same way.
+    let (cos_i, cos_o) = (
+        cos_theta_i.fast_max(s(MIN_LENGTH)),
+        cos_theta_o.fast_max(s(MIN_LENGTH)),
+    );
+    let inv_cos = one / (cos_i * cos_o);
+    let m_i = (in_ * cos_o * inv_cos).fast_max(zero);
+    let m_o = (on * cos_i * inv_cos).fast_max(zero);
+    // In [-1, 1] up to rounding: acos clamps, and the half-angle cosine below is clamped.
+    let cos_phi_d = (in_ * on + ib * ob) * inv_cos;
+    let weight = visible * mix(acos(cos_phi_d), m_i, m_o) * cos_theta_i;
+    let cos_half_phi_d = (half * (one + cos_phi_d)).fast_max(zero).sqrt();
+    let cos_g = cos2_theta_d.sqrt() * cos_half_phi_d;
+
+    // Entry at the surface term's incidence, exit at incidence phi_o.
+    let (fr_in, fr_out) = if SCHLICK {
+        // eta' = 1 / r with r = sqrt(1 / eta'^2): (eta' - 1) / (eta' + 1) = (1 - r) / (1 + r).
+        let r = inv_eta_exit2.sqrt();
+        let f0_exit = (one - r) / (one + r);
+        (
+            fresnel_schlick(set.f0, cos_g.fast_min(one)),
+            fresnel_schlick(f0_exit * f0_exit, m_o.fast_min(one)),
+        )
+    } else {
+        (
+            fresnel_exact(set.inv_eta2, cos_g),
+            fresnel_exact(inv_eta_exit2, m_o),
+        )
+    };
+
+    // Surface reflection, white, and volume scattering (2.1).
+    let f_surface = fr_in * cos_half_phi_d * surface_lobe;
+    let f_volume = (one - fr_in) * (one - fr_out) * (set.one_minus_kd * volume_lobe + set.kd);
+
+    // k = weight / (cos^2(theta_d) (cos(theta_i) + cos(theta_o))), both clamped: the
+    // product of the clamps is at least 1e-34, far from f32 underflow.
+    let cos_sum = (cos_theta_i + cos_theta_o).fast_max(s(MIN_COS_SUM));
+    let k = weight / (cos2_theta_d.fast_max(s(MIN_COS2_THETA_D)) * cos_sum);
+    let k = L::select(weight.gt(zero), k, zero);
+    [k * cos_sum * f_surface, k * f_volume, p_o]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Vec3;
+    use crate::curve::Node;
+    use crate::frame::SetDir;
+    use crate::params::Quadrature;
+    use crate::thread::ThreadSet;
+    use wide::f32x8;
+
+    fn fr_reference(eta: f64, c: f64) -> f64 {
+        // The textbook form, in f64.
+        let sin2_t = (1.0 - c * c) / (eta * eta);
+        let cos_t = (1.0 - sin2_t).sqrt();
+        let rs = (c - eta * cos_t) / (c + eta * cos_t);
+        let rp = (eta * c - cos_t) / (eta * c + cos_t);
+        0.5 * (rs * rs + rp * rp)
+    }
+
+    #[test]
+    fn fresnel_in_inverse_square_index_is_the_textbook_reflectance() {
+        // (Towards eta = 1 both this form and the textbook one lose digits in f32 at
+        // grazing incidence, 1 - nu (1 - c^2) and 1 - sin^2(theta_t) alike.)
+        for eta in [1.05f64, 1.345, 1.5, 2.4, 10.0, 1e4] {
+            let nu = (1.0 / (eta * eta)) as f32;
+            // The index that nu stands for once rounded to f32.
+            let eta = 1.0 / f64::from(nu).sqrt();
+            for k in 0..=100 {
+                let c = f64::from(k) / 100.0;
+                let got = f64::from(fresnel_exact(nu, c as f32));
+                let want = fr_reference(eta, c);
+                assert!(
+                    (got - want).abs() < 2e-6,
+                    "eta {eta} c {c}: {got} vs {want}"
+                );
+            }
+        }
+        // eta -> infinity reflects everything, at grazing incidence exactly.
+        assert_eq!(fresnel_exact(MIN_INV_ETA2, 0.0), 1.0);
+        for c in [1e-6, 0.5, 1.0] {
+            assert!(fresnel_exact(MIN_INV_ETA2, c) >= 1.0 - 1e-7, "{c}");
+        }
+    }
+
+    /// Pseudo-random unit vectors on the upper hemisphere, and some on its boundary.
+    fn directions() -> Vec<Vec3> {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let mut v: Vec<Vec3> = (0..40)
+            .map(|_| {
+                let z = next();
+                let phi = std::f32::consts::TAU * next();
+                let r = (1.0 - z * z).sqrt();
+                Vec3::new(r * phi.cos(), r * phi.sin(), z)
+            })
+            .collect();
+        v.extend([
+            Vec3::X,
+            Vec3::Y,
+            Vec3::Z,
+            -Vec3::X,
+            Vec3::new(0.6, 0.8, 0.0),
+        ]);
+        v
+    }
+
+    fn dir<L: Lane>(w: SetDir) -> DirLanes<L> {
+        DirLanes {
+            d: L::splat(w.d),
+            e: L::splat(w.e),
+            z: L::splat(w.z),
+        }
+    }
+
+    fn splat(c: &SetLanes<f32>) -> SetLanes<f32x8> {
+        SetLanes {
+            eta2: f32x8::splat(c.eta2),
+            inv_eta2: f32x8::splat(c.inv_eta2),
+            f0: f32x8::splat(c.f0),
+            kd: f32x8::splat(c.kd),
+            one_minus_kd: f32x8::splat(c.one_minus_kd),
+            norm: c.norm.map(f32x8::splat),
+            neg_inv_two_var: c.neg_inv_two_var.map(f32x8::splat),
+        }
+    }
+
+    #[test]
+    fn eight_lanes_give_each_node_the_bits_of_one_lane() {
+        for key in crate::PRESET_KEYS {
+            let p = crate::presets::preset(key).unwrap();
+            for j in 0..2 {
+                // Eight nodes from -90 to 90 degrees with this set's parameters.
+                let nodes: Vec<Node> = crate::curve::nodes(
+                    &crate::ThreadParams {
+                        offsets: vec![-90.0, 90.0],
+                        lengths: None,
+                        ..p.threads[j].clone()
+                    },
+                    Quadrature::Midpoint,
+                    Some(8),
+                );
+                let set = ThreadSet::new(&p.threads[j], Vec::new());
+                let wide = splat(&set.consts);
+                let cos_a = f32x8::new(std::array::from_fn(|k| nodes[k].cos_a));
+                let sin_a = f32x8::new(std::array::from_fn(|k| nodes[k].sin_a));
+                for &wi in &directions() {
+                    for &wo in &directions() {
+                        let (i, o) = (SetDir::new(j, wi), SetDir::new(j, wo));
+                        for schlick in [false, true] {
+                            let lanes = if schlick {
+                                node_lanes::<f32x8, true>(&wide, cos_a, sin_a, dir(i), dir(o))
+                            } else {
+                                node_lanes::<f32x8, false>(&wide, cos_a, sin_a, dir(i), dir(o))
+                            };
+                            for (k, n) in nodes.iter().enumerate() {
+                                let (c, s) = (n.cos_a, n.sin_a);
+                                let one = if schlick {
+                                    node_lanes::<f32, true>(&set.consts, c, s, dir(i), dir(o))
+                                } else {
+                                    node_lanes::<f32, false>(&set.consts, c, s, dir(i), dir(o))
+                                };
+                                for t in 0..3 {
+                                    let v = lanes[t].to_array()[k];
+                                    assert!(v.is_finite() && v >= 0.0, "{key} {j}: {wi} {wo}");
+                                    assert_eq!(
+                                        v.to_bits(),
+                                        one[t].to_bits(),
+                                        "{key} set {j} node {k} term {t}: {wi} {wo}"
+                                    );
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
