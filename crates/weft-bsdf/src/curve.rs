@@ -28,25 +28,32 @@ impl Node {
     }
 }
 
-/// Nodes per lobe width of angular span, in the default rule.
-pub const DEFAULT_NODES_PER_WIDTH: f64 = 1.0;
 /// The default rule's widest node spacing in degrees, whatever the lobe widths.
-pub const DEFAULT_MAX_SPACING_DEG: f64 = 10.0;
+pub const DEFAULT_MAX_SPACING_DEG: f64 = 3.13;
+/// The default rule's widest node spacing in widths of the narrower lobe.
+pub const DEFAULT_SPACING_PER_WIDTH: f64 = 1.15;
+
+/// The default node count of a sloped segment of angular span `span_deg` for lobe widths
+/// `gamma_s_deg` and `gamma_v_deg`, in f64 (so that a count far beyond [`MAX_NODES`]
+/// shows as such instead of wrapping).
+fn default_count(span_deg: f64, gamma_s_deg: f64, gamma_v_deg: f64) -> f64 {
+    let spacing =
+        DEFAULT_MAX_SPACING_DEG.min(DEFAULT_SPACING_PER_WIDTH * gamma_s_deg.min(gamma_v_deg));
+    (span_deg.abs() / spacing).ceil().max(2.0)
+}
 
 /// The default node count of a sloped segment: the documented rule of spec section 3.
 ///
-/// `n = ceil(span / min(gamma_s, gamma_v) + span / 10)`, at least 2, all in degrees.
-///
-/// The first term puts one node per lobe width of span: the sharpest lobe, the surface
-/// Gaussian in `theta_h`, moves by about one degree per degree of offset. The second keeps
-/// nodes at most about 10 degrees apart for the smooth factors (Fresnel, masking, visible
-/// length), which dominate the error of broad-lobed fabrics such as linen and velvet.
-/// Measured against n = 1024 by `tests/quadrature.rs`: within 1% for every preset.
+/// `n = max(2, ceil(span / min(3.13, 1.15 min(gamma_s, gamma_v))))`, all in degrees: the
+/// nodes are at most 3.13 degrees apart, for the factors that change with the offset
+/// whatever the lobes (masking, visible length, Fresnel, and the near-tangent directions
+/// of steep curves such as velvet's), and at most 1.15 widths of the sharper lobe apart,
+/// for the surface Gaussian in `theta_h`, which moves by about one degree per degree of
+/// offset. The constants are the ones that minimise, over the presets, the largest 99th
+/// percentile of the pointwise error against 1024 nodes per segment without more nodes in
+/// all than the rule before (172); `tests/spec_reference.rs` checks the figures.
 pub fn default_node_count(span_deg: f64, gamma_s_deg: f64, gamma_v_deg: f64) -> u32 {
-    let width = gamma_s_deg.min(gamma_v_deg);
-    let span = span_deg.abs();
-    let n = (DEFAULT_NODES_PER_WIDTH * span / width + span / DEFAULT_MAX_SPACING_DEG).ceil();
-    (n as u32).max(2)
+    default_count(span_deg, gamma_s_deg, gamma_v_deg) as u32
 }
 
 /// The most quadrature nodes of one thread set's tangent curve (see [`node_total`]):
@@ -60,19 +67,16 @@ pub fn node_total(set: &ThreadParams, quadrature: Quadrature, tangent_samples: O
     if quadrature == Quadrature::ControlPoints || set.offsets.len() == 1 {
         return set.offsets.len() as f64;
     }
-    let width = f64::from(set.gamma_s.min(set.gamma_v));
     set.offsets
         .windows(2)
         .enumerate()
         .filter(|(k, _)| set.lengths.as_ref().is_none_or(|l| l[*k] != 0.0))
         .map(|(_, w)| {
-            let span = f64::from(w[1] - w[0]).abs();
+            let span = f64::from(w[1] - w[0]);
             match tangent_samples {
                 _ if span == 0.0 => 1.0,
                 Some(n) => f64::from(n),
-                None => (DEFAULT_NODES_PER_WIDTH * span / width + span / DEFAULT_MAX_SPACING_DEG)
-                    .ceil()
-                    .max(2.0),
+                None => default_count(span, f64::from(set.gamma_s), f64::from(set.gamma_v)),
             }
         })
         .sum()
@@ -208,10 +212,15 @@ mod tests {
     }
 
     #[test]
-    fn default_rule_grows_with_span_over_width() {
-        // ceil(50 / 12 + 50 / 10) = ceil(9.17), ceil(14 / 2.5 + 1.4) = 7.
-        assert_eq!(default_node_count(50.0, 12.0, 24.0), 10);
-        assert_eq!(default_node_count(-14.0, 2.5, 5.0), 7);
+    fn default_rule_spaces_nodes_by_degrees_or_lobe_widths() {
+        // Broad lobes: 3.13 degrees apart, ceil(50 / 3.13) = ceil(15.97) = 16.
+        assert_eq!(default_node_count(50.0, 12.0, 24.0), 16);
+        assert_eq!(default_node_count(-35.0, 6.0, 12.0), 12);
+        // A sharp lobe: 1.15 widths apart, ceil(14 / 2.875) = ceil(4.87) = 5, and the
+        // narrower of the two widths counts.
+        assert_eq!(default_node_count(-14.0, 2.5, 5.0), 5);
+        assert_eq!(default_node_count(60.0, 5.0, 2.5), 21);
+        // At least 2 on a sloped segment.
         assert_eq!(default_node_count(1.0, 30.0, 60.0), 2);
     }
 }

@@ -70,7 +70,7 @@ pub mod weave;
 pub use albedo::{Albedo, DEFAULT_RESOLUTION, directional_albedo};
 pub use cloth::{Cloth, ClothSampler};
 pub use curve::{
-    DEFAULT_MAX_SPACING_DEG, DEFAULT_NODES_PER_WIDTH, MAX_NODES, Node, default_node_count,
+    DEFAULT_MAX_SPACING_DEG, DEFAULT_SPACING_PER_WIDTH, MAX_NODES, Node, default_node_count,
     node_total,
 };
 pub use error::{FabricError, ParseOptionError};

@@ -2,7 +2,7 @@
 //! quadrature node budget of the tangent curve, which depends on the node rule of `curve`
 //! (so it lives here, above both).
 
-use crate::curve::{DEFAULT_MAX_SPACING_DEG, MAX_NODES, node_total};
+use crate::curve::{DEFAULT_SPACING_PER_WIDTH, MAX_NODES, node_total};
 use crate::error::FabricError;
 use crate::params::{FabricParams, SET_NAMES, ThreadParams};
 
@@ -52,13 +52,15 @@ impl FabricParams {
                     ),
                 ));
             }
-            // n ~ span / width + span / 10: the narrowest width that keeps n in bounds.
+            // Each segment gets at most span / (1.15 width) + 2 nodes once the width sets
+            // the spacing: the narrowest width that keeps n in bounds.
             let span: f64 = set
                 .offsets
                 .windows(2)
                 .map(|w| f64::from(w[1] - w[0]).abs())
                 .sum();
-            let least = span / (MAX_NODES - span / DEFAULT_MAX_SPACING_DEG - 2.0);
+            let segments = set.offsets.len() as f64 - 1.0;
+            let least = span / (DEFAULT_SPACING_PER_WIDTH * (MAX_NODES - 2.0 * segments));
             let field = if set.gamma_s <= set.gamma_v {
                 "gamma_s"
             } else {

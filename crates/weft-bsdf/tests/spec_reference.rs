@@ -1,7 +1,9 @@
 //! The crate against a literal f64 transcription of the spec (sections 2-4): thread frame
 //! vectors, every angle computed as the spec names it, nodes built from the curve
 //! definition. The crate's f32 evaluation reorganises the arithmetic for speed; this test
-//! catches any reorganisation that changes the function.
+//! catches any reorganisation that changes the function. The same transcription with 1024
+//! nodes per segment is the converged reference of the default node rule's pointwise
+//! accuracy, per preset.
 
 mod common;
 use common::*;
@@ -220,4 +222,93 @@ fn options_match_the_spec_reference() {
     let mut p = weft_bsdf::preset("linen-plain").unwrap();
     p.gap = weft_bsdf::Rgb::new(0.5, 0.25, 0.125);
     compare(p, "linen with a gap colour");
+}
+
+/// The 99th percentile over the direction grid's pairs of the pointwise error of the
+/// crate's F at the default node rule against the f64 transcription with 1024 midpoint
+/// nodes per sloped segment: per pair the sum over the channels of |F - F_ref| over the
+/// sum of F_ref, over the pairs whose reference sum is above 1e-3 of the largest. Prints
+/// the figure with the node count.
+fn pointwise_p99(key: &str) -> f64 {
+    let p = weft_bsdf::preset(key).unwrap();
+    let fabric = Fabric::new(p.clone()).unwrap();
+    let mut converged = p.clone();
+    converged.tangent_samples = Some(1024);
+    let dirs = direction_grid();
+    let mut pairs = Vec::new();
+    for &wi in &dirs {
+        for &wo in &dirs {
+            let got = fabric.eval(wi, wo);
+            let want = reference_eval(&converged, to_v(wi), to_v(wo));
+            let err: f64 = (0..3).map(|c| (f64::from(got[c]) - want[c]).abs()).sum();
+            pairs.push((err, want.iter().sum::<f64>()));
+        }
+    }
+    let top = pairs.iter().map(|p| p.1).fold(0.0, f64::max);
+    let mut errors: Vec<f64> = pairs
+        .iter()
+        .filter(|p| p.1 > 1e-3 * top)
+        .map(|p| p.0 / p.1)
+        .collect();
+    errors.sort_by(f64::total_cmp);
+    let p99 = errors[(errors.len() as f64 * 0.99) as usize];
+    let nodes = fabric.nodes(0).len() + fabric.nodes(1).len();
+    println!("{key}: {nodes} nodes, pointwise p99 {p99:.3e}");
+    p99
+}
+
+/// The default rule's pointwise 99th percentile is within 1% for every preset but velvet.
+/// Velvet (pile from -90 degrees: directions near its tangents, where the integrand has
+/// its steepest parts) needs about 75 midpoint nodes for 1%, twice its 37, and no rule of
+/// span and lobe widths gives it that within the node budget (`default_rule_node_counts`):
+/// its lobes are broader than crepe's, shot's and satin's. Its bound is what the rule
+/// reaches (3.6e-2 measured; 5.1e-2 with the rule before).
+macro_rules! pointwise_test {
+    ($name:ident, $key:expr, $bound:expr) => {
+        #[test]
+        fn $name() {
+            let p99 = pointwise_p99($key);
+            assert!(
+                p99 <= $bound,
+                "{}: pointwise p99 {p99:.3e} > {}",
+                $key,
+                $bound
+            );
+        }
+    };
+}
+pointwise_test!(pointwise_linen, "linen-plain", 1e-2);
+pointwise_test!(pointwise_crepe, "silk-crepe-de-chine", 1e-2);
+pointwise_test!(pointwise_satin, "polyester-satin-charmeuse", 1e-2);
+pointwise_test!(pointwise_satin_back, "polyester-satin-charmeuse-back", 1e-2);
+pointwise_test!(pointwise_shot, "silk-shot", 1e-2);
+pointwise_test!(pointwise_velvet, "velvet", 4e-2);
+
+/// The node counts of the default rule, by hand from `n = max(2, ceil(span / min(3.13,
+/// 1.15 min(gamma_s, gamma_v))))` per sloped segment, one node per flat segment and per
+/// constant offset: no more in all than the 172 of the rule before.
+#[test]
+fn default_rule_node_counts() {
+    let expected = [
+        // 50 / 3.13 = 15.97 on each set.
+        ("linen-plain", 16 + 16),
+        // flat, 70 / 3.13 = 22.4, flat; constant weft.
+        ("silk-crepe-de-chine", 1 + 23 + 1 + 1),
+        // Spacing 1.15 * 2.5 = 2.875: 14 -> 4.9, 18 -> 6.3; three flats; constant weft.
+        ("polyester-satin-charmeuse", 3 + 5 + 7 + 7 + 5 + 1),
+        // 60 / 2.875 = 20.9, 10 / 2.875 = 3.5; four flats; constant weft.
+        ("polyester-satin-charmeuse-back", 4 + 21 + 4 + 1),
+        // flat, 50 / 3.13 = 15.97, flat; constant weft.
+        ("silk-shot", 1 + 16 + 1 + 1),
+        // 40 / 3.13 = 12.8; 35 / 3.13 = 11.2 twice.
+        ("velvet", 13 + 12 + 12),
+    ];
+    let mut total = 0;
+    for (key, want) in expected {
+        let f = Fabric::preset(key).unwrap();
+        let got = f.nodes(0).len() + f.nodes(1).len();
+        assert_eq!(got, want, "{key}");
+        total += got;
+    }
+    assert!(total <= 172, "{total} nodes in all");
 }

@@ -104,7 +104,7 @@ fn every_preset_is_valid() {
 
 /// Memory and time grow as 1 / width: tiny widths are refused with the bound, and the
 /// width the message names as the least is accepted (a hand check of the rule
-/// n = ceil(span / width + span / 10) per segment).
+/// n = ceil(span / (1.15 width)) per segment once the width sets the spacing).
 #[test]
 fn lobe_widths_that_need_too_many_nodes_are_refused_with_the_bound() {
     for width in [1e-6, 1e-30, f32::MIN_POSITIVE] {

@@ -1,0 +1,259 @@
+//! The search behind the default node rule: for candidate midpoint rules of a segment's
+//! span and the lobe widths, the 99th percentile per preset of the pointwise error of F
+//! against 1024 nodes per segment (as `node_rule` measures it, floor 1e-3). A rule is
+//! emulated through the public API by cutting every sloped segment into its n equal
+//! parts, each a segment with `tangent_samples = 1` (its one node at its midpoint, with
+//! weight its share of the length): exactly the nodes the rule would give.
+//!
+//! Forms (first argument), densities in nodes per degree of span, A and B swept:
+//! 0: `A / width + B`, 1: `sqrt((A / width)^2 + B^2)`, 2: `max(A / width, B)` (the default
+//! rule's form, `A = 1 / 1.15`, `B = 1 / 3.13`), 3: `A / sqrt(width) + B`.
+//!
+//! ```text
+//! cargo run --release -p weft-bsdf --example node_rule_search -- FORM
+//!     # rules with every preset within 0.95%, fewest nodes first
+//! cargo run --release -p weft-bsdf --example node_rule_search -- FORM minimax 172
+//!     # rules of at most 172 nodes in all, smallest worst preset first
+//! cargo run --release -p weft-bsdf --example node_rule_search -- FORM eval A B
+//!     # one rule, per preset
+//! cargo run --release -p weft-bsdf --example node_rule_search -- 0 sweep
+//!     # the same n on every sloped segment, n = 2..40
+//! ```
+
+use std::collections::HashMap;
+use weft_bsdf::{Fabric, FabricParams, PRESET_KEYS, Rgb, ThreadParams, Vec3};
+
+fn direction_grid() -> Vec<Vec3> {
+    let mut dirs = Vec::new();
+    for theta in [10.0f64, 30.0, 50.0, 70.0, 85.0] {
+        for k in 0..8 {
+            let (t, p) = (
+                theta.to_radians(),
+                (10.0 + 45.0 * f64::from(k)).to_radians(),
+            );
+            dirs.push(Vec3::new(
+                (t.sin() * p.cos()) as f32,
+                (t.sin() * p.sin()) as f32,
+                t.cos() as f32,
+            ));
+        }
+    }
+    dirs
+}
+
+fn eval_all(f: &Fabric) -> Vec<Rgb> {
+    let dirs = direction_grid();
+    let mut out = Vec::new();
+    for &wi in &dirs {
+        for &wo in &dirs {
+            out.push(f.eval(wi, wo));
+        }
+    }
+    out
+}
+
+/// Sloped segments of a set: (index, span).
+fn sloped(set: &ThreadParams) -> Vec<(usize, f64)> {
+    let mut v = Vec::new();
+    for k in 0..set.offsets.len().saturating_sub(1) {
+        let l = set.lengths.as_ref().map_or(1.0, |l| l[k]);
+        let span = f64::from(set.offsets[k + 1] - set.offsets[k]).abs();
+        if l != 0.0 && span != 0.0 {
+            v.push((k, span));
+        }
+    }
+    v
+}
+
+fn subdivide(set: &ThreadParams, counts: &[u32]) -> ThreadParams {
+    let lengths: Vec<f32> = set
+        .lengths
+        .clone()
+        .unwrap_or(vec![1.0; set.offsets.len().saturating_sub(1)]);
+    if set.offsets.len() == 1 {
+        return set.clone();
+    }
+    let mut offsets = vec![set.offsets[0]];
+    let mut lens = Vec::new();
+    let mut c = 0;
+    for k in 0..lengths.len() {
+        let (a0, a1) = (f64::from(set.offsets[k]), f64::from(set.offsets[k + 1]));
+        if lengths[k] != 0.0 && a0 != a1 {
+            let n = counts[c];
+            c += 1;
+            for i in 1..=n {
+                offsets.push((a0 + (a1 - a0) * f64::from(i) / f64::from(n)) as f32);
+                lens.push(lengths[k] / n as f32);
+            }
+        } else {
+            offsets.push(set.offsets[k + 1]);
+            lens.push(lengths[k]);
+        }
+    }
+    ThreadParams {
+        offsets,
+        lengths: Some(lens),
+        ..set.clone()
+    }
+}
+
+fn p99(v: &[Rgb], reference: &[Rgb], floor: f32) -> f64 {
+    let top = reference
+        .iter()
+        .map(|r| r.element_sum())
+        .fold(0.0f32, f32::max);
+    let mut e: Vec<f64> = v
+        .iter()
+        .zip(reference)
+        .filter(|(_, r)| r.element_sum() > floor * top)
+        .map(|(a, r)| f64::from((*a - *r).abs().element_sum() / r.element_sum()))
+        .collect();
+    e.sort_by(f64::total_cmp);
+    e[((e.len() as f64 * 0.99) as usize).min(e.len() - 1)]
+}
+
+struct Preset {
+    params: FabricParams,
+    reference: Vec<Rgb>,
+    cache: HashMap<Vec<u32>, (f64, usize)>,
+}
+
+impl Preset {
+    fn error(&mut self, counts: Vec<u32>) -> (f64, usize) {
+        if let Some(&r) = self.cache.get(&counts) {
+            return r;
+        }
+        let mut p = self.params.clone();
+        let n0 = sloped(&p.threads[0]).len();
+        p.threads[0] = subdivide(&self.params.threads[0], &counts[..n0]);
+        p.threads[1] = subdivide(&self.params.threads[1], &counts[n0..]);
+        p.tangent_samples = Some(1);
+        let f = Fabric::new(p).unwrap();
+        let nodes = f.nodes(0).len() + f.nodes(1).len();
+        let e = p99(&eval_all(&f), &self.reference, 1e-3);
+        self.cache.insert(counts, (e, nodes));
+        (e, nodes)
+    }
+}
+
+fn rule(span: f64, gs: f64, gv: f64, a: f64, b: f64, form: u32) -> u32 {
+    let w = gs.min(gv);
+    let n = match form {
+        0 => span * (a / w + b),
+        1 => span * ((a / w).powi(2) + b * b).sqrt(),
+        2 => span * (a / w).max(b),
+        _ => span * (a / w.sqrt() + b),
+    };
+    (n.ceil() as u32).max(2)
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let form: u32 = args.get(1).map_or(0, |s| s.parse().unwrap());
+    let mut presets: Vec<(String, Preset)> = PRESET_KEYS
+        .iter()
+        .map(|k| {
+            let mut p = weft_bsdf::preset(k).unwrap();
+            p.tangent_samples = Some(1024);
+            let reference = eval_all(&Fabric::new(p.clone()).unwrap());
+            p.tangent_samples = None;
+            (
+                k.to_string(),
+                Preset {
+                    params: p,
+                    reference,
+                    cache: HashMap::new(),
+                },
+            )
+        })
+        .collect();
+    if args.len() > 2 && args[2] == "sweep" {
+        // Per preset, uniform factor: error vs scaling of today's counts.
+        for (k, p) in presets.iter_mut() {
+            let mut line = format!("{k:<32}");
+            for n in [2u32, 3, 4, 5, 6, 8, 10, 12, 14, 16, 20, 24, 28, 32, 40] {
+                let segs = sloped(&p.params.threads[0]).len() + sloped(&p.params.threads[1]).len();
+                let (e, nodes) = p.error(vec![n; segs]);
+                line += &format!(" {n}:{nodes}/{:.2}%", e * 100.0);
+            }
+            println!("{line}");
+        }
+        return;
+    }
+    if args.len() > 2 && args[2] == "eval" {
+        let (a, b): (f64, f64) = (args[3].parse().unwrap(), args[4].parse().unwrap());
+        let mut total = 0;
+        for (k, p) in presets.iter_mut() {
+            let mut counts = Vec::new();
+            for set in &p.params.threads {
+                for (_, span) in sloped(set) {
+                    counts.push(rule(
+                        span,
+                        f64::from(set.gamma_s),
+                        f64::from(set.gamma_v),
+                        a,
+                        b,
+                        form,
+                    ));
+                }
+            }
+            let (e, nodes) = p.error(counts.clone());
+            total += nodes;
+            println!("{k:<32} {counts:?} {nodes} nodes p99 {:.3}%", e * 100.0);
+        }
+        println!("total {total}");
+        return;
+    }
+    let mut best: Vec<(usize, f64, f64, f64, String)> = Vec::new();
+    let (amin, amax, astep) = (0.0, 3.0, 0.05);
+    let (bmin, bmax, bstep) = (0.0, 0.6, 0.005);
+    let mut a = amin;
+    while a <= amax {
+        let mut b = bmin;
+        while b <= bmax {
+            let mut total = 0;
+            let mut worst: f64 = 0.0;
+            let mut detail = String::new();
+            for (k, p) in presets.iter_mut() {
+                let mut counts = Vec::new();
+                for set in &p.params.threads {
+                    for (_, span) in sloped(set) {
+                        counts.push(rule(
+                            span,
+                            f64::from(set.gamma_s),
+                            f64::from(set.gamma_v),
+                            a,
+                            b,
+                            form,
+                        ));
+                    }
+                }
+                let (e, nodes) = p.error(counts);
+                total += nodes;
+                worst = worst.max(e);
+                detail += &format!(" {}:{nodes}/{:.2}%", &k[..6], e * 100.0);
+            }
+            let budget: usize = args.get(3).map_or(0, |s| s.parse().unwrap());
+            if budget > 0 {
+                if total <= budget {
+                    best.push((total, worst, a, b, detail));
+                }
+            } else if worst <= 0.0095 {
+                best.push((total, worst, a, b, detail));
+            }
+            b += bstep;
+        }
+        a += astep;
+    }
+    if args.get(3).is_some() {
+        best.sort_by(|x, y| x.1.total_cmp(&y.1).then(x.0.cmp(&y.0)));
+    } else {
+        best.sort_by(|x, y| x.0.cmp(&y.0).then(x.1.total_cmp(&y.1)));
+    }
+    for (total, worst, a, b, d) in best.iter().take(25) {
+        println!(
+            "total {total} worst {:.3}% a {a:.2} b {b:.3} |{d}",
+            worst * 100.0
+        );
+    }
+}
