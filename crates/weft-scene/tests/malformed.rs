@@ -268,10 +268,12 @@ fn cases() -> Vec<Case> {
             "<shape type=\"cube\">⟦<bsdf type=\"microcylinder\"/></shape>",
             &["needs 'preset'"],
         ),
+        // eta = 0 is Mitsuba's `none` (with k = 1) and finite in weft's Fresnel even with
+        // k = 0, so it loads; a negative index does not.
         case(
-            "conductor with eta = k = 0",
-            "<shape type=\"cube\"><bsdf type=\"conductor\">\n  ⟦<rgb name=\"eta\" value=\"0, 0, 0\"/><rgb name=\"k\" value=\"0, 0, 0\"/></bsdf></shape>",
-            &["'eta'", "> 0 in every channel"],
+            "conductor with a negative eta",
+            "<shape type=\"cube\"><bsdf type=\"conductor\">\n  ⟦<rgb name=\"eta\" value=\"0, -0.5, 0\"/><rgb name=\"k\" value=\"0, 0, 0\"/></bsdf></shape>",
+            &["'eta'", ">= 0 in every channel"],
         ),
         case(
             "conductor with a negative k",

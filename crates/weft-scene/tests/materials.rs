@@ -52,7 +52,8 @@ fn roughconductor_defaults_are_mitsubas() {
     assert_eq!((constant(&r.alpha_u), constant(&r.alpha_v)), (0.1, 0.1));
     match fresnel {
         ConductorFresnel::Complex { eta, k } => {
-            assert_eq!((eta.x, k.x), (0.0, 1.0));
+            let at = TextureContext::at_uv(Vec2::ZERO);
+            assert_eq!((eta.eval(&at), k.eval(&at)), (Rgb::ZERO, Rgb::ONE));
         }
         f => panic!("{f:?}"),
     }

@@ -2,7 +2,8 @@
 //! microfacet model when rough.
 //!
 //! Parameters: `fresnel`, the reflectance as a complex index of refraction `eta + i k`
-//! per RGB channel or as the reflectance at normal incidence (Schlick elsewhere);
+//! per RGB channel (both textures, as Mitsuba's) or as the reflectance at normal
+//! incidence (Schlick elsewhere);
 //! `specular_reflectance`, a texture scaling it (Mitsuba's, default 1); and for a rough
 //! surface a [`Microfacet`] distribution (Beckmann or GGX, `alpha_u` and `alpha_v`
 //! textured, visible-normal sampling or not), evaluated as Mitsuba does:
@@ -23,6 +24,43 @@ const SMOOTH_ALPHA: f32 = 1e-3;
 /// How a conductor's Fresnel reflectance is given.
 #[derive(Clone, Debug)]
 pub enum ConductorFresnel {
+    /// Complex index of refraction `eta + i k` per RGB channel, each a texture (Mitsuba's
+    /// `eta` and `k`).
+    Complex {
+        /// Real part.
+        eta: RgbTexture,
+        /// Imaginary part (absorption).
+        k: RgbTexture,
+    },
+    /// Reflectance at normal incidence, Schlick's approximation elsewhere.
+    Reflectance(Rgb),
+}
+
+impl ConductorFresnel {
+    /// The complex index `eta + i k`, the same everywhere.
+    pub fn complex(eta: Rgb, k: Rgb) -> ConductorFresnel {
+        ConductorFresnel::Complex {
+            eta: RgbTexture::Constant(eta),
+            k: RgbTexture::Constant(k),
+        }
+    }
+
+    /// The Fresnel reflectance at surface point `ctx` (its textures evaluated there).
+    #[inline]
+    pub fn at(&self, ctx: &TextureContext) -> FresnelAt {
+        match self {
+            ConductorFresnel::Complex { eta, k } => FresnelAt::Complex {
+                eta: eta.eval(ctx),
+                k: k.eval(ctx),
+            },
+            ConductorFresnel::Reflectance(f0) => FresnelAt::Reflectance(*f0),
+        }
+    }
+}
+
+/// A conductor's Fresnel reflectance at one surface point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FresnelAt {
     /// Complex index of refraction `eta + i k` per RGB channel.
     Complex {
         /// Real part.
@@ -34,17 +72,17 @@ pub enum ConductorFresnel {
     Reflectance(Rgb),
 }
 
-impl ConductorFresnel {
+impl FresnelAt {
     /// Reflectance at incidence cosine `cos_i` (>= 0).
     #[inline]
     pub fn eval(&self, cos_i: f32) -> Rgb {
         match self {
-            ConductorFresnel::Complex { eta, k } => Rgb::new(
+            FresnelAt::Complex { eta, k } => Rgb::new(
                 fr_conductor(eta.x, k.x, cos_i),
                 fr_conductor(eta.y, k.y, cos_i),
                 fr_conductor(eta.z, k.z, cos_i),
             ),
-            ConductorFresnel::Reflectance(f0) => {
+            FresnelAt::Reflectance(f0) => {
                 let m = (1.0 - cos_i.clamp(0.0, 1.0)).powi(5);
                 *f0 + (Rgb::ONE - *f0) * m
             }
@@ -140,12 +178,12 @@ impl Material {
 }
 
 impl MaterialModel for ConductorMaterial {
-    type Bxdf<'a> = ConductorBxdf<'a>;
+    type Bxdf<'a> = ConductorBxdf;
 
     #[inline]
-    fn bxdf(&self, ctx: &TextureContext) -> ConductorBxdf<'_> {
+    fn bxdf(&self, ctx: &TextureContext) -> ConductorBxdf {
         ConductorBxdf {
-            fresnel: &self.fresnel,
+            fresnel: self.fresnel.at(ctx),
             scale: self.specular_reflectance.eval(ctx),
             distribution: self.roughness.as_ref().map(|r| r.at(ctx)),
         }
@@ -154,9 +192,9 @@ impl MaterialModel for ConductorMaterial {
 
 /// A conductor at one hit: a mirror, or microfacets.
 #[derive(Clone, Copy, Debug)]
-pub struct ConductorBxdf<'a> {
-    /// Fresnel.
-    pub fresnel: &'a ConductorFresnel,
+pub struct ConductorBxdf {
+    /// Fresnel, here.
+    pub fresnel: FresnelAt,
     /// `specular_reflectance` here.
     pub scale: Rgb,
     /// The microfacet distribution; `None` for a mirror.
@@ -171,7 +209,7 @@ pub(super) fn upper(wi: Vec3, wo: Vec3) -> (Vec3, Vec3, Vec3) {
     (wi * flip, wo * flip, flip)
 }
 
-impl Bxdf<'_> for ConductorBxdf<'_> {
+impl Bxdf<'_> for ConductorBxdf {
     type Scratch = ();
 
     #[inline]
@@ -256,10 +294,7 @@ mod tests {
 
     fn rough(kind: MicrofacetKind, au: f32, av: f32, vis: bool) -> ConductorMaterial {
         ConductorMaterial {
-            fresnel: ConductorFresnel::Complex {
-                eta: Rgb::new(0.2, 0.9, 1.1),
-                k: Rgb::new(3.9, 2.4, 2.1),
-            },
+            fresnel: ConductorFresnel::complex(Rgb::new(0.2, 0.9, 1.1), Rgb::new(3.9, 2.4, 2.1)),
             specular_reflectance: RgbTexture::Constant(Rgb::new(1.0, 0.8, 0.5)),
             roughness: Some(Roughness {
                 kind,
@@ -320,11 +355,71 @@ mod tests {
         }
     }
 
+    /// A checkerboard `eta` and `k` is, in each square, the conductor of that square's
+    /// constants (bit for bit); one of equal colours is the constant everywhere.
+    #[test]
+    fn textured_eta_and_k_are_the_constants_of_their_square() {
+        use crate::texture::Checkerboard;
+        let (eta_a, k_a) = (Rgb::new(0.2, 0.9, 1.1), Rgb::new(3.9, 2.4, 2.1));
+        let (eta_b, k_b) = (Rgb::new(1.3, 0.6, 0.3), Rgb::new(2.2, 2.9, 3.4));
+        let checker = |a, b| RgbTexture::Checkerboard(Checkerboard { a, b, scale: 2.0 });
+        let with = |fresnel, roughness: Option<Roughness>| ConductorMaterial {
+            fresnel,
+            specular_reflectance: RgbTexture::Constant(Rgb::new(1.0, 0.8, 0.5)),
+            roughness,
+        };
+        let wo = Vec3::new(0.5, 0.3, 0.75).normalize();
+        let dirs = [Vec3::Z, wo, Vec3::new(-0.8, 0.5, 0.15).normalize()];
+        for roughness in [
+            None,
+            Some(Roughness::isotropic(MicrofacetKind::Beckmann, 0.2)),
+            Some(Roughness::isotropic(MicrofacetKind::Ggx, 0.4)),
+        ] {
+            let textured = with(
+                ConductorFresnel::Complex {
+                    eta: checker(eta_a, eta_b),
+                    k: checker(k_a, k_b),
+                },
+                roughness.clone(),
+            );
+            let same = with(
+                ConductorFresnel::Complex {
+                    eta: checker(eta_a, eta_a),
+                    k: checker(k_a, k_a),
+                },
+                roughness.clone(),
+            );
+            let a = with(ConductorFresnel::complex(eta_a, k_a), roughness.clone());
+            let b = with(ConductorFresnel::complex(eta_b, k_b), roughness.clone());
+            for (uv, second) in [
+                (Vec2::new(0.1, 0.2), false),
+                (Vec2::new(0.7, 0.9), false),
+                (Vec2::new(0.7, 0.2), true),
+                (Vec2::new(0.3, 0.6), true),
+            ] {
+                let ctx = TextureContext::at_uv(uv);
+                let expect = if second { &b } else { &a };
+                let (t, s, e) = (textured.bxdf(&ctx), same.bxdf(&ctx), expect.bxdf(&ctx));
+                let a_here = a.bxdf(&ctx);
+                for wo in dirs {
+                    for wi in dirs {
+                        assert_eq!(t.eval(wi, wo), e.eval(wi, wo), "{uv}");
+                        assert_eq!(s.eval(wi, wo), a_here.eval(wi, wo), "{uv}");
+                    }
+                    let u = Vec2::new(0.3, 0.6);
+                    let st = t.sample(wo, 0.5, u, &()).map(|s| (s.wi, s.weight, s.pdf));
+                    let se = e.sample(wo, 0.5, u, &()).map(|s| (s.wi, s.weight, s.pdf));
+                    assert_eq!(st, se, "{uv}");
+                    assert_eq!(s.fresnel, a_here.fresnel);
+                }
+            }
+        }
+    }
+
     #[test]
     fn a_smooth_conductor_is_a_mirror() {
-        let fresnel = ConductorFresnel::Reflectance(Rgb::splat(0.9));
         let b = ConductorBxdf {
-            fresnel: &fresnel,
+            fresnel: FresnelAt::Reflectance(Rgb::splat(0.9)),
             scale: Rgb::ONE,
             distribution: None,
         };

@@ -184,6 +184,27 @@ impl Material {
         bxdf.prepare(wo, &mut scratch);
         (bxdf.eval(wi, wo), bxdf.pdf(wi, wo, &scratch))
     }
+
+    /// A sample of the model at `ctx` seen from local direction `wo`, `u_lobe` picking the
+    /// lobe and `u` the direction (Mitsuba's `sample1` and `sample2`), with [`Bsdf`]'s
+    /// guards: for tools comparing weft's materials with other renderers', delta lobes
+    /// included.
+    pub fn sample_local(
+        &self,
+        ctx: &TextureContext,
+        wo: Vec3,
+        u_lobe: f32,
+        u: Vec2,
+    ) -> Option<BsdfSample> {
+        let bxdf = self.bxdf(ctx);
+        let mut scratch = BsdfScratch::default();
+        let identity = weft_core::Frame {
+            x: Vec3::X,
+            y: Vec3::Y,
+            z: Vec3::Z,
+        };
+        Bsdf::new(bxdf, identity, wo, &mut scratch).sample(u_lobe, u)
+    }
 }
 
 materials! {

@@ -1,13 +1,17 @@
 //! `plastic`: smooth plastic as Mitsuba 3 models it, a dielectric coat over a diffuse
 //! base.
 //!
-//! Parameters: `albedo`, the diffuse base's reflectance (RGB texture in [0, 1]); `eta`, the
-//! coat's index of refraction over the outside (> 1); `nonlinear`, Mitsuba's switch for
+//! Parameters: `albedo`, the diffuse base's reflectance (RGB texture in [0, 1]);
+//! `specular_reflectance`, a factor on the coat's reflection (RGB texture in [0, 1],
+//! Mitsuba's); `eta`, the coat's index of refraction over the outside (> 1);
+//! `nonlinear`, Mitsuba's switch for
 //! the colour shift of repeated internal bounces (divide by `1 - albedo fdr_int` instead of
 //! `1 - fdr_int`). The coat's internal reflections are folded into the base by the
 //! internal diffuse Fresnel reflectance `fdr_int`, computed by [`PlasticMaterial::new`].
 //! The coat is a delta lobe (sampled, never evaluated); the base is cosine-sampled. Light
-//! is chosen between them by the coat's Fresnel reflectance against the base's albedo.
+//! is chosen between them as Mitsuba does: the coat's Fresnel reflectance times `w`
+//! against the transmitted share times `1 - w`, where `w = s / (s + d)` from the means `s`
+//! of `specular_reflectance` and `d` of the base over the whole texture.
 //! Not modelled: a rough coat, absorption in the coat.
 
 use std::f32::consts::FRAC_1_PI;
@@ -27,6 +31,11 @@ use crate::texture::{RgbTexture, Texture, TextureContext};
 pub struct PlasticMaterial {
     /// Albedo of the diffuse base, in [0, 1] per channel.
     pub albedo: RgbTexture,
+    /// Mitsuba's `specular_reflectance`: a factor on the coat's reflection.
+    pub specular_reflectance: RgbTexture,
+    /// The probability weight `w` of the coat against the base (from the textures'
+    /// means, as Mitsuba).
+    pub specular_sampling_weight: f32,
     /// Index of refraction of the coat over the outside (> 1).
     pub eta: f32,
     /// Hemispherical average of the Fresnel reflectance seen from inside the coat.
@@ -37,10 +46,24 @@ pub struct PlasticMaterial {
 }
 
 impl PlasticMaterial {
-    /// Smooth plastic with a diffuse base `albedo` under a coat of index `eta` (> 1).
-    pub fn new(albedo: RgbTexture, eta: f32, nonlinear: bool) -> PlasticMaterial {
+    /// Smooth plastic with a diffuse base `albedo` under a coat of index `eta` (> 1)
+    /// whose reflection is scaled by `specular`.
+    pub fn new(
+        albedo: RgbTexture,
+        specular: RgbTexture,
+        eta: f32,
+        nonlinear: bool,
+    ) -> PlasticMaterial {
+        let (d_mean, s_mean) = (albedo.mean(), specular.mean());
         PlasticMaterial {
             albedo,
+            specular_reflectance: specular,
+            // Both black: the coat and the base reflect nothing, either lobe will do.
+            specular_sampling_weight: if d_mean + s_mean > 0.0 {
+                s_mean / (d_mean + s_mean)
+            } else {
+                0.5
+            },
             eta,
             fdr_int: fr_diffuse_reflectance(1.0 / eta),
             nonlinear,
@@ -49,9 +72,11 @@ impl PlasticMaterial {
 }
 
 impl Material {
-    /// Smooth plastic with a diffuse base `albedo` under a coat of index `eta` (> 1).
+    /// Smooth plastic with a diffuse base `albedo` under a coat of index `eta` (> 1)
+    /// (`specular_reflectance` 1).
     pub fn plastic(albedo: RgbTexture, eta: f32, nonlinear: bool) -> Material {
-        Material::Plastic(PlasticMaterial::new(albedo, eta, nonlinear))
+        let specular = RgbTexture::Constant(Rgb::ONE);
+        Material::Plastic(PlasticMaterial::new(albedo, specular, eta, nonlinear))
     }
 }
 
@@ -63,6 +88,8 @@ impl MaterialModel for PlasticMaterial {
         let a = self.albedo.eval(ctx);
         PlasticBxdf {
             albedo: a,
+            specular: self.specular_reflectance.eval(ctx),
+            specular_weight: self.specular_sampling_weight,
             eta: self.eta,
             // The base's albedo after the coat's internal reflections.
             base: if self.nonlinear {
@@ -78,8 +105,12 @@ impl MaterialModel for PlasticMaterial {
 /// base.
 #[derive(Clone, Copy, Debug)]
 pub struct PlasticBxdf {
-    /// The diffuse base's albedo (steers the choice between the lobes).
+    /// The diffuse base's albedo.
     pub albedo: Rgb,
+    /// `specular_reflectance` here.
+    pub specular: Rgb,
+    /// The probability weight of the coat against the base.
+    pub specular_weight: f32,
     /// Coat index.
     pub eta: f32,
     /// The base's albedo divided by the internal-reflection term.
@@ -88,12 +119,12 @@ pub struct PlasticBxdf {
 
 impl PlasticBxdf {
     /// The coat's Fresnel reflectance for an outgoing cosine `cos_o`, and the probability
-    /// of sampling the coat, as Mitsuba weighs it: the reflectance against the base's
-    /// transmitted albedo.
+    /// of sampling the coat, as Mitsuba weighs it: the reflectance times the coat's
+    /// weight against the transmitted share times the base's.
     #[inline]
     fn specular_probability(&self, cos_o: f32) -> (f32, f32) {
         let f = fr_dielectric(self.eta, cos_o);
-        let weight = 1.0 / (1.0 + self.albedo.element_sum() / 3.0);
+        let weight = self.specular_weight;
         let ps = f * weight;
         let pd = (1.0 - f) * (1.0 - weight);
         let total = ps + pd;
@@ -137,7 +168,7 @@ impl Bxdf<'_> for PlasticBxdf {
         if u_lobe < ps {
             return Some(BsdfSample {
                 wi: mirror(wo),
-                weight: Rgb::splat(f / ps),
+                weight: Rgb::splat(f / ps) * self.specular,
                 pdf: ps,
                 specular: true,
             });

@@ -68,7 +68,7 @@ impl RoughPlasticMaterial {
         nonlinear: bool,
     ) -> RoughPlasticMaterial {
         let distribution = Microfacet::new(kind, alpha, alpha, sample_visible);
-        let (d_mean, s_mean) = (mean(&diffuse), mean(&specular));
+        let (d_mean, s_mean) = (diffuse.mean(), specular.mean());
         let table = Microfacet::new(kind, alpha, alpha, true);
         let cosines: Vec<Vec3> = (0..RES)
             .map(|i| {
@@ -95,31 +95,6 @@ impl RoughPlasticMaterial {
             internal_reflectance: internal / RES as f32 * 2.0,
         }
     }
-}
-
-/// The mean of a texture's channels over the texture (Mitsuba's `mean`; a checkerboard's
-/// two colours weigh equally).
-fn mean(t: &RgbTexture) -> f32 {
-    let m = |c: Rgb| c.element_sum() / 3.0;
-    match t {
-        RgbTexture::Constant(c) => m(*c),
-        RgbTexture::Checkerboard(c) => 0.5 * (m(c.a) + m(c.b)),
-        RgbTexture::Image(img) => image_mean(img),
-        RgbTexture::Bitmap(b) => image_mean(&b.image),
-        // Mitsuba's mean is over the texture's own pixels, whatever maps uv onto it.
-        RgbTexture::Mapped(t) => mean(&t.inner),
-        RgbTexture::MeshAttribute(t) => {
-            let n = t.values.len().max(1) as f64;
-            (t.values.iter().map(|&c| f64::from(m(c))).sum::<f64>() / n) as f32
-        }
-    }
-}
-
-/// The mean of an image's channels over its pixels.
-fn image_mean(img: &crate::texture::ImageTexture) -> f32 {
-    let m = |c: Rgb| f64::from(c.element_sum()) / 3.0;
-    let n = img.pixels.len().max(1) as f64;
-    (img.pixels.iter().map(|&c| m(c)).sum::<f64>() / n) as f32
 }
 
 /// Gauss-Legendre nodes and weights of order `n` on [-1, 1] (Newton on the Legendre

@@ -166,6 +166,37 @@ rgb_textures! {
     MeshAttribute(Arc<MeshAttribute>),
 }
 
+impl RgbTexture {
+    /// The texture's mean as Mitsuba's `mean` (which its plastics weigh their lobes by):
+    /// the mean of the channels for a constant, a checkerboard (its two colours weigh
+    /// equally) and mesh values, but the mean luminance of an image's pixels (Mitsuba's
+    /// bitmap, measured in 3.9.1), whatever maps uv onto it.
+    pub fn mean(&self) -> f32 {
+        let m = |c: Rgb| c.element_sum() / 3.0;
+        match self {
+            RgbTexture::Constant(c) => m(*c),
+            RgbTexture::Checkerboard(c) => 0.5 * (m(c.a) + m(c.b)),
+            RgbTexture::Image(img) => image_mean(img),
+            RgbTexture::Bitmap(b) => image_mean(&b.image),
+            RgbTexture::Mapped(t) => t.inner.mean(),
+            RgbTexture::MeshAttribute(t) => {
+                let n = t.values.len().max(1) as f64;
+                (t.values.iter().map(|&c| f64::from(m(c))).sum::<f64>() / n) as f32
+            }
+        }
+    }
+}
+
+/// The mean luminance of an image's pixels.
+fn image_mean(img: &ImageTexture) -> f32 {
+    let n = img.pixels.len().max(1) as f64;
+    (img.pixels
+        .iter()
+        .map(|&c| f64::from(c.dot(LUMINANCE)))
+        .sum::<f64>()
+        / n) as f32
+}
+
 /// Mitsuba's luminance weights of linear RGB, with which `eval_1` reads a colour texture.
 pub(crate) const LUMINANCE: Rgb = Rgb::new(0.212_671, 0.715_160, 0.072_169);
 
@@ -199,5 +230,38 @@ impl From<f32> for FloatTexture {
 impl From<Rgb> for RgbTexture {
     fn from(c: Rgb) -> RgbTexture {
         RgbTexture::Constant(c)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Mitsuba 3.9.1's `mean`, by hand: a constant's is its channel mean, a checkerboard's
+    /// the mean of its two colours' (0.5333 for the pair below, as Mitsuba prints), an
+    /// image's the mean luminance of its pixels (0.6513635 for this 2 x 2 image, which
+    /// Mitsuba's bitmap gives too, raw or not; the channel mean would be 0.675).
+    #[test]
+    fn means_are_mitsubas() {
+        let (a, b) = (Rgb::new(0.9, 0.5, 0.2), Rgb::new(0.2, 0.4, 1.0));
+        assert!((RgbTexture::Constant(a).mean() - 1.6 / 3.0).abs() < 1e-6);
+        let checker = RgbTexture::Checkerboard(Checkerboard { a, b, scale: 2.0 });
+        assert!((checker.mean() - 0.533_333_3).abs() < 1e-6);
+        let (p, q) = (Rgb::new(1.5, 0.3, 0.05), Rgb::new(0.2, 0.9, 1.1));
+        let image = Arc::new(ImageTexture {
+            width: 2,
+            height: 2,
+            pixels: vec![p, q, q, p],
+        });
+        let lum = |c: Rgb| 0.212_671 * c.x + 0.715_160 * c.y + 0.072_169 * c.z;
+        let expect = 0.5 * (lum(p) + lum(q));
+        assert!((expect - 0.651_363_5).abs() < 1e-6);
+        assert!((RgbTexture::Image(image.clone()).mean() - expect).abs() < 1e-6);
+        let bitmap = Bitmap {
+            image,
+            nearest: true,
+            wrap: Wrap::Repeat,
+        };
+        assert!((RgbTexture::Bitmap(Arc::new(bitmap)).mean() - expect).abs() < 1e-6);
     }
 }

@@ -177,16 +177,6 @@ fn transmittance<'e>(b: &mut Build<'e>, p: &Props<'e>) -> R<(Texture, Texture)> 
     Ok((r, t))
 }
 
-/// A Mitsuba scale property weft does not implement: accepted only at its default 1.
-fn unit_only(p: &Props<'_>, name: &str) -> R<()> {
-    if let Some(c) = p.rgb_opt(name)? {
-        if c != Rgb::ONE {
-            return Err(p.error(name, "weft supports only the default 1 here"));
-        }
-    }
-    Ok(())
-}
-
 /// An index of refraction: a number > 0 or a name from [`tables::ior`].
 fn ior(p: &Props<'_>, name: &str, default: f32) -> R<f32> {
     if let Ok(Some(s)) = p.string_opt(name) {

@@ -19,7 +19,7 @@ use crate::props::Props;
 /// The rough conductor `p` describes.
 pub(super) fn build<'e>(b: &mut Build<'e>, p: &Props<'e>) -> R<Material> {
     Ok(Material::Conductor(ConductorMaterial {
-        fresnel: conductor::fresnel(p)?,
+        fresnel: conductor::fresnel(b, p)?,
         specular_reflectance: conductor::specular_reflectance(b, p)?,
         roughness: Some(roughness(b, p)?),
     }))
