@@ -139,6 +139,89 @@ pub(crate) fn albedo(bxdf: MaterialBxdf, wo: Vec3, n: usize) -> (f64, f64) {
     (stats.mean(), stats.std_error())
 }
 
+/// Two estimates of the directional albedo seen from one direction, per channel, each
+/// as (mean, standard error). Both measure energy: a sample that crosses an interface of
+/// index `eta` (inside below the surface) has its radiance weight multiplied back by the
+/// compression `(eta_wi / eta_wo)^2` it carries.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Furnace {
+    /// The mean sample weight.
+    pub sampled: [(f64, f64); 3],
+    /// The same integral without the sampler's density: `eval` at uniformly distributed
+    /// directions times 4 pi, plus the delta lobes' sample weights (which have no
+    /// `eval`).
+    pub integrated: [(f64, f64); 3],
+}
+
+impl Furnace {
+    /// Whether both estimates are at most `1` within `k` standard errors (and 1e-6), in
+    /// every channel.
+    pub fn at_most_one(&self, k: f64) -> bool {
+        self.sampled
+            .iter()
+            .chain(&self.integrated)
+            .all(|&(a, se)| a <= 1.0 + k * se + 1e-6)
+    }
+
+    /// Whether both estimates equal `expect` within `k` standard errors (and 1e-6) in
+    /// every channel.
+    pub fn equals(&self, expect: [f64; 3], k: f64) -> bool {
+        [self.sampled, self.integrated]
+            .iter()
+            .all(|e| (0..3).all(|c| (e[c].0 - expect[c]).abs() <= k * e[c].1 + 1e-6))
+    }
+
+    /// Whether the two estimates agree within `k` of their combined standard error.
+    pub fn consistent(&self, k: f64) -> bool {
+        (0..3).all(|c| {
+            let ((a, sa), (b, sb)) = (self.sampled[c], self.integrated[c]);
+            (a - b).abs() <= k * (sa * sa + sb * sb).sqrt() + 1e-6
+        })
+    }
+}
+
+/// [`Furnace`] of `bxdf` seen from `wo` with `n` samples of each estimator; `eta`: the
+/// index of the interface the material is (`None` for a surface that does not bend
+/// light into another medium: a thin sheet's transmission stays in the same medium).
+pub(crate) fn furnace(bxdf: MaterialBxdf, wo: Vec3, eta: Option<f32>, n: usize) -> Furnace {
+    let mut scratch = BsdfScratch::default();
+    let bsdf = Bsdf::new(bxdf, IDENTITY, wo, &mut scratch);
+    // Radiance leaving towards wi's side, in units of the radiance arriving from wo's.
+    let compression = |wi: Vec3| match eta {
+        Some(eta) if wi.z * wo.z < 0.0 => {
+            let ratio = if wi.z < 0.0 { eta } else { 1.0 / eta };
+            f64::from(ratio * ratio)
+        }
+        _ => 1.0,
+    };
+    let mut rng = Pcg32::new(31);
+    let mut sampled = [RunningStats::default(); 3];
+    let mut delta = [RunningStats::default(); 3];
+    let mut uniform = [RunningStats::default(); 3];
+    for _ in 0..n {
+        let u = rng.next_f32();
+        let s = bsdf.sample(u, Vec2::new(rng.next_f32(), rng.next_f32()));
+        let (w, is_delta) = s.map_or((Vec3::ZERO, false), |s| {
+            (s.weight * compression(s.wi) as f32, s.specular)
+        });
+        let wi = uniform_sphere(&mut rng);
+        let e = bsdf.eval(wi) * (4.0 * std::f32::consts::PI * compression(wi) as f32);
+        for c in 0..3 {
+            sampled[c].push(f64::from(w[c]));
+            delta[c].push(if is_delta { f64::from(w[c]) } else { 0.0 });
+            uniform[c].push(f64::from(e[c]));
+        }
+    }
+    let stats = |s: &RunningStats| (s.mean(), s.std_error());
+    Furnace {
+        sampled: sampled.each_ref().map(stats),
+        integrated: [0, 1, 2].map(|c| {
+            let ((a, sa), (b, sb)) = (stats(&delta[c]), stats(&uniform[c]));
+            (a + b, (sa * sa + sb * sb).sqrt())
+        }),
+    }
+}
+
 /// Every check on `bxdf` (chi-square from each of [`outgoing`], as tests `seed..` of a
 /// family of `test_count`): consistency, reciprocity if `reciprocal`, and an albedo
 /// at most 1 (within 4 standard errors) from each direction.

@@ -22,6 +22,8 @@ mod conductor;
 mod dielectric;
 mod diffuse;
 mod erf;
+#[cfg(test)]
+mod furnace_tests;
 mod mask;
 mod microfacet;
 mod perturbed;
