@@ -12,6 +12,14 @@ Run by hand (not in CI), from the repository root:
     cargo build --release -p weft-cli
     python3 scripts/compare-bsdf-mitsuba.py [--weft target/release/weft] [--pairs 2000]
 
+Cases whose lobes are delta lobes (smooth conductors, plastic's coat) have no eval to
+compare; for them (the SAMPLE_CASES) both renderers also sample the material for the same
+random numbers, and the script compares the sampled direction, the weight and the pdf.
+
+With --albedo XML, the script instead prints Mitsuba's directional albedo of that
+`<bsdf>` seen from --wo: the mean of --samples sample weights (uniform random numbers),
+per channel, with its standard error: the estimator of weft's furnace tests.
+
 Without mitsuba importable, the script makes a virtual environment in
 target/mitsuba-venv, installs mitsuba and numpy from PyPI there, and runs itself with it.
 
@@ -56,6 +64,34 @@ CASES = [
      '<bsdf type="roughconductor"><string name="distribution" value="ggx"/>'
      '<string name="material" value="W"/><float name="alpha" value="0.7"/>'
      '<boolean name="sample_visible" value="false"/></bsdf>'),
+    ("roughconductor beckmann bitmap eta, k", False,
+     '<bsdf type="roughconductor"><float name="alpha" value="0.2"/>'
+     '<texture type="bitmap" name="eta"><string name="filename" value="ETA_EXR"/>'
+     '<string name="filter_type" value="nearest"/></texture>'
+     '<texture type="bitmap" name="k"><string name="filename" value="K_EXR"/>'
+     '<string name="filter_type" value="nearest"/></texture></bsdf>'),
+    ("roughconductor ggx aniso bitmap k", False,
+     '<bsdf type="roughconductor"><string name="distribution" value="ggx"/>'
+     '<float name="alpha_u" value="0.1"/><float name="alpha_v" value="0.4"/>'
+     '<rgb name="eta" value="0.2, 0.9, 1.1"/>'
+     '<texture type="bitmap" name="k"><string name="filename" value="K_EXR"/>'
+     '<string name="filter_type" value="nearest"/></texture></bsdf>'),
+    ("plastic checkerboard specular (base, pdf)", False,
+     '<bsdf type="plastic"><rgb name="diffuse_reflectance" value="0.3, 0.5, 0.7"/>'
+     '<texture type="checkerboard" name="specular_reflectance">'
+     '<rgb name="color0" value="0.9, 0.5, 0.2"/><rgb name="color1" value="0.2, 0.4, 1.0"/>'
+     '</texture></bsdf>'),
+    ("plastic checkerboard diffuse, nonlinear", False,
+     '<bsdf type="plastic"><boolean name="nonlinear" value="true"/>'
+     '<texture type="checkerboard" name="diffuse_reflectance">'
+     '<rgb name="color0" value="0.1, 0.2, 0.3"/><rgb name="color1" value="0.8, 0.7, 0.2"/></texture>'
+     '<rgb name="specular_reflectance" value="0.6"/></bsdf>'),
+    ("roughplastic checkerboard specular", False,
+     '<bsdf type="roughplastic"><string name="distribution" value="ggx"/>'
+     '<float name="alpha" value="0.3"/>'
+     '<texture type="checkerboard" name="specular_reflectance">'
+     '<rgb name="color0" value="0.9, 0.5, 0.2"/><rgb name="color1" value="0.2, 0.4, 1.0"/>'
+     '</texture></bsdf>'),
     ("roughdielectric beckmann a=0.1 bk7", True,
      '<bsdf type="roughdielectric"/>'),
     ("roughdielectric ggx a=0.3 water", True,
@@ -197,8 +233,60 @@ CASES = [
      '<bsdf type="roughplastic"/></bsdf>'),
 ]
 
+# (label, <bsdf> element) of materials with delta lobes, compared by sampling: wo above
+# the surface, (sample1, sample2) uniform, uv uniform. Checkerboards test the textures.
+# Textured eta and k are bitmaps (ETA_EXR, K_EXR, written by the script: Mitsuba's
+# checkerboard takes reflectances in [0, 1] only): one row of two texels, looked up nearest,
+# so that the left and right halves of uv space are two different conductors.
+SAMPLE_CASES = [
+    ("conductor Au", '<bsdf type="conductor"><string name="material" value="Au"/></bsdf>'),
+    ("conductor bitmap eta, k", '<bsdf type="conductor">'
+     '<texture type="bitmap" name="eta"><string name="filename" value="ETA_EXR"/>'
+     '<string name="filter_type" value="nearest"/></texture>'
+     '<texture type="bitmap" name="k"><string name="filename" value="K_EXR"/>'
+     '<string name="filter_type" value="nearest"/></texture></bsdf>'),
+    ("conductor bitmap eta, k = 1", '<bsdf type="conductor">'
+     '<texture type="bitmap" name="eta"><string name="filename" value="ETA_EXR"/>'
+     '<string name="filter_type" value="nearest"/></texture></bsdf>'),
+    ("plastic default", '<bsdf type="plastic"/>'),
+    ("plastic nonlinear spec rgb", '<bsdf type="plastic"><boolean name="nonlinear" value="true"/>'
+     '<rgb name="diffuse_reflectance" value="0.1, 0.4, 0.8"/>'
+     '<rgb name="specular_reflectance" value="0.9, 0.6, 0.3"/></bsdf>'),
+    ("plastic checkerboard specular", '<bsdf type="plastic">'
+     '<rgb name="diffuse_reflectance" value="0.3, 0.5, 0.7"/>'
+     '<texture type="checkerboard" name="specular_reflectance">'
+     '<rgb name="color0" value="0.9, 0.5, 0.2"/><rgb name="color1" value="0.2, 0.4, 1.0"/>'
+     '</texture></bsdf>'),
+    ("plastic checkerboard diffuse and specular", '<bsdf type="plastic">'
+     '<float name="int_ior" value="1.7"/>'
+     '<texture type="checkerboard" name="diffuse_reflectance">'
+     '<rgb name="color0" value="0.1, 0.2, 0.3"/><rgb name="color1" value="0.8, 0.7, 0.2"/></texture>'
+     '<texture type="checkerboard" name="specular_reflectance">'
+     '<rgb name="color0" value="0.9, 0.5, 0.2"/><rgb name="color1" value="0.2, 0.4, 1.0"/>'
+     '</texture></bsdf>'),
+]
+
 # The bump map case's height field: 5 x 4 grey texels of a smooth bump, linear (EXR).
 HEIGHT_EXR = os.path.join(os.environ.get("TMPDIR", "/tmp"), "weft-compare-height.exr")
+
+
+ETA_EXR = os.path.join(os.environ.get("TMPDIR", "/tmp"), "weft-compare-eta.exr")
+K_EXR = os.path.join(os.environ.get("TMPDIR", "/tmp"), "weft-compare-k.exr")
+
+
+def write_eta_k():
+    import mitsuba as mi
+    import numpy as np
+
+    eta = np.array([[[0.2, 0.9, 1.1], [0.27, 0.68, 1.3]]], dtype=np.float32)
+    k = np.array([[[3.9, 2.4, 2.1], [0.5, 1.0, 4.0]]], dtype=np.float32)
+    mi.Bitmap(eta, mi.Bitmap.PixelFormat.RGB).write(ETA_EXR)
+    mi.Bitmap(k, mi.Bitmap.PixelFormat.RGB).write(K_EXR)
+
+
+def textures(xml):
+    return (xml.replace("HEIGHT_EXR", HEIGHT_EXR).replace("ETA_EXR", ETA_EXR)
+            .replace("K_EXR", K_EXR))
 
 
 def write_height():
@@ -255,18 +343,17 @@ def mitsuba_values(xml, ps):
     bsdf = mi.load_string(xml.replace("<bsdf ", '<bsdf version="3.0.0" ', 1))
     ctx = mi.BSDFContext()
     out = []
-    # weft's uv is Mitsuba's (u, 1 - v) (its bitmaps look up at (u, 1 - v)): a bitmap is
-    # given Mitsuba's uv, and the plane weft parameterises by its frame (dp/du = x,
-    # dp/dv = y in weft's v, for bumpmap) has Mitsuba's dp/dv = -y.
-    flip_v = "bitmap" in xml
+    # Both get the same uv, Mitsuba's (`weft bsdf material` maps it to weft's (u, 1 - v)
+    # as the scene loader does). The plane weft parameterises by its frame (dp/du = x,
+    # dp/dv = y in weft's v, v up, for bumpmap) has Mitsuba's dp/dv = -y.
     for wi, wo, uv in ps:
         si = mi.SurfaceInteraction3f()
         si.wi = mi.Vector3f(*wo)
-        si.uv = mi.Point2f(uv[0], 1.0 - uv[1]) if flip_v else mi.Point2f(*uv)
+        si.uv = mi.Point2f(*uv)
         si.sh_frame = mi.Frame3f(mi.Vector3f(1, 0, 0), mi.Vector3f(0, 1, 0), mi.Vector3f(0, 0, 1))
         si.n = mi.Normal3f(0, 0, 1)
         si.dp_du = mi.Vector3f(1, 0, 0)
-        si.dp_dv = mi.Vector3f(0, -1 if flip_v else 1, 0)
+        si.dp_dv = mi.Vector3f(0, -1, 0)
         f = bsdf.eval(ctx, si, mi.Vector3f(*wi))
         p = bsdf.pdf(ctx, si, mi.Vector3f(*wi))
         out.append(([float(f[0]), float(f[1]), float(f[2])], float(p)))
@@ -291,6 +378,114 @@ def weft_values(weft, xml, ps):
     return out
 
 
+def samples_in(n, seed):
+    """(wo above the surface, (sample1, sample2_x, sample2_y), uv) for sample cases."""
+    rng = random.Random(seed)
+    return [(hemisphere(rng, 1.0), (rng.random(), rng.random(), rng.random()),
+             (rng.random(), rng.random())) for _ in range(n)]
+
+
+def load_mitsuba(xml):
+    import mitsuba as mi
+
+    return mi.load_string(xml.replace("<bsdf ", '<bsdf version="3.0.0" ', 1))
+
+
+def mitsuba_samples(xml, ins):
+    """Mitsuba's samples: (wi, weight, pdf, delta) or None where it samples nothing."""
+    import mitsuba as mi
+
+    bsdf = load_mitsuba(xml)
+    ctx = mi.BSDFContext()
+    out = []
+    for wo, u, uv in ins:
+        si = mi.SurfaceInteraction3f()
+        si.wi = mi.Vector3f(*wo)
+        si.uv = mi.Point2f(*uv)
+        si.sh_frame = mi.Frame3f(mi.Vector3f(1, 0, 0), mi.Vector3f(0, 1, 0), mi.Vector3f(0, 0, 1))
+        si.n = mi.Normal3f(0, 0, 1)
+        bs, w = bsdf.sample(ctx, si, u[0], mi.Point2f(u[1], u[2]))
+        if float(bs.pdf) <= 0.0 or max(float(w[0]), float(w[1]), float(w[2])) <= 0.0:
+            out.append(None)
+            continue
+        delta = mi.has_flag(bs.sampled_type, mi.BSDFFlags.Delta)
+        out.append(([float(bs.wo[0]), float(bs.wo[1]), float(bs.wo[2])],
+                    [float(w[0]), float(w[1]), float(w[2])], float(bs.pdf), bool(delta)))
+    return out
+
+
+def weft_samples(weft, xml, ins):
+    text = "".join(
+        f"{wo[0]!r} {wo[1]!r} {wo[2]!r} {u[0]!r} {u[1]!r} {u[2]!r} {uv[0]!r} {uv[1]!r}\n"
+        for wo, u, uv in ins
+    )
+    run = subprocess.run(
+        [weft, "bsdf", "material", "--sample", "--bsdf", xml],
+        input=text, capture_output=True, text=True,
+    )
+    if run.returncode != 0:
+        raise RuntimeError(run.stderr.strip())
+    out = []
+    for line in run.stdout.splitlines():
+        if line.strip() == "none":
+            out.append(None)
+            continue
+        x = [float(t) for t in line.split()]
+        # weft reports a sample of weight 0 too (a black channel set); Mitsuba drops it.
+        out.append(None if max(x[3:6]) <= 0.0 else (x[0:3], x[3:6], x[6], x[7] == 1.0))
+    return out
+
+
+def compare_samples(weft, label, xml, n, seed):
+    """Largest relative differences of weight and pdf, the largest direction difference,
+    and how many samples one renderer drew and the other did not (or drew from another
+    kind of lobe)."""
+    ins = samples_in(n, seed)
+    mv, wv = mitsuba_samples(xml, ins), weft_samples(weft, xml, ins)
+    worst_w = worst_p = worst_d = 0.0
+    mismatched = 0
+    for m, w in zip(mv, wv):
+        if m is None and w is None:
+            continue
+        if m is None or w is None or m[3] != w[3]:
+            mismatched += 1
+            continue
+        worst_w = max(worst_w, max(rel(a, b) for a, b in zip(m[1], w[1])))
+        # A delta lobe's pdf is a probability in both, a density otherwise.
+        worst_p = max(worst_p, rel(m[2], w[2]))
+        worst_d = max(worst_d, max(abs(a - b) for a, b in zip(m[0], w[0])))
+    print(f"{label:48} {worst_w:10.2e} {worst_p:10.2e}  |wi diff| {worst_d:.1e}, "
+          f"{mismatched} of {n} samples drawn by one only")
+
+
+def mitsuba_albedo(xml, wo, n, seed=1):
+    """Mitsuba's directional albedo from wo: the mean sample weight over n samples,
+    per channel, with its standard error."""
+    import mitsuba as mi
+
+    bsdf = load_mitsuba(xml)
+    ctx = mi.BSDFContext()
+    rng = random.Random(seed)
+    si = mi.SurfaceInteraction3f()
+    si.wi = mi.Vector3f(*wo)
+    si.sh_frame = mi.Frame3f(mi.Vector3f(1, 0, 0), mi.Vector3f(0, 1, 0), mi.Vector3f(0, 0, 1))
+    si.n = mi.Normal3f(0, 0, 1)
+    s1 = [0.0] * 3
+    s2 = [0.0] * 3
+    for _ in range(n):
+        bs, w = bsdf.sample(ctx, si, rng.random(), mi.Point2f(rng.random(), rng.random()))
+        for c in range(3):
+            x = float(w[c]) if float(bs.pdf) > 0.0 else 0.0
+            s1[c] += x
+            s2[c] += x * x
+    out = []
+    for c in range(3):
+        mean = s1[c] / n
+        var = max(0.0, (s2[c] - n * mean * mean) / (n - 1))
+        out.append((mean, math.sqrt(var / n)))
+    return out
+
+
 def rel(a, b):
     """Relative difference, 0 where both are below 1e-6 (both zero to float precision)."""
     m = max(abs(a), abs(b))
@@ -302,18 +497,31 @@ def main():
     ap.add_argument("--weft", default=os.path.join("target", "release", "weft"))
     ap.add_argument("--pairs", type=int, default=2000)
     ap.add_argument("--only", help="run only the cases whose label contains this")
+    ap.add_argument("--albedo", metavar="XML",
+                    help="print Mitsuba's albedo of this <bsdf> instead of comparing")
+    ap.add_argument("--wo", default="0,0,1", help="with --albedo: the direction, x,y,z")
+    ap.add_argument("--samples", type=int, default=1_000_000, help="with --albedo")
     args = ap.parse_args()
     ensure_mitsuba()
     import mitsuba as mi
 
     mi.set_variant("scalar_rgb")
+    if args.albedo:
+        wo = [float(t) for t in args.wo.split(",")]
+        norm = math.sqrt(sum(x * x for x in wo))
+        wo = [x / norm for x in wo]
+        est = mitsuba_albedo(args.albedo, wo, args.samples)
+        print(f"Mitsuba {mi.__version__} scalar_rgb, wo {wo}, {args.samples} samples: "
+              + ", ".join(f"{m:.6f} +- {se:.6f}" for m, se in est))
+        return
     print(f"Mitsuba {mi.__version__} scalar_rgb vs {args.weft}, {args.pairs} pairs a case")
     print(f"{'material and parameters':48} {'eval':>10} {'pdf':>10}  worst pair (eval)")
     write_height()
+    write_eta_k()
     for k, (label, transmits, xml) in enumerate(CASES):
         if args.only and args.only not in label:
             continue
-        xml = xml.replace("HEIGHT_EXR", HEIGHT_EXR)
+        xml = textures(xml)
         ps = pairs(args.pairs, transmits, seed=k)
         try:
             mv = mitsuba_values(xml, ps)
@@ -332,6 +540,14 @@ def main():
             wi, wo, mf, wf = where
             note = f"wi.z {wi[2]:.3f} wo.z {wo[2]:.3f}: mitsuba {mf[0]:.6g} weft {wf[0]:.6g}"
         print(f"{label:48} {worst_f:10.2e} {worst_p:10.2e}  {note}")
+    print(f"\n{'sampled (delta lobes)':48} {'weight':>10} {'pdf':>10}")
+    for k, (label, xml) in enumerate(SAMPLE_CASES):
+        if args.only and args.only not in label:
+            continue
+        try:
+            compare_samples(args.weft, label, textures(xml), args.pairs, seed=1000 + k)
+        except Exception as e:
+            print(f"{label:48} error: {e}")
 
 
 if __name__ == "__main__":

@@ -1,6 +1,7 @@
 //! `weft bsdf material` (hidden): eval and pdf of a scene material, given as a Mitsuba
-//! `<bsdf>` element, for direction pairs on stdin. It is the weft side of
-//! `scripts/compare-bsdf-mitsuba.py`, which gives Mitsuba 3 the same element and pairs.
+//! `<bsdf>` element, for direction pairs on stdin, or with `--sample` its samples for
+//! given random numbers (delta lobes included). It is the weft side of
+//! `scripts/compare-bsdf-mitsuba.py`, which gives Mitsuba 3 the same element and inputs.
 
 use std::io::{self, BufRead, BufWriter, Write};
 use std::path::Path;
@@ -19,12 +20,18 @@ use crate::bsdf::line_limit::LineLimited;
 z the normal; wi towards the light, wo towards the viewer), then optionally `u v` (the \
 surface point's uv as Mitsuba gives it, v down the image, default 0 0).\n\
 Output (stdout): one line a pair, `r g b pdf`: eval (the BSDF times |cos theta_i|) and the \
-sampling density (1/sr), 9 significant digits."
+sampling density (1/sr), 9 significant digits.\n\
+With --sample: input `wo_x wo_y wo_z u_lobe u1 u2`, then optionally `u v` (Mitsuba's \
+`sample1` and `sample2`); output `wi_x wi_y wi_z r g b pdf delta` (the sample's weight, \
+eval over pdf, and 1 for a delta lobe), or `none` where no direction is sampled."
 )]
 pub struct MaterialArgs {
     /// The material: a Mitsuba `<bsdf>` element (textures nested in it are allowed).
     #[arg(long, value_name = "XML")]
     pub bsdf: String,
+    /// Sample the material instead of evaluating it.
+    #[arg(long)]
+    pub sample: bool,
 }
 
 /// Runs `weft bsdf material` on stdin and stdout.
@@ -56,15 +63,35 @@ pub fn run(args: &MaterialArgs) -> Result<()> {
                 x.len()
             );
         }
-        let wi = Vec3::new(x[0], x[1], x[2]).normalize();
-        let wo = Vec3::new(x[3], x[4], x[5]).normalize();
         // Mitsuba's uv (v down the image) in weft's (v up), as the scene loader maps it.
         let uv = if x.len() == 8 {
             Vec2::new(x[6], 1.0 - x[7])
         } else {
             Vec2::new(0.0, 1.0)
         };
-        let (f, pdf) = material.eval_pdf_local(&TextureContext::at_uv(uv), wi, wo);
+        let ctx = TextureContext::at_uv(uv);
+        if args.sample {
+            let wo = Vec3::new(x[0], x[1], x[2]).normalize();
+            match material.sample_local(&ctx, wo, x[3], Vec2::new(x[4], x[5])) {
+                Some(s) => writeln!(
+                    out,
+                    "{:.9e} {:.9e} {:.9e} {:.9e} {:.9e} {:.9e} {:.9e} {}",
+                    s.wi.x,
+                    s.wi.y,
+                    s.wi.z,
+                    s.weight.x,
+                    s.weight.y,
+                    s.weight.z,
+                    s.pdf,
+                    u8::from(s.specular)
+                )?,
+                None => writeln!(out, "none")?,
+            }
+            continue;
+        }
+        let wi = Vec3::new(x[0], x[1], x[2]).normalize();
+        let wo = Vec3::new(x[3], x[4], x[5]).normalize();
+        let (f, pdf) = material.eval_pdf_local(&ctx, wi, wo);
         writeln!(out, "{:.9e} {:.9e} {:.9e} {:.9e}", f.x, f.y, f.z, pdf)?;
     }
     out.flush()?;
