@@ -107,4 +107,16 @@ mod tests {
             assert!((e - 0.5).abs() < 0.01, "{e}");
         }
     }
+
+    /// Every property check (chi-square, consistency, reciprocity, the albedo bound) on
+    /// a grey, a coloured and a white base.
+    #[test]
+    fn diffuse_passes_every_check() {
+        let sets = [Rgb::splat(0.5), Rgb::new(0.9, 0.3, 0.1), Rgb::ONE];
+        let n = sets.len() as u32 * crate::material::checks::TESTS_PER_MODEL;
+        for (k, albedo) in sets.into_iter().enumerate() {
+            let b = DiffuseBxdf { albedo };
+            crate::material::checks::all(b.into(), true, n, 4 * k as u64);
+        }
+    }
 }

@@ -116,3 +116,39 @@ impl<'a> Bxdf<'a> for MaskBxdf<'a> {
         self.nested.bxdf(&self.ctx).albedo(wo)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Rgb;
+    use crate::material::{MicrofacetKind, RoughPlasticMaterial, checks};
+    use crate::texture::RgbTexture;
+
+    /// Every property check on a mask as a BSDF (nested in another material): its
+    /// material's lobes times the opacity, and the straight-through delta lobe.
+    #[test]
+    fn masks_pass_every_check() {
+        let plastic = Material::RoughPlastic(RoughPlasticMaterial::new(
+            1.5,
+            MicrofacetKind::Ggx,
+            0.3,
+            true,
+            RgbTexture::Constant(Rgb::new(0.2, 0.5, 0.8)),
+            RgbTexture::Constant(Rgb::ONE),
+            false,
+        ));
+        let sets = [
+            (0.3, plastic),
+            (0.7, Material::diffuse(Rgb::new(0.8, 0.5, 0.3))),
+        ];
+        let n = sets.len() as u32 * checks::TESTS_PER_MODEL;
+        let ctx = TextureContext::at_uv(Vec2::ZERO);
+        for (k, (opacity, nested)) in sets.into_iter().enumerate() {
+            let m = MaskMaterial {
+                opacity: FloatTexture::Constant(opacity),
+                nested: Box::new(nested),
+            };
+            checks::all(m.bxdf(&ctx).into(), true, n, 4 * k as u64);
+        }
+    }
+}

@@ -214,4 +214,25 @@ mod tests {
         let (w, _) = white_furnace(m.bxdf(&ctx), wo, 10_000);
         assert!((w - f64::from(fr_dielectric(1.5, 0.8))).abs() < 1e-4, "{w}");
     }
+
+    /// Every property check on several parameter sets (the coat's delta samples are the
+    /// chi-square harness's own category; the base is reciprocal): linear and nonlinear,
+    /// a textured-looking specular factor, a dense coat.
+    #[test]
+    fn plastics_pass_every_check() {
+        use crate::material::checks;
+        let c = |r, g, b| RgbTexture::Constant(Rgb::new(r, g, b));
+        let sets = [
+            (c(0.5, 0.5, 0.5), c(1.0, 1.0, 1.0), 1.49, false),
+            (c(0.9, 0.2, 0.1), c(1.0, 1.0, 1.0), 1.5, true),
+            (c(0.1, 0.4, 0.8), c(0.9, 0.6, 0.3), 1.7, false),
+            (c(0.3, 0.3, 0.3), c(0.5, 0.5, 0.5), 2.4, true),
+        ];
+        let n = sets.len() as u32 * checks::TESTS_PER_MODEL;
+        let ctx = TextureContext::at_uv(Vec2::ZERO);
+        for (k, (albedo, specular, eta, nonlinear)) in sets.into_iter().enumerate() {
+            let m = PlasticMaterial::new(albedo, specular, eta, nonlinear);
+            checks::all(m.bxdf(&ctx).into(), true, n, 4 * k as u64);
+        }
+    }
 }
