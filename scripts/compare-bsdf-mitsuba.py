@@ -16,6 +16,10 @@ Cases whose lobes are delta lobes (smooth conductors, plastic's coat) have no ev
 compare; for them (the SAMPLE_CASES) both renderers also sample the material for the same
 random numbers, and the script compares the sampled direction, the weight and the pdf.
 
+With --texture-audit, the script prints for every bsdf parameter of the plugins weft
+reads whether Mitsuba and weft accept a texture for it (each loads the parameter as a
+`checkerboard`; a number parameter refuses it): the audit table of docs/scene-format.md.
+
 With --albedo XML, the script instead prints Mitsuba's directional albedo of that
 `<bsdf>` seen from --wo: the mean of --samples sample weights (uniform random numbers),
 per channel, with its standard error: the estimator of weft's furnace tests.
@@ -486,6 +490,61 @@ def mitsuba_albedo(xml, wo, n, seed=1):
     return out
 
 
+# plugin: the parameters to audit (a "+" joins parameters given together).
+AUDIT = {
+    "diffuse": ["reflectance"],
+    "conductor": ["eta", "k", "specular_reflectance"],
+    "roughconductor": ["alpha", "alpha_u+alpha_v", "eta", "k", "specular_reflectance"],
+    "dielectric": ["int_ior", "ext_ior", "specular_reflectance", "specular_transmittance"],
+    "thindielectric": ["int_ior", "ext_ior", "specular_reflectance", "specular_transmittance"],
+    "roughdielectric": ["alpha", "alpha_u+alpha_v", "int_ior", "ext_ior",
+                        "specular_reflectance", "specular_transmittance"],
+    "plastic": ["diffuse_reflectance", "specular_reflectance", "int_ior", "ext_ior"],
+    "roughplastic": ["diffuse_reflectance", "specular_reflectance", "alpha", "int_ior",
+                     "ext_ior"],
+    "blendbsdf": ["weight"],
+    "mask": ["opacity"],
+    "normalmap": ["normalmap"],
+    "bumpmap": ["scale"],
+    "principled": ["base_color", "roughness", "anisotropic", "metallic", "spec_trans", "eta",
+                   "specular", "spec_tint", "sheen", "sheen_tint", "flatness", "clearcoat",
+                   "clearcoat_gloss", "main_specular_sampling_rate",
+                   "clearcoat_sampling_rate", "diffuse_reflectance_sampling_rate"],
+    "principledthin": ["base_color", "roughness", "anisotropic", "spec_trans", "eta",
+                       "spec_tint", "sheen", "sheen_tint", "flatness", "diff_trans",
+                       "specular_reflectance_sampling_rate",
+                       "specular_transmittance_sampling_rate",
+                       "diffuse_reflectance_sampling_rate",
+                       "diffuse_transmittance_sampling_rate"],
+}
+
+
+def texture_audit(weft):
+    import mitsuba as mi
+
+    tex = lambda n: f'<texture type="checkerboard" name="{n}"/>'
+    print(f"{'plugin':16} {'parameter':38} {'Mitsuba':>8} {'weft':>6}")
+    for plugin, params in AUDIT.items():
+        for prm in params:
+            inner = "".join(tex(p) for p in prm.split("+"))
+            if plugin == "blendbsdf":
+                inner += '<bsdf type="diffuse"/><bsdf type="diffuse"/>'
+            if plugin in ("mask", "normalmap", "bumpmap"):
+                inner += '<bsdf type="diffuse"/>'
+            if plugin == "bumpmap":
+                inner += tex("height")
+            xml = f'<bsdf type="{plugin}">{inner}</bsdf>'
+            try:
+                load_mitsuba(xml)
+                m = "yes"
+            except Exception:
+                m = "no"
+            run = subprocess.run([weft, "bsdf", "material", "--bsdf", xml],
+                                 input="0 0 1 0 0 1\n", capture_output=True, text=True)
+            w = "yes" if run.returncode == 0 else "no"
+            print(f"{plugin:16} {prm:38} {m:>8} {w:>6}{'' if m == w else '  DIFFERENT'}")
+
+
 def rel(a, b):
     """Relative difference, 0 where both are below 1e-6 (both zero to float precision)."""
     m = max(abs(a), abs(b))
@@ -497,6 +556,8 @@ def main():
     ap.add_argument("--weft", default=os.path.join("target", "release", "weft"))
     ap.add_argument("--pairs", type=int, default=2000)
     ap.add_argument("--only", help="run only the cases whose label contains this")
+    ap.add_argument("--texture-audit", action="store_true",
+                    help="print which bsdf parameters take a texture, in both")
     ap.add_argument("--albedo", metavar="XML",
                     help="print Mitsuba's albedo of this <bsdf> instead of comparing")
     ap.add_argument("--wo", default="0,0,1", help="with --albedo: the direction, x,y,z")
@@ -506,6 +567,9 @@ def main():
     import mitsuba as mi
 
     mi.set_variant("scalar_rgb")
+    if args.texture_audit:
+        texture_audit(args.weft)
+        return
     if args.albedo:
         wo = [float(t) for t in args.wo.split(",")]
         norm = math.sqrt(sum(x * x for x in wo))
