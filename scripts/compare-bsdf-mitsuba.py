@@ -68,34 +68,6 @@ CASES = [
      '<bsdf type="roughconductor"><string name="distribution" value="ggx"/>'
      '<string name="material" value="W"/><float name="alpha" value="0.7"/>'
      '<boolean name="sample_visible" value="false"/></bsdf>'),
-    ("roughconductor beckmann bitmap eta, k", False,
-     '<bsdf type="roughconductor"><float name="alpha" value="0.2"/>'
-     '<texture type="bitmap" name="eta"><string name="filename" value="ETA_EXR"/>'
-     '<string name="filter_type" value="nearest"/></texture>'
-     '<texture type="bitmap" name="k"><string name="filename" value="K_EXR"/>'
-     '<string name="filter_type" value="nearest"/></texture></bsdf>'),
-    ("roughconductor ggx aniso bitmap k", False,
-     '<bsdf type="roughconductor"><string name="distribution" value="ggx"/>'
-     '<float name="alpha_u" value="0.1"/><float name="alpha_v" value="0.4"/>'
-     '<rgb name="eta" value="0.2, 0.9, 1.1"/>'
-     '<texture type="bitmap" name="k"><string name="filename" value="K_EXR"/>'
-     '<string name="filter_type" value="nearest"/></texture></bsdf>'),
-    ("plastic checkerboard specular (base, pdf)", False,
-     '<bsdf type="plastic"><rgb name="diffuse_reflectance" value="0.3, 0.5, 0.7"/>'
-     '<texture type="checkerboard" name="specular_reflectance">'
-     '<rgb name="color0" value="0.9, 0.5, 0.2"/><rgb name="color1" value="0.2, 0.4, 1.0"/>'
-     '</texture></bsdf>'),
-    ("plastic checkerboard diffuse, nonlinear", False,
-     '<bsdf type="plastic"><boolean name="nonlinear" value="true"/>'
-     '<texture type="checkerboard" name="diffuse_reflectance">'
-     '<rgb name="color0" value="0.1, 0.2, 0.3"/><rgb name="color1" value="0.8, 0.7, 0.2"/></texture>'
-     '<rgb name="specular_reflectance" value="0.6"/></bsdf>'),
-    ("roughplastic checkerboard specular", False,
-     '<bsdf type="roughplastic"><string name="distribution" value="ggx"/>'
-     '<float name="alpha" value="0.3"/>'
-     '<texture type="checkerboard" name="specular_reflectance">'
-     '<rgb name="color0" value="0.9, 0.5, 0.2"/><rgb name="color1" value="0.2, 0.4, 1.0"/>'
-     '</texture></bsdf>'),
     ("roughdielectric beckmann a=0.1 bk7", True,
      '<bsdf type="roughdielectric"/>'),
     ("roughdielectric ggx a=0.3 water", True,
@@ -235,6 +207,36 @@ CASES = [
     ("mask opacity 0.3 roughplastic", False,
      '<bsdf type="mask"><float name="opacity" value="0.3"/>'
      '<bsdf type="roughplastic"/></bsdf>'),
+    # Textured eta and k (ETA_EXR, K_EXR below) and plastic factors; at the end, so that
+    # the cases above keep their seeds (the index) and pairs.
+    ("roughconductor beckmann bitmap eta, k", False,
+     '<bsdf type="roughconductor"><float name="alpha" value="0.2"/>'
+     '<texture type="bitmap" name="eta"><string name="filename" value="ETA_EXR"/>'
+     '<string name="filter_type" value="nearest"/></texture>'
+     '<texture type="bitmap" name="k"><string name="filename" value="K_EXR"/>'
+     '<string name="filter_type" value="nearest"/></texture></bsdf>'),
+    ("roughconductor ggx aniso bitmap k", False,
+     '<bsdf type="roughconductor"><string name="distribution" value="ggx"/>'
+     '<float name="alpha_u" value="0.1"/><float name="alpha_v" value="0.4"/>'
+     '<rgb name="eta" value="0.2, 0.9, 1.1"/>'
+     '<texture type="bitmap" name="k"><string name="filename" value="K_EXR"/>'
+     '<string name="filter_type" value="nearest"/></texture></bsdf>'),
+    ("plastic checkerboard specular (base, pdf)", False,
+     '<bsdf type="plastic"><rgb name="diffuse_reflectance" value="0.3, 0.5, 0.7"/>'
+     '<texture type="checkerboard" name="specular_reflectance">'
+     '<rgb name="color0" value="0.9, 0.5, 0.2"/><rgb name="color1" value="0.2, 0.4, 1.0"/>'
+     '</texture></bsdf>'),
+    ("plastic checkerboard diffuse, nonlinear", False,
+     '<bsdf type="plastic"><boolean name="nonlinear" value="true"/>'
+     '<texture type="checkerboard" name="diffuse_reflectance">'
+     '<rgb name="color0" value="0.1, 0.2, 0.3"/><rgb name="color1" value="0.8, 0.7, 0.2"/></texture>'
+     '<rgb name="specular_reflectance" value="0.6"/></bsdf>'),
+    ("roughplastic checkerboard specular", False,
+     '<bsdf type="roughplastic"><string name="distribution" value="ggx"/>'
+     '<float name="alpha" value="0.3"/>'
+     '<texture type="checkerboard" name="specular_reflectance">'
+     '<rgb name="color0" value="0.9, 0.5, 0.2"/><rgb name="color1" value="0.2, 0.4, 1.0"/>'
+     '</texture></bsdf>'),
 ]
 
 # (label, <bsdf> element) of materials with delta lobes, compared by sampling: wo above
