@@ -90,7 +90,13 @@ impl RoughPlasticMaterial {
             diffuse_reflectance: diffuse,
             specular_reflectance: specular,
             nonlinear,
-            specular_sampling_weight: s_mean / (d_mean + s_mean),
+            // Both black: the coat and the base reflect nothing, either lobe will do
+            // (Mitsuba's 0 / 0 here is a NaN weight).
+            specular_sampling_weight: if d_mean + s_mean > 0.0 {
+                s_mean / (d_mean + s_mean)
+            } else {
+                0.5
+            },
             transmittance: Arc::new(transmittance),
             internal_reflectance: internal / RES as f32 * 2.0,
         }
@@ -391,5 +397,32 @@ mod tests {
         let w = 1.0 / 1.5;
         let want = (1.0 - t) * w / ((1.0 - t) * w + t * (1.0 - w));
         assert!((b.specular_probability(1.0) - want).abs() < 1e-6);
+    }
+
+    /// Both reflectances black: no lobe weight of 0 / 0. Nothing is reflected, and the
+    /// samples carry a finite zero weight rather than a NaN that would reach the image.
+    #[test]
+    fn black_coat_over_black_base_reflects_nothing_finitely() {
+        let m = RoughPlasticMaterial::new(
+            1.5,
+            MicrofacetKind::Ggx,
+            0.3,
+            true,
+            RgbTexture::Constant(Rgb::ZERO),
+            RgbTexture::Constant(Rgb::ZERO),
+            false,
+        );
+        assert_eq!(m.specular_sampling_weight, 0.5);
+        let b = m.bxdf(&TextureContext::at_uv(Vec2::ZERO));
+        let wo = Vec3::new(0.3, 0.2, 0.9).normalize();
+        for k in 0..16 {
+            let u = Vec2::new((k as f32 + 0.5) / 16.0, 0.37);
+            let wi = Vec3::new(u.x - 0.5, 0.1, 0.8).normalize();
+            assert_eq!(b.eval(wi, wo), Rgb::ZERO);
+            assert!(b.pdf(wi, wo, &()).is_finite());
+            if let Some(s) = b.sample(wo, u.x, u, &()) {
+                assert!(s.weight.is_finite() && s.pdf.is_finite(), "{s:?}");
+            }
+        }
     }
 }
