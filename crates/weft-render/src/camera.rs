@@ -54,6 +54,10 @@ pub struct Camera {
     pub clip: (f32, f32),
     /// The window of the film the image shows; `None` for the whole film.
     pub window: Option<FilmWindow>,
+    /// The distance along `forward` of the plane from which the depth AOV counts along
+    /// each ray: Mitsuba counts from its near clip plane (1e-2 unless a file sets
+    /// `near_clip`), whether or not weft clips there. 0 counts from the camera's origin.
+    pub depth_from: f32,
 }
 
 impl Camera {
@@ -78,6 +82,7 @@ impl Camera {
             projection,
             clip: (0.0, f32::INFINITY),
             window: None,
+            depth_from: 0.0,
         }
     }
 
@@ -108,6 +113,7 @@ impl Camera {
             projection,
             clip,
             window: None,
+            depth_from: 0.0,
         }
     }
 
@@ -141,6 +147,14 @@ impl Camera {
             d: ray.d,
             t_max: (far - near) * per_depth,
         }
+    }
+
+    /// The depth AOV of a hit at `t` along `ray` (a ray of [`Camera::ray`]): its distance
+    /// from the plane at [`Camera::depth_from`], along the ray. weft's ray starts at the
+    /// plane at `clip.0`, which lies `clip.0 / cos` along it.
+    pub(crate) fn depth(&self, ray: &Ray, t: f32) -> f32 {
+        let per_depth = 1.0 / ray.d.dot(self.forward).max(1e-6);
+        (t + (self.clip.0 - self.depth_from) * per_depth) * ray.d.length()
     }
 
     #[inline]

@@ -16,6 +16,12 @@
 //! | 88 per pixel | taken, finite samples (u32 each); sum of weights, weighted sums (3), sums (3), sums of squares (3) (f64 each), row-major over the region |
 //! | 8 | xxh3-64 checksum of every byte before it |
 //!
+//! That is version 1, which a film without extra channels is written in (its bytes are
+//! what they were before channels existed). A film with `k` extra channels (AOVs) is
+//! written in version 2: after the 32 bytes of figures come `k` (u32) and each channel's
+//! name (its length as u32, then UTF-8), and each pixel record is followed by the `k`
+//! channels' weighted sums (f64 each).
+//!
 //! A file that is shorter or longer than its header says, has another magic or version,
 //! or fails its checksum is refused as a whole; nothing is half-loaded.
 
@@ -29,7 +35,14 @@ use crate::renderer::PassStats;
 pub const CHECKPOINT_MAGIC: [u8; 8] = *b"WEFTCKPT";
 
 /// The version of the format this build writes and reads.
-pub const CHECKPOINT_VERSION: u32 = 1;
+pub const CHECKPOINT_VERSION: u32 = 2;
+
+/// The version of a checkpoint of a film without extra channels.
+const PLAIN_VERSION: u32 = 1;
+
+/// The most extra channels, and the longest channel name, a checkpoint may declare.
+const MAX_CHANNELS: u32 = 4096;
+const MAX_NAME_BYTES: u32 = 4096;
 
 /// Bytes per pixel record.
 const PIXEL_BYTES: usize = 8 + 10 * 8;
@@ -87,7 +100,9 @@ pub enum CheckpointErrorKind {
         expected: usize,
     },
     /// It was written in another format version.
-    #[error("format version {found}, but this weft reads version {CHECKPOINT_VERSION}")]
+    #[error(
+        "format version {found}, but this weft reads versions {PLAIN_VERSION} and {CHECKPOINT_VERSION}"
+    )]
     Version {
         /// The file's version.
         found: u32,
@@ -126,9 +141,17 @@ impl CheckpointRef<'_> {
         let film = self.film;
         let region = film.region();
         let pixels = film.accumulators();
-        let mut b = Vec::with_capacity(128 + self.job.len() + pixels.len() * PIXEL_BYTES);
+        let names = film.channel_names();
+        let k = names.len();
+        let channel_sums = film.channel_sums();
+        let mut b = Vec::with_capacity(128 + self.job.len() + pixels.len() * (PIXEL_BYTES + 8 * k));
         b.extend_from_slice(&CHECKPOINT_MAGIC);
-        b.extend_from_slice(&CHECKPOINT_VERSION.to_le_bytes());
+        let version = if k == 0 {
+            PLAIN_VERSION
+        } else {
+            CHECKPOINT_VERSION
+        };
+        b.extend_from_slice(&version.to_le_bytes());
         b.extend_from_slice(&self.scene_hash);
         b.extend_from_slice(&(self.job.len() as u64).to_le_bytes());
         b.extend_from_slice(self.job.as_bytes());
@@ -149,7 +172,14 @@ impl CheckpointRef<'_> {
         for v in [nanos, s.samples, s.rays, s.dropped] {
             b.extend_from_slice(&v.to_le_bytes());
         }
-        for p in &pixels {
+        if k > 0 {
+            b.extend_from_slice(&(k as u32).to_le_bytes());
+            for name in names {
+                b.extend_from_slice(&(name.len() as u32).to_le_bytes());
+                b.extend_from_slice(name.as_bytes());
+            }
+        }
+        for (j, p) in pixels.iter().enumerate() {
             b.extend_from_slice(&p.taken.to_le_bytes());
             b.extend_from_slice(&p.n.to_le_bytes());
             let sums = [p.sum_w]
@@ -158,6 +188,9 @@ impl CheckpointRef<'_> {
                 .chain(p.sum_l)
                 .chain(p.sum_l2);
             for v in sums {
+                b.extend_from_slice(&v.to_le_bytes());
+            }
+            for v in &channel_sums[j * k..(j + 1) * k] {
                 b.extend_from_slice(&v.to_le_bytes());
             }
         }
@@ -206,7 +239,7 @@ impl Checkpoint {
             return Err(CheckpointErrorKind::NotACheckpoint);
         }
         let version = r.u32()?;
-        if version != CHECKPOINT_VERSION {
+        if version != CHECKPOINT_VERSION && version != PLAIN_VERSION {
             return Err(CheckpointErrorKind::Version { found: version });
         }
         let scene_hash: [u8; 16] = r.take(16)?.try_into().expect("16 bytes");
@@ -230,6 +263,28 @@ impl Checkpoint {
         };
         let tile_size = r.u32()?;
         let (nanos, samples, rays, dropped) = (r.u64()?, r.u64()?, r.u64()?, r.u64()?);
+        let mut names = Vec::new();
+        if version == CHECKPOINT_VERSION {
+            let k = r.u32()?;
+            if k == 0 || k > MAX_CHANNELS {
+                return Err(CheckpointErrorKind::Invalid(format!(
+                    "{k} extra channels, expected 1 to {MAX_CHANNELS}"
+                )));
+            }
+            for _ in 0..k {
+                let len = r.u32()?;
+                if len == 0 || len > MAX_NAME_BYTES {
+                    return Err(CheckpointErrorKind::Invalid(format!(
+                        "a channel name of {len} bytes, expected 1 to {MAX_NAME_BYTES}"
+                    )));
+                }
+                let name = std::str::from_utf8(r.take(len as usize)?).map_err(|_| {
+                    CheckpointErrorKind::Invalid("a channel name is not UTF-8".into())
+                })?;
+                names.push(name.to_owned());
+            }
+        }
+        let k = names.len();
         if !region.fits((w, h)) || tile_size == 0 {
             return Err(CheckpointErrorKind::Invalid(format!(
                 "region {region} of a {w}x{h} image with tiles of {tile_size} is not valid"
@@ -237,7 +292,7 @@ impl Checkpoint {
         }
         // The whole length is known now: report a short file as cut short, not as corrupt.
         let needed = (region.area() as usize)
-            .checked_mul(PIXEL_BYTES)
+            .checked_mul(PIXEL_BYTES + 8 * k)
             .and_then(|n| n.checked_add(r.at + 8))
             .unwrap_or(usize::MAX);
         if bytes.len() < needed {
@@ -259,6 +314,7 @@ impl Checkpoint {
             return Err(CheckpointErrorKind::Checksum { stored, computed });
         }
         let mut pixels = Vec::with_capacity(region.area() as usize);
+        let mut channel_sums = Vec::with_capacity(region.area() as usize * k);
         for _ in 0..region.area() {
             let taken = r.u32()?;
             let n = r.u32()?;
@@ -280,10 +336,22 @@ impl Checkpoint {
                 n,
                 taken,
             });
+            for _ in 0..k {
+                let v = r.f64()?;
+                if !v.is_finite() {
+                    return Err(CheckpointErrorKind::Invalid(format!(
+                        "pixel record {} has a channel sum that is not finite",
+                        pixels.len() - 1
+                    )));
+                }
+                channel_sums.push(v);
+            }
         }
-        let mut film = Film::new((w, h), region, tile_size)
+        let mut film = Film::with_channels((w, h), region, tile_size, names)
             .map_err(|e| CheckpointErrorKind::Invalid(e.to_string()))?;
         film.set_accumulators(&pixels)
+            .map_err(|e| CheckpointErrorKind::Invalid(e.to_string()))?;
+        film.set_channel_sums(&channel_sums)
             .map_err(|e| CheckpointErrorKind::Invalid(e.to_string()))?;
         Ok(Checkpoint {
             scene_hash,
@@ -389,33 +457,65 @@ mod tests {
         }
     }
 
+    /// The example's film with two extra channels (AOVs) whose sums are set.
+    fn example_with_channels() -> Checkpoint {
+        let c = example();
+        let names = vec!["dd.T".to_string(), "nn.X".to_string()];
+        let film = &c.film;
+        let mut f = Film::with_channels(film.resolution(), film.region(), 4, names).unwrap();
+        f.set_accumulators(&film.accumulators()).unwrap();
+        let sums: Vec<f64> = (0..film.region().area() * 2)
+            .map(|i| i as f64 * 0.37 - 3.0)
+            .collect();
+        f.set_channel_sums(&sums).unwrap();
+        Checkpoint { film: f, ..c }
+    }
+
     #[test]
     fn round_trip_is_exact() {
-        let c = example();
-        let bytes = c.to_bytes();
-        let back = Checkpoint::from_bytes(&bytes).unwrap();
-        assert_eq!(back.scene_hash, c.scene_hash);
-        assert_eq!(back.job, c.job);
-        assert_eq!(back.film.region(), c.film.region());
-        assert_eq!(back.film.resolution(), c.film.resolution());
-        assert_eq!(back.film.accumulators(), c.film.accumulators());
-        assert_eq!(back.stats, c.stats);
-        assert_eq!(back.to_bytes(), bytes);
+        for (c, version) in [(example(), 1u32), (example_with_channels(), 2)] {
+            let bytes = c.to_bytes();
+            assert_eq!(bytes[8..12], version.to_le_bytes());
+            let back = Checkpoint::from_bytes(&bytes).unwrap();
+            assert_eq!(back.scene_hash, c.scene_hash);
+            assert_eq!(back.job, c.job);
+            assert_eq!(back.film.region(), c.film.region());
+            assert_eq!(back.film.resolution(), c.film.resolution());
+            assert_eq!(back.film.accumulators(), c.film.accumulators());
+            assert_eq!(back.film.channel_names(), c.film.channel_names());
+            assert_eq!(back.film.channel_sums(), c.film.channel_sums());
+            assert_eq!(back.stats, c.stats);
+            assert_eq!(back.to_bytes(), bytes);
+        }
+        // The channel sums are what was set, in row-major order of the region.
+        let c = example_with_channels();
+        assert_eq!(c.film.channel_sums()[3], 3.0 * 0.37 - 3.0);
     }
 
     #[test]
     fn every_truncation_is_refused_as_truncated() {
-        let bytes = example().to_bytes();
-        for len in 0..bytes.len() {
-            match Checkpoint::from_bytes(&bytes[..len]) {
-                Err(CheckpointErrorKind::Truncated { .. }) => {}
-                other => panic!("{len} of {} bytes: {other:?}", bytes.len()),
+        for c in [example(), example_with_channels()] {
+            let bytes = c.to_bytes();
+            for len in 0..bytes.len() {
+                match Checkpoint::from_bytes(&bytes[..len]) {
+                    Err(CheckpointErrorKind::Truncated { .. }) => {}
+                    other => panic!("{len} of {} bytes: {other:?}", bytes.len()),
+                }
             }
         }
     }
 
     #[test]
     fn every_flipped_byte_is_refused() {
+        for i in 0..example_with_channels().to_bytes().len() {
+            let mut b = example_with_channels().to_bytes();
+            b[i] ^= 0x10;
+            let r = Checkpoint::from_bytes(&b);
+            assert!(
+                r.is_err(),
+                "flipping byte {i} of a version 2 file was not detected"
+            );
+        }
         let bytes = example().to_bytes();
         for i in 0..bytes.len() {
             let mut b = bytes.clone();
@@ -430,10 +530,10 @@ mod tests {
             Err(CheckpointErrorKind::NotACheckpoint)
         ));
         let mut b = bytes.clone();
-        b[8] = 2;
+        b[8] = 3;
         assert!(matches!(
             Checkpoint::from_bytes(&b),
-            Err(CheckpointErrorKind::Version { found: 2 })
+            Err(CheckpointErrorKind::Version { found: 3 })
         ));
         let mut b = bytes.clone();
         let mid = b.len() / 2;

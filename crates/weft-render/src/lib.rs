@@ -41,6 +41,7 @@ mod accel;
 mod atomic;
 pub mod bench_scenes;
 mod camera;
+mod channels;
 mod checkpoint;
 mod default_scene;
 mod differential;
@@ -64,6 +65,7 @@ mod texture;
 pub use accel::Bvh;
 pub use atomic::{remove_stale_temporaries, write_all_atomic, write_atomic};
 pub use camera::{Camera, FilmWindow, Projection};
+pub use channels::{AovKind, ChannelGroup, ChannelSource, SRGB_TO_XYZ, channel_names};
 pub use checkpoint::{
     CHECKPOINT_MAGIC, CHECKPOINT_VERSION, Checkpoint, CheckpointError, CheckpointErrorKind,
     CheckpointRef,

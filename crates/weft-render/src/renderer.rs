@@ -13,6 +13,7 @@ use glam::Vec2;
 use rayon::prelude::*;
 use weft_core::mix64;
 
+use crate::channels::channel_names;
 use crate::error::RenderError;
 use crate::film::{Film, FilmTile, FilterSampler, Image, Region};
 use crate::integrator::PathTracer;
@@ -92,7 +93,12 @@ impl<'a> Renderer<'a> {
 
     /// An empty film for `region` of this render's image.
     pub fn film(&self, region: Region) -> Result<Film, RenderError> {
-        Film::new(self.settings.resolution, region, self.settings.tile_size)
+        Film::with_channels(
+            self.settings.resolution,
+            region,
+            self.settings.tile_size,
+            channel_names(&self.settings.channels),
+        )
     }
 
     /// Bring every pixel of `film` to `target` samples. Workers stop at the next pixel once
@@ -112,6 +118,14 @@ impl<'a> Renderer<'a> {
                 self.settings.resolution
             )));
         }
+        let names = channel_names(&self.settings.channels);
+        if film.channel_names() != names.as_slice() {
+            return Err(RenderError::Settings(format!(
+                "the film has the channels [{}] but the render makes [{}]",
+                film.channel_names().join(", "),
+                names.join(", ")
+            )));
+        }
         let tiles = film.tiles_mut();
         let total = tiles.len() as u64;
         let done = AtomicU64::new(0);
@@ -120,7 +134,11 @@ impl<'a> Renderer<'a> {
             tiles
                 .par_iter_mut()
                 .map(|tile| {
-                    let s = self.render_tile(tile, target, abort);
+                    let s = if tile.extra.is_empty() {
+                        self.render_tile(tile, target, abort)
+                    } else {
+                        self.render_tile_with_channels(tile, target, abort)
+                    };
                     progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
                     s
                 })
@@ -166,6 +184,65 @@ impl<'a> Renderer<'a> {
                 };
                 if l.is_finite() {
                     acc.add(l, weight);
+                } else {
+                    acc.drop_sample();
+                    stats.dropped += 1;
+                }
+                stats.samples += 1;
+            }
+        }
+        stats.rays = pt.rays;
+        stats
+    }
+
+    /// [`Renderer::render_tile`] for a film with extra channels: each sample also adds its
+    /// channels' values ([`crate::ChannelGroup`]) with its filter weight. A separate loop,
+    /// so that a render without channels runs the very code it ran before they existed.
+    fn render_tile_with_channels(
+        &self,
+        tile: &mut FilmTile,
+        target: u32,
+        abort: &AtomicBool,
+    ) -> PassStats {
+        let scene = self.scene;
+        let settings = &self.settings;
+        let mut pt = PathTracer::new(scene, settings);
+        let mut stats = PassStats::default();
+        let tw = tile.rect.width();
+        let k = tile.extra.len() / tile.pixels.len().max(1);
+        let mut values = Vec::with_capacity(k);
+        for (i, acc) in tile.pixels.iter_mut().enumerate() {
+            if acc.taken() >= target {
+                continue;
+            }
+            if abort.load(Ordering::Relaxed) {
+                stats.aborted = true;
+                break;
+            }
+            let (x, y) = (tile.rect.x0 + i as u32 % tw, tile.rect.y0 + i as u32 / tw);
+            let sums = &mut tile.extra[i * k..(i + 1) * k];
+            for index in acc.taken()..target {
+                let mut s =
+                    SampleStream::for_sample(settings.sampler, x, y, index, self.stream_seed);
+                let (d, weight) = self.filter.sample(s.next_2d());
+                let film = Vec2::new(x as f32 + 0.5, y as f32 + 0.5) + d;
+                let u_lens = s.next_2d();
+                let ray = scene.camera.ray(film, settings.resolution, u_lens);
+                let l = match settings.output {
+                    Output::Radiance => {
+                        let diff = pt.camera_differential(&ray, film, u_lens);
+                        pt.li(ray, diff, &mut s)
+                    }
+                    _ => pt.debug(ray),
+                };
+                values.clear();
+                pt.channel_values(&ray, l, &mut values);
+                // A sample dropped for a non-finite radiance or channel adds to nothing.
+                if l.is_finite() && values.iter().all(|v| v.is_finite()) {
+                    acc.add(l, weight);
+                    for (s, &v) in sums.iter_mut().zip(&values) {
+                        *s += weight as f64 * v as f64;
+                    }
                 } else {
                     acc.drop_sample();
                     stats.dropped += 1;

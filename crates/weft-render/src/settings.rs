@@ -7,6 +7,7 @@
 use std::fmt;
 use std::str::FromStr;
 
+use crate::channels::ChannelGroup;
 use crate::film::Filter;
 
 /// Which estimators of direct light the integrator combines.
@@ -154,6 +155,9 @@ pub struct RenderSettings {
     /// Emitters (area lights and environments) give no radiance along camera rays, only
     /// through a bounce, as Mitsuba 3.9's `hide_emitters` (a mirror still shows them).
     pub hide_emitters: bool,
+    /// Extra channels each sample adds to (Mitsuba's AOVs and moments); none for a plain
+    /// render, which then stores and computes nothing more.
+    pub channels: Vec<ChannelGroup>,
 }
 
 impl Default for RenderSettings {
@@ -172,6 +176,7 @@ impl Default for RenderSettings {
             threads: None,
             tile_size: 16,
             hide_emitters: false,
+            channels: Vec::new(),
         }
     }
 }

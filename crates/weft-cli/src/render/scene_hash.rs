@@ -89,6 +89,7 @@ fn digest(
         threads: _,
         tile_size: _,
         hide_emitters,
+        channels,
     } = settings;
     h.text("resolution");
     h.u32(*width);
@@ -114,6 +115,15 @@ fn digest(
     // Only when set, so that the hashes of existing renders stay what they were.
     if *hide_emitters {
         h.text("hide_emitters");
+    }
+    if !channels.is_empty() {
+        h.text("channels");
+        h.count(channels.len());
+        for g in channels {
+            h.text(&g.name);
+            h.text(&format!("{:?}", g.source));
+            h.text(if g.squared { "squared" } else { "value" });
+        }
     }
     h.text("filter");
     match *filter {
@@ -172,6 +182,15 @@ pub fn hex(hash: &[u8; 16]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use weft_render::{AovKind, ChannelGroup, ChannelSource};
+
+    fn group(name: &str, source: ChannelSource, squared: bool) -> ChannelGroup {
+        ChannelGroup {
+            name: name.into(),
+            source,
+            squared,
+        }
+    }
 
     /// Settings with every field written out (not `Default`, which may change).
     fn settings() -> RenderSettings {
@@ -192,6 +211,7 @@ mod tests {
             threads: None,
             tile_size: 16,
             hide_emitters: false,
+            channels: Vec::new(),
         }
     }
 
@@ -233,6 +253,22 @@ mod tests {
             ("output", with(|s| s.output = Output::ThreadDirection)),
             ("output", with(|s| s.output = Output::Uv)),
             ("hide_emitters", with(|s| s.hide_emitters = true)),
+            (
+                "channels",
+                with(|s| s.channels = vec![group("dd", ChannelSource::Aov(AovKind::Depth), false)]),
+            ),
+            (
+                "channels",
+                with(|s| s.channels = vec![group("dd", ChannelSource::Aov(AovKind::Depth), true)]),
+            ),
+            (
+                "channels",
+                with(|s| s.channels = vec![group("d", ChannelSource::Aov(AovKind::Depth), false)]),
+            ),
+            (
+                "channels",
+                with(|s| s.channels = vec![group("dd", ChannelSource::Aov(AovKind::Uv), false)]),
+            ),
             ("filter", with(|s| s.filter = Filter::Box { radius: 1.5 })),
             ("filter", with(|s| s.filter = Filter::Box { radius: 0.5 })),
             (

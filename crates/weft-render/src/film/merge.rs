@@ -51,6 +51,20 @@ pub enum MergeError {
         /// What the first part is a part of.
         first_info: Box<PartInfo>,
     },
+    /// Parts with different extra channels (AOVs).
+    #[error(
+        "{part} has the channels [{names}], but {first} has [{first_names}]: parts with different channels cannot be merged"
+    )]
+    Channels {
+        /// The part.
+        part: String,
+        /// Its extra channels.
+        names: String,
+        /// The first part.
+        first: String,
+        /// The first part's extra channels.
+        first_names: String,
+    },
     /// Two parts hold the same samples of the same pixels.
     #[error(
         "{a} and {b} overlap (pixels {overlap}) with the same samples (seed {seed}, seed offset {offset}): they cannot be combined; render one of them with another --seed-offset"
@@ -113,6 +127,15 @@ pub fn merge(parts: &[(String, Part)], allow_gaps: bool) -> Result<Part, MergeEr
                 first_info: Box::new(p0.info.clone()),
             });
         }
+        let names = |p: &Part| -> Vec<String> { p.channels.iter().map(|c| c.0.clone()).collect() };
+        if names(p) != names(p0) {
+            return Err(MergeError::Channels {
+                part: name.clone(),
+                names: names(p).join(", "),
+                first: first.clone(),
+                first_names: names(p0).join(", "),
+            });
+        }
     }
     refuse_shared_samples(parts)?;
     let (region, assumed) = merged_region(parts);
@@ -124,6 +147,10 @@ pub fn merge(parts: &[(String, Part)], allow_gaps: bool) -> Result<Part, MergeEr
     let mut counts = vec![0u64; n];
     let mut single: Vec<Option<Rgb>> = vec![None; n];
     let mut contributors = vec![0u32; n];
+    // The same for the extra channels, `kc` per pixel.
+    let kc = p0.channels.len();
+    let mut extra_sums = vec![0.0f64; n * kc];
+    let mut extra_single = vec![0.0f32; n * kc];
     for (_, p) in parts {
         let pw = p.region.width() as usize;
         for (i, (&m, &k)) in p.pixels.iter().zip(&p.spp).enumerate() {
@@ -138,6 +165,10 @@ pub fn merge(parts: &[(String, Part)], allow_gaps: bool) -> Result<Part, MergeEr
             counts[j] += k as u64;
             for (s, v) in sums[j].iter_mut().zip(m.to_array()) {
                 *s += k as f64 * v as f64;
+            }
+            for (c, (_, values)) in p.channels.iter().enumerate() {
+                extra_single[j * kc + c] = values[i];
+                extra_sums[j * kc + c] += k as f64 * values[i] as f64;
             }
         }
     }
@@ -162,7 +193,22 @@ pub fn merge(parts: &[(String, Part)], allow_gaps: bool) -> Result<Part, MergeEr
                 (sums[j][2] / c) as f32,
             )
         };
+        for c in j * kc..(j + 1) * kc {
+            if contributors[j] != 1 {
+                extra_single[c] = (extra_sums[c] / counts[j] as f64) as f32;
+            }
+        }
     }
+    // A pixel no part covers keeps 0 in every channel.
+    let channels = p0
+        .channels
+        .iter()
+        .enumerate()
+        .map(|(c, (name, _))| {
+            let values = (0..n).map(|j| extra_single[j * kc + c]).collect();
+            (name.clone(), values)
+        })
+        .collect();
     if let Some(j) = first_gap.filter(|_| !allow_gaps) {
         let uncovered = |band: &Region| {
             (band.y0..band.y1).any(|y| {
@@ -203,6 +249,7 @@ pub fn merge(parts: &[(String, Part)], allow_gaps: bool) -> Result<Part, MergeEr
         region,
         pixels,
         spp,
+        channels,
         info: PartInfo {
             batches,
             whole: Some(region),
@@ -325,6 +372,7 @@ mod tests {
             region,
             pixels: (0..n).map(|i| Rgb::new(value, i as f32, 0.5)).collect(),
             spp: vec![spp; n],
+            channels: Vec::new(),
             info: info(offset),
         }
     }
@@ -403,6 +451,59 @@ mod tests {
         assert!(e.contains("10 pixels") && e.contains("(0, 3)"), "{e}");
         let merged = merge(&parts, true).unwrap();
         assert_eq!(merged.spp[30..40], [0; 10]);
+    }
+
+    /// Extra channels (AOVs) merge as the radiance does: tiles copied bit for bit, batches
+    /// weighted by their sample counts; parts with other channels are refused.
+    #[test]
+    fn extra_channels_merge_as_the_radiance() {
+        let with = |mut p: Part, scale: f32| {
+            let n = p.pixels.len();
+            p.channels = vec![
+                (
+                    "dd.T".into(),
+                    (0..n).map(|i| scale * i as f32 + 0.1).collect(),
+                ),
+                ("nn.X".into(), vec![-scale; n]),
+            ];
+            p
+        };
+        let full = with(part(r(0, 0, 10, 6), 0.3, 4, 0), 1.0);
+        let split = |y0: usize, y1: usize| Part {
+            region: r(0, y0 as u32, 10, y1 as u32),
+            pixels: full.pixels[y0 * 10..y1 * 10].to_vec(),
+            spp: full.spp[y0 * 10..y1 * 10].to_vec(),
+            channels: full
+                .channels
+                .iter()
+                .map(|(n, v)| (n.clone(), v[y0 * 10..y1 * 10].to_vec()))
+                .collect(),
+            ..full.clone()
+        };
+        let merged = merge(
+            &[("b".into(), split(3, 6)), ("a".into(), split(0, 3))],
+            false,
+        );
+        let merged = merged.unwrap();
+        assert_eq!(merged, full);
+        assert_eq!(merged.to_exr_bytes().unwrap(), full.to_exr_bytes().unwrap());
+
+        // Batches of 4 and 12 samples: the mean weighted 1:3.
+        let mut b = with(part(r(0, 0, 10, 6), 0.3, 12, 1), 2.0);
+        b.spp = vec![12; 60];
+        let merged = merge(&[("a".into(), full.clone()), ("b".into(), b)], false).unwrap();
+        assert_eq!(merged.spp[7], 16);
+        let dd = &merged.channels[0].1;
+        assert!((dd[7] - (7.1 + 3.0 * 14.1) / 4.0).abs() < 1e-5, "{}", dd[7]);
+        assert!((merged.channels[1].1[0] - (-1.0 - 6.0) / 4.0).abs() < 1e-6);
+
+        let mut other = with(part(r(0, 0, 10, 6), 0.3, 4, 2), 1.0);
+        other.channels.pop();
+        let e = merge(&[("a".into(), full), ("c".into(), other)], false).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "c has the channels [dd.T], but a has [dd.T, nn.X]: parts with different channels cannot be merged"
+        );
     }
 
     /// Tile `i` of `n` of the 10x6 image, as `--tile i/n` writes it.

@@ -1,8 +1,9 @@
 //! Parts: renders of a region of an image (a crop, a tile, a batch of samples) as OpenEXR
 //! files that carry what is needed to merge them (`merge.rs` merges them).
 //!
-//! A part's EXR has the channels R, G, B (linear, f32) and `spp` (u32, the samples each
-//! pixel took). Its display window is the whole image and its data window the region
+//! A part's EXR has the channels R, G, B (linear, f32), `spp` (u32, the samples each
+//! pixel took) and the render's extra channels (f32, named as Mitsuba names its AOVs,
+//! [`crate::ChannelGroup`]). Its display window is the whole image and its data window the region
 //! rendered. One text attribute, `weft.part`, says what it is a part of ([`PartInfo`]).
 //! (One attribute, because the EXR writer stores several in no fixed order, and a merge of
 //! tiles must give the very bytes of the single render.)
@@ -30,6 +31,9 @@ pub struct Part {
     pub pixels: Vec<Rgb>,
     /// Samples per pixel, row-major over the region.
     pub spp: Vec<u32>,
+    /// The extra channels (AOVs, moments), sorted by name as an EXR file holds them: each
+    /// its name and its values, row-major over the region. Empty for a plain render.
+    pub channels: Vec<(String, Vec<f32>)>,
     /// What it is a part of.
     pub info: PartInfo,
 }
@@ -74,11 +78,19 @@ pub enum PartError {
 impl Part {
     /// The part holding a film's current image.
     pub fn from_film(film: &Film, info: PartInfo) -> Part {
+        let mut channels: Vec<(String, Vec<f32>)> = film
+            .channel_names()
+            .iter()
+            .cloned()
+            .zip(film.channel_images())
+            .collect();
+        channels.sort_by(|a, b| a.0.cmp(&b.0));
         Part {
             resolution: film.resolution(),
             region: film.region(),
             pixels: film.image().pixels,
             spp: film.sample_counts(),
+            channels,
             info,
         }
     }
@@ -99,12 +111,19 @@ impl Part {
         let channel = |name: &str, f: fn(&Rgb) -> f32| {
             AnyChannel::new(name, FlatSamples::F32(self.pixels.iter().map(f).collect()))
         };
-        let channels = AnyChannels::sort(SmallVec::from_vec(vec![
+        let mut list = vec![
             channel("R", |p| p.x),
             channel("G", |p| p.y),
             channel("B", |p| p.z),
             AnyChannel::new("spp", FlatSamples::U32(self.spp.clone())),
-        ]));
+        ];
+        for (name, values) in &self.channels {
+            list.push(AnyChannel::new(
+                name.as_str(),
+                FlatSamples::F32(values.clone()),
+            ));
+        }
+        let channels = AnyChannels::sort(SmallVec::from_vec(list));
         let mut attributes = LayerAttributes {
             layer_position: Vec2(self.region.x0 as i32, self.region.y0 as i32),
             ..Default::default()
@@ -236,6 +255,20 @@ impl Part {
             }
         };
         let pixels = (0..r.len()).map(|i| Rgb::new(r[i], g[i], b[i])).collect();
+        let mut channels = Vec::new();
+        for c in &layer.channel_data.list {
+            let name = c.name.to_string();
+            if ["R", "G", "B", "spp"].contains(&name.as_str()) {
+                continue;
+            }
+            let FlatSamples::F32(v) = &c.sample_data else {
+                return Err(not_a_part(format!(
+                    "its {name} channel is not 32-bit float"
+                )));
+            };
+            channels.push((name, v.clone()));
+        }
+        channels.sort_by(|a, b| a.0.cmp(&b.0));
         let resolution = (display.size.0 as u32, display.size.1 as u32);
         let region = Region {
             x0: pos.0 as u32,
@@ -249,6 +282,7 @@ impl Part {
             region,
             pixels,
             spp,
+            channels,
             info,
         })
     }
@@ -317,6 +351,7 @@ mod tests {
             region,
             pixels: (0..n).map(|i| Rgb::new(0.25, i as f32, 0.5)).collect(),
             spp: vec![3; n],
+            channels: Vec::new(),
             info: PartInfo {
                 version: "0.1.0".into(),
                 scene_hash: "abc123".into(),
@@ -338,6 +373,13 @@ mod tests {
     fn exr_round_trip_keeps_everything() {
         let mut p = part(r(2, 1, 9, 5), None, None);
         p.spp[4] = 0;
+        // Extra channels, sorted by name; an AOV value may be any float.
+        let n = p.pixels.len();
+        p.channels = vec![
+            ("dd.y.T".into(), (0..n).map(|i| i as f32 * 0.5).collect()),
+            ("image.A".into(), vec![1.0; n]),
+            ("m2_image.X".into(), vec![-1e-30; n]),
+        ];
         p.pixels[3] = Rgb::new(1e30, -0.0, f32::MIN_POSITIVE);
         p.info.batches.push(Batch {
             seed: u64::MAX,
@@ -357,6 +399,7 @@ mod tests {
                 v.iter().map(|c| c.to_array().map(f32::to_bits)).collect()
             };
             assert_eq!(bits(&back.pixels), bits(&p.pixels));
+            assert_eq!(back.channels, p.channels);
             // The same part gives the same bytes.
             assert_eq!(p.to_exr_bytes().unwrap(), p.to_exr_bytes().unwrap());
         }

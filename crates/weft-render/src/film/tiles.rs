@@ -17,6 +17,9 @@ pub(crate) struct FilmTile {
     pub(crate) rect: Region,
     /// Its pixels' sums, row-major.
     pub(crate) pixels: Vec<PixelAccumulator>,
+    /// The extra channels' filter-weighted sums, `channels` per pixel, row-major: empty
+    /// when the film has none.
+    pub(crate) extra: Vec<f64>,
 }
 
 /// The film of a progressive render: running sums for each pixel of a region of the image.
@@ -28,6 +31,8 @@ pub struct Film {
     region: Region,
     tile_size: u32,
     tiles: Vec<FilmTile>,
+    /// The extra channels' names ([`crate::channel_names`]), none for a plain render.
+    channels: Vec<String>,
 }
 
 impl Film {
@@ -36,6 +41,17 @@ impl Film {
         resolution: (u32, u32),
         region: Region,
         tile_size: u32,
+    ) -> Result<Film, RenderError> {
+        Film::with_channels(resolution, region, tile_size, Vec::new())
+    }
+
+    /// An empty film as [`Film::new`] gives, which also sums the extra channels named
+    /// `channels` (see [`crate::ChannelGroup`]).
+    pub fn with_channels(
+        resolution: (u32, u32),
+        region: Region,
+        tile_size: u32,
+        channels: Vec<String>,
     ) -> Result<Film, RenderError> {
         let (w, h) = resolution;
         if w == 0 || h == 0 {
@@ -61,6 +77,7 @@ impl Film {
                 tiles.push(FilmTile {
                     rect,
                     pixels: vec![PixelAccumulator::default(); rect.area() as usize],
+                    extra: vec![0.0; rect.area() as usize * channels.len()],
                 });
             }
         }
@@ -69,7 +86,84 @@ impl Film {
             region,
             tile_size: ts,
             tiles,
+            channels,
         })
+    }
+
+    /// The names of the extra channels it sums (none for a plain render).
+    pub fn channel_names(&self) -> &[String] {
+        &self.channels
+    }
+
+    /// The extra channels' filter-weighted sums, `channel_names().len()` per pixel in
+    /// row-major order of the region (for checkpoints).
+    pub fn channel_sums(&self) -> Vec<f64> {
+        let k = self.channels.len();
+        let mut out = vec![0.0; self.region.area() as usize * k];
+        if k == 0 {
+            return out;
+        }
+        self.for_each_index(|tile, i, j| {
+            out[j * k..(j + 1) * k].copy_from_slice(&tile.extra[i * k..(i + 1) * k]);
+        });
+        out
+    }
+
+    /// Replace the extra channels' sums with `sums`, as [`Film::channel_sums`] gives them.
+    pub fn set_channel_sums(&mut self, sums: &[f64]) -> Result<(), RenderError> {
+        let k = self.channels.len();
+        if sums.len() as u64 != self.region.area() * k as u64 {
+            return Err(RenderError::Settings(format!(
+                "{} channel sums given for {} channels of a region of {}",
+                sums.len(),
+                k,
+                self.region.area()
+            )));
+        }
+        let rw = self.region.width() as usize;
+        let (rx, ry) = (self.region.x0 as usize, self.region.y0 as usize);
+        for tile in &mut self.tiles {
+            let tw = tile.rect.width() as usize;
+            for i in 0..tile.pixels.len() {
+                let x = tile.rect.x0 as usize + i % tw - rx;
+                let y = tile.rect.y0 as usize + i / tw - ry;
+                let j = y * rw + x;
+                tile.extra[i * k..(i + 1) * k].copy_from_slice(&sums[j * k..(j + 1) * k]);
+            }
+        }
+        Ok(())
+    }
+
+    /// Each extra channel's image: per pixel, its filter-weighted mean (0 for a pixel
+    /// without samples), in row-major order of the region; one list per channel, in the
+    /// order of [`Film::channel_names`].
+    pub fn channel_images(&self) -> Vec<Vec<f32>> {
+        let k = self.channels.len();
+        let n = self.region.area() as usize;
+        let mut out = vec![vec![0.0f32; n]; k];
+        self.for_each_index(|tile, i, j| {
+            let w = tile.pixels[i].sum_w;
+            if w > 0.0 {
+                for (c, image) in out.iter_mut().enumerate() {
+                    image[j] = (tile.extra[i * k + c] / w) as f32;
+                }
+            }
+        });
+        out
+    }
+
+    /// Visit every pixel of the region with its tile, its index in the tile and its index
+    /// in row-major order of the region.
+    fn for_each_index(&self, mut f: impl FnMut(&FilmTile, usize, usize)) {
+        let rw = self.region.width() as usize;
+        for tile in &self.tiles {
+            let tw = tile.rect.width() as usize;
+            for i in 0..tile.pixels.len() {
+                let x = tile.rect.x0 as usize + i % tw - self.region.x0 as usize;
+                let y = tile.rect.y0 as usize + i / tw - self.region.y0 as usize;
+                f(tile, i, y * rw + x);
+            }
+        }
     }
 
     /// The size of the whole image.

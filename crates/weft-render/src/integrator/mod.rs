@@ -7,6 +7,7 @@
 //! the [`Light`](crate::light::Light) interface: no match on a material's or a light's
 //! kind, no frame or ray-offset arithmetic.
 
+mod channels;
 mod debug;
 mod path;
 mod weave;

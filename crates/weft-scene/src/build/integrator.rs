@@ -2,11 +2,14 @@
 //! (the path tracer stopped after one bounce, which converges to Mitsuba's direct
 //! illumination integrator), Mitsuba's integrators that converge to the path tracer's
 //! image (`ptracer`, `volpath`, `volpathmis`, `prb`, `prbvolpath`, rendered by it with a
-//! warning), `aov` and `moment` (their nested integrator's image, with a warning: weft
-//! writes no extra channels), and `weft_debug` (an arbitrary output of the first hit).
+//! warning), `aov` and `moment` (their nested integrator's image with Mitsuba's extra
+//! channels, in `channels.rs`), and `weft_debug` (an arbitrary output of the first hit).
 
 use weft_render::{Output, Strategy};
 
+use weft_render::ChannelGroup;
+
+use super::channels::refuse_duplicates;
 use super::{Build, R, plugin_type};
 use crate::xml::Element;
 
@@ -28,8 +31,23 @@ pub const INTEGRATORS: &[&str] = &[
 pub const UNBOUNDED_DEPTH: u32 = 1024;
 
 impl<'e> Build<'e> {
+    /// The scene's `<integrator>`: its settings, and the extra channels of `aov` and
+    /// `moment` (see `channels.rs`).
     pub(super) fn integrator(&mut self, e: &'e Element) -> R<()> {
+        let channels = self.integrator_channels(e)?;
+        refuse_duplicates(e, &channels)?;
+        self.settings.channels = channels;
+        Ok(())
+    }
+
+    /// Configure the integrator `e` and give the channels it adds: none for a plain one.
+    pub(super) fn integrator_channels(&mut self, e: &'e Element) -> R<Vec<ChannelGroup>> {
         let ty = plugin_type(e, INTEGRATORS)?;
+        match ty {
+            "aov" => return self.aov(e),
+            "moment" => return self.moment(e),
+            _ => {}
+        }
         let p = self.props(e)?;
         let depth = |name: &'static str, default: i64| -> R<u32> {
             let d = p.int_opt(name)?.unwrap_or(default);
@@ -92,26 +110,6 @@ impl<'e> Build<'e> {
                     );
                 }
             }
-            "aov" | "moment" => {
-                if ty == "aov" {
-                    p.string_opt("aovs")?;
-                }
-                self.warn(
-                    e,
-                    &format!("weft writes only the image of the integrator nested in '{ty}', no extra channels"),
-                );
-                let inner = p.objects("integrator");
-                if let Some(extra) = inner.get(1) {
-                    return Err(
-                        extra.error(format!("weft renders one integrator nested in '{ty}'"))
-                    );
-                }
-                p.finish()?;
-                return match inner.first() {
-                    Some(i) => self.integrator(i),
-                    None => Ok(()),
-                };
-            }
             _ => {
                 let out = p.choice("output", "albedo", &["albedo", "normal", "thread", "uv"])?;
                 self.settings.output = match out.as_str() {
@@ -122,6 +120,7 @@ impl<'e> Build<'e> {
                 };
             }
         }
-        p.finish()
+        p.finish()?;
+        Ok(Vec::new())
     }
 }

@@ -8,6 +8,7 @@
 
 mod attributes;
 mod bsdf;
+mod channels;
 mod emitter;
 mod integrator;
 mod refs;

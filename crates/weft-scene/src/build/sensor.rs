@@ -224,6 +224,8 @@ impl<'e> Build<'e> {
             (near, far),
         );
         camera.window = window;
+        // Mitsuba requires near_clip > 0, so 0 here is a file without one.
+        camera.depth_from = if near > 0.0 { near } else { 1e-2 };
         self.b.camera(camera);
         self.sensor = Some(spec);
         Ok(())
