@@ -421,7 +421,8 @@ fn settings_of(integrator: &str) -> (weft_render::RenderSettings, Vec<String>) {
 }
 
 /// `direct` is one bounce (Mitsuba's max_depth 2), its sample counts choosing the
-/// strategy; `aov` and `moment` render their nested integrator; the integrators that
+/// strategy; `aov` and `moment` render their nested integrator and add their channels
+/// (`tests/aov.rs` checks those); the integrators that
 /// converge to the path tracer's image render with it and say so.
 #[test]
 fn direct_aov_moment_and_path_like_integrators_map_onto_the_path_tracer() {
@@ -442,11 +443,15 @@ fn direct_aov_moment_and_path_like_integrators_map_onto_the_path_tracer() {
            </integrator>"#,
     );
     assert_eq!(s.max_depth, 2);
-    assert!(w.iter().any(|w| w.contains("no extra channels")), "{w:?}");
-    let (s, w) =
+    assert_eq!(
+        weft_render::channel_names(&s.channels),
+        ["image.R", "image.G", "image.B", "image.A", "dd.y.T"]
+    );
+    assert!(!w.iter().any(|w| w.contains("integrator")), "{w:?}");
+    let (s, _) =
         settings_of(r#"<integrator type="moment"><integrator type="direct"/></integrator>"#);
     assert_eq!(s.max_depth, 1);
-    assert!(w.iter().any(|w| w.contains("'moment'")), "{w:?}");
+    assert_eq!(s.channels.len(), 2);
     let (s, w) = settings_of(
         r#"<integrator type="volpath"><integer name="max_depth" value="4"/></integrator>"#,
     );

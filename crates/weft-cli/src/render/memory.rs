@@ -10,29 +10,33 @@ use weft_render::{PixelAccumulator, Rgb};
 /// finished image (mean and variance), its sample counts, its 8-bit sRGB bytes and the
 /// EXR's channels (three f32 and the count). A render of the default scene at 2048x2048
 /// peaks 135 bytes a pixel above one at 256x256 (`/usr/bin/time -f %M`), as this says.
-pub fn bytes_per_pixel() -> u64 {
+/// Each extra channel (`aov`, `moment`) adds its f64 sum, its f32 image (which the part
+/// takes over) and the EXR's f32 copy of it: `channels` of them.
+pub fn bytes_per_pixel(channels: usize) -> u64 {
     let film = size_of::<PixelAccumulator>();
     let image = 2 * size_of::<Rgb>();
     let spp = size_of::<u32>();
     let srgb8 = 3;
     let exr = 3 * size_of::<f32>() + size_of::<u32>();
-    (film + image + spp + srgb8 + exr) as u64
+    let extra = channels * (size_of::<f64>() + 2 * size_of::<f32>());
+    (film + image + spp + srgb8 + exr + extra) as u64
 }
 
-/// The estimate for a region of `area` pixels.
-pub fn estimate(area: u64) -> u64 {
-    area.saturating_mul(bytes_per_pixel())
+/// The estimate for a region of `area` pixels with `channels` extra channels.
+pub fn estimate(area: u64, channels: usize) -> u64 {
+    area.saturating_mul(bytes_per_pixel(channels))
 }
 
-/// Refuse a region of `area` pixels when its estimate exceeds `available` bytes.
-/// `what` names the size and where it came from, e.g. "16384x16384 (from --resolution)".
-pub fn check(what: &str, area: u64, available: u64) -> Result<()> {
-    let need = estimate(area);
+/// Refuse a region of `area` pixels with `channels` extra channels when its estimate
+/// exceeds `available` bytes. `what` names the size and where it came from, e.g.
+/// "16384x16384 (from --resolution)".
+pub fn check(what: &str, area: u64, channels: usize, available: u64) -> Result<()> {
+    let need = estimate(area, channels);
     if need > available {
         bail!(
             "a render of {what} needs about {} ({area} pixels at {} bytes each), more than the {} of memory available to weft; use a smaller resolution, or render part of it at a time (--tile)",
             gib(need),
-            bytes_per_pixel(),
+            bytes_per_pixel(channels),
             gib(available)
         );
     }
@@ -79,13 +83,15 @@ mod tests {
     fn the_estimate_adds_the_film_and_the_images_it_writes() {
         // 10 f64 sums and 2 u32 counts; 2 RGB f32 images; a u32 count; 3 sRGB bytes;
         // 3 f32 and a u32 count in the EXR.
-        assert_eq!(bytes_per_pixel(), 80 + 8 + 24 + 4 + 3 + 16);
+        assert_eq!(bytes_per_pixel(0), 80 + 8 + 24 + 4 + 3 + 16);
+        // With 22 extra channels: 8 + 4 + 4 bytes each.
+        assert_eq!(bytes_per_pixel(22), 135 + 22 * 16);
     }
 
     #[test]
     fn a_resolution_beyond_the_memory_is_refused_with_the_figures() {
         let area = 16384 * 16384;
-        let e = check("16384x16384 (from --resolution)", area, 24 * GIB)
+        let e = check("16384x16384 (from --resolution)", area, 0, 24 * GIB)
             .unwrap_err()
             .to_string();
         assert!(
@@ -94,7 +100,10 @@ mod tests {
                 && e.contains("24.0 GiB"),
             "{e}"
         );
-        assert!(check("960x540", 960 * 540, 24 * GIB).is_ok());
-        assert!(check("960x540", 960 * 540, 10_000_000).is_err());
+        assert!(check("960x540", 960 * 540, 0, 24 * GIB).is_ok());
+        assert!(check("960x540", 960 * 540, 0, 10_000_000).is_err());
+        // 960x540 at 135 bytes is 70 MB; with 100 channels, 900 MB.
+        assert!(check("960x540", 960 * 540, 0, 100_000_000).is_ok());
+        assert!(check("960x540", 960 * 540, 100, 100_000_000).is_err());
     }
 }

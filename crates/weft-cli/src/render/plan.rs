@@ -117,7 +117,8 @@ impl Plan {
             } else {
                 format!("the region {region} of {w}x{h} (from {source})")
             };
-            memory::check(&what, region.area(), available)?;
+            let channels = weft_render::channel_names(&setup.settings.channels).len();
+            memory::check(&what, region.area(), channels, available)?;
         }
         // Beside a device (`-o /dev/null`) there is no place for a checkpoint.
         let beside = (!is_special(&job.output)).then(|| job.output.with_extension("ckpt"));
