@@ -20,7 +20,9 @@
 //!
 //! Where things are: `params` (parameters, their validation, and the evaluation options
 //! with their names), `presets`, `curve` (tangent curves and their quadrature nodes),
-//! `frame` (the thread-set and node frames), `thread` (one node's scattering), `fabric`
+//! `frame` (the thread-set and node frames), `thread` (the sets compiled for evaluation,
+//! their nodes packed eight to a chunk, and the sums over them), `kernel` (the scattering
+//! of eight nodes at once, or one) on the lane types of `lanes`, `fabric`
 //! (F, and in `fabric/` its sampling: the node lobes, the mixture, the per-`wo` table and
 //! the sampler), `cloth` (the two sides, their frame map and the cloth's sampler),
 //! `albedo`, and the numerics `fastmath` and `warp`.
@@ -56,6 +58,8 @@ mod fabric;
 mod fastmath;
 mod frame;
 mod fresnel;
+mod kernel;
+mod lanes;
 mod params;
 mod presets;
 mod thread;
@@ -66,7 +70,7 @@ pub mod weave;
 pub use albedo::{Albedo, DEFAULT_RESOLUTION, directional_albedo};
 pub use cloth::{Cloth, ClothSampler};
 pub use curve::{
-    DEFAULT_MAX_SPACING_DEG, DEFAULT_NODES_PER_WIDTH, MAX_NODES, Node, default_node_count,
+    DEFAULT_MAX_SPACING_DEG, DEFAULT_SPACING_PER_WIDTH, MAX_NODES, Node, default_node_count,
     node_total,
 };
 pub use error::{FabricError, ParseOptionError};
