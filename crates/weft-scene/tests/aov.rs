@@ -392,3 +392,42 @@ fn types_weft_does_not_compute_and_bad_lists_are_refused_by_name() {
     );
     assert!(e.contains("weft does not nest 'moment' in 'moment'"), "{e}");
 }
+
+/// The plane of the first test as an instance of a group, moved to z = -1 and turned a
+/// quarter about z: the AOVs see the world-space hit (instances carry hits out).
+#[test]
+fn aovs_of_an_instance_are_in_world_space() {
+    let instanced = r#"<shape type="shapegroup" id="g"><shape type="rectangle">
+        <bsdf type="diffuse"><rgb name="reflectance" value="0.2, 0.4, 0.6"/></bsdf>
+        <transform name="to_world"><scale value="10"/></transform></shape></shape>
+        <shape type="instance"><ref id="g"/><transform name="to_world">
+        <rotate z="1" angle="90"/><translate z="-1"/></transform></shape>"#;
+    let r = render(&load(ALL_AOVS, 256, instanced));
+    for (i, j) in [(4, 4), (0, 0), (8, 2)] {
+        // The ray to (5 s(i), -5 s(j), 0) goes on to z = -1: 6/5 as far.
+        let (x, y) = (6.0 * s(i), -6.0 * s(j));
+        let close = |name: &str, expected: f64, tol: f64| {
+            let v = r.at(name, i, j);
+            assert!(
+                (v - expected).abs() < tol,
+                "pixel ({i}, {j}) {name}: {v}, expected {expected}"
+            );
+        };
+        close("p.X", x, 6e-3);
+        close("p.Y", y, 6e-3);
+        close("p.Z", -1.0, 1e-5);
+        close("n.Z", 1.0, 1e-6);
+        close("g.Z", 1.0, 1e-6);
+        close("a.B", 0.6, 1e-6);
+        // Turned a quarter about z: the world point (x, y) is the group point
+        // (gx, gy) = (y, -x), whose uv is Mitsuba's rectangle's ((gx / 10 + 1) / 2,
+        // (gy / 10 + 1) / 2).
+        close("u.U", (y / 10.0 + 1.0) / 2.0, 3e-4);
+        close("u.V", (-x / 10.0 + 1.0) / 2.0, 3e-4);
+    }
+    // Depth at the centre: (6 - 0.01) times the centre pixel's mean of
+    // sqrt(1 + sx² + sy²), 1 + (1/9)² / 3 to second order (the midpoint sum of the first
+    // test gives the same to 1e-5).
+    let d = r.at("d.T", 4, 4);
+    assert!((d - 5.99 * 1.004115).abs() < 2e-3, "{d}");
+}
