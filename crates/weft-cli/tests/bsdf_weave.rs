@@ -400,8 +400,9 @@ fn bad_input_names_the_line_and_column() {
     }
 }
 
-/// `tests/data/no-weave/NAME`: outputs of the binary built from main at f0810b8, before
-/// the weave's columns existed.
+/// `tests/data/no-weave/NAME`: outputs of a binary built before the weave's columns existed
+/// (branch b13 at 9cc09f8: main with the node rule of `cf4722e`, whose far field they
+/// record; written with the commands of the test below).
 fn before(name: &str) -> String {
     let path: PathBuf = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/data/no-weave")
