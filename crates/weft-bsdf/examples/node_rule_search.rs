@@ -21,25 +21,11 @@
 //! ```
 
 use std::collections::HashMap;
-use weft_bsdf::{Fabric, FabricParams, PRESET_KEYS, Rgb, ThreadParams, Vec3};
+use weft_bsdf::{Fabric, FabricParams, PRESET_KEYS, Rgb, ThreadParams};
 
-fn direction_grid() -> Vec<Vec3> {
-    let mut dirs = Vec::new();
-    for theta in [10.0f64, 30.0, 50.0, 70.0, 85.0] {
-        for k in 0..8 {
-            let (t, p) = (
-                theta.to_radians(),
-                (10.0 + 45.0 * f64::from(k)).to_radians(),
-            );
-            dirs.push(Vec3::new(
-                (t.sin() * p.cos()) as f32,
-                (t.sin() * p.sin()) as f32,
-                t.cos() as f32,
-            ));
-        }
-    }
-    dirs
-}
+mod pointwise;
+
+use pointwise::{direction_grid, p99};
 
 fn eval_all(f: &Fabric) -> Vec<Rgb> {
     let dirs = direction_grid();
@@ -95,21 +81,6 @@ fn subdivide(set: &ThreadParams, counts: &[u32]) -> ThreadParams {
         lengths: Some(lens),
         ..set.clone()
     }
-}
-
-fn p99(v: &[Rgb], reference: &[Rgb], floor: f32) -> f64 {
-    let top = reference
-        .iter()
-        .map(|r| r.element_sum())
-        .fold(0.0f32, f32::max);
-    let mut e: Vec<f64> = v
-        .iter()
-        .zip(reference)
-        .filter(|(_, r)| r.element_sum() > floor * top)
-        .map(|(a, r)| f64::from((*a - *r).abs().element_sum() / r.element_sum()))
-        .collect();
-    e.sort_by(f64::total_cmp);
-    e[((e.len() as f64 * 0.99) as usize).min(e.len() - 1)]
 }
 
 struct Preset {

@@ -20,6 +20,7 @@ use crate::integrator::PathTracer;
 use crate::rng::SampleStream;
 use crate::scene::Scene;
 use crate::settings::{Output, RenderSettings};
+use crate::{Ray, Rgb};
 
 /// Figures from one pass (or a sum of passes).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -152,6 +153,26 @@ impl<'a> Renderer<'a> {
         Ok(stats)
     }
 
+    /// Sample `index` of pixel (x, y): the camera ray, its radiance (or debug value) and
+    /// its filter weight. The one definition both tile loops use.
+    #[inline(always)]
+    fn sample(&self, pt: &mut PathTracer<'_>, x: u32, y: u32, index: u32) -> (Ray, Rgb, f32) {
+        let settings = &self.settings;
+        let mut s = SampleStream::for_sample(settings.sampler, x, y, index, self.stream_seed);
+        let (d, weight) = self.filter.sample(s.next_2d());
+        let film = Vec2::new(x as f32 + 0.5, y as f32 + 0.5) + d;
+        let u_lens = s.next_2d();
+        let ray = self.scene.camera.ray(film, settings.resolution, u_lens);
+        let l = match settings.output {
+            Output::Radiance => {
+                let diff = pt.camera_differential(&ray, film, u_lens);
+                pt.li(ray, diff, &mut s)
+            }
+            _ => pt.debug(ray),
+        };
+        (ray, l, weight)
+    }
+
     /// Bring one tile's pixels to `target` samples.
     fn render_tile(&self, tile: &mut FilmTile, target: u32, abort: &AtomicBool) -> PassStats {
         let scene = self.scene;
@@ -169,19 +190,7 @@ impl<'a> Renderer<'a> {
             }
             let (x, y) = (tile.rect.x0 + i as u32 % tw, tile.rect.y0 + i as u32 / tw);
             for index in acc.taken()..target {
-                let mut s =
-                    SampleStream::for_sample(settings.sampler, x, y, index, self.stream_seed);
-                let (d, weight) = self.filter.sample(s.next_2d());
-                let film = Vec2::new(x as f32 + 0.5, y as f32 + 0.5) + d;
-                let u_lens = s.next_2d();
-                let ray = scene.camera.ray(film, settings.resolution, u_lens);
-                let l = match settings.output {
-                    Output::Radiance => {
-                        let diff = pt.camera_differential(&ray, film, u_lens);
-                        pt.li(ray, diff, &mut s)
-                    }
-                    _ => pt.debug(ray),
-                };
+                let (_, l, weight) = self.sample(&mut pt, x, y, index);
                 if l.is_finite() {
                     acc.add(l, weight);
                 } else {
@@ -222,19 +231,7 @@ impl<'a> Renderer<'a> {
             let (x, y) = (tile.rect.x0 + i as u32 % tw, tile.rect.y0 + i as u32 / tw);
             let sums = &mut tile.extra[i * k..(i + 1) * k];
             for index in acc.taken()..target {
-                let mut s =
-                    SampleStream::for_sample(settings.sampler, x, y, index, self.stream_seed);
-                let (d, weight) = self.filter.sample(s.next_2d());
-                let film = Vec2::new(x as f32 + 0.5, y as f32 + 0.5) + d;
-                let u_lens = s.next_2d();
-                let ray = scene.camera.ray(film, settings.resolution, u_lens);
-                let l = match settings.output {
-                    Output::Radiance => {
-                        let diff = pt.camera_differential(&ray, film, u_lens);
-                        pt.li(ray, diff, &mut s)
-                    }
-                    _ => pt.debug(ray),
-                };
+                let (ray, l, weight) = self.sample(&mut pt, x, y, index);
                 values.clear();
                 pt.channel_values(&ray, l, &mut values);
                 // A sample dropped for a non-finite radiance or channel adds to nothing.

@@ -17,6 +17,7 @@
 
 use glam::{Vec3, Vec3A};
 use obvhs::bvh2::{Bvh2, node::Bvh2Node};
+use obvhs::cwbvh::CwBvh;
 use obvhs::cwbvh::bvh2_to_cwbvh::{Bvh2Converter, bvh2_to_cwbvh};
 use obvhs::cwbvh::node::CwBvhNode;
 use obvhs::{Boundable, BvhBuildParams, aabb::Aabb, triangle::Triangle};
@@ -82,6 +83,17 @@ fn build_one(tris: &[Triangle], boxes: &[Aabb]) -> WideTree {
     // cost (21.22 against 21.23) for 5-10% less CPU time, within the noise of this
     // machine; `very_fast_build` costs 7% more SAH. Kept at `medium_build`, which the
     // smaller scenes have always had.
+    wide_tree(boxes, |params, core| {
+        obvhs::cwbvh::builder::build_cwbvh_from_tris(tris, params, core)
+    })
+}
+
+/// The wide tree over `boxes` that `ploc` builds (obvhs's PLOC, with weft's parameters),
+/// or the median-split tree where PLOC degrades.
+fn wide_tree(
+    boxes: &[Aabb],
+    ploc: impl FnOnce(BvhBuildParams, &mut std::time::Duration) -> CwBvh,
+) -> WideTree {
     let params = BvhBuildParams::medium_build();
     let degenerate = median::largest_shared_centroid(boxes) > median::MAX_SHARED_CENTROID
         || median::overlap(boxes) > median::MAX_OVERLAP;
@@ -93,7 +105,7 @@ fn build_one(tris: &[Triangle], boxes: &[Aabb]) -> WideTree {
         bvh2_to_cwbvh(&bvh2, params.max_prims_per_leaf.clamp(1, 3), true, false)
     } else {
         let mut core = std::time::Duration::default();
-        obvhs::cwbvh::builder::build_cwbvh_from_tris(tris, params, &mut core)
+        ploc(params, &mut core)
     };
     WideTree {
         nodes: bvh.nodes,
@@ -105,20 +117,9 @@ fn build_one(tris: &[Triangle], boxes: &[Aabb]) -> WideTree {
 /// over the boxes themselves, or the median-split tree where PLOC degrades (many
 /// instances in one place), as [`build_one`] chooses for triangles.
 pub(super) fn build_boxes(boxes: &[Aabb]) -> WideTree {
-    let params = BvhBuildParams::medium_build();
-    let degenerate = median::largest_shared_centroid(boxes) > median::MAX_SHARED_CENTROID
-        || median::overlap(boxes) > median::MAX_OVERLAP;
-    let bvh = if degenerate {
-        let bvh2 = median::build(boxes);
-        bvh2_to_cwbvh(&bvh2, params.max_prims_per_leaf.clamp(1, 3), true, false)
-    } else {
-        let mut core = std::time::Duration::default();
-        obvhs::cwbvh::builder::build_cwbvh(boxes, params, &mut core)
-    };
-    WideTree {
-        nodes: bvh.nodes,
-        primitive_indices: bvh.primitive_indices,
-    }
+    wide_tree(boxes, |params, core| {
+        obvhs::cwbvh::builder::build_cwbvh(boxes, params, core)
+    })
 }
 
 /// Cuts `indices` (the triangles from `first` on) into 2^`levels` groups of nearly equal
