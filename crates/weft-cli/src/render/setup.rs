@@ -66,10 +66,15 @@ impl Setup {
             || "the default scene".to_owned(),
             |p| p.display().to_string(),
         );
+        let placed = match scene.instance_count() {
+            0 => String::new(),
+            1 => ", 1 instance".to_owned(),
+            n => format!(", {n} instances"),
+        };
         say!(
-            "weft: {name}, {} triangles (BVH {:.2?}, scene {:.2?})",
+            "weft: {name}, {} triangles{placed} (BVH {:.2?}, scene {:.2?})",
             scene.triangle_count(),
-            scene.bvh.build_time,
+            scene.accel_build_time,
             t0.elapsed(),
         );
         Ok(Setup {

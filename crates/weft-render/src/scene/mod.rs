@@ -280,6 +280,7 @@ impl SceneBuilder {
                 .map(|t| t.map(|i| positions[i as usize]))
                 .collect()
         };
+        let accel_start = std::time::Instant::now();
         let bvh = Bvh::build(&corners(0..own_tris));
         let instances = if self.instances.is_empty() {
             None
@@ -306,6 +307,7 @@ impl SceneBuilder {
                 .map_err(|instance| SceneError::InstanceTooFar { instance })?;
             Some(placed)
         };
+        let accel_build_time = accel_start.elapsed();
 
         let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
         for p in &positions[..own_vertices] {
@@ -354,6 +356,7 @@ impl SceneBuilder {
         Ok(Scene {
             pass_through,
             bvh,
+            accel_build_time,
             instances,
             vertices,
             tris,
@@ -388,6 +391,9 @@ pub struct ObjectInfo {
 pub struct Scene {
     /// Acceleration structure over the scene's own triangles (not its instances').
     pub bvh: Bvh,
+    /// Time spent building every tree: the scene's own BVH, each group's and the tree
+    /// over the instances (`bvh.build_time` is the first alone).
+    pub accel_build_time: std::time::Duration,
     /// The instances and their groups' trees (`None` without instances).
     instances: Option<Instances>,
     vertices: Vec<Vertex>,
