@@ -90,14 +90,14 @@ impl<'e> Props<'e> {
                     let Some(target) = ids.get(&id.value) else {
                         let mut known: Vec<&str> = ids.keys().map(String::as_str).collect();
                         known.sort_unstable();
-                        return Err(c.attr_error(
-                            id,
-                            format!(
-                                "no object has id '{}'{}",
-                                id.value,
-                                expected_names(&id.value, &known)
-                            ),
-                        ));
+                        let hint = if known.is_empty() {
+                            String::from("; the scene gives no object an id")
+                        } else {
+                            expected_names(&id.value, &known)
+                        };
+                        return Err(
+                            c.attr_error(id, format!("no object has id '{}'{hint}", id.value))
+                        );
                     };
                     let name = c.attr("name").map(|a| a.value.clone()).unwrap_or_default();
                     (name, Value::Object(target), c)

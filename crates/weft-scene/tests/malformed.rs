@@ -201,6 +201,11 @@ fn cases() -> Vec<Case> {
             &["no object has id 'mat2'", "did you mean 'mat'?"],
         ),
         case(
+            "a ref in a scene without ids",
+            "<shape type=\"cube\"><ref id=\"⟦mat\"/></shape>",
+            &["no object has id 'mat'; the scene gives no object an id"],
+        ),
+        case(
             "duplicate id",
             "<bsdf type=\"diffuse\" id=\"a\"/>\n<bsdf type=\"diffuse\" id=\"⟦a\"/>",
             &["id 'a' is already used"],
