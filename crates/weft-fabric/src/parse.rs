@@ -74,7 +74,7 @@ pub(crate) fn from_table_with(
                 position: Some(Position::of_offset(text, key.span().start)),
                 kind: Box::new(ErrorKind::Weave {
                     message: format!(
-                        "'{name}' is a weave key, which this reader of far-field fabrics does not take (the weave is read by weft_fabric::parse_file)"
+                        "'{name}' is a weave key, and this reads far-field fabrics only: woven files are read by scenes and by `weft bsdf eval|pdf|sample|show`, `weft fit` and `weft weave` (a library reads them with weft_fabric::parse_file)"
                     ),
                     key: name,
                 }),
