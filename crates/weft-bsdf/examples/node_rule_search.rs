@@ -118,6 +118,18 @@ fn rule(span: f64, gs: f64, gv: f64, a: f64, b: f64, form: u32) -> u32 {
     (n.ceil() as u32).max(2)
 }
 
+/// The node count `rule` gives each sloped segment of both thread sets, in order.
+fn rule_counts(params: &FabricParams, a: f64, b: f64, form: u32) -> Vec<u32> {
+    let mut counts = Vec::new();
+    for set in &params.threads {
+        for (_, span) in sloped(set) {
+            let (gs, gv) = (f64::from(set.gamma_s), f64::from(set.gamma_v));
+            counts.push(rule(span, gs, gv, a, b, form));
+        }
+    }
+    counts
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let form: u32 = args.get(1).map_or(0, |s| s.parse().unwrap());
@@ -155,19 +167,7 @@ fn main() {
         let (a, b): (f64, f64) = (args[3].parse().unwrap(), args[4].parse().unwrap());
         let mut total = 0;
         for (k, p) in presets.iter_mut() {
-            let mut counts = Vec::new();
-            for set in &p.params.threads {
-                for (_, span) in sloped(set) {
-                    counts.push(rule(
-                        span,
-                        f64::from(set.gamma_s),
-                        f64::from(set.gamma_v),
-                        a,
-                        b,
-                        form,
-                    ));
-                }
-            }
+            let counts = rule_counts(&p.params, a, b, form);
             let (e, nodes) = p.error(counts.clone());
             total += nodes;
             println!("{k:<32} {counts:?} {nodes} nodes p99 {:.3}%", e * 100.0);
@@ -186,20 +186,7 @@ fn main() {
             let mut worst: f64 = 0.0;
             let mut detail = String::new();
             for (k, p) in presets.iter_mut() {
-                let mut counts = Vec::new();
-                for set in &p.params.threads {
-                    for (_, span) in sloped(set) {
-                        counts.push(rule(
-                            span,
-                            f64::from(set.gamma_s),
-                            f64::from(set.gamma_v),
-                            a,
-                            b,
-                            form,
-                        ));
-                    }
-                }
-                let (e, nodes) = p.error(counts);
+                let (e, nodes) = p.error(rule_counts(&p.params, a, b, form));
                 total += nodes;
                 worst = worst.max(e);
                 detail += &format!(" {}:{nodes}/{:.2}%", &k[..6], e * 100.0);
