@@ -11,9 +11,12 @@
 //! Instructions per evaluation: (the case's count - `none`'s count) / (256 x ROUNDS).
 
 use std::hint::black_box;
-use weft_bsdf::weave::{Footprint, TwillDirection, WeaveMatrix, WeaveParams, WovenFace};
-use weft_bsdf::{Fabric, Vec3};
-use weft_stats::Pcg32;
+use weft_bsdf::Vec3;
+
+#[path = "../benches/weave_cases/mod.rs"]
+mod weave_cases;
+
+use weave_cases::{SIZES, faces, footprint, pairs};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -24,36 +27,18 @@ fn main() {
         std::process::exit(2);
     };
     let rounds: usize = args.get(3).and_then(|r| r.parse().ok()).unwrap_or(10);
-    let params = weft_bsdf::preset(key).unwrap_or_else(|e| panic!("{e}"));
-    let weave = WeaveParams::new(
-        WeaveMatrix::twill(2, 1, TwillDirection::Z).unwrap(),
-        1.0,
-        1.0,
-    );
-    let face = WovenFace::new(&params, &weave, false, None).unwrap();
-    let far = Fabric::new(params).unwrap();
+    let (face, far) = faces(key);
     // The pairs and positions of benches/weave.rs.
-    let mut rng = Pcg32::with_stream(1, 2);
-    let dir = |rng: &mut Pcg32| {
-        let z = rng.next_f32();
-        let phi = std::f32::consts::TAU * rng.next_f32();
-        let r = (1.0 - z * z).sqrt();
-        Vec3::new(r * phi.cos(), r * phi.sin(), z)
-    };
-    let pairs: Vec<(Vec3, Vec3, f64, f64)> = (0..256)
-        .map(|_| {
-            let (wi, wo) = (dir(&mut rng), dir(&mut rng));
-            (wi, wo, rng.next_f64() * 3.0, rng.next_f64() * 3.0)
-        })
-        .collect();
-    // Box widths in cells (the repeat is 3 x 3 cells at density 1).
+    let pairs = pairs();
     let size = match case.as_str() {
         "none" | "far field" => None,
-        "footprint 0" => Some(0.0f32),
-        "half a cell" => Some(0.5),
-        "3/4 repeat" => Some(2.25),
-        "full repeat" => Some(3.0),
-        other => panic!("unknown case '{other}'"),
+        other => Some(
+            SIZES
+                .iter()
+                .find(|(name, _)| *name == other)
+                .unwrap_or_else(|| panic!("unknown case '{other}'"))
+                .1,
+        ),
     };
     let mut sum = Vec3::ZERO;
     for _ in 0..rounds {
@@ -62,10 +47,7 @@ fn main() {
                 ("none", _) => black_box(wi),
                 ("far field", _) => far.eval(black_box(wi), black_box(wo)),
                 (_, Some(size)) => {
-                    let fp = Footprint {
-                        duv: Some([size, 0.0, 0.0, size]),
-                        ..Footprint::point(u, v)
-                    };
+                    let fp = footprint(u, v, size);
                     face.eval(black_box(&fp), black_box(wi), black_box(wo))
                 }
                 _ => unreachable!(),
