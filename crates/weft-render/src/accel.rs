@@ -71,13 +71,24 @@ pub struct Bvh {
 impl Bvh {
     /// Build over world-space triangles; `tris[i]` is global triangle `i`.
     pub fn build(triangles: &[[Vec3; 3]]) -> Bvh {
-        Bvh::build_grouped(triangles, build::PARALLEL_MIN)
+        Bvh::build_with(triangles.len(), |i| triangles[i])
     }
 
-    /// [`Bvh::build`], in parallel groups from `parallel_min` triangles on.
-    fn build_grouped(triangles: &[[Vec3; 3]], parallel_min: usize) -> Bvh {
+    /// Build over `count` triangles, `corners(i)` giving global triangle `i`'s corners
+    /// (read from the scene's own vertices and triangles, so no copy of the mesh is
+    /// made for the build).
+    pub(crate) fn build_with(count: usize, corners: impl Fn(usize) -> [Vec3; 3] + Sync) -> Bvh {
+        Bvh::build_grouped(count, &corners, build::PARALLEL_MIN)
+    }
+
+    /// [`Bvh::build_with`], in parallel groups from `parallel_min` triangles on.
+    fn build_grouped(
+        count: usize,
+        corners: &(impl Fn(usize) -> [Vec3; 3] + Sync),
+        parallel_min: usize,
+    ) -> Bvh {
         let start = Instant::now();
-        if triangles.is_empty() {
+        if count == 0 {
             return Bvh {
                 bvh: None,
                 tris: Vec::new(),
@@ -85,19 +96,19 @@ impl Bvh {
                 build_time: start.elapsed(),
             };
         }
-        let tree = build::build(triangles, parallel_min);
+        let tree = build::build(count, corners, parallel_min);
+        let nodes = tree.nodes.par_iter().map(WideNode::new).collect();
+        drop(tree.nodes);
         // Triangles in leaf order, so a leaf's triangles are adjacent in memory.
         let tris = tree
             .primitive_indices
             .par_iter()
             .map(|&i| TriRecord {
-                p: triangles[i as usize].map(|v| v.to_array()),
+                p: corners(i as usize).map(|v| v.to_array()),
             })
             .collect();
         Bvh {
-            bvh: Some(WideBvh {
-                nodes: tree.nodes.par_iter().map(WideNode::new).collect(),
-            }),
+            bvh: Some(WideBvh { nodes }),
             tris,
             prims: tree.primitive_indices,
             build_time: start.elapsed(),

@@ -132,7 +132,14 @@ pub fn read_file(path: &Path, limit: u64) -> Result<Vec<u8>, InputError> {
             limit,
         });
     }
-    let mut bytes = Vec::new();
+    // A regular file's size is known: read into a buffer of that size (plus the byte
+    // that tells a grown file) instead of one doubled as it fills (33 MB for a 19 MB mesh).
+    let expected = if meta.is_file() {
+        meta.len() as usize + 1
+    } else {
+        0
+    };
+    let mut bytes = Vec::with_capacity(expected);
     // One byte past the limit tells a file that grew, or a pipe, from one that fits.
     file.take(limit.saturating_add(1))
         .read_to_end(&mut bytes)

@@ -16,7 +16,8 @@ pub fn vertex_normals(m: &Mesh) -> Vec<Vec3> {
             n[c] += f;
         }
     }
-    n.iter().map(|v| v.normalize_or(Vec3::Z)).collect()
+    n.iter_mut().for_each(|v| *v = v.normalize_or(Vec3::Z));
+    n
 }
 
 /// Planar texture coordinates: the mesh's bounding box is projected along its shortest

@@ -17,10 +17,9 @@
 
 use glam::{Vec3, Vec3A};
 use obvhs::bvh2::{Bvh2, node::Bvh2Node};
-use obvhs::cwbvh::CwBvh;
 use obvhs::cwbvh::bvh2_to_cwbvh::{Bvh2Converter, bvh2_to_cwbvh};
 use obvhs::cwbvh::node::CwBvhNode;
-use obvhs::{Boundable, BvhBuildParams, aabb::Aabb, triangle::Triangle};
+use obvhs::{BvhBuildParams, aabb::Aabb};
 use rayon::prelude::*;
 
 use super::median;
@@ -42,90 +41,96 @@ pub(super) struct WideTree {
     pub(super) primitive_indices: Vec<u32>,
 }
 
-/// The tree over `triangles` (not empty), in eight parallel groups when there are at
-/// least `parallel_min` of them.
-pub(super) fn build(triangles: &[[Vec3; 3]], parallel_min: usize) -> WideTree {
-    let tris: Vec<Triangle> = triangles
-        .par_iter()
-        .map(|t| Triangle {
-            v0: t[0].into(),
-            v1: t[1].into(),
-            v2: t[2].into(),
-        })
-        .collect();
-    let boxes: Vec<Aabb> = tris.par_iter().map(Boundable::aabb).collect();
-    if triangles.len() < parallel_min {
-        return build_one(&tris, &boxes);
+/// The tree over `count` triangles (at least one), `corners(i)` giving triangle `i`'s
+/// corners, in eight parallel groups when there are at least `parallel_min` of them.
+///
+/// No copy of the whole mesh is made: a single build holds one box per triangle, a
+/// grouped build one centroid per triangle for the median splits, and each group's
+/// boxes only inside that group's task (built from `corners` and dropped with it).
+pub(super) fn build(
+    count: usize,
+    corners: &(impl Fn(usize) -> [Vec3; 3] + Sync),
+    parallel_min: usize,
+) -> WideTree {
+    if count < parallel_min {
+        let boxes: Vec<Aabb> = (0..count)
+            .into_par_iter()
+            .map(|i| triangle_box(corners(i)))
+            .collect();
+        return build_boxes(&boxes);
     }
-    let mut indices: Vec<u32> = (0..triangles.len() as u32).collect();
+    // Centroids exactly as `Aabb::center` gives them, so the splits are those of boxes.
+    let centroids: Vec<Vec3> = (0..count)
+        .into_par_iter()
+        .map(|i| triangle_box(corners(i)).center().into())
+        .collect();
+    let mut indices: Vec<u32> = (0..count as u32).collect();
     let mut ranges = Vec::new();
-    split_groups(&boxes, &mut indices, 0, GROUP_LEVELS, &mut ranges);
+    split_groups(&centroids, &mut indices, 0, GROUP_LEVELS, &mut ranges);
+    drop(centroids);
     let groups: Vec<(WideTree, Aabb)> = ranges
         .par_iter()
         .map(|&(first, count)| {
             let members = &indices[first..first + count];
-            let group_tris: Vec<Triangle> = members.iter().map(|&i| tris[i as usize]).collect();
-            let group_boxes: Vec<Aabb> = members.iter().map(|&i| boxes[i as usize]).collect();
+            let group_boxes: Vec<Aabb> = members
+                .iter()
+                .map(|&i| triangle_box(corners(i as usize)))
+                .collect();
             let bounds = group_boxes.iter().fold(Aabb::empty(), |a, b| a.union(b));
-            let mut tree = build_one(&group_tris, &group_boxes);
+            let mut tree = build_boxes(&group_boxes);
             for p in &mut tree.primitive_indices {
                 *p = members[*p as usize];
             }
             (tree, bounds)
         })
         .collect();
+    drop(indices);
     join(groups)
 }
 
-/// One serial build: obvhs's PLOC tree, or the median-split tree where PLOC degrades.
-fn build_one(tris: &[Triangle], boxes: &[Aabb]) -> WideTree {
+/// The box of a triangle, as obvhs's `Triangle::aabb` computes it (its PLOC builder
+/// reads nothing else of a triangle, so a tree over these boxes is the tree over the
+/// triangles).
+fn triangle_box(corners: [Vec3; 3]) -> Aabb {
+    Aabb::from_points(&corners.map(Vec3A::from))
+}
+
+/// One serial build over `boxes` (not empty): obvhs's PLOC tree, or the median-split
+/// tree where PLOC degrades (many boxes with one centroid, or boxes that nearly all
+/// overlap: many triangles of a fan, or many instances in one place). Used for
+/// triangles (their boxes) and for the top level of instancing (the instances' boxes).
+pub(super) fn build_boxes(boxes: &[Aabb]) -> WideTree {
     // Measured on the 1M-triangle sheet built in groups: `fast_build` gives the same SAH
     // cost (21.22 against 21.23) for 5-10% less CPU time, within the noise of this
     // machine; `very_fast_build` costs 7% more SAH. Kept at `medium_build`, which the
     // smaller scenes have always had.
-    wide_tree(boxes, |params, core| {
-        obvhs::cwbvh::builder::build_cwbvh_from_tris(tris, params, core)
-    })
-}
-
-/// The wide tree over `boxes` that `ploc` builds (obvhs's PLOC, with weft's parameters),
-/// or the median-split tree where PLOC degrades.
-fn wide_tree(
-    boxes: &[Aabb],
-    ploc: impl FnOnce(BvhBuildParams, &mut std::time::Duration) -> CwBvh,
-) -> WideTree {
     let params = BvhBuildParams::medium_build();
     let degenerate = median::largest_shared_centroid(boxes) > median::MAX_SHARED_CENTROID
         || median::overlap(boxes) > median::MAX_OVERLAP;
     let bvh = if degenerate {
         // PLOC is quadratic here (see `median`); obvhs's conversion to the wide layout
-        // as in `build_cwbvh_from_tris`, without its reinsertion pass, which brings
-        // little on a median-split tree of coincident boxes.
+        // as in `build_cwbvh`, without its reinsertion pass, which brings little on a
+        // median-split tree of coincident boxes.
         let bvh2 = median::build(boxes);
         bvh2_to_cwbvh(&bvh2, params.max_prims_per_leaf.clamp(1, 3), true, false)
     } else {
+        // obvhs's `build_cwbvh_from_tris` without spatial splits (`pre_split` is off
+        // in every preset weft uses) is this call on the triangles' boxes.
         let mut core = std::time::Duration::default();
-        ploc(params, &mut core)
+        obvhs::cwbvh::builder::build_cwbvh(boxes, params, &mut core)
     };
+    // obvhs reserves a node per primitive; a tree holds about one per ten. Copied out,
+    // so that the spare capacity of each finished group is not held until the join.
     WideTree {
-        nodes: bvh.nodes,
+        nodes: bvh.nodes.as_slice().to_vec(),
         primitive_indices: bvh.primitive_indices,
     }
-}
-
-/// The tree over boxes (not empty), for the top level of instancing: obvhs's PLOC tree
-/// over the boxes themselves, or the median-split tree where PLOC degrades (many
-/// instances in one place), as [`build_one`] chooses for triangles.
-pub(super) fn build_boxes(boxes: &[Aabb]) -> WideTree {
-    wide_tree(boxes, |params, core| {
-        obvhs::cwbvh::builder::build_cwbvh(boxes, params, core)
-    })
 }
 
 /// Cuts `indices` (the triangles from `first` on) into 2^`levels` groups of nearly equal
 /// size by median splits, appending each group's (first, count) to `out`.
 fn split_groups(
-    boxes: &[Aabb],
+    centroids: &[Vec3],
     indices: &mut [u32],
     first: usize,
     levels: u32,
@@ -135,10 +140,10 @@ fn split_groups(
         out.push((first, indices.len()));
         return;
     }
-    let half = median::order_by_median(boxes, indices);
+    let half = median::order_by_median(|i| centroids[i as usize].into(), indices);
     let (lo, hi) = indices.split_at_mut(half);
-    split_groups(boxes, lo, first, levels - 1, out);
-    split_groups(boxes, hi, first + half, levels - 1, out);
+    split_groups(centroids, lo, first, levels - 1, out);
+    split_groups(centroids, hi, first + half, levels - 1, out);
 }
 
 /// Joins group trees under one root node whose children are the group roots, in the
@@ -396,8 +401,9 @@ mod tests {
             .iter()
             .map(|t| t.map(|i| m.positions[i as usize]))
             .collect();
-        let grouped = Bvh::build_grouped(&tris, 0);
-        let single = Bvh::build_grouped(&tris, usize::MAX);
+        let corners = |i: usize| tris[i];
+        let grouped = Bvh::build_grouped(tris.len(), &corners, 0);
+        let single = Bvh::build_grouped(tris.len(), &corners, usize::MAX);
         assert_eq!(grouped.prims.len(), tris.len());
         let mut sorted = grouped.prims.clone();
         sorted.sort_unstable();
@@ -428,6 +434,52 @@ mod tests {
     }
 
     #[test]
+    fn a_small_mesh_gets_obvhs_own_tree_of_its_triangles() {
+        // Below the parallel threshold the tree is, node for node, the one obvhs's
+        // `build_cwbvh_from_tris` gives the triangles themselves (as weft built it
+        // before the boxes were computed from the scene's records instead of a copy).
+        let m = crate::mesh::Mesh::drape(2.0, 0.8, 60);
+        let tris: Vec<[Vec3; 3]> = m
+            .indices
+            .iter()
+            .map(|t| t.map(|i| m.positions[i as usize]))
+            .collect();
+        let ours = super::build(tris.len(), &|i| tris[i], super::PARALLEL_MIN);
+        let obvhs_tris: Vec<obvhs::triangle::Triangle> = tris
+            .iter()
+            .map(|t| obvhs::triangle::Triangle {
+                v0: t[0].into(),
+                v1: t[1].into(),
+                v2: t[2].into(),
+            })
+            .collect();
+        let theirs = obvhs::cwbvh::builder::build_cwbvh_from_tris(
+            &obvhs_tris,
+            obvhs::BvhBuildParams::medium_build(),
+            &mut std::time::Duration::default(),
+        );
+        assert!(ours.nodes.len() > 100, "{} nodes", ours.nodes.len());
+        assert_eq!(ours.primitive_indices, theirs.primitive_indices);
+        assert!(ours.nodes == theirs.nodes, "the trees differ");
+    }
+
+    #[test]
+    fn a_grouped_sheet_holds_at_most_120_bytes_per_triangle() {
+        // The bound for nodes plus triangles, on the benchmark's kind of mesh
+        // above the parallel threshold (320,000 triangles, built in groups). At least
+        // the 40 bytes of a triangle's leaf record and index.
+        let m = crate::bench_scenes::wavy_sheet_mesh(400);
+        let n = m.indices.len();
+        assert!(n >= super::PARALLEL_MIN);
+        let bvh = Bvh::build_with(n, |i| m.indices[i].map(|v| m.positions[v as usize]));
+        let per_triangle = bvh.memory_bytes() as f64 / n as f64;
+        assert!(
+            (40.0..=120.0).contains(&per_triangle),
+            "{per_triangle} bytes per triangle"
+        );
+    }
+
+    #[test]
     fn the_grouped_tree_is_the_same_for_any_thread_count() {
         let m = crate::mesh::Mesh::drape(2.0, 0.8, 40);
         let tris: Vec<[Vec3; 3]> = m
@@ -440,7 +492,7 @@ mod tests {
                 .num_threads(threads)
                 .build()
                 .unwrap();
-            pool.install(|| super::build(&tris, 0))
+            pool.install(|| super::build(tris.len(), &|i| tris[i], 0))
         };
         let (one, two) = (build_with(1), build_with(2));
         assert_eq!(one.primitive_indices, two.primitive_indices);

@@ -11,6 +11,7 @@
 //! centroid bounds, by index where all centroids coincide, so the depth is log2(n) and
 //! the build O(n log n).
 
+use glam::Vec3A;
 use obvhs::aabb::Aabb;
 use obvhs::bvh2::{Bvh2, node::Bvh2Node};
 
@@ -57,21 +58,21 @@ pub fn largest_shared_centroid(boxes: &[Aabb]) -> usize {
         .unwrap_or(0)
 }
 
-/// Orders `range` (indices into `boxes`, at least two) so that its first half holds the
-/// boxes whose centroids are lowest on the longest axis of the centroids' bounds (ties
-/// by index, so the order does not depend on the selection's internals; by index alone
-/// where all centroids coincide), and returns the size of that half.
-pub fn order_by_median(boxes: &[Aabb], range: &mut [u32]) -> usize {
+/// Orders `range` (indices of boxes, at least two) so that its first half holds the
+/// boxes whose centroids (`center(i)`, as `Aabb::center` gives them) are lowest on the
+/// longest axis of the centroids' bounds (ties by index, so the order does not depend on
+/// the selection's internals; by index alone where all centroids coincide), and returns
+/// the size of that half.
+pub fn order_by_median(center: impl Fn(u32) -> Vec3A, range: &mut [u32]) -> usize {
     let centroids = range.iter().fold(Aabb::empty(), |mut c, &i| {
-        c.extend(boxes[i as usize].center());
+        c.extend(center(i));
         c
     });
     let half = range.len() / 2;
     if centroids.diagonal().max_element() > 0.0 {
         let axis = centroids.largest_axis();
         range.select_nth_unstable_by(half, |&a, &b| {
-            let ca = boxes[a as usize].center_axis(axis);
-            let cb = boxes[b as usize].center_axis(axis);
+            let (ca, cb) = (center(a)[axis], center(b)[axis]);
             ca.total_cmp(&cb).then(a.cmp(&b))
         });
     }
@@ -95,7 +96,7 @@ pub fn build(boxes: &[Aabb]) -> Bvh2 {
             nodes[node] = Bvh2Node::new(bounds, 1, first as u32);
             continue;
         }
-        let half = order_by_median(boxes, range);
+        let half = order_by_median(|i| boxes[i as usize].center(), range);
         nodes[node] = Bvh2Node::new(bounds, 0, next as u32);
         stack.push((next, first, half));
         stack.push((next + 1, first + half, count - half));

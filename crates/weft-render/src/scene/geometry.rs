@@ -27,42 +27,64 @@ pub(super) fn check_object(
     Ok(())
 }
 
-/// The scene's vertices and triangles as they are gathered, object after object.
+/// The scene's vertices and triangles as they are gathered, object after object, in the
+/// records a hit reads: one copy of the geometry, which the BVH is built from too.
 #[derive(Default)]
 pub(super) struct Geometry {
-    pub(super) positions: Vec<Vec3>,
-    pub(super) normals: Vec<Vec3>,
-    pub(super) uvs: Vec<Vec2>,
-    pub(super) tangents: Vec<Vec3>,
-    pub(super) indices: Vec<[u32; 3]>,
-    pub(super) tri_object: Vec<u32>,
+    pub(super) vertices: Vec<Vertex>,
+    pub(super) tris: Vec<TriInfo>,
 }
 
 impl Geometry {
-    /// Append object `object`'s mesh; returns whether it has normals and uvs.
-    pub(super) fn add(&mut self, m: &Mesh, object: u32) -> (bool, bool) {
-        let base = self.positions.len() as u32;
+    /// Room for `vertices` and `triangles` more, so that the vectors are allocated once
+    /// at their final size instead of growing (a grown vector can hold twice its need).
+    pub(super) fn reserve(&mut self, vertices: usize, triangles: usize) {
+        self.vertices.reserve_exact(vertices);
+        self.tris.reserve_exact(triangles);
+    }
+
+    /// Append object `object`'s mesh; returns whether it has normals and uvs. The mesh
+    /// is consumed: its indices are freed before its vertices are copied, so that at
+    /// most one of its arrays is held twice at a time.
+    pub(super) fn add(&mut self, m: Mesh, object: u32) -> (bool, bool) {
+        let base = self.vertices.len() as u32;
         let smooth = !m.normals.is_empty();
         let has_uv = !m.uvs.is_empty();
-        self.positions.extend_from_slice(&m.positions);
-        if smooth {
-            self.normals.extend_from_slice(&m.normals);
-        } else {
-            self.normals
-                .extend(std::iter::repeat_n(Vec3::ZERO, m.positions.len()));
-        }
-        if has_uv {
-            self.uvs.extend_from_slice(&m.uvs);
-        } else {
-            self.uvs
-                .extend(std::iter::repeat_n(Vec2::ZERO, m.positions.len()));
-        }
-        self.tangents.extend(vertex_tangents(m));
-        self.indices
-            .extend(m.indices.iter().map(|t| t.map(|i| i + base)));
-        self.tri_object
-            .extend(std::iter::repeat_n(object, m.indices.len()));
+        let tangents = vertex_tangents(&m);
+        self.tris.extend(m.indices.iter().map(|&v| {
+            let [p0, p1, p2] = v.map(|i| m.positions[i as usize]);
+            TriInfo {
+                v: v.map(|i| i + base),
+                object,
+                ng: (p1 - p0).cross(p2 - p0).normalize_or(Vec3::Z),
+            }
+        }));
+        let Mesh {
+            positions,
+            normals,
+            uvs,
+            indices,
+        } = m;
+        drop(indices);
+        self.vertices.extend(
+            positions
+                .iter()
+                .zip(tangents)
+                .enumerate()
+                .map(|(i, (&p, t))| Vertex {
+                    p,
+                    n: normals.get(i).copied().unwrap_or(Vec3::ZERO),
+                    uv: uvs.get(i).copied().unwrap_or(Vec2::ZERO),
+                    t,
+                }),
+        );
         (smooth, has_uv)
+    }
+
+    /// The corners of triangle `i`.
+    #[inline]
+    pub(super) fn corners(&self, i: usize) -> [Vec3; 3] {
+        self.tris[i].v.map(|v| self.vertices[v as usize].p)
     }
 }
 

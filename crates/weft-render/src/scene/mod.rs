@@ -212,12 +212,20 @@ impl SceneBuilder {
         let mut geo = Geometry::default();
         let mut objects = Vec::new();
         let mut lights = Vec::new();
+        let meshes = self
+            .objects
+            .iter()
+            .map(|o| &o.mesh)
+            .chain(self.groups.iter().flatten().map(|(m, _)| m));
+        let (vertices, triangles) = meshes.fold((0, 0), |(v, t), m| {
+            (v + m.positions.len(), t + m.indices.len())
+        });
+        geo.reserve(vertices, triangles);
 
         for (oi, obj) in self.objects.into_iter().enumerate() {
             check_object(&obj.mesh, obj.material, &self.materials, oi)?;
             let m = &obj.mesh;
-            let first_prim = geo.indices.len() as u32;
-            let (smooth, has_uv) = geo.add(m, oi as u32);
+            let first_prim = geo.tris.len() as u32;
             let light = obj.emission.map(|e| {
                 let tris = m
                     .indices
@@ -227,6 +235,7 @@ impl SceneBuilder {
                 lights.push(Light::Area(AreaLight::new(tris, first_prim, e)));
                 lights.len() as u32 - 1
             });
+            let (smooth, has_uv) = geo.add(obj.mesh, oi as u32);
             objects.push(ObjectInfo {
                 material: obj.material.0,
                 light,
@@ -236,12 +245,13 @@ impl SceneBuilder {
             });
         }
         // The scene's own triangles and vertices come first; groups' follow.
-        let (own_tris, own_vertices) = (geo.indices.len(), geo.positions.len());
-        let mut group_ranges = Vec::with_capacity(self.groups.len());
-        for (gi, group) in self.groups.iter().enumerate() {
-            let first = geo.indices.len();
-            for (k, (mesh, material)) in group.iter().enumerate() {
-                check_object(mesh, *material, &self.materials, k).map_err(|e| {
+        let (own_tris, own_vertices) = (geo.tris.len(), geo.vertices.len());
+        let group_count = self.groups.len();
+        let mut group_ranges = Vec::with_capacity(group_count);
+        for (gi, group) in self.groups.into_iter().enumerate() {
+            let first = geo.tris.len();
+            for (k, (mesh, material)) in group.into_iter().enumerate() {
+                check_object(&mesh, material, &self.materials, k).map_err(|e| {
                     SceneError::GroupObject {
                         group: gi,
                         source: Box::new(e),
@@ -256,42 +266,29 @@ impl SceneBuilder {
                     uv_derivatives: self.materials[material.0 as usize].needs_uv_derivatives(),
                 });
             }
-            group_ranges.push(first..geo.indices.len());
+            group_ranges.push(first..geo.tris.len());
         }
-        if geo.indices.len() >= u32::MAX as usize / 2 {
-            return Err(SceneError::TooLarge(geo.indices.len()));
+        if geo.tris.len() >= u32::MAX as usize / 2 {
+            return Err(SceneError::TooLarge(geo.tris.len()));
         }
         if self.instances.len() > MAX_INSTANCES {
             return Err(SceneError::TooManyInstances(self.instances.len()));
         }
         lights.extend(self.lights);
 
-        let Geometry {
-            positions,
-            normals,
-            uvs,
-            tangents,
-            indices,
-            tri_object,
-        } = geo;
-        let corners = |range: std::ops::Range<usize>| -> Vec<[Vec3; 3]> {
-            indices[range]
-                .iter()
-                .map(|t| t.map(|i| positions[i as usize]))
-                .collect()
-        };
         let accel_start = std::time::Instant::now();
-        let bvh = Bvh::build(&corners(0..own_tris));
+        // Built from the scene's own vertex and triangle records: no copy of the mesh.
+        let bvh = Bvh::build_with(own_tris, |i| geo.corners(i));
         let instances = if self.instances.is_empty() {
             None
         } else {
             let mut list = Vec::with_capacity(self.instances.len());
             for (k, &(g, to_world)) in self.instances.iter().enumerate() {
-                if g.0 as usize >= self.groups.len() {
+                if g.0 as usize >= group_count {
                     return Err(SceneError::UnknownGroup {
                         instance: k,
                         group: g.0,
-                        count: self.groups.len(),
+                        count: group_count,
                     });
                 }
                 list.push(
@@ -301,7 +298,10 @@ impl SceneBuilder {
             }
             let groups = group_ranges
                 .iter()
-                .map(|r| GroupAccel::new(&corners(r.clone()), r.start as u32))
+                .map(|r| {
+                    let corners: Vec<[Vec3; 3]> = r.clone().map(|i| geo.corners(i)).collect();
+                    GroupAccel::new(&corners, r.start as u32)
+                })
                 .collect();
             let placed = Instances::new(groups, list)
                 .map_err(|instance| SceneError::InstanceTooFar { instance })?;
@@ -310,9 +310,9 @@ impl SceneBuilder {
         let accel_build_time = accel_start.elapsed();
 
         let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
-        for p in &positions[..own_vertices] {
-            lo = lo.min(*p);
-            hi = hi.max(*p);
+        for v in &geo.vertices[..own_vertices] {
+            lo = lo.min(v.p);
+            hi = hi.max(v.p);
         }
         let placed = instances.as_ref().and_then(Instances::bounds);
         if let Some((a, b)) = placed {
@@ -331,27 +331,7 @@ impl SceneBuilder {
             .filter(|(_, l)| l.is_environment())
             .map(|(i, _)| i as u32)
             .collect();
-        // What a hit reads, per vertex and per triangle (see `Vertex` and `TriInfo`).
-        let vertices = (0..positions.len())
-            .map(|i| Vertex {
-                p: positions[i],
-                n: normals[i],
-                uv: uvs[i],
-                t: tangents[i],
-            })
-            .collect();
-        let tris = indices
-            .iter()
-            .zip(&tri_object)
-            .map(|(&v, &object)| {
-                let [p0, p1, p2] = v.map(|i| positions[i as usize]);
-                TriInfo {
-                    v,
-                    object,
-                    ng: (p1 - p0).cross(p2 - p0).normalize_or(Vec3::Z),
-                }
-            })
-            .collect();
+        let Geometry { vertices, tris } = geo;
         let pass_through = self.materials.iter().any(Material::has_pass_through);
         Ok(Scene {
             pass_through,

@@ -205,6 +205,9 @@ impl<'e> Build<'e> {
                 m
             }
         };
+        // The file's bytes are not needed once parsed (a large mesh's file is as big as
+        // its index buffer): freed before the normals and uvs are added.
+        drop(bytes);
         if ty != "obj" {
             // PLY and serialized uvs are in Mitsuba's convention (v down the image).
             mesh = mitsuba_v(mesh);
