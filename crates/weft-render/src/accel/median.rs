@@ -11,6 +11,9 @@
 //! centroid bounds, by index where all centroids coincide, so the depth is log2(n) and
 //! the build O(n log n).
 
+use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
+
 use glam::Vec3A;
 use obvhs::aabb::Aabb;
 use obvhs::bvh2::{Bvh2, node::Bvh2Node};
@@ -43,19 +46,46 @@ pub fn overlap(boxes: &[Aabb]) -> f64 {
 }
 
 /// The size of the largest group of boxes with bit-identical centroids.
+///
+/// Counted in a hash map keyed by the centroid's bits (it was a sort of all the keys:
+/// 9% of the 1M-triangle sheet's build, counted by callgrind, for a check that almost
+/// always passes).
 pub fn largest_shared_centroid(boxes: &[Aabb]) -> usize {
-    let mut keys: Vec<[u32; 3]> = boxes
-        .iter()
-        .map(|b| {
-            let c = b.min + b.max;
-            [c.x.to_bits(), c.y.to_bits(), c.z.to_bits()]
-        })
-        .collect();
-    keys.sort_unstable();
-    keys.chunk_by(|a, b| a == b)
-        .map(<[_]>::len)
-        .max()
-        .unwrap_or(0)
+    let mut counts: HashMap<u128, u32, BuildHasherDefault<CentroidHasher>> =
+        HashMap::with_capacity_and_hasher(boxes.len(), BuildHasherDefault::default());
+    for b in boxes {
+        let c = b.min + b.max;
+        let key = u128::from(c.x.to_bits())
+            | (u128::from(c.y.to_bits()) << 32)
+            | (u128::from(c.z.to_bits()) << 64);
+        *counts.entry(key).or_insert(0) += 1;
+    }
+    counts.values().max().map_or(0, |&k| k as usize)
+}
+
+/// The hash of a centroid key: its two halves folded and mixed by splitmix64's
+/// finaliser (the map's buckets and control bytes use the low and the high bits).
+#[derive(Default)]
+struct CentroidHasher(u64);
+
+impl Hasher for CentroidHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        // Only `write_u128` is used; any other key is hashed byte by byte (FNV-1a).
+        for &b in bytes {
+            self.0 = (self.0 ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+
+    fn write_u128(&mut self, v: u128) {
+        let mut x = (v as u64) ^ ((v >> 64) as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+        x = (x ^ (x >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        x = (x ^ (x >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        self.0 = x ^ (x >> 31);
+    }
+
+    fn finish(&self) -> u64 {
+        self.0
+    }
 }
 
 /// Orders `range` (indices of boxes, at least two) so that its first half holds the
@@ -107,5 +137,29 @@ pub fn build(boxes: &[Aabb]) -> Bvh2 {
         primitive_indices: indices,
         children_are_ordered_after_parents: false,
         ..Bvh2::default()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn largest_shared_centroid_counts_boxes_by_their_centre() {
+        let cube = |c: f32, half: f32| Aabb::new(Vec3A::splat(c - half), Vec3A::splat(c + half));
+        // Centre 0: four boxes of three sizes; centre 1: two; centre 2 and 3: one each.
+        let boxes = [
+            cube(0.0, 1.0),
+            cube(1.0, 0.5),
+            cube(0.0, 2.0),
+            cube(2.0, 1.0),
+            cube(0.0, 1.0),
+            cube(1.0, 0.25),
+            cube(3.0, 1.0),
+            cube(0.0, 0.5),
+        ];
+        assert_eq!(largest_shared_centroid(&boxes), 4);
+        assert_eq!(largest_shared_centroid(&boxes[1..4]), 1);
+        assert_eq!(largest_shared_centroid(&[]), 0);
     }
 }
