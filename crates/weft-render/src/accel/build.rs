@@ -65,8 +65,7 @@ pub(super) fn build(
         .map(|i| triangle_box(corners(i)).center().into())
         .collect();
     let mut indices: Vec<u32> = (0..count as u32).collect();
-    let mut ranges = Vec::new();
-    split_groups(&centroids, &mut indices, 0, GROUP_LEVELS, &mut ranges);
+    let ranges = split_groups(&centroids, &mut indices, 0, GROUP_LEVELS);
     drop(centroids);
     let groups: Vec<(WideTree, Aabb)> = ranges
         .par_iter()
@@ -128,22 +127,26 @@ pub(super) fn build_boxes(boxes: &[Aabb]) -> WideTree {
 }
 
 /// Cuts `indices` (the triangles from `first` on) into 2^`levels` groups of nearly equal
-/// size by median splits, appending each group's (first, count) to `out`.
+/// size by median splits; returns each group's (first, count), in order. The two halves
+/// of a split are cut further in parallel (each only reorders its own part, so the
+/// groups do not depend on the thread count).
 fn split_groups(
     centroids: &[Vec3],
     indices: &mut [u32],
     first: usize,
     levels: u32,
-    out: &mut Vec<(usize, usize)>,
-) {
+) -> Vec<(usize, usize)> {
     if levels == 0 {
-        out.push((first, indices.len()));
-        return;
+        return vec![(first, indices.len())];
     }
     let half = median::order_by_median(|i| centroids[i as usize].into(), indices);
     let (lo, hi) = indices.split_at_mut(half);
-    split_groups(centroids, lo, first, levels - 1, out);
-    split_groups(centroids, hi, first + half, levels - 1, out);
+    let (mut groups, high) = rayon::join(
+        || split_groups(centroids, lo, first, levels - 1),
+        || split_groups(centroids, hi, first + half, levels - 1),
+    );
+    groups.extend(high);
+    groups
 }
 
 /// Joins group trees under one root node whose children are the group roots, in the
