@@ -344,11 +344,9 @@ pub fn read_ply_with_attributes(
     };
     let cap = |count: usize| count.min(body.len() / 4 + 1);
     mesh.positions.reserve(cap(vertex_count));
-    // One triangle per face at least (more for polygons): reserved once, so that the
-    // index buffer of a large mesh is not grown (and held twice while it is copied).
-    if let Some(fi) = fi {
-        mesh.indices.reserve(cap(elements[fi].count));
-    }
+    // A triangle per face at least, reserved once: a grown index buffer is held twice.
+    let faces = fi.map_or(0, |fi| elements[fi].count);
+    mesh.indices.reserve(cap(faces));
     let mut values: Vec<f64> = Vec::new();
     let mut list: Vec<f64> = Vec::new();
     // An element without properties holds no bytes: walking its instances would spin
