@@ -12,21 +12,23 @@
 //! `triangle` (the ray-triangle test), `instances` (the top level of instancing: a tree
 //! over placed copies of groups, each group with its own [`Bvh`]).
 
+use std::cell::Cell;
 use std::time::{Duration, Instant};
 
-// `UVec2` is named (unqualified) by obvhs's `traverse!` macro.
-use glam::{UVec2, Vec3, Vec3A};
+use glam::{Vec3, Vec3A};
 use obvhs::ray::Ray as BvhRay;
 use rayon::prelude::*;
 
 use weft_core::Ray;
 
+use traverse::{highest_bit, traverse};
 use triangle::{RayShear, TriRecord, TriangleIntersection, intersect_sheared};
 use wide::{WideBvh, WideNode};
 
 mod build;
 mod instances;
 mod median;
+mod traverse;
 mod triangle;
 mod wide;
 
@@ -66,6 +68,10 @@ pub struct Bvh {
     prims: Vec<u32>,
     /// Wall-clock time the build took (triangle setup included).
     pub build_time: Duration,
+    /// The AVX2 token when this CPU has it: queries then run in AVX2 code (one dispatch
+    /// per query, not per node).
+    #[cfg(target_arch = "x86_64")]
+    v3: Option<pulp::x86::V3>,
 }
 
 impl Bvh {
@@ -83,6 +89,8 @@ impl Bvh {
                 tris: Vec::new(),
                 prims: Vec::new(),
                 build_time: start.elapsed(),
+                #[cfg(target_arch = "x86_64")]
+                v3: None,
             };
         }
         let tree = build::build(triangles, parallel_min);
@@ -101,6 +109,8 @@ impl Bvh {
             tris,
             prims: tree.primitive_indices,
             build_time: start.elapsed(),
+            #[cfg(target_arch = "x86_64")]
+            v3: pulp::x86::V3::try_new(),
         }
     }
 
@@ -131,29 +141,18 @@ impl Bvh {
     #[inline]
     pub fn intersect(&self, ray: &Ray) -> Option<TriHit> {
         let bvh = self.bvh.as_ref()?;
-        let o = Vec3A::from(ray.o);
-        let d = positive_zeros(ray.d);
-        let r = BvhRay::new(o, d, 0.0, ray.t_max);
-        let shear = RayShear::new(o, d)?;
-        let mut best: Option<(usize, TriangleIntersection)> = None;
-        // obvhs's closest-hit traversal (`CwBvh::ray_traverse`) over our node layout: the
-        // same nodes and triangles in the same order, so the same hit.
-        let mut t_max = r.tmax;
-        let mut state = bvh.traversal(r.direction);
-        let mut node;
-        obvhs::traverse!(bvh, node, state, node.hitmask(&r, t_max, state.oct_inv4), {
-            let id = state.primitive_id as usize;
-            if let Some(h) = intersect_sheared(&shear, t_max, &self.tris[id].p) {
-                best = Some((id, h));
-                t_max = h.t;
-            }
-        });
-        best.map(|(id, h)| TriHit {
-            prim: self.prims[id],
-            t: h.t,
-            b: h.b,
-            instance: NO_INSTANCE,
-        })
+        #[cfg(target_arch = "x86_64")]
+        if let Some(simd) = self.v3 {
+            return simd.vectorize(Query {
+                f: |node: &WideNode, r: &BvhRay, t, oct| node.hitmask_v3(simd, r, t, oct),
+                bvh,
+                tris: self,
+                ray,
+                any: false,
+            });
+        }
+        let f = |node: &WideNode, r: &BvhRay, t, oct| node.hitmask(r, t, oct);
+        self.closest(bvh, ray, f)
     }
 
     /// Whether anything blocks the ray before `ray.t_max`.
@@ -162,32 +161,140 @@ impl Bvh {
         let Some(bvh) = self.bvh.as_ref() else {
             return false;
         };
+        #[cfg(target_arch = "x86_64")]
+        if let Some(simd) = self.v3 {
+            return simd
+                .vectorize(Query {
+                    f: |node: &WideNode, r: &BvhRay, t, oct| node.hitmask_v3(simd, r, t, oct),
+                    bvh,
+                    tris: self,
+                    ray,
+                    any: true,
+                })
+                .is_some();
+        }
+        let f = |node: &WideNode, r: &BvhRay, t, oct| node.hitmask(r, t, oct);
+        self.any_hit(bvh, ray, f)
+    }
+
+    /// The closest hit, with the node test `hitmask`: obvhs's closest-hit traversal
+    /// (`CwBvh::ray_traverse`) over our node layout, the same nodes and triangles in the
+    /// same order, so the same hit.
+    #[inline(always)]
+    fn closest(
+        &self,
+        bvh: &WideBvh,
+        ray: &Ray,
+        hitmask: impl Fn(&WideNode, &BvhRay, f32, u32) -> u32,
+    ) -> Option<TriHit> {
+        let o = Vec3A::from(ray.o);
+        let d = positive_zeros(ray.d);
+        let r = BvhRay::new(o, d, 0.0, ray.t_max);
+        let shear = RayShear::new(o, d)?;
+        let mut best: Option<(usize, TriangleIntersection)> = None;
+        let t_max = Cell::new(r.tmax);
+        let oct = octant_inv4(d);
+        traverse(
+            &bvh.nodes,
+            oct,
+            |node| hitmask(node, &r, t_max.get(), oct),
+            |base, mut mask| {
+                while mask != 0 {
+                    let i = highest_bit(mask);
+                    mask &= !(1u32 << i);
+                    let id = (base + i) as usize;
+                    if let Some(h) = intersect_sheared(&shear, t_max.get(), &self.tris[id].p) {
+                        best = Some((id, h));
+                        t_max.set(h.t);
+                    }
+                }
+                false
+            },
+        );
+        best.map(|(id, h)| TriHit {
+            prim: self.prims[id],
+            t: h.t,
+            b: h.b,
+            instance: NO_INSTANCE,
+        })
+    }
+
+    /// Whether any triangle blocks the ray, with the node test `hitmask`: the first hit
+    /// found ends the traversal (obvhs's `CwBvh::ray_traverse_miss`).
+    #[inline(always)]
+    fn any_hit(
+        &self,
+        bvh: &WideBvh,
+        ray: &Ray,
+        hitmask: impl Fn(&WideNode, &BvhRay, f32, u32) -> u32,
+    ) -> bool {
         let o = Vec3A::from(ray.o);
         let d = positive_zeros(ray.d);
         let r = BvhRay::new(o, d, 0.0, ray.t_max);
         let Some(shear) = RayShear::new(o, d) else {
             return false;
         };
-        // Any hit ends the traversal (obvhs's `CwBvh::ray_traverse_miss`).
-        let mut state = bvh.traversal(r.direction);
-        let mut node;
         let mut hit = false;
-        'traversal: {
-            obvhs::traverse!(
-                bvh,
-                node,
-                state,
-                node.hitmask(&r, r.tmax, state.oct_inv4),
-                {
-                    let id = state.primitive_id as usize;
-                    if intersect_sheared(&shear, r.tmax, &self.tris[id].p).is_some() {
+        let oct = octant_inv4(d);
+        traverse(
+            &bvh.nodes,
+            oct,
+            |node| hitmask(node, &r, r.tmax, oct),
+            |base, mut mask| {
+                while mask != 0 {
+                    let i = highest_bit(mask);
+                    mask &= !(1u32 << i);
+                    if intersect_sheared(&shear, r.tmax, &self.tris[(base + i) as usize].p)
+                        .is_some()
+                    {
                         hit = true;
-                        break 'traversal;
+                        return true;
                     }
                 }
-            );
-        }
+                false
+            },
+        );
         hit
+    }
+}
+
+/// obvhs's `ray_get_octant_inv4`: for each axis the direction is not negative on, its bit
+/// in every byte (x 4, y 2, z 1).
+#[inline(always)]
+fn octant_inv4(d: Vec3A) -> u32 {
+    (if d.x < 0.0 { 0 } else { 0x0404_0404 })
+        | (if d.y < 0.0 { 0 } else { 0x0202_0202 })
+        | (if d.z < 0.0 { 0 } else { 0x0101_0101 })
+}
+
+/// A query run inside `pulp::x86::V3::vectorize` (AVX2 code generated for it, on CPUs
+/// that have it): the closest hit, or (`any`) any hit as `Some` of an arbitrary hit.
+#[cfg(target_arch = "x86_64")]
+struct Query<'a, F> {
+    f: F,
+    bvh: &'a WideBvh,
+    tris: &'a Bvh,
+    ray: &'a Ray,
+    any: bool,
+}
+
+#[cfg(target_arch = "x86_64")]
+impl<F: Fn(&WideNode, &BvhRay, f32, u32) -> u32> pulp::NullaryFnOnce for Query<'_, F> {
+    type Output = Option<TriHit>;
+
+    #[inline(always)]
+    fn call(self) -> Option<TriHit> {
+        if self.any {
+            let hit = self.tris.any_hit(self.bvh, self.ray, self.f);
+            hit.then_some(TriHit {
+                prim: 0,
+                t: 0.0,
+                b: [0.0; 3],
+                instance: NO_INSTANCE,
+            })
+        } else {
+            self.tris.closest(self.bvh, self.ray, self.f)
+        }
     }
 }
 

@@ -11,7 +11,7 @@ pub fn gamma(n: i32) -> f32 {
 }
 
 /// The next representable f32 above `v` (infinity stays infinity).
-#[inline]
+#[inline(always)]
 pub fn next_float_up(v: f32) -> f32 {
     if v.is_infinite() && v > 0.0 {
         return v;
@@ -23,7 +23,7 @@ pub fn next_float_up(v: f32) -> f32 {
 }
 
 /// The next representable f32 below `v`.
-#[inline]
+#[inline(always)]
 pub fn next_float_down(v: f32) -> f32 {
     if v.is_infinite() && v < 0.0 {
         return v;
@@ -44,16 +44,27 @@ pub fn offset_ray_origin(p: Vec3, p_error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
     if w.dot(n) < 0.0 {
         offset = -offset;
     }
-    let mut po = p + offset;
-    // Round away from p so the offset is not lost to rounding.
-    for i in 0..3 {
-        if offset[i] > 0.0 {
-            po[i] = next_float_up(po[i]);
-        } else if offset[i] < 0.0 {
-            po[i] = next_float_down(po[i]);
-        }
+    let po = p + offset;
+    // Round away from p so the offset is not lost to rounding (each component written
+    // out: a loop over `po[i]` costs a bounds-checked index per access).
+    Vec3::new(
+        round_away(po.x, offset.x),
+        round_away(po.y, offset.y),
+        round_away(po.z, offset.z),
+    )
+}
+
+/// `v` moved one ulp in the direction of the sign of `offset` (not at all for a zero or
+/// NaN offset).
+#[inline(always)]
+fn round_away(v: f32, offset: f32) -> f32 {
+    if offset > 0.0 {
+        next_float_up(v)
+    } else if offset < 0.0 {
+        next_float_down(v)
+    } else {
+        v
     }
-    po
 }
 
 /// Rec. 709 luminance of a linear RGB colour.

@@ -99,11 +99,10 @@ impl WideNode {
         }
     }
 
-    /// The hit mask of the children for a ray with range end `t_max`: the arithmetic of
-    /// obvhs's `CwBvhNode::intersect_ray_simd` (the same operations in the same order,
-    /// with its `maxps`/`minps` selects), so the same children are hit.
+    /// The child planes in ray order (near plane first on each axis, by the sign of the
+    /// direction), and the ray's scale and offset on each axis for this node's frame.
     #[inline(always)]
-    pub(super) fn hitmask(&self, ray: &BvhRay, t_max: f32, oct_inv4: u32) -> u32 {
+    fn planes(&self, ray: &BvhRay) -> ([f32x8; 6], Vec3A, Vec3A) {
         let adj_dir = self.extent * ray.inv_direction;
         let adj_org = (self.p - ray.origin) * ray.inv_direction;
         let d = ray.direction;
@@ -114,6 +113,15 @@ impl WideNode {
         let (x0, x1) = pick(d.x < 0.0, 0);
         let (y0, y1) = pick(d.y < 0.0, 1);
         let (z0, z1) = pick(d.z < 0.0, 2);
+        ([x0, x1, y0, y1, z0, z1], adj_dir, adj_org)
+    }
+
+    /// The hit mask of the children for a ray with range end `t_max`: the arithmetic of
+    /// obvhs's `CwBvhNode::intersect_ray_simd` (the same operations in the same order,
+    /// with its `maxps`/`minps` selects), so the same children are hit.
+    #[inline(always)]
+    pub(super) fn hitmask(&self, ray: &BvhRay, t_max: f32, oct_inv4: u32) -> u32 {
+        let ([x0, x1, y0, y1, z0, z1], adj_dir, adj_org) = self.planes(ray);
         // All eight children at once. `fast_max(a, b)` and `fast_min` are `maxps`/`minps`
         // (b unless a is strictly larger, smaller), and the product and the sum are
         // separate operations (no fused multiply-add), so every lane is the scalar test.
@@ -132,7 +140,51 @@ impl WideNode {
         let t1 = tx1
             .fast_min(ty1.fast_min(tz1))
             .fast_min(f32x8::splat(t_max));
-        let mut lanes = t0.cmp_le(t1).move_mask() as u32;
+        self.child_bits(t0.cmp_le(t1).move_mask() as u32, oct_inv4)
+    }
+
+    /// [`WideNode::hitmask`] in one 256-bit AVX operation per step where the portable
+    /// build takes two SSE halves: the same IEEE operations lane for lane (`vmaxps` and
+    /// `vminps` select as `maxps` and `minps` do, no fused multiply-add), so the same
+    /// mask. To be called inside `simd.vectorize`, where AVX code is generated.
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    pub(super) fn hitmask_v3(
+        &self,
+        simd: pulp::x86::V3,
+        ray: &BvhRay,
+        t_max: f32,
+        oct_inv4: u32,
+    ) -> u32 {
+        use std::arch::x86_64::{__m256, _CMP_LE_OS};
+        let (q, adj_dir, adj_org) = self.planes(ray);
+        let q: [__m256; 6] = q.map(pulp::bytemuck::cast);
+        let avx = simd.avx;
+        let axis = |lo: __m256, hi: __m256, s: f32, o: f32| {
+            let (s, o) = (avx._mm256_set1_ps(s), avx._mm256_set1_ps(o));
+            (
+                avx._mm256_add_ps(avx._mm256_mul_ps(lo, s), o),
+                avx._mm256_add_ps(avx._mm256_mul_ps(hi, s), o),
+            )
+        };
+        let (tx0, tx1) = axis(q[0], q[1], adj_dir.x, adj_org.x);
+        let (ty0, ty1) = axis(q[2], q[3], adj_dir.y, adj_org.y);
+        let (tz0, tz1) = axis(q[4], q[5], adj_dir.z, adj_org.z);
+        let t0 = avx._mm256_max_ps(
+            avx._mm256_max_ps(tx0, avx._mm256_max_ps(ty0, tz0)),
+            avx._mm256_set1_ps(BOX_T_MIN),
+        );
+        let t1 = avx._mm256_min_ps(
+            avx._mm256_min_ps(tx1, avx._mm256_min_ps(ty1, tz1)),
+            avx._mm256_set1_ps(t_max),
+        );
+        let le = avx._mm256_cmp_ps::<_CMP_LE_OS>(t0, t1);
+        self.child_bits(avx._mm256_movemask_ps(le) as u32, oct_inv4)
+    }
+
+    /// obvhs's hit mask from the hit child slots `lanes` (bit `i`: slot `i`).
+    #[inline(always)]
+    fn child_bits(&self, mut lanes: u32, oct_inv4: u32) -> u32 {
         // obvhs's `CwBvhNode::get_child_and_index_bits`.
         let meta8 = self.meta8;
         let mut oct_inv8 = u64::from(oct_inv4);
