@@ -87,10 +87,25 @@ pub(super) fn intersect_sheared(
     p: &[[f32; 3]; 3],
 ) -> Option<TriangleIntersection> {
     // Permute, translate to the ray origin, then shear so the ray runs along +z (the
-    // same operations as translating first: each component is one subtraction).
-    let [kx, ky, kz] = r.k;
+    // same operations as translating first: each component is one subtraction). The
+    // permutation is one of three, picked here with constant indices (a branch the ray
+    // always takes the same way) rather than nine bounds-checked runtime indices.
+    match r.k[2] {
+        0 => sheared::<1, 2, 0>(r, t_max, p),
+        1 => sheared::<2, 0, 1>(r, t_max, p),
+        _ => sheared::<0, 1, 2>(r, t_max, p),
+    }
+}
+
+/// [`intersect_sheared`] with the axis permutation `(KX, KY, KZ)` (`r.k`).
+#[inline(always)]
+fn sheared<const KX: usize, const KY: usize, const KZ: usize>(
+    r: &RayShear,
+    t_max: f32,
+    p: &[[f32; 3]; 3],
+) -> Option<TriangleIntersection> {
     let [ox, oy, oz] = r.o;
-    let perm = |v: &[f32; 3]| Vec3A::new(v[kx] - ox, v[ky] - oy, v[kz] - oz);
+    let perm = |v: &[f32; 3]| Vec3A::new(v[KX] - ox, v[KY] - oy, v[KZ] - oz);
     let mut a = perm(&p[0]);
     let mut b = perm(&p[1]);
     let mut c = perm(&p[2]);
@@ -220,6 +235,26 @@ mod tests {
             let a = intersect_triangle(o, d, f32::INFINITY, q[0], q[1], q[2]);
             let b = intersect_triangle(o, d, f32::INFINITY, q[0], q[2], q[3]);
             assert!(a.is_some() || b.is_some(), "gap at s = {s}");
+        }
+    }
+
+    #[test]
+    fn each_axis_permutation_hits() {
+        // A ray mostly along each axis (each of the three permutations) through a triangle
+        // across that axis at distance 2, at barycentrics (0.5, 0.25, 0.25).
+        for axis in 0..3 {
+            let e = |i: usize| Vec3A::from_array(std::array::from_fn(|k| f32::from(k == i)));
+            let (n, u, v) = (e(axis), e((axis + 1) % 3), e((axis + 2) % 3));
+            let (p0, p1, p2) = (n * 2.0, n * 2.0 + u, n * 2.0 + v);
+            let o = Vec3A::ZERO + u * 0.25 + v * 0.25;
+            let d = n + u * 0.01;
+            let h = intersect_triangle(o, d, f32::INFINITY, p0, p1, p2).unwrap();
+            assert!((h.t - 2.0).abs() < 1e-6, "axis {axis}: t {}", h.t);
+            let want = [0.5 - 0.02, 0.25 + 0.02, 0.25];
+            for k in 0..3 {
+                assert!((h.b[k] - want[k]).abs() < 1e-5, "axis {axis}: b {:?}", h.b);
+            }
+            assert!(intersect_triangle(o, -d, f32::INFINITY, p0, p1, p2).is_none());
         }
     }
 }
