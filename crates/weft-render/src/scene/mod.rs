@@ -1,7 +1,7 @@
 //! Scenes: objects (a mesh, a material and optional emission), lights and a camera.
 //! Build one with [`SceneBuilder`] and compile it into a [`Scene`] for rendering.
 
-use glam::{Affine3A, Vec2, Vec3};
+use glam::{Affine3A, Vec2, Vec3, Vec3A};
 use weft_core::{Frame, Ray};
 
 use crate::Rgb;
@@ -514,14 +514,20 @@ impl Scene {
         let [v0, v1, v2] = tri.v.map(|i| &self.vertices[i as usize]);
         let [b0, b1, b2] = hit.b;
         let (p0, p1, p2) = (v0.p, v1.p, v2.p);
-        let mut p = p0 * b0 + p1 * b1 + p2 * b2;
-        let mut p_error = gamma(7) * ((p0 * b0).abs() + (p1 * b1).abs() + (p2 * b2).abs());
+        // Weighted sums of the corners three lanes at a time (`Vec3A`: the same IEEE
+        // operations per component as `Vec3`'s, in the same order, so the same bits).
+        let lerp = |a: Vec3, b: Vec3, c: Vec3| {
+            let (a, b, c) = (Vec3A::from(a) * b0, Vec3A::from(b) * b1, Vec3A::from(c) * b2);
+            (a + b + c, (a, b, c))
+        };
+        let (sum, (w0, w1, w2)) = lerp(p0, p1, p2);
+        let mut p = Vec3::from(sum);
+        let mut p_error = Vec3::from(gamma(7) * (w0.abs() + w1.abs() + w2.abs()));
         let mut ng = tri.ng;
         let object = tri.object;
         let info = &self.objects[object as usize];
         let mut ns = if info.smooth {
-            let n = v0.n * b0 + v1.n * b1 + v2.n * b2;
-            n.normalize_or(ng)
+            Vec3::from(lerp(v0.n, v1.n, v2.n).0).normalize_or(ng)
         } else {
             ng
         };
@@ -530,7 +536,7 @@ impl Scene {
         } else {
             Vec2::new(b1, b2)
         };
-        let mut t = v0.t * b0 + v1.t * b1 + v2.t * b2;
+        let mut t = Vec3::from(lerp(v0.t, v1.t, v2.t).0);
         let mut dp_duv = if info.uv_derivatives {
             let uvs = if info.has_uv {
                 [v0.uv, v1.uv, v2.uv]
