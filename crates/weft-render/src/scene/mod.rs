@@ -517,7 +517,11 @@ impl Scene {
         // Weighted sums of the corners three lanes at a time (`Vec3A`: the same IEEE
         // operations per component as `Vec3`'s, in the same order, so the same bits).
         let lerp = |a: Vec3, b: Vec3, c: Vec3| {
-            let (a, b, c) = (Vec3A::from(a) * b0, Vec3A::from(b) * b1, Vec3A::from(c) * b2);
+            let (a, b, c) = (
+                Vec3A::from(a) * b0,
+                Vec3A::from(b) * b1,
+                Vec3A::from(c) * b2,
+            );
             (a + b + c, (a, b, c))
         };
         let (sum, (w0, w1, w2)) = lerp(p0, p1, p2);
