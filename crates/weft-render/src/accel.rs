@@ -3,14 +3,17 @@
 //!
 //! Why obvhs: it is the maintained Rust BVH crate with a fast builder (PLOC with
 //! reinsertion), an 8-wide compressed node layout (80 bytes per node) and SIMD CPU
-//! traversal, and it works on glam types, which we use everywhere. Its traversal takes a
-//! closure for the primitive test, so the triangle test (watertight, with pbrt-v4's
-//! conservative error bounds) stays ours.
+//! traversal, and it works on glam types, which we use everywhere. We traverse its tree
+//! with its algorithm written out (`traverse`), and the triangle test (watertight, with
+//! pbrt-v4's conservative error bounds) is ours. On CPUs with AVX2 each query runs in
+//! AVX2 code (`pulp::x86::V3::vectorize`, one dispatch per query); the results are the
+//! portable code's, bit for bit.
 //!
 //! Modules: `build` (the tree, in parallel for large meshes), `median` (the fallback
 //! builder where PLOC degrades), `wide` (the node layout and the ray-node test),
-//! `triangle` (the ray-triangle test), `instances` (the top level of instancing: a tree
-//! over placed copies of groups, each group with its own [`Bvh`]).
+//! `traverse` (the traversal loop), `triangle` (the ray-triangle test), `instances` (the
+//! top level of instancing: a tree over placed copies of groups, each group with its own
+//! [`Bvh`]).
 
 use std::cell::Cell;
 use std::time::{Duration, Instant};
@@ -356,5 +359,52 @@ mod tests {
         let empty = Bvh::build(&[]);
         assert!(empty.intersect(&Ray::new(Vec3::ZERO, Vec3::Z)).is_none());
         assert!(!empty.occluded(&Ray::new(Vec3::ZERO, Vec3::Z)));
+    }
+
+    #[test]
+    fn portable_and_avx2_node_tests_agree() {
+        // On a CPU with AVX2 every query takes the AVX2 path; the portable one (what a
+        // CPU without it runs) must give the same hit mask on every node of a tree for
+        // every ray, and the same closest hit and occlusion.
+        #[cfg(target_arch = "x86_64")]
+        {
+            let Some(simd) = pulp::x86::V3::try_new() else {
+                eprintln!("no AVX2 here: only the portable path exists");
+                return;
+            };
+            let m = crate::mesh::Mesh::drape(2.0, 0.8, 24);
+            let tris: Vec<[Vec3; 3]> = m
+                .indices
+                .iter()
+                .map(|t| t.map(|i| m.positions[i as usize]))
+                .collect();
+            let bvh = Bvh::build(&tris);
+            let wide = bvh.bvh.as_ref().unwrap();
+            let (mut agreed, mut hits) = (0, 0);
+            for i in 0..40 {
+                for j in 0..40 {
+                    let o = Vec3::new(-1.5 + 0.075 * i as f32, -1.4 + 0.07 * j as f32, 3.0);
+                    let d = Vec3::new(0.3 - 0.015 * j as f32, 0.01 * i as f32 - 0.2, -1.0);
+                    let ray = Ray::new(o, d);
+                    let r = BvhRay::new(o.into(), positive_zeros(d), 0.0, 2.5);
+                    let oct = octant_inv4(r.direction);
+                    for n in &wide.nodes {
+                        let portable = n.hitmask(&r, r.tmax, oct);
+                        let avx = simd.vectorize(|| n.hitmask_v3(simd, &r, r.tmax, oct));
+                        assert_eq!(portable, avx, "ray {i},{j}");
+                        agreed += usize::from(portable != 0);
+                    }
+                    let f = |n: &WideNode, r: &BvhRay, t, oct| n.hitmask(r, t, oct);
+                    let portable = bvh.closest(wide, &ray, f);
+                    let key = |h: Option<TriHit>| h.map(|h| (h.prim, h.t.to_bits()));
+                    assert_eq!(key(portable), key(bvh.intersect(&ray)), "ray {i},{j}");
+                    let short = Ray { t_max: 2.0, ..ray };
+                    assert_eq!(bvh.any_hit(wide, &short, f), bvh.occluded(&short));
+                    hits += usize::from(portable.is_some());
+                }
+            }
+            // Both outcomes occur: nodes hit and missed, rays that hit and miss.
+            assert!(agreed > 300 && hits > 100 && hits < 1600, "{agreed} {hits}");
+        }
     }
 }

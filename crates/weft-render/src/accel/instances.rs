@@ -11,13 +11,16 @@
 //! group's triangle back to the world: the point (with its error bound), normals by the
 //! inverse transpose, tangents and dP/du, dP/dv by the transform itself.
 
-use glam::{Affine3A, Mat3A, UVec2, Vec3, Vec3A};
+use std::cell::Cell;
+
+use glam::{Affine3A, Mat3A, Vec3, Vec3A};
 use obvhs::aabb::Aabb;
 use obvhs::ray::Ray as BvhRay;
 use weft_core::Ray;
 
+use super::traverse::{highest_bit, traverse};
 use super::wide::{WideBvh, WideNode};
-use super::{Bvh, TriHit, build, positive_zeros};
+use super::{Bvh, TriHit, build, octant_inv4, positive_zeros};
 use crate::math::gamma;
 use crate::mesh::MAX_COORDINATE;
 
@@ -248,20 +251,29 @@ impl Instances {
         let Some(top) = self.top.as_ref() else {
             return best;
         };
-        let mut t_max = best.map_or(ray.t_max, |h| h.t);
-        let r = BvhRay::new(Vec3A::from(ray.o), positive_zeros(ray.d), 0.0, t_max);
-        let mut state = top.traversal(r.direction);
-        let mut node;
-        obvhs::traverse!(top, node, state, node.hitmask(&r, t_max, state.oct_inv4), {
-            let i = self.leaf[state.primitive_id as usize];
-            let inst = &self.list[i as usize];
-            let local = inst.local_ray(ray, t_max);
-            if let Some(mut h) = self.groups[inst.group as usize].bvh.intersect(&local) {
-                h.instance = i;
-                t_max = h.t;
-                best = Some(h);
-            }
-        });
+        let t_max = Cell::new(best.map_or(ray.t_max, |h| h.t));
+        let r = BvhRay::new(Vec3A::from(ray.o), positive_zeros(ray.d), 0.0, t_max.get());
+        let oct = octant_inv4(r.direction);
+        traverse(
+            &top.nodes,
+            oct,
+            |node| node.hitmask(&r, t_max.get(), oct),
+            |base, mut mask| {
+                while mask != 0 {
+                    let k = highest_bit(mask);
+                    mask &= !(1u32 << k);
+                    let i = self.leaf[(base + k) as usize];
+                    let inst = &self.list[i as usize];
+                    let local = inst.local_ray(ray, t_max.get());
+                    if let Some(mut h) = self.groups[inst.group as usize].bvh.intersect(&local) {
+                        h.instance = i;
+                        t_max.set(h.t);
+                        best = Some(h);
+                    }
+                }
+                false
+            },
+        );
         best
     }
 
@@ -272,25 +284,26 @@ impl Instances {
             return false;
         };
         let r = BvhRay::new(Vec3A::from(ray.o), positive_zeros(ray.d), 0.0, ray.t_max);
-        let mut state = top.traversal(r.direction);
-        let mut node;
+        let oct = octant_inv4(r.direction);
         let mut hit = false;
-        'traversal: {
-            obvhs::traverse!(
-                top,
-                node,
-                state,
-                node.hitmask(&r, r.tmax, state.oct_inv4),
-                {
-                    let inst = &self.list[self.leaf[state.primitive_id as usize] as usize];
+        traverse(
+            &top.nodes,
+            oct,
+            |node| node.hitmask(&r, r.tmax, oct),
+            |base, mut mask| {
+                while mask != 0 {
+                    let k = highest_bit(mask);
+                    mask &= !(1u32 << k);
+                    let inst = &self.list[self.leaf[(base + k) as usize] as usize];
                     let local = inst.local_ray(ray, ray.t_max);
                     if self.groups[inst.group as usize].bvh.occluded(&local) {
                         hit = true;
-                        break 'traversal;
+                        return true;
                     }
                 }
-            );
-        }
+                false
+            },
+        );
         hit
     }
 }

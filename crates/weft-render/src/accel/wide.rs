@@ -3,14 +3,14 @@
 
 use glam::Vec3A;
 use obvhs::aabb::Aabb;
-use obvhs::cwbvh::{Traversal, node::CwBvhNode};
+use obvhs::cwbvh::node::CwBvhNode;
 use obvhs::ray::Ray as BvhRay;
 use wide::{CmpLe, f32x8};
 
 /// obvhs's compressed wide BVH with each node's child planes dequantised ahead of time
 /// (obvhs's node test converts its 48 bytes to floats one at a time on every visit).
-/// Traversed with obvhs's `traverse!` macro, which reads `nodes` and each node's
-/// `child_base_idx`, `primitive_base_idx` and `imask`.
+/// Traversed by `traverse::traverse` (obvhs's `traverse!` written out), which reads
+/// `nodes` and each node's `child_base_idx`, `primitive_base_idx` and `imask`.
 pub(super) struct WideBvh {
     pub(super) nodes: Vec<WideNode>,
 }
@@ -44,14 +44,6 @@ impl WideBvh {
             cost += f64::from(node_box.half_area());
         }
         if root > 0.0 { cost / root } else { 0.0 }
-    }
-
-    /// obvhs's `CwBvh::new_traversal` (the BVH is not empty).
-    #[inline(always)]
-    pub(super) fn traversal(&self, direction: Vec3A) -> Traversal {
-        let mut state = Traversal::default();
-        state.reinit(direction);
-        state
     }
 }
 
