@@ -3,30 +3,35 @@
 //!
 //! Why obvhs: it is the maintained Rust BVH crate with a fast builder (PLOC with
 //! reinsertion), an 8-wide compressed node layout (80 bytes per node) and SIMD CPU
-//! traversal, and it works on glam types, which we use everywhere. Its traversal takes a
-//! closure for the primitive test, so the triangle test (watertight, with pbrt-v4's
-//! conservative error bounds) stays ours.
+//! traversal, and it works on glam types, which we use everywhere. We traverse its tree
+//! with its algorithm written out (`traverse`), and the triangle test (watertight, with
+//! pbrt-v4's conservative error bounds) is ours. On CPUs with AVX2 each query runs in
+//! AVX2 code (`pulp::x86::V3::vectorize`, one dispatch per query); the results are the
+//! portable code's, bit for bit.
 //!
 //! Modules: `build` (the tree, in parallel for large meshes), `median` (the fallback
 //! builder where PLOC degrades), `wide` (the node layout and the ray-node test),
-//! `triangle` (the ray-triangle test), `instances` (the top level of instancing: a tree
-//! over placed copies of groups, each group with its own [`Bvh`]).
+//! `traverse` (the traversal loop), `triangle` (the ray-triangle test), `instances` (the
+//! top level of instancing: a tree over placed copies of groups, each group with its own
+//! [`Bvh`]).
 
+use std::cell::Cell;
 use std::time::{Duration, Instant};
 
-// `UVec2` is named (unqualified) by obvhs's `traverse!` macro.
-use glam::{UVec2, Vec3, Vec3A};
+use glam::{Vec3, Vec3A};
 use obvhs::ray::Ray as BvhRay;
 use rayon::prelude::*;
 
 use weft_core::Ray;
 
+use traverse::{highest_bit, traverse};
 use triangle::{RayShear, TriRecord, TriangleIntersection, intersect_sheared};
 use wide::{WideBvh, WideNode};
 
 mod build;
 mod instances;
 mod median;
+mod traverse;
 mod triangle;
 mod wide;
 
@@ -66,6 +71,10 @@ pub struct Bvh {
     prims: Vec<u32>,
     /// Wall-clock time the build took (triangle setup included).
     pub build_time: Duration,
+    /// The AVX2 token when this CPU has it: queries then run in AVX2 code (one dispatch
+    /// per query, not per node).
+    #[cfg(target_arch = "x86_64")]
+    v3: Option<pulp::x86::V3>,
 }
 
 impl Bvh {
@@ -94,6 +103,8 @@ impl Bvh {
                 tris: Vec::new(),
                 prims: Vec::new(),
                 build_time: start.elapsed(),
+                #[cfg(target_arch = "x86_64")]
+                v3: None,
             };
         }
         let tree = build::build(count, corners, parallel_min);
@@ -112,6 +123,8 @@ impl Bvh {
             tris,
             prims: tree.primitive_indices,
             build_time: start.elapsed(),
+            #[cfg(target_arch = "x86_64")]
+            v3: pulp::x86::V3::try_new(),
         }
     }
 
@@ -142,29 +155,18 @@ impl Bvh {
     #[inline]
     pub fn intersect(&self, ray: &Ray) -> Option<TriHit> {
         let bvh = self.bvh.as_ref()?;
-        let o = Vec3A::from(ray.o);
-        let d = positive_zeros(ray.d);
-        let r = BvhRay::new(o, d, 0.0, ray.t_max);
-        let shear = RayShear::new(o, d)?;
-        let mut best: Option<(usize, TriangleIntersection)> = None;
-        // obvhs's closest-hit traversal (`CwBvh::ray_traverse`) over our node layout: the
-        // same nodes and triangles in the same order, so the same hit.
-        let mut t_max = r.tmax;
-        let mut state = bvh.traversal(r.direction);
-        let mut node;
-        obvhs::traverse!(bvh, node, state, node.hitmask(&r, t_max, state.oct_inv4), {
-            let id = state.primitive_id as usize;
-            if let Some(h) = intersect_sheared(&shear, t_max, &self.tris[id].p) {
-                best = Some((id, h));
-                t_max = h.t;
-            }
-        });
-        best.map(|(id, h)| TriHit {
-            prim: self.prims[id],
-            t: h.t,
-            b: h.b,
-            instance: NO_INSTANCE,
-        })
+        #[cfg(target_arch = "x86_64")]
+        if let Some(simd) = self.v3 {
+            return simd.vectorize(Query {
+                f: |node: &WideNode, r: &BvhRay, t, oct| node.hitmask_v3(simd, r, t, oct),
+                bvh,
+                tris: self,
+                ray,
+                any: false,
+            });
+        }
+        let f = |node: &WideNode, r: &BvhRay, t, oct| node.hitmask(r, t, oct);
+        self.closest(bvh, ray, f)
     }
 
     /// Whether anything blocks the ray before `ray.t_max`.
@@ -173,32 +175,140 @@ impl Bvh {
         let Some(bvh) = self.bvh.as_ref() else {
             return false;
         };
+        #[cfg(target_arch = "x86_64")]
+        if let Some(simd) = self.v3 {
+            return simd
+                .vectorize(Query {
+                    f: |node: &WideNode, r: &BvhRay, t, oct| node.hitmask_v3(simd, r, t, oct),
+                    bvh,
+                    tris: self,
+                    ray,
+                    any: true,
+                })
+                .is_some();
+        }
+        let f = |node: &WideNode, r: &BvhRay, t, oct| node.hitmask(r, t, oct);
+        self.any_hit(bvh, ray, f)
+    }
+
+    /// The closest hit, with the node test `hitmask`: obvhs's closest-hit traversal
+    /// (`CwBvh::ray_traverse`) over our node layout, the same nodes and triangles in the
+    /// same order, so the same hit.
+    #[inline(always)]
+    fn closest(
+        &self,
+        bvh: &WideBvh,
+        ray: &Ray,
+        hitmask: impl Fn(&WideNode, &BvhRay, f32, u32) -> u32,
+    ) -> Option<TriHit> {
+        let o = Vec3A::from(ray.o);
+        let d = positive_zeros(ray.d);
+        let r = BvhRay::new(o, d, 0.0, ray.t_max);
+        let shear = RayShear::new(o, d)?;
+        let mut best: Option<(usize, TriangleIntersection)> = None;
+        let t_max = Cell::new(r.tmax);
+        let oct = octant_inv4(d);
+        traverse(
+            &bvh.nodes,
+            oct,
+            |node| hitmask(node, &r, t_max.get(), oct),
+            |base, mut mask| {
+                while mask != 0 {
+                    let i = highest_bit(mask);
+                    mask &= !(1u32 << i);
+                    let id = (base + i) as usize;
+                    if let Some(h) = intersect_sheared(&shear, t_max.get(), &self.tris[id].p) {
+                        best = Some((id, h));
+                        t_max.set(h.t);
+                    }
+                }
+                false
+            },
+        );
+        best.map(|(id, h)| TriHit {
+            prim: self.prims[id],
+            t: h.t,
+            b: h.b,
+            instance: NO_INSTANCE,
+        })
+    }
+
+    /// Whether any triangle blocks the ray, with the node test `hitmask`: the first hit
+    /// found ends the traversal (obvhs's `CwBvh::ray_traverse_miss`).
+    #[inline(always)]
+    fn any_hit(
+        &self,
+        bvh: &WideBvh,
+        ray: &Ray,
+        hitmask: impl Fn(&WideNode, &BvhRay, f32, u32) -> u32,
+    ) -> bool {
         let o = Vec3A::from(ray.o);
         let d = positive_zeros(ray.d);
         let r = BvhRay::new(o, d, 0.0, ray.t_max);
         let Some(shear) = RayShear::new(o, d) else {
             return false;
         };
-        // Any hit ends the traversal (obvhs's `CwBvh::ray_traverse_miss`).
-        let mut state = bvh.traversal(r.direction);
-        let mut node;
         let mut hit = false;
-        'traversal: {
-            obvhs::traverse!(
-                bvh,
-                node,
-                state,
-                node.hitmask(&r, r.tmax, state.oct_inv4),
-                {
-                    let id = state.primitive_id as usize;
-                    if intersect_sheared(&shear, r.tmax, &self.tris[id].p).is_some() {
+        let oct = octant_inv4(d);
+        traverse(
+            &bvh.nodes,
+            oct,
+            |node| hitmask(node, &r, r.tmax, oct),
+            |base, mut mask| {
+                while mask != 0 {
+                    let i = highest_bit(mask);
+                    mask &= !(1u32 << i);
+                    if intersect_sheared(&shear, r.tmax, &self.tris[(base + i) as usize].p)
+                        .is_some()
+                    {
                         hit = true;
-                        break 'traversal;
+                        return true;
                     }
                 }
-            );
-        }
+                false
+            },
+        );
         hit
+    }
+}
+
+/// obvhs's `ray_get_octant_inv4`: for each axis the direction is not negative on, its bit
+/// in every byte (x 4, y 2, z 1).
+#[inline(always)]
+fn octant_inv4(d: Vec3A) -> u32 {
+    (if d.x < 0.0 { 0 } else { 0x0404_0404 })
+        | (if d.y < 0.0 { 0 } else { 0x0202_0202 })
+        | (if d.z < 0.0 { 0 } else { 0x0101_0101 })
+}
+
+/// A query run inside `pulp::x86::V3::vectorize` (AVX2 code generated for it, on CPUs
+/// that have it): the closest hit, or (`any`) any hit as `Some` of an arbitrary hit.
+#[cfg(target_arch = "x86_64")]
+struct Query<'a, F> {
+    f: F,
+    bvh: &'a WideBvh,
+    tris: &'a Bvh,
+    ray: &'a Ray,
+    any: bool,
+}
+
+#[cfg(target_arch = "x86_64")]
+impl<F: Fn(&WideNode, &BvhRay, f32, u32) -> u32> pulp::NullaryFnOnce for Query<'_, F> {
+    type Output = Option<TriHit>;
+
+    #[inline(always)]
+    fn call(self) -> Option<TriHit> {
+        if self.any {
+            let hit = self.tris.any_hit(self.bvh, self.ray, self.f);
+            hit.then_some(TriHit {
+                prim: 0,
+                t: 0.0,
+                b: [0.0; 3],
+                instance: NO_INSTANCE,
+            })
+        } else {
+            self.tris.closest(self.bvh, self.ray, self.f)
+        }
     }
 }
 
@@ -260,5 +370,52 @@ mod tests {
         let empty = Bvh::build(&[]);
         assert!(empty.intersect(&Ray::new(Vec3::ZERO, Vec3::Z)).is_none());
         assert!(!empty.occluded(&Ray::new(Vec3::ZERO, Vec3::Z)));
+    }
+
+    #[test]
+    fn portable_and_avx2_node_tests_agree() {
+        // On a CPU with AVX2 every query takes the AVX2 path; the portable one (what a
+        // CPU without it runs) must give the same hit mask on every node of a tree for
+        // every ray, and the same closest hit and occlusion.
+        #[cfg(target_arch = "x86_64")]
+        {
+            let Some(simd) = pulp::x86::V3::try_new() else {
+                eprintln!("no AVX2 here: only the portable path exists");
+                return;
+            };
+            let m = crate::mesh::Mesh::drape(2.0, 0.8, 24);
+            let tris: Vec<[Vec3; 3]> = m
+                .indices
+                .iter()
+                .map(|t| t.map(|i| m.positions[i as usize]))
+                .collect();
+            let bvh = Bvh::build(&tris);
+            let wide = bvh.bvh.as_ref().unwrap();
+            let (mut agreed, mut hits) = (0, 0);
+            for i in 0..40 {
+                for j in 0..40 {
+                    let o = Vec3::new(-1.5 + 0.075 * i as f32, -1.4 + 0.07 * j as f32, 3.0);
+                    let d = Vec3::new(0.3 - 0.015 * j as f32, 0.01 * i as f32 - 0.2, -1.0);
+                    let ray = Ray::new(o, d);
+                    let r = BvhRay::new(o.into(), positive_zeros(d), 0.0, 2.5);
+                    let oct = octant_inv4(r.direction);
+                    for n in &wide.nodes {
+                        let portable = n.hitmask(&r, r.tmax, oct);
+                        let avx = simd.vectorize(|| n.hitmask_v3(simd, &r, r.tmax, oct));
+                        assert_eq!(portable, avx, "ray {i},{j}");
+                        agreed += usize::from(portable != 0);
+                    }
+                    let f = |n: &WideNode, r: &BvhRay, t, oct| n.hitmask(r, t, oct);
+                    let portable = bvh.closest(wide, &ray, f);
+                    let key = |h: Option<TriHit>| h.map(|h| (h.prim, h.t.to_bits()));
+                    assert_eq!(key(portable), key(bvh.intersect(&ray)), "ray {i},{j}");
+                    let short = Ray { t_max: 2.0, ..ray };
+                    assert_eq!(bvh.any_hit(wide, &short, f), bvh.occluded(&short));
+                    hits += usize::from(portable.is_some());
+                }
+            }
+            // Both outcomes occur: nodes hit and missed, rays that hit and miss.
+            assert!(agreed > 300 && hits > 100 && hits < 1600, "{agreed} {hits}");
+        }
     }
 }
