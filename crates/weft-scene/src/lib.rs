@@ -34,6 +34,7 @@ mod numbers;
 mod obj;
 mod ply;
 mod ply_attributes;
+mod ply_body;
 mod props;
 mod serialized;
 pub mod spectra;

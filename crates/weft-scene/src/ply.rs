@@ -2,51 +2,17 @@
 //! write them. Reads `vertex` (`x y z`, optional `nx ny nz`, uvs as `u v`, `s t`,
 //! `texture_u texture_v` or `texture_s texture_t`) and `face` (`vertex_indices` or
 //! `vertex_index`, polygons fan-triangulated); the other vertex and face properties
-//! become attributes ([`crate::ply_attributes`]), other elements are skipped. Header and ASCII problems name the line and column; binary ones the byte offset
-//! and the element.
+//! become attributes ([`crate::ply_attributes`]), other elements are skipped. This file
+//! reads the header and lays the values out; [`crate::ply_body`] reads them one by one.
+//! Header and ASCII problems name the line and column; binary ones the byte offset and
+//! the element.
 
 use glam::{Vec2, Vec3};
 use weft_render::Mesh;
 
 use crate::error::{Position, SceneFileError};
 use crate::ply_attributes::{self, Group, MeshAttributes};
-
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Scalar {
-    I8,
-    U8,
-    I16,
-    U16,
-    I32,
-    U32,
-    F32,
-    F64,
-}
-
-impl Scalar {
-    fn parse(s: &str) -> Option<Scalar> {
-        Some(match s {
-            "char" | "int8" => Scalar::I8,
-            "uchar" | "uint8" => Scalar::U8,
-            "short" | "int16" => Scalar::I16,
-            "ushort" | "uint16" => Scalar::U16,
-            "int" | "int32" => Scalar::I32,
-            "uint" | "uint32" => Scalar::U32,
-            "float" | "float32" => Scalar::F32,
-            "double" | "float64" => Scalar::F64,
-            _ => return None,
-        })
-    }
-
-    fn size(self) -> usize {
-        match self {
-            Scalar::I8 | Scalar::U8 => 1,
-            Scalar::I16 | Scalar::U16 => 2,
-            Scalar::I32 | Scalar::U32 | Scalar::F32 => 4,
-            Scalar::F64 => 8,
-        }
-    }
-}
+use crate::ply_body::{Body, Ctx, Format, Scalar};
 
 #[derive(Debug)]
 struct Property {
@@ -62,13 +28,6 @@ struct ElementDef {
     count: usize,
     props: Vec<Property>,
     line: usize,
-}
-
-#[derive(Clone, Copy, PartialEq)]
-enum Format {
-    Ascii,
-    Little,
-    Big,
 }
 
 const SCALAR_NAMES: &str =
@@ -498,134 +457,6 @@ fn attribute(g: &Group, values: &[f64], props: &[Property]) -> Vec3 {
         [a, b, c] => Vec3::new(field(a), field(b), field(c)),
         [a] => Vec3::splat(field(a)),
         _ => unreachable!("attributes have 1 or 3 fields"),
-    }
-}
-
-struct Ctx<'a> {
-    element: &'a str,
-    instance: usize,
-    count: usize,
-    property: &'a str,
-}
-
-struct Body<'a> {
-    bytes: &'a [u8],
-    pos: usize,
-    format: Format,
-    /// Offset of the body in the file.
-    base: usize,
-    /// Current ASCII line and column.
-    line: usize,
-    col: usize,
-    file: &'a str,
-}
-
-impl Body<'_> {
-    fn error(&self, ctx: &Ctx<'_>, msg: String) -> SceneFileError {
-        let what = if ctx.property.is_empty() {
-            format!("{} {} of {}", ctx.element, ctx.instance, ctx.count)
-        } else {
-            format!(
-                "{} {} of {}, property '{}'",
-                ctx.element, ctx.instance, ctx.count, ctx.property
-            )
-        };
-        match self.format {
-            Format::Ascii => SceneFileError::at(
-                self.file,
-                Position {
-                    line: self.line,
-                    column: self.col,
-                },
-                format!("{msg} ({what})"),
-            ),
-            _ => SceneFileError::file(
-                self.file,
-                format!("byte {}: {msg} ({what})", self.base + self.pos),
-            ),
-        }
-    }
-
-    fn scalar(&mut self, ty: Scalar, ctx: &Ctx<'_>) -> Result<f64, SceneFileError> {
-        if self.format == Format::Ascii {
-            return self.ascii(ty, ctx);
-        }
-        let n = ty.size();
-        if self.pos + n > self.bytes.len() {
-            return Err(self.error(
-                ctx,
-                format!(
-                    "unexpected end of file: the body is truncated ({} bytes, {} more needed)",
-                    self.bytes.len(),
-                    self.pos + n - self.bytes.len()
-                ),
-            ));
-        }
-        let mut b = [0u8; 8];
-        b[..n].copy_from_slice(&self.bytes[self.pos..self.pos + n]);
-        if self.format == Format::Big {
-            b[..n].reverse();
-        }
-        self.pos += n;
-        Ok(match ty {
-            Scalar::I8 => b[0] as i8 as f64,
-            Scalar::U8 => b[0] as f64,
-            Scalar::I16 => i16::from_le_bytes([b[0], b[1]]) as f64,
-            Scalar::U16 => u16::from_le_bytes([b[0], b[1]]) as f64,
-            Scalar::I32 => i32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f64,
-            Scalar::U32 => u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f64,
-            Scalar::F32 => f32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f64,
-            Scalar::F64 => f64::from_le_bytes(b),
-        })
-    }
-
-    fn ascii(&mut self, ty: Scalar, ctx: &Ctx<'_>) -> Result<f64, SceneFileError> {
-        // Skip whitespace, counting lines.
-        while let Some(&c) = self.bytes.get(self.pos) {
-            if c == b'\n' {
-                self.line += 1;
-                self.col = 1;
-            } else if c.is_ascii_whitespace() {
-                self.col += 1;
-            } else {
-                break;
-            }
-            self.pos += 1;
-        }
-        let start = self.pos;
-        while self
-            .bytes
-            .get(self.pos)
-            .is_some_and(|c| !c.is_ascii_whitespace())
-        {
-            self.pos += 1;
-        }
-        if start == self.pos {
-            return Err(self.error(
-                ctx,
-                "unexpected end of file: expected a number (truncated file?)".into(),
-            ));
-        }
-        let tok = String::from_utf8_lossy(&self.bytes[start..self.pos]).into_owned();
-        let parsed = match ty {
-            Scalar::F32 | Scalar::F64 => tok.parse::<f64>().ok(),
-            _ => tok.parse::<i64>().ok().map(|v| v as f64),
-        };
-        let Some(v) = parsed else {
-            return Err(self.error(
-                ctx,
-                format!(
-                    "'{tok}' is not a {}",
-                    if matches!(ty, Scalar::F32 | Scalar::F64) {
-                        "number"
-                    } else {
-                        "whole number"
-                    }
-                ),
-            ));
-        };
-        self.col += tok.chars().count();
-        Ok(v)
     }
 }
 
