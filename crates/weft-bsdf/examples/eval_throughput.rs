@@ -4,7 +4,10 @@
 //! (they still slow it through shared caches and clocks); elsewhere wall time. The
 //! criterion bench `benches/eval.rs` gives wall-clock figures for an idle machine.
 //!
-//! `cargo run --release -p weft-bsdf --example eval_throughput [PAIRS]`
+//! The kernel runs at the widest instruction set the processor has (`SimdLevel::best`);
+//! a second argument (`avx512`, `avx2`, `sse2`, `scalar`) picks another, for comparison.
+//!
+//! `cargo run --release -p weft-bsdf --example eval_throughput [PAIRS] [LEVEL]`
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -14,7 +17,7 @@ fn cpu_ns() -> Option<u64> {
     let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
     text.split_whitespace().next()?.parse().ok()
 }
-use weft_bsdf::{Fabric, PRESET_KEYS, Vec3};
+use weft_bsdf::{Fabric, PRESET_KEYS, SimdLevel, Vec3};
 
 fn main() {
     // Optional argument: the number of pairs (default 2^20).
@@ -22,6 +25,15 @@ fn main() {
         .nth(1)
         .and_then(|a| a.parse().ok())
         .unwrap_or(1 << 20);
+    let level = match std::env::args().nth(2) {
+        None => SimdLevel::best(),
+        Some(name) => match SimdLevel::ALL.into_iter().find(|l| l.name() == name) {
+            Some(l) if l.is_available() => l,
+            Some(_) => return eprintln!("this processor does not have {name}"),
+            None => return eprintln!("unknown level {name:?}: avx512, avx2, sse2 or scalar"),
+        },
+    };
+    println!("level {} ({} lanes)", level.name(), level.lanes());
     let mut state = 0x853c_49e6_748f_ea9bu64;
     let mut next = move || {
         state = state
@@ -37,7 +49,7 @@ fn main() {
     };
     let pairs: Vec<(Vec3, Vec3)> = (0..count).map(|_| (dir(), dir())).collect();
     for key in PRESET_KEYS {
-        let fabric = Fabric::preset(key).unwrap();
+        let fabric = Fabric::preset(key).unwrap().with_simd_level(level).unwrap();
         let nodes = fabric.nodes(0).len() + fabric.nodes(1).len();
         let (start, cpu_start) = (Instant::now(), cpu_ns());
         let mut sum = Vec3::ZERO;

@@ -1,7 +1,7 @@
 //! The scattering of quadrature nodes (spec sections 2, 2.1-2.3), written once for any
-//! [`Lane`] type: `f32x8` evaluates eight nodes at once (the far field; the lanes of one
-//! chunk may belong to either thread set), `f32` one node (the weave's point model), with
-//! the same bits per node.
+//! [`Lane`] type: `Lanes<W>` evaluates `W` nodes at once (the far field, at the width of
+//! the level `simd` dispatches to; the lanes of one vector may belong to either thread
+//! set), `f32` one node (the weave's point model), with the same bits per node.
 //!
 //! Per node the kernel takes four square roots for the projection lengths and one
 //! reciprocal per plane for their products; two `acos` and two `exp` for the blends of M
@@ -119,12 +119,14 @@ pub(crate) fn node_lanes<L: Lane, const SCHLICK: bool>(
 ) -> [L; 3] {
     let s = L::splat;
     let (zero, one, half) = (s(0.0), s(1.0), s(0.5));
-    // Both directions in the node's frame (t, n_t, b), as `NodeFrame::to_node`.
+    // Both directions in the node's frame (t, n_t, b), as `NodeFrame::to_node`. (`c z -
+    // s d` is `-s d + c z` bit for bit, and needs no negation, which `wide` computes as
+    // `0 - x`: +0 for +0, where IEEE negation gives -0.)
     let it = cos_a * wi.d + sin_a * wi.z;
-    let in_ = -sin_a * wi.d + cos_a * wi.z;
+    let in_ = cos_a * wi.z - sin_a * wi.d;
     let ib = wi.e;
     let ot = cos_a * wo.d + sin_a * wo.z;
-    let on = -sin_a * wo.d + cos_a * wo.z;
+    let on = cos_a * wo.z - sin_a * wo.d;
     let ob = wo.e;
 
     // The normal-plane projections have lengths cos(theta). Longitudinal half and
@@ -203,8 +205,8 @@ mod tests {
     use crate::curve::Node;
     use crate::frame::SetDir;
     use crate::params::Quadrature;
+    use crate::simd::{Dispatch, LaneOp, SimdLevel};
     use crate::thread::ThreadSet;
-    use wide::f32x8;
 
     fn fr_reference(eta: f64, c: f64) -> f64 {
         // The textbook form, in f64.
@@ -275,24 +277,57 @@ mod tests {
         }
     }
 
-    fn splat(c: &SetLanes<f32>) -> SetLanes<f32x8> {
-        SetLanes {
-            eta2: f32x8::splat(c.eta2),
-            inv_eta2: f32x8::splat(c.inv_eta2),
-            f0: f32x8::splat(c.f0),
-            kd: f32x8::splat(c.kd),
-            one_minus_kd: f32x8::splat(c.one_minus_kd),
-            norm: c.norm.map(f32x8::splat),
-            neg_inv_two_var: c.neg_inv_two_var.map(f32x8::splat),
+    /// The kernel's three terms for each of `cos_a.len()` nodes (a multiple of 16) of one
+    /// set, for one pair, at the lane type of the level it is run on.
+    struct Nodes<'a> {
+        set: &'a SetLanes<f32>,
+        cos_a: &'a [f32],
+        sin_a: &'a [f32],
+        pair: (SetDir, SetDir),
+        schlick: bool,
+    }
+
+    impl LaneOp for Nodes<'_> {
+        type Output = [Vec<f32>; 3];
+        fn run<L: Lane, H: Lane>(self) -> [Vec<f32>; 3] {
+            let c = self.set;
+            let set = SetLanes {
+                eta2: L::splat(c.eta2),
+                inv_eta2: L::splat(c.inv_eta2),
+                f0: L::splat(c.f0),
+                kd: L::splat(c.kd),
+                one_minus_kd: L::splat(c.one_minus_kd),
+                norm: c.norm.map(L::splat),
+                neg_inv_two_var: c.neg_inv_two_var.map(L::splat),
+            };
+            let n = self.cos_a.len();
+            let mut out = [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
+            let (i, o) = (dir(self.pair.0), dir(self.pair.1));
+            for k in (0..n).step_by(L::WIDTH) {
+                let (cos_a, sin_a) = (L::load(&self.cos_a[k..]), L::load(&self.sin_a[k..]));
+                let terms = if self.schlick {
+                    node_lanes::<L, true>(&set, cos_a, sin_a, i, o)
+                } else {
+                    node_lanes::<L, false>(&set, cos_a, sin_a, i, o)
+                };
+                for (v, t) in out.iter_mut().zip(terms) {
+                    t.store(&mut v[k..]);
+                }
+            }
+            out
         }
     }
 
     #[test]
-    fn eight_lanes_give_each_node_the_bits_of_one_lane() {
+    fn every_level_gives_each_node_the_bits_of_one_lane() {
+        let levels: Vec<Dispatch> = SimdLevel::ALL
+            .into_iter()
+            .filter_map(Dispatch::at)
+            .collect();
         for key in crate::PRESET_KEYS {
             let p = crate::presets::preset(key).unwrap();
             for j in 0..2 {
-                // Eight nodes from -90 to 90 degrees with this set's parameters.
+                // 32 nodes from -90 to 90 degrees with this set's parameters.
                 let nodes: Vec<Node> = crate::curve::nodes(
                     &crate::ThreadParams {
                         offsets: vec![-90.0, 90.0],
@@ -300,21 +335,24 @@ mod tests {
                         ..p.threads[j].clone()
                     },
                     Quadrature::Midpoint,
-                    Some(8),
+                    Some(32),
                 );
                 let set = ThreadSet::new(&p.threads[j], Vec::new());
-                let wide = splat(&set.consts);
-                let cos_a = f32x8::new(std::array::from_fn(|k| nodes[k].cos_a));
-                let sin_a = f32x8::new(std::array::from_fn(|k| nodes[k].sin_a));
+                let cos_a: Vec<f32> = nodes.iter().map(|n| n.cos_a).collect();
+                let sin_a: Vec<f32> = nodes.iter().map(|n| n.sin_a).collect();
                 for &wi in &directions() {
                     for &wo in &directions() {
                         let (i, o) = (SetDir::new(j, wi), SetDir::new(j, wo));
                         for schlick in [false, true] {
-                            let lanes = if schlick {
-                                node_lanes::<f32x8, true>(&wide, cos_a, sin_a, dir(i), dir(o))
-                            } else {
-                                node_lanes::<f32x8, false>(&wide, cos_a, sin_a, dir(i), dir(o))
+                            let op = || Nodes {
+                                set: &set.consts,
+                                cos_a: &cos_a,
+                                sin_a: &sin_a,
+                                pair: (i, o),
+                                schlick,
                             };
+                            let lanes: Vec<[Vec<f32>; 3]> =
+                                levels.iter().map(|d| d.run(op())).collect();
                             for (k, n) in nodes.iter().enumerate() {
                                 let (c, s) = (n.cos_a, n.sin_a);
                                 let one = if schlick {
@@ -323,13 +361,18 @@ mod tests {
                                     node_lanes::<f32, false>(&set.consts, c, s, dir(i), dir(o))
                                 };
                                 for t in 0..3 {
-                                    let v = lanes[t].to_array()[k];
-                                    assert!(v.is_finite() && v >= 0.0, "{key} {j}: {wi} {wo}");
-                                    assert_eq!(
-                                        v.to_bits(),
-                                        one[t].to_bits(),
-                                        "{key} set {j} node {k} term {t}: {wi} {wo}"
+                                    assert!(
+                                        one[t].is_finite() && one[t] >= 0.0,
+                                        "{key} {j}: {wi} {wo}"
                                     );
+                                    for (d, l) in levels.iter().zip(&lanes) {
+                                        assert_eq!(
+                                            l[t][k].to_bits(),
+                                            one[t].to_bits(),
+                                            "{key} set {j} node {k} term {t} at {:?}: {wi} {wo}",
+                                            d.level()
+                                        );
+                                    }
                                 }
                             }
                         }

@@ -1,30 +1,44 @@
 //! The number types the node kernel is written against: `f32`, one node at a time (the
-//! weave's point model), and `wide::f32x8`, eight quadrature nodes at once (the far field).
+//! weave's point model and the scalar level), and [`Lanes<W>`], `W` quadrature nodes at
+//! once (the far field at the machine's vector width, see `simd`).
 //!
-//! Every operation of [`Lane`] is the same IEEE operation on each lane (add, subtract,
-//! multiply, divide, square root; no fused multiply-add, no approximate reciprocals,
-//! whose results differ between processors), and `min`, `max` and selection are defined
-//! lane for lane exactly as `wide` computes them, so the kernel gives an `f32x8` lane the
-//! very bits it gives the same node as an `f32` (a test checks it). The portable x86-64
-//! build runs `f32x8` as two SSE2 halves; a build for AVX runs it in one register.
+//! Every operation of [`Lanes<W>`] is the [`f32`] implementation of [`Lane`] applied to
+//! each lane: IEEE add, subtract, multiply, divide and square root (no fused
+//! multiply-add, no approximate reciprocals, whose results differ between processors),
+//! and `min`, `max` and selection exactly as the `f32` ones, so the kernel gives every
+//! lane the very bits it gives the same node as an `f32`, at any width and on any
+//! instruction set (tests check it at every level the machine has). The lane loops are
+//! plain arrays that the compiler turns into vector instructions of the width the
+//! dispatched code was compiled for (`simd`): one 512-bit register per value for
+//! `Lanes<16>` under AVX-512, one 256-bit one for `Lanes<8>` under AVX2, one SSE2
+//! register for `Lanes<4>`.
 
-use std::ops::{Add, Div, Mul, Neg, Sub};
-use wide::{CmpGt, CmpLt, f32x8, i32x8};
+use std::ops::{Add, Div, Mul, Sub};
 
-/// A number type of the node kernel: one lane (`f32`) or eight (`f32x8`).
+/// A number type of the node kernel: one lane (`f32`), `WIDTH` ([`Lanes`]) or eight
+/// on SSE2 (`wide::f32x8`, two registers per value, which measured faster there than
+/// `Lanes<4>` or `Lanes<8>`). No negation: `wide` computes it as `0 - x`, whose zero
+/// has another sign than IEEE negation's.
 pub(crate) trait Lane:
-    Copy
-    + Add<Output = Self>
-    + Sub<Output = Self>
-    + Mul<Output = Self>
-    + Div<Output = Self>
-    + Neg<Output = Self>
+    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self>
 {
+    /// The number of lanes.
+    const WIDTH: usize;
     /// The result of a comparison, lane for lane.
     type Mask: Copy;
 
     /// Every lane `x`.
     fn splat(x: f32) -> Self;
+    /// The first [`Lane::WIDTH`] values of `values`, one per lane (panics if shorter).
+    fn load(values: &[f32]) -> Self;
+    /// Writes the lanes to the first [`Lane::WIDTH`] values of `out` (panics if shorter):
+    /// for the tests, which compare lanes one by one.
+    #[cfg(test)]
+    fn store(self, out: &mut [f32]);
+    /// Adds lane `k` to `acc[(first + k) % 8]`, for `k` in lane order: the nodes `first`,
+    /// `first + 1`, ... summed into eight accumulators in node order, the same sums at
+    /// every width (`WIDTH` 1, 4, 8 or 16; `first` a multiple of `WIDTH.min(8)`).
+    fn accumulate8(self, acc: &mut [f32; 8], first: usize);
     /// The square root, correctly rounded.
     fn sqrt(self) -> Self;
     /// `self` if `rhs` is NaN, else the larger (`rhs` when they compare equal).
@@ -59,6 +73,7 @@ pub(crate) trait Lane:
 const POW2_23: f32 = 8_388_608.0;
 
 impl Lane for f32 {
+    const WIDTH: usize = 1;
     type Mask = bool;
 
     #[inline(always)]
@@ -66,12 +81,25 @@ impl Lane for f32 {
         x
     }
     #[inline(always)]
+    fn load(values: &[f32]) -> f32 {
+        values[0]
+    }
+    #[cfg(test)]
+    #[inline(always)]
+    fn store(self, out: &mut [f32]) {
+        out[0] = self;
+    }
+    #[inline(always)]
+    fn accumulate8(self, acc: &mut [f32; 8], first: usize) {
+        acc[first % 8] += self;
+    }
+    #[inline(always)]
     fn sqrt(self) -> f32 {
         f32::sqrt(self)
     }
     #[inline(always)]
     fn max(self, rhs: f32) -> f32 {
-        // SSE's maxps (self > rhs ? self : rhs), with wide's NaN rule for rhs.
+        // SSE's maxps (self > rhs ? self : rhs), with the NaN rule for rhs.
         if rhs.is_nan() || self > rhs {
             self
         } else {
@@ -120,120 +148,194 @@ impl Lane for f32 {
     }
 }
 
-impl Lane for f32x8 {
-    type Mask = f32x8;
+/// `W` values of the node kernel, one per quadrature node.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Lanes<const W: usize>(pub [f32; W]);
 
+impl<const W: usize> Lanes<W> {
     #[inline(always)]
-    fn splat(x: f32) -> f32x8 {
-        f32x8::splat(x)
+    fn map(self, f: impl Fn(f32) -> f32) -> Self {
+        Lanes(std::array::from_fn(|k| f(self.0[k])))
     }
     #[inline(always)]
-    fn sqrt(self) -> f32x8 {
-        f32x8::sqrt(self)
-    }
-    #[inline(always)]
-    fn max(self, rhs: f32x8) -> f32x8 {
-        f32x8::max(self, rhs)
-    }
-    #[inline(always)]
-    fn min(self, rhs: f32x8) -> f32x8 {
-        f32x8::min(self, rhs)
-    }
-    #[inline(always)]
-    fn fast_max(self, rhs: f32x8) -> f32x8 {
-        f32x8::fast_max(self, rhs)
-    }
-    #[inline(always)]
-    fn fast_min(self, rhs: f32x8) -> f32x8 {
-        f32x8::fast_min(self, rhs)
-    }
-    #[inline(always)]
-    fn abs(self) -> f32x8 {
-        f32x8::abs(self)
-    }
-    #[inline(always)]
-    fn copysign(self, sign: f32x8) -> f32x8 {
-        f32x8::copysign(self, sign)
-    }
-    #[inline(always)]
-    fn gt(self, rhs: f32x8) -> f32x8 {
-        self.cmp_gt(rhs)
-    }
-    #[inline(always)]
-    fn lt(self, rhs: f32x8) -> f32x8 {
-        self.cmp_lt(rhs)
-    }
-    #[inline(always)]
-    fn select(mask: f32x8, t: f32x8, f: f32x8) -> f32x8 {
-        mask.blend(t, f)
-    }
-    #[inline(always)]
-    fn biased_exp2(self) -> f32x8 {
-        let bits: i32x8 = bytemuck::cast(self);
-        bytemuck::cast(bits << 23)
+    fn zip(self, rhs: Self, f: impl Fn(f32, f32) -> f32) -> Self {
+        Lanes(std::array::from_fn(|k| f(self.0[k], rhs.0[k])))
     }
 }
 
-/// The lanes of `x` summed in lane order, the same on every build.
-#[inline(always)]
-pub(crate) fn sum_lanes(x: f32x8) -> f32 {
-    x.to_array().iter().sum()
+macro_rules! lanes_binop {
+    ($trait:ident, $method:ident, $op:tt) => {
+        impl<const W: usize> $trait for Lanes<W> {
+            type Output = Self;
+            #[inline(always)]
+            fn $method(self, rhs: Self) -> Self {
+                self.zip(rhs, |a, b| a $op b)
+            }
+        }
+    };
+}
+lanes_binop!(Add, add, +);
+lanes_binop!(Sub, sub, -);
+lanes_binop!(Mul, mul, *);
+lanes_binop!(Div, div, /);
+
+impl<const W: usize> Lane for Lanes<W> {
+    const WIDTH: usize = W;
+    /// All bits set where the comparison holds: the form vector compares produce (an
+    /// array of `bool` costs conversions on AVX2).
+    type Mask = [u32; W];
+
+    #[inline(always)]
+    fn splat(x: f32) -> Self {
+        Lanes([x; W])
+    }
+    #[inline(always)]
+    fn load(values: &[f32]) -> Self {
+        let values: &[f32; W] = values[..W].try_into().expect("W values");
+        Lanes(*values)
+    }
+    #[cfg(test)]
+    #[inline(always)]
+    fn store(self, out: &mut [f32]) {
+        out[..W].copy_from_slice(&self.0);
+    }
+    #[inline(always)]
+    fn accumulate8(self, acc: &mut [f32; 8], first: usize) {
+        debug_assert_eq!(first % W.min(8), 0);
+        if W % 8 == 0 {
+            // Lane k goes to accumulator k % 8: whole vectors.
+            for part in self.0.chunks_exact(8) {
+                for (a, &x) in acc.iter_mut().zip(part) {
+                    *a += x;
+                }
+            }
+        } else {
+            for (k, &x) in self.0.iter().enumerate() {
+                acc[(first + k) % 8] += x;
+            }
+        }
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        self.map(f32::sqrt)
+    }
+    #[inline(always)]
+    fn max(self, rhs: Self) -> Self {
+        self.zip(rhs, Lane::max)
+    }
+    #[inline(always)]
+    fn min(self, rhs: Self) -> Self {
+        self.zip(rhs, Lane::min)
+    }
+    #[inline(always)]
+    fn fast_max(self, rhs: Self) -> Self {
+        self.zip(rhs, Lane::fast_max)
+    }
+    #[inline(always)]
+    fn fast_min(self, rhs: Self) -> Self {
+        self.zip(rhs, Lane::fast_min)
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        self.map(f32::abs)
+    }
+    #[inline(always)]
+    fn copysign(self, sign: Self) -> Self {
+        self.zip(sign, f32::copysign)
+    }
+    #[inline(always)]
+    fn gt(self, rhs: Self) -> [u32; W] {
+        std::array::from_fn(|k| if self.0[k] > rhs.0[k] { u32::MAX } else { 0 })
+    }
+    #[inline(always)]
+    fn lt(self, rhs: Self) -> [u32; W] {
+        std::array::from_fn(|k| if self.0[k] < rhs.0[k] { u32::MAX } else { 0 })
+    }
+    #[inline(always)]
+    fn select(mask: [u32; W], t: Self, f: Self) -> Self {
+        Lanes(std::array::from_fn(|k| {
+            if mask[k] != 0 { t.0[k] } else { f.0[k] }
+        }))
+    }
+    #[inline(always)]
+    fn biased_exp2(self) -> Self {
+        self.map(|x| f32::from_bits(x.to_bits() << 23))
+    }
+}
+
+impl Lane for wide::f32x8 {
+    const WIDTH: usize = 8;
+    type Mask = wide::f32x8;
+
+    #[inline(always)]
+    fn splat(x: f32) -> Self {
+        wide::f32x8::splat(x)
+    }
+    #[inline(always)]
+    fn load(values: &[f32]) -> Self {
+        let values: [f32; 8] = values[..8].try_into().expect("8 values");
+        wide::f32x8::new(values)
+    }
+    #[cfg(test)]
+    #[inline(always)]
+    fn store(self, out: &mut [f32]) {
+        out[..8].copy_from_slice(&self.to_array());
+    }
+    #[inline(always)]
+    fn accumulate8(self, acc: &mut [f32; 8], first: usize) {
+        debug_assert_eq!(first % 8, 0);
+        *acc = (wide::f32x8::new(*acc) + self).to_array();
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        wide::f32x8::sqrt(self)
+    }
+    #[inline(always)]
+    fn max(self, rhs: Self) -> Self {
+        wide::f32x8::max(self, rhs)
+    }
+    #[inline(always)]
+    fn min(self, rhs: Self) -> Self {
+        wide::f32x8::min(self, rhs)
+    }
+    #[inline(always)]
+    fn fast_max(self, rhs: Self) -> Self {
+        wide::f32x8::fast_max(self, rhs)
+    }
+    #[inline(always)]
+    fn fast_min(self, rhs: Self) -> Self {
+        wide::f32x8::fast_min(self, rhs)
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        wide::f32x8::abs(self)
+    }
+    #[inline(always)]
+    fn copysign(self, sign: Self) -> Self {
+        wide::f32x8::copysign(self, sign)
+    }
+    #[inline(always)]
+    fn gt(self, rhs: Self) -> Self {
+        wide::CmpGt::cmp_gt(self, rhs)
+    }
+    #[inline(always)]
+    fn lt(self, rhs: Self) -> Self {
+        wide::CmpLt::cmp_lt(self, rhs)
+    }
+    #[inline(always)]
+    fn select(mask: Self, t: Self, f: Self) -> Self {
+        mask.blend(t, f)
+    }
+    #[inline(always)]
+    fn biased_exp2(self) -> Self {
+        let bits: wide::i32x8 = bytemuck::cast(self);
+        bytemuck::cast(bits << 23)
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// Values that exercise the NaN, signed-zero and infinity cases of min and max.
-    const AWKWARD: [f32; 8] = [
-        f32::NAN,
-        0.0,
-        -0.0,
-        1.5,
-        -2.0,
-        f32::INFINITY,
-        f32::NEG_INFINITY,
-        1e-40,
-    ];
-
-    #[test]
-    fn every_lane_operation_matches_the_scalar_one_bit_for_bit() {
-        for &b in &AWKWARD {
-            let a = f32x8::from(AWKWARD);
-            let bv = f32x8::splat(b);
-            let got = [
-                Lane::max(a, bv),
-                Lane::min(a, bv),
-                Lane::fast_max(a, bv),
-                Lane::fast_min(a, bv),
-                Lane::abs(a),
-                Lane::copysign(a, bv),
-                <f32x8 as Lane>::select(Lane::gt(a, bv), a, bv),
-                <f32x8 as Lane>::select(Lane::lt(a, bv), a, bv),
-                Lane::sqrt(a),
-            ];
-            for (k, &x) in AWKWARD.iter().enumerate() {
-                let want = [
-                    Lane::max(x, b),
-                    Lane::min(x, b),
-                    Lane::fast_max(x, b),
-                    Lane::fast_min(x, b),
-                    Lane::abs(x),
-                    Lane::copysign(x, b),
-                    <f32 as Lane>::select(Lane::gt(x, b), x, b),
-                    <f32 as Lane>::select(Lane::lt(x, b), x, b),
-                    Lane::sqrt(x),
-                ];
-                for (op, (g, w)) in got.iter().zip(want).enumerate() {
-                    assert_eq!(
-                        g.to_array()[k].to_bits(),
-                        w.to_bits(),
-                        "operation {op} on ({x}, {b})"
-                    );
-                }
-            }
-        }
-    }
 
     #[test]
     fn max_and_min_follow_the_documented_rule() {
@@ -243,6 +345,9 @@ mod tests {
         assert_eq!(Lane::min(f32::NAN, -1.0f32), -1.0);
         assert_eq!(Lane::max(-0.0f32, 0.0).to_bits(), 0.0f32.to_bits());
         assert_eq!(Lane::max(0.0f32, -0.0).to_bits(), (-0.0f32).to_bits());
+        assert_eq!(Lane::fast_max(-0.0f32, 0.0).to_bits(), 0.0f32.to_bits());
+        assert_eq!(Lane::fast_min(0.0f32, -0.0).to_bits(), (-0.0f32).to_bits());
+        assert!(Lane::fast_max(1.0f32, f32::NAN).is_nan());
     }
 
     #[test]
@@ -250,8 +355,46 @@ mod tests {
         for n in -126..=127 {
             let want = 2f64.powi(n) as f32;
             assert_eq!(Lane::exp2_int(n as f32), want, "2^{n}");
-            let v = Lane::exp2_int(f32x8::splat(n as f32)).to_array();
+            let v = Lane::exp2_int(Lanes::<16>::splat(n as f32)).0;
             assert!(v.iter().all(|&x| x == want), "2^{n}: {v:?}");
         }
+    }
+
+    #[test]
+    fn eight_accumulators_take_the_nodes_in_node_order_at_every_width() {
+        // 40 nodes whose sums depend on the order of the additions: summed one node at a
+        // time into accumulator (node % 8), and in chunks of 1, 4, 8 and 16 lanes (the
+        // last chunk padded with zeros), and 32 in chunks of 16 and the rest in one of 8.
+        let values: Vec<f32> = (0..48)
+            .map(|i| {
+                if i < 40 {
+                    (1.0 + i as f32) * 1e7f32.powi(i % 3 - 1)
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let mut want = [0.0f32; 8];
+        for (i, &x) in values[..40].iter().enumerate() {
+            want[i % 8] += x;
+        }
+        fn sums<L: Lane>(values: &[f32]) -> [f32; 8] {
+            let mut acc = [0.0f32; 8];
+            for c in 0..40usize.div_ceil(L::WIDTH) {
+                L::load(&values[c * L::WIDTH..]).accumulate8(&mut acc, c * L::WIDTH);
+            }
+            acc
+        }
+        let bits = |a: [f32; 8]| a.map(f32::to_bits);
+        assert_eq!(bits(sums::<f32>(&values)), bits(want));
+        assert_eq!(bits(sums::<Lanes<4>>(&values)), bits(want));
+        assert_eq!(bits(sums::<Lanes<8>>(&values)), bits(want));
+        assert_eq!(bits(sums::<Lanes<16>>(&values)), bits(want));
+        let mut acc = [0.0f32; 8];
+        for first in [0, 16] {
+            Lanes::<16>::load(&values[first..]).accumulate8(&mut acc, first);
+        }
+        Lanes::<8>::load(&values[32..]).accumulate8(&mut acc, 32);
+        assert_eq!(bits(acc), bits(want));
     }
 }

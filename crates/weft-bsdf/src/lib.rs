@@ -21,8 +21,9 @@
 //! Where things are: `params` (parameters, their validation, and the evaluation options
 //! with their names), `presets`, `curve` (tangent curves and their quadrature nodes),
 //! `frame` (the thread-set and node frames), `thread` (the sets compiled for evaluation,
-//! their nodes packed eight to a chunk, and the sums over them), `kernel` (the scattering
-//! of eight nodes at once, or one) on the lane types of `lanes`, `fabric`
+//! their nodes packed one per lane, and the sums over them), `kernel` (the scattering of
+//! a vector of nodes at once, or one) on the lane types of `lanes`, at the width `simd`
+//! picks when the program runs (16 lanes on AVX-512, 8 on AVX2, 4 on SSE2), `fabric`
 //! (F, and in `fabric/` its sampling: the node lobes, the mixture, the per-`wo` table and
 //! the sampler), `cloth` (the two sides, their frame map and the cloth's sampler),
 //! `albedo`, and the numerics `fastmath` and `warp`.
@@ -62,6 +63,7 @@ mod kernel;
 mod lanes;
 mod params;
 mod presets;
+mod simd;
 mod thread;
 mod validate;
 mod warp;
@@ -78,6 +80,7 @@ pub use fabric::{BROAD_COSINE_SHARE, DEFENSIVE_SHARE, Fabric, FabricSampler, Par
 pub use glam::{Vec2, Vec3};
 pub use params::{FabricParams, FresnelMode, Quadrature, SET_NAMES, ThreadParams};
 pub use presets::{PRESET_KEYS, preset};
+pub use simd::SimdLevel;
 pub use weft_core::BsdfSample;
 pub use weft_core::{fr_exact, fr_schlick, normalize_f64};
 

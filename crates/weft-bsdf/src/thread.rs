@@ -1,6 +1,7 @@
 //! The thread sets of a fabric compiled for evaluation (spec sections 2-4): each set's
-//! constants, both sets' quadrature nodes packed eight to a chunk, and the sums over them;
-//! the scattering of the nodes themselves is the kernel of `kernel`.
+//! constants, both sets' quadrature nodes packed one value per lane ([`PackedNodes`]),
+//! and the sums over them at the dispatched vector width; the scattering of the nodes
+//! themselves is the kernel of `kernel`.
 //!
 //! Everything here works on directions already expressed in a thread set's own frame
 //! `(d, e, n)`: `d` the set's base direction, `e` its in-plane axis (spec section 2); a
@@ -9,10 +10,10 @@
 use crate::curve::Node;
 use crate::frame::{NodeDir, NodeFrame, SetDir};
 use crate::kernel::{DirLanes, SetLanes, node_lanes};
-use crate::lanes::sum_lanes;
+use crate::lanes::Lane;
 use crate::params::{FresnelMode, ThreadParams};
+use crate::simd::{Dispatch, LaneOp};
 use crate::{Rgb, Vec3};
-use wide::f32x8;
 
 /// A thread set's parameters, in radians, with the constants its evaluation needs.
 #[derive(Debug, Clone)]
@@ -88,103 +89,352 @@ pub(crate) fn node_terms<const SCHLICK: bool>(
     node_lanes::<f32, SCHLICK>(&set.consts, frame.cos_a, frame.sin_a, dir(wi), dir(wo))
 }
 
-/// Nodes are evaluated this many at a time, one per lane of a `wide::f32x8`.
-pub(crate) const LANES: usize = 8;
+/// The widest vector of any level (`simd`): the packed nodes are padded to a multiple of
+/// it, so that every level reads whole vectors.
+const MAX_LANES: usize = 16;
 
-/// [`LANES`] quadrature nodes of either thread set, one per lane, with their sets'
-/// constants. The nodes of both sets follow each other (the warp's first), so only one
-/// chunk mixes the two; the last chunk is padded with weight-0 nodes of offset 0.
+/// The packed fields, one row of [`PackedNodes::stride`] values each.
+const COS_A: usize = 0;
+const SIN_A: usize = 1;
+/// Each node's weight in the sums of the warp (0 for the weft's nodes) and of the weft.
+const WEIGHT: [usize; 2] = [2, 3];
+/// 1 for the weft's nodes, whose set frame swaps `u` and `v`; 0 for the warp's.
+const WEFT: usize = 4;
+const ETA2: usize = 5;
+const INV_ETA2: usize = 6;
+const F0: usize = 7;
+const KD: usize = 8;
+const ONE_MINUS_KD: usize = 9;
+const NORM: [usize; 2] = [10, 11];
+const NEG_INV_TWO_VAR: [usize; 2] = [12, 13];
+const FIELDS: usize = 14;
+
+/// The quadrature nodes of both sets, with their sets' constants, one row per field
+/// (structure of arrays) so that a level of `W` lanes reads `W` nodes with one load per
+/// field. The nodes of both sets follow each other (the warp's first), so only one vector
+/// mixes the two; the rows are padded with weight-0 nodes of offset 0 to a multiple of
+/// [`MAX_LANES`], of which a level evaluates only those up to its next multiple of `W`.
 #[derive(Debug, Clone)]
-pub(crate) struct NodeChunk {
-    pub cos_a: f32x8,
-    pub sin_a: f32x8,
-    /// Each lane's node weight in the sums of the warp (0 for the weft's lanes) and in
-    /// those of the weft.
-    pub weight: [f32x8; 2],
-    /// The lanes of the weft (all bits set), whose set frame swaps `u` and `v`.
-    pub weft: f32x8,
-    pub consts: SetLanes<f32x8>,
+pub(crate) struct PackedNodes {
+    /// The number of nodes (both sets).
+    len: usize,
+    /// The length of each row.
+    stride: usize,
+    data: Vec<f32>,
 }
 
-/// Packs the nodes of both sets into chunks, leaving out a set of coverage 0 (its sums
-/// are 0).
-pub(crate) fn chunks(sets: &[ThreadSet; 2]) -> Vec<NodeChunk> {
-    let lanes: Vec<(usize, &Node)> = (0..2)
-        .filter(|&j| sets[j].coverage != 0.0)
-        .flat_map(|j| sets[j].nodes.iter().map(move |n| (j, n)))
-        .collect();
-    lanes
-        .chunks(LANES)
-        .map(|part| {
-            let lane = |f: &dyn Fn(usize, &Node) -> f32, pad: f32| {
-                f32x8::new(std::array::from_fn(|k| {
-                    part.get(k).map_or(pad, |&(j, node)| f(j, node))
-                }))
-            };
-            let consts = |f: &dyn Fn(&SetLanes<f32>) -> f32| {
-                lane(&|j, _| f(&sets[j].consts), f(&sets[0].consts))
-            };
-            NodeChunk {
-                cos_a: lane(&|_, n| n.cos_a, 1.0),
-                sin_a: lane(&|_, n| n.sin_a, 0.0),
-                weight: [0, 1].map(|set| lane(&|j, n| if j == set { n.weight } else { 0.0 }, 0.0)),
-                weft: lane(&|j, _| if j == 1 { f32::from_bits(!0) } else { 0.0 }, 0.0),
-                consts: SetLanes {
-                    eta2: consts(&|c| c.eta2),
-                    inv_eta2: consts(&|c| c.inv_eta2),
-                    f0: consts(&|c| c.f0),
-                    kd: consts(&|c| c.kd),
-                    one_minus_kd: consts(&|c| c.one_minus_kd),
-                    norm: [0, 1].map(|k| consts(&|c| c.norm[k])),
-                    neg_inv_two_var: [0, 1].map(|k| consts(&|c| c.neg_inv_two_var[k])),
-                },
+impl PackedNodes {
+    /// Packs the nodes of both sets, leaving out a set of coverage 0 (its sums are 0).
+    pub fn new(sets: &[ThreadSet; 2]) -> PackedNodes {
+        let nodes: Vec<(usize, &Node)> = (0..2)
+            .filter(|&j| sets[j].coverage != 0.0)
+            .flat_map(|j| sets[j].nodes.iter().map(move |n| (j, n)))
+            .collect();
+        let stride = nodes.len().div_ceil(MAX_LANES) * MAX_LANES;
+        let mut data = vec![0.0; FIELDS * stride];
+        for k in 0..stride {
+            // Padding: offset 0, weight 0, the warp's constants.
+            let (j, node) = nodes.get(k).map_or((0, None), |&(j, n)| (j, Some(n)));
+            let c = &sets[j].consts;
+            let mut put = |field: usize, x: f32| data[field * stride + k] = x;
+            put(COS_A, node.map_or(1.0, |n| n.cos_a));
+            put(SIN_A, node.map_or(0.0, |n| n.sin_a));
+            for set in 0..2 {
+                let w = node.map_or(0.0, |n| if j == set { n.weight } else { 0.0 });
+                put(WEIGHT[set], w);
             }
-        })
-        .collect()
+            put(WEFT, if node.is_some() && j == 1 { 1.0 } else { 0.0 });
+            put(ETA2, c.eta2);
+            put(INV_ETA2, c.inv_eta2);
+            put(F0, c.f0);
+            put(KD, c.kd);
+            put(ONE_MINUS_KD, c.one_minus_kd);
+            for lobe in 0..2 {
+                put(NORM[lobe], c.norm[lobe]);
+                put(NEG_INV_TWO_VAR[lobe], c.neg_inv_two_var[lobe]);
+            }
+        }
+        PackedNodes {
+            len: nodes.len(),
+            stride,
+            data,
+        }
+    }
+
+    /// The fields of the `L::WIDTH` nodes from node `first` on: a view whose loads need
+    /// no further bounds checks.
+    #[inline(always)]
+    fn vector<L: Lane>(&self, first: usize) -> NodeVector<'_> {
+        assert!(first + L::WIDTH <= self.stride);
+        NodeVector {
+            data: &self.data[first..],
+            stride: self.stride,
+        }
+    }
 }
 
-/// Sums both thread sets' nodes for the pair (wi, wo) in the fabric's local frame.
+/// The fields of a vector of packed nodes, from [`PackedNodes::vector`].
+struct NodeVector<'a> {
+    data: &'a [f32],
+    stride: usize,
+}
+
+impl NodeVector<'_> {
+    /// Field `field` of the vector's nodes.
+    #[inline(always)]
+    fn load<L: Lane>(&self, field: usize) -> L {
+        L::load(&self.data[field * self.stride..])
+    }
+}
+
+/// Sums both thread sets' nodes for the pair (wi, wo) in the fabric's local frame, on
+/// the lanes of `dispatch`.
 #[inline]
 pub(crate) fn scatter(
-    chunks: &[NodeChunk],
+    nodes: &PackedNodes,
     fresnel: FresnelMode,
+    dispatch: Dispatch,
     wi: Vec3,
     wo: Vec3,
 ) -> [SetSums; 2] {
-    match fresnel {
-        FresnelMode::Exact => scatter_chunks::<false>(chunks, wi, wo),
-        FresnelMode::Schlick => scatter_chunks::<true>(chunks, wi, wo),
+    dispatch.run(Scatter {
+        nodes,
+        schlick: fresnel == FresnelMode::Schlick,
+        wi,
+        wo,
+    })
+}
+
+/// [`scatter`]'s work, for any lane type.
+struct Scatter<'a> {
+    nodes: &'a PackedNodes,
+    schlick: bool,
+    wi: Vec3,
+    wo: Vec3,
+}
+
+impl LaneOp for Scatter<'_> {
+    type Output = [SetSums; 2];
+
+    #[inline(always)]
+    fn run<L: Lane, H: Lane>(self) -> [SetSums; 2] {
+        if self.schlick {
+            scatter_lanes::<L, H, true>(self.nodes, self.wi, self.wo)
+        } else {
+            scatter_lanes::<L, H, false>(self.nodes, self.wi, self.wo)
+        }
     }
 }
 
-fn scatter_chunks<const SCHLICK: bool>(chunks: &[NodeChunk], wi: Vec3, wo: Vec3) -> [SetSums; 2] {
-    let splat = |w: Vec3| [w.x, w.y, w.z].map(f32x8::splat);
-    let ([ix, iy, iz], [ox, oy, oz]) = (splat(wi), splat(wo));
-    // One accumulator per set, term and lane; the lanes are summed in lane order at the end.
-    let mut acc = [[f32x8::ZERO; 3]; 2];
-    for chunk in chunks {
-        // The warp's set frame is (u, v, n), the weft's (v, u, n).
-        let dir = |x: f32x8, y: f32x8, z: f32x8| DirLanes {
-            d: chunk.weft.blend(y, x),
-            e: chunk.weft.blend(x, y),
-            z,
-        };
-        let terms = node_lanes::<f32x8, SCHLICK>(
-            &chunk.consts,
-            chunk.cos_a,
-            chunk.sin_a,
-            dir(ix, iy, iz),
-            dir(ox, oy, oz),
-        );
-        for (set, weight) in acc.iter_mut().zip(chunk.weight) {
-            for (a, t) in set.iter_mut().zip(terms) {
-                *a += weight * t;
-            }
+/// The directions of a pair in each node's set frame, as lanes of `L`.
+#[derive(Clone, Copy)]
+struct Pair<L> {
+    wi: [L; 3],
+    wo: [L; 3],
+}
+
+impl<L: Lane> Pair<L> {
+    #[inline(always)]
+    fn new(wi: Vec3, wo: Vec3) -> Pair<L> {
+        let splat = |w: Vec3| [w.x, w.y, w.z].map(L::splat);
+        Pair {
+            wi: splat(wi),
+            wo: splat(wo),
         }
     }
+}
+
+/// Adds the terms of the `L::WIDTH` nodes from node `first` on to `acc`: eight
+/// accumulators per set and term, node `k` in accumulator `k % 8`.
+#[inline(always)]
+fn scatter_vector<L: Lane, const SCHLICK: bool>(
+    nodes: &PackedNodes,
+    pair: &Pair<L>,
+    first: usize,
+    acc: &mut [[[f32; 8]; 3]; 2],
+) {
+    let vector = nodes.vector::<L>(first);
+    let field = |f: usize| vector.load::<L>(f);
+    // The warp's set frame is (u, v, n), the weft's (v, u, n).
+    let weft = field(WEFT).gt(L::splat(0.5));
+    let dir = |[x, y, z]: [L; 3]| DirLanes {
+        d: L::select(weft, y, x),
+        e: L::select(weft, x, y),
+        z,
+    };
+    let consts = SetLanes {
+        eta2: field(ETA2),
+        inv_eta2: field(INV_ETA2),
+        f0: field(F0),
+        kd: field(KD),
+        one_minus_kd: field(ONE_MINUS_KD),
+        // Not `map`: it is not always inlined.
+        norm: [field(NORM[0]), field(NORM[1])],
+        neg_inv_two_var: [field(NEG_INV_TWO_VAR[0]), field(NEG_INV_TWO_VAR[1])],
+    };
+    let terms = node_lanes::<L, SCHLICK>(
+        &consts,
+        field(COS_A),
+        field(SIN_A),
+        dir(pair.wi),
+        dir(pair.wo),
+    );
+    for set in 0..2 {
+        let weight = field(WEIGHT[set]);
+        for t in 0..3 {
+            (weight * terms[t]).accumulate8(&mut acc[set][t], first);
+        }
+    }
+}
+
+/// The sums over the nodes in vectors of `L::WIDTH`, the last one in a vector of
+/// `H::WIDTH` when its nodes fit: each node is added to accumulator `node % 8` of its set
+/// and term, in node order (the order of the eight-lane kernel before the levels, at
+/// every width), and the accumulators are summed in order at the end.
+#[inline(always)]
+fn scatter_lanes<L: Lane, H: Lane, const SCHLICK: bool>(
+    nodes: &PackedNodes,
+    wi: Vec3,
+    wo: Vec3,
+) -> [SetSums; 2] {
+    let mut acc = [[[0.0f32; 8]; 3]; 2];
+    let pair = Pair::<L>::new(wi, wo);
+    let mut first = 0;
+    while first < nodes.len {
+        let left = nodes.len - first;
+        if left <= H::WIDTH && H::WIDTH < L::WIDTH {
+            scatter_vector::<H, SCHLICK>(nodes, &Pair::new(wi, wo), first, &mut acc);
+            break;
+        }
+        scatter_vector::<L, SCHLICK>(nodes, &pair, first, &mut acc);
+        first += L::WIDTH;
+    }
+    let sum = |a: &[f32; 8]| a.iter().sum();
     acc.map(|[surface, volume, visible]| SetSums {
-        surface: sum_lanes(surface),
-        volume: sum_lanes(volume),
-        visible: sum_lanes(visible),
+        surface: sum(&surface),
+        volume: sum(&volume),
+        visible: sum(&visible),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::curve;
+    use crate::simd::SimdLevel;
+
+    /// Pseudo-random unit vectors on the upper hemisphere, and some on its boundary.
+    fn directions(count: usize) -> Vec<Vec3> {
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let mut v: Vec<Vec3> = (0..count)
+            .map(|_| {
+                let z = next();
+                let phi = std::f32::consts::TAU * next();
+                let r = (1.0 - z * z).sqrt();
+                Vec3::new(r * phi.cos(), r * phi.sin(), z)
+            })
+            .collect();
+        v.extend([
+            Vec3::X,
+            Vec3::Y,
+            Vec3::Z,
+            -Vec3::Y,
+            Vec3::new(0.6, -0.8, 0.0),
+        ]);
+        v
+    }
+
+    /// The sums one node at a time with the one-lane kernel: node `k` of the stream
+    /// (warp, then weft) into accumulator `k % 8`, summed in order.
+    fn one_node_sums(sets: &[ThreadSet; 2], schlick: bool, wi: Vec3, wo: Vec3) -> [SetSums; 2] {
+        let mut acc = [[[0.0f32; 8]; 3]; 2];
+        let mut k = 0;
+        for (j, set) in sets.iter().enumerate() {
+            if set.coverage == 0.0 {
+                continue;
+            }
+            let (i, o) = (SetDir::new(j, wi), SetDir::new(j, wo));
+            for node in &set.nodes {
+                let frame = NodeFrame::of(node);
+                let terms = if schlick {
+                    node_terms::<true>(set, frame, i, o)
+                } else {
+                    node_terms::<false>(set, frame, i, o)
+                };
+                for (t, term) in terms.into_iter().enumerate() {
+                    acc[j][t][k % 8] += node.weight * term;
+                    // The other set's accumulator gets the node's weight-0 product.
+                    acc[1 - j][t][k % 8] += 0.0 * term;
+                }
+                k += 1;
+            }
+        }
+        acc.map(|[surface, volume, visible]| SetSums {
+            surface: surface.iter().sum(),
+            volume: volume.iter().sum(),
+            visible: visible.iter().sum(),
+        })
+    }
+
+    #[test]
+    fn every_level_sums_the_bits_of_the_one_node_kernel() {
+        let levels: Vec<Dispatch> = SimdLevel::ALL
+            .into_iter()
+            .filter_map(Dispatch::at)
+            .collect();
+        let dirs = directions(24);
+        let mut cases = Vec::new();
+        for key in crate::PRESET_KEYS {
+            let p = crate::presets::preset(key).unwrap();
+            cases.push(p.clone());
+            let mut schlick = p;
+            schlick.fresnel = FresnelMode::Schlick;
+            cases.push(schlick);
+        }
+        // Node counts that end in every remainder of 16 (the widest vector), and a
+        // fabric with the warp left out (coverage 0).
+        for samples in 1..=16 {
+            let mut p = crate::presets::preset("silk-shot").unwrap();
+            p.tangent_samples = Some(samples);
+            cases.push(p);
+        }
+        let mut bare = crate::presets::preset("velvet").unwrap();
+        bare.threads[0].coverage = 0.0;
+        cases.push(bare);
+        let mut remainders = [false; 16];
+        for p in &cases {
+            let sets = [0, 1].map(|j| {
+                let t = &p.threads[j];
+                ThreadSet::new(t, curve::nodes(t, p.quadrature, p.tangent_samples))
+            });
+            let packed = PackedNodes::new(&sets);
+            remainders[packed.len % 16] = true;
+            for &wi in &dirs {
+                for &wo in &dirs {
+                    let want = one_node_sums(&sets, p.fresnel == FresnelMode::Schlick, wi, wo);
+                    for &d in &levels {
+                        let got = scatter(&packed, p.fresnel, d, wi, wo);
+                        for j in 0..2 {
+                            let bits =
+                                |s: SetSums| [s.surface, s.volume, s.visible].map(f32::to_bits);
+                            assert_eq!(
+                                bits(got[j]),
+                                bits(want[j]),
+                                "{} nodes, set {j}, {:?}: {wi} {wo}",
+                                packed.len,
+                                d.level()
+                            );
+                        }
+                    }
+                }
+            }
+        }
+        assert!(remainders.iter().all(|&r| r), "{remainders:?}");
+    }
 }

@@ -14,7 +14,8 @@ pub use sampler::FabricSampler;
 use crate::curve::{self, Node};
 use crate::frame::{NodeFrame, SetDir};
 use crate::params::FabricParams;
-use crate::thread::{NodeChunk, ThreadSet, chunks, scatter, visible_length};
+use crate::simd::{Dispatch, SimdLevel};
+use crate::thread::{PackedNodes, ThreadSet, scatter, visible_length};
 use crate::{FabricError, Rgb, Vec3};
 use std::f32::consts::FRAC_1_PI;
 
@@ -30,7 +31,9 @@ pub struct Fabric {
     params: FabricParams,
     sets: [ThreadSet; 2],
     /// Both sets' nodes packed for evaluation.
-    chunks: Vec<NodeChunk>,
+    packed: PackedNodes,
+    /// The instruction set evaluation runs on, detected when the fabric is built.
+    dispatch: Dispatch,
 }
 
 /// The parts F is made of at one pair of directions, before the albedos are applied.
@@ -68,12 +71,27 @@ impl Fabric {
                 curve::nodes(p, params.quadrature, params.tangent_samples),
             )
         });
-        let chunks = chunks(&sets);
+        let packed = PackedNodes::new(&sets);
         Ok(Fabric {
             params,
             sets,
-            chunks,
+            packed,
+            dispatch: Dispatch::best(),
         })
+    }
+
+    /// The instruction set [`Fabric::eval`] runs on: the widest this processor has,
+    /// unless [`Fabric::with_simd_level`] chose another. Every level gives the same bits.
+    pub fn simd_level(&self) -> SimdLevel {
+        self.dispatch.level()
+    }
+
+    /// This fabric evaluated on `level`, for comparisons between levels (the results are
+    /// bit for bit the same, only the time differs); `None` when this processor does not
+    /// have `level` ([`SimdLevel::is_available`]).
+    pub fn with_simd_level(mut self, level: SimdLevel) -> Option<Fabric> {
+        self.dispatch = Dispatch::at(level)?;
+        Some(self)
     }
 
     /// The preset named `key` (see [`crate::PRESET_KEYS`]).
@@ -128,7 +146,7 @@ impl Fabric {
         if !(wi.z >= 0.0 && wo.z >= 0.0 && wi.is_finite() && wo.is_finite()) {
             return Parts::default();
         }
-        let sums = scatter(&self.chunks, self.params.fresnel, wi, wo);
+        let sums = scatter(&self.packed, self.params.fresnel, self.dispatch, wi, wo);
         let [a1, a2] = [self.sets[0].coverage, self.sets[1].coverage];
         let gap_share = (1.0 - a1 - a2).max(0.0);
         let q = a1 * sums[0].visible + a2 * sums[1].visible + gap_share * wo.z;
