@@ -17,8 +17,8 @@ use std::ops::{Add, Div, Mul, Sub};
 
 /// A number type of the node kernel: one lane (`f32`), `WIDTH` ([`Lanes`]) or eight
 /// on SSE2 (`wide::f32x8`, two registers per value, which measured faster there than
-/// `Lanes<4>` or `Lanes<8>`). No negation: `wide` computes it as `0 - x`, whose zero
-/// has another sign than IEEE negation's.
+/// `Lanes<4>` or `Lanes<8>`). No `Neg`: `wide` computes it as `0 - x`, whose zero has
+/// another sign than IEEE negation's ([`Lane::negate`]).
 pub(crate) trait Lane:
     Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self>
 {
@@ -31,9 +31,7 @@ pub(crate) trait Lane:
     fn splat(x: f32) -> Self;
     /// The first [`Lane::WIDTH`] values of `values`, one per lane (panics if shorter).
     fn load(values: &[f32]) -> Self;
-    /// Writes the lanes to the first [`Lane::WIDTH`] values of `out` (panics if shorter):
-    /// for the tests, which compare lanes one by one.
-    #[cfg(test)]
+    /// Writes the lanes to the first [`Lane::WIDTH`] values of `out` (panics if shorter).
     fn store(self, out: &mut [f32]);
     /// Adds lane `k` to `acc[(first + k) % 8]`, for `k` in lane order: the nodes `first`,
     /// `first + 1`, ... summed into eight accumulators in node order, the same sums at
@@ -53,8 +51,14 @@ pub(crate) trait Lane:
     fn abs(self) -> Self;
     /// `self` with the sign bit of `sign`.
     fn copysign(self, sign: Self) -> Self;
+    /// `-self`, the IEEE negation (the sign bit flipped).
+    fn negate(self) -> Self;
     /// `self > rhs`, false for NaN.
     fn gt(self, rhs: Self) -> Self::Mask;
+    /// `self >= rhs`, false for NaN.
+    fn ge(self, rhs: Self) -> Self::Mask;
+    /// `self <= rhs`, false for NaN.
+    fn le(self, rhs: Self) -> Self::Mask;
     /// `self < rhs`, false for NaN.
     fn lt(self, rhs: Self) -> Self::Mask;
     /// `t` where `mask` holds, `f` elsewhere.
@@ -84,7 +88,6 @@ impl Lane for f32 {
     fn load(values: &[f32]) -> f32 {
         values[0]
     }
-    #[cfg(test)]
     #[inline(always)]
     fn store(self, out: &mut [f32]) {
         out[0] = self;
@@ -131,8 +134,20 @@ impl Lane for f32 {
         f32::copysign(self, sign)
     }
     #[inline(always)]
+    fn negate(self) -> f32 {
+        -self
+    }
+    #[inline(always)]
     fn gt(self, rhs: f32) -> bool {
         self > rhs
+    }
+    #[inline(always)]
+    fn ge(self, rhs: f32) -> bool {
+        self >= rhs
+    }
+    #[inline(always)]
+    fn le(self, rhs: f32) -> bool {
+        self <= rhs
     }
     #[inline(always)]
     fn lt(self, rhs: f32) -> bool {
@@ -194,7 +209,6 @@ impl<const W: usize> Lane for Lanes<W> {
         let values: &[f32; W] = values[..W].try_into().expect("W values");
         Lanes(*values)
     }
-    #[cfg(test)]
     #[inline(always)]
     fn store(self, out: &mut [f32]) {
         out[..W].copy_from_slice(&self.0);
@@ -244,8 +258,20 @@ impl<const W: usize> Lane for Lanes<W> {
         self.zip(sign, f32::copysign)
     }
     #[inline(always)]
+    fn negate(self) -> Self {
+        self.map(|a| -a)
+    }
+    #[inline(always)]
     fn gt(self, rhs: Self) -> [u32; W] {
         std::array::from_fn(|k| if self.0[k] > rhs.0[k] { u32::MAX } else { 0 })
+    }
+    #[inline(always)]
+    fn ge(self, rhs: Self) -> [u32; W] {
+        std::array::from_fn(|k| if self.0[k] >= rhs.0[k] { u32::MAX } else { 0 })
+    }
+    #[inline(always)]
+    fn le(self, rhs: Self) -> [u32; W] {
+        std::array::from_fn(|k| if self.0[k] <= rhs.0[k] { u32::MAX } else { 0 })
     }
     #[inline(always)]
     fn lt(self, rhs: Self) -> [u32; W] {
@@ -276,7 +302,6 @@ impl Lane for wide::f32x8 {
         let values: [f32; 8] = values[..8].try_into().expect("8 values");
         wide::f32x8::new(values)
     }
-    #[cfg(test)]
     #[inline(always)]
     fn store(self, out: &mut [f32]) {
         out[..8].copy_from_slice(&self.to_array());
@@ -315,8 +340,21 @@ impl Lane for wide::f32x8 {
         wide::f32x8::copysign(self, sign)
     }
     #[inline(always)]
+    fn negate(self) -> Self {
+        // Not wide's `-`, which is `0 - x`.
+        self ^ wide::f32x8::splat(-0.0)
+    }
+    #[inline(always)]
     fn gt(self, rhs: Self) -> Self {
         wide::CmpGt::cmp_gt(self, rhs)
+    }
+    #[inline(always)]
+    fn ge(self, rhs: Self) -> Self {
+        wide::CmpGe::cmp_ge(self, rhs)
+    }
+    #[inline(always)]
+    fn le(self, rhs: Self) -> Self {
+        wide::CmpLe::cmp_le(self, rhs)
     }
     #[inline(always)]
     fn lt(self, rhs: Self) -> Self {

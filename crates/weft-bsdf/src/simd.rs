@@ -211,7 +211,7 @@ mod tests {
     /// Every lane operation on every pair of awkward values, as bits (any NaN as
     /// `u32::MAX`), one row per operation, on lanes `L`.
     fn operations<L: Lane>() -> Vec<Vec<u32>> {
-        let mut rows = vec![Vec::new(); 12];
+        let mut rows = vec![Vec::new(); 15];
         for &b in &AWKWARD {
             for start in (0..AWKWARD.len()).step_by(L::WIDTH) {
                 let a = L::load(&AWKWARD[start..]);
@@ -226,6 +226,9 @@ mod tests {
                     L::select(a.gt(bv), a, bv),
                     L::select(a.lt(bv), a, bv),
                     a.sqrt(),
+                    a.negate(),
+                    L::select(a.ge(bv), a, bv),
+                    L::select(a.le(bv), a, bv),
                     a * bv + a,
                     (a - bv) / bv,
                     (a.abs().fast_min(L::splat(254.0)) + L::splat(12_582_913.0)).biased_exp2(),

@@ -1,6 +1,7 @@
 //! Warps from the unit square used by the sampling lobes, each with the density it realises.
 
 use crate::fastmath::{exp_neg, sin_cos};
+use crate::lanes::Lane;
 use crate::{Vec2, Vec3};
 use std::f32::consts::TAU;
 
@@ -66,6 +67,13 @@ pub(crate) struct TruncatedNormal {
     erf_span: f32,
 }
 
+/// [`TruncatedNormal::density`] from its constants, on any lanes: `norm exp(-x^2
+/// inv_two_var)`.
+#[inline(always)]
+pub(crate) fn normal_density<L: Lane>(norm: L, inv_two_var: L, x: L) -> L {
+    norm * exp_neg(x.negate() * x * inv_two_var)
+}
+
 impl TruncatedNormal {
     /// A placeholder for lobes without energy (density 0); never sampled.
     pub const UNUSED: TruncatedNormal = TruncatedNormal {
@@ -93,7 +101,14 @@ impl TruncatedNormal {
     /// The density `g(gamma, x) / mass()` of the truncated distribution at `x` in `[lo, hi]`.
     #[inline]
     pub fn density(&self, x: f32) -> f32 {
-        self.norm * exp_neg(-x * x * self.inv_two_var)
+        normal_density(self.norm, self.inv_two_var, x)
+    }
+
+    /// The two constants of [`TruncatedNormal::density`]: `(norm, inv_two_var)`, for
+    /// [`normal_density`] on lanes.
+    #[inline]
+    pub fn density_consts(&self) -> (f32, f32) {
+        (self.norm, self.inv_two_var)
     }
 
     /// The mass of the untruncated distribution inside `[lo, hi]`: the density of the

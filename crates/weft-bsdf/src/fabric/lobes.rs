@@ -64,9 +64,9 @@ const DIFFUSE_SCALE: f32 = 2.0 * 0.95;
 const MIN_HORIZON_SHARE: f32 = 0.05;
 /// Lower bound of the azimuthal range share `S` of the Gaussian lobes (see
 /// [`azimuth_share`]).
-const MIN_AZIMUTH_SHARE: f32 = 0.25;
+pub(super) const MIN_AZIMUTH_SHARE: f32 = 0.25;
 /// Lower clamp of `cos(theta_i)` in the densities.
-const MIN_COS_THETA_I: f32 = 1e-6;
+pub(super) const MIN_COS_THETA_I: f32 = 1e-6;
 /// Below this `cos(theta_i)` a Gaussian draw is thinned by `cos(theta_i) / COS_THETA_ACCEPT`
 /// (`cos(80 deg)`).
 pub(crate) const COS_THETA_ACCEPT: f32 = 0.173_648_18;

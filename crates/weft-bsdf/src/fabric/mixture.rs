@@ -4,6 +4,7 @@
 //! [`FabricSampler`](super::FabricSampler) all go through [`Mixture`].
 
 use super::Fabric;
+use super::density::density_sum;
 use super::lobes::{NodeLobes, SetConsts};
 use crate::frame::SetDir;
 use crate::warp::cosine_hemisphere;
@@ -133,6 +134,9 @@ pub(super) struct Mixture<'a, L> {
     out: &'a Outgoing,
     lobes: L,
     totals: Totals,
+    /// The lobes of `lobes` as a table, when there is one: the density sums them on the
+    /// fabric's lanes (`density`), with the same bits.
+    table: Option<&'a [NodeLobes]>,
 }
 
 impl<'a, L, I> Mixture<'a, L>
@@ -155,6 +159,16 @@ where
             out,
             lobes,
             totals,
+            table: None,
+        }
+    }
+
+    /// This mixture with `table`, which must hold the lobes `lobes` replays.
+    #[inline]
+    pub fn on_table(self, table: &'a [NodeLobes]) -> Self {
+        Mixture {
+            table: Some(table),
+            ..self
         }
     }
 
@@ -198,10 +212,16 @@ where
             return 0.0;
         }
         let wi_sets = [SetDir::new(0, wi), SetDir::new(1, wi)];
-        let mut density = 0.0f32;
-        for l in (self.lobes)() {
-            density += l.density(wi_sets[l.set]);
-        }
+        let mut density = match self.table {
+            Some(table) => density_sum(self.fabric.dispatch, table, wi_sets),
+            None => {
+                let mut density = 0.0f32;
+                for l in (self.lobes)() {
+                    density += l.density(wi_sets[l.set]);
+                }
+                density
+            }
+        };
         density += self.out.gap * wi.z * FRAC_1_PI;
         let cosine = wi.z * FRAC_1_PI;
         let Totals { total, broad } = self.totals;

@@ -2,6 +2,7 @@
 //! 4), and its importance sampling (`sample`: the mixture of `mixture`, the node lobes of
 //! `lobes`, the per-`wo` table of `table` that a [`FabricSampler`] keeps).
 
+mod density;
 mod lobes;
 mod mixture;
 mod sample;

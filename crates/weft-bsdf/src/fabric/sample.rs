@@ -86,7 +86,9 @@ impl Fabric {
             let mut table = InlineLobes::new();
             table.extend(out.lobes_with_energy(self));
             let lobes = || table.as_slice().iter().copied();
-            Mixture::new(self, &out, lobes).sample(u_lobe, u_dir)
+            Mixture::new(self, &out, lobes)
+                .on_table(table.as_slice())
+                .sample(u_lobe, u_dir)
         } else {
             Mixture::new(self, &out, || out.node_lobes(self)).sample(u_lobe, u_dir)
         }
@@ -102,7 +104,9 @@ impl Fabric {
             let mut table = InlineLobes::new();
             table.extend(out.lobes_with_energy(self));
             let lobes = || table.as_slice().iter().copied();
-            Mixture::new(self, &out, lobes).pdf(wi)
+            Mixture::new(self, &out, lobes)
+                .on_table(table.as_slice())
+                .pdf(wi)
         } else {
             Mixture::new(self, &out, || out.node_lobes(self)).pdf(wi)
         }

@@ -71,11 +71,9 @@ impl FabricSampler<'_> {
     fn mixture<'s>(&'s self) -> Option<Mixture<'s, impl Fn() -> Copied<Iter<'s, NodeLobes>>>> {
         let out = self.out.as_ref()?;
         let lobes = self.table.as_slice();
-        Some(Mixture::with_totals(
-            self.fabric,
-            out,
-            move || lobes.iter().copied(),
-            self.totals,
-        ))
+        Some(
+            Mixture::with_totals(self.fabric, out, move || lobes.iter().copied(), self.totals)
+                .on_table(lobes),
+        )
     }
 }
