@@ -67,6 +67,20 @@ pub(crate) struct TruncatedNormal {
     erf_span: f32,
 }
 
+/// [`erf`] on lanes, lane for lane the same bits.
+#[inline(always)]
+pub(crate) fn erf_lanes<L: Lane>(x: L) -> L {
+    let s = L::splat;
+    let a = x.abs();
+    let t = s(1.0) / (s(1.0) + s(0.327_591_1) * a);
+    let poly = t
+        * (s(0.254_829_6)
+            + t * (s(-0.284_496_74)
+                + t * (s(1.421_413_8) + t * (s(-1.453_152) + t * s(1.061_405_4)))));
+    let r = (s(1.0) - poly * exp_neg(a.negate() * a)).copysign(x);
+    L::select(a.ge(s(3.9)), s(1.0).copysign(x), r)
+}
+
 /// [`TruncatedNormal::density`] from its constants, on any lanes: `norm exp(-x^2
 /// inv_two_var)`.
 #[inline(always)]
@@ -102,6 +116,35 @@ impl TruncatedNormal {
     #[inline]
     pub fn density(&self, x: f32) -> f32 {
         normal_density(self.norm, self.inv_two_var, x)
+    }
+
+    /// [`TruncatedNormal::new`] on lanes: `[scale, inv_two_var, norm, erf_lo, erf_span]`
+    /// per lane, with the bits of the one-lane function (a test of `fabric` checks it);
+    /// [`TruncatedNormal::from_parts`] makes one lane's distribution of them.
+    #[inline(always)]
+    pub fn new_lanes<L: Lane>(gamma: L, lo: L, hi: L) -> [L; 5] {
+        let scale = gamma * L::splat(std::f32::consts::SQRT_2);
+        let erf_lo = erf_lanes(lo / scale);
+        let erf_span = erf_lanes(hi / scale) - erf_lo;
+        [
+            scale,
+            L::splat(0.5) / (gamma * gamma),
+            L::splat(2.0) / (gamma * L::splat((2.0 * std::f32::consts::PI).sqrt()) * erf_span),
+            erf_lo,
+            erf_span,
+        ]
+    }
+
+    /// The distribution of one lane of [`TruncatedNormal::new_lanes`].
+    #[inline(always)]
+    pub fn from_parts([scale, inv_two_var, norm, erf_lo, erf_span]: [f32; 5]) -> TruncatedNormal {
+        TruncatedNormal {
+            scale,
+            inv_two_var,
+            norm,
+            erf_lo,
+            erf_span,
+        }
     }
 
     /// The two constants of [`TruncatedNormal::density`]: `(norm, inv_two_var)`, for

@@ -90,7 +90,7 @@ fn densities<L: Lane>(lobes: &[NodeLobes], wi: [SetDir; 2]) -> L {
 
 /// `lobes::horizon_share` on lanes.
 #[inline(always)]
-fn horizon_share<L: Lane>(cos_a: L, sin_a: L, sin_theta: L, cos_theta: L) -> L {
+pub(super) fn horizon_share<L: Lane>(cos_a: L, sin_a: L, sin_theta: L, cos_theta: L) -> L {
     let above = sin_a * sin_theta;
     let across = cos_a * cos_theta;
     let c = above.negate() / across;

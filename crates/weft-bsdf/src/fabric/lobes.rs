@@ -52,16 +52,16 @@ const FORESHORTENING: f32 = 2.0;
 /// `2 * integral_{-pi/2}^{pi/2} cos(phi) cos((phi - phi_o) / 2) dphi / cos(phi_o / 2)`:
 /// the surface lobe's estimate, 2 from `dtheta_i = 2 dtheta_h` and `4 sqrt(2) / 3` from
 /// the azimuth integral against `M_i`.
-const SURFACE_SCALE: f32 = 2.0 * 4.0 * std::f32::consts::SQRT_2 / 3.0;
+pub(super) const SURFACE_SCALE: f32 = 2.0 * 4.0 * std::f32::consts::SQRT_2 / 3.0;
 /// The volume lobe's estimate: 2 from `dtheta_i = 2 dtheta_h` times 2 from
 /// `integral cos(phi_i) dphi_i`, over `cos(theta_i) + cos(theta_o) = 2 cos(theta_o)`.
-const VOLUME_SCALE: f32 = 2.0;
+pub(super) const VOLUME_SCALE: f32 = 2.0;
 /// The diffuse lobe's estimate: `integral cos(phi_i) dphi_i = 2` times
 /// `integral cos^2(theta_i) / (cos^2(theta_d) (cos(theta_i) + cos(theta_o))) dtheta_i`,
 /// which is 0.95 / cos(theta_o) to within 15% for theta_o up to 80 degrees.
-const DIFFUSE_SCALE: f32 = 2.0 * 0.95;
+pub(super) const DIFFUSE_SCALE: f32 = 2.0 * 0.95;
 /// Lower bound of the above-the-surface share in the Gaussian lobes' energies.
-const MIN_HORIZON_SHARE: f32 = 0.05;
+pub(super) const MIN_HORIZON_SHARE: f32 = 0.05;
 /// Lower bound of the azimuthal range share `S` of the Gaussian lobes (see
 /// [`azimuth_share`]).
 pub(super) const MIN_AZIMUTH_SHARE: f32 = 0.25;
@@ -71,7 +71,7 @@ pub(super) const MIN_COS_THETA_I: f32 = 1e-6;
 /// (`cos(80 deg)`).
 pub(crate) const COS_THETA_ACCEPT: f32 = 0.173_648_18;
 /// Lower clamp of `cos(theta_o)` in the volume and diffuse estimates.
-const MIN_COS_THETA_O: f32 = 0.05;
+pub(super) const MIN_COS_THETA_O: f32 = 0.05;
 
 /// One node seen from `wo`: what drawing from and evaluating its lobes needs.
 #[derive(Debug, Clone, Copy)]

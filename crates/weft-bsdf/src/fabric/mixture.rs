@@ -5,7 +5,9 @@
 
 use super::Fabric;
 use super::density::density_sum;
+use super::fill::fill_table;
 use super::lobes::{NodeLobes, SetConsts};
+use super::table::LobeSink;
 use crate::frame::SetDir;
 use crate::warp::cosine_hemisphere;
 use crate::{BsdfSample, Rgb, Vec2, Vec3};
@@ -75,7 +77,16 @@ impl Outgoing {
         })
     }
 
-    /// The nodes of [`Outgoing::node_lobes`] with a non-zero energy: what a table keeps.
+    /// Appends the nodes of [`Outgoing::lobes_with_energy`] to `table`, computed on the
+    /// fabric's lanes (`fill`), with the same bits.
+    #[inline]
+    pub fn fill<T: LobeSink>(&self, fabric: &Fabric, table: &mut T) {
+        fill_table(fabric, &self.consts, self.dirs, table);
+    }
+
+    /// The nodes of [`Outgoing::node_lobes`] with a non-zero energy: what a table keeps
+    /// (and [`Outgoing::fill`] appends).
+    #[cfg(test)]
     pub fn lobes_with_energy<'a>(
         &'a self,
         fabric: &'a Fabric,

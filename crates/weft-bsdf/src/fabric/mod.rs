@@ -3,6 +3,7 @@
 //! `lobes`, the per-`wo` table of `table` that a [`FabricSampler`] keeps).
 
 mod density;
+mod fill;
 mod lobes;
 mod mixture;
 mod sample;

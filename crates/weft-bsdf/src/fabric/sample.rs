@@ -84,7 +84,7 @@ impl Fabric {
         if self.node_count() <= INLINE_NODES {
             // One pass computes the nodes' lobes; the later passes read them from the stack.
             let mut table = InlineLobes::new();
-            table.extend(out.lobes_with_energy(self));
+            out.fill(self, &mut table);
             let lobes = || table.as_slice().iter().copied();
             Mixture::new(self, &out, lobes)
                 .on_table(table.as_slice())
@@ -102,7 +102,7 @@ impl Fabric {
         };
         if self.node_count() <= INLINE_NODES {
             let mut table = InlineLobes::new();
-            table.extend(out.lobes_with_energy(self));
+            out.fill(self, &mut table);
             let lobes = || table.as_slice().iter().copied();
             Mixture::new(self, &out, lobes)
                 .on_table(table.as_slice())

@@ -42,7 +42,7 @@ impl<'a> FabricSampler<'a> {
         self.table.clear(fabric.node_count());
         self.totals = match &self.out {
             Some(out) => {
-                self.table.extend(out.lobes_with_energy(fabric));
+                out.fill(fabric, &mut self.table);
                 Totals::sum(self.table.as_slice().iter().copied(), out.gap)
             }
             None => Totals::ZERO,

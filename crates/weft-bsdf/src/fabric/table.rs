@@ -89,3 +89,22 @@ impl Table {
         }
     }
 }
+
+/// Where node lobes are appended: a [`Table`] or [`InlineLobes`].
+pub(super) trait LobeSink {
+    fn append(&mut self, lobes: impl Iterator<Item = NodeLobes>);
+}
+
+impl LobeSink for Table {
+    #[inline]
+    fn append(&mut self, lobes: impl Iterator<Item = NodeLobes>) {
+        self.extend(lobes);
+    }
+}
+
+impl LobeSink for InlineLobes {
+    #[inline]
+    fn append(&mut self, lobes: impl Iterator<Item = NodeLobes>) {
+        self.extend(lobes);
+    }
+}

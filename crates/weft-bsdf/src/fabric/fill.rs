@@ -1,0 +1,336 @@
+//! The node lobes of one `wo` computed on lanes: [`NodeLobes::new`] for a vector of nodes
+//! at once, at the width the fabric's level dispatches to, with the bits of the one-node
+//! function in every lane that keeps energy (a test checks it), appended in node order
+//! as `Outgoing::lobes_with_energy` appends them. Only the sine and cosine of the lobes'
+//! mean angles stay one lane at a time (`fastmath::sin_cos` reduces in f64).
+
+use super::Fabric;
+use super::density::horizon_share;
+use super::lobes::{
+    DIFFUSE_SCALE, MIN_COS_THETA_O, MIN_HORIZON_SHARE, NodeLobes, SURFACE_SCALE, SetConsts,
+    VOLUME_SCALE,
+};
+use super::table::LobeSink;
+use crate::curve::Node;
+use crate::fastmath::{atan2, sin_cos};
+use crate::frame::{NodeFrame, SetDir};
+use crate::lanes::Lane;
+use crate::params::FresnelMode;
+use crate::simd::LaneOp;
+use crate::warp::TruncatedNormal;
+use std::f32::consts::FRAC_PI_2;
+
+/// The widest vector of any level.
+const MAX_LANES: usize = 16;
+
+/// A placeholder for the lanes past the nodes.
+const UNUSED: Node = Node {
+    offset: 0.0,
+    cos_a: 1.0,
+    sin_a: 0.0,
+    weight: 0.0,
+};
+
+/// Appends the lobes with energy of every node of `fabric` seen from `wo` (in each set's
+/// frame) to `table`, in node order, warp first.
+#[inline]
+pub(super) fn fill_table<T: LobeSink>(
+    fabric: &Fabric,
+    consts: &[SetConsts; 2],
+    wo: [SetDir; 2],
+    table: &mut T,
+) {
+    fabric.dispatch.run(Fill {
+        fabric,
+        consts,
+        wo,
+        table,
+    });
+}
+
+struct Fill<'a, T> {
+    fabric: &'a Fabric,
+    consts: &'a [SetConsts; 2],
+    wo: [SetDir; 2],
+    table: &'a mut T,
+}
+
+impl<T: LobeSink> LaneOp for Fill<'_, T> {
+    type Output = ();
+
+    #[inline(always)]
+    fn run<L: Lane, H: Lane>(self) {
+        let schlick = self.fabric.params().fresnel == FresnelMode::Schlick;
+        let mut nodes = [(0usize, UNUSED); MAX_LANES];
+        let mut len = 0;
+        for (j, set) in self.fabric.sets.iter().enumerate() {
+            if self.consts[j].coverage == 0.0 {
+                continue;
+            }
+            for node in &set.nodes {
+                nodes[len] = (j, *node);
+                len += 1;
+                if len == L::WIDTH {
+                    flush::<L, T>(schlick, &nodes[..len], self.consts, self.wo, self.table);
+                    len = 0;
+                }
+            }
+        }
+        if len > 0 {
+            flush::<L, T>(schlick, &nodes[..len], self.consts, self.wo, self.table);
+        }
+    }
+}
+
+/// The lobes with energy of `nodes` (at most `L::WIDTH`), appended to `table`.
+#[inline(always)]
+fn flush<L: Lane, T: LobeSink>(
+    schlick: bool,
+    nodes: &[(usize, Node)],
+    consts: &[SetConsts; 2],
+    wo: [SetDir; 2],
+    table: &mut T,
+) {
+    if schlick {
+        node_lobes::<L, T, true>(nodes, consts, wo, table)
+    } else {
+        node_lobes::<L, T, false>(nodes, consts, wo, table)
+    }
+}
+
+/// `F_r` of `fresnel::fr` on lanes (weft-core's `fr_exact` or `fr_schlick`, 1 for an
+/// index that is not finite).
+#[inline(always)]
+fn fr<L: Lane, const SCHLICK: bool>(eta: L, cos_i: L) -> L {
+    let s = L::splat;
+    let one = s(1.0);
+    // f32::clamp(0, 1), NaN kept.
+    let cos_i = L::select(
+        cos_i.lt(s(0.0)),
+        s(0.0),
+        L::select(cos_i.gt(one), one, cos_i),
+    );
+    let f = if SCHLICK {
+        let r = (eta - one) / (eta + one);
+        let f0 = r * r;
+        let m = one - cos_i;
+        let m2 = m * m;
+        f0 + (one - f0) * m2 * m2 * m
+    } else {
+        let sin2_t = (one - cos_i * cos_i) / (eta * eta);
+        let cos_t = (one - sin2_t).max(s(0.0)).sqrt();
+        let rs = (cos_i - eta * cos_t) / (cos_i + eta * cos_t);
+        let rp = (eta * cos_i - cos_t) / (eta * cos_i + cos_t);
+        s(0.5) * (rs * rs + rp * rp)
+    };
+    L::select(eta.abs().lt(s(f32::INFINITY)), f, one)
+}
+
+/// [`NodeLobes::new`] of the nodes `nodes` (set, node), at most `L::WIDTH` of them, one
+/// per lane, appended to `table` where their energy is positive (a lane whose node `wo`
+/// does not see gets energies 0, and the rest of its lobes would be of no use).
+#[inline(always)]
+fn node_lobes<L: Lane, T: LobeSink, const SCHLICK: bool>(
+    nodes: &[(usize, Node)],
+    consts: &[SetConsts; 2],
+    wo: [SetDir; 2],
+    table: &mut T,
+) {
+    #[inline(always)]
+    fn gather<L: Lane>(nodes: &[(usize, Node)], f: impl Fn(usize, &Node) -> f32) -> L {
+        let mut values = [0.0f32; MAX_LANES];
+        for (v, (j, n)) in values.iter_mut().zip(nodes) {
+            *v = f(*j, n);
+        }
+        L::load(&values)
+    }
+    let s = L::splat;
+    let (zero, one) = (s(0.0), s(1.0));
+    let (cos_a, sin_a) = (
+        gather::<L>(nodes, |_, n| n.cos_a),
+        gather::<L>(nodes, |_, n| n.sin_a),
+    );
+    let (d, e, z) = (
+        gather::<L>(nodes, |j, _| wo[j].d),
+        gather::<L>(nodes, |j, _| wo[j].e),
+        gather::<L>(nodes, |j, _| wo[j].z),
+    );
+    // NodeFrame::to_node.
+    let (t, n, b) = (cos_a * d + sin_a * z, sin_a.negate() * d + cos_a * z, e);
+    // visible_length.
+    let len = (t * t + n * n).sqrt();
+    let p_o = L::select(len.gt(zero), (n / len).max(zero), zero);
+    let cos_theta_o = (n * n + b * b).sqrt();
+    let seen = |x: L| {
+        L::select(
+            p_o.gt(zero),
+            L::select(cos_theta_o.gt(zero), L::select(n.gt(zero), x, zero), zero),
+            zero,
+        )
+    };
+    let m_o = n / cos_theta_o;
+    let theta_o = atan2(t, cos_theta_o);
+    let mut means = [zero; 2];
+    let mut normals = [[zero; 5]; 2];
+    for k in 0..2 {
+        let mean = theta_o.negate() * gather::<L>(nodes, |j, _| consts[j].shrink[k]);
+        means[k] = mean;
+        normals[k] = TruncatedNormal::new_lanes(
+            gather::<L>(nodes, |j, _| consts[j].width[k]),
+            s(-FRAC_PI_2) - mean,
+            s(FRAC_PI_2) - mean,
+        );
+    }
+    let cos_half_phi_o = (s(0.5) * (one + m_o)).sqrt();
+    let eta = gather::<L>(nodes, |j, _| consts[j].eta);
+    let fr_in = fr::<L, SCHLICK>(eta, cos_theta_o);
+    let eta_exit = (eta * eta - t * t).sqrt() / cos_theta_o;
+    let ft_out = one - fr::<L, SCHLICK>(eta_exit, m_o);
+    let common = gather::<L>(nodes, |j, _| consts[j].coverage)
+        * gather::<L>(nodes, |_, n| n.weight)
+        * p_o
+        * m_o;
+    let transmitted = common * (one - fr_in) * ft_out * gather::<L>(nodes, |j, _| consts[j].albedo)
+        / cos_theta_o.max(s(MIN_COS_THETA_O));
+    // The share of a Gaussian lobe above the surface: 1 where sin(a) * mean >= 0, else
+    // the horizon share at the mean (its sine and cosine one lane at a time).
+    let above = |mean: L| {
+        let mut m = [0.0f32; MAX_LANES];
+        mean.store(&mut m);
+        let (mut sines, mut cosines) = ([0.0f32; MAX_LANES], [0.0f32; MAX_LANES]);
+        let up = (sin_a * mean).ge(zero);
+        let mut skip = [0.0f32; MAX_LANES];
+        L::select(up, one, zero).store(&mut skip);
+        for k in 0..L::WIDTH {
+            if skip[k] == 0.0 {
+                (sines[k], cosines[k]) = sin_cos(m[k]);
+            }
+        }
+        let share = horizon_share(cos_a, sin_a, L::load(&sines), L::load(&cosines));
+        L::select(up, one, share.max(s(MIN_HORIZON_SHARE)))
+    };
+    let kd = gather::<L>(nodes, |j, _| consts[j].kd);
+    let energy = [
+        seen(common * fr_in * s(SURFACE_SCALE) * cos_half_phi_o * above(means[0])),
+        seen(transmitted * (one - kd) * s(VOLUME_SCALE) * above(means[1])),
+        seen(transmitted * kd * s(DIFFUSE_SCALE) * s(0.5) * (one + cos_a)),
+    ];
+    let broad = gather::<L>(nodes, |j, _| consts[j].breadth[0]) * energy[0]
+        + gather::<L>(nodes, |j, _| consts[j].breadth[1]) * energy[1]
+        + energy[2];
+
+    // One lobe per lane.
+    let lanes = |x: L| {
+        let mut v = [0.0f32; MAX_LANES];
+        x.store(&mut v);
+        v
+    };
+    let (ca, sa, th, br) = (lanes(cos_a), lanes(sin_a), lanes(theta_o), lanes(broad));
+    let (mean0, mean1) = (lanes(means[0]), lanes(means[1]));
+    let en = [lanes(energy[0]), lanes(energy[1]), lanes(energy[2])];
+    let mut normal = [[[0.0f32; MAX_LANES]; 5]; 2];
+    for (out, parts) in normal.iter_mut().zip(&normals) {
+        for (o, &p) in out.iter_mut().zip(parts) {
+            *o = lanes(p);
+        }
+    }
+    let parts = |l: usize, k: usize| {
+        let n = &normal[l];
+        [n[0][k], n[1][k], n[2][k], n[3][k], n[4][k]]
+    };
+    // Only the lobes with energy, as `Outgoing::lobes_with_energy` keeps them.
+    let kept = nodes
+        .iter()
+        .enumerate()
+        .filter(|&(k, _)| en[0][k] + en[1][k] + en[2][k] > 0.0);
+    table.append(kept.map(|(k, &(j, _))| NodeLobes {
+        set: j,
+        frame: NodeFrame {
+            cos_a: ca[k],
+            sin_a: sa[k],
+        },
+        theta_o: th[k],
+        theta_mean: [mean0[k], mean1[k]],
+        theta: [
+            TruncatedNormal::from_parts(parts(0, k)),
+            TruncatedNormal::from_parts(parts(1, k)),
+        ],
+        broad: br[k],
+        energy: [en[0][k], en[1][k], en[2][k]],
+    }));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::mixture::Outgoing;
+    use super::super::table::{InlineLobes, Table};
+    use super::*;
+    use crate::simd::SimdLevel;
+    use crate::{PRESET_KEYS, Vec3};
+
+    /// Unit vectors on the upper hemisphere, pseudo-random and on its boundary.
+    fn directions(count: usize) -> Vec<Vec3> {
+        let mut state = 0x853c_49e6_748f_ea9bu64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let mut v: Vec<Vec3> = (0..count)
+            .map(|_| {
+                let z = next();
+                let phi = std::f32::consts::TAU * next();
+                let r = (1.0 - z * z).sqrt();
+                Vec3::new(r * phi.cos(), r * phi.sin(), z)
+            })
+            .collect();
+        v.extend([
+            Vec3::X,
+            Vec3::Y,
+            Vec3::Z,
+            -Vec3::X,
+            Vec3::new(0.0, -0.6, 0.8),
+        ]);
+        v
+    }
+
+    #[test]
+    fn every_level_fills_the_table_with_the_bits_of_the_one_node_lobes() {
+        let mut cases = Vec::new();
+        for key in PRESET_KEYS {
+            let p = crate::presets::preset(key).unwrap();
+            let mut schlick = p.clone();
+            schlick.fresnel = FresnelMode::Schlick;
+            cases.extend([p, schlick]);
+        }
+        let mut bare = crate::presets::preset("linen-plain").unwrap();
+        bare.threads[1].coverage = 0.0;
+        cases.push(bare);
+        let mut kept = 0;
+        for p in cases {
+            let fabric = Fabric::new(p).unwrap();
+            for wo in directions(60) {
+                let out = Outgoing::new(&fabric, wo).unwrap();
+                // Debug prints each float so that it reads back to the same bits.
+                let want: Vec<String> = out
+                    .lobes_with_energy(&fabric)
+                    .map(|l| format!("{l:?}"))
+                    .collect();
+                kept += want.len();
+                for level in SimdLevel::ALL.into_iter().filter(|l| l.is_available()) {
+                    let at = fabric.clone().with_simd_level(level).unwrap();
+                    let mut inline = InlineLobes::new();
+                    out.fill(&at, &mut inline);
+                    let mut table = Table::Heap(Vec::new());
+                    out.fill(&at, &mut table);
+                    for got in [inline.as_slice(), table.as_slice()] {
+                        let got: Vec<String> = got.iter().map(|l| format!("{l:?}")).collect();
+                        assert_eq!(got, want, "{level:?}: {wo}");
+                    }
+                }
+            }
+        }
+        assert!(kept > 1000, "{kept}");
+    }
+}
