@@ -1,6 +1,7 @@
 //! Warps from the unit square used by the sampling lobes, each with the density it realises.
 
 use crate::fastmath::{exp_neg, sin_cos};
+use crate::lanes::Lane;
 use crate::{Vec2, Vec3};
 use std::f32::consts::TAU;
 
@@ -66,6 +67,27 @@ pub(crate) struct TruncatedNormal {
     erf_span: f32,
 }
 
+/// [`erf`] on lanes, lane for lane the same bits.
+#[inline(always)]
+pub(crate) fn erf_lanes<L: Lane>(x: L) -> L {
+    let s = L::splat;
+    let a = x.abs();
+    let t = s(1.0) / (s(1.0) + s(0.327_591_1) * a);
+    let poly = t
+        * (s(0.254_829_6)
+            + t * (s(-0.284_496_74)
+                + t * (s(1.421_413_8) + t * (s(-1.453_152) + t * s(1.061_405_4)))));
+    let r = (s(1.0) - poly * exp_neg(a.negate() * a)).copysign(x);
+    L::select(a.ge(s(3.9)), s(1.0).copysign(x), r)
+}
+
+/// [`TruncatedNormal::density`] from its constants, on any lanes: `norm exp(-x^2
+/// inv_two_var)`.
+#[inline(always)]
+pub(crate) fn normal_density<L: Lane>(norm: L, inv_two_var: L, x: L) -> L {
+    norm * exp_neg(x.negate() * x * inv_two_var)
+}
+
 impl TruncatedNormal {
     /// A placeholder for lobes without energy (density 0); never sampled.
     pub const UNUSED: TruncatedNormal = TruncatedNormal {
@@ -93,7 +115,43 @@ impl TruncatedNormal {
     /// The density `g(gamma, x) / mass()` of the truncated distribution at `x` in `[lo, hi]`.
     #[inline]
     pub fn density(&self, x: f32) -> f32 {
-        self.norm * exp_neg(-x * x * self.inv_two_var)
+        normal_density(self.norm, self.inv_two_var, x)
+    }
+
+    /// [`TruncatedNormal::new`] on lanes: `[scale, inv_two_var, norm, erf_lo, erf_span]`
+    /// per lane, with the bits of the one-lane function (a test of `fabric` checks it);
+    /// [`TruncatedNormal::from_parts`] makes one lane's distribution of them.
+    #[inline(always)]
+    pub fn new_lanes<L: Lane>(gamma: L, lo: L, hi: L) -> [L; 5] {
+        let scale = gamma * L::splat(std::f32::consts::SQRT_2);
+        let erf_lo = erf_lanes(lo / scale);
+        let erf_span = erf_lanes(hi / scale) - erf_lo;
+        [
+            scale,
+            L::splat(0.5) / (gamma * gamma),
+            L::splat(2.0) / (gamma * L::splat((2.0 * std::f32::consts::PI).sqrt()) * erf_span),
+            erf_lo,
+            erf_span,
+        ]
+    }
+
+    /// The distribution of one lane of [`TruncatedNormal::new_lanes`].
+    #[inline(always)]
+    pub fn from_parts([scale, inv_two_var, norm, erf_lo, erf_span]: [f32; 5]) -> TruncatedNormal {
+        TruncatedNormal {
+            scale,
+            inv_two_var,
+            norm,
+            erf_lo,
+            erf_span,
+        }
+    }
+
+    /// The two constants of [`TruncatedNormal::density`]: `(norm, inv_two_var)`, for
+    /// [`normal_density`] on lanes.
+    #[inline]
+    pub fn density_consts(&self) -> (f32, f32) {
+        (self.norm, self.inv_two_var)
     }
 
     /// The mass of the untruncated distribution inside `[lo, hi]`: the density of the

@@ -84,9 +84,11 @@ impl Fabric {
         if self.node_count() <= INLINE_NODES {
             // One pass computes the nodes' lobes; the later passes read them from the stack.
             let mut table = InlineLobes::new();
-            table.extend(out.lobes_with_energy(self));
+            out.fill(self, &mut table);
             let lobes = || table.as_slice().iter().copied();
-            Mixture::new(self, &out, lobes).sample(u_lobe, u_dir)
+            Mixture::new(self, &out, lobes)
+                .on_table(table.as_slice())
+                .sample(u_lobe, u_dir)
         } else {
             Mixture::new(self, &out, || out.node_lobes(self)).sample(u_lobe, u_dir)
         }
@@ -100,9 +102,11 @@ impl Fabric {
         };
         if self.node_count() <= INLINE_NODES {
             let mut table = InlineLobes::new();
-            table.extend(out.lobes_with_energy(self));
+            out.fill(self, &mut table);
             let lobes = || table.as_slice().iter().copied();
-            Mixture::new(self, &out, lobes).pdf(wi)
+            Mixture::new(self, &out, lobes)
+                .on_table(table.as_slice())
+                .pdf(wi)
         } else {
             Mixture::new(self, &out, || out.node_lobes(self)).pdf(wi)
         }

@@ -42,7 +42,7 @@ impl<'a> FabricSampler<'a> {
         self.table.clear(fabric.node_count());
         self.totals = match &self.out {
             Some(out) => {
-                self.table.extend(out.lobes_with_energy(fabric));
+                out.fill(fabric, &mut self.table);
                 Totals::sum(self.table.as_slice().iter().copied(), out.gap)
             }
             None => Totals::ZERO,
@@ -71,11 +71,9 @@ impl FabricSampler<'_> {
     fn mixture<'s>(&'s self) -> Option<Mixture<'s, impl Fn() -> Copied<Iter<'s, NodeLobes>>>> {
         let out = self.out.as_ref()?;
         let lobes = self.table.as_slice();
-        Some(Mixture::with_totals(
-            self.fabric,
-            out,
-            move || lobes.iter().copied(),
-            self.totals,
-        ))
+        Some(
+            Mixture::with_totals(self.fabric, out, move || lobes.iter().copied(), self.totals)
+                .on_table(lobes),
+        )
     }
 }
