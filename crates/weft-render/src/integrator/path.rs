@@ -9,7 +9,7 @@ use super::PathTracer;
 use crate::Rgb;
 use crate::differential::RayDifferential;
 use crate::interaction::Interaction;
-use crate::light::LightTarget;
+use crate::light::{LightTarget, ShadingPoint};
 use crate::material::Bsdf;
 use crate::rng::SampleStream;
 use crate::scene::MAX_CROSSINGS;
@@ -36,7 +36,8 @@ impl PathTracer<'_> {
         let mut beta = Rgb::ONE;
         let mut specular_bounce = false;
         let mut prev_pdf = 0.0f32;
-        let mut prev_p = Vec3::ZERO;
+        // The previous vertex, where light sampling would have picked a light found now.
+        let mut prev = ShadingPoint::new(Vec3::ZERO, Vec3::ZERO);
         let mut depth = 0u32;
         let mut crossings = 0u32;
         let mut mask_crossings = 0u32;
@@ -58,8 +59,8 @@ impl PathTracer<'_> {
                         continue;
                     }
                     let w = self.found_light_weight(depth, specular_bounce, prev_pdf, || {
-                        scene.light_sampler.pmf(li as usize)
-                            * light.pdf_li(prev_p, d, &LightTarget::Infinite)
+                        let target = LightTarget::Infinite;
+                        (scene.light_sampler).pdf_li(&scene.lights, &prev, li as usize, d, &target)
                     });
                     l += beta * le * w;
                 }
@@ -72,8 +73,14 @@ impl PathTracer<'_> {
             if let Some((li, le)) = scene.emitted(&it, wo) {
                 if le != Rgb::ZERO && !(hide && depth == 0) {
                     let w = self.found_light_weight(depth, specular_bounce, prev_pdf, || {
-                        scene.light_sampler.pmf(li as usize)
-                            * scene.lights[li as usize].pdf_li(prev_p, -wo, &it.as_light_target())
+                        let target = it.as_light_target();
+                        (scene.light_sampler).pdf_li(
+                            &scene.lights,
+                            &prev,
+                            li as usize,
+                            -wo,
+                            &target,
+                        )
                     });
                     l += beta * le * w;
                 }
@@ -98,8 +105,9 @@ impl PathTracer<'_> {
             // Next-event estimation.
             let u_light = s.next_1d();
             let u_light2 = s.next_2d();
+            let mut at = ShadingPoint::new(it.p, bsdf.reflecting_side());
             if flags.has_density() && !scene.lights.is_empty() {
-                l += beta * self.sample_direct(&it, &bsdf, u_light, u_light2);
+                l += beta * self.sample_direct(&it, &mut at, &bsdf, u_light, u_light2);
             }
 
             // Continue the path by sampling the BSDF.
@@ -128,7 +136,7 @@ impl PathTracer<'_> {
             }
             specular_bounce = bs.specular;
             prev_pdf = bs.pdf;
-            prev_p = it.p;
+            prev = at;
             depth += 1;
 
             // Russian roulette.
@@ -150,14 +158,18 @@ impl PathTracer<'_> {
 
     /// One light sample, with its MIS weight, for the reflected radiance at `it`.
     #[inline]
-    fn sample_direct(&mut self, it: &Interaction, bsdf: &Bsdf, u_light: f32, u: Vec2) -> Rgb {
+    fn sample_direct(
+        &mut self,
+        it: &Interaction,
+        at: &mut ShadingPoint,
+        bsdf: &Bsdf,
+        u_light: f32,
+        u: Vec2,
+    ) -> Rgb {
         let scene = self.scene;
         let strategy = self.settings.strategy;
-        let (li, pmf, _) = scene.light_sampler.sample(u_light);
-        if pmf == 0.0 {
-            return Rgb::ZERO;
-        }
-        let Some(ls) = scene.lights[li].sample_li(it.p, u) else {
+        let Some((_, pmf, ls)) = scene.light_sampler.sample_li(&scene.lights, at, u_light, u)
+        else {
             return Rgb::ZERO;
         };
         if strategy == Strategy::BsdfOnly && !ls.delta {

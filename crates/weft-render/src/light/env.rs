@@ -18,6 +18,7 @@ use std::sync::Arc;
 
 use glam::{Mat3, Vec2, Vec3};
 
+use super::env_tiles::EnvTiles;
 use super::{LightSample, LightTarget};
 use crate::Rgb;
 use crate::distribution::Distribution2D;
@@ -34,6 +35,9 @@ pub struct EnvMap {
     /// Radiance scale.
     pub scale: f32,
     dist: Distribution2D,
+    /// The same cells in tiles, for selection at a shading point (`env_tiles.rs`); boxed,
+    /// so that a `Light` stays small.
+    tiles: Box<EnvTiles>,
     integral: f32,
 }
 
@@ -113,11 +117,13 @@ impl EnvMap {
             }
         }
         let dist = Distribution2D::new(&weights, w, cells_v);
+        let tiles = Box::new(EnvTiles::new(&weights, w, cells_v, 0.5 / w as f32));
         Ok(EnvMap {
             image,
             rotation,
             scale,
             dist,
+            tiles,
             integral: integral as f32,
         })
     }
@@ -212,6 +218,82 @@ impl EnvMap {
             delta: false,
             target: LightTarget::Infinite,
         })
+    }
+}
+
+impl EnvMap {
+    /// Number of tiles (selection at a point picks one, then a direction in it).
+    #[inline]
+    pub(crate) fn tile_count(&self) -> usize {
+        self.tiles.len()
+    }
+
+    /// Each tile's selection weight at a point whose BSDF reflects to the side of world
+    /// normal `n` (zero: to every side), written to `out[..tile_count]`.
+    #[inline]
+    pub(crate) fn tile_importance(&self, n: Vec3, out: &mut [f32]) {
+        let n = if n == Vec3::ZERO {
+            n
+        } else {
+            self.rotation.transpose() * n
+        };
+        self.tiles.importance(n, self.scale, out);
+    }
+
+    /// Tile `t`'s selection weight for normal `n` (as [`EnvMap::tile_importance`]).
+    #[inline]
+    pub(crate) fn tile_weight(&self, n: Vec3, t: usize) -> f32 {
+        let n = if n == Vec3::ZERO {
+            n
+        } else {
+            self.rotation.transpose() * n
+        };
+        self.tiles.weight(n, self.scale, t)
+    }
+
+    /// Sample a direction of incident light in tile `t`; the pdf is that of the tile's
+    /// own distribution (solid angle).
+    #[inline]
+    pub(crate) fn sample_tile(&self, t: usize, u: Vec2) -> Option<LightSample> {
+        let (grid, pdf_uv) = self.tiles.sample(t, u);
+        if pdf_uv == 0.0 {
+            return None;
+        }
+        let mut uv = grid;
+        uv.x += self.half_texel();
+        if uv.x >= 1.0 {
+            uv.x -= 1.0;
+        }
+        let sin_theta = (uv.y * PI).sin();
+        if sin_theta <= 0.0 {
+            return None;
+        }
+        let wi = self.rotation * uv_to_dir(uv);
+        Some(LightSample {
+            li: self.le(wi),
+            wi,
+            pdf: pdf_uv / (2.0 * PI * PI * sin_theta),
+            delta: false,
+            target: LightTarget::Infinite,
+        })
+    }
+
+    /// The tile holding world direction `w`, and the solid-angle density of
+    /// [`EnvMap::sample_tile`] for that tile there.
+    #[inline]
+    pub(crate) fn tile_pdf(&self, w: Vec3) -> (usize, f32) {
+        let d = self.rotation.transpose() * w;
+        let mut uv = dir_to_uv(d);
+        let sin_theta = (uv.y * PI).sin();
+        uv.x -= self.half_texel();
+        if uv.x < 0.0 {
+            uv.x += 1.0;
+        }
+        let (t, pdf_uv) = self.tiles.pdf(uv);
+        if sin_theta <= 0.0 {
+            return (t, 0.0);
+        }
+        (t, pdf_uv / (2.0 * PI * PI * sin_theta))
     }
 }
 

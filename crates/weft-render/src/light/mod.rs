@@ -1,8 +1,10 @@
 //! Lights: area lights on shapes (`area.rs`), point, spot and directional lights,
 //! point lights with a textured field of view (`projective.rs`), and environment lights,
 //! constant or an equirectangular image (`env.rs`); `sampler.rs`
-//! picks one for each light sample (a fixed share for the lights at infinity, power within
-//! each group).
+//! picks one for each light sample: by the light each gives the shading point, an
+//! environment map's tiles of directions (`env_tiles.rs`) each as a light of its own, or
+//! (for scenes of many or of spot and projector lights) a fixed share for the lights at
+//! infinity and power within each group.
 //!
 //! One interface for every kind, so the integrator never asks which kind a light is:
 //! [`Light::sample_li`] samples incident light at a point, [`Light::pdf_li`] is its
@@ -14,8 +16,11 @@
 
 mod area;
 mod env;
+mod env_tiles;
 mod projective;
 mod sampler;
+#[cfg(test)]
+mod selection_tests;
 
 use std::f32::consts::PI;
 
@@ -25,7 +30,7 @@ use weft_core::{Frame, sample_uniform_sphere};
 pub use area::{AreaLight, Emission};
 pub use env::{EnvMap, EnvMapError, uv_to_dir};
 pub use projective::{ProjectiveKind, ProjectiveLight};
-pub use sampler::LightSampler;
+pub use sampler::{LightSampler, ShadingPoint};
 
 use crate::Rgb;
 use crate::math::luminance;

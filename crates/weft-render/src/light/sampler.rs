@@ -1,23 +1,286 @@
-//! Light selection: environment (and directional) lights as one group, lights in the
-//! scene as another, each group picked with a fixed share of the probability and lights
-//! within a group in proportion to their power.
+//! Light selection: at each shading point, by the light each light gives that point,
+//! when the scene has few lights of the kinds it can bound; otherwise a fixed share per
+//! group (lights at infinity, finite lights) and power within a group.
 //!
-//! Power alone starves a small bright light beside an environment: the environment's
-//! "power" is its radiance over a disc the size of the scene, so a key light of a few
-//! square metres got an eighth of the light samples in the default scene while it gave
-//! about half the light. As in pbrt-v4's light BVH, the lights at infinity (n of them)
+//! **At a point.** Each light's weight is a bound of the irradiance it gives the point
+//! without shadows, on the side the point's BSDF reflects to (when it only reflects):
+//! an area light's radiance times its area over the squared distance to its bounding
+//! sphere, times bounds of the cosines at the receiver and at the emitter over that
+//! sphere; a point light's intensity over the squared distance times the receiver's
+//! cosine; a directional light's irradiance times that cosine; a constant environment's
+//! radiance times pi (4 pi with no side); and an environment map's tiles of directions
+//! (`env_tiles.rs`), each a light of its own, their energy times the bound of the cosine
+//! over the tile's cone. So a light behind the reflecting side, or an environment's
+//! directions below the point's horizon, are not sampled, and the sun of an environment
+//! gets the samples where it lights the point. The weights are an estimate, not the
+//! contribution: where one is zero but light arrives, BSDF sampling still finds it, with
+//! MIS weight 1 (the weight uses the same selection probability, computed again at the
+//! path's previous vertex).
+//!
+//! **Fixed shares** (more than [`MAX_PER_POINT`] entries, or a spot or projector light,
+//! or a single light): as in pbrt-v4's light BVH, the lights at infinity (n of them)
 //! together get n / (n + 1) of the probability when the scene also has finite lights, and
 //! the finite lights the rest; a group whose power is zero gives its share to the other.
-//! The probabilities do not depend on the shading point, so a path's MIS weight for a light
-//! it found needs only [`LightSampler::pmf`].
+//! Power alone starved a small bright light beside an environment, whose "power" is its
+//! radiance over a disc the size of the scene.
 
-use super::Light;
+use glam::{Vec2, Vec3};
+
+use super::{Light, LightSample, LightTarget};
 use crate::distribution::Distribution1D;
+use crate::math::luminance;
 
-/// Picks lights: a fixed share per group (at infinity, finite), power within a group.
+/// Most entries (lights, and an environment map's tiles) weighed at each point.
+pub const MAX_PER_POINT: usize = 160;
+
+/// Where light is sampled for: a point, and the normal of the side its BSDF reflects to
+/// (zero when it also transmits).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShadingPoint {
+    /// Position.
+    pub p: Vec3,
+    /// Unit normal of the reflecting side, or zero.
+    pub n: Vec3,
+    /// The sum of the selection weights here, once [`LightSampler::sample_li`] has
+    /// computed it (NaN before), so that the MIS weight of a light the path finds next
+    /// needs only that light's weight.
+    weight_sum: f32,
+}
+
+impl ShadingPoint {
+    /// The point `p` whose BSDF reflects to the side of `n` (zero: to every side).
+    #[inline]
+    pub fn new(p: Vec3, n: Vec3) -> ShadingPoint {
+        ShadingPoint {
+            p,
+            n,
+            weight_sum: f32::NAN,
+        }
+    }
+}
+
+/// What a light's selection weight at a point is computed from.
+#[derive(Clone, Copy, Debug)]
+enum Entry {
+    /// An area light: bounding sphere, radiance luminance times area, and the emitting
+    /// side's normal when the light is flat and one-sided.
+    Area {
+        centre: Vec3,
+        radius: f32,
+        flux: f32,
+        normal: Option<Vec3>,
+    },
+    /// A point light: intensity luminance.
+    Point { position: Vec3, intensity: f32 },
+    /// A directional light: irradiance luminance.
+    Directional { direction: Vec3, irradiance: f32 },
+    /// A constant environment: radiance luminance.
+    Constant { radiance: f32 },
+    /// An environment map: its tiles follow, one entry each.
+    EnvMap,
+}
+
+/// Per-point selection: one entry per light, an environment map's tiles after its
+/// light's entry.
+#[derive(Clone, Debug)]
+struct PerPoint {
+    /// Per light: what its weight comes from, and its first slot in the weights.
+    entries: Vec<(Entry, usize)>,
+    /// The light of each slot, and the tile for an environment map's.
+    slots: Vec<(usize, usize)>,
+}
+
+/// Picks lights: by their light at the point, or a fixed share per group and power.
 #[derive(Clone, Debug)]
 pub struct LightSampler {
     dist: Distribution1D,
+    per_point: Option<PerPoint>,
+}
+
+/// The cosine bound over a cone of half-angle d around unit `w` (`cos_d`, `sin_d`) for
+/// unit `n`: the largest cos(n, x) for x in the cone, at least 0.
+#[inline]
+fn cone_cos(n: Vec3, w: Vec3, cos_d: f32, sin_d: f32) -> f32 {
+    let c = n.dot(w).clamp(-1.0, 1.0);
+    if c >= cos_d {
+        return 1.0;
+    }
+    let s = (1.0 - c * c).max(0.0).sqrt();
+    (c * cos_d + s * sin_d).max(0.0)
+}
+
+impl Entry {
+    fn new(light: &Light) -> Option<Entry> {
+        Some(match light {
+            Light::Area(a) => {
+                let mut centre = Vec3::ZERO;
+                let mut weight = 0.0f32;
+                for t in &a.triangles {
+                    let area = 0.5 * (t[1] - t[0]).cross(t[2] - t[0]).length();
+                    centre += (t[0] + t[1] + t[2]) * (area / 3.0);
+                    weight += area;
+                }
+                if weight > 0.0 {
+                    centre /= weight;
+                } else if let Some(t) = a.triangles.first() {
+                    centre = t[0];
+                }
+                let radius = a
+                    .triangles
+                    .iter()
+                    .flatten()
+                    .map(|v| v.distance(centre))
+                    .fold(0.0f32, f32::max)
+                    * (1.0 + 1e-4);
+                let normals = a
+                    .triangles
+                    .iter()
+                    .map(|t| (t[1] - t[0]).cross(t[2] - t[0]).normalize_or_zero());
+                let first = normals.clone().next().unwrap_or(Vec3::ZERO);
+                let flat = first != Vec3::ZERO && normals.clone().all(|n| n.dot(first) > 0.9999);
+                Entry::Area {
+                    centre,
+                    radius,
+                    flux: luminance(a.emission.radiance).max(0.0) * a.area,
+                    normal: (flat && !a.emission.two_sided).then_some(first),
+                }
+            }
+            Light::Point {
+                position,
+                intensity,
+            } => Entry::Point {
+                position: *position,
+                intensity: luminance(*intensity).max(0.0),
+            },
+            Light::Directional {
+                direction,
+                irradiance,
+            } => Entry::Directional {
+                direction: *direction,
+                irradiance: luminance(*irradiance).max(0.0),
+            },
+            Light::ConstantEnv { radiance } => Entry::Constant {
+                radiance: luminance(*radiance).max(0.0),
+            },
+            Light::EnvMap(_) => Entry::EnvMap,
+            Light::Spot { .. } | Light::Projective(_) => return None,
+        })
+    }
+
+    /// The weight at `at` (an environment map's are its tiles', written by the caller).
+    #[inline]
+    fn weight(&self, at: &ShadingPoint) -> f32 {
+        let n = at.n;
+        let receiver = |w: Vec3| {
+            if n == Vec3::ZERO {
+                1.0
+            } else {
+                n.dot(w).max(0.0)
+            }
+        };
+        let v = match *self {
+            Entry::Area {
+                centre,
+                radius,
+                flux,
+                normal,
+            } => {
+                let d = centre - at.p;
+                let d2 = d.length_squared();
+                let r2 = radius * radius;
+                if d2 <= r2 {
+                    return flux / r2.max(f32::MIN_POSITIVE);
+                }
+                let dist = d2.sqrt();
+                let w = d / dist;
+                let sin_d = radius / dist;
+                let cos_d = (1.0 - sin_d * sin_d).max(0.0).sqrt();
+                let cos_r = if n == Vec3::ZERO {
+                    1.0
+                } else {
+                    cone_cos(n, w, cos_d, sin_d)
+                };
+                let cos_e = normal.map_or(1.0, |nl| cone_cos(nl, -w, cos_d, sin_d));
+                flux * cos_r * cos_e / d2
+            }
+            Entry::Point {
+                position,
+                intensity,
+            } => {
+                let d = position - at.p;
+                let d2 = d.length_squared();
+                if d2 == 0.0 {
+                    return 0.0;
+                }
+                intensity * receiver(d / d2.sqrt()) / d2
+            }
+            Entry::Directional {
+                direction,
+                irradiance,
+            } => irradiance * receiver(direction),
+            Entry::Constant { radiance } => {
+                let sphere = if n == Vec3::ZERO { 4.0 } else { 1.0 };
+                radiance * std::f32::consts::PI * sphere
+            }
+            Entry::EnvMap => 0.0,
+        };
+        if v.is_finite() { v.max(0.0) } else { 0.0 }
+    }
+}
+
+impl PerPoint {
+    fn new(lights: &[Light]) -> Option<PerPoint> {
+        let mut entries = Vec::with_capacity(lights.len());
+        let mut slots = Vec::new();
+        for (i, l) in lights.iter().enumerate() {
+            let e = Entry::new(l)?;
+            entries.push((e, slots.len()));
+            match l {
+                Light::EnvMap(m) => slots.extend((0..m.tile_count()).map(|t| (i, t))),
+                _ => slots.push((i, 0)),
+            }
+        }
+        (slots.len() >= 2 && slots.len() <= MAX_PER_POINT).then_some(PerPoint { entries, slots })
+    }
+
+    /// Every slot's weight at `at` into `out` (zero past the last slot); returns their
+    /// sum, taken in eight lanes (the same sum wherever it is computed).
+    #[inline]
+    fn weights(&self, lights: &[Light], at: &ShadingPoint, out: &mut [f32; MAX_PER_POINT]) -> f32 {
+        for (i, (e, first)) in self.entries.iter().enumerate() {
+            match (e, &lights[i]) {
+                (Entry::EnvMap, Light::EnvMap(m)) => m.tile_importance(at.n, &mut out[*first..]),
+                _ => out[*first] = e.weight(at),
+            }
+        }
+        let mut lanes = [0.0f32; 8];
+        for chunk in out.chunks_exact(8) {
+            for (l, &x) in lanes.iter_mut().zip(chunk) {
+                *l += x;
+            }
+        }
+        lanes.iter().sum()
+    }
+
+    /// The weight at `at` of light `i`'s slot for direction `wi` (an environment map's
+    /// tile holding it), and the light's (or tile's) density for `wi`.
+    #[inline]
+    fn weight_and_pdf(
+        &self,
+        lights: &[Light],
+        at: &ShadingPoint,
+        i: usize,
+        wi: Vec3,
+        target: &LightTarget,
+    ) -> (f32, f32) {
+        match (&lights[i], target) {
+            (Light::EnvMap(m), LightTarget::Infinite) => {
+                let (t, pdf) = m.tile_pdf(wi);
+                (m.tile_weight(at.n, t), pdf)
+            }
+            (l, _) => (self.entries[i].0.weight(at), l.pdf_li(at.p, wi, target)),
+        }
+    }
 }
 
 impl LightSampler {
@@ -54,16 +317,101 @@ impl LightSampler {
             .collect();
         LightSampler {
             dist: Distribution1D::new(&weights),
+            per_point: PerPoint::new(lights),
         }
     }
 
-    /// Pick a light; returns (index, probability, remapped u).
+    /// Pick a light for `at` with `u_light` and sample it with `u`: returns the light's
+    /// index, the probability of its pick, and its sample (whose pdf is the light's own,
+    /// for an environment map's tile the tile's). Keeps the sum of the weights in `at`.
     #[inline]
-    pub fn sample(&self, u: f32) -> (usize, f32, f32) {
-        self.dist.sample_discrete(u)
+    pub(crate) fn sample_li(
+        &self,
+        lights: &[Light],
+        at: &mut ShadingPoint,
+        u_light: f32,
+        u: Vec2,
+    ) -> Option<(usize, f32, LightSample)> {
+        let Some(pp) = &self.per_point else {
+            let (li, pmf, _) = self.dist.sample_discrete(u_light);
+            if pmf == 0.0 {
+                return None;
+            }
+            return Some((li, pmf, lights[li].sample_li(at.p, u)?));
+        };
+        let mut w = [0.0f32; MAX_PER_POINT];
+        let total = pp.weights(lights, at, &mut w);
+        at.weight_sum = total;
+        if !(total > 0.0 && total.is_finite()) {
+            return None;
+        }
+        // The slot where the running sum passes u * total (the last lit one at the end),
+        // found by runs of eight.
+        let target = u_light * total;
+        let mut sum = 0.0f32;
+        let mut pick = None;
+        let mut start = 0;
+        for chunk in w[..pp.slots.len()].chunks(8) {
+            let s: f32 = chunk.iter().sum();
+            if sum + s > target || start + chunk.len() == pp.slots.len() {
+                for (k, &x) in chunk.iter().enumerate() {
+                    if x > 0.0 {
+                        pick = Some(start + k);
+                        sum += x;
+                        if sum > target {
+                            break;
+                        }
+                    }
+                }
+                break;
+            }
+            if s > 0.0 {
+                pick = (0..chunk.len())
+                    .rev()
+                    .find(|&k| chunk[k] > 0.0)
+                    .map(|k| start + k);
+            }
+            sum += s;
+            start += chunk.len();
+        }
+        let k = pick?;
+        let pmf = w[k] / total;
+        let (li, tile) = pp.slots[k];
+        let ls = match &lights[li] {
+            Light::EnvMap(m) => m.sample_tile(tile, u)?,
+            l => l.sample_li(at.p, u)?,
+        };
+        Some((li, pmf, ls))
     }
 
-    /// Probability of picking light `i`.
+    /// The density with which [`LightSampler::sample_li`] at `from` returns direction
+    /// `wi` towards `target` on light `i` (a point of its surface, or infinity): the
+    /// probability of the pick times the light's (or tile's) solid-angle density.
+    #[inline]
+    pub(crate) fn pdf_li(
+        &self,
+        lights: &[Light],
+        from: &ShadingPoint,
+        i: usize,
+        wi: Vec3,
+        target: &LightTarget,
+    ) -> f32 {
+        let Some(pp) = &self.per_point else {
+            return self.pmf(i) * lights[i].pdf_li(from.p, wi, target);
+        };
+        let total = if from.weight_sum.is_nan() {
+            pp.weights(lights, from, &mut [0.0f32; MAX_PER_POINT])
+        } else {
+            from.weight_sum
+        };
+        if !(total > 0.0 && total.is_finite()) {
+            return 0.0;
+        }
+        let (weight, pdf) = pp.weight_and_pdf(lights, from, i, wi, target);
+        weight / total * pdf
+    }
+
+    /// Probability of picking light `i` with the fixed shares.
     #[inline]
     pub fn pmf(&self, i: usize) -> f32 {
         self.dist.discrete_pdf(i)

@@ -80,6 +80,21 @@ impl<'a, 's> Bsdf<'a, 's> {
         }
     }
 
+    /// The world normal of the side this BSDF reflects to, when it only reflects (zero
+    /// when it transmits too, or scatters nothing): light selection weighs lights by the
+    /// light they give that side.
+    #[inline]
+    pub fn reflecting_side(&self) -> Vec3 {
+        let f = self.flags();
+        if f.transmission || !f.reflection {
+            Vec3::ZERO
+        } else if self.wo.z < 0.0 {
+            -self.frame.z
+        } else {
+            self.frame.z
+        }
+    }
+
     /// BSDF times |cos theta_i| for world direction `wi`.
     #[inline]
     pub fn eval(&self, wi: Vec3) -> Rgb {
