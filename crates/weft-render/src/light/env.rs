@@ -228,6 +228,12 @@ impl EnvMap {
         self.tiles.len()
     }
 
+    /// Each tile's energy (unscaled; proportional to its share of the map's sampling).
+    #[inline]
+    pub(crate) fn tile_energies(&self) -> &[f32] {
+        &self.tiles.energy
+    }
+
     /// Each tile's selection weight at a point whose BSDF reflects to the side of world
     /// normal `n` (zero: to every side), written to `out[..tile_count]`.
     #[inline]

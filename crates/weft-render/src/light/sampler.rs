@@ -88,7 +88,16 @@ struct PerPoint {
     entries: Vec<(Entry, usize)>,
     /// The light of each slot, and the tile for an environment map's.
     slots: Vec<(usize, usize)>,
+    /// The fixed shares over the slots (an environment map's tiles by their energy), of
+    /// which every pick takes [`DEFENSIVE`].
+    fixed: Distribution1D,
 }
+
+/// The part of the probability given by the fixed shares at every point: the weights of
+/// a point are an estimate, which for a BSDF far from Lambertian (velvet's rim at grazing
+/// angles) can rate a light low where it gives much light; with this floor the
+/// probability of a pick is never below a quarter of the fixed shares'.
+pub const DEFENSIVE: f32 = 0.25;
 
 /// Picks lights: by their light at the point, or a fixed share per group and power.
 #[derive(Clone, Debug)]
@@ -229,41 +238,79 @@ impl Entry {
 }
 
 impl PerPoint {
-    fn new(lights: &[Light]) -> Option<PerPoint> {
+    fn new(lights: &[Light], fixed: &Distribution1D) -> Option<PerPoint> {
         let mut entries = Vec::with_capacity(lights.len());
         let mut slots = Vec::new();
+        let mut shares = Vec::new();
         for (i, l) in lights.iter().enumerate() {
             let e = Entry::new(l)?;
             entries.push((e, slots.len()));
+            let share = fixed.discrete_pdf(i);
             match l {
-                Light::EnvMap(m) => slots.extend((0..m.tile_count()).map(|t| (i, t))),
-                _ => slots.push((i, 0)),
+                Light::EnvMap(m) => {
+                    slots.extend((0..m.tile_count()).map(|t| (i, t)));
+                    let energies = m.tile_energies();
+                    let sum: f64 = energies.iter().map(|&e| f64::from(e)).sum();
+                    shares.extend(energies.iter().map(|&e| {
+                        if sum > 0.0 {
+                            (f64::from(share) * f64::from(e) / sum) as f32
+                        } else {
+                            0.0
+                        }
+                    }));
+                }
+                _ => {
+                    slots.push((i, 0));
+                    shares.push(share);
+                }
             }
         }
-        (slots.len() >= 2 && slots.len() <= MAX_PER_POINT).then_some(PerPoint { entries, slots })
+        (slots.len() >= 2 && slots.len() <= MAX_PER_POINT).then(|| PerPoint {
+            entries,
+            slots,
+            fixed: Distribution1D::new(&shares),
+        })
     }
 
-    /// Every slot's weight at `at` into `out` (zero past the last slot); returns their
-    /// sum, taken in eight lanes (the same sum wherever it is computed).
+    /// The probability of picking slot `k` of weight `w` when the weights sum to
+    /// `total`: the point's share and the fixed one mixed (the fixed alone where no light
+    /// has weight).
     #[inline]
-    fn weights(&self, lights: &[Light], at: &ShadingPoint, out: &mut [f32; MAX_PER_POINT]) -> f32 {
+    fn pmf(&self, k: usize, w: f32, total: f32) -> f32 {
+        let fixed = self.fixed.discrete_pdf(k);
+        if total > 0.0 && total.is_finite() {
+            (1.0 - DEFENSIVE) * (w / total) + DEFENSIVE * fixed
+        } else {
+            fixed
+        }
+    }
+
+    /// Every slot's weight at `at` into `out` (zero past the last slot), and the sums of
+    /// its runs of eight into `runs`; returns the sum of all (the same sum wherever it is
+    /// computed).
+    #[inline]
+    fn weights(
+        &self,
+        lights: &[Light],
+        at: &ShadingPoint,
+        out: &mut [f32; MAX_PER_POINT],
+        runs: &mut [f32; MAX_PER_POINT / 8],
+    ) -> f32 {
         for (i, (e, first)) in self.entries.iter().enumerate() {
             match (e, &lights[i]) {
                 (Entry::EnvMap, Light::EnvMap(m)) => m.tile_importance(at.n, &mut out[*first..]),
                 _ => out[*first] = e.weight(at),
             }
         }
-        let mut lanes = [0.0f32; 8];
-        for chunk in out.chunks_exact(8) {
-            for (l, &x) in lanes.iter_mut().zip(chunk) {
-                *l += x;
-            }
+        let n = self.slots.len().div_ceil(8);
+        for (r, chunk) in runs[..n].iter_mut().zip(out.chunks_exact(8)) {
+            *r = chunk.iter().sum();
         }
-        lanes.iter().sum()
+        runs[..n].iter().sum()
     }
 
-    /// The weight at `at` of light `i`'s slot for direction `wi` (an environment map's
-    /// tile holding it), and the light's (or tile's) density for `wi`.
+    /// Light `i`'s slot for direction `wi` (an environment map's tile holding it), its
+    /// weight at `at`, and the light's (or tile's) density for `wi`.
     #[inline]
     fn weight_and_pdf(
         &self,
@@ -272,13 +319,14 @@ impl PerPoint {
         i: usize,
         wi: Vec3,
         target: &LightTarget,
-    ) -> (f32, f32) {
+    ) -> (usize, f32, f32) {
+        let (entry, first) = self.entries[i];
         match (&lights[i], target) {
             (Light::EnvMap(m), LightTarget::Infinite) => {
                 let (t, pdf) = m.tile_pdf(wi);
-                (m.tile_weight(at.n, t), pdf)
+                (first + t, m.tile_weight(at.n, t), pdf)
             }
-            (l, _) => (self.entries[i].0.weight(at), l.pdf_li(at.p, wi, target)),
+            (l, _) => (first, entry.weight(at), l.pdf_li(at.p, wi, target)),
         }
     }
 }
@@ -315,9 +363,10 @@ impl LightSampler {
                 }
             })
             .collect();
+        let dist = Distribution1D::new(&weights);
         LightSampler {
-            dist: Distribution1D::new(&weights),
-            per_point: PerPoint::new(lights),
+            per_point: PerPoint::new(lights, &dist),
+            dist,
         }
     }
 
@@ -340,48 +389,71 @@ impl LightSampler {
             return Some((li, pmf, lights[li].sample_li(at.p, u)?));
         };
         let mut w = [0.0f32; MAX_PER_POINT];
-        let total = pp.weights(lights, at, &mut w);
+        let mut runs = [0.0f32; MAX_PER_POINT / 8];
+        let total = pp.weights(lights, at, &mut w, &mut runs);
         at.weight_sum = total;
-        if !(total > 0.0 && total.is_finite()) {
-            return None;
-        }
-        // The slot where the running sum passes u * total (the last lit one at the end),
-        // found by runs of eight.
-        let target = u_light * total;
-        let mut sum = 0.0f32;
-        let mut pick = None;
-        let mut start = 0;
-        for chunk in w[..pp.slots.len()].chunks(8) {
-            let s: f32 = chunk.iter().sum();
-            if sum + s > target || start + chunk.len() == pp.slots.len() {
-                for (k, &x) in chunk.iter().enumerate() {
-                    if x > 0.0 {
-                        pick = Some(start + k);
-                        sum += x;
-                        if sum > target {
-                            break;
-                        }
-                    }
-                }
-                break;
+        let k = if !(total > 0.0 && total.is_finite()) || u_light < DEFENSIVE {
+            // The fixed shares.
+            let u = if total > 0.0 && total.is_finite() {
+                u_light / DEFENSIVE
+            } else {
+                u_light
+            };
+            let (k, p, _) = pp.fixed.sample_discrete(u.min(1.0 - f32::EPSILON));
+            if p == 0.0 {
+                return None;
             }
-            if s > 0.0 {
-                pick = (0..chunk.len())
-                    .rev()
-                    .find(|&k| chunk[k] > 0.0)
-                    .map(|k| start + k);
-            }
-            sum += s;
-            start += chunk.len();
-        }
-        let k = pick?;
-        let pmf = w[k] / total;
+            k
+        } else {
+            Self::pick(
+                &w,
+                &runs,
+                pp.slots.len(),
+                (u_light - DEFENSIVE) / (1.0 - DEFENSIVE) * total,
+            )?
+        };
+        let pmf = pp.pmf(k, w[k], total);
         let (li, tile) = pp.slots[k];
         let ls = match &lights[li] {
             Light::EnvMap(m) => m.sample_tile(tile, u)?,
             l => l.sample_li(at.p, u)?,
         };
         Some((li, pmf, ls))
+    }
+
+    /// The slot of `w` (`slots` of them, run sums `runs`) where the running sum passes
+    /// `target` (the last lit one, should rounding leave it short): first its run of
+    /// eight, then the slot in the run.
+    #[inline]
+    fn pick(
+        w: &[f32; MAX_PER_POINT],
+        runs: &[f32; MAX_PER_POINT / 8],
+        slots: usize,
+        target: f32,
+    ) -> Option<usize> {
+        let mut before = 0.0f32;
+        let mut run = None;
+        for (j, &r) in runs[..slots.div_ceil(8)].iter().enumerate() {
+            if r > 0.0 {
+                run = Some((j, before));
+                if before + r > target {
+                    break;
+                }
+                before += r;
+            }
+        }
+        let (j, mut sum) = run?;
+        let mut pick = None;
+        for (k, &x) in w[8 * j..8 * j + 8].iter().enumerate() {
+            if x > 0.0 {
+                pick = Some(8 * j + k);
+                sum += x;
+                if sum > target {
+                    break;
+                }
+            }
+        }
+        pick
     }
 
     /// The density with which [`LightSampler::sample_li`] at `from` returns direction
@@ -400,15 +472,13 @@ impl LightSampler {
             return self.pmf(i) * lights[i].pdf_li(from.p, wi, target);
         };
         let total = if from.weight_sum.is_nan() {
-            pp.weights(lights, from, &mut [0.0f32; MAX_PER_POINT])
+            let mut runs = [0.0f32; MAX_PER_POINT / 8];
+            pp.weights(lights, from, &mut [0.0f32; MAX_PER_POINT], &mut runs)
         } else {
             from.weight_sum
         };
-        if !(total > 0.0 && total.is_finite()) {
-            return 0.0;
-        }
-        let (weight, pdf) = pp.weight_and_pdf(lights, from, i, wi, target);
-        weight / total * pdf
+        let (k, weight, pdf) = pp.weight_and_pdf(lights, from, i, wi, target);
+        pp.pmf(k, weight, total) * pdf
     }
 
     /// Probability of picking light `i` with the fixed shares.

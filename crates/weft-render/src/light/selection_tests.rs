@@ -179,7 +179,9 @@ fn an_area_light_beside_an_env_map_the_density_integrates_to_one() {
 fn weights_at_a_point_follow_the_light_each_gives_it() {
     // A point light of intensity 4 at distance 2 straight above a point whose normal is
     // tilted by 60 degrees: I cos / d^2 = 4 * 0.5 / 4 = 0.5; a directional light of
-    // irradiance 3 along the normal: 3. So 1/7 and 6/7.
+    // irradiance 3 along the normal: 3. So 1/7 and 6/7 at the point; the fixed shares
+    // are 1/2 each (one light at infinity, one finite), and a pick takes 1/4 of them:
+    // 3/4 * 1/7 + 1/8 and 3/4 * 6/7 + 1/8.
     let n = Vec3::new((PI / 3.0).sin(), 0.0, 0.5);
     let lights = [
         Light::Point {
@@ -193,6 +195,7 @@ fn weights_at_a_point_follow_the_light_each_gives_it() {
     ];
     let sampler = LightSampler::new(&lights, 1.0);
     let mut at = ShadingPoint::new(Vec3::ZERO, n);
+    let expect = [0.75 / 7.0 + 0.125, 0.75 * 6.0 / 7.0 + 0.125];
     let mut picks = [0.0f32; 2];
     for k in 0..1000 {
         let u = (k as f32 + 0.5) / 1000.0;
@@ -200,11 +203,11 @@ fn weights_at_a_point_follow_the_light_each_gives_it() {
             .sample_li(&lights, &mut at, u, Vec2::splat(0.5))
             .unwrap();
         picks[i] += 1.0;
-        let expect = if i == 0 { 1.0 / 7.0 } else { 6.0 / 7.0 };
-        assert!((pmf - expect).abs() < 1e-5, "{i}: {pmf}");
+        assert!((pmf - expect[i]).abs() < 1e-5, "{i}: {pmf}");
     }
-    assert!((picks[0] - 1000.0 / 7.0).abs() <= 1.0, "{picks:?}");
-    // With the normal turned away from the point light, only the directional is picked.
+    assert!((picks[0] - 1000.0 * expect[0]).abs() <= 1.0, "{picks:?}");
+    // With the normal turned away from the point light, it is picked only by the fixed
+    // shares: 1/8.
     let mut at = ShadingPoint::new(Vec3::ZERO, Vec3::new(0.0, 1.0, -0.01).normalize());
     let lights = [
         lights[0].clone(),
@@ -214,18 +217,24 @@ fn weights_at_a_point_follow_the_light_each_gives_it() {
         },
     ];
     let sampler = LightSampler::new(&lights, 1.0);
-    for k in 0..100 {
-        let u = (k as f32 + 0.5) / 100.0;
-        let (i, pmf, _) = sampler
-            .sample_li(&lights, &mut at, u, Vec2::splat(0.5))
-            .unwrap();
-        assert_eq!((i, pmf), (1, 1.0));
+    let mut point = 0;
+    for k in 0..1000 {
+        let u = (k as f32 + 0.5) / 1000.0;
+        let Some((i, pmf, _)) = sampler.sample_li(&lights, &mut at, u, Vec2::splat(0.5)) else {
+            continue;
+        };
+        point += usize::from(i == 0);
+        let expect = if i == 0 { 0.125 } else { 0.875 };
+        assert!((pmf - expect).abs() < 1e-6, "{i}: {pmf}");
     }
+    assert_eq!(point, 125);
 }
 
 #[test]
-fn an_area_light_facing_away_is_not_picked_and_a_lone_light_always_is() {
-    // The square emits downwards: from above it, only the sky is picked.
+fn an_area_light_facing_away_gets_only_the_fixed_share_and_a_lone_light_all() {
+    // The square emits downwards: from above, the point's weights pick only the sky; the
+    // square's fixed share (1/2, of which a pick takes 1/4) gives samples that find its
+    // back, which emits nothing.
     let lights = [
         square(1.0, 5.0),
         Light::ConstantEnv {
@@ -234,27 +243,16 @@ fn an_area_light_facing_away_is_not_picked_and_a_lone_light_always_is() {
     ];
     let sampler = LightSampler::new(&lights, 1.0);
     let mut above = ShadingPoint::new(Vec3::new(0.0, 0.0, 3.0), Vec3::ZERO);
-    assert_eq!(
-        sampler.pdf_li(
-            &lights,
-            &above,
-            0,
-            -Vec3::Z,
-            &LightTarget::Point {
-                p: Vec3::new(0.0, 0.0, 1.0),
-                p_error: Vec3::ZERO,
-                n: -Vec3::Z,
-            }
-        ),
-        0.0
-    );
-    for k in 0..50 {
-        let u = (k as f32 + 0.5) / 50.0;
-        let (i, _, _) = sampler
-            .sample_li(&lights, &mut above, u, Vec2::splat(0.3))
-            .unwrap();
-        assert_eq!(i, 1);
+    let mut sky = 0;
+    for k in 0..200 {
+        let u = (k as f32 + 0.5) / 200.0;
+        if let Some((i, pmf, _)) = sampler.sample_li(&lights, &mut above, u, Vec2::splat(0.3)) {
+            assert_eq!(i, 1);
+            assert!((pmf - 0.875).abs() < 1e-6, "{pmf}");
+            sky += 1;
+        }
     }
+    assert_eq!(sky, 175);
     // One light: the fixed shares (probability exactly 1), whatever the point.
     let one = [square(1.0, 5.0)];
     let sampler = LightSampler::new(&one, 1.0);
