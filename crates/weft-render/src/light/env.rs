@@ -234,27 +234,33 @@ impl EnvMap {
         &self.tiles.energy
     }
 
-    /// Each tile's selection weight at a point whose BSDF reflects to the side of world
-    /// normal `n` (zero: to every side), written to `out[..tile_count]`.
+    /// The bin of normals holding world normal `n` (zero: the bin of no normal), by
+    /// which tiles are weighed at a point whose BSDF reflects to the side of `n`.
     #[inline]
-    pub(crate) fn tile_importance(&self, n: Vec3, out: &mut [f32]) {
-        let n = if n == Vec3::ZERO {
-            n
+    pub(crate) fn tile_bin(&self, n: Vec3) -> usize {
+        if n == Vec3::ZERO {
+            self.tiles.bin(n)
         } else {
-            self.rotation.transpose() * n
-        };
-        self.tiles.importance(n, self.scale, out);
+            self.tiles.bin(self.rotation.transpose() * n)
+        }
     }
 
-    /// Tile `t`'s selection weight for normal `n` (as [`EnvMap::tile_importance`]).
+    /// Tile `t`'s selection weight in bin `b`.
     #[inline]
-    pub(crate) fn tile_weight(&self, n: Vec3, t: usize) -> f32 {
-        let n = if n == Vec3::ZERO {
-            n
-        } else {
-            self.rotation.transpose() * n
-        };
-        self.tiles.weight(n, self.scale, t)
+    pub(crate) fn bin_weight(&self, b: usize, t: usize) -> f32 {
+        self.tiles.bin_weight(b, t) * self.scale
+    }
+
+    /// The sum of the tiles' selection weights in bin `b`.
+    #[inline]
+    pub(crate) fn bin_total(&self, b: usize) -> f32 {
+        self.tiles.bin_total(b) * self.scale
+    }
+
+    /// The tile of bin `b` where the running sum of weights passes `target`.
+    #[inline]
+    pub(crate) fn bin_pick(&self, b: usize, target: f32) -> usize {
+        self.tiles.bin_pick(b, target / self.scale)
     }
 
     /// Sample a direction of incident light in tile `t`; the pdf is that of the tile's

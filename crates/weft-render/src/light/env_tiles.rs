@@ -11,20 +11,26 @@
 //! sampled in tile `t` has the density of the map's distribution restricted to `t`. For
 //! selection, each tile has the integral of its cell weights over solid angle (a bound of
 //! the light it gives, since a cell's weight is its largest corner) and a cone of
-//! directions (its centre and the largest angle to a corner) that bounds the cosine a
-//! normal makes with any direction of the tile.
+//! directions (its centre and the largest angle to a corner). Normals are binned the same
+//! way (`BINS`, in the map's frame, plus a bin for no normal); a table holds, per bin and
+//! tile, the tile's energy times the largest cosine between a normal of the bin and a
+//! direction of the tile (from the angle between the two cones' axes less both
+//! half-angles), and its running sums over the tiles, so a point finds its bin and picks
+//! a tile by one binary search.
 
 use std::f32::consts::PI;
 
 use glam::{Vec2, Vec3};
 
-use super::env::uv_to_dir;
+use super::env::{dir_to_uv, uv_to_dir};
 use crate::distribution::Distribution2D;
 
 /// Tiles in azimuth (22.5 degrees each).
 pub const TILES_U: usize = 16;
 /// Tiles in the polar angle (22.5 degrees each).
 pub const TILES_V: usize = 8;
+/// Bins of normals in azimuth and in the polar angle (22.5 degrees each), the map's frame.
+const BINS: (usize, usize) = (16, 8);
 
 /// The tiles of one map, in its frame.
 #[derive(Clone, Debug)]
@@ -39,11 +45,42 @@ pub struct EnvTiles {
     dists: Vec<Distribution2D>,
     /// Per tile: the integral over solid angle of its cell weights (unscaled luminance).
     pub(crate) energy: Vec<f32>,
-    /// Per tile: the cone's axis (map frame), x, y, z apart for the loop over tiles.
-    pub(crate) axis: [Vec<f32>; 3],
-    /// Per tile: `1 - cos d + sin d` for the cone's half-angle d (2 when d >= pi / 2):
-    /// `n . axis + margin` bounds the cosine between `n` and any direction of the tile.
-    pub(crate) margin: Vec<f32>,
+    /// Per tile: the cone's axis (map frame) and half-angle.
+    cones: Vec<(Vec3, f32)>,
+    /// Per bin of normals (`BINS`, then one for no normal) and tile: the tile's weight,
+    /// its energy times the largest cosine between a normal of the bin and a direction
+    /// of the tile (`bin * len + tile`).
+    bin_weight: Vec<f32>,
+    /// The same, summed over the tiles up to and including each.
+    bin_sum: Vec<f32>,
+}
+
+/// The cone around a lat-long rectangle's centre: (axis, half-angle), from its corners
+/// in uv (the angle to a direction of a rectangle narrower than pi in phi is largest at
+/// a corner); a half-angle of pi when it is wider than a quarter turn.
+fn cone(u: (f32, f32), v: (f32, f32)) -> (Vec3, f32) {
+    let centre = uv_to_dir(Vec2::new(0.5 * (u.0 + u.1), 0.5 * (v.0 + v.1)));
+    if u.1 - u.0 > 0.25 {
+        return (centre, PI);
+    }
+    let cos_d = [(u.0, v.0), (u.1, v.0), (u.0, v.1), (u.1, v.1)]
+        .iter()
+        .map(|&(a, b)| centre.dot(uv_to_dir(Vec2::new(a, b))))
+        .fold(1.0f32, f32::min);
+    // A little wider than measured, for rounding.
+    (centre, cos_d.clamp(-1.0, 1.0).acos() + 1e-3)
+}
+
+/// The largest cosine between directions of two cones, at least 0.
+fn cone_bound(a: (Vec3, f32), b: (Vec3, f32)) -> f32 {
+    let gap = a.0.dot(b.0).clamp(-1.0, 1.0).acos() - a.1 - b.1;
+    if gap <= 0.0 {
+        1.0
+    } else if gap >= 0.5 * PI {
+        0.0
+    } else {
+        gap.cos()
+    }
 }
 
 /// Edges splitting `n` cells into `k` runs as even as integers allow.
@@ -73,8 +110,9 @@ impl EnvTiles {
             row_edges,
             dists: Vec::with_capacity(tu * tv),
             energy: Vec::with_capacity(tu * tv),
-            axis: [Vec::new(), Vec::new(), Vec::new()],
-            margin: Vec::with_capacity(tu * tv),
+            cones: Vec::with_capacity(tu * tv),
+            bin_weight: Vec::new(),
+            bin_sum: Vec::new(),
         };
         for r in 0..tv {
             let (j0, j1) = (tiles.row_edges[r], tiles.row_edges[r + 1]);
@@ -89,35 +127,67 @@ impl EnvTiles {
                 tiles
                     .dists
                     .push(Distribution2D::new(&cell_weights, i1 - i0, j1 - j0));
-                // The cone: the tile's centre and the largest angle to a corner (the
-                // angle to a direction of a lat-long rectangle narrower than pi in phi
-                // is largest at a corner).
-                let uv = |i: usize, j: usize| {
-                    Vec2::new(i as f32 / w as f32 + half_texel, j as f32 / cells_v as f32)
-                };
-                let centre = uv_to_dir(Vec2::new(
-                    (i0 + i1) as f32 / (2 * w) as f32 + half_texel,
-                    (j0 + j1) as f32 / (2 * cells_v) as f32,
-                ));
-                let wide = (i1 - i0) * 4 > w;
-                let cos_d = [(i0, j0), (i1, j0), (i0, j1), (i1, j1)]
-                    .iter()
-                    .map(|&(i, j)| centre.dot(uv_to_dir(uv(i, j))))
-                    .fold(1.0f32, f32::min);
-                // A little wider than measured, for rounding.
-                let d = cos_d.clamp(-1.0, 1.0).acos() + 1e-3;
-                let margin = if wide || d >= 0.5 * PI {
-                    2.0
-                } else {
-                    1.0 - d.cos() + d.sin()
-                };
-                for (k, a) in tiles.axis.iter_mut().enumerate() {
-                    a.push(centre[k]);
-                }
-                tiles.margin.push(margin);
+                let u = |i: usize| i as f32 / w as f32 + half_texel;
+                let v = |j: usize| j as f32 / cells_v as f32;
+                tiles.cones.push(cone((u(i0), u(i1)), (v(j0), v(j1))));
+            }
+        }
+        // Per bin of normals, each tile's weight and their running sum.
+        let (bu, bv) = BINS;
+        for b in 0..=bu * bv {
+            let bin = (b < bu * bv).then(|| {
+                let (i, j) = ((b % bu) as f32, (b / bu) as f32);
+                let (bu, bv) = (bu as f32, bv as f32);
+                cone((i / bu, (i + 1.0) / bu), (j / bv, (j + 1.0) / bv))
+            });
+            let mut sum = 0.0f32;
+            for (t, &e) in tiles.energy.iter().enumerate() {
+                let bound = bin.map_or(1.0, |c| cone_bound(c, tiles.cones[t]));
+                let weight = e * bound;
+                sum += weight;
+                tiles.bin_weight.push(weight);
+                tiles.bin_sum.push(sum);
             }
         }
         tiles
+    }
+
+    /// The bin of map-frame normal `n` (zero: the bin of no normal, the energies alone).
+    #[inline]
+    pub fn bin(&self, n: Vec3) -> usize {
+        let (bu, bv) = BINS;
+        if n == Vec3::ZERO {
+            return bu * bv;
+        }
+        let uv = dir_to_uv(n);
+        let i = ((uv.x * bu as f32) as usize).min(bu - 1);
+        let j = ((uv.y * bv as f32) as usize).min(bv - 1);
+        j * bu + i
+    }
+
+    /// Tile `t`'s selection weight in bin `b` (unscaled).
+    #[inline]
+    pub fn bin_weight(&self, b: usize, t: usize) -> f32 {
+        self.bin_weight[b * self.len() + t]
+    }
+
+    /// The sum of the tiles' weights in bin `b` (unscaled).
+    #[inline]
+    pub fn bin_total(&self, b: usize) -> f32 {
+        self.bin_sum[(b + 1) * self.len() - 1]
+    }
+
+    /// The tile of bin `b` where the running sum of weights passes `target` (the last
+    /// one of weight above zero, should rounding leave it short).
+    #[inline]
+    pub fn bin_pick(&self, b: usize, target: f32) -> usize {
+        let n = self.len();
+        let sums = &self.bin_sum[b * n..(b + 1) * n];
+        let mut t = sums.partition_point(|&s| s <= target).min(n - 1);
+        while t > 0 && self.bin_weight(b, t) == 0.0 {
+            t -= 1;
+        }
+        t
     }
 
     /// Number of tiles.
@@ -172,56 +242,6 @@ impl EnvTiles {
         };
         (t, pdf)
     }
-
-    /// Each tile's selection weight seen from normal `n` (map frame; zero: no side, the
-    /// energy alone), times `scale`, written to `out` (which must hold [`EnvTiles::len`]).
-    /// The same value as [`EnvTiles::weight`], to the bit.
-    #[inline]
-    pub fn importance(&self, n: Vec3, scale: f32, out: &mut [f32]) {
-        let out = &mut out[..self.energy.len()];
-        if n == Vec3::ZERO {
-            for (o, &e) in out.iter_mut().zip(&self.energy) {
-                *o = e * scale;
-            }
-            return;
-        }
-        // Slices zipped, without indices, so that the loop is vectorised.
-        let [ax, ay, az] = &self.axis;
-        let per_tile = ax
-            .iter()
-            .zip(ay)
-            .zip(az)
-            .zip(&self.margin)
-            .zip(&self.energy);
-        for (o, ((((&x, &y), &z), &m), &e)) in out.iter_mut().zip(per_tile) {
-            *o = tile_weight(n, scale, x, y, z, m, e);
-        }
-    }
-
-    /// Tile `t`'s selection weight seen from normal `n` (as [`EnvTiles::importance`]).
-    #[inline]
-    pub fn weight(&self, n: Vec3, scale: f32, t: usize) -> f32 {
-        if n == Vec3::ZERO {
-            return self.energy[t] * scale;
-        }
-        let [ax, ay, az] = &self.axis;
-        tile_weight(
-            n,
-            scale,
-            ax[t],
-            ay[t],
-            az[t],
-            self.margin[t],
-            self.energy[t],
-        )
-    }
-}
-
-/// A tile's weight: its energy times the bound of the cosine over its cone.
-#[inline(always)]
-fn tile_weight(n: Vec3, scale: f32, x: f32, y: f32, z: f32, margin: f32, energy: f32) -> f32 {
-    let cos = n.x * x + n.y * y + n.z * z + margin;
-    energy * scale * cos.clamp(0.0, 1.0)
 }
 
 #[cfg(test)]
@@ -239,27 +259,28 @@ mod tests {
     }
 
     #[test]
-    fn the_cone_bounds_every_direction_of_its_tile() {
-        // A uniform 64 x 33 grid; for each tile, directions on a fine grid inside it make
-        // an angle with a normal whose cosine never exceeds the bound.
+    fn a_bins_weight_bounds_the_cosine_of_its_normals_and_the_tiles_directions() {
+        // A uniform 64 x 32 grid (unit energy per tile would do; these are solid
+        // angles): for normals on a grid inside each bin and directions on a grid inside
+        // each tile, energy * cos never exceeds the bin's weight of the tile.
         let (w, h) = (64usize, 32usize);
         let tiles = EnvTiles::new(&vec![1.0; w * h], w, h, 0.5 / w as f32);
         assert_eq!(tiles.len(), TILES_U * TILES_V);
-        let normals = [
-            Vec3::Z,
-            -Vec3::Z,
-            Vec3::X,
-            Vec3::new(0.3, -0.5, 0.2).normalize(),
-        ];
-        for t in 0..tiles.len() {
-            let axis = Vec3::new(tiles.axis[0][t], tiles.axis[1][t], tiles.axis[2][t]);
-            for a in 0..=8 {
-                for b in 0..=8 {
-                    let (s, _) = tiles.sample(t, Vec2::new(a as f32 / 8.0, b as f32 / 8.0));
-                    let d = uv_to_dir(s + Vec2::new(0.5 / w as f32, 0.0));
-                    for n in normals {
-                        let bound = n.dot(axis) + tiles.margin[t];
-                        assert!(n.dot(d) <= bound + 1e-5, "tile {t}");
+        let (bu, bv) = BINS;
+        for b in 0..bu * bv {
+            for (a, c) in [(0.1, 0.1), (0.9, 0.2), (0.5, 0.5), (0.2, 0.95)] {
+                let (i, j) = ((b % bu) as f32, (b / bu) as f32);
+                let n = uv_to_dir(Vec2::new((i + a) / bu as f32, (j + c) / bv as f32));
+                assert_eq!(tiles.bin(n), b);
+                for t in 0..tiles.len() {
+                    let bound = tiles.bin_weight(b, t) / tiles.energy[t];
+                    for k in 0..=4 {
+                        for l in 0..=4 {
+                            let u = Vec2::new(k as f32 / 4.0, l as f32 / 4.0);
+                            let (s, _) = tiles.sample(t, u);
+                            let d = uv_to_dir(s + Vec2::new(0.5 / w as f32, 0.0));
+                            assert!(n.dot(d) <= bound + 1e-5, "bin {b}, tile {t}");
+                        }
                     }
                 }
             }
@@ -290,18 +311,27 @@ mod tests {
     }
 
     #[test]
-    fn importance_is_zero_only_for_tiles_wholly_behind_the_normal() {
+    fn an_upward_normal_weighs_no_tile_far_below_its_horizon_and_picks_by_the_sums() {
         let (w, h) = (64usize, 32usize);
         let tiles = EnvTiles::new(&vec![1.0; w * h], w, h, 0.5 / w as f32);
-        let mut imp = vec![0.0; tiles.len()];
-        tiles.importance(Vec3::Z, 1.0, &mut imp);
-        // Rows of tiles 0..4 are above the horizon, 4..8 below: the first row below the
-        // horizon touches it (its cone reaches the horizon) and the last is far below.
+        let b = tiles.bin(Vec3::new(0.01, 0.02, 1.0).normalize());
+        // Rows of tiles 0..4 are above the horizon, 4..8 below: the first rows below it
+        // touch the bin's cone, the last is far below.
         for c in 0..TILES_U {
-            assert!(imp[c] > 0.0 && imp[3 * TILES_U + c] > 0.0);
-            assert_eq!(imp[7 * TILES_U + c], 0.0);
+            assert_eq!(tiles.bin_weight(b, c), tiles.energy[c]);
+            assert!(tiles.bin_weight(b, 3 * TILES_U + c) > 0.0);
+            assert_eq!(tiles.bin_weight(b, 7 * TILES_U + c), 0.0);
         }
-        tiles.importance(Vec3::ZERO, 2.0, &mut imp);
-        assert_eq!(imp[0], 2.0 * tiles.energy[0]);
+        // No normal: the energies.
+        let none = tiles.bin(Vec3::ZERO);
+        assert_eq!(tiles.bin_weight(none, 5), tiles.energy[5]);
+        // Picks: the tile where the running sum passes the target, never a black one.
+        let total = tiles.bin_total(b);
+        assert_eq!(tiles.bin_pick(b, 0.0), 0);
+        let first = tiles.bin_weight(b, 0);
+        assert_eq!(tiles.bin_pick(b, 0.5 * first), 0);
+        assert_eq!(tiles.bin_pick(b, 1.5 * first), 1);
+        let last = tiles.bin_pick(b, 2.0 * total);
+        assert!(tiles.bin_weight(b, last) > 0.0 && last < 7 * TILES_U);
     }
 }

@@ -9,15 +9,19 @@
 //! sphere; a point light's intensity over the squared distance times the receiver's
 //! cosine; a directional light's irradiance times that cosine; a constant environment's
 //! radiance times pi (4 pi with no side); and an environment map's tiles of directions
-//! (`env_tiles.rs`), each a light of its own, their energy times the bound of the cosine
-//! over the tile's cone. So a light behind the reflecting side, or an environment's
+//! (`env_tiles.rs`), each a light of its own, their energy times the largest cosine
+//! between a normal of the point's bin of normals and a direction of the tile (a table
+//! per map, so a point looks up its bin instead of weighing 128 tiles). So a light behind the reflecting side, or an environment's
 //! directions below the point's horizon, are not sampled, and the sun of an environment
 //! gets the samples where it lights the point. The weights are an estimate, not the
 //! contribution: where one is zero but light arrives, BSDF sampling still finds it, with
 //! MIS weight 1 (the weight uses the same selection probability, computed again at the
 //! path's previous vertex).
 //!
-//! **Fixed shares** (more than [`MAX_PER_POINT`] entries, or a spot or projector light,
+//! A quarter of every pick ([`DEFENSIVE`]) goes by the fixed shares below, whatever the
+//! point.
+//!
+//! **Fixed shares** (more than [`MAX_PER_POINT`] lights, or a spot or projector light,
 //! or a single light): as in pbrt-v4's light BVH, the lights at infinity (n of them)
 //! together get n / (n + 1) of the probability when the scene also has finite lights, and
 //! the finite lights the rest; a group whose power is zero gives its share to the other.
@@ -30,8 +34,8 @@ use super::{Light, LightSample, LightTarget};
 use crate::distribution::Distribution1D;
 use crate::math::luminance;
 
-/// Most entries (lights, and an environment map's tiles) weighed at each point.
-pub const MAX_PER_POINT: usize = 160;
+/// Most lights weighed at each point.
+pub const MAX_PER_POINT: usize = 16;
 
 /// Where light is sampled for: a point, and the normal of the side its BSDF reflects to
 /// (zero when it also transmits).
@@ -76,7 +80,7 @@ enum Entry {
     Directional { direction: Vec3, irradiance: f32 },
     /// A constant environment: radiance luminance.
     Constant { radiance: f32 },
-    /// An environment map: its tiles follow, one entry each.
+    /// An environment map: its tiles are its slots.
     EnvMap,
 }
 
@@ -176,7 +180,7 @@ impl Entry {
         })
     }
 
-    /// The weight at `at` (an environment map's are its tiles', written by the caller).
+    /// The weight at `at` (an environment map's is its tiles', from its table).
     #[inline]
     fn weight(&self, at: &ShadingPoint) -> f32 {
         let n = at.n;
@@ -265,7 +269,7 @@ impl PerPoint {
                 }
             }
         }
-        (slots.len() >= 2 && slots.len() <= MAX_PER_POINT).then(|| PerPoint {
+        (slots.len() >= 2 && lights.len() <= MAX_PER_POINT).then(|| PerPoint {
             entries,
             slots,
             fixed: Distribution1D::new(&shares),
@@ -285,28 +289,29 @@ impl PerPoint {
         }
     }
 
-    /// Every slot's weight at `at` into `out` (zero past the last slot), and the sums of
-    /// its runs of eight into `runs`; returns the sum of all (the same sum wherever it is
-    /// computed).
+    /// Every light's weight at `at` into `out`, and for an environment map the bin of
+    /// normals its tiles are weighed by into `bins`; returns the sum (the same sum
+    /// wherever it is computed).
     #[inline]
     fn weights(
         &self,
         lights: &[Light],
         at: &ShadingPoint,
         out: &mut [f32; MAX_PER_POINT],
-        runs: &mut [f32; MAX_PER_POINT / 8],
+        bins: &mut [usize; MAX_PER_POINT],
     ) -> f32 {
-        for (i, (e, first)) in self.entries.iter().enumerate() {
-            match (e, &lights[i]) {
-                (Entry::EnvMap, Light::EnvMap(m)) => m.tile_importance(at.n, &mut out[*first..]),
-                _ => out[*first] = e.weight(at),
-            }
+        let mut total = 0.0f32;
+        for (i, (e, _)) in self.entries.iter().enumerate() {
+            out[i] = match (e, &lights[i]) {
+                (Entry::EnvMap, Light::EnvMap(m)) => {
+                    bins[i] = m.tile_bin(at.n);
+                    m.bin_total(bins[i])
+                }
+                _ => e.weight(at),
+            };
+            total += out[i];
         }
-        let n = self.slots.len().div_ceil(8);
-        for (r, chunk) in runs[..n].iter_mut().zip(out.chunks_exact(8)) {
-            *r = chunk.iter().sum();
-        }
-        runs[..n].iter().sum()
+        total
     }
 
     /// Light `i`'s slot for direction `wi` (an environment map's tile holding it), its
@@ -324,7 +329,7 @@ impl PerPoint {
         match (&lights[i], target) {
             (Light::EnvMap(m), LightTarget::Infinite) => {
                 let (t, pdf) = m.tile_pdf(wi);
-                (first + t, m.tile_weight(at.n, t), pdf)
+                (first + t, m.bin_weight(m.tile_bin(at.n), t), pdf)
             }
             (l, _) => (first, entry.weight(at), l.pdf_li(at.p, wi, target)),
         }
@@ -389,71 +394,54 @@ impl LightSampler {
             return Some((li, pmf, lights[li].sample_li(at.p, u)?));
         };
         let mut w = [0.0f32; MAX_PER_POINT];
-        let mut runs = [0.0f32; MAX_PER_POINT / 8];
-        let total = pp.weights(lights, at, &mut w, &mut runs);
+        let mut bins = [0usize; MAX_PER_POINT];
+        let total = pp.weights(lights, at, &mut w, &mut bins);
         at.weight_sum = total;
-        let k = if !(total > 0.0 && total.is_finite()) || u_light < DEFENSIVE {
+        let lit = total > 0.0 && total.is_finite();
+        let (k, weight) = if !lit || u_light < DEFENSIVE {
             // The fixed shares.
-            let u = if total > 0.0 && total.is_finite() {
-                u_light / DEFENSIVE
-            } else {
-                u_light
-            };
+            let u = if lit { u_light / DEFENSIVE } else { u_light };
             let (k, p, _) = pp.fixed.sample_discrete(u.min(1.0 - f32::EPSILON));
             if p == 0.0 {
                 return None;
             }
-            k
+            let (li, tile) = pp.slots[k];
+            let weight = match &lights[li] {
+                Light::EnvMap(m) => m.bin_weight(bins[li], tile),
+                _ => w[li],
+            };
+            (k, weight)
         } else {
-            Self::pick(
-                &w,
-                &runs,
-                pp.slots.len(),
-                (u_light - DEFENSIVE) / (1.0 - DEFENSIVE) * total,
-            )?
+            // The light where the running sum passes the target (the last lit one,
+            // should rounding leave it short), then an environment map's tile.
+            let target = (u_light - DEFENSIVE) / (1.0 - DEFENSIVE) * total;
+            let (mut before, mut pick) = (0.0f32, None);
+            for (i, &x) in w[..pp.entries.len()].iter().enumerate() {
+                if x > 0.0 {
+                    pick = Some((i, before));
+                    if before + x > target {
+                        break;
+                    }
+                    before += x;
+                }
+            }
+            let (li, before) = pick?;
+            let first = pp.entries[li].1;
+            match &lights[li] {
+                Light::EnvMap(m) => {
+                    let t = m.bin_pick(bins[li], target - before);
+                    (first + t, m.bin_weight(bins[li], t))
+                }
+                _ => (first, w[li]),
+            }
         };
-        let pmf = pp.pmf(k, w[k], total);
+        let pmf = pp.pmf(k, weight, total);
         let (li, tile) = pp.slots[k];
         let ls = match &lights[li] {
             Light::EnvMap(m) => m.sample_tile(tile, u)?,
             l => l.sample_li(at.p, u)?,
         };
         Some((li, pmf, ls))
-    }
-
-    /// The slot of `w` (`slots` of them, run sums `runs`) where the running sum passes
-    /// `target` (the last lit one, should rounding leave it short): first its run of
-    /// eight, then the slot in the run.
-    #[inline]
-    fn pick(
-        w: &[f32; MAX_PER_POINT],
-        runs: &[f32; MAX_PER_POINT / 8],
-        slots: usize,
-        target: f32,
-    ) -> Option<usize> {
-        let mut before = 0.0f32;
-        let mut run = None;
-        for (j, &r) in runs[..slots.div_ceil(8)].iter().enumerate() {
-            if r > 0.0 {
-                run = Some((j, before));
-                if before + r > target {
-                    break;
-                }
-                before += r;
-            }
-        }
-        let (j, mut sum) = run?;
-        let mut pick = None;
-        for (k, &x) in w[8 * j..8 * j + 8].iter().enumerate() {
-            if x > 0.0 {
-                pick = Some(8 * j + k);
-                sum += x;
-                if sum > target {
-                    break;
-                }
-            }
-        }
-        pick
     }
 
     /// The density with which [`LightSampler::sample_li`] at `from` returns direction
@@ -472,8 +460,8 @@ impl LightSampler {
             return self.pmf(i) * lights[i].pdf_li(from.p, wi, target);
         };
         let total = if from.weight_sum.is_nan() {
-            let mut runs = [0.0f32; MAX_PER_POINT / 8];
-            pp.weights(lights, from, &mut [0.0f32; MAX_PER_POINT], &mut runs)
+            let mut bins = [0usize; MAX_PER_POINT];
+            pp.weights(lights, from, &mut [0.0f32; MAX_PER_POINT], &mut bins)
         } else {
             from.weight_sum
         };
