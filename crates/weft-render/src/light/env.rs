@@ -18,6 +18,7 @@ use std::sync::Arc;
 
 use glam::{Mat3, Vec2, Vec3};
 
+use super::env_tiles::EnvTiles;
 use super::{LightSample, LightTarget};
 use crate::Rgb;
 use crate::distribution::Distribution2D;
@@ -34,6 +35,9 @@ pub struct EnvMap {
     /// Radiance scale.
     pub scale: f32,
     dist: Distribution2D,
+    /// The same cells in tiles, for selection at a shading point (`env_tiles.rs`); boxed,
+    /// so that a `Light` stays small.
+    tiles: Box<EnvTiles>,
     integral: f32,
 }
 
@@ -113,11 +117,13 @@ impl EnvMap {
             }
         }
         let dist = Distribution2D::new(&weights, w, cells_v);
+        let tiles = Box::new(EnvTiles::new(&weights, w, cells_v, 0.5 / w as f32));
         Ok(EnvMap {
             image,
             rotation,
             scale,
             dist,
+            tiles,
             integral: integral as f32,
         })
     }
@@ -212,6 +218,94 @@ impl EnvMap {
             delta: false,
             target: LightTarget::Infinite,
         })
+    }
+}
+
+impl EnvMap {
+    /// Number of tiles (selection at a point picks one, then a direction in it).
+    #[inline]
+    pub(crate) fn tile_count(&self) -> usize {
+        self.tiles.len()
+    }
+
+    /// Each tile's energy (unscaled; proportional to its share of the map's sampling).
+    #[inline]
+    pub(crate) fn tile_energies(&self) -> &[f32] {
+        &self.tiles.energy
+    }
+
+    /// The bin of normals holding world normal `n` (zero: the bin of no normal), by
+    /// which tiles are weighed at a point whose BSDF reflects to the side of `n`.
+    #[inline]
+    pub(crate) fn tile_bin(&self, n: Vec3) -> usize {
+        if n == Vec3::ZERO {
+            self.tiles.bin(n)
+        } else {
+            self.tiles.bin(self.rotation.transpose() * n)
+        }
+    }
+
+    /// Tile `t`'s selection weight in bin `b`.
+    #[inline]
+    pub(crate) fn bin_weight(&self, b: usize, t: usize) -> f32 {
+        self.tiles.bin_weight(b, t) * self.scale
+    }
+
+    /// The sum of the tiles' selection weights in bin `b`.
+    #[inline]
+    pub(crate) fn bin_total(&self, b: usize) -> f32 {
+        self.tiles.bin_total(b) * self.scale
+    }
+
+    /// The tile of bin `b` where the running sum of weights passes `target`.
+    #[inline]
+    pub(crate) fn bin_pick(&self, b: usize, target: f32) -> usize {
+        self.tiles.bin_pick(b, target / self.scale)
+    }
+
+    /// Sample a direction of incident light in tile `t`; the pdf is that of the tile's
+    /// own distribution (solid angle).
+    #[inline]
+    pub(crate) fn sample_tile(&self, t: usize, u: Vec2) -> Option<LightSample> {
+        let (grid, pdf_uv) = self.tiles.sample(t, u);
+        if pdf_uv == 0.0 {
+            return None;
+        }
+        let mut uv = grid;
+        uv.x += self.half_texel();
+        if uv.x >= 1.0 {
+            uv.x -= 1.0;
+        }
+        let sin_theta = (uv.y * PI).sin();
+        if sin_theta <= 0.0 {
+            return None;
+        }
+        let wi = self.rotation * uv_to_dir(uv);
+        Some(LightSample {
+            li: self.le(wi),
+            wi,
+            pdf: pdf_uv / (2.0 * PI * PI * sin_theta),
+            delta: false,
+            target: LightTarget::Infinite,
+        })
+    }
+
+    /// The tile holding world direction `w`, and the solid-angle density of
+    /// [`EnvMap::sample_tile`] for that tile there.
+    #[inline]
+    pub(crate) fn tile_pdf(&self, w: Vec3) -> (usize, f32) {
+        let d = self.rotation.transpose() * w;
+        let mut uv = dir_to_uv(d);
+        let sin_theta = (uv.y * PI).sin();
+        uv.x -= self.half_texel();
+        if uv.x < 0.0 {
+            uv.x += 1.0;
+        }
+        let (t, pdf_uv) = self.tiles.pdf(uv);
+        if sin_theta <= 0.0 {
+            return (t, 0.0);
+        }
+        (t, pdf_uv / (2.0 * PI * PI * sin_theta))
     }
 }
 
