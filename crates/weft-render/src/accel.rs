@@ -31,11 +31,14 @@ use wide::{WideBvh, WideNode};
 mod build;
 mod instances;
 mod median;
+mod stats;
 mod traverse;
 mod triangle;
 mod wide;
 
 pub(crate) use instances::{GroupAccel, Instance, Instances};
+#[cfg(feature = "trav-stats")]
+pub use stats::{TravStats, trav_stats};
 
 /// [`TriHit::instance`] of a hit on the scene's own triangles (not in an instance).
 pub const NO_INSTANCE: u32 = u32::MAX;
@@ -208,14 +211,19 @@ impl Bvh {
         let mut best: Option<(usize, TriangleIntersection)> = None;
         let t_max = Cell::new(r.tmax);
         let oct = octant_inv4(d);
+        stats::query(false);
         traverse(
             &bvh.nodes,
             oct,
-            |node| hitmask(node, &r, t_max.get(), oct),
+            |node| {
+                stats::node(false);
+                hitmask(node, &r, t_max.get(), oct)
+            },
             |base, mut mask| {
                 while mask != 0 {
                     let i = highest_bit(mask);
                     mask &= !(1u32 << i);
+                    stats::triangle(false);
                     let id = (base + i) as usize;
                     if let Some(h) = intersect_sheared(&shear, t_max.get(), &self.tris[id].p) {
                         best = Some((id, h));
@@ -250,14 +258,19 @@ impl Bvh {
         };
         let mut hit = false;
         let oct = octant_inv4(d);
+        stats::query(true);
         traverse(
             &bvh.nodes,
             oct,
-            |node| hitmask(node, &r, r.tmax, oct),
+            |node| {
+                stats::node(true);
+                hitmask(node, &r, r.tmax, oct)
+            },
             |base, mut mask| {
                 while mask != 0 {
                     let i = highest_bit(mask);
                     mask &= !(1u32 << i);
+                    stats::triangle(true);
                     if intersect_sheared(&shear, r.tmax, &self.tris[(base + i) as usize].p)
                         .is_some()
                     {
