@@ -99,11 +99,7 @@ fn triangle_box(corners: [Vec3; 3]) -> Aabb {
 /// overlap: many triangles of a fan, or many instances in one place). Used for
 /// triangles (their boxes) and for the top level of instancing (the instances' boxes).
 pub(super) fn build_boxes(boxes: &[Aabb]) -> WideTree {
-    // Measured on the 1M-triangle sheet built in groups: `fast_build` gives the same SAH
-    // cost (21.22 against 21.23) for 5-10% less CPU time, within the noise of this
-    // machine; `very_fast_build` costs 7% more SAH. Kept at `medium_build`, which the
-    // smaller scenes have always had.
-    let params = BvhBuildParams::medium_build();
+    let params = build_params(boxes.len());
     let degenerate = median::largest_shared_centroid(boxes) > median::MAX_SHARED_CENTROID
         || median::overlap(boxes) > median::MAX_OVERLAP;
     let bvh = if degenerate {
@@ -124,6 +120,24 @@ pub(super) fn build_boxes(boxes: &[Aabb]) -> WideTree {
         nodes: bvh.nodes.as_slice().to_vec(),
         primitive_indices: bvh.primitive_indices,
     }
+}
+
+/// Below this many boxes the reinsertion pass runs over every node once (instead of
+/// `medium_build`'s 5%): cheap at this size, and on the benchmark's 36-triangle Cornell
+/// box it takes the nodes tested per query from 1.87 to 1.41 (closest hit) and 1.78 to
+/// 1.33 (occlusion), with the triangles tested unchanged (3.6 and 1.6).
+pub(super) const FULL_REINSERTION_MAX: usize = 1 << 12;
+
+/// obvhs's build settings for a tree over `count` boxes.
+pub(super) fn build_params(count: usize) -> BvhBuildParams {
+    // Measured on the 1M-triangle sheet built in groups: `fast_build` gives the same SAH
+    // cost (21.22 against 21.23) for 5-10% less CPU time, within the noise of this
+    // machine; `very_fast_build` costs 7% more SAH. Kept at `medium_build`.
+    let mut params = BvhBuildParams::medium_build();
+    if count < FULL_REINSERTION_MAX {
+        params.reinsertion_batch_ratio = 1.0;
+    }
+    params
 }
 
 /// Cuts `indices` (the triangles from `first` on) into 2^`levels` groups of nearly equal
@@ -438,9 +452,10 @@ mod tests {
 
     #[test]
     fn a_small_mesh_gets_obvhs_own_tree_of_its_triangles() {
-        // Below the parallel threshold the tree is, node for node, the one obvhs's
-        // `build_cwbvh_from_tris` gives the triangles themselves (as weft built it
-        // before the boxes were computed from the scene's records instead of a copy).
+        // From `FULL_REINSERTION_MAX` up to the parallel threshold the tree is, node for
+        // node, the one obvhs's `build_cwbvh_from_tris` gives the triangles themselves
+        // (as weft built it before the boxes were computed from the scene's records
+        // instead of a copy).
         let m = crate::mesh::Mesh::drape(2.0, 0.8, 60);
         let tris: Vec<[Vec3; 3]> = m
             .indices
@@ -456,6 +471,7 @@ mod tests {
                 v2: t[2].into(),
             })
             .collect();
+        assert!(tris.len() >= super::FULL_REINSERTION_MAX);
         let theirs = obvhs::cwbvh::builder::build_cwbvh_from_tris(
             &obvhs_tris,
             obvhs::BvhBuildParams::medium_build(),
@@ -464,6 +480,53 @@ mod tests {
         assert!(ours.nodes.len() > 100, "{} nodes", ours.nodes.len());
         assert_eq!(ours.primitive_indices, theirs.primitive_indices);
         assert!(ours.nodes == theirs.nodes, "the trees differ");
+    }
+
+    #[test]
+    fn a_small_mesh_gets_a_tree_no_worse_than_medium_build_that_finds_every_nearest_hit() {
+        // Below `FULL_REINSERTION_MAX` every node is considered for reinsertion: the
+        // surface-area cost (what reinsertion lowers) is at most that of obvhs's
+        // `medium_build` tree over the same boxes, and the nearest hits are the brute
+        // force's.
+        let m = crate::mesh::Mesh::drape(2.0, 0.8, 20);
+        let tris: Vec<[Vec3; 3]> = m
+            .indices
+            .iter()
+            .map(|t| t.map(|i| m.positions[i as usize]))
+            .collect();
+        assert!(tris.len() < super::FULL_REINSERTION_MAX);
+        let bvh = Bvh::build(&tris);
+        let boxes: Vec<Aabb> = tris
+            .iter()
+            .map(|t| Aabb::from_points(&t.map(Vec3A::from)))
+            .collect();
+        let medium = obvhs::cwbvh::builder::build_cwbvh(
+            &boxes,
+            obvhs::BvhBuildParams::medium_build(),
+            &mut std::time::Duration::default(),
+        );
+        let medium = super::super::wide::WideBvh {
+            nodes: medium
+                .nodes
+                .iter()
+                .map(super::super::WideNode::new)
+                .collect(),
+        };
+        let (ours, theirs) = (bvh.sah_cost(), medium.sah_cost());
+        assert!(
+            ours <= theirs,
+            "SAH cost {ours} against medium_build's {theirs}"
+        );
+        for i in 0..30 {
+            for j in 0..30 {
+                let o = Vec3::new(-1.3 + 0.09 * i as f32, -1.3 + 0.09 * j as f32, 3.0);
+                let d = Vec3::new(0.2 * (i as f32).sin(), 0.2 * (j as f32).cos(), -1.0);
+                let ray = Ray::new(o, d);
+                let want = brute_force(&tris, &ray);
+                assert_eq!(bvh.intersect(&ray).map(|h| h.t), want, "ray {o} {d}");
+                assert_eq!(bvh.occluded(&ray), want.is_some());
+            }
+        }
     }
 
     #[test]
