@@ -45,12 +45,29 @@ impl Filter {
     /// Filter value at offset `d` from the pixel centre.
     #[inline]
     pub fn eval(&self, d: Vec2) -> f32 {
+        self.eval_with(d, self.gaussian_floor())
+    }
+
+    /// The Gaussian's value at its radius, which [`Filter::eval`] subtracts (0 for a
+    /// box): a constant of the filter.
+    fn gaussian_floor(&self) -> f32 {
+        match *self {
+            Filter::Box { .. } => 0.0,
+            Filter::Gaussian { radius, sigma } => {
+                (-(radius * radius) / (2.0 * sigma * sigma)).exp()
+            }
+        }
+    }
+
+    /// [`Filter::eval`] with the Gaussian's value at its radius given (`e_r`, from
+    /// [`Filter::gaussian_floor`]): the same arithmetic, without two `exp` per call.
+    #[inline]
+    fn eval_with(&self, d: Vec2, e_r: f32) -> f32 {
         match *self {
             Filter::Box { .. } => 1.0,
-            Filter::Gaussian { radius, sigma } => {
+            Filter::Gaussian { sigma, .. } => {
                 let g = |x: f32| {
                     let e = (-(x * x) / (2.0 * sigma * sigma)).exp();
-                    let e_r = (-(radius * radius) / (2.0 * sigma * sigma)).exp();
                     (e - e_r).max(0.0)
                 };
                 g(d.x) * g(d.y)
@@ -66,6 +83,10 @@ impl Filter {
 pub struct FilterSampler {
     filter: Filter,
     dist: Option<Distribution1D>,
+    /// The filter's [`Filter::gaussian_floor`], computed once.
+    e_r: f32,
+    /// The filter's radius.
+    radius: f32,
 }
 
 impl FilterSampler {
@@ -84,13 +105,18 @@ impl FilterSampler {
                 Some(Distribution1D::new(&w))
             }
         };
-        FilterSampler { filter, dist }
+        FilterSampler {
+            filter,
+            dist,
+            e_r: filter.gaussian_floor(),
+            radius: filter.radius(),
+        }
     }
 
     /// An offset from the pixel centre and its weight, from two uniform numbers.
     #[inline]
     pub fn sample(&self, u: Vec2) -> (Vec2, f32) {
-        let r = self.filter.radius();
+        let r = self.radius;
         match &self.dist {
             None => ((2.0 * u - Vec2::ONE) * r, 1.0),
             Some(d) => {
@@ -100,7 +126,7 @@ impl FilterSampler {
                 // Densities of the offsets in pixel units.
                 let pdf = px * py / (4.0 * r * r);
                 let w = if pdf > 0.0 {
-                    self.filter.eval(off) / pdf
+                    self.filter.eval_with(off, self.e_r) / pdf
                 } else {
                     0.0
                 };
@@ -129,6 +155,35 @@ mod tests {
         }
         let efficiency = s1 * s1 / s2 / n as f64;
         assert!(efficiency > 0.95, "{efficiency}");
+    }
+
+    #[test]
+    fn sampler_weights_are_the_filter_over_the_density() {
+        // The weight is filter / pdf with the filter evaluated afresh (`Filter::eval`,
+        // its constant at the radius recomputed), bit for bit; the pdf is the product
+        // of the table's densities of the two offsets in pixel units (radius 1.5, so
+        // 4 r^2 = 9). Two Gaussians, so that a stale constant would show.
+        for f in [
+            Filter::default(),
+            Filter::Gaussian {
+                radius: 2.0,
+                sigma: 0.8,
+            },
+        ] {
+            let s = FilterSampler::new(f);
+            let d = s.dist.as_ref().unwrap();
+            let r = f.radius();
+            let mut rng = crate::rng::SampleStream::new(0, 0, 0, 0);
+            for _ in 0..1000 {
+                let u = rng.next_2d();
+                let (off, w) = s.sample(u);
+                let (_, px, _) = d.sample_continuous(u.x);
+                let (_, py, _) = d.sample_continuous(u.y);
+                let pdf = px * py / (4.0 * r * r);
+                assert_eq!(w.to_bits(), (f.eval(off) / pdf).to_bits(), "{f:?} {u}");
+                assert!(w > 0.0 || f.eval(off) == 0.0);
+            }
+        }
     }
 
     #[test]
