@@ -27,6 +27,9 @@ pub struct AreaLight {
     pub triangles: Vec<[Vec3; 3]>,
     /// Global triangle index of `triangles[0]` (the object's triangles are contiguous).
     pub first_prim: u32,
+    /// Unit geometric normal of each of `triangles` (from its winding; zero for a
+    /// degenerate one), computed once here rather than at every sample.
+    pub normals: Vec<Vec3>,
     /// Area distribution over `triangles`.
     pub dist: Distribution1D,
     /// Total area.
@@ -41,6 +44,7 @@ impl AreaLight {
         let areas: Vec<f32> = triangles.iter().map(tri_area).collect();
         let area = areas.iter().map(|&a| a as f64).sum::<f64>() as f32;
         AreaLight {
+            normals: triangles.iter().map(tri_normal).collect(),
             dist: Distribution1D::new(&areas),
             triangles,
             first_prim,
@@ -81,7 +85,7 @@ impl AreaLight {
         let b2 = 1.0 - b0 - b1;
         let pl = t[0] * b0 + t[1] * b1 + t[2] * b2;
         let p_error = gamma(6) * ((t[0] * b0).abs() + (t[1] * b1).abs() + (t[2] * b2).abs());
-        let nl = (t[1] - t[0]).cross(t[2] - t[0]).normalize_or_zero();
+        let nl = self.normals[i];
         let d = pl - p;
         let dist2 = d.length_squared();
         if dist2 == 0.0 {
@@ -116,7 +120,72 @@ impl AreaLight {
     }
 }
 
+/// The unit normal of `t` by its winding, zero when degenerate.
+#[inline]
+fn tri_normal(t: &[Vec3; 3]) -> Vec3 {
+    (t[1] - t[0]).cross(t[2] - t[0]).normalize_or_zero()
+}
+
 #[inline]
 fn tri_area(t: &[Vec3; 3]) -> f32 {
     0.5 * (t[1] - t[0]).cross(t[2] - t[0]).length()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn samples_carry_their_triangle_normal_and_the_solid_angle_pdf() {
+        // Two unit right triangles facing +z (counter-clockwise seen from above) and one
+        // facing -z, area 1.5 in all; seen from (0.3, 0.2, 2) only the +z ones emit
+        // towards the point (one-sided). Normals and pdf by hand: n = (0, 0, 1),
+        // pdf = dist^2 / (cos * area) with cos = 2 / dist.
+        let up = |x: f32| {
+            [
+                Vec3::new(x, 0.0, 0.0),
+                Vec3::new(x + 1.0, 0.0, 0.0),
+                Vec3::new(x, 1.0, 0.0),
+            ]
+        };
+        let down = [
+            Vec3::new(5.0, 0.0, 0.0),
+            Vec3::new(5.0, 1.0, 0.0),
+            Vec3::new(6.0, 0.0, 0.0),
+        ];
+        let light = AreaLight::new(
+            vec![up(0.0), down, up(-2.0)],
+            0,
+            Emission {
+                radiance: Rgb::ONE,
+                two_sided: false,
+            },
+        );
+        assert_eq!(light.normals, vec![Vec3::Z, -Vec3::Z, Vec3::Z]);
+        let p = Vec3::new(0.3, 0.2, 2.0);
+        let (mut front, mut back) = (0, 0);
+        for i in 0..64 {
+            for j in 0..8 {
+                let u = Vec2::new((i as f32 + 0.5) / 64.0, (j as f32 + 0.5) / 8.0);
+                let Some(s) = light.sample_li(p, u) else {
+                    back += 1;
+                    continue;
+                };
+                front += 1;
+                let LightTarget::Point { p: pl, n, .. } = s.target else {
+                    panic!("an area light sample is a point");
+                };
+                assert_eq!(n, Vec3::Z);
+                assert!(pl.z == 0.0 && pl.x <= 1.0);
+                let dist = (pl - p).length();
+                let want = dist * dist / (2.0 / dist * 1.5);
+                assert!((s.pdf - want).abs() <= 1e-5 * want, "{} {want}", s.pdf);
+            }
+        }
+        // A third of the area faces away: a third of the samples are dropped.
+        assert!(
+            front > 0 && (back as f32 - 512.0 / 3.0).abs() < 20.0,
+            "{front} {back}"
+        );
+    }
 }
