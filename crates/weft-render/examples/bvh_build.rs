@@ -14,10 +14,7 @@ use obvhs::{
 
 fn sheet(n: usize) -> Vec<[Vec3; 3]> {
     let m = weft_render::bench_scenes::wavy_sheet_mesh(n as u32);
-    m.indices
-        .iter()
-        .map(|t| t.map(|i| m.positions[i as usize]))
-        .collect()
+    m.triangle_corners()
 }
 
 /// CPU seconds (user + system) of each thread of this process so far, from

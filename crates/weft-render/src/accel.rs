@@ -334,11 +334,7 @@ mod tests {
         // A grid of triangles hit straight down by -Z = (-0, -0, -1): regression test
         // for a traversal miss with negative-zero direction components.
         let m = crate::mesh::Mesh::drape(2.0, 0.8, 12);
-        let tris: Vec<[Vec3; 3]> = m
-            .indices
-            .iter()
-            .map(|t| t.map(|i| m.positions[i as usize]))
-            .collect();
+        let tris: Vec<[Vec3; 3]> = m.triangle_corners();
         let bvh = Bvh::build(&tris);
         for i in 0..50 {
             for j in 0..50 {
@@ -397,11 +393,7 @@ mod tests {
                 return;
             };
             let m = crate::mesh::Mesh::drape(2.0, 0.8, 24);
-            let tris: Vec<[Vec3; 3]> = m
-                .indices
-                .iter()
-                .map(|t| t.map(|i| m.positions[i as usize]))
-                .collect();
+            let tris: Vec<[Vec3; 3]> = m.triangle_corners();
             let bvh = Bvh::build(&tris);
             let wide = bvh.bvh.as_ref().unwrap();
             let (mut agreed, mut hits) = (0, 0);

@@ -123,6 +123,14 @@ impl Mesh {
     }
 
     /// The mesh with `xf` applied (normals by the inverse transpose, renormalised).
+    /// The three corners of every triangle, in triangle order.
+    pub fn triangle_corners(&self) -> Vec<[Vec3; 3]> {
+        self.indices
+            .iter()
+            .map(|t| t.map(|i| self.positions[i as usize]))
+            .collect()
+    }
+
     /// A transform with negative determinant flips the winding so fronts stay fronts.
     pub fn transformed(mut self, xf: Affine3A) -> Mesh {
         let normal_matrix = xf.matrix3.inverse().transpose();

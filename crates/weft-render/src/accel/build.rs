@@ -413,11 +413,7 @@ mod tests {
         // to 0) and as one tree: both give the brute-force nearest distance for rays
         // from many directions, hits and misses, and the same occlusion answers.
         let m = crate::mesh::Mesh::drape(2.0, 0.8, 50);
-        let tris: Vec<[Vec3; 3]> = m
-            .indices
-            .iter()
-            .map(|t| t.map(|i| m.positions[i as usize]))
-            .collect();
+        let tris: Vec<[Vec3; 3]> = m.triangle_corners();
         let corners = |i: usize| tris[i];
         let grouped = Bvh::build_grouped(tris.len(), &corners, 0);
         let single = Bvh::build_grouped(tris.len(), &corners, usize::MAX);
@@ -457,11 +453,7 @@ mod tests {
         // (as weft built it before the boxes were computed from the scene's records
         // instead of a copy).
         let m = crate::mesh::Mesh::drape(2.0, 0.8, 60);
-        let tris: Vec<[Vec3; 3]> = m
-            .indices
-            .iter()
-            .map(|t| t.map(|i| m.positions[i as usize]))
-            .collect();
+        let tris: Vec<[Vec3; 3]> = m.triangle_corners();
         let ours = super::build(tris.len(), &|i| tris[i], super::PARALLEL_MIN);
         let obvhs_tris: Vec<obvhs::triangle::Triangle> = tris
             .iter()
@@ -489,11 +481,7 @@ mod tests {
         // `medium_build` tree over the same boxes, and the nearest hits are the brute
         // force's.
         let m = crate::mesh::Mesh::drape(2.0, 0.8, 20);
-        let tris: Vec<[Vec3; 3]> = m
-            .indices
-            .iter()
-            .map(|t| t.map(|i| m.positions[i as usize]))
-            .collect();
+        let tris: Vec<[Vec3; 3]> = m.triangle_corners();
         assert!(tris.len() < super::FULL_REINSERTION_MAX);
         let bvh = Bvh::build(&tris);
         let boxes: Vec<Aabb> = tris
@@ -548,11 +536,7 @@ mod tests {
     #[test]
     fn the_grouped_tree_is_the_same_for_any_thread_count() {
         let m = crate::mesh::Mesh::drape(2.0, 0.8, 40);
-        let tris: Vec<[Vec3; 3]> = m
-            .indices
-            .iter()
-            .map(|t| t.map(|i| m.positions[i as usize]))
-            .collect();
+        let tris: Vec<[Vec3; 3]> = m.triangle_corners();
         let build_with = |threads: usize| {
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)

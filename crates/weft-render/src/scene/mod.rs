@@ -227,11 +227,7 @@ impl SceneBuilder {
             let m = &obj.mesh;
             let first_prim = geo.tris.len() as u32;
             let light = obj.emission.map(|e| {
-                let tris = m
-                    .indices
-                    .iter()
-                    .map(|t| t.map(|i| m.positions[i as usize]))
-                    .collect();
+                let tris = m.triangle_corners();
                 lights.push(Light::Area(AreaLight::new(tris, first_prim, e)));
                 lights.len() as u32 - 1
             });
