@@ -5,7 +5,7 @@
 //! criterion bench `benches/eval.rs` gives wall-clock figures for an idle machine.
 //!
 //! The kernel runs at the widest instruction set the processor has (`SimdLevel::best`);
-//! a second argument (`avx512`, `avx2`, `sse2`, `scalar`) picks another, for comparison.
+//! a second argument (`avx512`, `avx2`, `wide8`, `scalar`) picks another, for comparison.
 //!
 //! `cargo run --release -p weft-bsdf --example eval_throughput [PAIRS] [LEVEL]`
 
@@ -30,7 +30,7 @@ fn main() {
         Some(name) => match SimdLevel::ALL.into_iter().find(|l| l.name() == name) {
             Some(l) if l.is_available() => l,
             Some(_) => return eprintln!("this processor does not have {name}"),
-            None => return eprintln!("unknown level {name:?}: avx512, avx2, sse2 or scalar"),
+            None => return eprintln!("unknown level {name:?}: avx512, avx2, wide8 or scalar"),
         },
     };
     println!("level {} ({} lanes)", level.name(), level.lanes());

@@ -10,14 +10,15 @@
 //! instruction set (tests check it at every level the machine has). The lane loops are
 //! plain arrays that the compiler turns into vector instructions of the width the
 //! dispatched code was compiled for (`simd`): one 512-bit register per value for
-//! `Lanes<16>` under AVX-512, one 256-bit one for `Lanes<8>` under AVX2, one SSE2
-//! register for `Lanes<4>`.
+//! `Lanes<16>` under AVX-512, one 256-bit one for `Lanes<8>` under AVX2. The portable
+//! level is `wide::f32x8` (SSE2, NEON, simd128 or arrays, by target), whose min and max
+//! are made to follow the same rule on every target.
 
 use std::ops::{Add, Div, Mul, Sub};
 
 /// A number type of the node kernel: one lane (`f32`), `WIDTH` ([`Lanes`]) or eight
-/// on SSE2 (`wide::f32x8`, two registers per value, which measured faster there than
-/// `Lanes<4>` or `Lanes<8>`). No `Neg`: `wide` computes it as `0 - x`, whose zero has
+/// as `wide::f32x8` (the portable level: two registers per value, which measured faster
+/// on SSE2 than `Lanes<4>` or `Lanes<8>`). No `Neg`: `wide` computes it as `0 - x`, whose zero has
 /// another sign than IEEE negation's ([`Lane::negate`]).
 pub(crate) trait Lane:
     Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self>
@@ -163,10 +164,13 @@ impl Lane for f32 {
     }
 }
 
-/// `W` values of the node kernel, one per quadrature node.
+/// `W` values of the node kernel, one per quadrature node. (Used by the AVX levels, so
+/// outside x86-64 only by the tests.)
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
 pub(crate) struct Lanes<const W: usize>(pub [f32; W]);
 
+#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
 impl<const W: usize> Lanes<W> {
     #[inline(always)]
     fn map(self, f: impl Fn(f32) -> f32) -> Self {
@@ -315,21 +319,49 @@ impl Lane for wide::f32x8 {
     fn sqrt(self) -> Self {
         wide::f32x8::sqrt(self)
     }
+    // On x86-64 wide's min and max are SSE's `minps`/`maxps`, the rule of the `f32`
+    // ones. Elsewhere they are not (NEON's `fmax`/`fmaxnm` order -0 below +0, wasm's
+    // `pmax` and wide's array fallback return `self` for equal operands), so there they
+    // are written as the comparison and selection they stand for.
+    #[cfg(target_arch = "x86_64")]
     #[inline(always)]
     fn max(self, rhs: Self) -> Self {
         wide::f32x8::max(self, rhs)
     }
+    #[cfg(target_arch = "x86_64")]
     #[inline(always)]
     fn min(self, rhs: Self) -> Self {
         wide::f32x8::min(self, rhs)
     }
+    #[cfg(target_arch = "x86_64")]
     #[inline(always)]
     fn fast_max(self, rhs: Self) -> Self {
         wide::f32x8::fast_max(self, rhs)
     }
+    #[cfg(target_arch = "x86_64")]
     #[inline(always)]
     fn fast_min(self, rhs: Self) -> Self {
         wide::f32x8::fast_min(self, rhs)
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn max(self, rhs: Self) -> Self {
+        portable::max(self, rhs)
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn min(self, rhs: Self) -> Self {
+        portable::min(self, rhs)
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn fast_max(self, rhs: Self) -> Self {
+        portable::fast_max(self, rhs)
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn fast_min(self, rhs: Self) -> Self {
+        portable::fast_min(self, rhs)
     }
     #[inline(always)]
     fn abs(self) -> Self {
@@ -371,9 +403,70 @@ impl Lane for wide::f32x8 {
     }
 }
 
+/// `wide::f32x8`'s min and max outside x86-64, as comparisons and selections: the rules
+/// of the `f32` ones on any processor (the tests run them on x86-64 too).
+#[cfg(any(test, not(target_arch = "x86_64")))]
+mod portable {
+    use super::Lane;
+    use wide::f32x8;
+
+    #[inline(always)]
+    pub(super) fn max(a: f32x8, b: f32x8) -> f32x8 {
+        <f32x8 as Lane>::select(b.is_nan() | Lane::gt(a, b), a, b)
+    }
+    #[inline(always)]
+    pub(super) fn min(a: f32x8, b: f32x8) -> f32x8 {
+        <f32x8 as Lane>::select(b.is_nan() | Lane::lt(a, b), a, b)
+    }
+    #[inline(always)]
+    pub(super) fn fast_max(a: f32x8, b: f32x8) -> f32x8 {
+        <f32x8 as Lane>::select(Lane::gt(a, b), a, b)
+    }
+    #[inline(always)]
+    pub(super) fn fast_min(a: f32x8, b: f32x8) -> f32x8 {
+        <f32x8 as Lane>::select(Lane::lt(a, b), a, b)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The comparison-and-selection min and max that `wide::f32x8` uses outside x86-64
+    /// give the bits of the `f32` ones (any NaN as one NaN) on every pair of NaN, ±0,
+    /// ±inf and ordinary values: the rule NEON's own min and max would break at ±0.
+    #[test]
+    fn the_portable_min_and_max_give_the_bits_of_the_f32_ones() {
+        let values = [
+            f32::NAN,
+            -f32::NAN,
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+        ];
+        let bits = |x: f32| if x.is_nan() { u32::MAX } else { x.to_bits() };
+        let a = wide::f32x8::new(values);
+        type Scalar = fn(f32, f32) -> f32;
+        type Wide = fn(wide::f32x8, wide::f32x8) -> wide::f32x8;
+        let ops: [(Scalar, Wide); 4] = [
+            (Lane::max, portable::max),
+            (Lane::min, portable::min),
+            (Lane::fast_max, portable::fast_max),
+            (Lane::fast_min, portable::fast_min),
+        ];
+        for (op, (scalar, lanes)) in ops.into_iter().enumerate() {
+            for b in values {
+                let got = lanes(a, wide::f32x8::splat(b)).to_array();
+                for (k, (&x, g)) in values.iter().zip(got).enumerate() {
+                    let want = scalar(x, b);
+                    assert_eq!(bits(g), bits(want), "op {op}, {x:e} vs {b:e} (lane {k})");
+                }
+            }
+        }
+    }
 
     #[test]
     fn max_and_min_follow_the_documented_rule() {

@@ -23,7 +23,8 @@
 //! `frame` (the thread-set and node frames), `thread` (the sets compiled for evaluation,
 //! their nodes packed one per lane, and the sums over them), `kernel` (the scattering of
 //! a vector of nodes at once, or one) on the lane types of `lanes`, at the width `simd`
-//! picks when the program runs (16 lanes on AVX-512, 8 on AVX2, 4 on SSE2), `fabric`
+//! picks when the program runs (16 lanes on AVX-512, 8 on AVX2, otherwise 8 as `wide::f32x8`: SSE2,
+//! NEON, simd128), `fabric`
 //! (F, and in `fabric/` its sampling: the node lobes, the mixture, the per-`wo` table and
 //! the sampler), `cloth` (the two sides, their frame map and the cloth's sampler),
 //! `albedo`, and the numerics `fastmath` and `warp`.

@@ -1,9 +1,13 @@
 //! The instruction set the cloth kernel runs on, chosen when the program runs: one
-//! portable binary evaluates 16 quadrature nodes per register on AVX-512, 8 on AVX2, 4
-//! on SSE2 (every x86-64) and one at a time elsewhere. Measured with `eval_throughput`,
-//! AVX2 and SSE2 run fastest with two registers per value (16 nodes per step on AVX2, the
-//! last step of 8 when the nodes left fit; 8 per step on SSE2, as `wide::f32x8`); one
-//! 512-bit register per value, without a narrower last step, is fastest on AVX-512.
+//! portable binary evaluates 16 quadrature nodes per register on AVX-512, 8 on AVX2, and
+//! everywhere else 8 nodes at once as `wide::f32x8` (the portable 8-wide level: two SSE2
+//! registers on any x86-64, two NEON ones on aarch64, two simd128 ones on wasm, a plain
+//! array on other processors), as the kernel ran before run-time dispatch. Measured with
+//! `eval_throughput`, AVX2 and SSE2 run fastest with two registers per value (16 nodes
+//! per step on AVX2, the last step of 8 when the nodes left fit; 8 per step as
+//! `wide::f32x8`); one 512-bit register per value, without a narrower last step, is
+//! fastest on AVX-512. The scalar level, one node at a time, is only ever chosen by hand
+//! ([`crate::Fabric::with_simd_level`]), for comparisons.
 //!
 //! `pulp` detects the features and compiles the code it is handed with them enabled
 //! (safe Rust: its tokens prove the features are there); the kernel itself is written
@@ -12,7 +16,9 @@
 //! all its nodes. Every level gives the same bits (see `lanes`), so images do not depend
 //! on the machine that renders them.
 
-use crate::lanes::{Lane, Lanes};
+use crate::lanes::Lane;
+#[cfg(target_arch = "x86_64")]
+use crate::lanes::Lanes;
 
 /// An instruction set of the cloth kernel, from the widest.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -22,9 +28,11 @@ pub enum SimdLevel {
     /// AVX2 with FMA (x86-64-v3): 8 nodes per register. (The kernel never fuses a
     /// multiply and an add: the results would differ from the other levels'.)
     Avx2,
-    /// SSE2, which every x86-64 processor has: 4 nodes per register.
-    Sse2,
-    /// One node at a time, on any processor.
+    /// `wide::f32x8`, on every processor: 8 nodes at once, in two 128-bit registers
+    /// (SSE2 on x86-64, NEON on aarch64, simd128 on wasm) or an array elsewhere. The
+    /// widest level of processors without AVX2.
+    Wide8,
+    /// One node at a time, on any processor; never [`SimdLevel::best`].
     Scalar,
 }
 
@@ -33,7 +41,7 @@ impl SimdLevel {
     pub const ALL: [SimdLevel; 4] = [
         SimdLevel::Avx512,
         SimdLevel::Avx2,
-        SimdLevel::Sse2,
+        SimdLevel::Wide8,
         SimdLevel::Scalar,
     ];
 
@@ -47,22 +55,24 @@ impl SimdLevel {
         Dispatch::at(self).is_some()
     }
 
-    /// The number of quadrature nodes per register.
+    /// The number of quadrature nodes per vector of the level's lane type: per register
+    /// on AVX-512 and AVX2; the 8 of `wide::f32x8` (two 128-bit registers) on
+    /// [`SimdLevel::Wide8`].
     pub fn lanes(self) -> usize {
         match self {
             SimdLevel::Avx512 => 16,
             SimdLevel::Avx2 => 8,
-            SimdLevel::Sse2 => 4,
+            SimdLevel::Wide8 => 8,
             SimdLevel::Scalar => 1,
         }
     }
 
-    /// A short name: `avx512`, `avx2`, `sse2` or `scalar`.
+    /// A short name: `avx512`, `avx2`, `wide8` or `scalar`.
     pub fn name(self) -> &'static str {
         match self {
             SimdLevel::Avx512 => "avx512",
             SimdLevel::Avx2 => "avx2",
-            SimdLevel::Sse2 => "sse2",
+            SimdLevel::Wide8 => "wide8",
             SimdLevel::Scalar => "scalar",
         }
     }
@@ -83,18 +93,17 @@ pub(crate) enum Dispatch {
     Avx512(pulp::x86::V4),
     #[cfg(target_arch = "x86_64")]
     Avx2(pulp::x86::V3),
-    #[cfg(target_arch = "x86_64")]
-    Sse2,
+    Wide8,
     Scalar,
 }
 
 impl Dispatch {
-    /// The widest level this processor has.
+    /// The widest level this processor has ([`SimdLevel::Wide8`] at least).
     pub fn best() -> Dispatch {
         SimdLevel::ALL
             .into_iter()
             .find_map(Dispatch::at)
-            .unwrap_or(Dispatch::Scalar)
+            .unwrap_or(Dispatch::Wide8)
     }
 
     /// `level`, if this processor has it.
@@ -104,8 +113,7 @@ impl Dispatch {
             SimdLevel::Avx512 => pulp::x86::V4::try_new().map(Dispatch::Avx512),
             #[cfg(target_arch = "x86_64")]
             SimdLevel::Avx2 => pulp::x86::V3::try_new().map(Dispatch::Avx2),
-            #[cfg(target_arch = "x86_64")]
-            SimdLevel::Sse2 => Some(Dispatch::Sse2),
+            SimdLevel::Wide8 => Some(Dispatch::Wide8),
             SimdLevel::Scalar => Some(Dispatch::Scalar),
             #[cfg(not(target_arch = "x86_64"))]
             _ => None,
@@ -119,8 +127,7 @@ impl Dispatch {
             Dispatch::Avx512(_) => SimdLevel::Avx512,
             #[cfg(target_arch = "x86_64")]
             Dispatch::Avx2(_) => SimdLevel::Avx2,
-            #[cfg(target_arch = "x86_64")]
-            Dispatch::Sse2 => SimdLevel::Sse2,
+            Dispatch::Wide8 => SimdLevel::Wide8,
             Dispatch::Scalar => SimdLevel::Scalar,
         }
     }
@@ -133,19 +140,18 @@ impl Dispatch {
             Dispatch::Avx512(simd) => pulp::Simd::vectorize(simd, Avx512(op)),
             #[cfg(target_arch = "x86_64")]
             Dispatch::Avx2(simd) => pulp::Simd::vectorize(simd, Avx2(op)),
-            // SSE2 is the x86-64 baseline: no features to enable.
-            #[cfg(target_arch = "x86_64")]
-            Dispatch::Sse2 => sse2(op),
+            // The target's baseline (SSE2 on x86-64, NEON on aarch64): no features to
+            // enable.
+            Dispatch::Wide8 => wide8(op),
             Dispatch::Scalar => scalar(op),
         }
     }
 }
 
-/// `op` on SSE2 (8 lanes in two registers, with `wide`), in a function of its own like
-/// the other levels'.
-#[cfg(target_arch = "x86_64")]
+/// `op` on 8 lanes with `wide` (two SSE2 or NEON registers), in a function of its own
+/// like the other levels'.
 #[inline(never)]
-fn sse2<Op: LaneOp>(op: Op) -> Op::Output {
+fn wide8<Op: LaneOp>(op: Op) -> Op::Output {
     op.run::<wide::f32x8, wide::f32x8>()
 }
 
@@ -288,13 +294,13 @@ mod tests {
     #[test]
     fn levels_have_their_widths_and_names() {
         let widths = SimdLevel::ALL.map(SimdLevel::lanes);
-        assert_eq!(widths, [16, 8, 4, 1]);
+        assert_eq!(widths, [16, 8, 8, 1]);
         assert_eq!(
             SimdLevel::ALL.map(SimdLevel::name),
-            ["avx512", "avx2", "sse2", "scalar"]
+            ["avx512", "avx2", "wide8", "scalar"]
         );
         assert!(SimdLevel::Scalar.is_available());
-        #[cfg(target_arch = "x86_64")]
-        assert!(SimdLevel::Sse2.is_available());
+        assert!(SimdLevel::Wide8.is_available());
+        assert_ne!(SimdLevel::best(), SimdLevel::Scalar);
     }
 }
