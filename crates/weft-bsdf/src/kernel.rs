@@ -244,29 +244,18 @@ mod tests {
 
     /// Pseudo-random unit vectors on the upper hemisphere, and some on its boundary.
     fn directions() -> Vec<Vec3> {
-        let mut state = 0x2545_f491_4f6c_dd1du64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 40) as f32 / (1u64 << 24) as f32
-        };
-        let mut v: Vec<Vec3> = (0..40)
-            .map(|_| {
-                let z = next();
-                let phi = std::f32::consts::TAU * next();
-                let r = (1.0 - z * z).sqrt();
-                Vec3::new(r * phi.cos(), r * phi.sin(), z)
-            })
-            .collect();
-        v.extend([
-            Vec3::X,
-            Vec3::Y,
-            Vec3::Z,
-            -Vec3::X,
-            Vec3::new(0.6, 0.8, 0.0),
-        ]);
-        v
+        crate::test_directions::unit_vectors(
+            0x2545_f491_4f6c_dd1d,
+            40,
+            false,
+            &[
+                Vec3::X,
+                Vec3::Y,
+                Vec3::Z,
+                -Vec3::X,
+                Vec3::new(0.6, 0.8, 0.0),
+            ],
+        )
     }
 
     fn dir<L: Lane>(w: SetDir) -> DirLanes<L> {

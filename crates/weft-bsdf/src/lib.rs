@@ -65,6 +65,8 @@ mod lanes;
 mod params;
 mod presets;
 mod simd;
+#[cfg(test)]
+mod test_directions;
 mod thread;
 mod validate;
 mod warp;

@@ -325,29 +325,18 @@ mod tests {
 
     /// Pseudo-random unit vectors on the upper hemisphere, and some on its boundary.
     fn directions(count: usize) -> Vec<Vec3> {
-        let mut state = 0x9e37_79b9_7f4a_7c15u64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 40) as f32 / (1u64 << 24) as f32
-        };
-        let mut v: Vec<Vec3> = (0..count)
-            .map(|_| {
-                let z = next();
-                let phi = std::f32::consts::TAU * next();
-                let r = (1.0 - z * z).sqrt();
-                Vec3::new(r * phi.cos(), r * phi.sin(), z)
-            })
-            .collect();
-        v.extend([
-            Vec3::X,
-            Vec3::Y,
-            Vec3::Z,
-            -Vec3::Y,
-            Vec3::new(0.6, -0.8, 0.0),
-        ]);
-        v
+        crate::test_directions::unit_vectors(
+            0x9e37_79b9_7f4a_7c15,
+            count,
+            false,
+            &[
+                Vec3::X,
+                Vec3::Y,
+                Vec3::Z,
+                -Vec3::Y,
+                Vec3::new(0.6, -0.8, 0.0),
+            ],
+        )
     }
 
     /// The sums one node at a time with the one-lane kernel: node `k` of the stream

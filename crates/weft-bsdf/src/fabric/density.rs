@@ -110,29 +110,18 @@ mod tests {
     /// Pseudo-random unit vectors on the sphere (the densities are asked below the
     /// surface too, where they must be 0), and some on the axes.
     fn directions(count: usize) -> Vec<Vec3> {
-        let mut state = 0x2545_f491_4f6c_dd1du64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 40) as f32 / (1u64 << 24) as f32
-        };
-        let mut v: Vec<Vec3> = (0..count)
-            .map(|_| {
-                let z = 2.0 * next() - 1.0;
-                let phi = std::f32::consts::TAU * next();
-                let r = (1.0 - z * z).sqrt();
-                Vec3::new(r * phi.cos(), r * phi.sin(), z)
-            })
-            .collect();
-        v.extend([
-            Vec3::X,
-            Vec3::Y,
-            Vec3::Z,
-            -Vec3::X,
-            Vec3::new(0.6, 0.0, 0.8),
-        ]);
-        v
+        crate::test_directions::unit_vectors(
+            0x2545_f491_4f6c_dd1d,
+            count,
+            true,
+            &[
+                Vec3::X,
+                Vec3::Y,
+                Vec3::Z,
+                -Vec3::X,
+                Vec3::new(0.6, 0.0, 0.8),
+            ],
+        )
     }
 
     /// Each node's density at one `wi`, as bits, on the lanes of the level it runs on.
