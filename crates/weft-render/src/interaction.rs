@@ -84,8 +84,8 @@ impl Interaction {
         let mut ctx = self.texture_context();
         ctx.footprint = footprint;
         match material {
-            Material::TwoSided(t) if matches!(*t.back, Material::Black) => {
-                Bsdf::one_sided(t.front.bxdf(&ctx), self.frame, wo, scratch)
+            Material::TwoSided(t) => {
+                Bsdf::two_sided(&t.front, &t.back, &ctx, self.frame, wo, scratch)
             }
             _ => Bsdf::new(material.bxdf(&ctx), self.frame, wo, scratch),
         }

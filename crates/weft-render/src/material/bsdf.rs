@@ -6,8 +6,9 @@
 use glam::{Vec2, Vec3};
 use weft_core::Frame;
 
-use super::{BsdfFlags, BsdfSample, BsdfScratch, MaterialBxdf};
+use super::{BsdfFlags, BsdfSample, BsdfScratch, Material, MaterialBxdf};
 use crate::Rgb;
+use crate::texture::TextureContext;
 
 /// A material's BSDF at one shading point, seen from one outgoing direction; directions in
 /// and out are world space.
@@ -18,7 +19,7 @@ pub struct Bsdf<'a, 's> {
     /// The outgoing direction, local frame.
     wo: Vec3,
     scratch: &'s BsdfScratch<'a>,
-    /// Black: a one-sided model seen from behind (or exactly edge-on).
+    /// Black: a two-sided material seen exactly edge-on.
     black: bool,
 }
 
@@ -43,36 +44,52 @@ impl<'a, 's> Bsdf<'a, 's> {
         }
     }
 
-    /// The BSDF of `front` on the side the normal points to and black on the other: what
-    /// the material `twosided(front, black)` gives (Mitsuba's one-sided plugins, as
-    /// weft-scene loads them), value for value (its flags are those of the face seen), with `front` resolved
-    /// once at the hit instead of at every call (16% of the Cornell box's instructions).
+    /// The material `twosided(front, back)` (Mitsuba's adapter, and its one-sided plugins,
+    /// which weft-scene loads as `twosided(front, black)`) resolved once at the hit: the
+    /// material of the side `wo` is on, the back's in the frame turned over, and nothing
+    /// exactly on the surface. Value for value what the general wrapper gives (its flags
+    /// are those of the face seen, not the union of both), without resolving the side's
+    /// material again at every call (16% of the Cornell box's instructions).
     #[inline]
-    pub fn one_sided(
-        front: MaterialBxdf<'a>,
+    pub fn two_sided(
+        front: &'a Material,
+        back: &'a Material,
+        ctx: &TextureContext,
         frame: Frame,
         wo: Vec3,
         scratch: &'s mut BsdfScratch<'a>,
     ) -> Bsdf<'a, 's> {
-        let wo_local = frame.to_local(wo);
-        if wo_local.z > 0.0 {
-            front.prepare(wo_local, scratch);
+        let (material, frame) = if wo.dot(frame.z) < 0.0 {
+            let turned = Frame {
+                z: -frame.z,
+                ..frame
+            };
+            (back, turned)
+        } else {
+            (front, frame)
+        };
+        let bxdf = material.bxdf(ctx);
+        let wo = frame.to_local(wo);
+        // Edge-on (or NaN): no side to scatter to.
+        let black = wo.z.is_nan() || wo.z <= 0.0;
+        if !black {
+            bxdf.prepare(wo, scratch);
         }
         Bsdf {
-            bxdf: front,
+            bxdf,
             frame,
-            wo: wo_local,
+            wo,
             scratch,
-            black: wo_local.z <= 0.0,
+            black,
         }
     }
 
     /// The kinds of scattering.
     #[inline]
     pub fn flags(&self) -> BsdfFlags {
-        // The face seen: `twosided(front, black)` would report the union of both faces',
-        // which is not specular for a mirror front (so light sampling at a mirror, whose
-        // eval is 0, was traced for nothing; the image is the same).
+        // The face seen: the general two-sided wrapper reports the union of both faces',
+        // which for `twosided(mirror, black)` is not specular (so light sampling at a
+        // mirror, whose eval is 0, was traced for nothing; the image is the same).
         if self.black {
             BsdfFlags::NONE
         } else {
@@ -138,16 +155,22 @@ mod tests {
     use crate::texture::TextureContext;
     use weft_core::Pcg32;
 
-    /// `Bsdf::one_sided(front)` is `twosided(front, black)` through the general wrapper,
-    /// to the bit, seen from either face and edge-on: eval, pdf and samples; its flags
-    /// are the front's from the front and none from behind.
+    /// `Bsdf::two_sided(front, back)` is `twosided(front, back)` through the general
+    /// wrapper, to the bit, seen from either face and edge-on: eval, pdf and samples, for
+    /// a black back (Mitsuba's one-sided plugins) and for backs of their own; its flags are
+    /// those of the face seen (none edge-on).
     #[test]
-    fn one_sided_is_twosided_with_a_black_back() {
+    fn two_sided_is_the_general_twosided_wrapper() {
         let ctx = TextureContext::at_uv(Vec2::new(0.3, 0.7));
         let fronts = [
             Material::diffuse(Rgb::new(0.8, 0.5, 0.2)),
             Material::conductor(ConductorFresnel::Reflectance(Rgb::new(1.0, 0.8, 0.3)), 0.3),
             Material::conductor(ConductorFresnel::Reflectance(Rgb::ONE), 0.0),
+        ];
+        let backs = [
+            Material::Black,
+            Material::diffuse(Rgb::new(0.1, 0.6, 0.3)),
+            Material::conductor(ConductorFresnel::Reflectance(Rgb::new(0.9, 0.9, 0.5)), 0.2),
         ];
         let frame = Frame::from_normal(Vec3::new(0.3, -0.2, 0.9).normalize());
         let mut rng = Pcg32::new(7);
@@ -155,20 +178,25 @@ mod tests {
             let v = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 2.0 - 1.0;
             v.normalize()
         };
-        for front in fronts {
+        let pairs = fronts
+            .iter()
+            .flat_map(|f| backs.iter().map(move |b| (f.clone(), b.clone())));
+        for (front, back) in pairs {
             let two = Material::TwoSided(TwoSidedMaterial {
                 front: Box::new(front.clone()),
-                back: Box::new(Material::Black),
+                back: Box::new(back.clone()),
             });
             let edge = frame.to_world(Vec3::new(0.6, 0.8, 0.0));
             for k in 0..200 {
                 let wo = if k == 0 { edge } else { dir(&mut rng) };
                 let (mut s1, mut s2) = (BsdfScratch::default(), BsdfScratch::default());
                 let a = Bsdf::new(two.bxdf(&ctx), frame, wo, &mut s1);
-                let b = Bsdf::one_sided(front.bxdf(&ctx), frame, wo, &mut s2);
+                let b = Bsdf::two_sided(&front, &back, &ctx, frame, wo, &mut s2);
                 let local = frame.to_local(wo);
                 if local.z > 0.0 {
                     assert_eq!(b.flags(), front.bxdf(&ctx).flags());
+                } else if local.z < 0.0 {
+                    assert_eq!(b.flags(), back.bxdf(&ctx).flags());
                 } else {
                     assert_eq!(b.flags(), BsdfFlags::NONE);
                 }
