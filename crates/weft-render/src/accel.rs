@@ -11,31 +11,29 @@
 //!
 //! Modules: `build` (the tree, in parallel for large meshes), `median` (the fallback
 //! builder where PLOC degrades), `wide` (the node layout and the ray-node test),
-//! `traverse` (the traversal loop), `blocks` (the leaf triangles in structure-of-arrays
-//! blocks of eight), `triangle` (the ray-triangle test), `triangle8` (the same test over
-//! a block, eight lanes at once with AVX2), `instances` (the
+//! `traverse` (the traversal loop), `triangle` (the ray-triangle test), `instances` (the
 //! top level of instancing: a tree over placed copies of groups, each group with its own
 //! [`Bvh`]).
 
+use std::cell::Cell;
 use std::time::{Duration, Instant};
 
 use glam::{Vec3, Vec3A};
+use obvhs::ray::Ray as BvhRay;
 use rayon::prelude::*;
 
 use weft_core::Ray;
 
-use blocks::{LeafBlocks, PADDING};
+use traverse::{highest_bit, traverse};
+use triangle::{RayShear, TriRecord, TriangleIntersection, intersect_sheared};
 use wide::{WideBvh, WideNode};
 
-mod blocks;
 mod build;
 mod instances;
 mod median;
-mod query;
 mod stats;
 mod traverse;
 mod triangle;
-mod triangle8;
 mod wide;
 
 pub(crate) use instances::{GroupAccel, Instance, Instances};
@@ -71,8 +69,9 @@ fn positive_zeros(d: Vec3) -> Vec3A {
 /// Bounding volume hierarchy over the scene's triangles.
 pub struct Bvh {
     bvh: Option<WideBvh>,
-    /// The leaf triangles, and the global index of each (read only for the closest hit).
-    leaves: LeafBlocks,
+    tris: Vec<TriRecord>,
+    /// The global triangle index of each of `tris` (read only for the closest hit).
+    prims: Vec<u32>,
     /// Wall-clock time the build took (triangle setup included).
     pub build_time: Duration,
     /// The AVX2 token when this CPU has it: queries then run in AVX2 code (one dispatch
@@ -104,23 +103,28 @@ impl Bvh {
         if count == 0 {
             return Bvh {
                 bvh: None,
-                leaves: LeafBlocks {
-                    blocks: Vec::new(),
-                    prims: Vec::new(),
-                },
+                tris: Vec::new(),
+                prims: Vec::new(),
                 build_time: start.elapsed(),
                 #[cfg(target_arch = "x86_64")]
                 v3: None,
             };
         }
         let tree = build::build(count, corners, parallel_min);
-        let mut nodes: Vec<WideNode> = tree.nodes.par_iter().map(WideNode::new).collect();
+        let nodes = tree.nodes.par_iter().map(WideNode::new).collect();
         drop(tree.nodes);
-        // Each node's leaf triangles as one run of blocks.
-        let leaves = LeafBlocks::new(&mut nodes, &tree.primitive_indices, corners);
+        // Triangles in leaf order, so a leaf's triangles are adjacent in memory.
+        let tris = tree
+            .primitive_indices
+            .par_iter()
+            .map(|&i| TriRecord {
+                p: corners(i as usize).map(|v| v.to_array()),
+            })
+            .collect();
         Bvh {
             bvh: Some(WideBvh { nodes }),
-            leaves,
+            tris,
+            prims: tree.primitive_indices,
             build_time: start.elapsed(),
             #[cfg(target_arch = "x86_64")]
             v3: pulp::x86::V3::try_new(),
@@ -130,11 +134,7 @@ impl Bvh {
     /// The same tree with every global triangle index shifted by `base` (a group's
     /// triangles, built from 0, placed after the scene's own).
     pub(crate) fn offset_prims(mut self, base: u32) -> Bvh {
-        self.leaves
-            .prims
-            .iter_mut()
-            .filter(|p| **p != PADDING)
-            .for_each(|p| *p += base);
+        self.prims.iter_mut().for_each(|p| *p += base);
         self
     }
 
@@ -145,30 +145,31 @@ impl Bvh {
         self.bvh.as_ref().map_or(0.0, WideBvh::sah_cost)
     }
 
-    /// Bytes held by the BVH nodes and the leaf blocks with their triangles' indices.
+    /// Bytes held by the BVH nodes and the reordered triangles.
     pub fn memory_bytes(&self) -> usize {
         let nodes = self
             .bvh
             .as_ref()
             .map_or(0, |b| b.nodes.len() * std::mem::size_of::<WideNode>());
-        nodes + self.leaves.memory_bytes()
+        nodes + self.tris.len() * (std::mem::size_of::<TriRecord>() + 4)
     }
 
     /// The closest hit with `t < ray.t_max`.
     #[inline]
     pub fn intersect(&self, ray: &Ray) -> Option<TriHit> {
-        let nodes = &self.bvh.as_ref()?.nodes;
+        let bvh = self.bvh.as_ref()?;
         #[cfg(target_arch = "x86_64")]
         if let Some(simd) = self.v3 {
-            return simd.vectorize(query::Query {
-                simd,
-                bvh: self,
-                nodes,
+            return simd.vectorize(Query {
+                f: |node: &WideNode, r: &BvhRay, t, oct| node.hitmask_v3(simd, r, t, oct),
+                bvh,
+                tris: self,
                 ray,
                 any: false,
             });
         }
-        query::closest(self, nodes, ray, query::Portable)
+        let f = |node: &WideNode, r: &BvhRay, t, oct| node.hitmask(r, t, oct);
+        self.closest(bvh, ray, f)
     }
 
     /// Whether anything blocks the ray before `ray.t_max`.
@@ -180,16 +181,107 @@ impl Bvh {
         #[cfg(target_arch = "x86_64")]
         if let Some(simd) = self.v3 {
             return simd
-                .vectorize(query::Query {
-                    simd,
-                    bvh: self,
-                    nodes: &bvh.nodes,
+                .vectorize(Query {
+                    f: |node: &WideNode, r: &BvhRay, t, oct| node.hitmask_v3(simd, r, t, oct),
+                    bvh,
+                    tris: self,
                     ray,
                     any: true,
                 })
                 .is_some();
         }
-        query::any_hit(self, &bvh.nodes, ray, query::Portable)
+        let f = |node: &WideNode, r: &BvhRay, t, oct| node.hitmask(r, t, oct);
+        self.any_hit(bvh, ray, f)
+    }
+
+    /// The closest hit, with the node test `hitmask`: obvhs's closest-hit traversal
+    /// (`CwBvh::ray_traverse`) over our node layout, the same nodes and triangles in the
+    /// same order, so the same hit.
+    #[inline(always)]
+    fn closest(
+        &self,
+        bvh: &WideBvh,
+        ray: &Ray,
+        hitmask: impl Fn(&WideNode, &BvhRay, f32, u32) -> u32,
+    ) -> Option<TriHit> {
+        let o = Vec3A::from(ray.o);
+        let d = positive_zeros(ray.d);
+        let r = BvhRay::new(o, d, 0.0, ray.t_max);
+        let shear = RayShear::new(o, d)?;
+        let mut best: Option<(usize, TriangleIntersection)> = None;
+        let t_max = Cell::new(r.tmax);
+        let oct = octant_inv4(d);
+        stats::query(false);
+        traverse(
+            &bvh.nodes,
+            oct,
+            |node| {
+                stats::node(false);
+                hitmask(node, &r, t_max.get(), oct)
+            },
+            |base, mut mask| {
+                while mask != 0 {
+                    let i = highest_bit(mask);
+                    mask &= !(1u32 << i);
+                    stats::triangle(false);
+                    let id = (base + i) as usize;
+                    if let Some(h) = intersect_sheared(&shear, t_max.get(), &self.tris[id].p) {
+                        best = Some((id, h));
+                        t_max.set(h.t);
+                    }
+                }
+                false
+            },
+        );
+        best.map(|(id, h)| TriHit {
+            prim: self.prims[id],
+            t: h.t,
+            b: h.b,
+            instance: NO_INSTANCE,
+        })
+    }
+
+    /// Whether any triangle blocks the ray, with the node test `hitmask`: the first hit
+    /// found ends the traversal (obvhs's `CwBvh::ray_traverse_miss`).
+    #[inline(always)]
+    fn any_hit(
+        &self,
+        bvh: &WideBvh,
+        ray: &Ray,
+        hitmask: impl Fn(&WideNode, &BvhRay, f32, u32) -> u32,
+    ) -> bool {
+        let o = Vec3A::from(ray.o);
+        let d = positive_zeros(ray.d);
+        let r = BvhRay::new(o, d, 0.0, ray.t_max);
+        let Some(shear) = RayShear::new(o, d) else {
+            return false;
+        };
+        let mut hit = false;
+        let oct = octant_inv4(d);
+        stats::query(true);
+        traverse(
+            &bvh.nodes,
+            oct,
+            |node| {
+                stats::node(true);
+                hitmask(node, &r, r.tmax, oct)
+            },
+            |base, mut mask| {
+                while mask != 0 {
+                    let i = highest_bit(mask);
+                    mask &= !(1u32 << i);
+                    stats::triangle(true);
+                    if intersect_sheared(&shear, r.tmax, &self.tris[(base + i) as usize].p)
+                        .is_some()
+                    {
+                        hit = true;
+                        return true;
+                    }
+                }
+                false
+            },
+        );
+        hit
     }
 }
 
@@ -202,10 +294,40 @@ fn octant_inv4(d: Vec3A) -> u32 {
         | (if d.z < 0.0 { 0 } else { 0x0101_0101 })
 }
 
+/// A query run inside `pulp::x86::V3::vectorize` (AVX2 code generated for it, on CPUs
+/// that have it): the closest hit, or (`any`) any hit as `Some` of an arbitrary hit.
+#[cfg(target_arch = "x86_64")]
+struct Query<'a, F> {
+    f: F,
+    bvh: &'a WideBvh,
+    tris: &'a Bvh,
+    ray: &'a Ray,
+    any: bool,
+}
+
+#[cfg(target_arch = "x86_64")]
+impl<F: Fn(&WideNode, &BvhRay, f32, u32) -> u32> pulp::NullaryFnOnce for Query<'_, F> {
+    type Output = Option<TriHit>;
+
+    #[inline(always)]
+    fn call(self) -> Option<TriHit> {
+        if self.any {
+            let hit = self.tris.any_hit(self.bvh, self.ray, self.f);
+            hit.then_some(TriHit {
+                prim: 0,
+                t: 0.0,
+                b: [0.0; 3],
+                instance: NO_INSTANCE,
+            })
+        } else {
+            self.tris.closest(self.bvh, self.ray, self.f)
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use obvhs::ray::Ray as BvhRay;
 
     #[test]
     fn axis_aligned_rays_with_negative_zeros_hit() {
@@ -288,14 +410,12 @@ mod tests {
                         assert_eq!(portable, avx, "ray {i},{j}");
                         agreed += usize::from(portable != 0);
                     }
-                    let portable = query::closest(&bvh, &wide.nodes, &ray, query::Portable);
-                    let key = |h: Option<TriHit>| {
-                        h.map(|h| (h.prim, h.t.to_bits(), h.b.map(f32::to_bits)))
-                    };
+                    let f = |n: &WideNode, r: &BvhRay, t, oct| n.hitmask(r, t, oct);
+                    let portable = bvh.closest(wide, &ray, f);
+                    let key = |h: Option<TriHit>| h.map(|h| (h.prim, h.t.to_bits()));
                     assert_eq!(key(portable), key(bvh.intersect(&ray)), "ray {i},{j}");
                     let short = Ray { t_max: 2.0, ..ray };
-                    let any = query::any_hit(&bvh, &wide.nodes, &short, query::Portable);
-                    assert_eq!(any, bvh.occluded(&short));
+                    assert_eq!(bvh.any_hit(wide, &short, f), bvh.occluded(&short));
                     hits += usize::from(portable.is_some());
                 }
             }

@@ -1,4 +1,4 @@
-//! Nodes visited, triangles and leaf blocks tested per BVH query in a render of a scene file:
+//! Nodes visited and triangles tested per BVH query in a render of a scene file:
 //! `cargo run --release -p weft-scene --features trav-stats --example trav_stats --
 //! SCENE.xml [-D name=value ...]` (one thread, the file's resolution and samples unless
 //! defined otherwise). For comparing trees: the counters exist only with the feature.
@@ -38,10 +38,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         s.closest_tris - before.closest_tris,
         s.any_tris - before.any_tris,
     );
-    let (cb, ab) = (
-        s.closest_blocks - before.closest_blocks,
-        s.any_blocks - before.any_blocks,
-    );
     println!(
         "{} triangles, SAH cost {:.3}",
         loaded.scene.triangle_count(),
@@ -56,11 +52,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "any:     {any} queries, {an} nodes ({:.3}/query), {at} triangles ({:.3}/query)",
         per(an, any),
         per(at, any)
-    );
-    println!(
-        "blocks:  closest {cb} ({:.3}/query), any {ab} ({:.3}/query)",
-        per(cb, closest),
-        per(ab, any)
     );
     Ok(())
 }

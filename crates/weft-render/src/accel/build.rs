@@ -398,14 +398,10 @@ mod tests {
     /// Every triangle of `tris` the ray hits, by the same watertight test: the nearest
     /// distance.
     fn brute_force(tris: &[[Vec3; 3]], ray: &Ray) -> Option<f32> {
-        let shear = super::super::triangle::RayShear::new(Vec3A::from(ray.o), Vec3A::from(ray.d))?;
+        let shear = super::super::RayShear::new(Vec3A::from(ray.o), Vec3A::from(ray.d))?;
         tris.iter()
             .filter_map(|t| {
-                super::super::triangle::intersect_sheared(
-                    &shear,
-                    ray.t_max,
-                    &t.map(|v| v.to_array()),
-                )
+                super::super::intersect_sheared(&shear, ray.t_max, &t.map(|v| v.to_array()))
             })
             .map(|h| h.t)
             .min_by(f32::total_cmp)
@@ -421,13 +417,8 @@ mod tests {
         let corners = |i: usize| tris[i];
         let grouped = Bvh::build_grouped(tris.len(), &corners, 0);
         let single = Bvh::build_grouped(tris.len(), &corners, usize::MAX);
-        let mut sorted: Vec<u32> = grouped
-            .leaves
-            .prims
-            .iter()
-            .copied()
-            .filter(|&p| p != super::super::PADDING)
-            .collect();
+        assert_eq!(grouped.prims.len(), tris.len());
+        let mut sorted = grouped.prims.clone();
         sorted.sort_unstable();
         assert!(sorted.iter().enumerate().all(|(i, &p)| p == i as u32));
         let (mut hits, mut misses) = (0, 0);

@@ -18,7 +18,7 @@ use obvhs::aabb::Aabb;
 use obvhs::ray::Ray as BvhRay;
 use weft_core::Ray;
 
-use super::traverse::{Closures, highest_bit, traverse};
+use super::traverse::{highest_bit, traverse};
 use super::wide::{WideBvh, WideNode};
 use super::{Bvh, TriHit, build, octant_inv4, positive_zeros};
 use crate::math::gamma;
@@ -254,9 +254,11 @@ impl Instances {
         let t_max = Cell::new(best.map_or(ray.t_max, |h| h.t));
         let r = BvhRay::new(Vec3A::from(ray.o), positive_zeros(ray.d), 0.0, t_max.get());
         let oct = octant_inv4(r.direction);
-        let mut visitor = Closures(
-            |node: &WideNode| node.hitmask(&r, t_max.get(), oct),
-            |base, mut mask: u32| {
+        traverse(
+            &top.nodes,
+            oct,
+            |node| node.hitmask(&r, t_max.get(), oct),
+            |base, mut mask| {
                 while mask != 0 {
                     let k = highest_bit(mask);
                     mask &= !(1u32 << k);
@@ -272,7 +274,6 @@ impl Instances {
                 false
             },
         );
-        traverse(&top.nodes, oct, &mut visitor);
         best
     }
 
@@ -285,9 +286,11 @@ impl Instances {
         let r = BvhRay::new(Vec3A::from(ray.o), positive_zeros(ray.d), 0.0, ray.t_max);
         let oct = octant_inv4(r.direction);
         let mut hit = false;
-        let mut visitor = Closures(
-            |node: &WideNode| node.hitmask(&r, r.tmax, oct),
-            |base, mut mask: u32| {
+        traverse(
+            &top.nodes,
+            oct,
+            |node| node.hitmask(&r, r.tmax, oct),
+            |base, mut mask| {
                 while mask != 0 {
                     let k = highest_bit(mask);
                     mask &= !(1u32 << k);
@@ -301,7 +304,6 @@ impl Instances {
                 false
             },
         );
-        traverse(&top.nodes, oct, &mut visitor);
         hit
     }
 }

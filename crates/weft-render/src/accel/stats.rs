@@ -21,14 +21,10 @@ pub struct TravStats {
     pub closest_tris: u64,
     /// Triangles tested by occlusion queries.
     pub any_tris: u64,
-    /// Leaf blocks tested (one test of up to eight triangles each) by closest-hit queries.
-    pub closest_blocks: u64,
-    /// Leaf blocks tested by occlusion queries.
-    pub any_blocks: u64,
 }
 
 #[cfg(feature = "trav-stats")]
-static COUNTS: [AtomicU64; 8] = [const { AtomicU64::new(0) }; 8];
+static COUNTS: [AtomicU64; 6] = [const { AtomicU64::new(0) }; 6];
 
 /// The counts so far.
 #[cfg(feature = "trav-stats")]
@@ -41,8 +37,6 @@ pub fn trav_stats() -> TravStats {
         any_nodes: c(3),
         closest_tris: c(4),
         any_tris: c(5),
-        closest_blocks: c(6),
-        any_blocks: c(7),
     }
 }
 
@@ -62,13 +56,10 @@ pub(super) fn node(any: bool) {
     let _ = any;
 }
 
-/// A block is tested for the triangles of its lanes `lanes` (one per set bit).
+/// A triangle is tested.
 #[inline(always)]
-pub(super) fn block(any: bool, lanes: u32) {
+pub(super) fn triangle(any: bool) {
     #[cfg(feature = "trav-stats")]
-    {
-        COUNTS[4 + usize::from(any)].fetch_add(u64::from(lanes.count_ones()), Relaxed);
-        COUNTS[6 + usize::from(any)].fetch_add(1, Relaxed);
-    }
-    let _ = (any, lanes);
+    COUNTS[4 + usize::from(any)].fetch_add(1, Relaxed);
+    let _ = any;
 }

@@ -36,39 +36,19 @@ impl Stack {
     }
 }
 
-/// What a traversal does at each node: the node test (obvhs's hit mask: the hit inner
-/// children in the top byte, the hit leaves' triangles in the low 24 bits), and the
-/// handling of a node's hit triangles, `base + i` for every set bit `i` of `mask` (to be
-/// tested from the highest bit down, obvhs's order), which returns `true` to end the
-/// traversal. Methods rather than closures, so that the AVX2 queries can inline them
-/// (a closure the compiler does not inline is compiled without the query's CPU features,
-/// and every SIMD intrinsic in it becomes a call).
-pub(super) trait Visitor {
-    /// The hit mask of `node`.
-    fn hitmask(&mut self, node: &WideNode) -> u32;
-    /// The node's hit triangles; `true` ends the traversal.
-    fn leaf(&mut self, base: u32, mask: u32) -> bool;
-}
-
-/// A [`Visitor`] made of two closures (for the top level of instancing, portable code).
-pub(super) struct Closures<H, L>(pub(super) H, pub(super) L);
-
-impl<H: FnMut(&WideNode) -> u32, L: FnMut(u32, u32) -> bool> Visitor for Closures<H, L> {
-    #[inline(always)]
-    fn hitmask(&mut self, node: &WideNode) -> u32 {
-        (self.0)(node)
-    }
-
-    #[inline(always)]
-    fn leaf(&mut self, base: u32, mask: u32) -> bool {
-        (self.1)(base, mask)
-    }
-}
-
 /// Visit the tree `nodes` for a ray of octant code `oct_inv4` (obvhs's
-/// `ray_get_octant_inv4`) with `visitor`.
+/// `ray_get_octant_inv4`). `hitmask(node)` is the node test (obvhs's hit mask: the
+/// hit inner children in the top byte, the hit leaves' triangles in the low 24 bits);
+/// `leaf(base, mask)` is given each node's hit triangles, `base + i` for every set bit `i`
+/// of `mask` (to be tested from the highest bit down, obvhs's order), and returns `true`
+/// to end the traversal.
 #[inline(always)]
-pub(super) fn traverse(nodes: &[WideNode], oct_inv4: u32, visitor: &mut impl Visitor) {
+pub(super) fn traverse(
+    nodes: &[WideNode],
+    oct_inv4: u32,
+    mut hitmask: impl FnMut(&WideNode) -> u32,
+    mut leaf: impl FnMut(u32, u32) -> bool,
+) {
     let mut stack = Stack {
         data: [UVec2::ZERO; STACK_SIZE],
         len: 0,
@@ -78,7 +58,7 @@ pub(super) fn traverse(nodes: &[WideNode], oct_inv4: u32, visitor: &mut impl Vis
     // (first triangle, hit triangles).
     let mut prims = UVec2::ZERO;
     loop {
-        if prims.y != 0 && visitor.leaf(prims.x, prims.y) {
+        if prims.y != 0 && leaf(prims.x, prims.y) {
             return;
         }
         prims.y = 0;
@@ -92,7 +72,7 @@ pub(super) fn traverse(nodes: &[WideNode], oct_inv4: u32, visitor: &mut impl Vis
             let slot_index = (child_index_offset - 24) ^ (oct_inv4 & 0xff);
             let relative_index = (hits_imask & !(u32::MAX << slot_index)).count_ones();
             let node = &nodes[(current.x + relative_index) as usize];
-            let hits = visitor.hitmask(node);
+            let hits = hitmask(node);
             current = UVec2::new(
                 node.child_base_idx,
                 (hits & 0xff00_0000) | u32::from(node.imask),

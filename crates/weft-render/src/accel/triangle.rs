@@ -1,21 +1,17 @@
 //! The watertight ray-triangle test (Woop, Benthin and Wald 2013, with pbrt-v4's
-//! conservative error bounds), one triangle at a time (`triangle8` runs it over a block).
+//! conservative error bounds) and the triangle records it reads.
 
 use glam::Vec3A;
 
 use crate::math::gamma;
 
-/// A triangle's corners as the test reads them: coordinate `axis` of vertex `v`.
-pub(super) trait Corners {
-    /// Coordinate `axis` of vertex `v`.
-    fn at(&self, v: usize, axis: usize) -> f32;
-}
-
-impl Corners for [[f32; 3]; 3] {
-    #[inline(always)]
-    fn at(&self, v: usize, axis: usize) -> f32 {
-        self[v][axis]
-    }
+/// A triangle in world space, stored in BVH leaf order for cache-friendly traversal: 36
+/// bytes of plain arrays, so that the watertight test's axis permutation is three
+/// indexed loads per vertex (a runtime index into a SIMD vector is a branch per lane).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct TriRecord {
+    /// The three vertices.
+    pub(super) p: [[f32; 3]; 3],
 }
 
 /// The result of a watertight test: distance and barycentrics.
@@ -32,11 +28,9 @@ pub struct TriangleIntersection {
 #[derive(Clone, Copy, Debug)]
 pub struct RayShear {
     /// The origin, permuted: `(o[kx], o[ky], o[kz])`.
-    pub(super) o: [f32; 3],
-    /// The permutation `(kx, ky, kz)`.
-    pub(super) k: [usize; 3],
-    /// The shear `(-d[kx] / d[kz], -d[ky] / d[kz], 1 / d[kz])`.
-    pub(super) s: Vec3A,
+    o: [f32; 3],
+    k: [usize; 3],
+    s: Vec3A,
 }
 
 impl RayShear {
@@ -90,7 +84,7 @@ fn intersect_triangle(
 pub(super) fn intersect_sheared(
     r: &RayShear,
     t_max: f32,
-    p: &impl Corners,
+    p: &[[f32; 3]; 3],
 ) -> Option<TriangleIntersection> {
     // Permute, translate to the ray origin, then shear so the ray runs along +z (the
     // same operations as translating first: each component is one subtraction). The
@@ -108,13 +102,13 @@ pub(super) fn intersect_sheared(
 fn sheared<const KX: usize, const KY: usize, const KZ: usize>(
     r: &RayShear,
     t_max: f32,
-    p: &impl Corners,
+    p: &[[f32; 3]; 3],
 ) -> Option<TriangleIntersection> {
     let [ox, oy, oz] = r.o;
-    let perm = |v: usize| Vec3A::new(p.at(v, KX) - ox, p.at(v, KY) - oy, p.at(v, KZ) - oz);
-    let mut a = perm(0);
-    let mut b = perm(1);
-    let mut c = perm(2);
+    let perm = |v: &[f32; 3]| Vec3A::new(v[KX] - ox, v[KY] - oy, v[KZ] - oz);
+    let mut a = perm(&p[0]);
+    let mut b = perm(&p[1]);
+    let mut c = perm(&p[2]);
     let (sx, sy, sz) = (r.s.x, r.s.y, r.s.z);
     a.x += sx * a.z;
     a.y += sy * a.z;

@@ -91,24 +91,6 @@ impl WideNode {
         }
     }
 
-    /// Triangles in the node's leaf children: its hit mask's low 24 bits name triangles
-    /// `0..` this many from `primitive_base_idx` (each leaf's meta byte holds its first
-    /// triangle's offset in the low 5 bits and one bit per triangle above them).
-    pub(super) fn leaf_triangles(&self) -> u32 {
-        (0..8)
-            .filter(|&slot| (self.imask >> slot) & 1 == 0)
-            .map(|slot| {
-                let meta = (self.meta8 >> (8 * slot)) as u8;
-                if meta == 0 {
-                    0
-                } else {
-                    u32::from(meta & 0x1f) + (meta >> 5).count_ones()
-                }
-            })
-            .max()
-            .unwrap_or(0)
-    }
-
     /// The child planes in ray order (near plane first on each axis, by the sign of the
     /// direction), and the ray's scale and offset on each axis for this node's frame.
     #[inline(always)]
