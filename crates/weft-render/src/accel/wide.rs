@@ -98,9 +98,12 @@ impl WideNode {
         let adj_dir = self.extent * ray.inv_direction;
         let adj_org = (self.p - ray.origin) * ray.inv_direction;
         let d = ray.direction;
+        // The near plane's index from the sign (0 or 1, the far one the other): two
+        // loads at computed indices, where selecting between the two loaded 256-bit
+        // values by a branch copied them (about 26 instructions per node test).
         let pick = |neg: bool, axis: usize| {
-            let (lo, hi) = (self.q[2 * axis], self.q[2 * axis + 1]);
-            if neg { (hi, lo) } else { (lo, hi) }
+            let n = usize::from(neg);
+            (self.q[2 * axis + n], self.q[2 * axis + (n ^ 1)])
         };
         let (x0, x1) = pick(d.x < 0.0, 0);
         let (y0, y1) = pick(d.y < 0.0, 1);
