@@ -25,8 +25,8 @@ impl WideBvh {
         for (k, n) in self.nodes.iter().enumerate() {
             let mut node_box = Aabb::empty();
             for slot in 0..8 {
-                let meta = (n.meta8 >> (8 * slot)) as u8;
-                if meta == 0 {
+                let bits = (n.slot_bits >> (4 * slot)) & 0xf;
+                if bits == 0 {
                     continue;
                 }
                 let q = n.q.map(|q| q.to_array()[slot]);
@@ -35,7 +35,7 @@ impl WideBvh {
                 let b = Aabb::new(n.p + lo * n.extent, n.p + hi * n.extent);
                 node_box = node_box.union(&b);
                 if (n.imask >> slot) & 1 == 0 {
-                    cost += f64::from((meta >> 5).count_ones()) * f64::from(b.half_area());
+                    cost += f64::from(bits.count_ones()) * f64::from(b.half_area());
                 }
             }
             if k == 0 {
@@ -56,8 +56,14 @@ pub(super) struct WideNode {
     pub(super) p: Vec3A,
     /// The quantisation step per axis.
     pub(super) extent: Vec3A,
-    /// `CwBvhNode::child_meta` as one little-endian word.
-    pub(super) meta8: u64,
+    /// The bit index of each child slot in obvhs's hit mask before the ray's octant
+    /// enters (`CwBvhNode::child_meta` as one little-endian word, low 5 bits per byte).
+    index8: u64,
+    /// 0x1f in the bytes of inner children: where the octant enters the bit index.
+    inner8: u64,
+    /// Each child slot's hit bits (`child_meta >> 5`: one per triangle of a leaf, one
+    /// for an inner child, none for an empty slot), four bits per slot.
+    slot_bits: u32,
     /// Index of the first child node.
     pub(super) child_base_idx: u32,
     /// Index of the first primitive of the leaf children.
@@ -72,6 +78,7 @@ const BOX_T_MIN: f32 = 0.0001;
 impl WideNode {
     /// The node with its planes dequantised.
     pub(super) fn new(n: &CwBvhNode) -> WideNode {
+        let meta8 = u64::from_le_bytes(n.child_meta);
         let f = |q: &[u8; 8]| f32x8::from(q.map(f32::from));
         WideNode {
             q: [
@@ -84,7 +91,11 @@ impl WideNode {
             ],
             p: n.p.into(),
             extent: n.compute_extent(),
-            meta8: u64::from_le_bytes(n.child_meta),
+            index8: meta8 & 0x1f1f_1f1f_1f1f_1f1f,
+            inner8: (((meta8 & (meta8 << 1)) & 0x1010_1010_1010_1010) >> 4) * 0x1f,
+            slot_bits: (0..8).fold(0, |bits, slot| {
+                bits | (u32::from(n.child_meta[slot] >> 5) << (4 * slot))
+            }),
             child_base_idx: n.child_base_idx,
             primitive_base_idx: n.primitive_base_idx,
             imask: n.imask,
@@ -180,22 +191,55 @@ impl WideNode {
     /// obvhs's hit mask from the hit child slots `lanes` (bit `i`: slot `i`).
     #[inline(always)]
     fn child_bits(&self, mut lanes: u32, oct_inv4: u32) -> u32 {
-        // obvhs's `CwBvhNode::get_child_and_index_bits`.
-        let meta8 = self.meta8;
+        // obvhs's `CwBvhNode::get_child_and_index_bits`, with what depends only on the
+        // node computed at build time: the same bit indices and child bits.
         let mut oct_inv8 = u64::from(oct_inv4);
         oct_inv8 |= oct_inv8 << 32;
-        let is_inner8 = (meta8 & (meta8 << 1)) & 0x1010_1010_1010_1010;
-        let inner_mask8 = (is_inner8 >> 4) * 0xff;
-        let bit_index8 = (meta8 ^ (oct_inv8 & inner_mask8)) & 0x1f1f_1f1f_1f1f_1f1f;
-        let child_bits8 = (meta8 >> 5) & 0x0707_0707_0707_0707;
+        let bit_index8 = self.index8 ^ (oct_inv8 & self.inner8);
         let mut mask = 0u32;
         while lanes != 0 {
             let l = lanes.trailing_zeros();
             lanes &= lanes - 1;
-            let child_bits = (child_bits8 >> (8 * l)) as u32 & 0xff;
+            let child_bits = (self.slot_bits >> (4 * l)) & 0xf;
             let bit_index = (bit_index8 >> (8 * l)) as u32 & 0xff;
             mask |= child_bits << bit_index;
         }
         mask
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::Vec3;
+
+    use super::*;
+
+    #[test]
+    fn hit_masks_are_obvhs_own() {
+        // Every node of obvhs's tree over a drape of 3,200 triangles, for 900 rays from
+        // all octants: the hit mask of the dequantised node with its bits prepared at
+        // build time is obvhs's `CwBvhNode::intersect_ray` (its own SIMD node test).
+        let m = crate::mesh::Mesh::drape(2.0, 0.8, 40);
+        let tris: Vec<[Vec3; 3]> = m.triangle_corners();
+        let tree = super::super::build::build(tris.len(), &|i| tris[i], usize::MAX);
+        let nodes: Vec<WideNode> = tree.nodes.iter().map(WideNode::new).collect();
+        let mut nonzero = 0;
+        for i in 0..30 {
+            for j in 0..30 {
+                let o = Vec3A::new(-1.5 + 0.1 * i as f32, -1.5 + 0.1 * j as f32, 2.0);
+                let (a, b) = (i as f32 * 0.41, j as f32 * 0.37);
+                let d = Vec3A::new(a.sin(), b.cos(), if (i + j) % 2 == 0 { -1.0 } else { 0.3 });
+                let r = BvhRay::new(o, d, 0.0, 3.0 + 0.1 * i as f32);
+                let oct = super::super::octant_inv4(r.direction);
+                for (n, ours) in tree.nodes.iter().zip(&nodes) {
+                    let want = n.intersect_ray(&r, oct);
+                    assert_eq!(ours.hitmask(&r, r.tmax, oct), want, "ray {i},{j}");
+                    nonzero += usize::from(want != 0);
+                }
+            }
+        }
+        assert!(nonzero > 500, "{nonzero} nodes hit");
+        // The build-time bits fit the node's padding: still four cache lines.
+        assert_eq!(std::mem::size_of::<WideNode>(), 256);
     }
 }
