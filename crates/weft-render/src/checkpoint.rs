@@ -22,23 +22,35 @@
 //! name (its length as u32, then UTF-8), and each pixel record is followed by the `k`
 //! channels' weighted sums (f64 each).
 //!
+//! Versions 1 and 2 hold films that give each sample to its own pixel (box filters; the
+//! sums of squares are then plain, every weight being 1). A splatting film (a Gaussian
+//! filter, [`Reconstruction::Splat`]) is written in version 3: as version 2, its channel
+//! count possibly 0, and each pixel record's ten sums, which are `Σw`, `ΣwL`, `Σw²L` and
+//! `Σw²L²`, followed by `Σw²` (f64) before the channels' sums. The film read says which
+//! it is, and a render refuses to continue a film of the other kind (an older weft's
+//! Gaussian renders were not splatted, so their checkpoints cannot be resumed by this one).
+//!
 //! A file that is shorter or longer than its header says, has another magic or version,
 //! or fails its checksum is refused as a whole; nothing is half-loaded.
 
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-use crate::film::{Film, PixelAccumulator, Region};
+use crate::film::{Film, PixelAccumulator, Reconstruction, Region};
 use crate::renderer::PassStats;
 
 /// The first bytes of every checkpoint.
 pub const CHECKPOINT_MAGIC: [u8; 8] = *b"WEFTCKPT";
 
-/// The version of the format this build writes and reads.
-pub const CHECKPOINT_VERSION: u32 = 2;
+/// The newest version of the format, which this build writes for splatting films; it
+/// reads and writes the two before it too.
+pub const CHECKPOINT_VERSION: u32 = 3;
 
-/// The version of a checkpoint of a film without extra channels.
+/// The version of a checkpoint of a film without extra channels, one pixel per sample.
 const PLAIN_VERSION: u32 = 1;
+
+/// The version of a checkpoint of a film with extra channels, one pixel per sample.
+const CHANNELS_VERSION: u32 = 2;
 
 /// The most extra channels, and the longest channel name, a checkpoint may declare.
 const MAX_CHANNELS: u32 = 4096;
@@ -101,7 +113,7 @@ pub enum CheckpointErrorKind {
     },
     /// It was written in another format version.
     #[error(
-        "format version {found}, but this weft reads versions {PLAIN_VERSION} and {CHECKPOINT_VERSION}"
+        "format version {found}, but this weft reads versions {PLAIN_VERSION} to {CHECKPOINT_VERSION}"
     )]
     Version {
         /// The file's version.
@@ -144,12 +156,14 @@ impl CheckpointRef<'_> {
         let names = film.channel_names();
         let k = names.len();
         let channel_sums = film.channel_sums();
-        let mut b = Vec::with_capacity(128 + self.job.len() + pixels.len() * (PIXEL_BYTES + 8 * k));
+        let splat = film.reconstruction() == Reconstruction::Splat;
+        let record = PIXEL_BYTES + 8 * (k + usize::from(splat));
+        let mut b = Vec::with_capacity(128 + self.job.len() + pixels.len() * record);
         b.extend_from_slice(&CHECKPOINT_MAGIC);
-        let version = if k == 0 {
-            PLAIN_VERSION
-        } else {
-            CHECKPOINT_VERSION
+        let version = match (splat, k) {
+            (true, _) => CHECKPOINT_VERSION,
+            (false, 0) => PLAIN_VERSION,
+            (false, _) => CHANNELS_VERSION,
         };
         b.extend_from_slice(&version.to_le_bytes());
         b.extend_from_slice(&self.scene_hash);
@@ -172,7 +186,7 @@ impl CheckpointRef<'_> {
         for v in [nanos, s.samples, s.rays, s.dropped] {
             b.extend_from_slice(&v.to_le_bytes());
         }
-        if k > 0 {
+        if version != PLAIN_VERSION {
             b.extend_from_slice(&(k as u32).to_le_bytes());
             for name in names {
                 b.extend_from_slice(&(name.len() as u32).to_le_bytes());
@@ -185,8 +199,9 @@ impl CheckpointRef<'_> {
             let sums = [p.sum_w]
                 .into_iter()
                 .chain(p.sum_wl)
-                .chain(p.sum_l)
-                .chain(p.sum_l2);
+                .chain(p.sum_w2l)
+                .chain(p.sum_w2l2)
+                .chain(splat.then_some(p.sum_w2));
             for v in sums {
                 b.extend_from_slice(&v.to_le_bytes());
             }
@@ -239,9 +254,10 @@ impl Checkpoint {
             return Err(CheckpointErrorKind::NotACheckpoint);
         }
         let version = r.u32()?;
-        if version != CHECKPOINT_VERSION && version != PLAIN_VERSION {
+        if !(PLAIN_VERSION..=CHECKPOINT_VERSION).contains(&version) {
             return Err(CheckpointErrorKind::Version { found: version });
         }
+        let splat = version == CHECKPOINT_VERSION;
         let scene_hash: [u8; 16] = r.take(16)?.try_into().expect("16 bytes");
         let job_len = r.u64()?;
         let job_len = usize::try_from(job_len)
@@ -264,11 +280,13 @@ impl Checkpoint {
         let tile_size = r.u32()?;
         let (nanos, samples, rays, dropped) = (r.u64()?, r.u64()?, r.u64()?, r.u64()?);
         let mut names = Vec::new();
-        if version == CHECKPOINT_VERSION {
+        if version != PLAIN_VERSION {
             let k = r.u32()?;
-            if k == 0 || k > MAX_CHANNELS {
+            // Version 2 is only written for a film with channels.
+            let least = u32::from(version == CHANNELS_VERSION);
+            if k < least || k > MAX_CHANNELS {
                 return Err(CheckpointErrorKind::Invalid(format!(
-                    "{k} extra channels, expected 1 to {MAX_CHANNELS}"
+                    "{k} extra channels, expected {least} to {MAX_CHANNELS}"
                 )));
             }
             for _ in 0..k {
@@ -292,7 +310,7 @@ impl Checkpoint {
         }
         // The whole length is known now: report a short file as cut short, not as corrupt.
         let needed = (region.area() as usize)
-            .checked_mul(PIXEL_BYTES + 8 * k)
+            .checked_mul(PIXEL_BYTES + 8 * (k + usize::from(splat)))
             .and_then(|n| n.checked_add(r.at + 8))
             .unwrap_or(usize::MAX);
         if bytes.len() < needed {
@@ -318,8 +336,8 @@ impl Checkpoint {
         for _ in 0..region.area() {
             let taken = r.u32()?;
             let n = r.u32()?;
-            let mut f = [0.0f64; 10];
-            for v in &mut f {
+            let mut f = [0.0f64; 11];
+            for v in &mut f[..10 + usize::from(splat)] {
                 *v = r.f64()?;
             }
             if n > taken || f.iter().any(|v| !v.is_finite()) {
@@ -331,8 +349,9 @@ impl Checkpoint {
             pixels.push(PixelAccumulator {
                 sum_w: f[0],
                 sum_wl: [f[1], f[2], f[3]],
-                sum_l: [f[4], f[5], f[6]],
-                sum_l2: [f[7], f[8], f[9]],
+                sum_w2l: [f[4], f[5], f[6]],
+                sum_w2l2: [f[7], f[8], f[9]],
+                sum_w2: f[10],
                 n,
                 taken,
             });
@@ -347,7 +366,12 @@ impl Checkpoint {
                 channel_sums.push(v);
             }
         }
-        let mut film = Film::with_channels((w, h), region, tile_size, names)
+        let reconstruction = if splat {
+            Reconstruction::Splat
+        } else {
+            Reconstruction::Pixel
+        };
+        let mut film = Film::with_channels((w, h), region, tile_size, names, reconstruction)
             .map_err(|e| CheckpointErrorKind::Invalid(e.to_string()))?;
         film.set_accumulators(&pixels)
             .map_err(|e| CheckpointErrorKind::Invalid(e.to_string()))?;
@@ -459,12 +483,28 @@ mod tests {
 
     /// The example's film with two extra channels (AOVs) whose sums are set.
     fn example_with_channels() -> Checkpoint {
+        example_of(2, Reconstruction::Pixel)
+    }
+
+    /// The example's film with `k` extra channels whose sums are set, of the given
+    /// reconstruction; a splatting film's pixels get their sums of squared weights.
+    fn example_of(k: usize, reconstruction: Reconstruction) -> Checkpoint {
         let c = example();
-        let names = vec!["dd.T".to_string(), "nn.X".to_string()];
+        let names = ["dd.T", "nn.X"][..k]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
         let film = &c.film;
-        let mut f = Film::with_channels(film.resolution(), film.region(), 4, names).unwrap();
-        f.set_accumulators(&film.accumulators()).unwrap();
-        let sums: Vec<f64> = (0..film.region().area() * 2)
+        let mut f = Film::with_channels(film.resolution(), film.region(), 4, names, reconstruction)
+            .unwrap();
+        let mut pixels = film.accumulators();
+        if reconstruction == Reconstruction::Splat {
+            for (i, p) in pixels.iter_mut().enumerate() {
+                p.sum_w2 = 0.81 * p.n as f64 + i as f64 * 0.125;
+            }
+        }
+        f.set_accumulators(&pixels).unwrap();
+        let sums: Vec<f64> = (0..film.region().area() * k as u64)
             .map(|i| i as f64 * 0.37 - 3.0)
             .collect();
         f.set_channel_sums(&sums).unwrap();
@@ -473,7 +513,12 @@ mod tests {
 
     #[test]
     fn round_trip_is_exact() {
-        for (c, version) in [(example(), 1u32), (example_with_channels(), 2)] {
+        for (c, version) in [
+            (example(), 1u32),
+            (example_with_channels(), 2),
+            (example_of(0, Reconstruction::Splat), 3),
+            (example_of(2, Reconstruction::Splat), 3),
+        ] {
             let bytes = c.to_bytes();
             assert_eq!(bytes[8..12], version.to_le_bytes());
             let back = Checkpoint::from_bytes(&bytes).unwrap();
@@ -484,6 +529,7 @@ mod tests {
             assert_eq!(back.film.accumulators(), c.film.accumulators());
             assert_eq!(back.film.channel_names(), c.film.channel_names());
             assert_eq!(back.film.channel_sums(), c.film.channel_sums());
+            assert_eq!(back.film.reconstruction(), c.film.reconstruction());
             assert_eq!(back.stats, c.stats);
             assert_eq!(back.to_bytes(), bytes);
         }
@@ -494,7 +540,11 @@ mod tests {
 
     #[test]
     fn every_truncation_is_refused_as_truncated() {
-        for c in [example(), example_with_channels()] {
+        for c in [
+            example(),
+            example_with_channels(),
+            example_of(1, Reconstruction::Splat),
+        ] {
             let bytes = c.to_bytes();
             for len in 0..bytes.len() {
                 match Checkpoint::from_bytes(&bytes[..len]) {
@@ -507,14 +557,17 @@ mod tests {
 
     #[test]
     fn every_flipped_byte_is_refused() {
-        for i in 0..example_with_channels().to_bytes().len() {
-            let mut b = example_with_channels().to_bytes();
-            b[i] ^= 0x10;
-            let r = Checkpoint::from_bytes(&b);
-            assert!(
-                r.is_err(),
-                "flipping byte {i} of a version 2 file was not detected"
-            );
+        for c in [
+            example_with_channels(),
+            example_of(0, Reconstruction::Splat),
+        ] {
+            let bytes = c.to_bytes();
+            for i in 0..bytes.len() {
+                let mut b = bytes.clone();
+                b[i] ^= 0x10;
+                let r = Checkpoint::from_bytes(&b);
+                assert!(r.is_err(), "flipping byte {i} of a file was not detected");
+            }
         }
         let bytes = example().to_bytes();
         for i in 0..bytes.len() {
@@ -530,10 +583,10 @@ mod tests {
             Err(CheckpointErrorKind::NotACheckpoint)
         ));
         let mut b = bytes.clone();
-        b[8] = 3;
+        b[8] = 4;
         assert!(matches!(
             Checkpoint::from_bytes(&b),
-            Err(CheckpointErrorKind::Version { found: 3 })
+            Err(CheckpointErrorKind::Version { found: 4 })
         ));
         let mut b = bytes.clone();
         let mid = b.len() / 2;

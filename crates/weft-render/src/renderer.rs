@@ -5,6 +5,8 @@
 //! Sample `i` of pixel (x, y) always uses the same random stream ([`SampleStream::for_sample`])
 //! and is added to the pixel's sums in index order, so the image after `n` samples per
 //! pixel is bit-identical however the samples were split into passes, sessions or threads.
+//! A box filter's sample counts in its own pixel; a Gaussian's is splatted onto every
+//! pixel the filter reaches, gathered tile by tile in a fixed order (`film/splat.rs`).
 
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::{Duration, Instant};
@@ -15,7 +17,7 @@ use weft_core::mix64;
 
 use crate::channels::channel_names;
 use crate::error::RenderError;
-use crate::film::{Film, FilmTile, FilterSampler, Image, Region};
+use crate::film::{Film, FilmTile, Image, Reconstruction, Region, SplatWindow};
 use crate::integrator::PathTracer;
 use crate::rng::SampleStream;
 use crate::scene::Scene;
@@ -62,7 +64,6 @@ pub fn stream_seed(seed: u64, seed_offset: u64) -> u64 {
 pub struct Renderer<'a> {
     scene: &'a Scene,
     settings: RenderSettings,
-    filter: FilterSampler,
     pool: rayon::ThreadPool,
     stream_seed: u64,
 }
@@ -86,7 +87,6 @@ impl<'a> Renderer<'a> {
         Ok(Renderer {
             scene,
             settings: settings.clone(),
-            filter: FilterSampler::new(settings.filter),
             pool,
             stream_seed: stream_seed(settings.seed, settings.seed_offset),
         })
@@ -99,6 +99,7 @@ impl<'a> Renderer<'a> {
             region,
             self.settings.tile_size,
             channel_names(&self.settings.channels),
+            self.settings.filter.reconstruction(),
         )
     }
 
@@ -127,6 +128,18 @@ impl<'a> Renderer<'a> {
                 names.join(", ")
             )));
         }
+        let reconstruction = self.settings.filter.reconstruction();
+        if film.reconstruction() != reconstruction {
+            let name = |r| match r {
+                Reconstruction::Pixel => "gives each sample to its own pixel (a box filter)",
+                Reconstruction::Splat => "splats each sample onto the pixels its filter reaches",
+            };
+            return Err(RenderError::Settings(format!(
+                "the film {}, but this render's filter {}: its sums cannot be continued",
+                name(film.reconstruction()),
+                name(reconstruction)
+            )));
+        }
         let tiles = film.tiles_mut();
         let total = tiles.len() as u64;
         let done = AtomicU64::new(0);
@@ -135,7 +148,9 @@ impl<'a> Renderer<'a> {
             tiles
                 .par_iter_mut()
                 .map(|tile| {
-                    let s = if tile.extra.is_empty() {
+                    let s = if reconstruction == Reconstruction::Splat {
+                        self.render_tile_splat(tile, target, abort)
+                    } else if tile.extra.is_empty() {
                         self.render_tile(tile, target, abort)
                     } else {
                         self.render_tile_with_channels(tile, target, abort)
@@ -153,27 +168,79 @@ impl<'a> Renderer<'a> {
         Ok(stats)
     }
 
-    /// Sample `index` of pixel (x, y): the camera ray, its radiance (or debug value) and
-    /// its filter weight. The one definition both tile loops use.
+    /// Sample `index` of pixel (x, y) at `film`, a point of the film: the camera ray and
+    /// its radiance (or debug value). `s` is the sample's stream, its first two numbers
+    /// already drawn for the point. The one definition every tile loop uses.
     #[inline(always)]
-    fn sample(&self, pt: &mut PathTracer<'_>, x: u32, y: u32, index: u32) -> (Ray, Rgb, f32) {
+    fn trace(&self, pt: &mut PathTracer<'_>, film: Vec2, s: &mut SampleStream) -> (Ray, Rgb) {
         let settings = &self.settings;
-        let mut s = SampleStream::for_sample(settings.sampler, x, y, index, self.stream_seed);
-        let (d, weight) = self.filter.sample(s.next_2d());
-        let film = Vec2::new(x as f32 + 0.5, y as f32 + 0.5) + d;
         let u_lens = s.next_2d();
         let ray = self.scene.camera.ray(film, settings.resolution, u_lens);
         let l = match settings.output {
             Output::Radiance => {
                 let diff = pt.camera_differential(&ray, film, u_lens);
-                pt.li(ray, diff, &mut s)
+                pt.li(ray, diff, s)
             }
             _ => pt.debug(ray),
         };
-        (ray, l, weight)
+        (ray, l)
     }
 
-    /// Bring one tile's pixels to `target` samples.
+    /// The stream of sample `index` of pixel (x, y).
+    #[inline(always)]
+    fn stream(&self, x: u32, y: u32, index: u32) -> SampleStream {
+        SampleStream::for_sample(self.settings.sampler, x, y, index, self.stream_seed)
+    }
+
+    /// Sample `index` of pixel (x, y) under a box filter: its offset from the pixel
+    /// centre is uniform over the box, its weight 1.
+    #[inline(always)]
+    fn sample(&self, pt: &mut PathTracer<'_>, x: u32, y: u32, index: u32) -> (Ray, Rgb) {
+        let mut s = self.stream(x, y, index);
+        let d = self.settings.filter.box_offset(s.next_2d());
+        let film = Vec2::new(x as f32 + 0.5, y as f32 + 0.5) + d;
+        self.trace(pt, film, &mut s)
+    }
+
+    /// Bring one tile's pixels to `target` samples with a splatting filter: index by
+    /// index, the samples of the tile and its margin, each uniform in its own pixel, are
+    /// taken and gathered into the tile's pixels ([`SplatWindow`]). The abort is checked
+    /// between indices, so every pixel of the tile keeps whole indices.
+    fn render_tile_splat(&self, tile: &mut FilmTile, target: u32, abort: &AtomicBool) -> PassStats {
+        let mut stats = PassStats::default();
+        let Some(lo) = tile.pixels.iter().map(|p| p.taken()).min() else {
+            return stats;
+        };
+        if lo >= target {
+            return stats;
+        }
+        let mut pt = PathTracer::new(self.scene, &self.settings);
+        let k = tile.extra.len() / tile.pixels.len().max(1);
+        let mut window =
+            SplatWindow::new(self.settings.filter, tile.rect, self.settings.resolution, k);
+        for index in lo..target {
+            if abort.load(Ordering::Relaxed) {
+                stats.aborted = true;
+                break;
+            }
+            window.take(|x, y, values| {
+                let mut s = self.stream(x, y, index);
+                let film = Vec2::new(x as f32, y as f32) + s.next_2d();
+                let (ray, l) = self.trace(&mut pt, film, &mut s);
+                if k > 0 {
+                    pt.channel_values(&ray, l, values);
+                }
+                (film, l)
+            });
+            let taken = window.gather(tile, index);
+            stats.samples += taken.samples;
+            stats.dropped += taken.dropped;
+        }
+        stats.rays = pt.rays;
+        stats
+    }
+
+    /// Bring one tile's pixels to `target` samples under a box filter.
     fn render_tile(&self, tile: &mut FilmTile, target: u32, abort: &AtomicBool) -> PassStats {
         let scene = self.scene;
         let settings = &self.settings;
@@ -190,9 +257,9 @@ impl<'a> Renderer<'a> {
             }
             let (x, y) = (tile.rect.x0 + i as u32 % tw, tile.rect.y0 + i as u32 / tw);
             for index in acc.taken()..target {
-                let (_, l, weight) = self.sample(&mut pt, x, y, index);
+                let (_, l) = self.sample(&mut pt, x, y, index);
                 if l.is_finite() {
-                    acc.add(l, weight);
+                    acc.add(l, 1.0);
                 } else {
                     acc.drop_sample();
                     stats.dropped += 1;
@@ -205,7 +272,7 @@ impl<'a> Renderer<'a> {
     }
 
     /// [`Renderer::render_tile`] for a film with extra channels: each sample also adds its
-    /// channels' values ([`crate::ChannelGroup`]) with its filter weight. A separate loop,
+    /// channels' values ([`crate::ChannelGroup`]) with its filter weight (1). A separate loop,
     /// so that a render without channels runs the very code it ran before they existed.
     fn render_tile_with_channels(
         &self,
@@ -231,14 +298,14 @@ impl<'a> Renderer<'a> {
             let (x, y) = (tile.rect.x0 + i as u32 % tw, tile.rect.y0 + i as u32 / tw);
             let sums = &mut tile.extra[i * k..(i + 1) * k];
             for index in acc.taken()..target {
-                let (ray, l, weight) = self.sample(&mut pt, x, y, index);
+                let (ray, l) = self.sample(&mut pt, x, y, index);
                 values.clear();
                 pt.channel_values(&ray, l, &mut values);
                 // A sample dropped for a non-finite radiance or channel adds to nothing.
                 if l.is_finite() && values.iter().all(|v| v.is_finite()) {
-                    acc.add(l, weight);
+                    acc.add(l, 1.0);
                     for (s, &v) in sums.iter_mut().zip(&values) {
-                        *s += weight as f64 * v as f64;
+                        *s += v as f64;
                     }
                 } else {
                     acc.drop_sample();

@@ -7,7 +7,7 @@ use std::path::Path;
 use std::time::Duration;
 
 use anyhow::{Result, bail};
-use weft_render::{Checkpoint, Film, PassStats};
+use weft_render::{Checkpoint, Film, PassStats, Reconstruction};
 
 use crate::files::{Role, check_readable, check_writable, refuse_clashes};
 use crate::render::args::RenderArgs;
@@ -53,6 +53,23 @@ pub fn resume(args: &RenderArgs, path: &Path) -> Result<Resumed> {
     }
     let outputs = plan::outputs(&job.output, args)?;
     let setup = Setup::new(&job)?;
+    let (had, wants) = (
+        checkpoint.film.reconstruction(),
+        setup.settings.filter.reconstruction(),
+    );
+    if had != wants {
+        let how = |r| match r {
+            Reconstruction::Pixel => "gives each sample to its own pixel",
+            Reconstruction::Splat => "splats each sample onto every pixel its filter reaches",
+        };
+        bail!(
+            "checkpoint {}: its film {}, but this weft's render of {} {} (a checkpoint of a Gaussian filter from a weft before splatting, format version 1 or 2); the two cannot be mixed, so render it afresh",
+            path.display(),
+            how(had),
+            setup.name,
+            how(wants)
+        );
+    }
     if setup.hash != checkpoint.scene_hash {
         bail!(
             "checkpoint {}: the scene has changed since the checkpoint was written ({}: a file it reads, a -D value or a setting that changes pixels is different); resuming would mix two different images, so render it afresh or restore the scene",

@@ -4,7 +4,9 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use weft_render::{Batch, PartInfo, RenderSettings, Renderer, Scene};
+use weft_render::{
+    Batch, PartInfo, Reconstruction, RenderSettings, Renderer, SPLAT_TILE_SIZE, Scene,
+};
 use weft_render::{default_scene, default_settings};
 
 use crate::files::Role;
@@ -59,6 +61,11 @@ impl Setup {
         }
         if let Some(sampler) = &job.sampler {
             settings.sampler = sampler.parse().map_err(anyhow::Error::msg)?;
+        }
+        // A splatting film's tiles recompute the samples of a margin around them; in
+        // large tiles that costs little ((64 + 4)^2 / 64^2 = 1.13 for a margin of 2).
+        if settings.filter.reconstruction() == Reconstruction::Splat {
+            settings.tile_size = settings.tile_size.max(SPLAT_TILE_SIZE);
         }
         let hash = scene_hash(inputs.as_deref(), &job.defines, &settings)?;
         let inputs = inputs.unwrap_or_default();

@@ -1,12 +1,12 @@
-//! Pixel reconstruction filters, importance sampled.
+//! Pixel reconstruction filters.
 //!
-//! Each camera sample belongs to one pixel: its offset from the pixel centre is drawn
-//! from the filter (importance sampled) and weighted by filter / pdf (pbrt-v4's
-//! approach), so tiles never share pixels and the image does not depend on scheduling.
+//! A box filter gives each camera sample to one pixel: its offset from the pixel centre is
+//! uniform over the box, its weight 1. A Gaussian is splatted, as Mitsuba 3's `hdrfilm`
+//! does with any filter but a box: each sample is uniform in its own pixel and counts in
+//! every pixel whose centre the filter's support reaches, with the filter's value there as
+//! its weight; a pixel is the weighted mean of the samples that reach it (`splat.rs`).
 
 use glam::Vec2;
-
-use crate::distribution::Distribution1D;
 
 /// Pixel reconstruction filter.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -23,6 +23,16 @@ pub enum Filter {
         /// Standard deviation.
         sigma: f32,
     },
+}
+
+/// How a film turns samples into pixel values.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Reconstruction {
+    /// Each sample belongs to one pixel, with weight 1 (box filters).
+    Pixel,
+    /// Each sample counts in every pixel its filter reaches, weighted by the filter
+    /// (Gaussians).
+    Splat,
 }
 
 impl Default for Filter {
@@ -42,15 +52,48 @@ impl Filter {
         }
     }
 
+    /// How a film of this filter reconstructs pixels.
+    pub fn reconstruction(&self) -> Reconstruction {
+        match self {
+            Filter::Box { .. } => Reconstruction::Pixel,
+            Filter::Gaussian { .. } => Reconstruction::Splat,
+        }
+    }
+
+    /// How many pixels beyond its own a sample uniform in its pixel can reach: the
+    /// largest whole `k` with `k < radius + 1/2`, since a sample of pixel `q` lies in
+    /// `[q, q + 1)` and reaches the pixel `k` away, centre `q + k + 1/2`, when some point
+    /// of that interval is nearer than `radius` to it (the filter is 0 at the radius).
+    /// That is `ceil(radius + 1/2) - 1`: 1 for radius 1.5, 2 for radius 2. 0 for a box,
+    /// whose samples are not splatted.
+    pub fn margin(&self) -> u32 {
+        match self.reconstruction() {
+            Reconstruction::Pixel => 0,
+            Reconstruction::Splat => ((self.radius() + 0.5).ceil() - 1.0).max(0.0) as u32,
+        }
+    }
+
     /// Filter value at offset `d` from the pixel centre.
     #[inline]
     pub fn eval(&self, d: Vec2) -> f32 {
-        self.eval_with(d, self.gaussian_floor())
+        match *self {
+            Filter::Box { radius } => {
+                if d.abs().max_element() < radius.max(1e-3) {
+                    1.0
+                } else {
+                    0.0
+                }
+            }
+            Filter::Gaussian { .. } => {
+                let e_r = self.gaussian_floor();
+                self.eval_1d(d.x, e_r) * self.eval_1d(d.y, e_r)
+            }
+        }
     }
 
     /// The Gaussian's value at its radius, which [`Filter::eval`] subtracts (0 for a
     /// box): a constant of the filter.
-    fn gaussian_floor(&self) -> f32 {
+    pub(crate) fn gaussian_floor(&self) -> f32 {
         match *self {
             Filter::Box { .. } => 0.0,
             Filter::Gaussian { radius, sigma } => {
@@ -59,80 +102,24 @@ impl Filter {
         }
     }
 
-    /// [`Filter::eval`] with the Gaussian's value at its radius given (`e_r`, from
-    /// [`Filter::gaussian_floor`]): the same arithmetic, without two `exp` per call.
+    /// One axis of the (separable) Gaussian at offset `x`, with its value at the radius
+    /// given (`e_r`, from [`Filter::gaussian_floor`]); 1 for a box.
     #[inline]
-    fn eval_with(&self, d: Vec2, e_r: f32) -> f32 {
+    pub(crate) fn eval_1d(&self, x: f32, e_r: f32) -> f32 {
         match *self {
             Filter::Box { .. } => 1.0,
             Filter::Gaussian { sigma, .. } => {
-                let g = |x: f32| {
-                    let e = (-(x * x) / (2.0 * sigma * sigma)).exp();
-                    (e - e_r).max(0.0)
-                };
-                g(d.x) * g(d.y)
+                let e = (-(x * x) / (2.0 * sigma * sigma)).exp();
+                (e - e_r).max(0.0)
             }
         }
     }
-}
 
-/// Importance sampling of a (separable) filter: offsets are drawn from a tabulated
-/// distribution of |f| per axis and weighted by f / pdf, which is nearly constant, so
-/// every sample counts about equally (pbrt-v4's `FilterSampler`).
-#[derive(Clone, Debug)]
-pub struct FilterSampler {
-    filter: Filter,
-    dist: Option<Distribution1D>,
-    /// The filter's [`Filter::gaussian_floor`], computed once.
-    e_r: f32,
-    /// The filter's radius.
-    radius: f32,
-}
-
-impl FilterSampler {
-    /// Tabulate `filter`.
-    pub fn new(filter: Filter) -> FilterSampler {
-        let dist = match filter {
-            Filter::Box { .. } => None,
-            Filter::Gaussian { radius, .. } => {
-                let n = 256;
-                let w: Vec<f32> = (0..n)
-                    .map(|i| {
-                        let x = radius * (2.0 * (i as f32 + 0.5) / n as f32 - 1.0);
-                        filter.eval(Vec2::new(x, 0.0))
-                    })
-                    .collect();
-                Some(Distribution1D::new(&w))
-            }
-        };
-        FilterSampler {
-            filter,
-            dist,
-            e_r: filter.gaussian_floor(),
-            radius: filter.radius(),
-        }
-    }
-
-    /// An offset from the pixel centre and its weight, from two uniform numbers.
+    /// Where in the film a box filter's sample falls, from two uniform numbers: the
+    /// offset from its pixel's centre, uniform over the box.
     #[inline]
-    pub fn sample(&self, u: Vec2) -> (Vec2, f32) {
-        let r = self.radius;
-        match &self.dist {
-            None => ((2.0 * u - Vec2::ONE) * r, 1.0),
-            Some(d) => {
-                let (x, px, _) = d.sample_continuous(u.x);
-                let (y, py, _) = d.sample_continuous(u.y);
-                let off = Vec2::new(x, y) * (2.0 * r) - Vec2::splat(r);
-                // Densities of the offsets in pixel units.
-                let pdf = px * py / (4.0 * r * r);
-                let w = if pdf > 0.0 {
-                    self.filter.eval_with(off, self.e_r) / pdf
-                } else {
-                    0.0
-                };
-                (off, w)
-            }
-        }
+    pub(crate) fn box_offset(&self, u: Vec2) -> Vec2 {
+        (2.0 * u - Vec2::ONE) * self.radius()
     }
 }
 
@@ -141,55 +128,29 @@ mod tests {
     use super::*;
 
     #[test]
-    fn filter_sampler_weights_are_nearly_constant() {
-        let s = FilterSampler::new(Filter::default());
-        let mut rng = crate::rng::SampleStream::new(0, 0, 0, 0);
-        // Effective sample size (sum w)^2 / sum w^2 close to the sample count.
-        let (mut s1, mut s2) = (0.0f64, 0.0f64);
-        let n = 10_000;
-        for _ in 0..n {
-            let (d, w) = s.sample(rng.next_2d());
-            assert!(d.abs().max_element() <= 1.5);
-            s1 += w as f64;
-            s2 += (w * w) as f64;
-        }
-        let efficiency = s1 * s1 / s2 / n as f64;
-        assert!(efficiency > 0.95, "{efficiency}");
-    }
-
-    #[test]
-    fn sampler_weights_are_the_filter_over_the_density() {
-        // The weight is filter / pdf with the filter evaluated afresh (`Filter::eval`,
-        // its constant at the radius recomputed), bit for bit; the pdf is the product
-        // of the table's densities of the two offsets in pixel units (radius 1.5, so
-        // 4 r^2 = 9). Two Gaussians, so that a stale constant would show.
-        for f in [
-            Filter::default(),
-            Filter::Gaussian {
-                radius: 2.0,
-                sigma: 0.8,
-            },
-        ] {
-            let s = FilterSampler::new(f);
-            let d = s.dist.as_ref().unwrap();
-            let r = f.radius();
-            let mut rng = crate::rng::SampleStream::new(0, 0, 0, 0);
-            for _ in 0..1000 {
-                let u = rng.next_2d();
-                let (off, w) = s.sample(u);
-                let (_, px, _) = d.sample_continuous(u.x);
-                let (_, py, _) = d.sample_continuous(u.y);
-                let pdf = px * py / (4.0 * r * r);
-                assert_eq!(w.to_bits(), (f.eval(off) / pdf).to_bits(), "{f:?} {u}");
-                assert!(w > 0.0 || f.eval(off) == 0.0);
-            }
-        }
-    }
-
-    #[test]
     fn gaussian_vanishes_at_radius() {
         let f = Filter::default();
         assert_eq!(f.eval(Vec2::new(1.5, 0.0)), 0.0);
         assert!(f.eval(Vec2::ZERO) > 0.0);
+    }
+
+    #[test]
+    fn margins_are_the_pixels_a_sample_in_its_pixel_reaches() {
+        let g = |radius| Filter::Gaussian { radius, sigma: 0.5 };
+        // ceil(r + 1/2) - 1.
+        assert_eq!(g(1.5).margin(), 1);
+        assert_eq!(g(2.0).margin(), 2);
+        assert_eq!(g(0.5).margin(), 0);
+        assert_eq!(g(0.6).margin(), 1);
+        assert_eq!(g(2.6).margin(), 3);
+        assert_eq!(Filter::Box { radius: 1.5 }.margin(), 0);
+        // The bound is tight: a sample at the near edge of the pixel `margin` away is
+        // within the radius of this pixel's centre, one a pixel further never is.
+        for f in [g(1.5), g(2.0), g(0.6), g(2.6)] {
+            let m = f.margin() as f32;
+            // Pixel 0's centre 0.5; the pixel m away spans [m, m + 1).
+            assert!(f.eval(Vec2::new(m + 1e-3 - 0.5, 0.0)) > 0.0, "{f:?}");
+            assert_eq!(f.eval(Vec2::new(m + 1.0 - 0.5, 0.0)), 0.0, "{f:?}");
+        }
     }
 }

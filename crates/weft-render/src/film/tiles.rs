@@ -4,9 +4,12 @@
 //! Sample `i` of pixel (x, y) always uses the same random stream and is added to the
 //! pixel's sums in index order, so the image after `n` samples per pixel is bit-identical
 //! however the samples were split into passes, sessions or threads. That is what makes
-//! interrupting, checkpointing and resuming exact, and tiles merge bit for bit.
+//! interrupting, checkpointing and resuming exact, and tiles merge bit for bit. A
+//! splatting film ([`Reconstruction::Splat`]) keeps that: a pixel's sums take the
+//! samples of its neighbours too, in an order that depends on nothing but the pixel and
+//! the sample index (`splat.rs`), so its tiles are still owned outright by one worker.
 
-use super::{Image, PixelAccumulator, Region};
+use super::{Image, PixelAccumulator, Reconstruction, Region};
 use crate::Rgb;
 use crate::error::RenderError;
 
@@ -33,25 +36,36 @@ pub struct Film {
     tiles: Vec<FilmTile>,
     /// The extra channels' names ([`crate::channel_names`]), none for a plain render.
     channels: Vec<String>,
+    /// Whether each sample counts in its own pixel only or is splatted.
+    reconstruction: Reconstruction,
 }
 
 impl Film {
-    /// An empty film for `region` of an image of `resolution`, in tiles of `tile_size`.
+    /// An empty film for `region` of an image of `resolution`, in tiles of `tile_size`,
+    /// each sample counting in its own pixel only ([`Reconstruction::Pixel`]).
     pub fn new(
         resolution: (u32, u32),
         region: Region,
         tile_size: u32,
     ) -> Result<Film, RenderError> {
-        Film::with_channels(resolution, region, tile_size, Vec::new())
+        Film::with_channels(
+            resolution,
+            region,
+            tile_size,
+            Vec::new(),
+            Reconstruction::Pixel,
+        )
     }
 
     /// An empty film as [`Film::new`] gives, which also sums the extra channels named
-    /// `channels` (see [`crate::ChannelGroup`]).
+    /// `channels` (see [`crate::ChannelGroup`]) and reconstructs its pixels as
+    /// `reconstruction` says.
     pub fn with_channels(
         resolution: (u32, u32),
         region: Region,
         tile_size: u32,
         channels: Vec<String>,
+        reconstruction: Reconstruction,
     ) -> Result<Film, RenderError> {
         let (w, h) = resolution;
         if w == 0 || h == 0 {
@@ -87,7 +101,13 @@ impl Film {
             tile_size: ts,
             tiles,
             channels,
+            reconstruction,
         })
+    }
+
+    /// How its pixels are made of samples.
+    pub fn reconstruction(&self) -> Reconstruction {
+        self.reconstruction
     }
 
     /// The names of the extra channels it sums (none for a plain render).
@@ -237,8 +257,9 @@ impl Film {
             pixels: vec![Rgb::ZERO; n],
             variance: vec![Rgb::ZERO; n],
         };
+        let splat = self.reconstruction == Reconstruction::Splat;
         self.for_each_pixel(|i, p| {
-            let (m, v) = p.finish();
+            let (m, v) = if splat { p.finish_splat() } else { p.finish() };
             image.pixels[i] = m;
             image.variance[i] = v;
         });
