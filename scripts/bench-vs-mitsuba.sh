@@ -11,7 +11,8 @@
 # MITSUBA_PYTHON (a python with mitsuba 3 and numpy; default: a venv created under
 # ${XDG_CACHE_HOME:-~/.cache}/weft-bench-venv from PyPI), VARIANT (default llvm_ad_rgb,
 # which needs libLLVM >= 15: the script looks for one, offers `apt-get install libllvm19`
-# when run as root, and sets DRJIT_LIBLLVM_PATH), SKIP_QUALITY=1, KEEP=1 (keep the temp dir).
+# when run as root, and sets DRJIT_LIBLLVM_PATH), SKIP_THROUGHPUT=1 (only time to equal
+# quality), SKIP_QUALITY=1 (only paths per second), KEEP=1 (keep the temp dir).
 #
 # The scenes, written into a temp dir:
 # - cornell.xml: Mitsuba's `mi.cornell_box()` dict written as XML (same transforms, colours,
@@ -230,6 +231,8 @@ mi_render() { # scene res spp out
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
 echo "load average: $(cut -d' ' -f1-3 /proc/loadavg); weft: $WEFT; mitsuba $variant"
 declare -A wt mt
+median() { tr ' ' '\n' | grep . | sort -g | awk '{a[NR]=$1} END {print (NR%2) ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2}'; }
+if [[ -z ${SKIP_THROUGHPUT:-} ]]; then
 for ((r = 1; r <= rounds; r++)); do
     for scene in cornell sheet; do
         if [[ $scene == cornell ]]; then spp=$cb_spp; else spp=$sheet_spp; fi
@@ -246,7 +249,6 @@ for ((r = 1; r <= rounds; r++)); do
         printf 'round %d %-8s weft %8.3f s  mitsuba %8.3f s\n' "$r" "$scene" "$w" "$m"
     done
 done
-median() { tr ' ' '\n' | grep . | sort -g | awk '{a[NR]=$1} END {print (NR%2) ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2}'; }
 echo
 printf '%-8s %14s %14s %10s\n' scene "weft Mpath/s" "mitsuba Mpath/s" "ratio"
 for scene in cornell sheet; do
@@ -257,16 +259,19 @@ for scene in cornell sheet; do
     awk -v p=$paths -v w="$w" -v m="$m" -v s=$scene \
         'BEGIN {printf "%-8s %14.3f %14.3f %9.2fx\n", s, p/w/1e6, p/m/1e6, m/w}'
 done
+fi
 
 [[ -n ${SKIP_QUALITY:-} ]] && exit 0
 # --- time to equal quality on the Cornell box ----------------------------------------
 # Each renderer against its own long reference (so only variance is measured, not the
 # small differences between the two renderers, which are printed separately).
 echo
-# Mitsuba's film splats each sample onto every pixel its filter reaches (the Gaussian's
-# radius is 4 pixels wide); weft importance-samples the filter and adds a sample to one
-# pixel. So the figure is given for the Gaussian (as in `cornell_box()`) and for a box
-# filter, where both renderers give each sample to one pixel.
+# Both films splat each sample onto every pixel a Gaussian filter reaches (its radius is
+# 2 pixels, 4 standard deviations; weft as Mitsuba's hdrfilm, gathered in a fixed order so
+# its image stays deterministic). The figure is given for the Gaussian (as in
+# `cornell_box()`) and for a box filter, where both renderers give each sample to one
+# pixel. relMSE x spp is the error of one sample per pixel: it does not depend on the
+# machine's load, the times do.
 sed 's/rfilter type="gaussian"/rfilter type="box"/' "$tmp/cornell.xml" >"$tmp/cornell-box-filter.xml"
 # The scene files ask for the independent sampler (as `cornell_box()` does); weft's Sobol
 # sampler is asked for on the command line.
@@ -284,6 +289,7 @@ for scene in cornell cornell-box-filter; do
         em=$("$MITSUBA_PYTHON" "$tmp/relmse.py" "$tmp/mq.exr" "$tmp/mref.exr" $q_spp $ref_spp)
         awk -v w="$w" -v m="$m" -v ew="$ew" -v em="$em" -v x="${extra:-scene sampler}" 'BEGIN {
             printf "  %d spp, weft (%s): relMSE %.3e in %.3f s; mitsuba: relMSE %.3e in %.3f s\n", '"$q_spp"', x, ew, w, em, m
+            printf "  relMSE x spp: weft %.3e, mitsuba %.3e (weft/mitsuba %.2f)\n", ew * '"$q_spp"', em * '"$q_spp"', ew / em
             printf "  time to equal quality, weft/mitsuba speed-up: %.2fx\n", (em * m) / (ew * w) }'
     done
     d=$("$MITSUBA_PYTHON" "$tmp/relmse.py" "$tmp/wref.exr" "$tmp/mref.exr" $ref_spp $ref_spp)

@@ -14,6 +14,7 @@ mod interrupt;
 mod parts;
 mod refusals;
 mod run;
+mod splat;
 mod tiles;
 
 use std::collections::BTreeMap;
