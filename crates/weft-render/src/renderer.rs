@@ -103,8 +103,9 @@ impl<'a> Renderer<'a> {
         )
     }
 
-    /// Bring every pixel of `film` to `target` samples. Workers stop at the next pixel once
-    /// `abort` is set; pixels keep the samples they have. `progress(done, total)` is called
+    /// Bring every pixel of `film` to `target` samples. Workers stop at the next pixel (a
+    /// splatting film: at the next sample index of the tile) once `abort` is set; pixels
+    /// keep the samples they have. `progress(done, total)` is called
     /// after each tile.
     pub fn pass(
         &self,
