@@ -38,7 +38,7 @@ fn a_film_larger_than_the_memory_is_refused_naming_the_resolution_and_the_figure
     ]);
     assert!(
         !ok && stderr.contains("16384x16384 (from --resolution)")
-            && stderr.contains("33.8 GiB")
+            && stderr.contains("35.8 GiB")
             && stderr.contains("2.0 GiB"),
         "{stderr}"
     );

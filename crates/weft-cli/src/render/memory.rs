@@ -9,7 +9,8 @@ use weft_render::{PixelAccumulator, Rgb};
 /// running sums, plus what exists beside it while the PNG and the EXR are written: the
 /// finished image (mean and variance), its sample counts, its 8-bit sRGB bytes and the
 /// EXR's channels (three f32 and the count). A render of the default scene at 2048x2048
-/// peaks 135 bytes a pixel above one at 256x256 (`/usr/bin/time -f %M`), as this says.
+/// peaked 135 bytes a pixel above one at 256x256 (`/usr/bin/time -f %M`), as this said
+/// before the film's sums gained `Σw²` for splatting (8 bytes more: 143).
 /// Each extra channel (`aov`, `moment`) adds its f64 sum, its f32 image (which the part
 /// takes over) and the EXR's f32 copy of it: `channels` of them.
 pub fn bytes_per_pixel(channels: usize) -> u64 {
@@ -81,11 +82,11 @@ mod tests {
 
     #[test]
     fn the_estimate_adds_the_film_and_the_images_it_writes() {
-        // 10 f64 sums and 2 u32 counts; 2 RGB f32 images; a u32 count; 3 sRGB bytes;
+        // 11 f64 sums and 2 u32 counts; 2 RGB f32 images; a u32 count; 3 sRGB bytes;
         // 3 f32 and a u32 count in the EXR.
-        assert_eq!(bytes_per_pixel(0), 80 + 8 + 24 + 4 + 3 + 16);
+        assert_eq!(bytes_per_pixel(0), 88 + 8 + 24 + 4 + 3 + 16);
         // With 22 extra channels: 8 + 4 + 4 bytes each.
-        assert_eq!(bytes_per_pixel(22), 135 + 22 * 16);
+        assert_eq!(bytes_per_pixel(22), 143 + 22 * 16);
     }
 
     #[test]
@@ -96,13 +97,13 @@ mod tests {
             .to_string();
         assert!(
             e.contains("16384x16384 (from --resolution)")
-                && e.contains("33.8 GiB") // 268,435,456 px × 135 B = 33.75 GiB
+                && e.contains("35.8 GiB") // 268,435,456 px × 143 B = 35.75 GiB
                 && e.contains("24.0 GiB"),
             "{e}"
         );
         assert!(check("960x540", 960 * 540, 0, 24 * GIB).is_ok());
         assert!(check("960x540", 960 * 540, 0, 10_000_000).is_err());
-        // 960x540 at 135 bytes is 70 MB; with 100 channels, 900 MB.
+        // 960x540 at 143 bytes is 74 MB; with 100 channels, 904 MB.
         assert!(check("960x540", 960 * 540, 0, 100_000_000).is_ok());
         assert!(check("960x540", 960 * 540, 100, 100_000_000).is_err());
     }
