@@ -21,6 +21,10 @@ pub struct Bsdf<'a, 's> {
     scratch: &'s BsdfScratch<'a>,
     /// Black: a two-sided material seen exactly edge-on.
     black: bool,
+    /// The model's flags (none when black), taken once here: the path reads them twice
+    /// per hit, and the model's dispatch is a call (1.1% of the Cornell box's
+    /// instructions).
+    flags: BsdfFlags,
 }
 
 impl<'a, 's> Bsdf<'a, 's> {
@@ -35,12 +39,14 @@ impl<'a, 's> Bsdf<'a, 's> {
     ) -> Bsdf<'a, 's> {
         let wo = frame.to_local(wo);
         bxdf.prepare(wo, scratch);
+        let flags = bxdf.flags();
         Bsdf {
             bxdf,
             frame,
             wo,
             scratch,
             black: false,
+            flags,
         }
     }
 
@@ -72,15 +78,19 @@ impl<'a, 's> Bsdf<'a, 's> {
         let wo = frame.to_local(wo);
         // Edge-on (or NaN): no side to scatter to.
         let black = wo.z.is_nan() || wo.z <= 0.0;
-        if !black {
+        let flags = if black {
+            BsdfFlags::NONE
+        } else {
             bxdf.prepare(wo, scratch);
-        }
+            bxdf.flags()
+        };
         Bsdf {
             bxdf,
             frame,
             wo,
             scratch,
             black,
+            flags,
         }
     }
 
@@ -90,11 +100,7 @@ impl<'a, 's> Bsdf<'a, 's> {
         // The face seen: the general two-sided wrapper reports the union of both faces',
         // which for `twosided(mirror, black)` is not specular (so light sampling at a
         // mirror, whose eval is 0, was traced for nothing; the image is the same).
-        if self.black {
-            BsdfFlags::NONE
-        } else {
-            self.bxdf.flags()
-        }
+        self.flags
     }
 
     /// The world normal of the side this BSDF reflects to, when it only reflects (zero
