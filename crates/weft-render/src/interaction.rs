@@ -10,8 +10,18 @@ use crate::Rgb;
 use crate::differential::UvFootprint;
 use crate::light::LightTarget;
 use crate::material::{Bsdf, BsdfScratch, Material};
-use crate::math::offset_ray_origin;
+use crate::math::{offset_ray_origin, offset_ray_origin_to};
 use crate::texture::{LocalGeometry, TextureContext};
+
+/// The origins of the rays that leave one hit, each side's computed when first asked for:
+/// the offset depends on a ray's direction only through the side of the surface it leaves
+/// to, and a hit's shadow ray and its next ray mostly leave to the same side (one offset
+/// instead of two, bit for bit the same origin).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RayOrigins {
+    front: Option<Vec3>,
+    back: Option<Vec3>,
+}
 
 /// A ray's hit on a surface.
 #[derive(Clone, Copy, Debug)]
@@ -101,17 +111,37 @@ impl Interaction {
     /// A ray leaving this point in direction `d`.
     #[inline]
     pub fn spawn_ray(&self, d: Vec3) -> Ray {
-        Ray::new(offset_ray_origin(self.p, self.p_error, self.ng, d), d)
+        self.spawn_ray_from(&mut RayOrigins::default(), d)
+    }
+
+    /// [`Interaction::spawn_ray`], its origin from (or kept in) `origins`, this point's.
+    #[inline]
+    pub fn spawn_ray_from(&self, origins: &mut RayOrigins, d: Vec3) -> Ray {
+        Ray::new(self.ray_origin(origins, d), d)
+    }
+
+    /// Where a ray towards `w` leaves this point ([`offset_ray_origin`]), computed once
+    /// per side of the surface in `origins`.
+    #[inline]
+    fn ray_origin(&self, origins: &mut RayOrigins, w: Vec3) -> Vec3 {
+        let back = w.dot(self.ng) < 0.0;
+        let side = if back {
+            &mut origins.back
+        } else {
+            &mut origins.front
+        };
+        *side.get_or_insert_with(|| offset_ray_origin_to(self.p, self.p_error, self.ng, back))
     }
 
     /// The shadow ray from this point to a light sample's `target` in direction `wi`: to
     /// just short of a point on a light (both ends offset by their error bounds), or
-    /// unbounded towards a light at infinity.
+    /// unbounded towards a light at infinity; its origin from (or kept in) `origins`,
+    /// this point's.
     #[inline]
-    pub fn spawn_ray_to(&self, target: &LightTarget, wi: Vec3) -> Ray {
+    pub fn spawn_ray_to(&self, origins: &mut RayOrigins, target: &LightTarget, wi: Vec3) -> Ray {
         match *target {
             LightTarget::Point { p, p_error, n } => {
-                let o = offset_ray_origin(self.p, self.p_error, self.ng, p - self.p);
+                let o = self.ray_origin(origins, p - self.p);
                 let target = if n == Vec3::ZERO {
                     p
                 } else {
@@ -123,7 +153,7 @@ impl Interaction {
                     t_max: 1.0 - 1e-4,
                 }
             }
-            LightTarget::Infinite => self.spawn_ray(wi),
+            LightTarget::Infinite => self.spawn_ray_from(origins, wi),
         }
     }
 
@@ -134,6 +164,58 @@ impl Interaction {
             p: self.p,
             p_error: self.p_error,
             n: self.ng,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use weft_core::Pcg32;
+
+    /// Rays that share a hit's `RayOrigins` leave from the origin `offset_ray_origin`
+    /// gives each of them on its own, bit for bit, whichever side is asked for first and
+    /// for directions on the surface (the front, as `w.dot(n) < 0` is false).
+    #[test]
+    fn shared_origins_are_each_rays_own_offset() {
+        let mut rng = Pcg32::new(3);
+        let mut v =
+            |s: f32| Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * s - s / 2.0;
+        for _ in 0..500 {
+            let ng = v(2.0).normalize();
+            let it = Interaction {
+                p: v(20.0),
+                p_error: v(1e-4).abs(),
+                ng,
+                frame: Frame::from_normal(ng),
+                uv: Vec2::ZERO,
+                dp_duv: [Vec3::ZERO; 2],
+                object: 0,
+                prim: 0,
+                bary: Vec2::ZERO,
+            };
+            let on_surface = Frame::from_normal(ng).x;
+            let dirs = [v(2.0), v(2.0), -ng, ng, on_surface, v(2.0)];
+            let mut origins = RayOrigins::default();
+            for d in dirs {
+                let own = offset_ray_origin(it.p, it.p_error, it.ng, d);
+                let shared = it.spawn_ray_from(&mut origins, d).o;
+                assert_eq!(
+                    own.to_array().map(f32::to_bits),
+                    shared.to_array().map(f32::to_bits)
+                );
+                let target = LightTarget::Point {
+                    p: it.p + d * 3.0,
+                    p_error: Vec3::ZERO,
+                    n: Vec3::ZERO,
+                };
+                let shadow = it.spawn_ray_to(&mut origins, &target, d);
+                let own = offset_ray_origin(it.p, it.p_error, it.ng, (it.p + d * 3.0) - it.p);
+                assert_eq!(
+                    own.to_array().map(f32::to_bits),
+                    shadow.o.to_array().map(f32::to_bits)
+                );
+            }
         }
     }
 }

@@ -39,9 +39,17 @@ pub fn next_float_down(v: f32) -> f32 {
 /// (pbrt-v4 `OffsetRayOrigin`): the offset scales with the error bound, not a fixed epsilon.
 #[inline]
 pub fn offset_ray_origin(p: Vec3, p_error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
+    offset_ray_origin_to(p, p_error, n, w.dot(n) < 0.0)
+}
+
+/// [`offset_ray_origin`] for a direction `w` given by its side only: `back` is
+/// `w.dot(n) < 0` (a direction on the surface, or NaN, counts as the front), which is all
+/// of `w` the offset depends on.
+#[inline]
+pub fn offset_ray_origin_to(p: Vec3, p_error: Vec3, n: Vec3, back: bool) -> Vec3 {
     let d = n.abs().dot(p_error);
     let mut offset = d * n;
-    if w.dot(n) < 0.0 {
+    if back {
         offset = -offset;
     }
     let po = p + offset;

@@ -8,7 +8,7 @@ use weft_core::{Ray, power_heuristic};
 use super::PathTracer;
 use crate::Rgb;
 use crate::differential::RayDifferential;
-use crate::interaction::Interaction;
+use crate::interaction::{Interaction, RayOrigins};
 use crate::light::{LightTarget, ShadingPoint};
 use crate::material::Bsdf;
 use crate::rng::SampleStream;
@@ -106,8 +106,10 @@ impl PathTracer<'_> {
             let u_light = s.next_1d();
             let u_light2 = s.next_2d();
             let mut at = ShadingPoint::new(it.p, bsdf.reflecting_side());
+            let mut origins = RayOrigins::default();
             if flags.has_density() && !scene.lights.is_empty() {
-                l += beta * self.sample_direct(&it, &mut at, &bsdf, u_light, u_light2);
+                l +=
+                    beta * self.sample_direct(&it, &mut origins, &mut at, &bsdf, u_light, u_light2);
             }
 
             // Continue the path by sampling the BSDF.
@@ -123,7 +125,7 @@ impl PathTracer<'_> {
             if let (Some(rd), Some(hd)) = (&diff, &hd) {
                 diff = self.differential_after(&it, material, rd, hd, wo, &bs);
             }
-            ray = it.spawn_ray(bs.wi);
+            ray = it.spawn_ray_from(&mut origins, bs.wi);
             if self.see_through && Self::is_gap_crossing(material, &bs) {
                 // Through a gap: a crossing, not a bounce. The light it finds is weighed
                 // against light sampling at the vertex before, whose shadow rays cross
@@ -156,11 +158,13 @@ impl PathTracer<'_> {
         l
     }
 
-    /// One light sample, with its MIS weight, for the reflected radiance at `it`.
+    /// One light sample, with its MIS weight, for the reflected radiance at `it`; the
+    /// shadow ray leaves from `origins`, the hit's.
     #[inline]
     fn sample_direct(
         &mut self,
         it: &Interaction,
+        origins: &mut RayOrigins,
         at: &mut ShadingPoint,
         bsdf: &Bsdf,
         u_light: f32,
@@ -180,7 +184,7 @@ impl PathTracer<'_> {
             return Rgb::ZERO;
         }
         self.rays += 1;
-        let shadow = it.spawn_ray_to(&ls.target, ls.wi);
+        let shadow = it.spawn_ray_to(origins, &ls.target, ls.wi);
         // Through the gaps of a see-through cloth, or through masks (1 unless the segment
         // crosses a mask's transparent part).
         let through = if self.see_through {
