@@ -10,30 +10,6 @@ pub fn gamma(n: i32) -> f32 {
     e / (1.0 - e)
 }
 
-/// The next representable f32 above `v` (infinity stays infinity).
-#[inline(always)]
-pub fn next_float_up(v: f32) -> f32 {
-    if v.is_infinite() && v > 0.0 {
-        return v;
-    }
-    let v = if v == -0.0 { 0.0 } else { v };
-    let bits = v.to_bits();
-    let bits = if v >= 0.0 { bits + 1 } else { bits - 1 };
-    f32::from_bits(bits)
-}
-
-/// The next representable f32 below `v`.
-#[inline(always)]
-pub fn next_float_down(v: f32) -> f32 {
-    if v.is_infinite() && v < 0.0 {
-        return v;
-    }
-    let v = if v == 0.0 { -0.0 } else { v };
-    let bits = v.to_bits();
-    let bits = if v > 0.0 { bits - 1 } else { bits + 1 };
-    f32::from_bits(bits)
-}
-
 /// Offset a ray origin `p` with absolute error bound `p_error` along the geometric normal
 /// `n` to the side of `w`, far enough that the new ray cannot re-hit the surface it leaves
 /// (pbrt-v4 `OffsetRayOrigin`): the offset scales with the error bound, not a fixed epsilon.
@@ -63,16 +39,26 @@ pub fn offset_ray_origin_to(p: Vec3, p_error: Vec3, n: Vec3, back: bool) -> Vec3
 }
 
 /// `v` moved one ulp in the direction of the sign of `offset` (not at all for a zero or
-/// NaN offset).
+/// NaN offset): pbrt-v4's `NextFloatUp` or `NextFloatDown`, value for value (infinities
+/// and NaN too), their cases merged: a step away from zero when `v` lies on the side it
+/// moves to, towards zero otherwise (fewer instructions than calling either).
 #[inline(always)]
 fn round_away(v: f32, offset: f32) -> f32 {
-    if offset > 0.0 {
-        next_float_up(v)
-    } else if offset < 0.0 {
-        next_float_down(v)
-    } else {
-        v
+    let up = offset > 0.0;
+    if !up && !(offset < 0.0) {
+        return v;
     }
+    if v == 0.0 {
+        // Either zero steps to the smallest subnormal of the offset's sign.
+        return f32::from_bits(if up { 1 } else { 0x8000_0001 });
+    }
+    // NaN counts as negative moving up and as positive moving down, as in both.
+    let outwards = (v > 0.0) == up;
+    if outwards && v.is_infinite() {
+        return v;
+    }
+    let bits = v.to_bits();
+    f32::from_bits(if outwards { bits + 1 } else { bits - 1 })
 }
 
 /// Rec. 709 luminance of a linear RGB colour.
@@ -85,6 +71,30 @@ pub fn luminance(c: Vec3) -> f32 {
 mod tests {
     use super::*;
 
+    // The references for `round_away`: pbrt-v4's NextFloatUp and NextFloatDown.
+
+    /// The next representable f32 above `v` (infinity stays infinity).
+    fn next_float_up(v: f32) -> f32 {
+        if v.is_infinite() && v > 0.0 {
+            return v;
+        }
+        let v = if v == -0.0 { 0.0 } else { v };
+        let bits = v.to_bits();
+        let bits = if v >= 0.0 { bits + 1 } else { bits - 1 };
+        f32::from_bits(bits)
+    }
+
+    /// The next representable f32 below `v`.
+    fn next_float_down(v: f32) -> f32 {
+        if v.is_infinite() && v < 0.0 {
+            return v;
+        }
+        let v = if v == 0.0 { -0.0 } else { v };
+        let bits = v.to_bits();
+        let bits = if v > 0.0 { bits - 1 } else { bits + 1 };
+        f32::from_bits(bits)
+    }
+
     #[test]
     fn next_float_moves_one_ulp() {
         assert!(next_float_up(1.0) > 1.0);
@@ -92,6 +102,49 @@ mod tests {
         assert!(next_float_up(0.0) > 0.0);
         assert!(next_float_down(0.0) < 0.0);
         assert!(next_float_up(-1.0) > -1.0);
+    }
+
+    /// `round_away` is `next_float_up` for a positive offset, `next_float_down` for a
+    /// negative one and the identity otherwise, bit for bit, at the values where their
+    /// cases split (zeros, subnormals, the largest finite, infinities, NaN) and at random
+    /// floats of every exponent.
+    #[test]
+    fn round_away_is_next_float_by_the_sign_of_the_offset() {
+        let mut vs = vec![
+            0.0,
+            -0.0,
+            f32::from_bits(1),
+            -f32::from_bits(1),
+            f32::MIN_POSITIVE,
+            1.0,
+            -1.0,
+            f32::MAX,
+            f32::MIN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::NAN,
+            -f32::NAN,
+        ];
+        let mut x = 0x9e37_79b9u32;
+        for _ in 0..20_000 {
+            x ^= x << 13;
+            x ^= x >> 17;
+            x ^= x << 5;
+            vs.push(f32::from_bits(x));
+        }
+        let offsets = [1e-7, 2.0, -1e-7, -3.0, 0.0, -0.0, f32::NAN];
+        for &v in &vs {
+            for &o in &offsets {
+                let want = if o > 0.0 {
+                    next_float_up(v)
+                } else if o < 0.0 {
+                    next_float_down(v)
+                } else {
+                    v
+                };
+                assert_eq!(round_away(v, o).to_bits(), want.to_bits(), "{v:e} {o}");
+            }
+        }
     }
 
     #[test]
