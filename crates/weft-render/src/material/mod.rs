@@ -124,7 +124,9 @@ macro_rules! materials {
             }
 
             /// [`Bxdf::prepare`], in the model's field of `scratch`.
-            #[inline]
+            // Always inlined: most models build nothing, and the call to this match cost
+            // 18 instructions per hit for them (0.5% of the Cornell box's).
+            #[inline(always)]
             pub fn prepare(&self, wo: Vec3, scratch: &mut BsdfScratch<'a>) {
                 match self {
                     $(MaterialBxdf::$variant(b) => b.prepare(wo, &mut scratch.$field),)*
