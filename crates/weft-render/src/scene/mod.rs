@@ -484,7 +484,8 @@ impl Scene {
     }
 
     /// Surface data at a hit.
-    #[inline]
+    // Always inlined: out of line, the 120-byte interaction went through memory at every hit.
+    #[inline(always)]
     pub(crate) fn interaction(&self, hit: &TriHit) -> Interaction {
         let tri = &self.tris[hit.prim as usize];
         let [v0, v1, v2] = tri.v.map(|i| &self.vertices[i as usize]);
