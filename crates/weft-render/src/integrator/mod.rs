@@ -12,6 +12,8 @@ mod debug;
 mod path;
 mod weave;
 
+use std::cell::RefCell;
+
 use crate::material::BsdfScratch;
 use crate::scene::Scene;
 use crate::settings::RenderSettings;
@@ -24,8 +26,10 @@ pub(crate) struct PathTracer<'a> {
     /// Rays traced so far.
     pub(crate) rays: u64,
     /// Where materials build their tables for a hit's `wo` (cloth's sampling table), kept
-    /// for the tracer's life so that they are allocated once.
-    scratch: BsdfScratch<'a>,
+    /// for the tracer's life so that they are allocated once. In a cell so that the path
+    /// loop borrows it in place while it calls the tracer's other methods (taking it out
+    /// and putting it back cost a `Default` and a drop per camera sample).
+    scratch: RefCell<BsdfScratch<'a>>,
     /// Whether the scene has a woven cloth, so that camera rays carry differentials.
     differentials: bool,
     /// Whether the scene has a cloth with see-through gaps, so that shadow rays may
@@ -40,7 +44,7 @@ impl<'a> PathTracer<'a> {
             scene,
             settings,
             rays: 0,
-            scratch: BsdfScratch::default(),
+            scratch: RefCell::default(),
             differentials: weave::has_woven_cloth(scene),
             see_through: weave::has_see_through_cloth(scene),
         }

@@ -41,11 +41,14 @@ impl PathTracer<'_> {
         let mut depth = 0u32;
         let mut crossings = 0u32;
         let mut mask_crossings = 0u32;
-        let mut scratch = std::mem::take(&mut self.scratch);
+        // Rays traced, added to the tracer's count at the end (the loop holds the tracer
+        // shared while the scratch is borrowed from it).
+        let mut rays = 0u64;
+        let mut scratch = self.scratch.borrow_mut();
         // Emission is counted at every bounce, and at the camera ray unless hidden.
         let hide = self.settings.hide_emitters;
         loop {
-            self.rays += 1;
+            rays += 1;
             let Some(hit) = scene.intersect(&ray) else {
                 // Escaped: environment lights.
                 if hide && depth == 0 {
@@ -108,8 +111,16 @@ impl PathTracer<'_> {
             let mut at = ShadingPoint::new(it.p, bsdf.reflecting_side());
             let mut origins = RayOrigins::default();
             if flags.has_density() && !scene.lights.is_empty() {
-                l +=
-                    beta * self.sample_direct(&it, &mut origins, &mut at, &bsdf, u_light, u_light2);
+                l += beta
+                    * self.sample_direct(
+                        &mut rays,
+                        &it,
+                        &mut origins,
+                        &mut at,
+                        &bsdf,
+                        u_light,
+                        u_light2,
+                    );
             }
 
             // Continue the path by sampling the BSDF.
@@ -154,15 +165,17 @@ impl PathTracer<'_> {
                 }
             }
         }
-        self.scratch = scratch;
+        drop(scratch);
+        self.rays += rays;
         l
     }
 
     /// One light sample, with its MIS weight, for the reflected radiance at `it`; the
-    /// shadow ray leaves from `origins`, the hit's.
+    /// shadow ray leaves from `origins`, the hit's, and is counted in `rays`.
     #[inline]
     fn sample_direct(
-        &mut self,
+        &self,
+        rays: &mut u64,
         it: &Interaction,
         origins: &mut RayOrigins,
         at: &mut ShadingPoint,
@@ -183,12 +196,12 @@ impl PathTracer<'_> {
         if f == Rgb::ZERO {
             return Rgb::ZERO;
         }
-        self.rays += 1;
+        *rays += 1;
         let shadow = it.spawn_ray_to(origins, &ls.target, ls.wi);
         // Through the gaps of a see-through cloth, or through masks (1 unless the segment
         // crosses a mask's transparent part).
         let through = if self.see_through {
-            let t = self.shadow_through_gaps(shadow);
+            let t = self.shadow_through_gaps(rays, shadow);
             if t == Rgb::ZERO {
                 return Rgb::ZERO;
             }

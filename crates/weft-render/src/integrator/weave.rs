@@ -107,8 +107,9 @@ impl PathTracer<'_> {
 
     /// What reaches along the shadow ray `ray` when it may cross see-through cloth: 0 at
     /// any other surface, else the product of `T tau(w)` over the cloth it crosses
-    /// (weave spec 6.3), at most [`MAX_CROSSINGS`] of them.
-    pub(super) fn shadow_through_gaps(&mut self, mut ray: Ray) -> Rgb {
+    /// (weave spec 6.3), at most [`MAX_CROSSINGS`] of them; the rays it traces after the
+    /// first are counted in `rays`.
+    pub(super) fn shadow_through_gaps(&self, rays: &mut u64, mut ray: Ray) -> Rgb {
         let scene = self.scene;
         let mut tr = Rgb::ONE;
         // The end of a finite shadow ray, kept fixed while its origin moves on.
@@ -131,7 +132,7 @@ impl PathTracer<'_> {
             if tr == Rgb::ZERO {
                 return tr;
             }
-            self.rays += 1;
+            *rays += 1;
             let next = it.spawn_ray(d);
             ray = match end {
                 Some(end) => Ray {
