@@ -74,18 +74,12 @@ impl<'a, 's> Bsdf<'a, 's> {
         } else {
             (front, frame)
         };
-        let bxdf = material.bxdf(ctx);
         let wo = frame.to_local(wo);
         // Edge-on (or NaN): no side to scatter to.
         let black = wo.z.is_nan() || wo.z <= 0.0;
-        let flags = if black {
-            BsdfFlags::NONE
-        } else {
-            bxdf.prepare(wo, scratch);
-            bxdf.flags()
-        };
+        let mut flags = BsdfFlags::NONE;
         Bsdf {
-            bxdf,
+            bxdf: material.prepared_bxdf(ctx, wo, !black, scratch, &mut flags),
             frame,
             wo,
             scratch,

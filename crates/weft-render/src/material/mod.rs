@@ -111,6 +111,38 @@ macro_rules! materials {
                     Material::Black => MaterialBxdf::Black,
                 }
             }
+
+            /// [`Material::bxdf`], prepared for `wo` in `scratch` when `prepare` holds,
+            /// with its flags (none when it is not prepared): each model built, prepared
+            /// and asked for its flags as its own type, then put in the enum, so that the
+            /// caller can build it in place (a model made as the 160-byte enum first was
+            /// copied into the BSDF with a `memcpy`).
+            #[inline(always)]
+            pub(crate) fn prepared_bxdf<'a>(
+                &'a self,
+                ctx: &TextureContext,
+                wo: Vec3,
+                prepare: bool,
+                scratch: &mut BsdfScratch<'a>,
+                flags: &mut BsdfFlags,
+            ) -> MaterialBxdf<'a> {
+                match self {
+                    $(Material::$variant(m) => {
+                        let b = m.bxdf(ctx);
+                        if prepare {
+                            b.prepare(wo, &mut scratch.$field);
+                            *flags = b.flags();
+                        } else {
+                            *flags = BsdfFlags::NONE;
+                        }
+                        MaterialBxdf::$variant(b)
+                    })*
+                    Material::Black => {
+                        *flags = BsdfFlags::NONE;
+                        MaterialBxdf::Black
+                    }
+                }
+            }
         }
 
         impl<'a> MaterialBxdf<'a> {
