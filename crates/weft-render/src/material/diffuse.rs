@@ -33,9 +33,13 @@ impl MaterialModel for DiffuseMaterial {
 
     #[inline]
     fn bxdf(&self, ctx: &TextureContext) -> DiffuseBxdf {
-        DiffuseBxdf {
-            albedo: self.albedo.eval(ctx),
-        }
+        // A constant albedo read here: through the texture's dispatch, out of line, it
+        // cost a call per hit for the commonest material (the same value).
+        let albedo = match &self.albedo {
+            RgbTexture::Constant(c) => *c,
+            t => t.eval(ctx),
+        };
+        DiffuseBxdf { albedo }
     }
 }
 
