@@ -111,6 +111,38 @@ macro_rules! materials {
                     Material::Black => MaterialBxdf::Black,
                 }
             }
+
+            /// [`Material::bxdf`], prepared for `wo` in `scratch` when `prepare` holds,
+            /// with its flags (none when it is not prepared): each model built, prepared
+            /// and asked for its flags as its own type, then put in the enum, so that the
+            /// caller can build it in place (a model made as the 160-byte enum first was
+            /// copied into the BSDF with a `memcpy`).
+            #[inline(always)]
+            pub(crate) fn prepared_bxdf<'a>(
+                &'a self,
+                ctx: &TextureContext,
+                wo: Vec3,
+                prepare: bool,
+                scratch: &mut BsdfScratch<'a>,
+                flags: &mut BsdfFlags,
+            ) -> MaterialBxdf<'a> {
+                match self {
+                    $(Material::$variant(m) => {
+                        let b = m.bxdf(ctx);
+                        if prepare {
+                            b.prepare(wo, &mut scratch.$field);
+                            *flags = b.flags();
+                        } else {
+                            *flags = BsdfFlags::NONE;
+                        }
+                        MaterialBxdf::$variant(b)
+                    })*
+                    Material::Black => {
+                        *flags = BsdfFlags::NONE;
+                        MaterialBxdf::Black
+                    }
+                }
+            }
         }
 
         impl<'a> MaterialBxdf<'a> {
@@ -124,7 +156,9 @@ macro_rules! materials {
             }
 
             /// [`Bxdf::prepare`], in the model's field of `scratch`.
-            #[inline]
+            // Always inlined: most models build nothing, and the call to this match cost
+            // 18 instructions per hit for them (0.5% of the Cornell box's).
+            #[inline(always)]
             pub fn prepare(&self, wo: Vec3, scratch: &mut BsdfScratch<'a>) {
                 match self {
                     $(MaterialBxdf::$variant(b) => b.prepare(wo, &mut scratch.$field),)*
