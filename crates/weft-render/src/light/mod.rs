@@ -15,12 +15,15 @@
 //! World up is +z.
 
 mod area;
+#[cfg(test)]
+mod area_tests;
 mod env;
 mod env_tiles;
 mod projective;
 mod sampler;
 #[cfg(test)]
 mod selection_tests;
+mod spherical;
 
 use std::f32::consts::PI;
 
@@ -205,11 +208,12 @@ impl Light {
         if p.is_finite() { p.max(0.0) } else { 0.0 }
     }
 
-    /// Sample incident light at reference point `p`.
+    /// Sample incident light at reference point `p`, whose BSDF reflects to the side of
+    /// unit `n` (zero: to both sides).
     #[inline]
-    pub(crate) fn sample_li(&self, p: Vec3, u: Vec2) -> Option<LightSample> {
+    pub(crate) fn sample_li(&self, p: Vec3, n: Vec3, u: Vec2) -> Option<LightSample> {
         match self {
-            Light::Area(a) => a.sample_li(p, u),
+            Light::Area(a) => a.sample_li(p, n, u),
             Light::Point {
                 position,
                 intensity,
@@ -247,13 +251,14 @@ impl Light {
         }
     }
 
-    /// The solid-angle density with which [`Light::sample_li`] at `from` returns the
-    /// direction `wi` towards `target` (a point on the light's surface, or infinity for
-    /// an escaping ray). 0 for delta lights, which no other strategy finds.
+    /// The solid-angle density with which [`Light::sample_li`] at `from` (reflecting to
+    /// the side of `n`) returns the direction `wi` towards `target` (a point on the
+    /// light's surface, or infinity for an escaping ray). 0 for delta lights, which no
+    /// other strategy finds.
     #[inline]
-    pub(crate) fn pdf_li(&self, from: Vec3, wi: Vec3, target: &LightTarget) -> f32 {
+    pub(crate) fn pdf_li(&self, from: Vec3, n: Vec3, wi: Vec3, target: &LightTarget) -> f32 {
         match (self, *target) {
-            (Light::Area(a), LightTarget::Point { p, n, .. }) => a.pdf(from, p, n),
+            (Light::Area(a), LightTarget::Point { p, n: nl, .. }) => a.pdf(from, n, p, nl),
             (Light::ConstantEnv { .. }, LightTarget::Infinite) => 1.0 / (4.0 * PI),
             (Light::EnvMap(e), LightTarget::Infinite) => e.pdf(wi),
             (Light::Area(_), LightTarget::Infinite)

@@ -331,7 +331,7 @@ impl PerPoint {
                 let (t, pdf) = m.tile_pdf(wi);
                 (first + t, m.bin_weight(m.tile_bin(at.n), t), pdf)
             }
-            (l, _) => (first, entry.weight(at), l.pdf_li(at.p, wi, target)),
+            (l, _) => (first, entry.weight(at), l.pdf_li(at.p, at.n, wi, target)),
         }
     }
 }
@@ -391,7 +391,7 @@ impl LightSampler {
             if pmf == 0.0 {
                 return None;
             }
-            return Some((li, pmf, lights[li].sample_li(at.p, u)?));
+            return Some((li, pmf, lights[li].sample_li(at.p, at.n, u)?));
         };
         let mut w = [0.0f32; MAX_PER_POINT];
         let mut bins = [0usize; MAX_PER_POINT];
@@ -439,7 +439,7 @@ impl LightSampler {
         let (li, tile) = pp.slots[k];
         let ls = match &lights[li] {
             Light::EnvMap(m) => m.sample_tile(tile, u)?,
-            l => l.sample_li(at.p, u)?,
+            l => l.sample_li(at.p, at.n, u)?,
         };
         Some((li, pmf, ls))
     }
@@ -457,7 +457,7 @@ impl LightSampler {
         target: &LightTarget,
     ) -> f32 {
         let Some(pp) = &self.per_point else {
-            return self.pmf(i) * lights[i].pdf_li(from.p, wi, target);
+            return self.pmf(i) * lights[i].pdf_li(from.p, from.n, wi, target);
         };
         let total = if from.weight_sum.is_nan() {
             let mut bins = [0usize; MAX_PER_POINT];

@@ -121,7 +121,9 @@ fn densities(
     if w.z > 0.0 {
         let t = (h - at.p.z) / w.z;
         let q = at.p + w * t;
-        if q.x.abs() < 1.0 && q.y.abs() < 1.0 {
+        // The closed square: solid-angle sampling (when on) rounds a few samples onto
+        // its edge.
+        if q.x.abs() <= 1.0 && q.y.abs() <= 1.0 {
             let target = LightTarget::Point {
                 p: q,
                 p_error: Vec3::ZERO,
