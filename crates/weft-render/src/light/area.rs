@@ -158,6 +158,10 @@ impl AreaLight {
     /// and area sampling costs a fraction).
     #[inline]
     fn by_solid_angle_at(&self, p: Vec3) -> bool {
+        // The default first, in one comparison: off costs the area sampling nothing.
+        if self.solid_angle_radii <= 0.0 {
+            return false;
+        }
         let near = self.solid_angle_radii * self.radius;
         self.triangles.len() <= SOLID_ANGLE_MAX_TRIANGLES
             && (p - self.centre).length_squared() < near * near
