@@ -16,8 +16,9 @@
 //! 4. each setting that changes pixels, as its name and its value:
 //!    `resolution` (width, height: u32 each), `max_depth` (u32), `rr_depth` (u32),
 //!    `strategy` (`mis`, `bsdf-only`, `light-only`), `output` (`radiance`, `albedo`,
-//!    `normal`, `thread-direction`, `uv`), `filter` (`box` and its radius, or `gaussian`
-//!    and its radius and sigma: f32 each), then, unless it is the independent sampler
+//!    `normal`, `thread-direction`, `uv`), `filter` (`box` and its radius, or `gaussian-splat`
+//!    (the splatted Gaussian; weft before the splatting film wrote `gaussian`) and its
+//!    radius and sigma: f32 each), then, unless it is the independent sampler
 //!    (so that hashes from before samplers stay valid), `sampler` and its name (`sobol`).
 //!
 //! Not hashed: `spp`, `threads` and `tile_size`, which do not change a pixel's value at a
@@ -132,7 +133,10 @@ fn digest(
             h.f32(radius);
         }
         Filter::Gaussian { radius, sigma } => {
-            h.text("gaussian");
+            // Splatted since the film's gather: not `gaussian`, which named the
+            // importance-sampled filter, so parts and checkpoints of that weft never mix
+            // with these.
+            h.text("gaussian-splat");
             h.f32(radius);
             h.f32(sigma);
         }
@@ -405,13 +409,16 @@ mod tests {
         // The value was computed apart from this code: the fields of the module docs
         // written out by hand and hashed with `xxh128sum` (whose hex is big-endian; this
         // is the little-endian byte order the checkpoint stores).
+        // (The filter field is `gaussian-splat`; with `gaussian`, as before the splatting
+        // film, the same script gives 42522fbf... and a5189792..., the values this test
+        // held then.)
         let h = of(Some(&["<scene/>"]), &[("a", "1")], &settings());
-        assert_eq!(hex(&h), "42522fbfe986b10c1302e164e177a2cd");
+        assert_eq!(hex(&h), "a7cf6a642a03f5bc05bf60ba0c580985");
         // The same with the Sobol sampler: two more fields, `sampler` and `sobol`.
         let mut sobol = settings();
         sobol.sampler = SamplerKind::Sobol;
         let h = of(Some(&["<scene/>"]), &[("a", "1")], &sobol);
-        assert_eq!(hex(&h), "a518979215e943912fca7731235670fa");
+        assert_eq!(hex(&h), "a65dffbe329f22742b20524c8ab6409c");
     }
 
     #[test]
