@@ -45,7 +45,7 @@ pub fn offset_ray_origin_to(p: Vec3, p_error: Vec3, n: Vec3, back: bool) -> Vec3
 #[inline(always)]
 fn round_away(v: f32, offset: f32) -> f32 {
     let up = offset > 0.0;
-    if !up && !(offset < 0.0) {
+    if !(up || offset < 0.0) {
         return v;
     }
     if v == 0.0 {

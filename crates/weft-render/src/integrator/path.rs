@@ -118,8 +118,7 @@ impl PathTracer<'_> {
                         &mut origins,
                         &mut at,
                         &bsdf,
-                        u_light,
-                        u_light2,
+                        (u_light, u_light2),
                     );
             }
 
@@ -171,7 +170,8 @@ impl PathTracer<'_> {
     }
 
     /// One light sample, with its MIS weight, for the reflected radiance at `it`; the
-    /// shadow ray leaves from `origins`, the hit's, and is counted in `rays`.
+    /// shadow ray leaves from `origins`, the hit's, and is counted in `rays`; `u_light`
+    /// picks the light and `u` the point on it.
     #[inline]
     fn sample_direct(
         &self,
@@ -180,8 +180,7 @@ impl PathTracer<'_> {
         origins: &mut RayOrigins,
         at: &mut ShadingPoint,
         bsdf: &Bsdf,
-        u_light: f32,
-        u: Vec2,
+        (u_light, u): (f32, Vec2),
     ) -> Rgb {
         let scene = self.scene;
         let strategy = self.settings.strategy;
