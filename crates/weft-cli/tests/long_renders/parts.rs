@@ -166,6 +166,27 @@ pub(crate) fn read_part(path: &Path) -> Part {
 
 /// Panics unless `a` and `b` have the same windows and bit-identical R, G, B and spp; the
 /// message names the first differing pixel and how many differ.
+/// Renders `scene` at `res` and `spp` on two threads with `extra` flags into `out` (removed
+/// first), and reads the part back.
+pub(crate) fn render_part(scene: &str, res: &str, spp: &str, extra: &[&str], out: &Path) -> Part {
+    clean(&[out]);
+    let mut args = vec![
+        scene,
+        "--resolution",
+        res,
+        "--spp",
+        spp,
+        "--threads",
+        "2",
+        "-o",
+        s(out),
+    ];
+    args.extend_from_slice(extra);
+    let run = render(&args);
+    assert_ok(&run, &format!("rendering {} {extra:?}", out.display()));
+    read_part(out)
+}
+
 pub(crate) fn assert_same_pixels(a: &Part, b: &Part, what: &str) {
     assert_eq!(
         (a.display, a.origin, a.size),

@@ -18,23 +18,9 @@ fn gaussian_cornell(dir: &Path) -> PathBuf {
     path
 }
 
-fn render_part(scene: &Path, spp: &str, extra: &[&str], out: &Path) -> Part {
-    clean(&[out]);
-    let mut args = vec![
-        s(scene),
-        "--resolution",
-        "40x32",
-        "--spp",
-        spp,
-        "--threads",
-        "2",
-        "-o",
-        s(out),
-    ];
-    args.extend_from_slice(extra);
-    let run = render(&args);
-    assert_ok(&run, &format!("rendering {} {extra:?}", out.display()));
-    read_part(out)
+/// Renders `scene` at 40 x 32 and `spp` with `extra` flags into `out`.
+fn render_gaussian(scene: &Path, spp: &str, extra: &[&str], out: &Path) -> Part {
+    render_part(s(scene), "40x32", spp, extra, out)
 }
 
 #[test]
@@ -42,10 +28,10 @@ fn gaussian_tiles_and_crops_merge_into_the_full_render() {
     let dir = scratch_dir("splat-tiles");
     let scene = gaussian_cornell(&dir);
     let full_path = dir.join("full.exr");
-    let full = render_part(&scene, "6", &[], &full_path);
+    let full = render_gaussian(&scene, "6", &[], &full_path);
     let tiles: Vec<PathBuf> = (0..3).map(|i| dir.join(format!("tile{i}.exr"))).collect();
     for (i, path) in tiles.iter().enumerate() {
-        let tile = render_part(&scene, "6", &["--tile", &format!("{i}/3")], path);
+        let tile = render_gaussian(&scene, "6", &["--tile", &format!("{i}/3")], path);
         assert_region_matches(&tile, &full, &format!("Gaussian tile {i}/3 vs full render"));
     }
     let merged = dir.join("merged.exr");
@@ -54,8 +40,8 @@ fn gaussian_tiles_and_crops_merge_into_the_full_render() {
     assert_same_bytes(&merged, &full_path);
     let left = dir.join("left.exr");
     let right = dir.join("right.exr");
-    render_part(&scene, "6", &["--crop", "0,0,17,32"], &left);
-    render_part(&scene, "6", &["--crop", "17,0,40,32"], &right);
+    render_gaussian(&scene, "6", &["--crop", "0,0,17,32"], &left);
+    render_gaussian(&scene, "6", &["--crop", "17,0,40,32"], &right);
     let halves = dir.join("halves.exr");
     let run = merge(&[s(&left), s(&right), "-o", s(&halves)]);
     assert_ok(&run, "merging the two Gaussian halves");
@@ -88,12 +74,12 @@ fn a_gaussian_render_resumes_exactly_and_an_unsplatted_checkpoint_is_refused() {
     let dir = scratch_dir("splat-resume");
     let scene = gaussian_cornell(&dir);
     let full_path = dir.join("full.exr");
-    let full = render_part(&scene, "6", &[], &full_path);
+    let full = render_gaussian(&scene, "6", &[], &full_path);
     // 2 spp with a checkpoint, then resumed to 6.
     let out = dir.join("part.exr");
     let ckpt = dir.join("part.ckpt");
     clean(&[&ckpt]);
-    let first = render_part(
+    let first = render_gaussian(
         &scene,
         "2",
         &["--checkpoint", s(&ckpt), "--keep-checkpoint"],

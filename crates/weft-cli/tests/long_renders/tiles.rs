@@ -15,22 +15,7 @@ fn tile_rows(i: usize, n: usize) -> (usize, usize) {
 
 /// Renders the tiles test's image (optionally of `scene`) with `extra` flags into `out`.
 fn render_tile_image(scene: &str, res: &str, extra: &[&str], out: &Path) -> Part {
-    clean(&[out]);
-    let mut args = vec![
-        scene,
-        "--resolution",
-        res,
-        "--spp",
-        TILE_SPP,
-        "--threads",
-        "2",
-        "-o",
-        s(out),
-    ];
-    args.extend_from_slice(extra);
-    let run = render(&args);
-    assert_ok(&run, &format!("rendering {} {extra:?}", out.display()));
-    read_part(out)
+    render_part(scene, res, TILE_SPP, extra, out)
 }
 
 #[test]
