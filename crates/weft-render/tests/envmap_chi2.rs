@@ -7,35 +7,9 @@ use glam::{Mat3, Vec2, Vec3};
 use weft_render::{EnvMap, ImageTexture, Rgb};
 use weft_stats::{ChiSquareTest, Pcg32};
 
-fn map() -> ImageTexture {
-    // 14 rows, so 13 interpolation cells in theta (rows lie on pi y / 13): the histogram's
-    // theta cells, which must be odd in number, can share the cell edges (a step inside
-    // a histogram cell would defeat the quadrature). Sampling cells in u start half a
-    // texel in, on the edges of 48 histogram columns.
-    let (w, h) = (24usize, 14usize);
-    let mut pixels = Vec::with_capacity(w * h);
-    for y in 0..h {
-        for x in 0..w {
-            let mut v = 0.1 + (x as f32 / w as f32) * 2.0 + ((y * 5 + x * 3) % 7) as f32 * 0.2;
-            if (x, y) == (17, 3) {
-                v = 50.0;
-            }
-            // A black band is never sampled where the blend is zero. The two rows at
-            // each pole are black too, so no cell touching a pole is sampled: there the
-            // solid-angle pdf ~ 1 / sin(theta) is singular in (cos theta, phi), which
-            // the harness's quadrature cannot integrate.
-            if y == 8 || y <= 1 || y >= h - 2 {
-                v = 0.0;
-            }
-            pixels.push(Rgb::new(v, 0.7 * v, 0.3 * v));
-        }
-    }
-    ImageTexture {
-        width: w,
-        height: h,
-        pixels,
-    }
-}
+#[path = "../src/light/env_test_map.rs"]
+mod env_test_map;
+use env_test_map::map;
 
 fn check(env: &EnvMap, name: &str) {
     let test = ChiSquareTest {

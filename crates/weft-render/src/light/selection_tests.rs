@@ -13,30 +13,11 @@ use super::{AreaLight, Emission, EnvMap, Light, LightSampler, LightTarget, Shadi
 use crate::Rgb;
 use crate::texture::ImageTexture;
 
-/// The map of `tests/envmap_chi2.rs`: 24 x 14 texels, so 24 x 13 sampling cells whose
-/// edges (and so the tiles' edges) are edges of the 39 x 48 histogram; a bright texel, a
-/// black band, black rows at the poles (where the harness cannot integrate the density).
-fn map() -> ImageTexture {
-    let (w, h) = (24usize, 14usize);
-    let mut pixels = Vec::with_capacity(w * h);
-    for y in 0..h {
-        for x in 0..w {
-            let mut v = 0.1 + (x as f32 / w as f32) * 2.0 + ((y * 5 + x * 3) % 7) as f32 * 0.2;
-            if (x, y) == (17, 3) {
-                v = 50.0;
-            }
-            if y == 8 || y <= 1 || y >= h - 2 {
-                v = 0.0;
-            }
-            pixels.push(Rgb::new(v, 0.7 * v, 0.3 * v));
-        }
-    }
-    ImageTexture {
-        width: w,
-        height: h,
-        pixels,
-    }
-}
+// The map of `tests/envmap_chi2.rs`: 24 x 14 texels, so 24 x 13 sampling cells whose
+// edges (and so the tiles' edges) are edges of the 39 x 48 histogram.
+#[path = "env_test_map.rs"]
+mod env_test_map;
+use env_test_map::map;
 
 fn check(lights: &[Light], at: ShadingPoint, name: &str) {
     let sampler = LightSampler::new(lights, 1.0);
