@@ -457,10 +457,7 @@ mod tests {
         let mut pixels = vec![PixelAccumulator::default(); region.area() as usize];
         for (i, p) in pixels.iter_mut().enumerate() {
             for k in 0..(i % 5) {
-                p.add(
-                    Rgb::new(i as f32, k as f32 * 0.25, 1.0 / (1.0 + i as f32)),
-                    0.9,
-                );
+                p.add(Rgb::new(i as f32, k as f32 * 0.25, 1.0 / (1.0 + i as f32)));
             }
             if i % 7 == 0 {
                 p.drop_sample();

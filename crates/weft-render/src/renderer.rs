@@ -260,7 +260,7 @@ impl<'a> Renderer<'a> {
             for index in acc.taken()..target {
                 let (_, l) = self.sample(&mut pt, x, y, index);
                 if l.is_finite() {
-                    acc.add(l, 1.0);
+                    acc.add(l);
                 } else {
                     acc.drop_sample();
                     stats.dropped += 1;
@@ -304,7 +304,7 @@ impl<'a> Renderer<'a> {
                 pt.channel_values(&ray, l, &mut values);
                 // A sample dropped for a non-finite radiance or channel adds to nothing.
                 if l.is_finite() && values.iter().all(|v| v.is_finite()) {
-                    acc.add(l, 1.0);
+                    acc.add(l);
                     for (s, &v) in sums.iter_mut().zip(&values) {
                         *s += v as f64;
                     }

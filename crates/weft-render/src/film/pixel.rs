@@ -34,16 +34,16 @@ pub struct PixelAccumulator {
 }
 
 impl PixelAccumulator {
-    /// Add one of its own samples of radiance `l` with weight `w` (a film of one pixel per
-    /// sample).
+    /// Add one of its own samples of radiance `l` (a film of one pixel per sample, where
+    /// every sample's weight is 1, so that `Σw²L` and `Σw²L²` are `ΣL` and `ΣL²`).
     #[inline]
-    pub fn add(&mut self, l: Rgb, w: f32) {
-        self.sum_w += w as f64;
+    pub fn add(&mut self, l: Rgb) {
+        self.sum_w += 1.0;
         self.n += 1;
         self.taken += 1;
         for (c, v) in l.to_array().into_iter().enumerate() {
             let v = v as f64;
-            self.sum_wl[c] += w as f64 * v;
+            self.sum_wl[c] += v;
             self.sum_w2l[c] += v;
             self.sum_w2l2[c] += v * v;
         }
@@ -148,7 +148,7 @@ mod tests {
     fn accumulator_mean_and_variance() {
         let mut a = PixelAccumulator::default();
         for v in [1.0, 2.0, 3.0, 4.0] {
-            a.add(Rgb::splat(v), 1.0);
+            a.add(Rgb::splat(v));
         }
         let (m, v) = a.finish();
         assert!((m.x - 2.5).abs() < 1e-6);

@@ -300,7 +300,7 @@ mod tests {
         let mut film = Film::new((50, 30), region, 8).unwrap();
         let mut pixels = vec![PixelAccumulator::default(); region.area() as usize];
         for (i, p) in pixels.iter_mut().enumerate() {
-            p.add(Rgb::splat(i as f32), 1.0);
+            p.add(Rgb::splat(i as f32));
         }
         film.set_accumulators(&pixels).unwrap();
         assert_eq!(film.accumulators(), pixels);
