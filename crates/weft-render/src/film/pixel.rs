@@ -52,7 +52,10 @@ impl PixelAccumulator {
     /// Add a finite sample of radiance `l` that reaches this pixel with filter weight `w`
     /// (a splatting film; any pixel's sample, this pixel's own or a neighbour's). Does
     /// not count it: [`PixelAccumulator::end_index`] does, once per index.
-    #[inline]
+    ///
+    /// The definition of the sums: the gather (`splat.rs`) forms the same products and
+    /// sums four lanes at a time, and its tests hold it to this, bit for bit.
+    #[cfg(test)]
     pub(crate) fn splat(&mut self, l: Rgb, w: f32) {
         let w = w as f64;
         let w2 = w * w;

@@ -14,7 +14,7 @@
 
 use glam::Vec2;
 
-use super::{FilmTile, Filter, Region};
+use super::{FilmTile, Filter, PixelAccumulator, Region};
 use crate::Rgb;
 
 /// The least tile edge a render with a splatting film should use: its tiles take the
@@ -22,26 +22,43 @@ use crate::Rgb;
 /// of `T` and a margin of `m` (1.13 for 64 and 2, against 1.56 for 16).
 pub const SPLAT_TILE_SIZE: u32 = 64;
 
-/// The samples of one index over a tile's window (the tile and its margin within the
-/// image), with the filter's weights towards each pixel they can reach.
+/// The samples of one index over a tile's window (the tile and a margin of `margin`
+/// pixels around it), with the filter's weights towards each pixel they can reach.
+///
+/// The window is not clipped to the image: a position outside it holds a sample of weight
+/// 0 and radiance 0, and so does a sample that is not finite. Adding such a sample adds
+/// `+0` or `-0` to every sum, which leaves it as it was (a sum starts at `+0` and is never
+/// `-0`, and `x + ±0 = x` for every other `x`), so a pixel's sums are exactly those of
+/// the finite samples that reach it, and the gather needs no test per neighbour.
 pub(crate) struct SplatWindow {
     filter: Filter,
     /// The Gaussian's value at its radius.
     e_r: f32,
     margin: u32,
-    /// The tile's pixels and the margin around them, clipped to the image.
-    window: Region,
-    /// Per sample of the window, row-major: its radiance.
-    radiance: Vec<Rgb>,
+    /// `2 margin + 1`: the pixels a sample can reach along one axis.
+    taps: usize,
+    /// The window's first pixel (the tile's minus the margin; may lie outside the image).
+    x0: i64,
+    y0: i64,
+    /// The window's size: the tile's plus twice the margin.
+    width: usize,
+    height: usize,
+    resolution: (u32, u32),
+    /// Per sample of the window, row-major: `[1, r, g, b]` in `f64`, or zeros.
+    radiance: Vec<[f64; 4]>,
     /// Whether the sample and its extra channels are finite (the others count nowhere).
     finite: Vec<bool>,
-    /// Per sample, `2 margin + 1` weights along x towards the pixels from `margin` left of
-    /// its own to `margin` right; the same along y.
-    wx: Vec<f32>,
-    wy: Vec<f32>,
-    /// Extra channels, `channels` per sample.
-    values: Vec<f32>,
+    /// Per sample, `2 taps` weights: along x towards the pixels from `margin` right of
+    /// its own to `margin` left (so that the gather into a pixel reads weight `dx` of the
+    /// sample `dx` to the right of its window's corner), then the same along y.
+    weights: Vec<f32>,
+    /// Extra channels, `channels` per sample, in `f64` (zeros where not finite).
+    values: Vec<f64>,
     channels: usize,
+    /// AVX2 where the processor has it: the gather's sums four lanes at a time (the same
+    /// IEEE products and sums as without it, so the same bits).
+    #[cfg(target_arch = "x86_64")]
+    v3: Option<pulp::x86::V3>,
 }
 
 /// What one index of a tile took: its pixels' samples, and those dropped.
@@ -63,53 +80,72 @@ impl SplatWindow {
         channels: usize,
     ) -> SplatWindow {
         let m = filter.margin();
-        let window = Region {
-            x0: tile.x0.saturating_sub(m),
-            y0: tile.y0.saturating_sub(m),
-            x1: (tile.x1 + m).min(resolution.0),
-            y1: (tile.y1 + m).min(resolution.1),
-        };
-        let n = window.area() as usize;
+        let width = (tile.width() + 2 * m) as usize;
+        let height = (tile.height() + 2 * m) as usize;
+        let n = width * height;
         let taps = (2 * m + 1) as usize;
         SplatWindow {
             filter,
             e_r: filter.gaussian_floor(),
             margin: m,
-            window,
-            radiance: vec![Rgb::ZERO; n],
+            taps,
+            x0: tile.x0 as i64 - m as i64,
+            y0: tile.y0 as i64 - m as i64,
+            width,
+            height,
+            resolution,
+            radiance: vec![[0.0; 4]; n],
             finite: vec![false; n],
-            wx: vec![0.0; n * taps],
-            wy: vec![0.0; n * taps],
+            weights: vec![0.0; n * 2 * taps],
             values: vec![0.0; n * channels],
             channels,
+            #[cfg(target_arch = "x86_64")]
+            v3: pulp::x86::V3::try_new(),
         }
     }
 
     /// Take the samples of one index: `sample(x, y, values)` gives the sample of pixel
     /// (x, y), its position in the film (in `[x, x + 1) x [y, y + 1)`) and its radiance,
-    /// and pushes its extra channels onto `values` (empty when called). Pixels in raster
-    /// order of the window.
+    /// and pushes its extra channels onto `values` (empty when called). Pixels of the
+    /// window inside the image, in raster order.
     pub(crate) fn take(&mut self, mut sample: impl FnMut(u32, u32, &mut Vec<f32>) -> (Vec2, Rgb)) {
         let m = self.margin as i64;
-        let taps = (2 * m + 1) as usize;
+        let taps = self.taps;
         let k = self.channels;
         let mut values = Vec::with_capacity(k);
-        let ww = self.window.width() as usize;
-        for y in self.window.y0..self.window.y1 {
-            for x in self.window.x0..self.window.x1 {
-                let i = (y - self.window.y0) as usize * ww + (x - self.window.x0) as usize;
+        let (rw, rh) = (self.resolution.0 as i64, self.resolution.1 as i64);
+        // Rows and columns of the window inside the image (the others stay zero).
+        let rows = (-self.y0).max(0) as usize..((rh - self.y0).max(0) as usize).min(self.height);
+        let cols = (-self.x0).max(0) as usize..((rw - self.x0).max(0) as usize).min(self.width);
+        for row in rows {
+            let y = (self.y0 + row as i64) as u32;
+            for col in cols.clone() {
+                let x = (self.x0 + col as i64) as u32;
+                let i = row * self.width + col;
                 values.clear();
                 let (film, l) = sample(x, y, &mut values);
                 debug_assert_eq!(values.len(), k);
-                self.radiance[i] = l;
-                self.finite[i] = l.is_finite() && values.iter().all(|v| v.is_finite());
-                self.values[i * k..(i + 1) * k].copy_from_slice(&values);
+                let finite = l.is_finite() && values.iter().all(|v| v.is_finite());
+                self.finite[i] = finite;
+                let ws = &mut self.weights[i * 2 * taps..(i + 1) * 2 * taps];
+                let vs = &mut self.values[i * k..(i + 1) * k];
+                if !finite {
+                    self.radiance[i] = [0.0; 4];
+                    ws.fill(0.0);
+                    vs.fill(0.0);
+                    continue;
+                }
+                self.radiance[i] = [1.0, l.x as f64, l.y as f64, l.z as f64];
+                for (s, &v) in vs.iter_mut().zip(&values) {
+                    *s = v as f64;
+                }
+                let (wx, wy) = ws.split_at_mut(taps);
                 for t in 0..taps {
                     // The pixels `t - m` away: their centres.
                     let cx = (x as i64 + t as i64 - m) as f32 + 0.5;
                     let cy = (y as i64 + t as i64 - m) as f32 + 0.5;
-                    self.wx[i * taps + t] = self.filter.eval_1d(film.x - cx, self.e_r);
-                    self.wy[i * taps + t] = self.filter.eval_1d(film.y - cy, self.e_r);
+                    wx[taps - 1 - t] = self.filter.eval_1d(film.x - cx, self.e_r);
+                    wy[taps - 1 - t] = self.filter.eval_1d(film.y - cy, self.e_r);
                 }
             }
         }
@@ -118,45 +154,177 @@ impl SplatWindow {
     /// Gather the samples taken (index `index`) into the pixels of `tile` that are at
     /// that index (those that have taken `index` samples; the others are left alone).
     pub(crate) fn gather(&self, tile: &mut FilmTile, index: u32) -> IndexStats {
-        let m = self.margin;
-        let taps = (2 * m + 1) as usize;
+        #[cfg(target_arch = "x86_64")]
+        if let Some(simd) = self.v3 {
+            return simd.vectorize(|| self.gather_any(simd, tile, index));
+        }
+        self.gather_any(Portable, tile, index)
+    }
+
+    #[inline(always)]
+    fn gather_any<S: Lanes>(&self, simd: S, tile: &mut FilmTile, index: u32) -> IndexStats {
+        // The common margins with a constant tap count, so their loops unroll.
+        match self.taps {
+            3 => self.gather_taps(simd, tile, index, 3),
+            5 => self.gather_taps(simd, tile, index, 5),
+            taps => self.gather_taps(simd, tile, index, taps),
+        }
+    }
+
+    #[inline(always)]
+    fn gather_taps<S: Lanes>(
+        &self,
+        simd: S,
+        tile: &mut FilmTile,
+        index: u32,
+        taps: usize,
+    ) -> IndexStats {
         let k = self.channels;
-        let w = &self.window;
-        let ww = w.width() as usize;
-        let rect = tile.rect;
-        let tw = rect.width() as usize;
+        let (m, ww) = (self.margin as usize, self.width);
+        let tw = tile.rect.width() as usize;
         let mut stats = IndexStats::default();
-        for (j, acc) in tile.pixels.iter_mut().enumerate() {
-            if acc.taken() != index {
-                continue;
-            }
-            let (px, py) = (rect.x0 + (j % tw) as u32, rect.y0 + (j / tw) as u32);
-            let sums = &mut tile.extra[j * k..(j + 1) * k];
-            for qy in py.saturating_sub(m).max(w.y0)..(py + m + 1).min(w.y1) {
-                // Pixel p is `py - qy` below q: tap `py - qy + m` of q's weights.
-                let ty = (py + m - qy) as usize;
-                for qx in px.saturating_sub(m).max(w.x0)..(px + m + 1).min(w.x1) {
-                    let tx = (px + m - qx) as usize;
-                    let i = (qy - w.y0) as usize * ww + (qx - w.x0) as usize;
-                    if !self.finite[i] {
-                        continue;
-                    }
-                    let weight = self.wx[i * taps + tx] * self.wy[i * taps + ty];
-                    if weight > 0.0 {
-                        acc.splat(self.radiance[i], weight);
-                        for (s, &v) in sums.iter_mut().zip(&self.values[i * k..(i + 1) * k]) {
-                            *s += weight as f64 * v as f64;
-                        }
+        let rows = tile.pixels.chunks_exact_mut(tw.max(1)).enumerate();
+        for (ty, row) in rows {
+            // The window's rows that reach this row of the tile.
+            let radiance = &self.radiance[ty * ww..(ty + taps) * ww];
+            let weights = &self.weights[ty * ww * 2 * taps..(ty + taps) * ww * 2 * taps];
+            for (tx, acc) in row.iter_mut().enumerate() {
+                if acc.taken() != index {
+                    continue;
+                }
+                // The pixel's window: `taps` rows and columns from (tx, ty) of the window's.
+                let mut sums = simd.load(acc);
+                for dy in 0..taps {
+                    let first = dy * ww + tx;
+                    let radiance = &radiance[first..first + taps];
+                    let weights = &weights[first * 2 * taps..(first + taps) * 2 * taps];
+                    for (dx, (v, ws)) in radiance
+                        .iter()
+                        .zip(weights.chunks_exact(2 * taps))
+                        .enumerate()
+                    {
+                        simd.add(&mut sums, (ws[dx] * ws[taps + dy]) as f64, v);
                     }
                 }
+                simd.store(sums, acc);
+                if k > 0 {
+                    let j = ty * tw + tx;
+                    self.gather_channels(&mut tile.extra[j * k..(j + 1) * k], tx, ty, taps);
+                }
+                let own = self.finite[(ty + m) * ww + tx + m];
+                acc.end_index(own);
+                stats.samples += 1;
+                stats.dropped += u64::from(!own);
             }
-            let own = (py - w.y0) as usize * ww + (px - w.x0) as usize;
-            acc.end_index(self.finite[own]);
-            stats.samples += 1;
-            stats.dropped += u64::from(!self.finite[own]);
         }
         stats
     }
+
+    /// The extra channels' sums of the pixel whose window starts at (tx, ty): in the same
+    /// order of samples as its radiance's.
+    #[inline(always)]
+    fn gather_channels(&self, sums: &mut [f64], tx: usize, ty: usize, taps: usize) {
+        let k = self.channels;
+        for dy in 0..taps {
+            let first = (ty + dy) * self.width + tx;
+            let weights = &self.weights[first * 2 * taps..(first + taps) * 2 * taps];
+            let values = &self.values[first * k..(first + taps) * k];
+            for (dx, (vs, ws)) in values
+                .chunks_exact(k)
+                .zip(weights.chunks_exact(2 * taps))
+                .enumerate()
+            {
+                let w = (ws[dx] * ws[taps + dy]) as f64;
+                for (s, &v) in sums.iter_mut().zip(vs) {
+                    *s += w * v;
+                }
+            }
+        }
+    }
+}
+
+/// A pixel's sums as the gather keeps them, four lanes at a time: `[Σw, ΣwL]`,
+/// `[Σw², Σw²L]` and `[-, Σw²L²]`, so that a sample `v = [1, r, g, b]` of weight `w`
+/// adds `w v`, `w² v` and `(w² v) v`: the products and sums [`PixelAccumulator`]'s
+/// definition makes, lane by lane.
+trait Lanes: Copy {
+    type Sums;
+    fn load(self, acc: &PixelAccumulator) -> Self::Sums;
+    fn add(self, sums: &mut Self::Sums, w: f64, v: &[f64; 4]);
+    fn store(self, sums: Self::Sums, acc: &mut PixelAccumulator);
+}
+
+/// [`Lanes`] in plain arrays (what the compiler makes of them at the build's level).
+#[derive(Clone, Copy)]
+struct Portable;
+
+impl Lanes for Portable {
+    type Sums = [[f64; 4]; 3];
+
+    #[inline(always)]
+    fn load(self, acc: &PixelAccumulator) -> Self::Sums {
+        sums_of(acc)
+    }
+
+    #[inline(always)]
+    fn add(self, [a, b, c]: &mut Self::Sums, w: f64, v: &[f64; 4]) {
+        let w2 = w * w;
+        for l in 0..4 {
+            let w2v = w2 * v[l];
+            a[l] += w * v[l];
+            b[l] += w2v;
+            c[l] += w2v * v[l];
+        }
+    }
+
+    #[inline(always)]
+    fn store(self, sums: Self::Sums, acc: &mut PixelAccumulator) {
+        set_sums(acc, sums)
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+impl Lanes for pulp::x86::V3 {
+    type Sums = [pulp::f64x4; 3];
+
+    #[inline(always)]
+    fn load(self, acc: &PixelAccumulator) -> Self::Sums {
+        sums_of(acc).map(pulp::cast)
+    }
+
+    #[inline(always)]
+    fn add(self, [a, b, c]: &mut Self::Sums, w: f64, v: &[f64; 4]) {
+        let v: pulp::f64x4 = pulp::cast(*v);
+        let w2v = self.mul_f64x4(self.splat_f64x4(w * w), v);
+        *a = self.add_f64x4(*a, self.mul_f64x4(self.splat_f64x4(w), v));
+        *b = self.add_f64x4(*b, w2v);
+        *c = self.add_f64x4(*c, self.mul_f64x4(w2v, v));
+    }
+
+    #[inline(always)]
+    fn store(self, sums: Self::Sums, acc: &mut PixelAccumulator) {
+        set_sums(acc, sums.map(pulp::cast))
+    }
+}
+
+/// A pixel's sums in the lanes of [`Lanes`].
+#[inline(always)]
+fn sums_of(acc: &PixelAccumulator) -> [[f64; 4]; 3] {
+    let ([l0, l1, l2], [m0, m1, m2], [s0, s1, s2]) = (acc.sum_wl, acc.sum_w2l, acc.sum_w2l2);
+    [
+        [acc.sum_w, l0, l1, l2],
+        [acc.sum_w2, m0, m1, m2],
+        [0.0, s0, s1, s2],
+    ]
+}
+
+#[inline(always)]
+fn set_sums(acc: &mut PixelAccumulator, [a, b, c]: [[f64; 4]; 3]) {
+    acc.sum_w = a[0];
+    acc.sum_wl = [a[1], a[2], a[3]];
+    acc.sum_w2 = b[0];
+    acc.sum_w2l = [b[1], b[2], b[3]];
+    acc.sum_w2l2 = [c[1], c[2], c[3]];
 }
 
 #[cfg(test)]
@@ -287,5 +455,173 @@ mod tests {
         assert_eq!(s.samples, 1);
         assert_eq!(tile.pixels[0].taken, 2);
         assert_eq!(tile.pixels[1..], before[1..]);
+    }
+
+    /// A tile's gather, sample by sample as the splatting film defines it: for each pixel
+    /// at the index, the finite samples of the image within `margin` of it in raster
+    /// order, each with the weight `w(dx) w(dy)` when that is positive.
+    fn reference_gather(
+        filter: Filter,
+        tile: &mut FilmTile,
+        index: u32,
+        resolution: (u32, u32),
+        samples: &[(Vec2, Rgb, Vec<f32>)],
+    ) {
+        let m = filter.margin();
+        let e_r = filter.gaussian_floor();
+        let k = tile.extra.len() / tile.pixels.len();
+        let tw = tile.rect.width();
+        for (j, acc) in tile.pixels.iter_mut().enumerate() {
+            if acc.taken != index {
+                continue;
+            }
+            let (px, py) = (tile.rect.x0 + j as u32 % tw, tile.rect.y0 + j as u32 / tw);
+            let (cx, cy) = (px as f32 + 0.5, py as f32 + 0.5);
+            for qy in py.saturating_sub(m)..(py + m + 1).min(resolution.1) {
+                for qx in px.saturating_sub(m)..(px + m + 1).min(resolution.0) {
+                    let (film, l, values) = &samples[(qy * resolution.0 + qx) as usize];
+                    if !l.is_finite() || !values.iter().all(|v| v.is_finite()) {
+                        continue;
+                    }
+                    let w = filter.eval_1d(film.x - cx, e_r) * filter.eval_1d(film.y - cy, e_r);
+                    if w > 0.0 {
+                        acc.splat(*l, w);
+                        for (s, &v) in tile.extra[j * k..(j + 1) * k].iter_mut().zip(values) {
+                            *s += w as f64 * v as f64;
+                        }
+                    }
+                }
+            }
+            let (_, l, values) = &samples[(py * resolution.0 + px) as usize];
+            acc.end_index(l.is_finite() && values.iter().all(|v| v.is_finite()));
+        }
+    }
+
+    #[test]
+    fn the_gather_makes_the_sums_of_the_definition_bit_for_bit() {
+        // Radiance of both signs (sums that cross 0), some samples NaN or infinite,
+        // extra channels or none, tiles at corners, edges and inside, margins 1 to 3, and
+        // pixels at different indices: the gather's sums are the bits of the definition.
+        let resolution = (11u32, 9u32);
+        let tiles = [
+            Region {
+                x0: 0,
+                y0: 0,
+                x1: 4,
+                y1: 3,
+            },
+            Region {
+                x0: 4,
+                y0: 3,
+                x1: 9,
+                y1: 7,
+            },
+            Region {
+                x0: 8,
+                y0: 6,
+                x1: 11,
+                y1: 9,
+            },
+            Region {
+                x0: 0,
+                y0: 0,
+                x1: 11,
+                y1: 9,
+            },
+        ];
+        let filters = [
+            Filter::default(),
+            Filter::Gaussian {
+                radius: 2.0,
+                sigma: 0.5,
+            },
+            Filter::Gaussian {
+                radius: 2.6,
+                sigma: 0.9,
+            },
+            Filter::Gaussian {
+                radius: 0.4,
+                sigma: 0.3,
+            },
+        ];
+        for (f, filter) in filters.into_iter().enumerate() {
+            for (t, rect) in tiles.into_iter().enumerate() {
+                for channels in [0usize, 2] {
+                    let n = rect.area() as usize;
+                    let fresh = FilmTile {
+                        rect,
+                        pixels: vec![PixelAccumulator::default(); n],
+                        extra: vec![0.0; n * channels],
+                    };
+                    let (mut tile, mut expected) = (fresh.clone(), fresh.clone());
+                    // The same through the portable lanes (the other is AVX2 where the
+                    // processor has it).
+                    let mut portable = fresh;
+                    let mut window = SplatWindow::new(filter, rect, resolution, channels);
+                    for index in 0..6u32 {
+                        let mut samples = Vec::new();
+                        for y in 0..resolution.1 {
+                            for x in 0..resolution.0 {
+                                let mut s = SampleStream::new(x, y, index, 7 + f as u64);
+                                let film = Vec2::new(x as f32, y as f32) + s.next_2d();
+                                let u = s.next_2d();
+                                let mut l = Rgb::new(u.x - 0.5, 3.0 * u.y, u.x * u.y - 0.2);
+                                if (x + 2 * y + index) % 17 == 3 {
+                                    l.y = f32::NAN;
+                                }
+                                if (x + y + index) % 23 == 5 {
+                                    l.x = f32::INFINITY;
+                                }
+                                let mut values = vec![u.y - 0.7, u.x * 5.0][..channels].to_vec();
+                                if channels > 0 && (x * y + index) % 19 == 4 {
+                                    values[1] = f32::NAN;
+                                }
+                                samples.push((film, l, values));
+                            }
+                        }
+                        window.take(|x, y, values| {
+                            let (film, l, v) = &samples[(y * resolution.0 + x) as usize];
+                            values.extend_from_slice(v);
+                            (*film, *l)
+                        });
+                        // A pixel set back to index 1 at index 2 catches up first.
+                        if index == 2 {
+                            tile.pixels[0].taken = 1;
+                            expected.pixels[0].taken = 1;
+                            portable.pixels[0].taken = 1;
+                        }
+                        if index == 2 {
+                            window.gather(&mut tile, 1);
+                            window.gather_any(Portable, &mut portable, 1);
+                            reference_gather(filter, &mut expected, 1, resolution, &samples);
+                        }
+                        window.gather(&mut tile, index);
+                        window.gather_any(Portable, &mut portable, index);
+                        reference_gather(filter, &mut expected, index, resolution, &samples);
+                        assert_eq!(tile.pixels, expected.pixels, "filter {f}, tile {t}");
+                        let bits = |e: &[f64]| e.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+                        assert_eq!(
+                            bits(&tile.extra),
+                            bits(&expected.extra),
+                            "filter {f}, tile {t}"
+                        );
+                        assert_eq!(portable.pixels, tile.pixels);
+                        assert_eq!(bits(&portable.extra), bits(&tile.extra));
+                    }
+                    // Bits, not just values (PartialEq on f64 takes -0 for +0).
+                    for (a, b) in tile.pixels.iter().zip(&expected.pixels) {
+                        assert_eq!(a.sum_w.to_bits(), b.sum_w.to_bits());
+                        for c in 0..3 {
+                            assert_eq!(a.sum_wl[c].to_bits(), b.sum_wl[c].to_bits());
+                            assert_eq!(a.sum_w2l[c].to_bits(), b.sum_w2l[c].to_bits());
+                            assert_eq!(a.sum_w2l2[c].to_bits(), b.sum_w2l2[c].to_bits());
+                        }
+                        assert_eq!(a.sum_w2.to_bits(), b.sum_w2.to_bits());
+                    }
+                    assert!(tile.pixels.iter().all(|p| p.taken == 6));
+                    assert!(tile.pixels.iter().any(|p| p.sum_w > 0.0));
+                }
+            }
+        }
     }
 }
