@@ -16,9 +16,10 @@
 //! 4. each setting that changes pixels, as its name and its value:
 //!    `resolution` (width, height: u32 each), `max_depth` (u32), `rr_depth` (u32),
 //!    `strategy` (`mis`, `bsdf-only`, `light-only`), `output` (`radiance`, `albedo`,
-//!    `normal`, `thread-direction`, `uv`), `filter` (`box` and its radius, or `gaussian-splat`
-//!    (the splatted Gaussian; weft before the splatting film wrote `gaussian`) and its
-//!    radius and sigma: f32 each), then, unless it is the independent sampler
+//!    `normal`, `thread-direction`, `uv`), `filter` (`box` and its radius, or `gaussian-splat-2`
+//!    (the splatted Gaussian with weights of IEEE `f64` arithmetic; weft before the
+//!    splatting film wrote `gaussian`, and with weights of libm's `expf`,
+//!    `gaussian-splat`) and its radius and sigma: f32 each), then, unless it is the independent sampler
 //!    (so that hashes from before samplers stay valid), `sampler` and its name (`sobol`).
 //!
 //! Not hashed: `spp`, `threads` and `tile_size`, which do not change a pixel's value at a
@@ -134,9 +135,10 @@ fn digest(
         }
         Filter::Gaussian { radius, sigma } => {
             // Splatted since the film's gather: not `gaussian`, which named the
-            // importance-sampled filter, so parts and checkpoints of that weft never mix
-            // with these.
-            h.text("gaussian-splat");
+            // importance-sampled filter, nor `gaussian-splat`, whose weights came from
+            // libm's `expf` (bits that differ from these weights' and between processors),
+            // so parts and checkpoints of those wefts never mix with these.
+            h.text("gaussian-splat-2");
             h.f32(radius);
             h.f32(sigma);
         }
@@ -409,16 +411,18 @@ mod tests {
         // The value was computed apart from this code: the fields of the module docs
         // written out by hand and hashed with `xxh128sum` (whose hex is big-endian; this
         // is the little-endian byte order the checkpoint stores).
-        // (The filter field is `gaussian-splat`; with `gaussian`, as before the splatting
-        // film, the same script gives 42522fbf... and a5189792..., the values this test
-        // held then.)
+        // (The filter field is `gaussian-splat-2`; with `gaussian-splat`, as before the
+        // weights of IEEE arithmetic, the same script gives a7cf6a64... and a65dffbe...;
+        // with `gaussian`, as before the splatting film, 42522fbf... and a5189792...: the
+        // values this test held then. The script, fields written out in Python and hashed
+        // with the `xxhash` package's `xxh3_128`, gives all three pairs.)
         let h = of(Some(&["<scene/>"]), &[("a", "1")], &settings());
-        assert_eq!(hex(&h), "a7cf6a642a03f5bc05bf60ba0c580985");
+        assert_eq!(hex(&h), "748fde8eb0b9a42d31910798f3d8b048");
         // The same with the Sobol sampler: two more fields, `sampler` and `sobol`.
         let mut sobol = settings();
         sobol.sampler = SamplerKind::Sobol;
         let h = of(Some(&["<scene/>"]), &[("a", "1")], &sobol);
-        assert_eq!(hex(&h), "a65dffbe329f22742b20524c8ab6409c");
+        assert_eq!(hex(&h), "301340ef941183cf184491374141194a");
     }
 
     #[test]

@@ -8,6 +8,8 @@
 
 use glam::Vec2;
 
+use super::gauss::Gaussian1d;
+
 /// Pixel reconstruction filter.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Filter {
@@ -16,7 +18,8 @@ pub enum Filter {
         /// Radius.
         radius: f32,
     },
-    /// Gaussian of standard deviation `sigma`, truncated (and shifted to 0) at `radius`.
+    /// Gaussian of standard deviation `sigma`, truncated (and shifted to 0) at `radius`;
+    /// its weights are computed with IEEE `f64` arithmetic alone (`gauss.rs`).
     Gaussian {
         /// Radius.
         radius: f32,
@@ -73,7 +76,8 @@ impl Filter {
         }
     }
 
-    /// Filter value at offset `d` from the pixel centre.
+    /// Filter value at offset `d` from the pixel centre (a Gaussian's weights as
+    /// [`Gaussian1d`] computes them, the same bits on every processor).
     #[inline]
     pub fn eval(&self, d: Vec2) -> f32 {
         match *self {
@@ -84,34 +88,23 @@ impl Filter {
                     0.0
                 }
             }
-            Filter::Gaussian { .. } => {
-                let e_r = self.gaussian_floor();
-                self.eval_1d(d.x, e_r) * self.eval_1d(d.y, e_r)
-            }
+            Filter::Gaussian { .. } => self.eval_1d(d.x) * self.eval_1d(d.y),
         }
     }
 
-    /// The Gaussian's value at its radius, which [`Filter::eval`] subtracts (0 for a
-    /// box): a constant of the filter.
-    pub(crate) fn gaussian_floor(&self) -> f32 {
+    /// One axis of the (separable) Gaussian's weights; `None` for a box.
+    pub(crate) fn gaussian(&self) -> Option<Gaussian1d> {
         match *self {
-            Filter::Box { .. } => 0.0,
-            Filter::Gaussian { radius, sigma } => {
-                (-(radius * radius) / (2.0 * sigma * sigma)).exp()
-            }
+            Filter::Box { .. } => None,
+            Filter::Gaussian { radius, sigma } => Some(Gaussian1d::new(radius, sigma)),
         }
     }
 
-    /// One axis of the (separable) Gaussian at offset `x`, with its value at the radius
-    /// given (`e_r`, from [`Filter::gaussian_floor`]); 1 for a box.
-    #[inline]
-    pub(crate) fn eval_1d(&self, x: f32, e_r: f32) -> f32 {
-        match *self {
-            Filter::Box { .. } => 1.0,
-            Filter::Gaussian { sigma, .. } => {
-                let e = (-(x * x) / (2.0 * sigma * sigma)).exp();
-                (e - e_r).max(0.0)
-            }
+    /// One axis of the (separable) Gaussian at offset `x`; 1 for a box.
+    pub(crate) fn eval_1d(&self, x: f32) -> f32 {
+        match self.gaussian() {
+            None => 1.0,
+            Some(g) => g.weight(x as f64),
         }
     }
 

@@ -1,4 +1,4 @@
-//! The film: pixel filters (`filter.rs`), each pixel's running sums (`pixel.rs`), the
+//! The film: pixel filters (`filter.rs`, the Gaussian's weights in `gauss.rs`), each pixel's running sums (`pixel.rs`), the
 //! splatting of samples onto the pixels their filter reaches (`splat.rs`), the
 //! accumulator of a render in tiles over a region (`tiles.rs`, `region.rs`), finished
 //! images and their PNG and EXR output (`image.rs`), parts, EXR files of a region that
@@ -6,6 +6,7 @@
 //! merge (`merge.rs`).
 
 mod filter;
+mod gauss;
 mod image;
 mod merge;
 mod part;
