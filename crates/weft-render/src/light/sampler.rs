@@ -108,6 +108,10 @@ pub const DEFENSIVE: f32 = 0.25;
 pub struct LightSampler {
     dist: Distribution1D,
     per_point: Option<PerPoint>,
+    /// For a scene of one light, the probability `dist` gives its pick (always the
+    /// light's, whatever the number that picks), taken once here: the search of `dist`
+    /// cost about 30 instructions per light sample on the Cornell box.
+    only: Option<f32>,
 }
 
 /// The cosine bound over a cone of half-angle d around unit `w` (`cos_d`, `sin_d`) for
@@ -371,6 +375,7 @@ impl LightSampler {
         let dist = Distribution1D::new(&weights);
         LightSampler {
             per_point: PerPoint::new(lights, &dist),
+            only: (lights.len() == 1).then(|| dist.discrete_pdf(0)),
             dist,
         }
     }
@@ -387,7 +392,13 @@ impl LightSampler {
         u: Vec2,
     ) -> Option<(usize, f32, LightSample)> {
         let Some(pp) = &self.per_point else {
-            let (li, pmf, _) = self.dist.sample_discrete(u_light);
+            let (li, pmf) = match self.only {
+                Some(pmf) => (0, pmf),
+                None => {
+                    let (li, pmf, _) = self.dist.sample_discrete(u_light);
+                    (li, pmf)
+                }
+            };
             if pmf == 0.0 {
                 return None;
             }
