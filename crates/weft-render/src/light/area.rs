@@ -36,21 +36,82 @@ pub struct AreaLight {
     pub area: f32,
     /// Emission.
     pub emission: Emission,
+    /// What a sample reads of each triangle, in one record ([`Sampled`]).
+    sampled: Vec<Sampled>,
+    /// Whether the radiance is zero (no sample carries light).
+    black: bool,
 }
+
+/// One triangle of an area light as [`AreaLight::sample_li`] reads it: its corners, its
+/// normal and its cell of the area distribution (where the cell starts in the cdf and
+/// its probability, the same `f32`s as `dist`'s), together so that a sample makes one
+/// bounds-checked access instead of four, and finds its cell without a binary search.
+#[derive(Clone, Copy, Debug)]
+struct Sampled {
+    corners: [Vec3; 3],
+    normal: Vec3,
+    cdf_start: f32,
+    p: f32,
+}
+
+/// Up to this many triangles an area light finds a sample's cell by counting the cells
+/// that start at or below it; above, by `dist`'s binary search.
+const LINEAR_PICK: usize = 8;
 
 impl AreaLight {
     /// Build from world triangles starting at global index `first_prim`.
     pub fn new(triangles: Vec<[Vec3; 3]>, first_prim: u32, emission: Emission) -> AreaLight {
         let areas: Vec<f32> = triangles.iter().map(tri_area).collect();
         let area = areas.iter().map(|&a| a as f64).sum::<f64>() as f32;
+        let normals: Vec<Vec3> = triangles.iter().map(tri_normal).collect();
+        let dist = Distribution1D::new(&areas);
+        let sampled = triangles
+            .iter()
+            .zip(&normals)
+            .enumerate()
+            .map(|(i, (&corners, &normal))| Sampled {
+                corners,
+                normal,
+                cdf_start: dist.cdf[i],
+                p: dist.discrete_pdf(i),
+            })
+            .collect();
         AreaLight {
-            normals: triangles.iter().map(tri_normal).collect(),
-            dist: Distribution1D::new(&areas),
+            black: emission.radiance == Rgb::ZERO,
+            normals,
+            dist,
             triangles,
             first_prim,
             area,
             emission,
+            sampled,
         }
+    }
+
+    /// The triangle `u` picks and `u` remapped within its cell: what
+    /// `dist.sample_discrete(u)` gives, value for value. `Distribution1D::find` takes the
+    /// last cell whose cdf start is at or below `u` (and cell 0 for a `u` below every
+    /// start, or NaN); the cdf starts at 0 and never decreases, so for a light of few
+    /// triangles that is the number of cells after the first that start at or below
+    /// `u`.
+    #[inline(always)]
+    fn pick(&self, u: f32) -> Option<(&Sampled, f32)> {
+        let i = if self.sampled.len() <= LINEAR_PICK {
+            self.sampled
+                .iter()
+                .skip(1)
+                .map(|s| usize::from(s.cdf_start <= u))
+                .sum()
+        } else {
+            self.dist.sample_discrete(u).0
+        };
+        let s = self.sampled.get(i)?;
+        let rem = if s.p > 0.0 {
+            ((u - s.cdf_start) / s.p).clamp(0.0, 1.0 - f32::EPSILON / 2.0)
+        } else {
+            0.0
+        };
+        Some((s, rem))
     }
 
     /// Emitted radiance leaving a point with geometric normal `n` in direction `w`.
@@ -79,29 +140,31 @@ impl AreaLight {
     /// Sample a point of the light as seen from reference point `p`.
     #[inline]
     pub(crate) fn sample_li(&self, p: Vec3, u: Vec2) -> Option<LightSample> {
-        let (i, _, rem) = self.dist.sample_discrete(u.x);
-        let t = &self.triangles[i];
+        let (s, rem) = self.pick(u.x)?;
+        let t = &s.corners;
         let (b0, b1) = sample_uniform_triangle(Vec2::new(rem, u.y));
         let b2 = 1.0 - b0 - b1;
         let pl = t[0] * b0 + t[1] * b1 + t[2] * b2;
         let p_error = gamma(6) * ((t[0] * b0).abs() + (t[1] * b1).abs() + (t[2] * b2).abs());
-        let nl = self.normals[i];
+        let nl = s.normal;
         let d = pl - p;
         let dist2 = d.length_squared();
         if dist2 == 0.0 {
             return None;
         }
         let wi = d / dist2.sqrt();
-        let li = self.l(nl, -wi);
-        if li == Rgb::ZERO {
+        // `l(nl, -wi)` is zero exactly when the point is behind a one-sided light or the
+        // radiance is zero (tested once, at build).
+        if self.black || !(self.emission.two_sided || nl.dot(-wi) > 0.0) {
             return None;
         }
         let pdf = self.pdf(p, pl, nl);
-        if !(pdf > 0.0 && pdf.is_finite()) {
+        // Positive and finite (`is_finite` cost a classification of the bits here).
+        if !(pdf > 0.0 && pdf < f32::INFINITY) {
             return None;
         }
         Some(LightSample {
-            li,
+            li: self.emission.radiance,
             wi,
             pdf,
             delta: false,
