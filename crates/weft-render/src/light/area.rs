@@ -140,6 +140,13 @@ impl AreaLight {
     /// Sample a point of the light as seen from reference point `p`.
     #[inline]
     pub(crate) fn sample_li(&self, p: Vec3, u: Vec2) -> Option<LightSample> {
+        self.sample_li_inline(p, u)
+    }
+
+    /// [`AreaLight::sample_li`], always inlined (for the light sampler's path of one
+    /// light).
+    #[inline(always)]
+    pub(crate) fn sample_li_inline(&self, p: Vec3, u: Vec2) -> Option<LightSample> {
         let (s, rem) = self.pick(u.x)?;
         let t = &s.corners;
         let (b0, b1) = sample_uniform_triangle(Vec2::new(rem, u.y));

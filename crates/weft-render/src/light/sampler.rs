@@ -402,7 +402,13 @@ impl LightSampler {
             if pmf == 0.0 {
                 return None;
             }
-            return Some((li, pmf, lights[li].sample_li(at.p, u)?));
+            // An area light sampled here, inlined: through `Light::sample_li`, out of line,
+            // its sample was returned through memory and copied again.
+            let ls = match &lights[li] {
+                Light::Area(a) => a.sample_li_inline(at.p, u)?,
+                l => l.sample_li(at.p, u)?,
+            };
+            return Some((li, pmf, ls));
         };
         let mut w = [0.0f32; MAX_PER_POINT];
         let mut bins = [0usize; MAX_PER_POINT];
