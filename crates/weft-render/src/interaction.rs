@@ -91,13 +91,16 @@ impl Interaction {
         scratch: &'s mut BsdfScratch<'a>,
         footprint: Option<UvFootprint>,
     ) -> Bsdf<'a, 's> {
-        let mut ctx = self.texture_context();
-        ctx.footprint = footprint;
+        // Made only where a model reads it (not for a constant diffuse).
+        let ctx = || TextureContext {
+            footprint,
+            ..self.texture_context()
+        };
         match material {
             Material::TwoSided(t) => {
-                Bsdf::two_sided(&t.front, &t.back, &ctx, self.frame, wo, scratch)
+                Bsdf::two_sided(&t.front, &t.back, ctx, self.frame, wo, scratch)
             }
-            _ => Bsdf::new(material.bxdf(&ctx), self.frame, wo, scratch),
+            _ => Bsdf::new(material.bxdf(&ctx()), self.frame, wo, scratch),
         }
     }
 

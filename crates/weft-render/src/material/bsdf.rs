@@ -55,12 +55,13 @@ impl<'a, 's> Bsdf<'a, 's> {
     /// material of the side `wo` is on, the back's in the frame turned over, and nothing
     /// exactly on the surface. Value for value what the general wrapper gives (its flags
     /// are those of the face seen, not the union of both), without resolving the side's
-    /// material again at every call (16% of the Cornell box's instructions).
+    /// material again at every call (16% of the Cornell box's instructions). `ctx` makes
+    /// the surface point's texture context, called only if the side's model reads it.
     #[inline]
     pub fn two_sided(
         front: &'a Material,
         back: &'a Material,
-        ctx: &TextureContext,
+        ctx: impl FnOnce() -> TextureContext,
         frame: Frame,
         wo: Vec3,
         scratch: &'s mut BsdfScratch<'a>,
@@ -191,7 +192,7 @@ mod tests {
                 let wo = if k == 0 { edge } else { dir(&mut rng) };
                 let (mut s1, mut s2) = (BsdfScratch::default(), BsdfScratch::default());
                 let a = Bsdf::new(two.bxdf(&ctx), frame, wo, &mut s1);
-                let b = Bsdf::two_sided(&front, &back, &ctx, frame, wo, &mut s2);
+                let b = Bsdf::two_sided(&front, &back, || ctx, frame, wo, &mut s2);
                 let local = frame.to_local(wo);
                 if local.z > 0.0 {
                     assert_eq!(b.flags(), front.bxdf(&ctx).flags());

@@ -107,6 +107,14 @@ pub trait MaterialModel {
 
     /// The model at the surface point `ctx`.
     fn bxdf(&self, ctx: &TextureContext) -> Self::Bxdf<'_>;
+
+    /// The model when it reads nothing of the surface point (every parameter a
+    /// constant), which then needs no [`TextureContext`]; `None` when it may read one.
+    /// [`MaterialModel::bxdf`] gives the same model for any context.
+    #[inline(always)]
+    fn bxdf_without_context(&self) -> Option<Self::Bxdf<'_>> {
+        None
+    }
 }
 
 /// Whether two local directions lie on the same side of the surface.

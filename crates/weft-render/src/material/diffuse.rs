@@ -41,6 +41,14 @@ impl MaterialModel for DiffuseMaterial {
         };
         DiffuseBxdf { albedo }
     }
+
+    #[inline(always)]
+    fn bxdf_without_context(&self) -> Option<DiffuseBxdf> {
+        match &self.albedo {
+            RgbTexture::Constant(c) => Some(DiffuseBxdf { albedo: *c }),
+            _ => None,
+        }
+    }
 }
 
 /// Lambertian reflection of one albedo.

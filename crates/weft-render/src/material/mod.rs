@@ -116,11 +116,14 @@ macro_rules! materials {
             /// with its flags (none when it is not prepared): each model built, prepared
             /// and asked for its flags as its own type, then put in the enum, so that the
             /// caller can build it in place (a model made as the 160-byte enum first was
-            /// copied into the BSDF with a `memcpy`).
+            /// copied into the BSDF with a `memcpy`). The context is made by `ctx` only
+            /// for a model that may read it ([`MaterialModel::bxdf_without_context`]):
+            /// building it cost about 35 instructions per hit on the Cornell box, whose
+            /// constant diffuse reads none of it.
             #[inline(always)]
             pub(crate) fn prepared_bxdf<'a>(
                 &'a self,
-                ctx: &TextureContext,
+                ctx: impl FnOnce() -> TextureContext,
                 wo: Vec3,
                 prepare: bool,
                 scratch: &mut BsdfScratch<'a>,
@@ -128,7 +131,10 @@ macro_rules! materials {
             ) -> MaterialBxdf<'a> {
                 match self {
                     $(Material::$variant(m) => {
-                        let b = m.bxdf(ctx);
+                        let b = match m.bxdf_without_context() {
+                            Some(b) => b,
+                            None => m.bxdf(&ctx()),
+                        };
                         if prepare {
                             b.prepare(wo, &mut scratch.$field);
                             *flags = b.flags();
