@@ -119,7 +119,7 @@ impl<'a, 's> Bsdf<'a, 's> {
         if self.black {
             return Rgb::ZERO;
         }
-        self.bxdf.eval(self.frame.to_local(wi), self.wo)
+        self.bxdf.eval(self.to_local_for_model(wi), self.wo)
     }
 
     /// Solid-angle density with which [`Bsdf::sample`] returns world direction `wi`.
@@ -129,7 +129,19 @@ impl<'a, 's> Bsdf<'a, 's> {
             return 0.0;
         }
         self.bxdf
-            .pdf(self.frame.to_local(wi), self.wo, self.scratch)
+            .pdf(self.to_local_for_model(wi), self.wo, self.scratch)
+    }
+
+    /// World direction `wi` in the local frame, as far as the model reads it: a diffuse
+    /// model's `eval` and `pdf` read only the cosine `z` (the same dot product
+    /// `Frame::to_local` takes for it), so the two tangent components are left at zero
+    /// for it (two dot products fewer in each of `eval` and `pdf`).
+    #[inline(always)]
+    fn to_local_for_model(&self, wi: Vec3) -> Vec3 {
+        match self.bxdf {
+            MaterialBxdf::Diffuse(_) => Vec3::new(0.0, 0.0, wi.dot(self.frame.z)),
+            _ => self.frame.to_local(wi),
+        }
     }
 
     /// Sample a world incident direction; `u_lobe` picks a lobe, `u` the direction. None
