@@ -58,6 +58,20 @@ pub struct Camera {
     /// each ray: Mitsuba counts from its near clip plane (1e-2 unless a file sets
     /// `near_clip`), whether or not weft clips there. 0 counts from the camera's origin.
     pub depth_from: f32,
+    /// `tan(fov_y / 2)` of the perspective projection the camera was made with, and that
+    /// `fov_y`'s bits: a ray of the same field of view reads it instead of calling `tan`
+    /// (about 70 instructions per camera ray); a projection set after construction
+    /// (another `fov_y`) computes its own.
+    half_fov_tan: (u32, f32),
+}
+
+/// [`Camera::half_fov_tan`] for `projection`.
+fn half_fov_tan(projection: &Projection) -> (u32, f32) {
+    match *projection {
+        Projection::Perspective { fov_y, .. } => (fov_y.to_bits(), (fov_y / 2.0).tan()),
+        // No perspective: a key no perspective's `fov_y` compares to (a NaN's bits).
+        Projection::Orthographic { .. } => (f32::NAN.to_bits(), f32::NAN),
+    }
 }
 
 impl Camera {
@@ -83,6 +97,7 @@ impl Camera {
             clip: (0.0, f32::INFINITY),
             window: None,
             depth_from: 0.0,
+            half_fov_tan: half_fov_tan(&projection),
         }
     }
 
@@ -114,6 +129,7 @@ impl Camera {
             clip,
             window: None,
             depth_from: 0.0,
+            half_fov_tan: half_fov_tan(&projection),
         }
     }
 
@@ -178,7 +194,11 @@ impl Camera {
                 lens_radius,
                 focus_distance,
             } => {
-                let t = (fov_y / 2.0).tan();
+                let t = if fov_y.to_bits() == self.half_fov_tan.0 {
+                    self.half_fov_tan.1
+                } else {
+                    (fov_y / 2.0).tan()
+                };
                 let dir_cam = Vec3::new(sx * t, sy * t, 1.0);
                 if lens_radius > 0.0 {
                     let lens = lens_radius * sample_disk_concentric(u_lens);
