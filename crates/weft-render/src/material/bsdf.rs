@@ -78,15 +78,16 @@ impl<'a, 's> Bsdf<'a, 's> {
         let wo = frame.to_local(wo);
         // Edge-on (or NaN): no side to scatter to.
         let black = wo.z.is_nan() || wo.z <= 0.0;
-        let mut flags = BsdfFlags::NONE;
-        Bsdf {
-            bxdf: material.prepared_bxdf(ctx, wo, !black, scratch, &mut flags),
+        // The BSDF is made in the model's own arm (a model made as the enum and moved
+        // into it was copied).
+        material.prepared_bxdf(ctx, wo, !black, scratch, |bxdf, flags, scratch| Bsdf {
+            bxdf,
             frame,
             wo,
             scratch,
             black,
             flags,
-        }
+        })
     }
 
     /// The kinds of scattering.

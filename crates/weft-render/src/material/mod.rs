@@ -113,40 +113,39 @@ macro_rules! materials {
             }
 
             /// [`Material::bxdf`], prepared for `wo` in `scratch` when `prepare` holds,
-            /// with its flags (none when it is not prepared): each model built, prepared
-            /// and asked for its flags as its own type, then put in the enum, so that the
-            /// caller can build it in place (a model made as the 160-byte enum first was
-            /// copied into the BSDF with a `memcpy`). The context is made by `ctx` only
+            /// handed to `finish` with its flags (none when it is not prepared) and the
+            /// scratch: each model built, prepared and asked for its flags as its own
+            /// type, then put in the enum and given to `finish` in its own arm, so that
+            /// the caller builds its BSDF in place (a model made as the 160-byte enum
+            /// first was copied into the BSDF with a `memcpy`, and one returned from the
+            /// match was copied from a temporary, 88 bytes per hit). The context is made by `ctx` only
             /// for a model that may read it ([`MaterialModel::bxdf_without_context`]):
             /// building it cost about 35 instructions per hit on the Cornell box, whose
             /// constant diffuse reads none of it.
             #[inline(always)]
-            pub(crate) fn prepared_bxdf<'a>(
+            pub(crate) fn prepared_bxdf<'a, 's, R>(
                 &'a self,
                 ctx: impl FnOnce() -> TextureContext,
                 wo: Vec3,
                 prepare: bool,
-                scratch: &mut BsdfScratch<'a>,
-                flags: &mut BsdfFlags,
-            ) -> MaterialBxdf<'a> {
+                scratch: &'s mut BsdfScratch<'a>,
+                finish: impl FnOnce(MaterialBxdf<'a>, BsdfFlags, &'s mut BsdfScratch<'a>) -> R,
+            ) -> R {
                 match self {
                     $(Material::$variant(m) => {
                         let b = match m.bxdf_without_context() {
                             Some(b) => b,
                             None => m.bxdf(&ctx()),
                         };
-                        if prepare {
+                        let flags = if prepare {
                             b.prepare(wo, &mut scratch.$field);
-                            *flags = b.flags();
+                            b.flags()
                         } else {
-                            *flags = BsdfFlags::NONE;
-                        }
-                        MaterialBxdf::$variant(b)
+                            BsdfFlags::NONE
+                        };
+                        finish(MaterialBxdf::$variant(b), flags, scratch)
                     })*
-                    Material::Black => {
-                        *flags = BsdfFlags::NONE;
-                        MaterialBxdf::Black
-                    }
+                    Material::Black => finish(MaterialBxdf::Black, BsdfFlags::NONE, scratch),
                 }
             }
         }
