@@ -310,6 +310,43 @@ mod tests {
         assert!((pa - pb).length() < 1e-3, "{pa} {pb}");
     }
 
+    /// The ray through the middle of the top edge is half the vertical field of view
+    /// from the axis, for the field of view the camera was made with (whose tangent it
+    /// keeps) and for one set after construction (which must not use the kept one); and
+    /// a camera given that projection afterwards makes the same rays, bit for bit, as one
+    /// made with it.
+    #[test]
+    fn the_field_of_view_is_the_projections_even_when_set_later() {
+        let (o, target) = (Vec3::new(0.3, -5.0, 1.0), Vec3::new(0.1, 0.0, 0.2));
+        let made = Camera::perspective(o, target, Vec3::Z, 40.0);
+        let later_fov = 1.2f32;
+        let projection = Projection::Perspective {
+            fov_y: later_fov,
+            lens_radius: 0.0,
+            focus_distance: 1.0,
+        };
+        let mut later = made;
+        later.projection = projection;
+        let fresh = Camera::look_at(o, target, Vec3::Z, projection);
+        for (c, fov) in [(made, 40f32.to_radians()), (later, later_fov)] {
+            let top = c.ray(Vec2::new(50.0, 0.0), (100, 50), Vec2::ZERO);
+            let angle = top.d.normalize().dot(c.forward).acos();
+            assert!((angle - fov / 2.0).abs() < 1e-5, "{angle} {fov}");
+        }
+        for film in [
+            Vec2::new(3.0, 7.0),
+            Vec2::new(50.0, 25.0),
+            Vec2::new(99.5, 0.5),
+        ] {
+            let (a, b) = (
+                later.ray(film, (100, 50), Vec2::ZERO),
+                fresh.ray(film, (100, 50), Vec2::ZERO),
+            );
+            assert_eq!(a.d.to_array(), b.d.to_array());
+            assert_eq!(a.o.to_array(), b.o.to_array());
+        }
+    }
+
     #[test]
     fn orthographic_rays_are_parallel() {
         let c = Camera::look_at(

@@ -205,6 +205,65 @@ fn tri_area(t: &[Vec3; 3]) -> f32 {
 mod tests {
     use super::*;
 
+    /// `AreaLight::pick` gives the triangle and remapped number
+    /// `Distribution1D::sample_discrete` gives, bit for bit: for lights of 1, 2, 3 and 8
+    /// triangles (counted) and of 9 (searched), with triangles of equal, unequal and zero
+    /// area (cells that start where the one before starts), at every cell's start and
+    /// the floats beside it, 0, just below 1, 1, a negative number, NaN and random ones.
+    #[test]
+    fn pick_is_the_distributions_sample() {
+        let tri = |x: f32, a: f32| {
+            [
+                Vec3::new(x, 0.0, 0.0),
+                Vec3::new(x + a, 0.0, 0.0),
+                Vec3::new(x, 1.0, 0.0),
+            ]
+        };
+        let lights: Vec<Vec<f32>> = vec![
+            vec![1.0],
+            vec![0.5, 0.5],
+            vec![1.0, 0.0, 2.0],
+            vec![0.0, 1.0, 0.3, 0.3, 0.0, 5.0, 1e-6, 2.0],
+            vec![1.0, 2.0, 0.0, 3.0, 0.5, 0.5, 0.1, 4.0, 1.0],
+        ];
+        let mut x = 0x1234_5678u32;
+        for sizes in lights {
+            let tris: Vec<_> = sizes
+                .iter()
+                .enumerate()
+                .map(|(i, &a)| tri(3.0 * i as f32, a))
+                .collect();
+            let light = AreaLight::new(
+                tris,
+                0,
+                Emission {
+                    radiance: Rgb::ONE,
+                    two_sided: true,
+                },
+            );
+            let mut us = vec![0.0, -0.0, 1.0 - f32::EPSILON / 2.0, 1.0, -0.25, f32::NAN];
+            for &c in &light.dist.cdf {
+                us.extend([
+                    c,
+                    f32::from_bits(c.to_bits().saturating_sub(1)),
+                    f32::from_bits(c.to_bits() + 1),
+                ]);
+            }
+            for _ in 0..2000 {
+                x ^= x << 13;
+                x ^= x >> 17;
+                x ^= x << 5;
+                us.push((x >> 8) as f32 / (1u32 << 24) as f32);
+            }
+            for u in us {
+                let (i, _, rem) = light.dist.sample_discrete(u);
+                let (s, got) = light.pick(u).expect("a light with triangles picks one");
+                assert_eq!(s.corners, light.triangles[i], "{sizes:?} {u}");
+                assert_eq!(got.to_bits(), rem.to_bits(), "{sizes:?} {u}");
+            }
+        }
+    }
+
     #[test]
     fn samples_carry_their_triangle_normal_and_the_solid_angle_pdf() {
         // Two unit right triangles facing +z (counter-clockwise seen from above) and one

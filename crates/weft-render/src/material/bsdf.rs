@@ -120,7 +120,7 @@ impl<'a, 's> Bsdf<'a, 's> {
         if self.black {
             return Rgb::ZERO;
         }
-        self.bxdf.eval(self.to_local_for_model(wi), self.wo)
+        self.bxdf.eval(self.local_for_model(wi), self.wo)
     }
 
     /// Solid-angle density with which [`Bsdf::sample`] returns world direction `wi`.
@@ -130,7 +130,7 @@ impl<'a, 's> Bsdf<'a, 's> {
             return 0.0;
         }
         self.bxdf
-            .pdf(self.to_local_for_model(wi), self.wo, self.scratch)
+            .pdf(self.local_for_model(wi), self.wo, self.scratch)
     }
 
     /// World direction `wi` in the local frame, as far as the model reads it: a diffuse
@@ -138,7 +138,7 @@ impl<'a, 's> Bsdf<'a, 's> {
     /// `Frame::to_local` takes for it), so the two tangent components are left at zero
     /// for it (two dot products fewer in each of `eval` and `pdf`).
     #[inline(always)]
-    fn to_local_for_model(&self, wi: Vec3) -> Vec3 {
+    fn local_for_model(&self, wi: Vec3) -> Vec3 {
         match self.bxdf {
             MaterialBxdf::Diffuse(_) => Vec3::new(0.0, 0.0, wi.dot(self.frame.z)),
             _ => self.frame.to_local(wi),
@@ -165,9 +165,50 @@ impl<'a, 's> Bsdf<'a, 's> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::material::Bxdf;
+    use crate::material::diffuse::DiffuseBxdf;
     use crate::material::{ConductorFresnel, Material, TwoSidedMaterial};
     use crate::texture::TextureContext;
     use weft_core::Pcg32;
+
+    /// A diffuse BSDF, given only the cosine of `wi`, evaluates and weighs every
+    /// direction as its model does with the whole local direction, bit for bit (from
+    /// either face, and for directions on the other side, where both are zero).
+    #[test]
+    fn a_diffuse_bsdf_reads_only_the_cosine() {
+        let ctx = TextureContext::at_uv(Vec2::ZERO);
+        let albedo = Rgb::new(0.8, 0.5, 0.2);
+        let model = DiffuseBxdf { albedo };
+        let diffuse = Material::diffuse(albedo);
+        let frame = Frame::from_normal(Vec3::new(-0.4, 0.1, 0.8).normalize());
+        let mut rng = Pcg32::new(11);
+        let mut dir = || {
+            let v = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 2.0 - 1.0;
+            v.normalize()
+        };
+        for _ in 0..300 {
+            let wo = dir();
+            let mut s = BsdfScratch::default();
+            let b = Bsdf::two_sided(&diffuse, &diffuse, || ctx, frame, wo, &mut s);
+            let local_wo = b.wo;
+            let turned = if frame.to_local(wo).z < 0.0 {
+                Frame {
+                    z: -frame.z,
+                    ..frame
+                }
+            } else {
+                frame
+            };
+            for _ in 0..10 {
+                let wi = dir();
+                let local = turned.to_local(wi);
+                let want = model.eval(local, local_wo);
+                assert_eq!(b.eval(wi).to_array(), want.to_array(), "{wo} {wi}");
+                let want = model.pdf(local, local_wo, &());
+                assert_eq!(b.pdf(wi).to_bits(), want.to_bits(), "{wo} {wi}");
+            }
+        }
+    }
 
     /// `Bsdf::two_sided(front, back)` is `twosided(front, back)` through the general
     /// wrapper, to the bit, seen from either face and edge-on: eval, pdf and samples, for

@@ -120,6 +120,30 @@ mod tests {
         }
     }
 
+    /// A constant albedo's model needs no context and is the one `bxdf` gives at any
+    /// context; a textured albedo's is not made without one.
+    #[test]
+    fn only_a_constant_albedo_is_made_without_a_context() {
+        let c = Rgb::new(0.7, 0.2, 0.4);
+        let m = DiffuseMaterial { albedo: c.into() };
+        let without = m
+            .bxdf_without_context()
+            .expect("a constant reads no context");
+        for uv in [Vec2::ZERO, Vec2::new(0.3, 0.9)] {
+            let with = m.bxdf(&TextureContext::at_uv(uv));
+            assert_eq!(without.albedo.to_array(), with.albedo.to_array());
+        }
+        let checker = crate::texture::Checkerboard {
+            a: Rgb::ONE,
+            b: Rgb::ZERO,
+            scale: 2.0,
+        };
+        let textured = DiffuseMaterial {
+            albedo: RgbTexture::Checkerboard(checker),
+        };
+        assert!(textured.bxdf_without_context().is_none());
+    }
+
     /// Every property check (chi-square, consistency, reciprocity, the albedo bound) on
     /// a grey, a coloured and a white base.
     #[test]
