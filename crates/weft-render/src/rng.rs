@@ -110,7 +110,9 @@ impl SampleStream {
     }
 
     /// Two uniform floats in [0, 1).
-    #[inline]
+    // Always inlined, with the Sobol draw out of line: the independent draw is two PCG
+    // steps, less than the call to it cost.
+    #[inline(always)]
     pub fn next_2d(&mut self) -> Vec2 {
         match &mut self.kind {
             Kind::Independent(rng) => {
@@ -121,18 +123,23 @@ impl SampleStream {
                 rev_index,
                 dim,
                 seed,
-            } => {
-                // As `owen_scramble(van_der_corput(owen_scramble(index)))` and the same for
-                // `sobol_second`, with the mirrorings that cancel left out (they cost
-                // more than the rest of a draw).
-                let [s_index, s_x, s_y] = dimension_seeds(*seed, dim);
-                let i = mirrored_permutation(*rev_index, s_index).reverse_bits();
-                let x = mirrored_permutation(i, s_x).reverse_bits();
-                let y = mirrored_permutation(sobol_second_mirrored(i), s_y).reverse_bits();
-                Vec2::new(unit_float(x), unit_float(y))
-            }
+            } => sobol_2d(*rev_index, dim, *seed),
         }
     }
+}
+
+/// [`SampleStream::next_2d`] of a Sobol stream (index `rev_index` bit-reversed, at
+/// dimension `*dim`, which it moves on), out of line.
+#[inline(never)]
+fn sobol_2d(rev_index: u32, dim: &mut u32, seed: u64) -> Vec2 {
+    // As `owen_scramble(van_der_corput(owen_scramble(index)))` and the same for
+    // `sobol_second`, with the mirrorings that cancel left out (they cost more than the
+    // rest of a draw).
+    let [s_index, s_x, s_y] = dimension_seeds(seed, dim);
+    let i = mirrored_permutation(rev_index, s_index).reverse_bits();
+    let x = mirrored_permutation(i, s_x).reverse_bits();
+    let y = mirrored_permutation(sobol_second_mirrored(i), s_y).reverse_bits();
+    Vec2::new(unit_float(x), unit_float(y))
 }
 
 /// The seeds of dimension `*dim` (index shuffle, first and second component), moving
