@@ -58,6 +58,20 @@ pub struct Camera {
     /// each ray: Mitsuba counts from its near clip plane (1e-2 unless a file sets
     /// `near_clip`), whether or not weft clips there. 0 counts from the camera's origin.
     pub depth_from: f32,
+    /// `tan(fov_y / 2)` of the perspective projection the camera was made with, and that
+    /// `fov_y`'s bits: a ray of the same field of view reads it instead of calling `tan`
+    /// (about 70 instructions per camera ray); a projection set after construction
+    /// (another `fov_y`) computes its own.
+    half_fov_tan: (u32, f32),
+}
+
+/// [`Camera::half_fov_tan`] for `projection`.
+fn half_fov_tan(projection: &Projection) -> (u32, f32) {
+    match *projection {
+        Projection::Perspective { fov_y, .. } => (fov_y.to_bits(), (fov_y / 2.0).tan()),
+        // No perspective: a key no perspective's `fov_y` compares to (a NaN's bits).
+        Projection::Orthographic { .. } => (f32::NAN.to_bits(), f32::NAN),
+    }
 }
 
 impl Camera {
@@ -83,6 +97,7 @@ impl Camera {
             clip: (0.0, f32::INFINITY),
             window: None,
             depth_from: 0.0,
+            half_fov_tan: half_fov_tan(&projection),
         }
     }
 
@@ -114,6 +129,7 @@ impl Camera {
             clip,
             window: None,
             depth_from: 0.0,
+            half_fov_tan: half_fov_tan(&projection),
         }
     }
 
@@ -178,7 +194,11 @@ impl Camera {
                 lens_radius,
                 focus_distance,
             } => {
-                let t = (fov_y / 2.0).tan();
+                let t = if fov_y.to_bits() == self.half_fov_tan.0 {
+                    self.half_fov_tan.1
+                } else {
+                    (fov_y / 2.0).tan()
+                };
                 let dir_cam = Vec3::new(sx * t, sy * t, 1.0);
                 if lens_radius > 0.0 {
                     let lens = lens_radius * sample_disk_concentric(u_lens);
@@ -288,6 +308,43 @@ mod tests {
         let pa = a.o + a.d * (5.0 / a.d.dot(t.forward));
         let pb = b.o + b.d * ((5.0 - (b.o - t.origin).dot(t.forward)) / b.d.dot(t.forward));
         assert!((pa - pb).length() < 1e-3, "{pa} {pb}");
+    }
+
+    /// The ray through the middle of the top edge is half the vertical field of view
+    /// from the axis, for the field of view the camera was made with (whose tangent it
+    /// keeps) and for one set after construction (which must not use the kept one); and
+    /// a camera given that projection afterwards makes the same rays, bit for bit, as one
+    /// made with it.
+    #[test]
+    fn the_field_of_view_is_the_projections_even_when_set_later() {
+        let (o, target) = (Vec3::new(0.3, -5.0, 1.0), Vec3::new(0.1, 0.0, 0.2));
+        let made = Camera::perspective(o, target, Vec3::Z, 40.0);
+        let later_fov = 1.2f32;
+        let projection = Projection::Perspective {
+            fov_y: later_fov,
+            lens_radius: 0.0,
+            focus_distance: 1.0,
+        };
+        let mut later = made;
+        later.projection = projection;
+        let fresh = Camera::look_at(o, target, Vec3::Z, projection);
+        for (c, fov) in [(made, 40f32.to_radians()), (later, later_fov)] {
+            let top = c.ray(Vec2::new(50.0, 0.0), (100, 50), Vec2::ZERO);
+            let angle = top.d.normalize().dot(c.forward).acos();
+            assert!((angle - fov / 2.0).abs() < 1e-5, "{angle} {fov}");
+        }
+        for film in [
+            Vec2::new(3.0, 7.0),
+            Vec2::new(50.0, 25.0),
+            Vec2::new(99.5, 0.5),
+        ] {
+            let (a, b) = (
+                later.ray(film, (100, 50), Vec2::ZERO),
+                fresh.ray(film, (100, 50), Vec2::ZERO),
+            );
+            assert_eq!(a.d.to_array(), b.d.to_array());
+            assert_eq!(a.o.to_array(), b.o.to_array());
+        }
     }
 
     #[test]

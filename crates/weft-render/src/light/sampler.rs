@@ -108,6 +108,10 @@ pub const DEFENSIVE: f32 = 0.25;
 pub struct LightSampler {
     dist: Distribution1D,
     per_point: Option<PerPoint>,
+    /// For a scene of one light, the probability `dist` gives its pick (always the
+    /// light's, whatever the number that picks), taken once here: the search of `dist`
+    /// cost about 30 instructions per light sample on the Cornell box.
+    only: Option<f32>,
 }
 
 /// The cosine bound over a cone of half-angle d around unit `w` (`cos_d`, `sin_d`) for
@@ -371,6 +375,7 @@ impl LightSampler {
         let dist = Distribution1D::new(&weights);
         LightSampler {
             per_point: PerPoint::new(lights, &dist),
+            only: (lights.len() == 1).then(|| dist.discrete_pdf(0)),
             dist,
         }
     }
@@ -387,11 +392,23 @@ impl LightSampler {
         u: Vec2,
     ) -> Option<(usize, f32, LightSample)> {
         let Some(pp) = &self.per_point else {
-            let (li, pmf, _) = self.dist.sample_discrete(u_light);
+            let (li, pmf) = match self.only {
+                Some(pmf) => (0, pmf),
+                None => {
+                    let (li, pmf, _) = self.dist.sample_discrete(u_light);
+                    (li, pmf)
+                }
+            };
             if pmf == 0.0 {
                 return None;
             }
-            return Some((li, pmf, lights[li].sample_li(at.p, u)?));
+            // An area light sampled here, inlined: through `Light::sample_li`, out of line,
+            // its sample was returned through memory and copied again.
+            let ls = match &lights[li] {
+                Light::Area(a) => a.sample_li_inline(at.p, u)?,
+                l => l.sample_li(at.p, u)?,
+            };
+            return Some((li, pmf, ls));
         };
         let mut w = [0.0f32; MAX_PER_POINT];
         let mut bins = [0usize; MAX_PER_POINT];

@@ -41,6 +41,14 @@ impl MaterialModel for DiffuseMaterial {
         };
         DiffuseBxdf { albedo }
     }
+
+    #[inline(always)]
+    fn bxdf_without_context(&self) -> Option<DiffuseBxdf> {
+        match &self.albedo {
+            RgbTexture::Constant(c) => Some(DiffuseBxdf { albedo: *c }),
+            _ => None,
+        }
+    }
 }
 
 /// Lambertian reflection of one albedo.
@@ -110,6 +118,30 @@ mod tests {
             assert!((w - 0.5).abs() < 1e-5);
             assert!((e - 0.5).abs() < 0.01, "{e}");
         }
+    }
+
+    /// A constant albedo's model needs no context and is the one `bxdf` gives at any
+    /// context; a textured albedo's is not made without one.
+    #[test]
+    fn only_a_constant_albedo_is_made_without_a_context() {
+        let c = Rgb::new(0.7, 0.2, 0.4);
+        let m = DiffuseMaterial { albedo: c.into() };
+        let without = m
+            .bxdf_without_context()
+            .expect("a constant reads no context");
+        for uv in [Vec2::ZERO, Vec2::new(0.3, 0.9)] {
+            let with = m.bxdf(&TextureContext::at_uv(uv));
+            assert_eq!(without.albedo.to_array(), with.albedo.to_array());
+        }
+        let checker = crate::texture::Checkerboard {
+            a: Rgb::ONE,
+            b: Rgb::ZERO,
+            scale: 2.0,
+        };
+        let textured = DiffuseMaterial {
+            albedo: RgbTexture::Checkerboard(checker),
+        };
+        assert!(textured.bxdf_without_context().is_none());
     }
 
     /// Every property check (chi-square, consistency, reciprocity, the albedo bound) on
