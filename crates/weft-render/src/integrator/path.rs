@@ -1,6 +1,10 @@
 //! Unidirectional path tracing: at each hit, one light sample (next-event estimation)
 //! and one BSDF sample to continue the path, the two combined by the power heuristic
-//! (or either alone, [`Strategy`]); Russian roulette after `rr_depth` bounces.
+//! (or either alone, [`Strategy`]); Russian roulette after `rr_depth` bounces. When the
+//! light sampler splits its lights into two groups (finite lights and lights at
+//! infinity, [`crate::light::LightSampler::splits_groups`]), the first vertex of a path
+//! takes one light sample per group (the later ones, whose light is a small part of the
+//! image's, one among all lights).
 
 use glam::{Vec2, Vec3};
 use weft_core::{Ray, power_heuristic};
@@ -38,6 +42,8 @@ impl PathTracer<'_> {
         let mut prev_pdf = 0.0f32;
         // The previous vertex, where light sampling would have picked a light found now.
         let mut prev = ShadingPoint::new(Vec3::ZERO, Vec3::ZERO);
+        // Whether light sampling at `prev` took one sample per group.
+        let mut prev_split = false;
         let mut depth = 0u32;
         let mut crossings = 0u32;
         let mut mask_crossings = 0u32;
@@ -63,7 +69,7 @@ impl PathTracer<'_> {
                     }
                     let w = self.found_light_weight(depth, specular_bounce, prev_pdf, || {
                         let target = LightTarget::Infinite;
-                        (scene.light_sampler).pdf_li(&scene.lights, &prev, li as usize, d, &target)
+                        self.pdf_light(prev_split, &prev, li as usize, d, &target)
                     });
                     l += beta * le * w;
                 }
@@ -77,13 +83,7 @@ impl PathTracer<'_> {
                 if le != Rgb::ZERO && !(hide && depth == 0) {
                     let w = self.found_light_weight(depth, specular_bounce, prev_pdf, || {
                         let target = it.as_light_target();
-                        (scene.light_sampler).pdf_li(
-                            &scene.lights,
-                            &prev,
-                            li as usize,
-                            -wo,
-                            &target,
-                        )
+                        self.pdf_light(prev_split, &prev, li as usize, -wo, &target)
                     });
                     l += beta * le * w;
                 }
@@ -108,18 +108,33 @@ impl PathTracer<'_> {
             // Next-event estimation.
             let u_light = s.next_1d();
             let u_light2 = s.next_2d();
+            // The second group's numbers, drawn only at the first vertex of scenes that
+            // split (so the others draw what they drew before).
+            let split = depth == 0 && scene.light_sampler.splits_groups();
+            let u_second = split.then(|| (s.next_1d(), s.next_2d()));
             let mut at = ShadingPoint::new(it.p, bsdf.reflecting_side());
             let mut origins = RayOrigins::default();
             if flags.has_density() && !scene.lights.is_empty() {
-                l += beta
-                    * self.sample_direct(
-                        &mut rays,
-                        &it,
-                        &mut origins,
-                        &mut at,
-                        &bsdf,
-                        (u_light, u_light2),
-                    );
+                let groups = [(Some(0), Some((u_light, u_light2))), (Some(1), u_second)];
+                let picks = if split {
+                    groups
+                } else {
+                    [(None, Some((u_light, u_light2))), (None, None)]
+                };
+                for (group, u) in picks {
+                    if let Some(u) = u {
+                        l += beta
+                            * self.sample_direct(
+                                &mut rays,
+                                &it,
+                                &mut origins,
+                                &mut at,
+                                &bsdf,
+                                group,
+                                u,
+                            );
+                    }
+                }
             }
 
             // Continue the path by sampling the BSDF.
@@ -149,6 +164,7 @@ impl PathTracer<'_> {
             specular_bounce = bs.specular;
             prev_pdf = bs.pdf;
             prev = at;
+            prev_split = split;
             depth += 1;
 
             // Russian roulette.
@@ -171,8 +187,9 @@ impl PathTracer<'_> {
 
     /// One light sample, with its MIS weight, for the reflected radiance at `it`; the
     /// shadow ray leaves from `origins`, the hit's, and is counted in `rays`; `u_light`
-    /// picks the light and `u` the point on it.
+    /// picks the light (among `group`'s lights, or all for `None`) and `u` the point on it.
     #[inline]
+    #[allow(clippy::too_many_arguments)]
     fn sample_direct(
         &self,
         rays: &mut u64,
@@ -180,12 +197,17 @@ impl PathTracer<'_> {
         origins: &mut RayOrigins,
         at: &mut ShadingPoint,
         bsdf: &Bsdf,
+        group: Option<usize>,
         (u_light, u): (f32, Vec2),
     ) -> Rgb {
         let scene = self.scene;
         let strategy = self.settings.strategy;
-        let Some((_, pmf, ls)) = scene.light_sampler.sample_li(&scene.lights, at, u_light, u)
-        else {
+        let sampler = &scene.light_sampler;
+        let picked = match group {
+            Some(g) => sampler.sample_li_in(&scene.lights, at, g, u_light, u),
+            None => sampler.sample_li(&scene.lights, at, u_light, u),
+        };
+        let Some((_, pmf, ls)) = picked else {
             return Rgb::ZERO;
         };
         if strategy == Strategy::BsdfOnly && !ls.delta {
@@ -219,6 +241,26 @@ impl PathTracer<'_> {
             power_heuristic(pdf_light, bsdf.pdf(ls.wi))
         };
         f * ls.li * (w / pdf_light) * through
+    }
+
+    /// The density with which light sampling at `from` finds direction `wi` towards
+    /// `target` on light `i`: within `i`'s group when it took one sample per group there
+    /// (`split`).
+    #[inline]
+    fn pdf_light(
+        &self,
+        split: bool,
+        from: &ShadingPoint,
+        i: usize,
+        wi: Vec3,
+        target: &LightTarget,
+    ) -> f32 {
+        let scene = self.scene;
+        if split {
+            (scene.light_sampler).pdf_li_in(&scene.lights, from, i, wi, target)
+        } else {
+            (scene.light_sampler).pdf_li(&scene.lights, from, i, wi, target)
+        }
     }
 
     /// The MIS weight of light a path found by sampling the BSDF (emission it hit, or an

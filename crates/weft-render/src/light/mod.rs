@@ -17,6 +17,8 @@
 mod area;
 mod env;
 mod env_tiles;
+#[cfg(test)]
+mod group_tests;
 mod projective;
 mod sampler;
 #[cfg(test)]

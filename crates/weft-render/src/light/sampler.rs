@@ -27,12 +27,24 @@
 //! the finite lights the rest; a group whose power is zero gives its share to the other.
 //! Power alone starved a small bright light beside an environment, whose "power" is its
 //! radiance over a disc the size of the scene.
+//!
+//! **One pick per group** ([`LightSampler::splits_groups`]): when a scene selected at each
+//! point has lights of both groups, the path tracer takes one light sample from each
+//! group at the first vertex of a path ([`LightSampler::sample_li_in`],
+//! [`LightSampler::pdf_li_in`], in `sampler/groups.rs`):
+//! the same weights and fixed shares, restricted to the group's lights and renormalised.
+//! One pick among all lights adds the variance of the pick itself (a light picked with
+//! probability p counts 1/p times); in the default scene, a key light beside an
+//! environment with a sun, that was most of the image's error.
 
 use glam::{Vec2, Vec3};
 
 use super::{Light, LightSample, LightTarget};
 use crate::distribution::Distribution1D;
 use crate::math::luminance;
+
+mod groups;
+use groups::group_of;
 
 /// Most lights weighed at each point.
 pub const MAX_PER_POINT: usize = 16;
@@ -49,6 +61,9 @@ pub struct ShadingPoint {
     /// computed it (NaN before), so that the MIS weight of a light the path finds next
     /// needs only that light's weight.
     weight_sum: f32,
+    /// The same per group (finite lights, lights at infinity), once
+    /// [`LightSampler::sample_li_in`] has computed it (NaN before).
+    group_sum: [f32; 2],
 }
 
 impl ShadingPoint {
@@ -59,6 +74,7 @@ impl ShadingPoint {
             p,
             n,
             weight_sum: f32::NAN,
+            group_sum: [f32::NAN; 2],
         }
     }
 }
@@ -95,6 +111,10 @@ struct PerPoint {
     /// The fixed shares over the slots (an environment map's tiles by their energy), of
     /// which every pick takes [`DEFENSIVE`].
     fixed: Distribution1D,
+    /// Per light: its group (0 finite, 1 at infinity).
+    group: Vec<usize>,
+    /// The fixed shares restricted to each group's slots.
+    fixed_in: [Distribution1D; 2],
 }
 
 /// The part of the probability given by the fixed shares at every point: the weights of
@@ -108,6 +128,8 @@ pub const DEFENSIVE: f32 = 0.25;
 pub struct LightSampler {
     dist: Distribution1D,
     per_point: Option<PerPoint>,
+    /// Whether both groups have lights with power, selected at each point.
+    split: bool,
 }
 
 /// The cosine bound over a cone of half-angle d around unit `w` (`cos_d`, `sin_d`) for
@@ -245,7 +267,7 @@ impl PerPoint {
     fn new(lights: &[Light], fixed: &Distribution1D) -> Option<PerPoint> {
         let mut entries = Vec::with_capacity(lights.len());
         let mut slots = Vec::new();
-        let mut shares = Vec::new();
+        let mut shares: Vec<f32> = Vec::new();
         for (i, l) in lights.iter().enumerate() {
             let e = Entry::new(l)?;
             entries.push((e, slots.len()));
@@ -269,10 +291,19 @@ impl PerPoint {
                 }
             }
         }
+        let group: Vec<usize> = lights.iter().map(group_of).collect();
+        let fixed_in = [0, 1].map(|g| {
+            let restricted: Vec<f32> = (slots.iter().zip(&shares))
+                .map(|(&(i, _), &x)| if group[i] == g { x } else { 0.0 })
+                .collect();
+            Distribution1D::new(&restricted)
+        });
         (slots.len() >= 2 && lights.len() <= MAX_PER_POINT).then(|| PerPoint {
             entries,
             slots,
             fixed: Distribution1D::new(&shares),
+            group,
+            fixed_in,
         })
     }
 
@@ -280,8 +311,8 @@ impl PerPoint {
     /// `total`: the point's share and the fixed one mixed (the fixed alone where no light
     /// has weight).
     #[inline]
-    fn pmf(&self, k: usize, w: f32, total: f32) -> f32 {
-        let fixed = self.fixed.discrete_pdf(k);
+    fn pmf(&self, group: Option<usize>, k: usize, w: f32, total: f32) -> f32 {
+        let fixed = self.fixed_of(group).discrete_pdf(k);
         if total > 0.0 && total.is_finite() {
             (1.0 - DEFENSIVE) * (w / total) + DEFENSIVE * fixed
         } else {
@@ -369,8 +400,10 @@ impl LightSampler {
             })
             .collect();
         let dist = Distribution1D::new(&weights);
+        let per_point = PerPoint::new(lights, &dist);
         LightSampler {
-            per_point: PerPoint::new(lights, &dist),
+            split: per_point.is_some() && count[0] > 0 && count[1] > 0,
+            per_point,
             dist,
         }
     }
@@ -386,6 +419,19 @@ impl LightSampler {
         u_light: f32,
         u: Vec2,
     ) -> Option<(usize, f32, LightSample)> {
+        self.pick(lights, at, None, u_light, u)
+    }
+
+    /// [`LightSampler::sample_li`] (`group` `None`) or [`LightSampler::sample_li_in`].
+    #[inline]
+    fn pick(
+        &self,
+        lights: &[Light],
+        at: &mut ShadingPoint,
+        group: Option<usize>,
+        u_light: f32,
+        u: Vec2,
+    ) -> Option<(usize, f32, LightSample)> {
         let Some(pp) = &self.per_point else {
             let (li, pmf, _) = self.dist.sample_discrete(u_light);
             if pmf == 0.0 {
@@ -395,13 +441,23 @@ impl LightSampler {
         };
         let mut w = [0.0f32; MAX_PER_POINT];
         let mut bins = [0usize; MAX_PER_POINT];
-        let total = pp.weights(lights, at, &mut w, &mut bins);
+        let mut total = pp.weights(lights, at, &mut w, &mut bins);
         at.weight_sum = total;
+        if let Some(g) = group {
+            at.group_sum = pp.group_sums(&w);
+            total = at.group_sum[g];
+            for (x, &h) in w.iter_mut().zip(&pp.group) {
+                if h != g {
+                    *x = 0.0;
+                }
+            }
+        }
+        let fixed = pp.fixed_of(group);
         let lit = total > 0.0 && total.is_finite();
         let (k, weight) = if !lit || u_light < DEFENSIVE {
             // The fixed shares.
             let u = if lit { u_light / DEFENSIVE } else { u_light };
-            let (k, p, _) = pp.fixed.sample_discrete(u.min(1.0 - f32::EPSILON));
+            let (k, p, _) = fixed.sample_discrete(u.min(1.0 - f32::EPSILON));
             if p == 0.0 {
                 return None;
             }
@@ -435,7 +491,7 @@ impl LightSampler {
                 _ => (first, w[li]),
             }
         };
-        let pmf = pp.pmf(k, weight, total);
+        let pmf = pp.pmf(group, k, weight, total);
         let (li, tile) = pp.slots[k];
         let ls = match &lights[li] {
             Light::EnvMap(m) => m.sample_tile(tile, u)?,
@@ -466,7 +522,7 @@ impl LightSampler {
             from.weight_sum
         };
         let (k, weight, pdf) = pp.weight_and_pdf(lights, from, i, wi, target);
-        pp.pmf(k, weight, total) * pdf
+        pp.pmf(None, k, weight, total) * pdf
     }
 
     /// Probability of picking light `i` with the fixed shares.

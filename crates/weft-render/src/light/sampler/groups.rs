@@ -1,0 +1,85 @@
+//! One light sample per group: the lights at infinity and the finite lights each get a
+//! pick of their own at a point when both groups have lights (see the docs of
+//! `sampler`): the same weights and fixed shares restricted to a group.
+
+use glam::{Vec2, Vec3};
+
+use super::{LightSampler, MAX_PER_POINT, PerPoint, ShadingPoint};
+use crate::distribution::Distribution1D;
+use crate::light::{Light, LightSample, LightTarget};
+
+/// The group of a light: 1 for the lights at infinity (environments, directional
+/// lights), 0 for finite ones.
+pub(super) fn group_of(l: &Light) -> usize {
+    usize::from(l.is_environment() || matches!(l, Light::Directional { .. }))
+}
+
+impl PerPoint {
+    /// The fixed shares of `group` (all lights for `None`).
+    #[inline]
+    pub(super) fn fixed_of(&self, group: Option<usize>) -> &Distribution1D {
+        group.map_or(&self.fixed, |g| &self.fixed_in[g])
+    }
+
+    /// The sum of the weights `w` of each group's lights, in light order.
+    #[inline]
+    pub(super) fn group_sums(&self, w: &[f32; MAX_PER_POINT]) -> [f32; 2] {
+        let mut sums = [0.0f32; 2];
+        for (&g, &x) in self.group.iter().zip(w) {
+            sums[g] += x;
+        }
+        sums
+    }
+}
+
+impl LightSampler {
+    /// Whether the path tracer takes one light sample per group (finite lights, lights
+    /// at infinity) at each vertex, with [`LightSampler::sample_li_in`]: when the lights
+    /// are selected at each point and both groups have lights with power.
+    #[inline]
+    pub fn splits_groups(&self) -> bool {
+        self.split
+    }
+
+    /// [`LightSampler::sample_li`] among the lights of `group` alone (0 finite, 1 at
+    /// infinity), when [`LightSampler::splits_groups`]: the probability of the pick is
+    /// within the group. Keeps both groups' sums of the weights in `at`.
+    #[inline]
+    pub(crate) fn sample_li_in(
+        &self,
+        lights: &[Light],
+        at: &mut ShadingPoint,
+        group: usize,
+        u_light: f32,
+        u: Vec2,
+    ) -> Option<(usize, f32, LightSample)> {
+        debug_assert!(self.split);
+        self.pick(lights, at, Some(group), u_light, u)
+    }
+
+    /// The density with which [`LightSampler::sample_li_in`] for light `i`'s group
+    /// returns `wi` towards `target` on light `i` (as [`LightSampler::pdf_li`]).
+    #[inline]
+    pub(crate) fn pdf_li_in(
+        &self,
+        lights: &[Light],
+        from: &ShadingPoint,
+        i: usize,
+        wi: Vec3,
+        target: &LightTarget,
+    ) -> f32 {
+        let Some(pp) = self.per_point.as_ref().filter(|_| self.split) else {
+            return self.pdf_li(lights, from, i, wi, target);
+        };
+        let g = pp.group[i];
+        let total = if from.group_sum[g].is_nan() {
+            let mut w = [0.0f32; MAX_PER_POINT];
+            pp.weights(lights, from, &mut w, &mut [0usize; MAX_PER_POINT]);
+            pp.group_sums(&w)[g]
+        } else {
+            from.group_sum[g]
+        };
+        let (k, weight, pdf) = pp.weight_and_pdf(lights, from, i, wi, target);
+        pp.pmf(Some(g), k, weight, total) * pdf
+    }
+}
