@@ -7,29 +7,10 @@ use std::sync::Arc;
 use glam::{Mat3, Vec2, Vec3};
 use weft_core::sample_uniform_sphere;
 
-use super::{AreaLight, Emission, EnvMap, Light, LightSampler, LightTarget, ShadingPoint};
+use super::selection_tests::square;
+use super::{EnvMap, Light, LightSampler, LightTarget, ShadingPoint};
 use crate::Rgb;
 use crate::texture::ImageTexture;
-
-/// A square of side 2 at height `h` above the origin, emitting downwards.
-fn square(h: f32, radiance: f32) -> Light {
-    let c = [
-        Vec3::new(-1.0, -1.0, h),
-        Vec3::new(1.0, -1.0, h),
-        Vec3::new(1.0, 1.0, h),
-        Vec3::new(-1.0, 1.0, h),
-    ];
-    // Wound so that the normal points down.
-    let tris = vec![[c[0], c[2], c[1]], [c[0], c[3], c[2]]];
-    Light::Area(AreaLight::new(
-        tris,
-        0,
-        Emission {
-            radiance: Rgb::splat(radiance),
-            two_sided: false,
-        },
-    ))
-}
 
 /// A 12 x 6 sky, brighter towards the zenith, with one bright texel (a sun).
 fn env() -> Light {

@@ -68,8 +68,9 @@ fn an_env_map_sampled_by_tiles_at_a_point_matches_its_density() {
     );
 }
 
-/// A square of side 2 at height `h` above the origin, emitting downwards.
-fn square(h: f32, radiance: f32) -> Light {
+/// A square of side 2 at height `h` above the origin, emitting downwards (also used by
+/// `group_tests.rs`).
+pub(super) fn square(h: f32, radiance: f32) -> Light {
     let c = [
         Vec3::new(-1.0, -1.0, h),
         Vec3::new(1.0, -1.0, h),
