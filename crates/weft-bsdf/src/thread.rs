@@ -173,6 +173,23 @@ impl PackedNodes {
     }
 }
 
+impl PackedNodes {
+    /// The number of packed nodes (both sets, a set of coverage 0 left out).
+    #[inline]
+    pub fn count(&self) -> usize {
+        self.len
+    }
+
+    /// For the sampler's table (`fabric::fill`), the `L::WIDTH` nodes from node `first`
+    /// on: `cos(a)`, `sin(a)`, the weight in the warp's and in the weft's sums, and 1 for
+    /// the weft's nodes (0 for the warp's and the padding).
+    #[inline(always)]
+    pub fn frames<L: Lane>(&self, first: usize) -> [L; 5] {
+        let v = self.vector::<L>(first);
+        [COS_A, SIN_A, WEIGHT[0], WEIGHT[1], WEFT].map(|field| v.load(field))
+    }
+}
+
 /// The fields of a vector of packed nodes, from [`PackedNodes::vector`].
 struct NodeVector<'a> {
     data: &'a [f32],

@@ -1,7 +1,9 @@
 //! The node lobes of one `wo` computed on lanes: [`NodeLobes::new`] for a vector of nodes
 //! at once, at the width the fabric's level dispatches to, with the bits of the one-node
 //! function in every lane that keeps energy (a test checks it), appended in node order
-//! as `Outgoing::lobes_with_energy` appends them. Only the sine and cosine of the lobes'
+//! as `Outgoing::lobes_with_energy` appends them. The nodes are read from the fabric's
+//! [`PackedNodes`](crate::thread::PackedNodes), whose rows the evaluation loads too, and
+//! each set's constants are blended from two splats by the weft mask. Only the sine and cosine of the lobes'
 //! mean angles stay one lane at a time (`fastmath::sin_cos` reduces in f64).
 
 use super::Fabric;
@@ -11,7 +13,6 @@ use super::lobes::{
     VOLUME_SCALE,
 };
 use super::table::LobeSink;
-use crate::curve::Node;
 use crate::fastmath::{atan2, sin_cos};
 use crate::frame::{NodeFrame, SetDir};
 use crate::lanes::Lane;
@@ -22,14 +23,6 @@ use std::f32::consts::FRAC_PI_2;
 
 /// The widest vector of any level.
 const MAX_LANES: usize = 16;
-
-/// A placeholder for the lanes past the nodes.
-const UNUSED: Node = Node {
-    offset: 0.0,
-    cos_a: 1.0,
-    sin_a: 0.0,
-    weight: 0.0,
-};
 
 /// Appends the lobes with energy of every node of `fabric` seen from `wo` (in each set's
 /// frame) to `table`, in node order, warp first.
@@ -61,32 +54,44 @@ impl<T: LobeSink> LaneOp for Fill<'_, T> {
     #[inline(always)]
     fn run<L: Lane, H: Lane>(self) {
         let schlick = self.fabric.params().fresnel == FresnelMode::Schlick;
-        let mut nodes = [(0usize, UNUSED); MAX_LANES];
-        let mut len = 0;
-        for (j, set) in self.fabric.sets.iter().enumerate() {
-            if self.consts[j].coverage == 0.0 {
-                continue;
-            }
-            for node in &set.nodes {
-                nodes[len] = (j, *node);
-                len += 1;
-                if len == L::WIDTH {
-                    flush::<L, T>(schlick, &nodes[..len], self.consts, self.wo, self.table);
-                    len = 0;
-                }
-            }
-        }
-        if len > 0 {
-            flush::<L, T>(schlick, &nodes[..len], self.consts, self.wo, self.table);
+        let packed = &self.fabric.packed;
+        // The packed nodes are the warp's (unless its coverage is 0), then the weft's.
+        let sets = &self.fabric.sets;
+        let warp = if sets[0].coverage == 0.0 {
+            0
+        } else {
+            sets[0].nodes.len()
+        };
+        let mut first = 0;
+        while first < packed.count() {
+            let nodes = Nodes {
+                fields: packed.frames::<L>(first),
+                first,
+                len: (packed.count() - first).min(L::WIDTH),
+                warp,
+            };
+            flush::<L, T>(schlick, nodes, self.consts, self.wo, self.table);
+            first += L::WIDTH;
         }
     }
 }
 
-/// The lobes with energy of `nodes` (at most `L::WIDTH`), appended to `table`.
+/// A vector of packed nodes: their [`PackedNodes::frames`](crate::thread::PackedNodes),
+/// the index of the first, how many of the lanes are nodes, and how many of the packed
+/// nodes are the warp's.
+#[derive(Clone, Copy)]
+struct Nodes<L> {
+    fields: [L; 5],
+    first: usize,
+    len: usize,
+    warp: usize,
+}
+
+/// The lobes with energy of `nodes`, appended to `table`.
 #[inline(always)]
 fn flush<L: Lane, T: LobeSink>(
     schlick: bool,
-    nodes: &[(usize, Node)],
+    nodes: Nodes<L>,
     consts: &[SetConsts; 2],
     wo: [SetDir; 2],
     table: &mut T,
@@ -126,34 +131,26 @@ fn fr<L: Lane, const SCHLICK: bool>(eta: L, cos_i: L) -> L {
     L::select(eta.abs().lt(s(f32::INFINITY)), f, one)
 }
 
-/// [`NodeLobes::new`] of the nodes `nodes` (set, node), at most `L::WIDTH` of them, one
-/// per lane, appended to `table` where their energy is positive (a lane whose node `wo`
+/// [`NodeLobes::new`] of the packed nodes `nodes`, one per lane, appended to `table` where their energy is positive (a lane whose node `wo`
 /// does not see gets energies 0, and the rest of its lobes would be of no use).
 #[inline(always)]
 fn node_lobes<L: Lane, T: LobeSink, const SCHLICK: bool>(
-    nodes: &[(usize, Node)],
+    nodes: Nodes<L>,
     consts: &[SetConsts; 2],
     wo: [SetDir; 2],
     table: &mut T,
 ) {
-    #[inline(always)]
-    fn gather<L: Lane>(nodes: &[(usize, Node)], f: impl Fn(usize, &Node) -> f32) -> L {
-        let mut values = [0.0f32; MAX_LANES];
-        for (v, (j, n)) in values.iter_mut().zip(nodes) {
-            *v = f(*j, n);
-        }
-        L::load(&values)
-    }
     let s = L::splat;
     let (zero, one) = (s(0.0), s(1.0));
-    let (cos_a, sin_a) = (
-        gather::<L>(nodes, |_, n| n.cos_a),
-        gather::<L>(nodes, |_, n| n.sin_a),
-    );
+    let [cos_a, sin_a, warp_weight, weft_weight, weft] = nodes.fields;
+    // Per set: the warp's value in the warp's lanes (and the padding's), the weft's in
+    // the weft's; two splats and a blend instead of a lane-by-lane gather.
+    let weft = weft.gt(s(0.5));
+    let pick = |f: &dyn Fn(&SetConsts) -> f32| L::select(weft, s(f(&consts[1])), s(f(&consts[0])));
     let (d, e, z) = (
-        gather::<L>(nodes, |j, _| wo[j].d),
-        gather::<L>(nodes, |j, _| wo[j].e),
-        gather::<L>(nodes, |j, _| wo[j].z),
+        L::select(weft, s(wo[1].d), s(wo[0].d)),
+        L::select(weft, s(wo[1].e), s(wo[0].e)),
+        L::select(weft, s(wo[1].z), s(wo[0].z)),
     );
     // NodeFrame::to_node.
     let (t, n, b) = (cos_a * d + sin_a * z, sin_a.negate() * d + cos_a * z, e);
@@ -173,51 +170,49 @@ fn node_lobes<L: Lane, T: LobeSink, const SCHLICK: bool>(
     let mut means = [zero; 2];
     let mut normals = [[zero; 5]; 2];
     for k in 0..2 {
-        let mean = theta_o.negate() * gather::<L>(nodes, |j, _| consts[j].shrink[k]);
+        let mean = theta_o.negate() * pick(&|c| c.shrink[k]);
         means[k] = mean;
         normals[k] = TruncatedNormal::new_lanes(
-            gather::<L>(nodes, |j, _| consts[j].width[k]),
+            pick(&|c| c.width[k]),
             s(-FRAC_PI_2) - mean,
             s(FRAC_PI_2) - mean,
         );
     }
     let cos_half_phi_o = (s(0.5) * (one + m_o)).sqrt();
-    let eta = gather::<L>(nodes, |j, _| consts[j].eta);
+    let eta = pick(&|c| c.eta);
     let fr_in = fr::<L, SCHLICK>(eta, cos_theta_o);
     let eta_exit = (eta * eta - t * t).sqrt() / cos_theta_o;
     let ft_out = one - fr::<L, SCHLICK>(eta_exit, m_o);
-    let common = gather::<L>(nodes, |j, _| consts[j].coverage)
-        * gather::<L>(nodes, |_, n| n.weight)
-        * p_o
-        * m_o;
-    let transmitted = common * (one - fr_in) * ft_out * gather::<L>(nodes, |j, _| consts[j].albedo)
-        / cos_theta_o.max(s(MIN_COS_THETA_O));
+    let common = pick(&|c| c.coverage) * L::select(weft, weft_weight, warp_weight) * p_o * m_o;
+    let transmitted =
+        common * (one - fr_in) * ft_out * pick(&|c| c.albedo) / cos_theta_o.max(s(MIN_COS_THETA_O));
     // The share of a Gaussian lobe above the surface: 1 where sin(a) * mean >= 0, else
-    // the horizon share at the mean (its sine and cosine one lane at a time).
+    // the horizon share at the mean (its sine and cosine one lane at a time, only in the
+    // lanes of nodes that `wo` sees: the others' energies are 0 whatever the share).
+    let visible = seen(one);
     let above = |mean: L| {
         let mut m = [0.0f32; MAX_LANES];
         mean.store(&mut m);
         let (mut sines, mut cosines) = ([0.0f32; MAX_LANES], [0.0f32; MAX_LANES]);
         let up = (sin_a * mean).ge(zero);
-        let mut skip = [0.0f32; MAX_LANES];
-        L::select(up, one, zero).store(&mut skip);
-        for k in 0..L::WIDTH {
-            if skip[k] == 0.0 {
+        let mut need = [0.0f32; MAX_LANES];
+        L::select(up, zero, visible).store(&mut need);
+        for k in 0..nodes.len {
+            if need[k] != 0.0 {
                 (sines[k], cosines[k]) = sin_cos(m[k]);
             }
         }
         let share = horizon_share(cos_a, sin_a, L::load(&sines), L::load(&cosines));
         L::select(up, one, share.max(s(MIN_HORIZON_SHARE)))
     };
-    let kd = gather::<L>(nodes, |j, _| consts[j].kd);
+    let kd = pick(&|c| c.kd);
     let energy = [
         seen(common * fr_in * s(SURFACE_SCALE) * cos_half_phi_o * above(means[0])),
         seen(transmitted * (one - kd) * s(VOLUME_SCALE) * above(means[1])),
         seen(transmitted * kd * s(DIFFUSE_SCALE) * s(0.5) * (one + cos_a)),
     ];
-    let broad = gather::<L>(nodes, |j, _| consts[j].breadth[0]) * energy[0]
-        + gather::<L>(nodes, |j, _| consts[j].breadth[1]) * energy[1]
-        + energy[2];
+    let broad =
+        pick(&|c| c.breadth[0]) * energy[0] + pick(&|c| c.breadth[1]) * energy[1] + energy[2];
 
     // One lobe per lane.
     let lanes = |x: L| {
@@ -239,12 +234,9 @@ fn node_lobes<L: Lane, T: LobeSink, const SCHLICK: bool>(
         [n[0][k], n[1][k], n[2][k], n[3][k], n[4][k]]
     };
     // Only the lobes with energy, as `Outgoing::lobes_with_energy` keeps them.
-    let kept = nodes
-        .iter()
-        .enumerate()
-        .filter(|&(k, _)| en[0][k] + en[1][k] + en[2][k] > 0.0);
-    table.append(kept.map(|(k, &(j, _))| NodeLobes {
-        set: j,
+    let kept = (0..nodes.len).filter(|&k| en[0][k] + en[1][k] + en[2][k] > 0.0);
+    table.append(kept.map(|k| NodeLobes {
+        set: usize::from(nodes.first + k >= nodes.warp),
         frame: NodeFrame {
             cos_a: ca[k],
             sin_a: sa[k],
