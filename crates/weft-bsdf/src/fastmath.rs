@@ -146,6 +146,42 @@ pub fn sin_cos(x: f32) -> (f32, f32) {
     }
 }
 
+/// [`sin_cos`] of every lane, with its bits: the same reduction in f64, lane by lane in a
+/// loop without branches (which the compiler vectorises), then the same polynomials and
+/// quadrant swaps on the lanes.
+#[inline(always)]
+pub fn sin_cos_lanes<L: Lane>(x: L) -> (L, L) {
+    const ROUND: f64 = 6_755_399_441_055_744.0;
+    const MAX_LANES: usize = 16;
+    let mut xs = [0.0f32; MAX_LANES];
+    x.store(&mut xs);
+    let (mut r, mut odd, mut negative) = (
+        [0.0f32; MAX_LANES],
+        [0.0f32; MAX_LANES],
+        [0.0f32; MAX_LANES],
+    );
+    for k in 0..L::WIDTH {
+        let q = f64::from(xs[k]) * std::f64::consts::FRAC_2_PI + ROUND;
+        let n = q - ROUND;
+        r[k] = (f64::from(xs[k]) - n * std::f64::consts::FRAC_PI_2) as f32;
+        let quadrant = q.to_bits();
+        odd[k] = (quadrant & 1) as f32;
+        negative[k] = ((quadrant >> 1) & 1) as f32;
+    }
+    let r = L::load(&r);
+    let s2 = r * r;
+    let sin = r * horner(s2, &SIN);
+    let cos = horner(s2, &COS);
+    let half = L::splat(0.5);
+    let odd = L::load(&odd).gt(half);
+    let (sin, cos) = (L::select(odd, cos, sin), L::select(odd, sin.negate(), cos));
+    let negative = L::load(&negative).gt(half);
+    (
+        L::select(negative, sin.negate(), sin),
+        L::select(negative, cos.negate(), cos),
+    )
+}
+
 /// `exp(x)` for x <= 0, relative approximation error below 3e-9; 0 below e^-87.
 #[inline(always)]
 pub fn exp_neg<L: Lane>(x: L) -> L {
@@ -243,6 +279,60 @@ mod tests {
         let (s, c) = sin_cos(FRAC_PI_2);
         assert!((s - 1.0).abs() < 1e-7 && c.abs() < 1e-7);
         assert!(sin_cos(f32::NAN).0.is_nan());
+    }
+
+    /// Every lane of `sin_cos_lanes` at width `L::WIDTH` against `sin_cos`, bit for bit.
+    fn sin_cos_lanes_bits<L: Lane>(xs: &[f32]) {
+        let mut padded = xs.to_vec();
+        padded.resize(xs.len().div_ceil(16) * 16, 0.0);
+        let (mut sines, mut cosines) = ([0.0f32; 16], [0.0f32; 16]);
+        for chunk in padded.chunks(L::WIDTH) {
+            let (s, c) = sin_cos_lanes(L::load(chunk));
+            s.store(&mut sines);
+            c.store(&mut cosines);
+            for (k, &x) in chunk.iter().enumerate() {
+                let (want_s, want_c) = sin_cos(x);
+                assert_eq!(
+                    (sines[k].to_bits(), cosines[k].to_bits()),
+                    (want_s.to_bits(), want_c.to_bits()),
+                    "width {} at {x:e}",
+                    L::WIDTH
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn sin_cos_lanes_has_the_bits_of_sin_cos() {
+        // Every quadrant, both signs, the quadrant boundaries and the values past them,
+        // zeros, NaN, infinities, tiny and large arguments.
+        let mut xs: Vec<f32> = (-40_000..=40_000).map(|i| 1e-4 * i as f32).collect();
+        for k in -8..=8 {
+            let b = k as f32 * FRAC_PI_2;
+            let mut lo = b;
+            let mut hi = b;
+            for _ in 0..8 {
+                lo = f32::from_bits(lo.to_bits().wrapping_sub(1));
+                hi = f32::from_bits(hi.to_bits().wrapping_add(1));
+                xs.extend([lo, hi]);
+            }
+            xs.push(b);
+        }
+        xs.extend([
+            0.0,
+            -0.0,
+            f32::NAN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            1e-30,
+            -1e-30,
+            1e5,
+            -1e5,
+        ]);
+        sin_cos_lanes_bits::<f32>(&xs);
+        sin_cos_lanes_bits::<wide::f32x8>(&xs);
+        sin_cos_lanes_bits::<crate::lanes::Lanes<8>>(&xs);
+        sin_cos_lanes_bits::<crate::lanes::Lanes<16>>(&xs);
     }
 
     #[test]

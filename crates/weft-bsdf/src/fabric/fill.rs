@@ -3,8 +3,9 @@
 //! function in every lane that keeps energy (a test checks it), appended in node order
 //! as `Outgoing::lobes_with_energy` appends them. The nodes are read from the fabric's
 //! [`PackedNodes`](crate::thread::PackedNodes), whose rows the evaluation loads too, and
-//! each set's constants are blended from two splats by the weft mask. Only the sine and cosine of the lobes'
-//! mean angles stay one lane at a time (`fastmath::sin_cos` reduces in f64).
+//! each set's constants are blended from two splats by the weft mask. The sine and cosine of the lobes'
+//! mean angles are `fastmath::sin_cos_lanes`, whose reduction runs in f64 as
+//! `fastmath::sin_cos`'s does.
 
 use super::Fabric;
 use super::density::horizon_share;
@@ -13,7 +14,7 @@ use super::lobes::{
     VOLUME_SCALE,
 };
 use super::table::LobeSink;
-use crate::fastmath::{atan2, sin_cos};
+use crate::fastmath::{atan2, sin_cos_lanes};
 use crate::frame::{NodeFrame, SetDir};
 use crate::lanes::Lane;
 use crate::params::FresnelMode;
@@ -187,28 +188,20 @@ fn node_lobes<L: Lane, T: LobeSink, const SCHLICK: bool>(
     let transmitted =
         common * (one - fr_in) * ft_out * pick(&|c| c.albedo) / cos_theta_o.max(s(MIN_COS_THETA_O));
     // The share of a Gaussian lobe above the surface: 1 where sin(a) * mean >= 0, else
-    // the horizon share at the mean (its sine and cosine one lane at a time, only in the
-    // lanes of nodes that `wo` sees: the others' energies are 0 whatever the share).
-    let visible = seen(one);
-    let above = |mean: L| {
-        let mut m = [0.0f32; MAX_LANES];
-        mean.store(&mut m);
-        let (mut sines, mut cosines) = ([0.0f32; MAX_LANES], [0.0f32; MAX_LANES]);
-        let up = (sin_a * mean).ge(zero);
-        let mut need = [0.0f32; MAX_LANES];
-        L::select(up, zero, visible).store(&mut need);
-        for k in 0..nodes.len {
-            if need[k] != 0.0 {
-                (sines[k], cosines[k]) = sin_cos(m[k]);
-            }
-        }
-        let share = horizon_share(cos_a, sin_a, L::load(&sines), L::load(&cosines));
-        L::select(up, one, share.max(s(MIN_HORIZON_SHARE)))
-    };
+    // the horizon share at the mean. (A function, not a closure: as a closure it was
+    // compiled out of line, one call per vector and lobe, 17 M more instructions in
+    // `FabricSampler::reset` on the default scene.)
+    #[inline(always)]
+    fn above<L: Lane>(cos_a: L, sin_a: L, mean: L) -> L {
+        let up = (sin_a * mean).ge(L::splat(0.0));
+        let (sines, cosines) = sin_cos_lanes(mean);
+        let share = horizon_share(cos_a, sin_a, sines, cosines);
+        L::select(up, L::splat(1.0), share.max(L::splat(MIN_HORIZON_SHARE)))
+    }
     let kd = pick(&|c| c.kd);
     let energy = [
-        seen(common * fr_in * s(SURFACE_SCALE) * cos_half_phi_o * above(means[0])),
-        seen(transmitted * (one - kd) * s(VOLUME_SCALE) * above(means[1])),
+        seen(common * fr_in * s(SURFACE_SCALE) * cos_half_phi_o * above(cos_a, sin_a, means[0])),
+        seen(transmitted * (one - kd) * s(VOLUME_SCALE) * above(cos_a, sin_a, means[1])),
         seen(transmitted * kd * s(DIFFUSE_SCALE) * s(0.5) * (one + cos_a)),
     ];
     let broad =
