@@ -19,6 +19,7 @@ use crate::frame::{NodeFrame, SetDir};
 use crate::lanes::Lane;
 use crate::params::FresnelMode;
 use crate::simd::LaneOp;
+use crate::thread::PackedNodes;
 use crate::warp::TruncatedNormal;
 use std::f32::consts::FRAC_PI_2;
 
@@ -66,7 +67,7 @@ impl<T: LobeSink> LaneOp for Fill<'_, T> {
         let mut first = 0;
         while first < packed.count() {
             let nodes = Nodes {
-                fields: packed.frames::<L>(first),
+                packed,
                 first,
                 len: (packed.count() - first).min(L::WIDTH),
                 warp,
@@ -77,12 +78,13 @@ impl<T: LobeSink> LaneOp for Fill<'_, T> {
     }
 }
 
-/// A vector of packed nodes: their [`PackedNodes::frames`](crate::thread::PackedNodes),
-/// the index of the first, how many of the lanes are nodes, and how many of the packed
-/// nodes are the warp's.
+/// A vector of packed nodes: the fabric's [`PackedNodes`], the index of the first, how
+/// many of the lanes are nodes, and how many of the packed nodes are the warp's. (The
+/// lanes themselves are loaded where they are used: passed along, their 320 bytes were
+/// copied with `memcpy` at every vector.)
 #[derive(Clone, Copy)]
-struct Nodes<L> {
-    fields: [L; 5],
+struct Nodes<'a> {
+    packed: &'a PackedNodes,
     first: usize,
     len: usize,
     warp: usize,
@@ -92,7 +94,7 @@ struct Nodes<L> {
 #[inline(always)]
 fn flush<L: Lane, T: LobeSink>(
     schlick: bool,
-    nodes: Nodes<L>,
+    nodes: Nodes<'_>,
     consts: &[SetConsts; 2],
     wo: [SetDir; 2],
     table: &mut T,
@@ -136,14 +138,14 @@ fn fr<L: Lane, const SCHLICK: bool>(eta: L, cos_i: L) -> L {
 /// does not see gets energies 0, and the rest of its lobes would be of no use).
 #[inline(always)]
 fn node_lobes<L: Lane, T: LobeSink, const SCHLICK: bool>(
-    nodes: Nodes<L>,
+    nodes: Nodes<'_>,
     consts: &[SetConsts; 2],
     wo: [SetDir; 2],
     table: &mut T,
 ) {
     let s = L::splat;
     let (zero, one) = (s(0.0), s(1.0));
-    let [cos_a, sin_a, warp_weight, weft_weight, weft] = nodes.fields;
+    let [cos_a, sin_a, warp_weight, weft_weight, weft] = nodes.packed.frames::<L>(nodes.first);
     // Per set: the warp's value in the warp's lanes (and the padding's), the weft's in
     // the weft's; two splats and a blend instead of a lane-by-lane gather.
     let weft = weft.gt(s(0.5));
@@ -159,13 +161,15 @@ fn node_lobes<L: Lane, T: LobeSink, const SCHLICK: bool>(
     let len = (t * t + n * n).sqrt();
     let p_o = L::select(len.gt(zero), (n / len).max(zero), zero);
     let cos_theta_o = (n * n + b * b).sqrt();
-    let seen = |x: L| {
-        L::select(
-            p_o.gt(zero),
-            L::select(cos_theta_o.gt(zero), L::select(n.gt(zero), x, zero), zero),
-            zero,
-        )
-    };
+    // F vanishes unless P_o > 0, cos(theta_o) > 0 and n > 0: one mask for the three
+    // energies.
+    let visible = L::select(
+        p_o.gt(zero),
+        L::select(cos_theta_o.gt(zero), L::select(n.gt(zero), one, zero), zero),
+        zero,
+    )
+    .gt(zero);
+    let seen = |x: L| L::select(visible, x, zero);
     let m_o = n / cos_theta_o;
     let theta_o = atan2(t, cos_theta_o);
     let mut means = [zero; 2];
