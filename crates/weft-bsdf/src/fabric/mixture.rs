@@ -56,14 +56,13 @@ impl Outgoing {
         if !(wo.z >= 0.0 && wo.is_finite()) {
             return None;
         }
-        let params = fabric.params();
-        let consts = [0, 1].map(|j| SetConsts::new(&params.threads[j]));
-        let gap_share = (1.0 - consts[0].coverage - consts[1].coverage).max(0.0);
+        // The same products as `(1 - a_1 - a_2) * mean(gap) * wo.z` evaluated left to
+        // right, the first two once per fabric.
         Some(Outgoing {
             wo,
             dirs: [SetDir::new(0, wo), SetDir::new(1, wo)],
-            consts,
-            gap: gap_share * (params.gap.element_sum() / 3.0) * wo.z,
+            consts: fabric.set_consts,
+            gap: fabric.gap_per_cos * wo.z,
         })
     }
 

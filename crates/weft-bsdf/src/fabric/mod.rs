@@ -19,6 +19,7 @@ use crate::params::FabricParams;
 use crate::simd::{Dispatch, SimdLevel};
 use crate::thread::{PackedNodes, ThreadSet, scatter, visible_length};
 use crate::{FabricError, Rgb, Vec3};
+use lobes::SetConsts;
 use std::f32::consts::FRAC_1_PI;
 
 /// Q below this gives F = 0 (spec section 4).
@@ -34,6 +35,10 @@ pub struct Fabric {
     sets: [ThreadSet; 2],
     /// Both sets' nodes packed for evaluation.
     packed: PackedNodes,
+    /// Sampling's constants of each set and the gap lobe's energy per unit `wo.z`
+    /// (`(1 - a_1 - a_2) mean(gap)`), computed once instead of at every `wo`.
+    set_consts: [SetConsts; 2],
+    gap_per_cos: f32,
     /// The instruction set evaluation runs on, detected when the fabric is built.
     dispatch: Dispatch,
 }
@@ -74,10 +79,15 @@ impl Fabric {
             )
         });
         let packed = PackedNodes::new(&sets);
+        let set_consts = [0, 1].map(|j| SetConsts::new(&params.threads[j]));
+        let gap_share = (1.0 - set_consts[0].coverage - set_consts[1].coverage).max(0.0);
+        let gap_per_cos = gap_share * (params.gap.element_sum() / 3.0);
         Ok(Fabric {
             params,
             sets,
             packed,
+            set_consts,
+            gap_per_cos,
             dispatch: Dispatch::best(),
         })
     }
