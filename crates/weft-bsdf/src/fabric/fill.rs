@@ -1,8 +1,11 @@
 //! The node lobes of one `wo` computed on lanes: [`NodeLobes::new`] for a vector of nodes
 //! at once, at the width the fabric's level dispatches to, with the bits of the one-node
 //! function in every lane that keeps energy (a test checks it), appended in node order
-//! as `Outgoing::lobes_with_energy` appends them. Only the sine and cosine of the lobes'
-//! mean angles stay one lane at a time (`fastmath::sin_cos` reduces in f64).
+//! as `Outgoing::lobes_with_energy` appends them. The nodes are read from the fabric's
+//! [`PackedNodes`](crate::thread::PackedNodes), whose rows the evaluation loads too, and
+//! each set's constants are blended from two splats by the weft mask. The sine and cosine of the lobes'
+//! mean angles are `fastmath::sin_cos_lanes`, whose reduction runs in f64 as
+//! `fastmath::sin_cos`'s does.
 
 use super::Fabric;
 use super::density::horizon_share;
@@ -11,25 +14,17 @@ use super::lobes::{
     VOLUME_SCALE,
 };
 use super::table::LobeSink;
-use crate::curve::Node;
-use crate::fastmath::{atan2, sin_cos};
+use crate::fastmath::{atan2, sin_cos_lanes};
 use crate::frame::{NodeFrame, SetDir};
 use crate::lanes::Lane;
 use crate::params::FresnelMode;
 use crate::simd::LaneOp;
+use crate::thread::PackedNodes;
 use crate::warp::TruncatedNormal;
 use std::f32::consts::FRAC_PI_2;
 
 /// The widest vector of any level.
 const MAX_LANES: usize = 16;
-
-/// A placeholder for the lanes past the nodes.
-const UNUSED: Node = Node {
-    offset: 0.0,
-    cos_a: 1.0,
-    sin_a: 0.0,
-    weight: 0.0,
-};
 
 /// Appends the lobes with energy of every node of `fabric` seen from `wo` (in each set's
 /// frame) to `table`, in node order, warp first.
@@ -61,32 +56,45 @@ impl<T: LobeSink> LaneOp for Fill<'_, T> {
     #[inline(always)]
     fn run<L: Lane, H: Lane>(self) {
         let schlick = self.fabric.params().fresnel == FresnelMode::Schlick;
-        let mut nodes = [(0usize, UNUSED); MAX_LANES];
-        let mut len = 0;
-        for (j, set) in self.fabric.sets.iter().enumerate() {
-            if self.consts[j].coverage == 0.0 {
-                continue;
-            }
-            for node in &set.nodes {
-                nodes[len] = (j, *node);
-                len += 1;
-                if len == L::WIDTH {
-                    flush::<L, T>(schlick, &nodes[..len], self.consts, self.wo, self.table);
-                    len = 0;
-                }
-            }
-        }
-        if len > 0 {
-            flush::<L, T>(schlick, &nodes[..len], self.consts, self.wo, self.table);
+        let packed = &self.fabric.packed;
+        // The packed nodes are the warp's (unless its coverage is 0), then the weft's.
+        let sets = &self.fabric.sets;
+        let warp = if sets[0].coverage == 0.0 {
+            0
+        } else {
+            sets[0].nodes.len()
+        };
+        let mut first = 0;
+        while first < packed.count() {
+            let nodes = Nodes {
+                packed,
+                first,
+                len: (packed.count() - first).min(L::WIDTH),
+                warp,
+            };
+            flush::<L, T>(schlick, nodes, self.consts, self.wo, self.table);
+            first += L::WIDTH;
         }
     }
 }
 
-/// The lobes with energy of `nodes` (at most `L::WIDTH`), appended to `table`.
+/// A vector of packed nodes: the fabric's [`PackedNodes`], the index of the first, how
+/// many of the lanes are nodes, and how many of the packed nodes are the warp's. (The
+/// lanes themselves are loaded where they are used: passed along, their 320 bytes were
+/// copied with `memcpy` at every vector.)
+#[derive(Clone, Copy)]
+struct Nodes<'a> {
+    packed: &'a PackedNodes,
+    first: usize,
+    len: usize,
+    warp: usize,
+}
+
+/// The lobes with energy of `nodes`, appended to `table`.
 #[inline(always)]
 fn flush<L: Lane, T: LobeSink>(
     schlick: bool,
-    nodes: &[(usize, Node)],
+    nodes: Nodes<'_>,
     consts: &[SetConsts; 2],
     wo: [SetDir; 2],
     table: &mut T,
@@ -126,34 +134,26 @@ fn fr<L: Lane, const SCHLICK: bool>(eta: L, cos_i: L) -> L {
     L::select(eta.abs().lt(s(f32::INFINITY)), f, one)
 }
 
-/// [`NodeLobes::new`] of the nodes `nodes` (set, node), at most `L::WIDTH` of them, one
-/// per lane, appended to `table` where their energy is positive (a lane whose node `wo`
+/// [`NodeLobes::new`] of the packed nodes `nodes`, one per lane, appended to `table` where their energy is positive (a lane whose node `wo`
 /// does not see gets energies 0, and the rest of its lobes would be of no use).
 #[inline(always)]
 fn node_lobes<L: Lane, T: LobeSink, const SCHLICK: bool>(
-    nodes: &[(usize, Node)],
+    nodes: Nodes<'_>,
     consts: &[SetConsts; 2],
     wo: [SetDir; 2],
     table: &mut T,
 ) {
-    #[inline(always)]
-    fn gather<L: Lane>(nodes: &[(usize, Node)], f: impl Fn(usize, &Node) -> f32) -> L {
-        let mut values = [0.0f32; MAX_LANES];
-        for (v, (j, n)) in values.iter_mut().zip(nodes) {
-            *v = f(*j, n);
-        }
-        L::load(&values)
-    }
     let s = L::splat;
     let (zero, one) = (s(0.0), s(1.0));
-    let (cos_a, sin_a) = (
-        gather::<L>(nodes, |_, n| n.cos_a),
-        gather::<L>(nodes, |_, n| n.sin_a),
-    );
+    let [cos_a, sin_a, warp_weight, weft_weight, weft] = nodes.packed.frames::<L>(nodes.first);
+    // Per set: the warp's value in the warp's lanes (and the padding's), the weft's in
+    // the weft's; two splats and a blend instead of a lane-by-lane gather.
+    let weft = weft.gt(s(0.5));
+    let pick = |f: &dyn Fn(&SetConsts) -> f32| L::select(weft, s(f(&consts[1])), s(f(&consts[0])));
     let (d, e, z) = (
-        gather::<L>(nodes, |j, _| wo[j].d),
-        gather::<L>(nodes, |j, _| wo[j].e),
-        gather::<L>(nodes, |j, _| wo[j].z),
+        L::select(weft, s(wo[1].d), s(wo[0].d)),
+        L::select(weft, s(wo[1].e), s(wo[0].e)),
+        L::select(weft, s(wo[1].z), s(wo[0].z)),
     );
     // NodeFrame::to_node.
     let (t, n, b) = (cos_a * d + sin_a * z, sin_a.negate() * d + cos_a * z, e);
@@ -161,63 +161,55 @@ fn node_lobes<L: Lane, T: LobeSink, const SCHLICK: bool>(
     let len = (t * t + n * n).sqrt();
     let p_o = L::select(len.gt(zero), (n / len).max(zero), zero);
     let cos_theta_o = (n * n + b * b).sqrt();
-    let seen = |x: L| {
-        L::select(
-            p_o.gt(zero),
-            L::select(cos_theta_o.gt(zero), L::select(n.gt(zero), x, zero), zero),
-            zero,
-        )
-    };
+    // F vanishes unless P_o > 0, cos(theta_o) > 0 and n > 0: one mask for the three
+    // energies.
+    let visible = L::select(
+        p_o.gt(zero),
+        L::select(cos_theta_o.gt(zero), L::select(n.gt(zero), one, zero), zero),
+        zero,
+    )
+    .gt(zero);
+    let seen = |x: L| L::select(visible, x, zero);
     let m_o = n / cos_theta_o;
     let theta_o = atan2(t, cos_theta_o);
     let mut means = [zero; 2];
     let mut normals = [[zero; 5]; 2];
     for k in 0..2 {
-        let mean = theta_o.negate() * gather::<L>(nodes, |j, _| consts[j].shrink[k]);
+        let mean = theta_o.negate() * pick(&|c| c.shrink[k]);
         means[k] = mean;
         normals[k] = TruncatedNormal::new_lanes(
-            gather::<L>(nodes, |j, _| consts[j].width[k]),
+            pick(&|c| c.width[k]),
             s(-FRAC_PI_2) - mean,
             s(FRAC_PI_2) - mean,
         );
     }
     let cos_half_phi_o = (s(0.5) * (one + m_o)).sqrt();
-    let eta = gather::<L>(nodes, |j, _| consts[j].eta);
+    let eta = pick(&|c| c.eta);
     let fr_in = fr::<L, SCHLICK>(eta, cos_theta_o);
     let eta_exit = (eta * eta - t * t).sqrt() / cos_theta_o;
     let ft_out = one - fr::<L, SCHLICK>(eta_exit, m_o);
-    let common = gather::<L>(nodes, |j, _| consts[j].coverage)
-        * gather::<L>(nodes, |_, n| n.weight)
-        * p_o
-        * m_o;
-    let transmitted = common * (one - fr_in) * ft_out * gather::<L>(nodes, |j, _| consts[j].albedo)
-        / cos_theta_o.max(s(MIN_COS_THETA_O));
+    let common = pick(&|c| c.coverage) * L::select(weft, weft_weight, warp_weight) * p_o * m_o;
+    let transmitted =
+        common * (one - fr_in) * ft_out * pick(&|c| c.albedo) / cos_theta_o.max(s(MIN_COS_THETA_O));
     // The share of a Gaussian lobe above the surface: 1 where sin(a) * mean >= 0, else
-    // the horizon share at the mean (its sine and cosine one lane at a time).
-    let above = |mean: L| {
-        let mut m = [0.0f32; MAX_LANES];
-        mean.store(&mut m);
-        let (mut sines, mut cosines) = ([0.0f32; MAX_LANES], [0.0f32; MAX_LANES]);
-        let up = (sin_a * mean).ge(zero);
-        let mut skip = [0.0f32; MAX_LANES];
-        L::select(up, one, zero).store(&mut skip);
-        for k in 0..L::WIDTH {
-            if skip[k] == 0.0 {
-                (sines[k], cosines[k]) = sin_cos(m[k]);
-            }
-        }
-        let share = horizon_share(cos_a, sin_a, L::load(&sines), L::load(&cosines));
-        L::select(up, one, share.max(s(MIN_HORIZON_SHARE)))
-    };
-    let kd = gather::<L>(nodes, |j, _| consts[j].kd);
+    // the horizon share at the mean. (A function, not a closure: as a closure it was
+    // compiled out of line, one call per vector and lobe, 17 M more instructions in
+    // `FabricSampler::reset` on the default scene.)
+    #[inline(always)]
+    fn above<L: Lane>(cos_a: L, sin_a: L, mean: L) -> L {
+        let up = (sin_a * mean).ge(L::splat(0.0));
+        let (sines, cosines) = sin_cos_lanes(mean);
+        let share = horizon_share(cos_a, sin_a, sines, cosines);
+        L::select(up, L::splat(1.0), share.max(L::splat(MIN_HORIZON_SHARE)))
+    }
+    let kd = pick(&|c| c.kd);
     let energy = [
-        seen(common * fr_in * s(SURFACE_SCALE) * cos_half_phi_o * above(means[0])),
-        seen(transmitted * (one - kd) * s(VOLUME_SCALE) * above(means[1])),
+        seen(common * fr_in * s(SURFACE_SCALE) * cos_half_phi_o * above(cos_a, sin_a, means[0])),
+        seen(transmitted * (one - kd) * s(VOLUME_SCALE) * above(cos_a, sin_a, means[1])),
         seen(transmitted * kd * s(DIFFUSE_SCALE) * s(0.5) * (one + cos_a)),
     ];
-    let broad = gather::<L>(nodes, |j, _| consts[j].breadth[0]) * energy[0]
-        + gather::<L>(nodes, |j, _| consts[j].breadth[1]) * energy[1]
-        + energy[2];
+    let broad =
+        pick(&|c| c.breadth[0]) * energy[0] + pick(&|c| c.breadth[1]) * energy[1] + energy[2];
 
     // One lobe per lane.
     let lanes = |x: L| {
@@ -239,12 +231,9 @@ fn node_lobes<L: Lane, T: LobeSink, const SCHLICK: bool>(
         [n[0][k], n[1][k], n[2][k], n[3][k], n[4][k]]
     };
     // Only the lobes with energy, as `Outgoing::lobes_with_energy` keeps them.
-    let kept = nodes
-        .iter()
-        .enumerate()
-        .filter(|&(k, _)| en[0][k] + en[1][k] + en[2][k] > 0.0);
-    table.append(kept.map(|(k, &(j, _))| NodeLobes {
-        set: j,
+    let kept = (0..nodes.len).filter(|&k| en[0][k] + en[1][k] + en[2][k] > 0.0);
+    table.append(kept.map(|k| NodeLobes {
+        set: usize::from(nodes.first + k >= nodes.warp),
         frame: NodeFrame {
             cos_a: ca[k],
             sin_a: sa[k],
