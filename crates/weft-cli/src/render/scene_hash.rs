@@ -20,7 +20,13 @@
 //!    (the splatted Gaussian with weights of IEEE `f64` arithmetic; weft before the
 //!    splatting film wrote `gaussian`, and with weights of libm's `expf`,
 //!    `gaussian-splat`) and its radius and sigma: f32 each), then, unless it is the independent sampler
-//!    (so that hashes from before samplers stay valid), `sampler` and its name (`sobol`).
+//!    (so that hashes from before samplers stay valid), `sampler` and its name (`sobol`);
+//! 5. only for a scene whose paths take one light sample per group of lights at their
+//!    first vertex (`Scene::splits_light_groups`: finite lights and lights at infinity,
+//!    picked at each point), `light samples` and `one per group at the first vertex`, so
+//!    that checkpoints and parts of wefts that took one light sample there (same version
+//!    number, other pixels) do not mix with these, while the hashes of other scenes stay
+//!    what they were.
 //!
 //! Not hashed: `spp`, `threads` and `tile_size`, which do not change a pixel's value at a
 //! given sample count; and the seeds (`seed`, `seed_offset`), so that batches of one scene
@@ -40,21 +46,24 @@ pub fn scene_hash(
     inputs: Option<&[PathBuf]>,
     defines: &[(String, String)],
     settings: &RenderSettings,
+    light_groups_split: bool,
 ) -> Result<[u8; 16]> {
     let read = |path: &Path| {
         std::fs::read(path).with_context(|| format!("reading {} to hash the scene", path.display()))
     };
-    digest(env!("CARGO_PKG_VERSION"), inputs, read, defines, settings)
+    let version = env!("CARGO_PKG_VERSION");
+    digest(version, inputs, read, defines, settings, light_groups_split)
 }
 
 /// [`scene_hash`] as weft `version` computes it, with `read` giving each input file's
-/// content.
+/// content (`light_groups_split`: [`weft_render::Scene::splits_light_groups`]).
 fn digest(
     version: &str,
     inputs: Option<&[PathBuf]>,
     read: impl Fn(&Path) -> Result<Vec<u8>>,
     defines: &[(String, String)],
     settings: &RenderSettings,
+    light_groups_split: bool,
 ) -> Result<[u8; 16]> {
     let mut h = Fields(Xxh3::new());
     h.text("weft scene hash 2");
@@ -150,6 +159,10 @@ fn digest(
             h.text("sobol");
         }
     }
+    if light_groups_split {
+        h.text("light samples");
+        h.text("one per group at the first vertex");
+    }
     Ok(h.0.digest128().to_le_bytes())
 }
 
@@ -230,7 +243,7 @@ mod tests {
             .map(|(n, v)| (n.to_string(), v.to_string()))
             .collect();
         let read = |path: &Path| Ok(path.as_os_str().as_encoded_bytes().to_vec());
-        digest("0.1.0", paths.as_deref(), read, &defines, settings).unwrap()
+        digest("0.1.0", paths.as_deref(), read, &defines, settings, false).unwrap()
     }
 
     fn hash(settings: &RenderSettings) -> [u8; 16] {
@@ -377,7 +390,7 @@ mod tests {
         }
         let read = |path: &Path| Ok(path.as_os_str().as_encoded_bytes().to_vec());
         let paths = [PathBuf::from("<scene/>")];
-        let newer = digest("0.1.1", Some(&paths), read, &[], &s).unwrap();
+        let newer = digest("0.1.1", Some(&paths), read, &[], &s, false).unwrap();
         assert!(
             !seen.contains(&newer),
             "another weft version gives a hash seen before"
@@ -392,11 +405,12 @@ mod tests {
         std::fs::write(&a, "<scene/>").unwrap();
         std::fs::write(&b, "<scene/>").unwrap();
         let s = settings();
-        let of = |path: &PathBuf| scene_hash(Some(std::slice::from_ref(path)), &[], &s).unwrap();
+        let of =
+            |path: &PathBuf| scene_hash(Some(std::slice::from_ref(path)), &[], &s, false).unwrap();
         assert_eq!(of(&a), of(&b));
         std::fs::write(&b, "<scene />").unwrap();
         assert_ne!(of(&a), of(&b));
-        let error = scene_hash(Some(&[dir.join("missing.xml")]), &[], &s).unwrap_err();
+        let error = scene_hash(Some(&[dir.join("missing.xml")]), &[], &s, false).unwrap_err();
         assert!(
             format!("{error:#}").contains("to hash the scene"),
             "{error:#}"
@@ -423,6 +437,31 @@ mod tests {
         sobol.sampler = SamplerKind::Sobol;
         let h = of(Some(&["<scene/>"]), &[("a", "1")], &sobol);
         assert_eq!(hex(&h), "301340ef941183cf184491374141194a");
+        // And for a scene that takes one light sample per group at the first vertex: two
+        // more fields, `light samples` and `one per group at the first vertex` (the same
+        // script).
+        let read = |path: &Path| Ok(path.as_os_str().as_encoded_bytes().to_vec());
+        let (paths, defines) = ([PathBuf::from("<scene/>")], [("a".into(), "1".into())]);
+        let h = digest("0.1.0", Some(&paths), read, &defines, &sobol, true).unwrap();
+        assert_eq!(hex(&h), "0d7eb1a2c5e3ffc059ad6a0f40428ead");
+    }
+
+    #[test]
+    fn a_scene_of_both_light_groups_is_hashed_apart() {
+        // The built-in scene has a key light and an environment map: its paths take one
+        // light sample per group, and its hash is not the one-sample weft's. A scene of
+        // one light group keeps its hash.
+        let scene = weft_render::default_scene().unwrap();
+        assert!(scene.splits_light_groups());
+        let s = weft_render::default_settings();
+        let split = scene_hash(None, &[], &s, true).unwrap();
+        let one = scene_hash(None, &[], &s, false).unwrap();
+        assert_ne!(split, one);
+        let read = |_: &Path| Ok(Vec::new());
+        assert_eq!(
+            one,
+            digest(env!("CARGO_PKG_VERSION"), None, read, &[], &s, false).unwrap()
+        );
     }
 
     #[test]

@@ -67,7 +67,12 @@ impl Setup {
         if settings.filter.reconstruction() == Reconstruction::Splat {
             settings.tile_size = settings.tile_size.max(SPLAT_TILE_SIZE);
         }
-        let hash = scene_hash(inputs.as_deref(), &job.defines, &settings)?;
+        let hash = scene_hash(
+            inputs.as_deref(),
+            &job.defines,
+            &settings,
+            scene.splits_light_groups(),
+        )?;
         let inputs = inputs.unwrap_or_default();
         let name = job.scene.as_deref().map_or_else(
             || "the default scene".to_owned(),

@@ -402,6 +402,14 @@ impl Scene {
         self.tris.len()
     }
 
+    /// Whether a path's first vertex takes one light sample per group of lights (finite
+    /// lights, lights at infinity) rather than one among all: when the lights are picked
+    /// at each point and both groups have lights with power. Such a scene's images differ
+    /// from those of a weft that took one sample there (the scene hash says so).
+    pub fn splits_light_groups(&self) -> bool {
+        self.light_sampler.splits_groups()
+    }
+
     /// Number of instances.
     pub fn instance_count(&self) -> usize {
         self.instances.as_ref().map_or(0, Instances::len)

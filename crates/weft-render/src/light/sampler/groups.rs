@@ -34,7 +34,7 @@ impl PerPoint {
 
 impl LightSampler {
     /// Whether the path tracer takes one light sample per group (finite lights, lights
-    /// at infinity) at each vertex, with [`LightSampler::sample_li_in`]: when the lights
+    /// at infinity) at a path's first vertex, with [`LightSampler::sample_li_in`]: when the lights
     /// are selected at each point and both groups have lights with power.
     #[inline]
     pub fn splits_groups(&self) -> bool {
