@@ -115,25 +115,24 @@ impl PathTracer<'_> {
             let mut at = ShadingPoint::new(it.p, bsdf.reflecting_side());
             let mut origins = RayOrigins::default();
             if flags.has_density() && !scene.lights.is_empty() {
-                let groups = [(Some(0), Some((u_light, u_light2))), (Some(1), u_second)];
-                let picks = if split {
-                    groups
-                } else {
-                    [(None, Some((u_light, u_light2))), (None, None)]
+                let mut direct = |group, u| {
+                    l += beta
+                        * self.sample_direct(
+                            &mut rays,
+                            &it,
+                            &mut origins,
+                            &mut at,
+                            &bsdf,
+                            group,
+                            u,
+                        );
                 };
-                for (group, u) in picks {
-                    if let Some(u) = u {
-                        l += beta
-                            * self.sample_direct(
-                                &mut rays,
-                                &it,
-                                &mut origins,
-                                &mut at,
-                                &bsdf,
-                                group,
-                                u,
-                            );
+                match u_second {
+                    Some(u) => {
+                        direct(Some(0), (u_light, u_light2));
+                        direct(Some(1), u);
                     }
+                    None => direct(None, (u_light, u_light2)),
                 }
             }
 
