@@ -185,6 +185,7 @@ import sys, time
 import mitsuba as mi
 import drjit as dr
 variant, scene, res, spp, out = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), sys.argv[5]
+seed = int(sys.argv[6]) if len(sys.argv) > 6 else 0
 mi.set_variant(variant)
 s = mi.load_file(scene, res=res, spp=spp)
 def go(seed):
@@ -194,7 +195,7 @@ def go(seed):
     return img
 go(1)
 t0 = time.perf_counter()
-img = go(0)
+img = go(seed)
 print(time.perf_counter() - t0)
 if out != "-":
     mi.Bitmap(img).write(out)
@@ -212,9 +213,17 @@ def rgb(path):
         return np.stack([np.array(chans[c], dtype=np.float64)[..., 0] for c in "RGB"], -1)
     return np.array(b, dtype=np.float64)[..., :3]
 img, ref, spp, ref_spp = rgb(sys.argv[1]), rgb(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4])
-e = np.mean((img - ref) ** 2 / (ref ** 2 + 1e-2))
-# The reference's own noise adds spp/ref_spp of the image's variance: take it out.
-print(e / (1.0 + spp / ref_spp))
+def raw(x):
+    return np.mean((x - ref) ** 2 / (ref ** 2 + 1e-2))
+if len(sys.argv) > 5:
+    # The reference's own noise, estimated from an image of the reference's estimator at
+    # `spp` (its error is v/spp + v/ref_spp), is subtracted from an image of another
+    # estimator, whose variance is not v/spp.
+    f = spp / ref_spp
+    print(raw(img) - raw(rgb(sys.argv[5])) * f / (1.0 + f))
+else:
+    # Same estimator as the reference: its noise adds spp/ref_spp of the image's variance.
+    print(raw(img) / (1.0 + spp / ref_spp))
 EOF
 
 # weft's render time: the loop alone ("N spp, T s, ..." on stderr), load excluded.
@@ -224,8 +233,8 @@ weft_render() { # scene res spp out [args...]
     (cd "$tmp" && "$WEFT" render "$scene" -D res="$r" --spp "$spp" -o "$out" "$@" 2>&1) |
         sed -n 's/^weft: [0-9]* spp, \([0-9.]*\) s,.*/\1/p'
 }
-mi_render() { # scene res spp out
-    (cd "$tmp" && "$MITSUBA_PYTHON" mi_render.py "$variant" "$1" "$2" "$3" "$4")
+mi_render() { # scene res spp out [seed]
+    (cd "$tmp" && "$MITSUBA_PYTHON" mi_render.py "$variant" "$@")
 }
 
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
@@ -276,16 +285,27 @@ sed 's/rfilter type="gaussian"/rfilter type="box"/' "$tmp/cornell.xml" >"$tmp/co
 # The scene files ask for the independent sampler (as `cornell_box()` does); weft's Sobol
 # sampler is asked for on the command line.
 samplers=("")
-if "$WEFT" render --help | grep -q -- --sampler; then samplers=("--sampler sobol" "--sampler independent"); fi
+# The independent image goes first: it is the reference's estimator, whose error gives the
+# reference's own noise, which is taken out of the Sobol image's error.
+if "$WEFT" render --help | grep -q -- --sampler; then samplers=("--sampler independent" "--sampler sobol"); fi
 for scene in cornell cornell-box-filter; do
     echo "$scene: references, $ref_spp spp at ${q_res}x$q_res ..."
-    weft_render $scene.xml $q_res $ref_spp wref.png >/dev/null
-    mi_render $scene.xml $q_res $ref_spp "$tmp/mref.exr" >/dev/null
+    # References from other seeds than the images: weft's samples are a function of
+    # (seed, pixel, sample index), so a 64-spp image of the same seed would be the first 64
+    # samples of its reference, and its error would look smaller than it is.
+    weft_render $scene.xml $q_res $ref_spp wref.png --seed 1009 >/dev/null
+    mi_render $scene.xml $q_res $ref_spp "$tmp/mref.exr" 1009 >/dev/null
     for extra in "${samplers[@]}"; do
         # shellcheck disable=SC2086
         w=$(weft_render $scene.xml $q_res $q_spp wq.png $extra)
         m=$(mi_render $scene.xml $q_res $q_spp "$tmp/mq.exr")
-        ew=$("$MITSUBA_PYTHON" "$tmp/relmse.py" "$tmp/wq.exr" "$tmp/wref.exr" $q_spp $ref_spp)
+        same=()
+        if [[ $extra == "--sampler independent" ]]; then
+            cp "$tmp/wq.exr" "$tmp/wq-independent.exr"
+        elif [[ -n $extra ]]; then
+            same=("$tmp/wq-independent.exr")
+        fi
+        ew=$("$MITSUBA_PYTHON" "$tmp/relmse.py" "$tmp/wq.exr" "$tmp/wref.exr" $q_spp $ref_spp "${same[@]}")
         em=$("$MITSUBA_PYTHON" "$tmp/relmse.py" "$tmp/mq.exr" "$tmp/mref.exr" $q_spp $ref_spp)
         awk -v w="$w" -v m="$m" -v ew="$ew" -v em="$em" -v x="${extra:-scene sampler}" 'BEGIN {
             printf "  %d spp, weft (%s): relMSE %.3e in %.3f s; mitsuba: relMSE %.3e in %.3f s\n", '"$q_spp"', x, ew, w, em, m
