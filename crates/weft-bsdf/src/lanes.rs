@@ -64,7 +64,9 @@ pub(crate) trait Lane:
     fn lt(self, rhs: Self) -> Self::Mask;
     /// `t` where `mask` holds, `f` elsewhere.
     fn select(mask: Self::Mask, t: Self, f: Self) -> Self;
-    /// `2^n` for lanes holding integers `n` in [-126, 127].
+    /// `2^n` for lanes holding integers `n` in [-126, 127]. (Inlined: as a call, callgrind
+    /// counted 19 instructions per call, 921,674 calls on the default scene.)
+    #[inline(always)]
     fn exp2_int(self) -> Self {
         (self + Self::splat(127.0 + POW2_23)).biased_exp2()
     }

@@ -147,11 +147,16 @@ impl TruncatedNormal {
         }
     }
 
-    /// The two constants of [`TruncatedNormal::density`]: `(norm, inv_two_var)`, for
-    /// [`normal_density`] on lanes.
-    #[inline]
-    pub fn density_consts(&self) -> (f32, f32) {
-        (self.norm, self.inv_two_var)
+    /// The parts [`TruncatedNormal::from_parts`] takes.
+    #[cfg(test)]
+    pub fn parts(&self) -> [f32; 5] {
+        [
+            self.scale,
+            self.inv_two_var,
+            self.norm,
+            self.erf_lo,
+            self.erf_span,
+        ]
     }
 
     /// The mass of the untruncated distribution inside `[lo, hi]`: the density of the

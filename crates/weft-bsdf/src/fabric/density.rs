@@ -3,7 +3,10 @@
 //! function in every lane (a test checks it), summed in node order as the one-node loop
 //! sums them.
 
-use super::lobes::{COS_THETA_ACCEPT, MIN_AZIMUTH_SHARE, MIN_COS_THETA_I, NodeLobes};
+use super::lobes::{COS_THETA_ACCEPT, MIN_AZIMUTH_SHARE, MIN_COS_THETA_I};
+use super::table::{
+    COS_A, ENERGY, INV_TWO_VAR, LobeBlock, MAX_LANES, MEAN, NORM, NORMAL, SET, SIN_A,
+};
 use crate::fastmath::atan2;
 use crate::frame::SetDir;
 use crate::lanes::Lane;
@@ -11,17 +14,15 @@ use crate::simd::{Dispatch, LaneOp};
 use crate::warp::normal_density;
 use std::f32::consts::FRAC_1_PI;
 
-/// The widest vector of any level.
-const MAX_LANES: usize = 16;
-
-/// `sum_k lobes[k].density(wi[lobes[k].set])`, summed from 0 in node order.
+/// `sum_k lobes[k].density(wi[lobes[k].set])` over the lobes of `blocks`, summed from 0
+/// in node order.
 #[inline]
-pub(super) fn density_sum(dispatch: Dispatch, lobes: &[NodeLobes], wi: [SetDir; 2]) -> f32 {
-    dispatch.run(DensitySum { lobes, wi })
+pub(super) fn density_sum(dispatch: Dispatch, blocks: &[LobeBlock], wi: [SetDir; 2]) -> f32 {
+    dispatch.run(DensitySum { blocks, wi })
 }
 
 struct DensitySum<'a> {
-    lobes: &'a [NodeLobes],
+    blocks: &'a [LobeBlock],
     wi: [SetDir; 2],
 }
 
@@ -32,34 +33,34 @@ impl LaneOp for DensitySum<'_> {
     fn run<L: Lane, H: Lane>(self) -> f32 {
         let mut sum = 0.0f32;
         let mut values = [0.0f32; MAX_LANES];
-        for part in self.lobes.chunks(L::WIDTH) {
-            densities::<L>(part, self.wi).store(&mut values);
-            for &v in &values[..part.len()] {
-                sum += v;
+        for block in self.blocks {
+            let mut first = 0;
+            while first < block.len() {
+                densities::<L>(block, first, self.wi).store(&mut values);
+                for &v in &values[..(block.len() - first).min(L::WIDTH)] {
+                    sum += v;
+                }
+                first += L::WIDTH;
             }
         }
         sum
     }
 }
 
-/// [`NodeLobes::density`] of the nodes `lobes` (at most `L::WIDTH`; the lanes past them
-/// get a node without energy, density 0), one per lane, at `wi` in each set's frame.
+/// [`NodeLobes::density`](super::lobes::NodeLobes::density) of the `L::WIDTH` lobes of
+/// `block` from lobe `first` on (a multiple of `L::WIDTH`; lanes past the block's
+/// length compute from whatever the columns hold there), one per lane, at `wi` in each
+/// set's frame.
 #[inline(always)]
-fn densities<L: Lane>(lobes: &[NodeLobes], wi: [SetDir; 2]) -> L {
-    let field = |f: &dyn Fn(&NodeLobes) -> f32| {
-        let mut values = [0.0f32; MAX_LANES];
-        for (v, l) in values.iter_mut().zip(lobes) {
-            *v = f(l);
-        }
-        L::load(&values)
-    };
+fn densities<L: Lane>(block: &LobeBlock, first: usize, wi: [SetDir; 2]) -> L {
+    let field = |c: usize| L::load(&block.column(c)[first..]);
     let s = L::splat;
     let zero = s(0.0);
-    let weft = field(&|l| l.set as f32).gt(s(0.5));
+    let weft = field(SET).gt(s(0.5));
     let pick = |a: f32, b: f32| L::select(weft, s(b), s(a));
     let (d, e, z) = (pick(wi[0].d, wi[1].d), pick(wi[0].e, wi[1].e), s(wi[0].z));
-    let (cos_a, sin_a) = (field(&|l| l.frame.cos_a), field(&|l| l.frame.sin_a));
-    let energy = [0, 1, 2].map(|k| field(&|l| l.energy[k]));
+    let (cos_a, sin_a) = (field(COS_A), field(SIN_A));
+    let energy = ENERGY.map(field);
     let total = energy[0] + energy[1] + energy[2];
 
     // NodeFrame::to_node.
@@ -74,9 +75,9 @@ fn densities<L: Lane>(lobes: &[NodeLobes], wi: [SetDir; 2]) -> L {
     let share = horizon_share(cos_a, sin_a, sin_theta_i, cos_theta_i).max(s(MIN_AZIMUTH_SHARE));
     let shared = s(0.5) * n / (cos_theta_i * cos_theta_i.max(s(COS_THETA_ACCEPT)) * share);
     for (k, &e_k) in energy[..2].iter().enumerate() {
-        let mean = field(&|l| l.theta_mean[k]);
-        let norm = field(&|l| l.theta[k].density_consts().0);
-        let inv_two_var = field(&|l| l.theta[k].density_consts().1);
+        let mean = field(MEAN[k]);
+        let norm = field(NORMAL[k] + NORM);
+        let inv_two_var = field(NORMAL[k] + INV_TWO_VAR);
         let x = theta_i - mean;
         let with = p + e_k * normal_density(norm, inv_two_var, x) * shared;
         p = L::select(e_k.gt(zero), with, p);
@@ -103,7 +104,9 @@ pub(super) fn horizon_share<L: Lane>(cos_a: L, sin_a: L, sin_theta: L, cos_theta
 mod tests {
     use super::*;
     use crate::fabric::Fabric;
+    use crate::fabric::lobes::NodeLobes;
     use crate::fabric::mixture::Outgoing;
+    use crate::fabric::table::INLINE_NODES;
     use crate::simd::SimdLevel;
     use crate::{PRESET_KEYS, Vec3};
 
@@ -126,7 +129,7 @@ mod tests {
 
     /// Each node's density at one `wi`, as bits, on the lanes of the level it runs on.
     struct Each<'a> {
-        lobes: &'a [NodeLobes],
+        blocks: &'a [LobeBlock],
         wi: [SetDir; 2],
     }
 
@@ -134,13 +137,30 @@ mod tests {
         type Output = Vec<u32>;
         fn run<L: Lane, H: Lane>(self) -> Vec<u32> {
             let mut out = Vec::new();
-            for part in self.lobes.chunks(L::WIDTH) {
-                let mut values = [0.0f32; MAX_LANES];
-                densities::<L>(part, self.wi).store(&mut values);
-                out.extend(values[..part.len()].iter().map(|v| v.to_bits()));
+            for block in self.blocks {
+                for first in (0..block.len()).step_by(L::WIDTH) {
+                    let mut values = [0.0f32; MAX_LANES];
+                    densities::<L>(block, first, self.wi).store(&mut values);
+                    let len = (block.len() - first).min(L::WIDTH);
+                    out.extend(values[..len].iter().map(|v| v.to_bits()));
+                }
             }
             out
         }
+    }
+
+    /// `lobes` in blocks, as a table keeps them.
+    fn blocks(lobes: &[NodeLobes]) -> Vec<LobeBlock> {
+        lobes
+            .chunks(INLINE_NODES)
+            .map(|part| {
+                let mut block = LobeBlock::new();
+                for l in part {
+                    block.push(l);
+                }
+                block
+            })
+            .collect()
     }
 
     #[test]
@@ -156,6 +176,7 @@ mod tests {
                 let out = Outgoing::new(&fabric, wo).unwrap();
                 // Every node, those without energy too.
                 let lobes: Vec<NodeLobes> = out.node_lobes(&fabric).collect();
+                let table = blocks(&lobes);
                 for &wi in &dirs {
                     let wi_sets = [SetDir::new(0, wi), SetDir::new(1, wi)];
                     let want: Vec<u32> = lobes
@@ -168,11 +189,11 @@ mod tests {
                     }
                     for &d in &levels {
                         let each = d.run(Each {
-                            lobes: &lobes,
+                            blocks: &table,
                             wi: wi_sets,
                         });
                         assert_eq!(each, want, "{key} {:?}: {wi} {wo}", d.level());
-                        let got = density_sum(d, &lobes, wi_sets);
+                        let got = density_sum(d, &table, wi_sets);
                         assert_eq!(got.to_bits(), sum.to_bits(), "{key} {:?}", d.level());
                     }
                 }

@@ -1,4 +1,4 @@
-//! The node lobes of one `wo` computed on lanes: [`NodeLobes::new`] for a vector of nodes
+//! The node lobes of one `wo` computed on lanes: [`NodeLobes::new`](super::lobes::NodeLobes::new) for a vector of nodes
 //! at once, at the width the fabric's level dispatches to, with the bits of the one-node
 //! function in every lane that keeps energy (a test checks it), appended in node order
 //! as `Outgoing::lobes_with_energy` appends them. The nodes are read from the fabric's
@@ -10,21 +10,17 @@
 use super::Fabric;
 use super::density::horizon_share;
 use super::lobes::{
-    DIFFUSE_SCALE, MIN_COS_THETA_O, MIN_HORIZON_SHARE, NodeLobes, SURFACE_SCALE, SetConsts,
-    VOLUME_SCALE,
+    DIFFUSE_SCALE, MIN_COS_THETA_O, MIN_HORIZON_SHARE, SURFACE_SCALE, SetConsts, VOLUME_SCALE,
 };
 use super::table::LobeSink;
 use crate::fastmath::{atan2, sin_cos_lanes};
-use crate::frame::{NodeFrame, SetDir};
+use crate::frame::SetDir;
 use crate::lanes::Lane;
 use crate::params::FresnelMode;
 use crate::simd::LaneOp;
 use crate::thread::PackedNodes;
 use crate::warp::TruncatedNormal;
 use std::f32::consts::FRAC_PI_2;
-
-/// The widest vector of any level.
-const MAX_LANES: usize = 16;
 
 /// Appends the lobes with energy of every node of `fabric` seen from `wo` (in each set's
 /// frame) to `table`, in node order, warp first.
@@ -57,20 +53,12 @@ impl<T: LobeSink> LaneOp for Fill<'_, T> {
     fn run<L: Lane, H: Lane>(self) {
         let schlick = self.fabric.params().fresnel == FresnelMode::Schlick;
         let packed = &self.fabric.packed;
-        // The packed nodes are the warp's (unless its coverage is 0), then the weft's.
-        let sets = &self.fabric.sets;
-        let warp = if sets[0].coverage == 0.0 {
-            0
-        } else {
-            sets[0].nodes.len()
-        };
         let mut first = 0;
         while first < packed.count() {
             let nodes = Nodes {
                 packed,
                 first,
                 len: (packed.count() - first).min(L::WIDTH),
-                warp,
             };
             flush::<L, T>(schlick, nodes, self.consts, self.wo, self.table);
             first += L::WIDTH;
@@ -78,8 +66,8 @@ impl<T: LobeSink> LaneOp for Fill<'_, T> {
     }
 }
 
-/// A vector of packed nodes: the fabric's [`PackedNodes`], the index of the first, how
-/// many of the lanes are nodes, and how many of the packed nodes are the warp's. (The
+/// A vector of packed nodes: the fabric's [`PackedNodes`], the index of the first, and how
+/// many of the lanes are nodes (each lane's set is the packed weft row). (The
 /// lanes themselves are loaded where they are used: passed along, their 320 bytes were
 /// copied with `memcpy` at every vector.)
 #[derive(Clone, Copy)]
@@ -87,7 +75,6 @@ struct Nodes<'a> {
     packed: &'a PackedNodes,
     first: usize,
     len: usize,
-    warp: usize,
 }
 
 /// The lobes with energy of `nodes`, appended to `table`.
@@ -134,7 +121,7 @@ fn fr<L: Lane, const SCHLICK: bool>(eta: L, cos_i: L) -> L {
     L::select(eta.abs().lt(s(f32::INFINITY)), f, one)
 }
 
-/// [`NodeLobes::new`] of the packed nodes `nodes`, one per lane, appended to `table` where their energy is positive (a lane whose node `wo`
+/// [`NodeLobes::new`](super::lobes::NodeLobes::new) of the packed nodes `nodes`, one per lane, appended to `table` where their energy is positive (a lane whose node `wo`
 /// does not see gets energies 0, and the rest of its lobes would be of no use).
 #[inline(always)]
 fn node_lobes<L: Lane, T: LobeSink, const SCHLICK: bool>(
@@ -148,6 +135,7 @@ fn node_lobes<L: Lane, T: LobeSink, const SCHLICK: bool>(
     let [cos_a, sin_a, warp_weight, weft_weight, weft] = nodes.packed.frames::<L>(nodes.first);
     // Per set: the warp's value in the warp's lanes (and the padding's), the weft's in
     // the weft's; two splats and a blend instead of a lane-by-lane gather.
+    let weft_lanes = weft;
     let weft = weft.gt(s(0.5));
     let pick = |f: &dyn Fn(&SetConsts) -> f32| L::select(weft, s(f(&consts[1])), s(f(&consts[0])));
     let (d, e, z) = (
@@ -211,48 +199,43 @@ fn node_lobes<L: Lane, T: LobeSink, const SCHLICK: bool>(
     let broad =
         pick(&|c| c.breadth[0]) * energy[0] + pick(&|c| c.breadth[1]) * energy[1] + energy[2];
 
-    // One lobe per lane.
-    let lanes = |x: L| {
-        let mut v = [0.0f32; MAX_LANES];
-        x.store(&mut v);
-        v
-    };
-    let (ca, sa, th, br) = (lanes(cos_a), lanes(sin_a), lanes(theta_o), lanes(broad));
-    let (mean0, mean1) = (lanes(means[0]), lanes(means[1]));
-    let en = [lanes(energy[0]), lanes(energy[1]), lanes(energy[2])];
-    let mut normal = [[[0.0f32; MAX_LANES]; 5]; 2];
-    for (out, parts) in normal.iter_mut().zip(&normals) {
-        for (o, &p) in out.iter_mut().zip(parts) {
-            *o = lanes(p);
-        }
-    }
-    let parts = |l: usize, k: usize| {
-        let n = &normal[l];
-        [n[0][k], n[1][k], n[2][k], n[3][k], n[4][k]]
-    };
-    // Only the lobes with energy, as `Outgoing::lobes_with_energy` keeps them.
-    let kept = (0..nodes.len).filter(|&k| en[0][k] + en[1][k] + en[2][k] > 0.0);
-    table.append(kept.map(|k| NodeLobes {
-        set: usize::from(nodes.first + k >= nodes.warp),
-        frame: NodeFrame {
-            cos_a: ca[k],
-            sin_a: sa[k],
-        },
-        theta_o: th[k],
-        theta_mean: [mean0[k], mean1[k]],
-        theta: [
-            TruncatedNormal::from_parts(parts(0, k)),
-            TruncatedNormal::from_parts(parts(1, k)),
+    // Stored as the table's columns where the nodes go, those without energy with
+    // energies and broad part +0 (see `table`).
+    let kept = (energy[0] + energy[1] + energy[2]).gt(zero);
+    let kept = |x: L| L::select(kept, x, zero);
+    let [n0, n1] = normals;
+    table.store(
+        nodes.first,
+        nodes.len,
+        &[
+            weft_lanes,
+            cos_a,
+            sin_a,
+            theta_o,
+            means[0],
+            means[1],
+            n0[0],
+            n0[1],
+            n0[2],
+            n0[3],
+            n0[4],
+            n1[0],
+            n1[1],
+            n1[2],
+            n1[3],
+            n1[4],
+            kept(broad),
+            kept(energy[0]),
+            kept(energy[1]),
+            kept(energy[2]),
         ],
-        broad: br[k],
-        energy: [en[0][k], en[1][k], en[2][k]],
-    }));
+    );
 }
 
 #[cfg(test)]
 mod tests {
     use super::super::mixture::Outgoing;
-    use super::super::table::{InlineLobes, Table};
+    use super::super::table::{INLINE_NODES, LobeBlock, Table};
     use super::*;
     use crate::simd::SimdLevel;
     use crate::{PRESET_KEYS, Vec3};
@@ -285,7 +268,11 @@ mod tests {
         let mut bare = crate::presets::preset("linen-plain").unwrap();
         bare.threads[1].coverage = 0.0;
         cases.push(bare);
-        let mut kept = 0;
+        // More nodes than one block holds: a table of several blocks.
+        let mut big = crate::presets::preset("velvet").unwrap();
+        big.tangent_samples = Some(80);
+        cases.push(big);
+        let (mut kept, mut most) = (0, 0);
         for p in cases {
             let fabric = Fabric::new(p).unwrap();
             for wo in directions(60) {
@@ -296,19 +283,45 @@ mod tests {
                     .map(|l| format!("{l:?}"))
                     .collect();
                 kept += want.len();
+                most = most.max(want.len());
                 for level in SimdLevel::ALL.into_iter().filter(|l| l.is_available()) {
                     let at = fabric.clone().with_simd_level(level).unwrap();
-                    let mut inline = InlineLobes::new();
-                    out.fill(&at, &mut inline);
                     let mut table = Table::Heap(Vec::new());
                     out.fill(&at, &mut table);
-                    for got in [inline.as_slice(), table.as_slice()] {
-                        let got: Vec<String> = got.iter().map(|l| format!("{l:?}")).collect();
+                    let mut tables = vec![table];
+                    if fabric.node_count() <= INLINE_NODES {
+                        let mut inline = Table::Inline(LobeBlock::new());
+                        out.fill(&at, &mut inline);
+                        tables.push(inline);
+                    }
+                    for table in &tables {
+                        // The nodes with energy, as the reference keeps them; the others
+                        // with energies and broad part +0.
+                        let mut got = Vec::new();
+                        let mut nodes = 0;
+                        for b in table.blocks() {
+                            for k in 0..b.len() {
+                                let l = b.get(k);
+                                if b.has_energy(k) {
+                                    got.push(format!("{l:?}"));
+                                } else {
+                                    let zeros = l.energy.iter().chain([&l.broad]);
+                                    assert!(zeros.into_iter().all(|x| x.to_bits() == 0), "{l:?}");
+                                }
+                                nodes += 1;
+                            }
+                        }
+                        assert_eq!(nodes, fabric.packed.count());
                         assert_eq!(got, want, "{level:?}: {wo}");
+                        // Every block but the last is full.
+                        let blocks = table.blocks();
+                        let full = &blocks[..blocks.len().saturating_sub(1)];
+                        assert!(full.iter().all(|b| b.len() == INLINE_NODES));
                     }
                 }
             }
         }
         assert!(kept > 1000, "{kept}");
+        assert!(most > 2 * INLINE_NODES, "{most}");
     }
 }

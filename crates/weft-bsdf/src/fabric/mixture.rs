@@ -7,7 +7,7 @@ use super::Fabric;
 use super::density::density_sum;
 use super::fill::fill_table;
 use super::lobes::{NodeLobes, SetConsts};
-use super::table::LobeSink;
+use super::table::{BROAD, ENERGY, LobeBlock, LobeSink};
 use crate::frame::SetDir;
 use crate::warp::cosine_hemisphere;
 use crate::{BsdfSample, Rgb, Vec2, Vec3};
@@ -123,6 +123,35 @@ impl Totals {
             broad: broad + gap,
         }
     }
+
+    /// [`Totals::sum`] of the lobes of a table's `blocks`: the same sums in the same
+    /// order, read from the columns (the nodes without energy add +0).
+    #[inline]
+    pub fn of_blocks(blocks: &[LobeBlock], gap: f32) -> Totals {
+        let (mut total, mut broad) = (0.0f32, 0.0f32);
+        for block in blocks {
+            let len = block.len();
+            let energy = ENERGY.map(|c| &block.column(c)[..len]);
+            let broads = &block.column(BROAD)[..len];
+            for k in 0..len {
+                total += energy[0][k] + energy[1][k] + energy[2][k];
+                broad += broads[k];
+            }
+        }
+        Totals {
+            total: total + gap,
+            broad: broad + gap,
+        }
+    }
+}
+
+/// The node lobes of a mixture, in node order: a table's blocks, or computed afresh at
+/// every pass (for fabrics too large for a table on the stack). Lobes without energy
+/// may be among them; they add nothing.
+#[derive(Clone, Copy)]
+pub(super) enum Lobes<'a> {
+    Table(&'a [LobeBlock]),
+    Fresh,
 }
 
 /// Which component of the mixture a draw comes from.
@@ -134,51 +163,39 @@ enum Choice {
     Defensive,
 }
 
-/// The mixture of one fabric for one `wo`.
-///
-/// `lobes` replays the node lobes, in node order, at every call: from a table, or
-/// computed afresh. Lobes without energy may be among them; they add nothing. `totals`
-/// are [`Totals::sum`] of the same lobes.
-pub(super) struct Mixture<'a, L> {
+/// The mixture of one fabric for one `wo` over `lobes`, whose energies sum to `totals`
+/// ([`Totals::sum`]).
+pub(super) struct Mixture<'a> {
     fabric: &'a Fabric,
     out: &'a Outgoing,
-    lobes: L,
+    lobes: Lobes<'a>,
     totals: Totals,
-    /// The lobes of `lobes` as a table, when there is one: the density sums them on the
-    /// fabric's lanes (`density`), with the same bits.
-    table: Option<&'a [NodeLobes]>,
 }
 
-impl<'a, L, I> Mixture<'a, L>
-where
-    L: Fn() -> I,
-    I: Iterator<Item = NodeLobes>,
-{
+impl<'a> Mixture<'a> {
     /// The mixture of `fabric` for `out` over `lobes`, summing their totals.
     #[inline]
-    pub fn new(fabric: &'a Fabric, out: &'a Outgoing, lobes: L) -> Self {
-        let totals = Totals::sum(lobes(), out.gap);
+    pub fn new(fabric: &'a Fabric, out: &'a Outgoing, lobes: Lobes<'a>) -> Self {
+        let totals = match lobes {
+            Lobes::Table(blocks) => Totals::of_blocks(blocks, out.gap),
+            Lobes::Fresh => Totals::sum(out.node_lobes(fabric), out.gap),
+        };
         Mixture::with_totals(fabric, out, lobes, totals)
     }
 
     /// [`Mixture::new`] with the totals of `lobes` already summed.
     #[inline]
-    pub fn with_totals(fabric: &'a Fabric, out: &'a Outgoing, lobes: L, totals: Totals) -> Self {
+    pub fn with_totals(
+        fabric: &'a Fabric,
+        out: &'a Outgoing,
+        lobes: Lobes<'a>,
+        totals: Totals,
+    ) -> Self {
         Mixture {
             fabric,
             out,
             lobes,
             totals,
-            table: None,
-        }
-    }
-
-    /// This mixture with `table`, which must hold the lobes `lobes` replays.
-    #[inline]
-    pub fn on_table(self, table: &'a [NodeLobes]) -> Self {
-        Mixture {
-            table: Some(table),
-            ..self
         }
     }
 
@@ -222,11 +239,11 @@ where
             return 0.0;
         }
         let wi_sets = [SetDir::new(0, wi), SetDir::new(1, wi)];
-        let mut density = match self.table {
-            Some(table) => density_sum(self.fabric.dispatch, table, wi_sets),
-            None => {
+        let mut density = match self.lobes {
+            Lobes::Table(blocks) => density_sum(self.fabric.dispatch, blocks, wi_sets),
+            Lobes::Fresh => {
                 let mut density = 0.0f32;
-                for l in (self.lobes)() {
+                for l in self.out.node_lobes(self.fabric) {
                     density += l.density(wi_sets[l.set]);
                 }
                 density
@@ -255,15 +272,12 @@ where
             return Choice::Defensive;
         }
         let mut cum = 0.0f32;
-        for l in (self.lobes)() {
-            for lobe in 0..3 {
-                let last = cum;
-                cum += l.energy[lobe];
-                if target < cum {
-                    let rest = ((target - last) / (cum - last)).clamp(0.0, 1.0);
-                    return Choice::Node(l, lobe, rest);
-                }
-            }
+        let node = match self.lobes {
+            Lobes::Table(blocks) => choose_in_blocks(blocks, target, &mut cum),
+            Lobes::Fresh => choose_in(self.out.node_lobes(self.fabric), target, &mut cum),
+        };
+        if let Some(node) = node {
+            return node;
         }
         let gap = self.out.gap;
         cum += gap;
@@ -274,4 +288,46 @@ where
             Choice::Defensive
         }
     }
+}
+
+/// The energy `target` falls in among the lobes of `lobes`, summed onto `cum` in node
+/// order; `None` (and `cum` their sum) when it lies past them.
+#[inline]
+fn choose_in(lobes: impl Iterator<Item = NodeLobes>, target: f32, cum: &mut f32) -> Option<Choice> {
+    for l in lobes {
+        for lobe in 0..3 {
+            let last = *cum;
+            *cum += l.energy[lobe];
+            if target < *cum {
+                let rest = ((target - last) / (*cum - last)).clamp(0.0, 1.0);
+                return Some(Choice::Node(l, lobe, rest));
+            }
+        }
+    }
+    None
+}
+
+/// [`choose_in`] over the lobes of a table's `blocks` that have energy (the others
+/// are not among the lobes a table stands for), read from the energy columns: the same
+/// sums and comparisons.
+#[inline]
+fn choose_in_blocks(blocks: &[LobeBlock], target: f32, cum: &mut f32) -> Option<Choice> {
+    for block in blocks {
+        let len = block.len();
+        let energy = ENERGY.map(|c| &block.column(c)[..len]);
+        for k in 0..len {
+            if !block.has_energy(k) {
+                continue;
+            }
+            for (lobe, e) in energy.iter().enumerate() {
+                let last = *cum;
+                *cum += e[k];
+                if target < *cum {
+                    let rest = ((target - last) / (*cum - last)).clamp(0.0, 1.0);
+                    return Some(Choice::Node(block.get(k), lobe, rest));
+                }
+            }
+        }
+    }
+    None
 }

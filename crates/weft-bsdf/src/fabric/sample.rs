@@ -54,9 +54,9 @@
 //! since all of them go through the one `mixture::Mixture`.
 
 use super::Fabric;
-use super::mixture::{Mixture, Outgoing};
+use super::mixture::{Lobes, Mixture, Outgoing};
 use super::sampler::FabricSampler;
-use super::table::{INLINE_NODES, InlineLobes};
+use super::table::{INLINE_NODES, LobeBlock};
 use crate::{BsdfSample, Vec2, Vec3};
 
 impl Fabric {
@@ -83,14 +83,12 @@ impl Fabric {
         let out = Outgoing::new(self, wo)?;
         if self.node_count() <= INLINE_NODES {
             // One pass computes the nodes' lobes; the later passes read them from the stack.
-            let mut table = InlineLobes::new();
+            let mut table = LobeBlock::new();
             out.fill(self, &mut table);
-            let lobes = || table.as_slice().iter().copied();
-            Mixture::new(self, &out, lobes)
-                .on_table(table.as_slice())
-                .sample(u_lobe, u_dir)
+            let blocks = std::slice::from_ref(&table);
+            Mixture::new(self, &out, Lobes::Table(blocks)).sample(u_lobe, u_dir)
         } else {
-            Mixture::new(self, &out, || out.node_lobes(self)).sample(u_lobe, u_dir)
+            Mixture::new(self, &out, Lobes::Fresh).sample(u_lobe, u_dir)
         }
     }
 
@@ -101,14 +99,12 @@ impl Fabric {
             return 0.0;
         };
         if self.node_count() <= INLINE_NODES {
-            let mut table = InlineLobes::new();
+            let mut table = LobeBlock::new();
             out.fill(self, &mut table);
-            let lobes = || table.as_slice().iter().copied();
-            Mixture::new(self, &out, lobes)
-                .on_table(table.as_slice())
-                .pdf(wi)
+            let blocks = std::slice::from_ref(&table);
+            Mixture::new(self, &out, Lobes::Table(blocks)).pdf(wi)
         } else {
-            Mixture::new(self, &out, || out.node_lobes(self)).pdf(wi)
+            Mixture::new(self, &out, Lobes::Fresh).pdf(wi)
         }
     }
 
