@@ -1,6 +1,4 @@
-//! Piecewise-constant 1D and 2D distributions for importance sampling (lights, env maps).
-
-use glam::Vec2;
+//! Piecewise-constant 1D distributions for importance sampling (lights, env map cells).
 
 /// A piecewise-constant distribution over [0, 1) with `n` equal cells.
 #[derive(Clone, Debug)]
@@ -113,52 +111,6 @@ impl Distribution1D {
     }
 }
 
-/// A piecewise-constant distribution over [0, 1)^2: marginal over rows (v), conditional
-/// over columns (u) in each row.
-#[derive(Clone, Debug)]
-pub struct Distribution2D {
-    conditional: Vec<Distribution1D>,
-    marginal: Distribution1D,
-}
-
-impl Distribution2D {
-    /// Build from `width * height` weights in row-major order (row = v).
-    pub fn new(weights: &[f32], width: usize, height: usize) -> Distribution2D {
-        let conditional: Vec<Distribution1D> = (0..height)
-            .map(|y| Distribution1D::new(&weights[y * width..(y + 1) * width]))
-            .collect();
-        let marginal =
-            Distribution1D::new(&conditional.iter().map(|c| c.integral).collect::<Vec<_>>());
-        Distribution2D {
-            conditional,
-            marginal,
-        }
-    }
-
-    /// Sample a point (u, v) and its density.
-    #[inline]
-    pub fn sample(&self, u: Vec2) -> (Vec2, f32) {
-        let (v, pdf_v, row) = self.marginal.sample_continuous(u.y);
-        let (x, pdf_u, _) = self.conditional[row].sample_continuous(u.x);
-        (Vec2::new(x, v), pdf_u * pdf_v)
-    }
-
-    /// Density at (u, v).
-    #[inline]
-    pub fn pdf(&self, p: Vec2) -> f32 {
-        let h = self.conditional.len();
-        let row = ((p.y * h as f32) as usize).min(h - 1);
-        let c = &self.conditional[row];
-        let w = c.len();
-        let col = ((p.x * w as f32) as usize).min(w - 1);
-        if self.marginal.integral > 0.0 {
-            c.func[col] / self.marginal.integral
-        } else {
-            1.0
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -180,18 +132,5 @@ mod tests {
         assert!((d.discrete_pdf(1) - 0.5).abs() < 1e-6);
         let e = Distribution1D::new(&[]);
         assert_eq!(e.len(), 1);
-    }
-
-    #[test]
-    fn continuous_pdf_matches_sample() {
-        let d = Distribution2D::new(&[1.0, 2.0, 3.0, 4.0, 0.0, 6.0], 3, 2);
-        for &u in &[
-            Vec2::new(0.1, 0.2),
-            Vec2::new(0.9, 0.8),
-            Vec2::new(0.5, 0.5),
-        ] {
-            let (p, pdf) = d.sample(u);
-            assert!((d.pdf(p) - pdf).abs() < 1e-4 * pdf.max(1.0), "{p} {pdf}");
-        }
     }
 }

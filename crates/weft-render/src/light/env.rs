@@ -1,5 +1,5 @@
 //! Environment maps: equirectangular images around the scene, interpolated bilinearly and
-//! importance-sampled by a piecewise-constant 2D distribution over the interpolation cells.
+//! importance-sampled exactly by that bilinear blend.
 //!
 //! Image column = azimuth phi (atan2(y, x)) over [0, 2 pi), image row = polar angle theta
 //! from +z over [0, pi] (the top row is the zenith), after the light's rotation. As in
@@ -7,21 +7,24 @@
 //! (columns wrap around) and theta = pi y / (h - 1) (the first and last rows lie on the
 //! poles); radiance between them is the bilinear blend of the four surrounding texels.
 //!
-//! Sampling: each cell between four texel centres gets the largest luminance of its
-//! corners times the mean of sin(theta) over the cell, and is sampled uniformly in (u, v).
-//! The largest corner bounds the bilinear blend, so every cell where the radiance is not
-//! zero can be sampled, and the pdf is exactly the density of that piecewise-constant
-//! distribution.
+//! Sampling (`env_cells.rs`): each cell between four texel centres is picked by the
+//! integral of its luminance's bilinear blend (the mean of its corners) times the mean of
+//! sin(theta) over the cell, then a point in it by the blend itself (its marginal in v and
+//! conditional in u inverted exactly), so radiance over density is nearly constant across
+//! a cell, also across the edge of a small bright sun; the pdf is exactly that density.
+//! Mitsuba 3 samples the blend of luminance times sin(theta) at the texel rows instead;
+//! both keep the blend's shape within a cell.
 
 use std::f32::consts::{PI, TAU};
 use std::sync::Arc;
 
 use glam::{Mat3, Vec2, Vec3};
 
+use super::atan2::atan2;
+use super::env_cells::{CellPicker, EnvCells};
 use super::env_tiles::EnvTiles;
 use super::{LightSample, LightTarget};
 use crate::Rgb;
-use crate::distribution::Distribution2D;
 use crate::math::luminance;
 use crate::texture::ImageTexture;
 
@@ -34,11 +37,19 @@ pub struct EnvMap {
     pub rotation: Mat3,
     /// Radiance scale.
     pub scale: f32,
-    dist: Distribution2D,
-    /// The same cells in tiles, for selection at a shading point (`env_tiles.rs`); boxed,
-    /// so that a `Light` stays small.
-    tiles: Box<EnvTiles>,
+    /// The sampling cells, boxed so that a `Light` stays small.
+    sampling: Box<Sampling>,
     integral: f32,
+}
+
+/// How an environment map is sampled.
+#[derive(Clone, Debug)]
+struct Sampling {
+    cells: EnvCells,
+    /// All cells, for a sample of the whole map.
+    whole: CellPicker,
+    /// The same cells in tiles, for selection at a shading point (`env_tiles.rs`).
+    tiles: EnvTiles,
 }
 
 /// Why an environment map cannot be built.
@@ -54,9 +65,21 @@ pub enum EnvMapError {
         /// Pixel count.
         pixels: usize,
     },
-    /// A pixel is negative or not finite, or the scale is.
-    #[error("the environment image or its scale has a negative or non-finite value")]
-    Value,
+    /// A texel is negative or not finite (NaN or infinite).
+    #[error(
+        "texel ({x}, {y}) of the environment image is {value}: expected finite and non-negative"
+    )]
+    Texel {
+        /// Column.
+        x: usize,
+        /// Row (0 at the top).
+        y: usize,
+        /// The texel's value, as text.
+        value: String,
+    },
+    /// The scale is negative or not finite.
+    #[error("the environment map's scale is {0}: expected finite and non-negative")]
+    Scale(f32),
 }
 
 impl EnvMap {
@@ -74,56 +97,43 @@ impl EnvMap {
                 pixels: image.pixels.len(),
             });
         }
-        if !(scale.is_finite() && scale >= 0.0)
-            || image
-                .pixels
-                .iter()
-                .any(|p| !p.is_finite() || p.min_element() < 0.0)
+        if !(scale.is_finite() && scale >= 0.0) {
+            return Err(EnvMapError::Scale(scale));
+        }
+        if let Some(k) = image
+            .pixels
+            .iter()
+            .position(|p| !p.is_finite() || p.min_element() < 0.0)
         {
-            return Err(EnvMapError::Value);
+            let p = image.pixels[k];
+            return Err(EnvMapError::Texel {
+                x: k % w,
+                y: k / w,
+                value: format!("({}, {}, {})", p.x, p.y, p.z),
+            });
         }
         let lum: Vec<f32> = image
             .pixels
             .iter()
             .map(|&p| luminance(p).max(0.0))
             .collect();
-        // Cells: w in u (wrapping), max(h - 1, 1) in v (one row: constant in theta).
-        let cells_v = (h - 1).max(1);
-        let mut weights = Vec::with_capacity(w * cells_v);
-        let mut integral = 0.0f64;
-        for j in 0..cells_v {
-            let (t0, t1) = (
-                std::f64::consts::PI * j as f64 / cells_v as f64,
-                std::f64::consts::PI * (j + 1) as f64 / cells_v as f64,
-            );
-            // Integral of sin(theta) over the cell's theta range, and its mean.
-            let sin_integral = t0.cos() - t1.cos();
-            let mean_sin = sin_integral / (t1 - t0);
-            let (r0, r1) = (j.min(h - 1), (j + 1).min(h - 1));
-            for i in 0..w {
-                let c = [
-                    lum[r0 * w + i],
-                    lum[r0 * w + (i + 1) % w],
-                    lum[r1 * w + i],
-                    lum[r1 * w + (i + 1) % w],
-                ];
-                let max = c.iter().fold(0.0f32, |a, &b| a.max(b));
-                weights.push((max as f64 * mean_sin) as f32);
-                // The bilinear blend's mean over a cell is the mean of its corners; the
-                // integral over theta weights it by sin(theta) (exact when the corners
-                // are equal, which is what the power estimate needs most).
-                let mean = c.iter().map(|&x| x as f64).sum::<f64>() / 4.0;
-                integral += mean * sin_integral * std::f64::consts::TAU / w as f64;
-            }
-        }
-        let dist = Distribution2D::new(&weights, w, cells_v);
-        let tiles = Box::new(EnvTiles::new(&weights, w, cells_v, 0.5 / w as f32));
+        let cells = EnvCells::new(lum, w, h);
+        let (cw, ch) = cells.size();
+        let whole = CellPicker::new(&cells, (0, cw), (0, ch));
+        // The weights are the blend's mean times the mean sin(theta), and a cell spans
+        // 2 pi / w in phi and pi / cells_v in theta: their sum times that is the integral
+        // of the luminance over the sphere.
+        let integral = whole.total() * 2.0 * std::f64::consts::PI.powi(2) / (cw * ch) as f64;
+        let tiles = EnvTiles::new(&cells, 0.5 / w as f32);
         Ok(EnvMap {
             image,
             rotation,
             scale,
-            dist,
-            tiles,
+            sampling: Box::new(Sampling {
+                cells,
+                whole,
+                tiles,
+            }),
             integral: integral as f32,
         })
     }
@@ -162,44 +172,76 @@ impl EnvMap {
     #[inline]
     pub fn le(&self, w: Vec3) -> Rgb {
         let d = self.rotation.transpose() * w;
-        self.lookup(dir_to_uv_closed(d)) * self.scale
+        self.lookup(dir_to_uv_closed(d).0) * self.scale
     }
 
-    /// Sample a world direction; returns (direction, solid-angle pdf).
+    /// The world direction of grid point `grid` (the cell grid: u half a texel before
+    /// the map's), its map uv and the solid-angle density over the grid's density
+    /// (1 / (2 pi^2 sin theta)); `None` on a pole.
     #[inline]
-    pub fn sample(&self, u: Vec2) -> Option<(Vec3, f32)> {
-        let (s, pdf_uv) = self.dist.sample(u);
-        if pdf_uv == 0.0 {
-            return None;
-        }
-        let mut uv = s;
+    fn grid_to_world(&self, grid: Vec2) -> Option<(Vec3, Vec2, f32)> {
+        let mut uv = grid;
         uv.x += self.half_texel();
         if uv.x >= 1.0 {
             uv.x -= 1.0;
         }
         let theta = uv.y * PI;
-        let sin_theta = theta.sin();
+        let (sin_theta, cos_theta) = theta.sin_cos();
         if sin_theta <= 0.0 {
             return None;
         }
-        let d = uv_to_dir(uv);
-        Some((self.rotation * d, pdf_uv / (2.0 * PI * PI * sin_theta)))
+        let (sin_phi, cos_phi) = (uv.x * TAU).sin_cos();
+        let d = Vec3::new(sin_theta * cos_phi, sin_theta * sin_phi, cos_theta);
+        Some((self.rotation * d, uv, 1.0 / (2.0 * PI * PI * sin_theta)))
+    }
+
+    /// The grid point of world direction `w` (unit) and the solid-angle density over the
+    /// grid's density (0 on a pole).
+    #[inline]
+    fn world_to_grid(&self, w: Vec3) -> (Vec2, f32) {
+        let d = self.rotation.transpose() * w;
+        let (uv, sin_theta) = dir_to_uv_closed(d);
+        let mut grid = Vec2::new(uv.x - self.half_texel(), uv.y);
+        if grid.x < 0.0 {
+            grid.x += 1.0;
+        }
+        let jacobian = if sin_theta > 0.0 {
+            1.0 / (2.0 * PI * PI * sin_theta)
+        } else {
+            0.0
+        };
+        (grid, jacobian)
+    }
+
+    /// A sample of `picker`'s cells: the incident light, its direction and solid-angle
+    /// density.
+    #[inline]
+    fn sample_cells(&self, picker: &CellPicker, u: Vec2) -> Option<LightSample> {
+        let (grid, pdf_grid) = picker.sample(&self.sampling.cells, u)?;
+        let (wi, uv, jacobian) = self.grid_to_world(grid)?;
+        Some(LightSample {
+            li: self.lookup(uv) * self.scale,
+            wi,
+            pdf: pdf_grid * jacobian,
+            delta: false,
+            target: LightTarget::Infinite,
+        })
+    }
+
+    /// Sample a world direction; returns (direction, solid-angle pdf).
+    #[inline]
+    pub fn sample(&self, u: Vec2) -> Option<(Vec3, f32)> {
+        let ls = self.sample_cells(&self.sampling.whole, u)?;
+        Some((ls.wi, ls.pdf))
     }
 
     /// Solid-angle pdf of sampling world direction `w`.
     #[inline]
     pub fn pdf(&self, w: Vec3) -> f32 {
-        let d = self.rotation.transpose() * w;
-        let mut uv = dir_to_uv(d);
-        let sin_theta = (uv.y * PI).sin();
-        if sin_theta <= 0.0 {
-            return 0.0;
-        }
-        uv.x -= self.half_texel();
-        if uv.x < 0.0 {
-            uv.x += 1.0;
-        }
-        self.dist.pdf(uv) / (2.0 * PI * PI * sin_theta)
+        let (grid, jacobian) = self.world_to_grid(w);
+        let cells = &self.sampling.cells;
+        let (i, j, local) = cells.locate(grid);
+        self.sampling.whole.pdf(cells, i, j, local) * jacobian
     }
 
     /// Integral of luminance over the sphere (for power estimates).
@@ -210,14 +252,7 @@ impl EnvMap {
     /// Sample a direction of incident light (the same from every reference point).
     #[inline]
     pub(crate) fn sample_li(&self, u: Vec2) -> Option<LightSample> {
-        let (wi, pdf) = self.sample(u)?;
-        Some(LightSample {
-            li: self.le(wi),
-            wi,
-            pdf,
-            delta: false,
-            target: LightTarget::Infinite,
-        })
+        self.sample_cells(&self.sampling.whole, u)
     }
 }
 
@@ -225,13 +260,13 @@ impl EnvMap {
     /// Number of tiles (selection at a point picks one, then a direction in it).
     #[inline]
     pub(crate) fn tile_count(&self) -> usize {
-        self.tiles.len()
+        self.sampling.tiles.len()
     }
 
     /// Each tile's energy (unscaled; proportional to its share of the map's sampling).
     #[inline]
     pub(crate) fn tile_energies(&self) -> &[f32] {
-        &self.tiles.energy
+        &self.sampling.tiles.energy
     }
 
     /// The bin of normals holding world normal `n` (zero: the bin of no normal), by
@@ -239,93 +274,70 @@ impl EnvMap {
     #[inline]
     pub(crate) fn tile_bin(&self, n: Vec3) -> usize {
         if n == Vec3::ZERO {
-            self.tiles.bin(n)
+            self.sampling.tiles.bin(n)
         } else {
-            self.tiles.bin(self.rotation.transpose() * n)
+            self.sampling.tiles.bin(self.rotation.transpose() * n)
         }
     }
 
     /// Tile `t`'s selection weight in bin `b`.
     #[inline]
     pub(crate) fn bin_weight(&self, b: usize, t: usize) -> f32 {
-        self.tiles.bin_weight(b, t) * self.scale
+        self.sampling.tiles.bin_weight(b, t) * self.scale
     }
 
     /// The sum of the tiles' selection weights in bin `b`.
     #[inline]
     pub(crate) fn bin_total(&self, b: usize) -> f32 {
-        self.tiles.bin_total(b) * self.scale
+        self.sampling.tiles.bin_total(b) * self.scale
     }
 
     /// The tile of bin `b` where the running sum of weights passes `target`.
     #[inline]
     pub(crate) fn bin_pick(&self, b: usize, target: f32) -> usize {
-        self.tiles.bin_pick(b, target / self.scale)
+        self.sampling.tiles.bin_pick(b, target / self.scale)
     }
 
     /// Sample a direction of incident light in tile `t`; the pdf is that of the tile's
     /// own distribution (solid angle).
     #[inline]
     pub(crate) fn sample_tile(&self, t: usize, u: Vec2) -> Option<LightSample> {
-        let (grid, pdf_uv) = self.tiles.sample(t, u);
-        if pdf_uv == 0.0 {
-            return None;
-        }
-        let mut uv = grid;
-        uv.x += self.half_texel();
-        if uv.x >= 1.0 {
-            uv.x -= 1.0;
-        }
-        let sin_theta = (uv.y * PI).sin();
-        if sin_theta <= 0.0 {
-            return None;
-        }
-        let wi = self.rotation * uv_to_dir(uv);
-        Some(LightSample {
-            li: self.le(wi),
-            wi,
-            pdf: pdf_uv / (2.0 * PI * PI * sin_theta),
-            delta: false,
-            target: LightTarget::Infinite,
-        })
+        self.sample_cells(self.sampling.tiles.picker(t), u)
     }
 
     /// The tile holding world direction `w`, and the solid-angle density of
     /// [`EnvMap::sample_tile`] for that tile there.
     #[inline]
     pub(crate) fn tile_pdf(&self, w: Vec3) -> (usize, f32) {
-        let d = self.rotation.transpose() * w;
-        let mut uv = dir_to_uv(d);
-        let sin_theta = (uv.y * PI).sin();
-        uv.x -= self.half_texel();
-        if uv.x < 0.0 {
-            uv.x += 1.0;
-        }
-        let (t, pdf_uv) = self.tiles.pdf(uv);
-        if sin_theta <= 0.0 {
-            return (t, 0.0);
-        }
-        (t, pdf_uv / (2.0 * PI * PI * sin_theta))
+        let (grid, jacobian) = self.world_to_grid(w);
+        let cells = &self.sampling.cells;
+        let (i, j, local) = cells.locate(grid);
+        let t = self.sampling.tiles.tile_of(i, j);
+        let pdf = self.sampling.tiles.picker(t).pdf(cells, i, j, local);
+        (t, pdf * jacobian)
     }
 }
 
 /// Map-frame direction to equirectangular uv in [0, 1)^2.
 #[inline]
 pub fn dir_to_uv(d: Vec3) -> Vec2 {
-    dir_to_uv_closed(d).min(Vec2::splat(1.0 - f32::EPSILON))
+    dir_to_uv_closed(d).0.min(Vec2::splat(1.0 - f32::EPSILON))
 }
 
 /// Map-frame direction to uv with v in [0, 1] (the south pole is v = 1 exactly, where
-/// the bilinear lookup must give the last row).
+/// the bilinear lookup must give the last row), and sqrt(x^2 + y^2) (sin theta for a
+/// unit direction).
 #[inline]
-fn dir_to_uv_closed(d: Vec3) -> Vec2 {
-    // atan2 rather than acos: acos loses precision near the poles.
-    let theta = (d.x * d.x + d.y * d.y).sqrt().atan2(d.z);
-    let mut phi = d.y.atan2(d.x);
+fn dir_to_uv_closed(d: Vec3) -> (Vec2, f32) {
+    // atan2 rather than acos: acos loses precision near the poles. Ours, not libm's: the
+    // same bits on every processor (`atan2.rs`).
+    let r = (d.x * d.x + d.y * d.y).sqrt();
+    let theta = atan2(r, d.z);
+    let mut phi = atan2(d.y, d.x);
     if phi < 0.0 {
         phi += TAU;
     }
-    Vec2::new(phi / TAU, (theta / PI).min(1.0))
+    (Vec2::new(phi / TAU, (theta / PI).min(1.0)), r)
 }
 
 /// Equirectangular uv to map-frame direction.
@@ -440,6 +452,130 @@ mod tests {
         assert!((e.le(Vec3::X).x - 1.0).abs() < 1e-6);
         // The zenith is the top row.
         assert_eq!(e.le(Vec3::Z), Rgb::ONE);
+    }
+
+    #[test]
+    fn non_finite_or_negative_texels_and_scales_are_refused_by_name() {
+        for bad in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY, -1.0] {
+            let map = image(5, 3, |x, y| {
+                if (x, y) == (3, 1) {
+                    Rgb::new(1.0, bad, 0.5)
+                } else {
+                    Rgb::ONE
+                }
+            });
+            let err = EnvMap::new(map, Mat3::IDENTITY, 1.0).unwrap_err();
+            let text = err.to_string();
+            assert!(
+                matches!(err, EnvMapError::Texel { x: 3, y: 1, .. }),
+                "{text}"
+            );
+            assert!(
+                text.contains("texel (3, 1)") && text.contains(&format!("{bad}")),
+                "{text}"
+            );
+        }
+        for bad in [f32::NAN, f32::INFINITY, -0.5] {
+            let err = EnvMap::new(image(2, 2, |_, _| Rgb::ONE), Mat3::IDENTITY, bad).unwrap_err();
+            assert!(matches!(err, EnvMapError::Scale(_)), "{err}");
+        }
+    }
+
+    #[test]
+    fn one_lit_corner_of_a_two_by_two_map_has_the_closed_form_solid_angle_density() {
+        // Texel (1, 0) of a 2 x 2 map lit (luminance 1), the rest black: one row of two
+        // cells between the poles (see `env_cells.rs`), density 4 f over the grid with
+        // f = x (1 - y) in cell 0 and (1 - x)(1 - y) in cell 1, and 1 / (2 pi^2 sin theta)
+        // from the grid to solid angle. The direction of grid point (x, y) is at u = x / 2
+        // + 1/4 (half a texel), theta = pi y.
+        let e = EnvMap::new(
+            image(2, 2, |x, y| {
+                if (x, y) == (1, 0) {
+                    Rgb::ONE
+                } else {
+                    Rgb::ZERO
+                }
+            }),
+            Mat3::IDENTITY,
+            1.0,
+        )
+        .unwrap();
+        let dir = |g: Vec2| uv_to_dir(Vec2::new(g.x + 0.25, g.y));
+        for (g, f) in [
+            (Vec2::new(0.25, 0.5), 0.5 * 0.5),
+            (Vec2::new(0.4, 0.3), 0.8 * 0.7),
+            (Vec2::new(0.6, 0.2), 0.8 * 0.8),
+            (Vec2::new(0.9, 0.7), 0.2 * 0.3),
+        ] {
+            let sin_theta = (PI * g.y).sin();
+            let expect = 4.0 * f / (2.0 * PI * PI * sin_theta);
+            let p = e.pdf(dir(g));
+            assert!((p - expect).abs() < 1e-4 * expect, "{g}: {p} vs {expect}");
+            // The radiance is the same blend: the luminance over the density is
+            // 2 pi^2 sin(theta) / 4 there.
+            assert!((e.le(dir(g)).x - f).abs() < 1e-5, "{g}");
+        }
+    }
+
+    #[test]
+    fn a_constant_map_samples_its_constant_with_its_solid_angle_density() {
+        // Luminance c everywhere: the density is mean_sin(row) / (4 pi sin theta), so
+        // radiance over density is 4 pi c up to sin theta's variation within a row.
+        let c = Rgb::new(0.37, 1.3, 2.9);
+        let (w, h) = (16usize, 9usize);
+        // (No rotation: near a pole, a rotated direction's sin theta has too few bits.)
+        let e = EnvMap::new(image(w, h, |_, _| c), Mat3::IDENTITY, 1.0).unwrap();
+        let mut s = crate::rng::SampleStream::new(2, 0, 0, 0);
+        for _ in 0..10_000 {
+            let Some(ls) = e.sample_li(s.next_2d()) else {
+                panic!("a lit map gave no sample")
+            };
+            assert_eq!(ls.li, c);
+            let d = ls.wi.as_dvec3();
+            let theta = (d.x.hypot(d.y)).atan2(d.z) as f32;
+            let j = ((theta / PI * (h - 1) as f32) as usize).min(h - 2);
+            let (t0, t1) = (PI * j as f32 / 8.0, PI * (j + 1) as f32 / 8.0);
+            let mean_sin = (t0.cos() - t1.cos()) / (t1 - t0);
+            let expect = mean_sin / (4.0 * PI * theta.sin());
+            assert!(
+                (ls.pdf - expect).abs() < 2e-3 * expect,
+                "{} vs {expect}",
+                ls.pdf
+            );
+            assert!((e.pdf(ls.wi) - ls.pdf).abs() < 2e-3 * ls.pdf);
+        }
+    }
+
+    #[test]
+    fn black_cells_are_never_sampled_and_have_no_density() {
+        // A black band, black rows at the poles, a bright texel, black columns.
+        let map = image(24, 14, |x, y| {
+            if y == 8 || y <= 1 || y >= 12 || x == 5 || x == 6 {
+                Rgb::ZERO
+            } else if (x, y) == (17, 3) {
+                Rgb::splat(50.0)
+            } else {
+                Rgb::new(0.2, 1.0, 0.1) * (1.0 + ((x * 3 + y) % 5) as f32)
+            }
+        });
+        let e = EnvMap::new(map, Mat3::from_rotation_z(0.2), 1.0).unwrap();
+        let mut s = crate::rng::SampleStream::new(4, 0, 0, 0);
+        for _ in 0..20_000 {
+            if let Some(ls) = e.sample_li(s.next_2d()) {
+                assert!(ls.li.x > 0.0 && ls.pdf > 0.0, "{}", ls.wi);
+            }
+            let w = sample_uniform_sphere(s.next_2d());
+            assert_eq!(e.le(w).x > 0.0, e.pdf(w) > 0.0, "{w}");
+        }
+        for t in 0..e.tile_count() {
+            for k in 0..50 {
+                let u = Vec2::new((k % 7) as f32 / 7.0 + 0.01, (k / 7) as f32 / 7.5 + 0.01);
+                if let Some(ls) = e.sample_tile(t, u) {
+                    assert!(ls.li.x > 0.0 && ls.pdf > 0.0, "tile {t}");
+                    assert_eq!(e.tile_pdf(ls.wi).0, t);
+                }
+            }
+        }
     }
 
     #[test]

@@ -6,11 +6,11 @@
 //!
 //! The tiles are rectangles of the map's sampling cells (the cells between four texel
 //! centres of `env.rs`): `TILES_U` columns of cells in azimuth by `TILES_V` rows in the
-//! polar angle (fewer for a smaller map). Each tile has its own piecewise-constant
-//! distribution over its cells, the same cell weights as the whole map's, so a direction
-//! sampled in tile `t` has the density of the map's distribution restricted to `t`. For
-//! selection, each tile has the integral of its cell weights over solid angle (a bound of
-//! the light it gives, since a cell's weight is its largest corner) and a cone of
+//! polar angle (fewer for a smaller map). Each tile picks its cells by the same weights as
+//! the whole map and samples the chosen cell by its bilinear blend (`env_cells.rs`), so a
+//! direction sampled in tile `t` has the density of the map's sampling restricted to `t`.
+//! For selection, each tile has the integral of its cell weights over solid angle (the
+//! luminance it holds, up to the variation of sin theta within a cell) and a cone of
 //! directions (its centre and the largest angle to a corner). Normals are binned the same
 //! way (`BINS`, in the map's frame, plus a bin for no normal); a table holds, per bin and
 //! tile, the tile's energy times the largest cosine between a normal of the bin and a
@@ -23,7 +23,7 @@ use std::f32::consts::PI;
 use glam::{Vec2, Vec3};
 
 use super::env::{dir_to_uv, uv_to_dir};
-use crate::distribution::Distribution2D;
+use super::env_cells::{CellPicker, EnvCells};
 
 /// Tiles in azimuth (22.5 degrees each).
 pub const TILES_U: usize = 16;
@@ -31,18 +31,18 @@ pub const TILES_U: usize = 16;
 pub const TILES_V: usize = 8;
 /// Bins of normals in azimuth and in the polar angle (22.5 degrees each), the map's frame.
 const BINS: (usize, usize) = (16, 8);
+// A point keeps its bin in a byte (`sampler.rs`): the bins and the bin of no normal.
+const _: () = assert!(BINS.0 * BINS.1 < u8::MAX as usize);
 
 /// The tiles of one map, in its frame.
 #[derive(Clone, Debug)]
 pub struct EnvTiles {
-    /// Sampling cells in u and v (map width, max(height - 1, 1)).
-    cells: (usize, usize),
     /// The first cell column of each tile column, then the cell count (`tiles_u + 1`).
     col_edges: Vec<usize>,
     /// The first cell row of each tile row, then the cell count (`tiles_v + 1`).
     row_edges: Vec<usize>,
-    /// Per tile (row-major, v then u): its distribution over its cells.
-    dists: Vec<Distribution2D>,
+    /// Per tile (row-major, v then u): the picker of its cells.
+    pickers: Vec<CellPicker>,
     /// Per tile: the integral over solid angle of its cell weights (unscaled luminance).
     pub(crate) energy: Vec<f32>,
     /// Per tile: the cone's axis (map frame) and half-angle.
@@ -95,20 +95,19 @@ fn run_of(edges: &[usize], c: usize) -> usize {
 }
 
 impl EnvTiles {
-    /// Tiles over `w x cells_v` cells with row-major `weights` (largest corner luminance
-    /// times the cell's mean sin theta, as `env.rs` builds them); `half_texel` is the
-    /// offset in u from the cell grid to the map's uv.
-    pub fn new(weights: &[f32], w: usize, cells_v: usize, half_texel: f32) -> EnvTiles {
+    /// The tiles of `cells`; `half_texel` is the offset in u from the cell grid to the
+    /// map's uv.
+    pub fn new(cells: &EnvCells, half_texel: f32) -> EnvTiles {
+        let (w, cells_v) = cells.size();
         let (tu, tv) = (TILES_U.min(w), TILES_V.min(cells_v));
         let (col_edges, row_edges) = (edges(w, tu), edges(cells_v, tv));
         // Solid angle per unit weight: a cell spans 2 pi / w in phi and pi / cells_v in
         // theta, and its weight already holds the mean sin theta.
-        let per_weight = 2.0 * PI * PI / (w * cells_v) as f32;
+        let per_weight = 2.0 * std::f64::consts::PI.powi(2) / (w * cells_v) as f64;
         let mut tiles = EnvTiles {
-            cells: (w, cells_v),
             col_edges,
             row_edges,
-            dists: Vec::with_capacity(tu * tv),
+            pickers: Vec::with_capacity(tu * tv),
             energy: Vec::with_capacity(tu * tv),
             cones: Vec::with_capacity(tu * tv),
             bin_weight: Vec::new(),
@@ -118,15 +117,9 @@ impl EnvTiles {
             let (j0, j1) = (tiles.row_edges[r], tiles.row_edges[r + 1]);
             for c in 0..tu {
                 let (i0, i1) = (tiles.col_edges[c], tiles.col_edges[c + 1]);
-                let mut cell_weights = Vec::with_capacity((i1 - i0) * (j1 - j0));
-                for j in j0..j1 {
-                    cell_weights.extend_from_slice(&weights[j * w + i0..j * w + i1]);
-                }
-                let sum: f64 = cell_weights.iter().map(|&x| f64::from(x)).sum();
-                tiles.energy.push((sum * f64::from(per_weight)) as f32);
-                tiles
-                    .dists
-                    .push(Distribution2D::new(&cell_weights, i1 - i0, j1 - j0));
+                let picker = CellPicker::new(cells, (i0, i1), (j0, j1));
+                tiles.energy.push((picker.total() * per_weight) as f32);
+                tiles.pickers.push(picker);
                 let u = |i: usize| i as f32 / w as f32 + half_texel;
                 let v = |j: usize| j as f32 / cells_v as f32;
                 tiles.cones.push(cone((u(i0), u(i1)), (v(j0), v(j1))));
@@ -196,51 +189,17 @@ impl EnvTiles {
         self.energy.len()
     }
 
-    /// The tile's cell ranges: (columns, rows).
+    /// Tile `t`'s picker of cells.
     #[inline]
-    fn ranges(&self, t: usize) -> ((usize, usize), (usize, usize)) {
-        let tu = self.col_edges.len() - 1;
-        let (r, c) = (t / tu, t % tu);
-        (
-            (self.col_edges[c], self.col_edges[c + 1]),
-            (self.row_edges[r], self.row_edges[r + 1]),
-        )
+    pub fn picker(&self, t: usize) -> &CellPicker {
+        &self.pickers[t]
     }
 
-    /// Sample a point of the cell grid (u, v in [0, 1]) in tile `t`; returns it and its
-    /// density over the grid's unit square (0 when the tile is black).
+    /// The tile holding cell `(i, j)`.
     #[inline]
-    pub fn sample(&self, t: usize, u: Vec2) -> (Vec2, f32) {
-        let ((i0, i1), (j0, j1)) = self.ranges(t);
-        let (s, pdf) = self.dists[t].sample(u);
-        let (w, h) = (self.cells.0 as f32, self.cells.1 as f32);
-        let (tw, th) = ((i1 - i0) as f32, (j1 - j0) as f32);
-        let grid = Vec2::new((i0 as f32 + s.x * tw) / w, (j0 as f32 + s.y * th) / h);
-        (grid, pdf * (w / tw) * (h / th))
-    }
-
-    /// The tile holding grid point `grid` (u in [0, 1), v in [0, 1]), and the density of
-    /// [`EnvTiles::sample`] for that tile there.
-    #[inline]
-    pub fn pdf(&self, grid: Vec2) -> (usize, f32) {
-        let (w, h) = self.cells;
-        let x = (grid.x * w as f32).clamp(0.0, w as f32);
-        let y = (grid.y * h as f32).clamp(0.0, h as f32);
-        let (i, j) = ((x as usize).min(w - 1), (y as usize).min(h - 1));
+    pub fn tile_of(&self, i: usize, j: usize) -> usize {
         let (c, r) = (run_of(&self.col_edges, i), run_of(&self.row_edges, j));
-        let t = r * (self.col_edges.len() - 1) + c;
-        let ((i0, i1), (j0, j1)) = self.ranges(t);
-        let (tw, th) = ((i1 - i0) as f32, (j1 - j0) as f32);
-        let s = Vec2::new(
-            ((x - i0 as f32) / tw).clamp(0.0, 1.0),
-            ((y - j0 as f32) / th).clamp(0.0, 1.0),
-        );
-        let pdf = if self.energy[t] > 0.0 {
-            self.dists[t].pdf(s) * (w as f32 / tw) * (h as f32 / th)
-        } else {
-            0.0
-        };
-        (t, pdf)
+        r * (self.col_edges.len() - 1) + c
     }
 }
 
@@ -258,13 +217,19 @@ mod tests {
         }
     }
 
+    /// The cells of a map of constant luminance 1 with `w x h` cells (`h + 1` rows).
+    fn constant(w: usize, h: usize) -> EnvCells {
+        EnvCells::new(vec![1.0; w * (h + 1)], w, h + 1)
+    }
+
     #[test]
     fn a_bins_weight_bounds_the_cosine_of_its_normals_and_the_tiles_directions() {
-        // A uniform 64 x 32 grid (unit energy per tile would do; these are solid
-        // angles): for normals on a grid inside each bin and directions on a grid inside
-        // each tile, energy * cos never exceeds the bin's weight of the tile.
+        // A constant map of 64 x 32 cells (the energies are the tiles' solid angles): for
+        // normals on a grid inside each bin and directions on a grid inside each tile,
+        // energy * cos never exceeds the bin's weight of the tile.
         let (w, h) = (64usize, 32usize);
-        let tiles = EnvTiles::new(&vec![1.0; w * h], w, h, 0.5 / w as f32);
+        let cells = constant(w, h);
+        let tiles = EnvTiles::new(&cells, 0.5 / w as f32);
         assert_eq!(tiles.len(), TILES_U * TILES_V);
         let (bu, bv) = BINS;
         for b in 0..bu * bv {
@@ -277,7 +242,7 @@ mod tests {
                     for k in 0..=4 {
                         for l in 0..=4 {
                             let u = Vec2::new(k as f32 / 4.0, l as f32 / 4.0);
-                            let (s, _) = tiles.sample(t, u);
+                            let (s, _) = tiles.picker(t).sample(&cells, u).unwrap();
                             let d = uv_to_dir(s + Vec2::new(0.5 / w as f32, 0.0));
                             assert!(n.dot(d) <= bound + 1e-5, "bin {b}, tile {t}");
                         }
@@ -288,17 +253,12 @@ mod tests {
     }
 
     #[test]
-    fn energies_sum_to_the_sphere_for_unit_weights_times_mean_sin() {
-        // Weights = mean sin theta of each row of cells: the energies are the solid
-        // angle of each tile, 4 pi in all, and the tiles of one row are equal.
+    fn energies_of_a_constant_map_are_the_tiles_solid_angles() {
+        // Luminance 1 everywhere: a cell's weight is its mean sin theta, the energies
+        // are the solid angle of each tile, 4 pi in all, and the tiles of one row are
+        // equal.
         let (w, h) = (32usize, 16usize);
-        let mut weights = Vec::new();
-        for j in 0..h {
-            let (t0, t1) = (PI * j as f32 / h as f32, PI * (j + 1) as f32 / h as f32);
-            let mean_sin = (t0.cos() - t1.cos()) / (t1 - t0);
-            weights.extend(std::iter::repeat_n(mean_sin, w));
-        }
-        let tiles = EnvTiles::new(&weights, w, h, 0.5 / w as f32);
+        let tiles = EnvTiles::new(&constant(w, h), 0.5 / w as f32);
         let total: f32 = tiles.energy.iter().sum();
         assert!((total - 4.0 * PI).abs() < 1e-4, "{total}");
         // The first row of tiles spans theta in [0, pi / 8]: 2 pi (1 - cos(pi / 8)) / 16.
@@ -313,7 +273,7 @@ mod tests {
     #[test]
     fn an_upward_normal_weighs_no_tile_far_below_its_horizon_and_picks_by_the_sums() {
         let (w, h) = (64usize, 32usize);
-        let tiles = EnvTiles::new(&vec![1.0; w * h], w, h, 0.5 / w as f32);
+        let tiles = EnvTiles::new(&constant(w, h), 0.5 / w as f32);
         let b = tiles.bin(Vec3::new(0.01, 0.02, 1.0).normalize());
         // Rows of tiles 0..4 are above the horizon, 4..8 below: the first rows below it
         // touch the bin's cone, the last is far below.

@@ -15,7 +15,9 @@
 //! World up is +z.
 
 mod area;
+mod atan2;
 mod env;
+mod env_cells;
 mod env_tiles;
 #[cfg(test)]
 mod group_tests;

@@ -64,6 +64,11 @@ pub struct ShadingPoint {
     /// The same per group (finite lights, lights at infinity), once
     /// [`LightSampler::sample_li_in`] has computed it (NaN before).
     group_sum: [f32; 2],
+    /// Per light, for an environment map the bin of normals holding `n`, once
+    /// `weight_sum` is known: a bin costs a direction's uv (two `atan2`), and a point
+    /// needed it up to three times (each group's light sample, then the density of the
+    /// light a BSDF sample finds).
+    bins: [u8; MAX_PER_POINT],
 }
 
 impl ShadingPoint {
@@ -75,6 +80,7 @@ impl ShadingPoint {
             n,
             weight_sum: f32::NAN,
             group_sum: [f32::NAN; 2],
+            bins: [0; MAX_PER_POINT],
         }
     }
 }
@@ -325,22 +331,28 @@ impl PerPoint {
     }
 
     /// Every light's weight at `at` into `out`, and for an environment map the bin of
-    /// normals its tiles are weighed by into `bins`; returns the sum (the same sum
-    /// wherever it is computed).
+    /// normals its tiles are weighed by into `bins` (`at`'s own once it has them); returns
+    /// the sum (the same sum wherever it is computed).
     #[inline]
     fn weights(
         &self,
         lights: &[Light],
         at: &ShadingPoint,
         out: &mut [f32; MAX_PER_POINT],
-        bins: &mut [usize; MAX_PER_POINT],
+        bins: &mut [u8; MAX_PER_POINT],
     ) -> f32 {
+        let known = !at.weight_sum.is_nan();
         let mut total = 0.0f32;
         for (i, (e, _)) in self.entries.iter().enumerate() {
             out[i] = match (e, &lights[i]) {
                 (Entry::EnvMap, Light::EnvMap(m)) => {
-                    bins[i] = m.tile_bin(at.n);
-                    m.bin_total(bins[i])
+                    // Bins are below 129 (`env_tiles::BINS` plus one).
+                    bins[i] = if known {
+                        at.bins[i]
+                    } else {
+                        m.tile_bin(at.n) as u8
+                    };
+                    m.bin_total(usize::from(bins[i]))
                 }
                 _ => e.weight(at),
             };
@@ -350,13 +362,14 @@ impl PerPoint {
     }
 
     /// Light `i`'s slot for direction `wi` (an environment map's tile holding it), its
-    /// weight at `at`, and the light's (or tile's) density for `wi`.
+    /// weight at `at` (for an environment map in bin `bin` of normals), and the light's
+    /// (or tile's) density for `wi`.
     #[inline]
     fn weight_and_pdf(
         &self,
         lights: &[Light],
         at: &ShadingPoint,
-        i: usize,
+        (i, bin): (usize, u8),
         wi: Vec3,
         target: &LightTarget,
     ) -> (usize, f32, f32) {
@@ -364,7 +377,7 @@ impl PerPoint {
         match (&lights[i], target) {
             (Light::EnvMap(m), LightTarget::Infinite) => {
                 let (t, pdf) = m.tile_pdf(wi);
-                (first + t, m.bin_weight(m.tile_bin(at.n), t), pdf)
+                (first + t, m.bin_weight(usize::from(bin), t), pdf)
             }
             (l, _) => (first, entry.weight(at), l.pdf_li(at.p, wi, target)),
         }
@@ -457,9 +470,10 @@ impl LightSampler {
             return Some((li, pmf, ls));
         };
         let mut w = [0.0f32; MAX_PER_POINT];
-        let mut bins = [0usize; MAX_PER_POINT];
+        let mut bins = [0u8; MAX_PER_POINT];
         let mut total = pp.weights(lights, at, &mut w, &mut bins);
         at.weight_sum = total;
+        at.bins = bins;
         if let Some(g) = group {
             at.group_sum = pp.group_sums(&w);
             total = at.group_sum[g];
@@ -480,7 +494,7 @@ impl LightSampler {
             }
             let (li, tile) = pp.slots[k];
             let weight = match &lights[li] {
-                Light::EnvMap(m) => m.bin_weight(bins[li], tile),
+                Light::EnvMap(m) => m.bin_weight(usize::from(bins[li]), tile),
                 _ => w[li],
             };
             (k, weight)
@@ -502,8 +516,9 @@ impl LightSampler {
             let first = pp.entries[li].1;
             match &lights[li] {
                 Light::EnvMap(m) => {
-                    let t = m.bin_pick(bins[li], target - before);
-                    (first + t, m.bin_weight(bins[li], t))
+                    let b = usize::from(bins[li]);
+                    let t = m.bin_pick(b, target - before);
+                    (first + t, m.bin_weight(b, t))
                 }
                 _ => (first, w[li]),
             }
@@ -532,13 +547,13 @@ impl LightSampler {
         let Some(pp) = &self.per_point else {
             return self.pmf(i) * lights[i].pdf_li(from.p, wi, target);
         };
+        let mut bins = from.bins;
         let total = if from.weight_sum.is_nan() {
-            let mut bins = [0usize; MAX_PER_POINT];
             pp.weights(lights, from, &mut [0.0f32; MAX_PER_POINT], &mut bins)
         } else {
             from.weight_sum
         };
-        let (k, weight, pdf) = pp.weight_and_pdf(lights, from, i, wi, target);
+        let (k, weight, pdf) = pp.weight_and_pdf(lights, from, (i, bins[i]), wi, target);
         pp.pmf(None, k, weight, total) * pdf
     }
 
