@@ -26,7 +26,12 @@
 //!    picked at each point), `light samples` and `one per group at the first vertex`, so
 //!    that checkpoints and parts of wefts that took one light sample there (same version
 //!    number, other pixels) do not mix with these, while the hashes of other scenes stay
-//!    what they were.
+//!    what they were;
+//! 6. only for a scene with an environment map (`envmap` or `weft_sky`, or the built-in
+//!    scene's sky), `environment map` and `bilinear cells, ieee atan2`: such a map is
+//!    sampled by its bilinear blend and its directions are turned to uv by weft's own
+//!    `atan2` since, so its pixels differ from those of wefts before (same version
+//!    number), while scenes without one keep their hash.
 //!
 //! Not hashed: `spp`, `threads` and `tile_size`, which do not change a pixel's value at a
 //! given sample count; and the seeds (`seed`, `seed_offset`), so that batches of one scene
@@ -36,8 +41,27 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use weft_render::{Filter, Output, RenderSettings, SamplerKind, Strategy};
+use weft_render::{Filter, Light, Output, RenderSettings, SamplerKind, Scene, Strategy};
 use xxhash_rust::xxh3::Xxh3;
+
+/// What the hash takes from the loaded scene's lights, beyond its files.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LightFields {
+    /// [`weft_render::Scene::splits_light_groups`].
+    pub groups_split: bool,
+    /// Whether the scene has an environment map.
+    pub env_map: bool,
+}
+
+impl LightFields {
+    /// The fields of `scene`.
+    pub fn of(scene: &Scene) -> LightFields {
+        LightFields {
+            groups_split: scene.splits_light_groups(),
+            env_map: scene.lights.iter().any(|l| matches!(l, Light::EnvMap(_))),
+        }
+    }
+}
 
 /// The hash of a render's inputs (see the module docs for what it covers and how):
 /// `inputs` are the files the scene reads (none: the built-in scene), `defines` the `-D`
@@ -46,24 +70,24 @@ pub fn scene_hash(
     inputs: Option<&[PathBuf]>,
     defines: &[(String, String)],
     settings: &RenderSettings,
-    light_groups_split: bool,
+    lights: LightFields,
 ) -> Result<[u8; 16]> {
     let read = |path: &Path| {
         std::fs::read(path).with_context(|| format!("reading {} to hash the scene", path.display()))
     };
     let version = env!("CARGO_PKG_VERSION");
-    digest(version, inputs, read, defines, settings, light_groups_split)
+    digest(version, inputs, read, defines, settings, lights)
 }
 
 /// [`scene_hash`] as weft `version` computes it, with `read` giving each input file's
-/// content (`light_groups_split`: [`weft_render::Scene::splits_light_groups`]).
+/// content.
 fn digest(
     version: &str,
     inputs: Option<&[PathBuf]>,
     read: impl Fn(&Path) -> Result<Vec<u8>>,
     defines: &[(String, String)],
     settings: &RenderSettings,
-    light_groups_split: bool,
+    lights: LightFields,
 ) -> Result<[u8; 16]> {
     let mut h = Fields(Xxh3::new());
     h.text("weft scene hash 2");
@@ -159,9 +183,13 @@ fn digest(
             h.text("sobol");
         }
     }
-    if light_groups_split {
+    if lights.groups_split {
         h.text("light samples");
         h.text("one per group at the first vertex");
+    }
+    if lights.env_map {
+        h.text("environment map");
+        h.text("bilinear cells, ieee atan2");
     }
     Ok(h.0.digest128().to_le_bytes())
 }
@@ -243,7 +271,15 @@ mod tests {
             .map(|(n, v)| (n.to_string(), v.to_string()))
             .collect();
         let read = |path: &Path| Ok(path.as_os_str().as_encoded_bytes().to_vec());
-        digest("0.1.0", paths.as_deref(), read, &defines, settings, false).unwrap()
+        digest(
+            "0.1.0",
+            paths.as_deref(),
+            read,
+            &defines,
+            settings,
+            LightFields::default(),
+        )
+        .unwrap()
     }
 
     fn hash(settings: &RenderSettings) -> [u8; 16] {
@@ -390,7 +426,7 @@ mod tests {
         }
         let read = |path: &Path| Ok(path.as_os_str().as_encoded_bytes().to_vec());
         let paths = [PathBuf::from("<scene/>")];
-        let newer = digest("0.1.1", Some(&paths), read, &[], &s, false).unwrap();
+        let newer = digest("0.1.1", Some(&paths), read, &[], &s, LightFields::default()).unwrap();
         assert!(
             !seen.contains(&newer),
             "another weft version gives a hash seen before"
@@ -405,12 +441,25 @@ mod tests {
         std::fs::write(&a, "<scene/>").unwrap();
         std::fs::write(&b, "<scene/>").unwrap();
         let s = settings();
-        let of =
-            |path: &PathBuf| scene_hash(Some(std::slice::from_ref(path)), &[], &s, false).unwrap();
+        let of = |path: &PathBuf| {
+            scene_hash(
+                Some(std::slice::from_ref(path)),
+                &[],
+                &s,
+                LightFields::default(),
+            )
+            .unwrap()
+        };
         assert_eq!(of(&a), of(&b));
         std::fs::write(&b, "<scene />").unwrap();
         assert_ne!(of(&a), of(&b));
-        let error = scene_hash(Some(&[dir.join("missing.xml")]), &[], &s, false).unwrap_err();
+        let error = scene_hash(
+            Some(&[dir.join("missing.xml")]),
+            &[],
+            &s,
+            LightFields::default(),
+        )
+        .unwrap_err();
         assert!(
             format!("{error:#}").contains("to hash the scene"),
             "{error:#}"
@@ -442,8 +491,27 @@ mod tests {
         // script).
         let read = |path: &Path| Ok(path.as_os_str().as_encoded_bytes().to_vec());
         let (paths, defines) = ([PathBuf::from("<scene/>")], [("a".into(), "1".into())]);
-        let h = digest("0.1.0", Some(&paths), read, &defines, &sobol, true).unwrap();
+        let split = LightFields {
+            groups_split: true,
+            env_map: false,
+        };
+        let h = digest("0.1.0", Some(&paths), read, &defines, &sobol, split).unwrap();
         assert_eq!(hex(&h), "0d7eb1a2c5e3ffc059ad6a0f40428ead");
+        // And with an environment map: two more fields after those, `environment map` and
+        // `bilinear cells, ieee atan2` (the same script, `env=True`); without the split,
+        // only those two.
+        let both = LightFields {
+            env_map: true,
+            ..split
+        };
+        let h = digest("0.1.0", Some(&paths), read, &defines, &sobol, both).unwrap();
+        assert_eq!(hex(&h), "381d77642d5a142c217fdc0b962be639");
+        let env = LightFields {
+            groups_split: false,
+            env_map: true,
+        };
+        let h = digest("0.1.0", Some(&paths), read, &defines, &sobol, env).unwrap();
+        assert_eq!(hex(&h), "55caa12323b7f4cff2156e7c2e54eeed");
     }
 
     #[test]
@@ -454,14 +522,58 @@ mod tests {
         let scene = weft_render::default_scene().unwrap();
         assert!(scene.splits_light_groups());
         let s = weft_render::default_settings();
-        let split = scene_hash(None, &[], &s, true).unwrap();
-        let one = scene_hash(None, &[], &s, false).unwrap();
+        let split = LightFields {
+            groups_split: true,
+            env_map: false,
+        };
+        let split = scene_hash(None, &[], &s, split).unwrap();
+        let one = scene_hash(None, &[], &s, LightFields::default()).unwrap();
         assert_ne!(split, one);
         let read = |_: &Path| Ok(Vec::new());
         assert_eq!(
             one,
-            digest(env!("CARGO_PKG_VERSION"), None, read, &[], &s, false).unwrap()
+            digest(
+                env!("CARGO_PKG_VERSION"),
+                None,
+                read,
+                &[],
+                &s,
+                LightFields::default()
+            )
+            .unwrap()
         );
+    }
+
+    #[test]
+    fn a_scene_with_an_environment_map_is_hashed_apart() {
+        // The built-in scene's sky is an environment map: its fields name it, and its
+        // hash is not the one of the weft before bilinear sampling (both fields of the
+        // split, without the map's).
+        let scene = weft_render::default_scene().unwrap();
+        let fields = LightFields::of(&scene);
+        assert_eq!(
+            fields,
+            LightFields {
+                groups_split: true,
+                env_map: true
+            }
+        );
+        let s = weft_render::default_settings();
+        let before = LightFields {
+            env_map: false,
+            ..fields
+        };
+        assert_ne!(
+            scene_hash(None, &[], &s, fields).unwrap(),
+            scene_hash(None, &[], &s, before).unwrap()
+        );
+        // A scene of a constant environment alone has neither field.
+        let mut b = weft_render::SceneBuilder::new();
+        b.light(Light::ConstantEnv {
+            radiance: weft_render::Rgb::ONE,
+        });
+        let scene = b.build().unwrap();
+        assert_eq!(LightFields::of(&scene), LightFields::default());
     }
 
     #[test]

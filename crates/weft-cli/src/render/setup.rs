@@ -11,7 +11,7 @@ use weft_render::{default_scene, default_settings};
 
 use crate::files::Role;
 use crate::render::job::Job;
-use crate::render::scene_hash::{hex, scene_hash};
+use crate::render::scene_hash::{LightFields, hex, scene_hash};
 
 /// A scene ready to render, with the settings and the hash its job gives.
 pub struct Setup {
@@ -71,7 +71,7 @@ impl Setup {
             inputs.as_deref(),
             &job.defines,
             &settings,
-            scene.splits_light_groups(),
+            LightFields::of(&scene),
         )?;
         let inputs = inputs.unwrap_or_default();
         let name = job.scene.as_deref().map_or_else(
