@@ -183,4 +183,47 @@ mod tests {
             "{exact} of {n} exact, worst {worst}"
         );
     }
+
+    #[test]
+    fn directions_and_uv_round_trip() {
+        use super::super::env::{dir_to_uv, uv_to_dir};
+        use glam::{Vec2, Vec3};
+        // uv -> direction -> uv over a grid reaching the seam and the poles' rows.
+        for i in 0..=200 {
+            for j in 0..=100 {
+                let uv = Vec2::new(i as f32 / 200.0 * (1.0 - 1e-6), j as f32 / 100.0);
+                let back = dir_to_uv(uv_to_dir(uv));
+                if j == 0 || j == 100 {
+                    // On a pole only v is defined: 0 at the zenith, (just below) 1 at the
+                    // nadir.
+                    assert!((back.y - uv.y).abs() < 1e-6, "{uv} -> {back}");
+                    continue;
+                }
+                // u wraps: 1 - tiny and 0 are the same azimuth.
+                let du = (back.x - uv.x).abs();
+                assert!(
+                    du.min(1.0 - du) < 2e-6 && (back.y - uv.y).abs() < 2e-6,
+                    "{uv} -> {back}"
+                );
+            }
+        }
+        // direction -> uv -> direction, and the exact axes.
+        let mut s = crate::rng::SampleStream::new(5, 0, 0, 0);
+        for _ in 0..100_000 {
+            let d = weft_core::sample_uniform_sphere(s.next_2d());
+            let back = uv_to_dir(dir_to_uv(d));
+            assert!((back - d).length() < 2e-6, "{d} -> {back}");
+        }
+        for (d, uv) in [
+            (Vec3::X, Vec2::new(0.0, 0.5)),
+            (Vec3::Y, Vec2::new(0.25, 0.5)),
+            (-Vec3::X, Vec2::new(0.5, 0.5)),
+            (-Vec3::Y, Vec2::new(0.75, 0.5)),
+            (Vec3::Z, Vec2::new(0.0, 0.0)),
+        ] {
+            assert!((dir_to_uv(d) - uv).abs().max_element() < 1e-7, "{d}");
+        }
+        // The nadir: v clamped just below 1.
+        assert_eq!(dir_to_uv(-Vec3::Z).y, 1.0 - f32::EPSILON);
+    }
 }
