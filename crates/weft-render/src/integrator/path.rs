@@ -115,24 +115,28 @@ impl PathTracer<'_> {
             let mut at = ShadingPoint::new(it.p, bsdf.reflecting_side());
             let mut origins = RayOrigins::default();
             if flags.has_density() && !scene.lights.is_empty() {
-                let mut direct = |group, u| {
-                    l += beta
-                        * self.sample_direct(
-                            &mut rays,
-                            &it,
-                            &mut origins,
-                            &mut at,
-                            &bsdf,
-                            group,
-                            u,
-                        );
+                // One call of `sample_direct`, in a loop over at most two picks: called
+                // from three places (a closure per group), it and the light sampler's
+                // pick were compiled out of line (13 M more instructions on the Cornell
+                // box, the same calls).
+                let first = Some((u_light, u_light2));
+                let picks = match u_second {
+                    Some(u) => [(Some(0), first), (Some(1), Some(u))],
+                    None => [(None, first), (None, None)],
                 };
-                match u_second {
-                    Some(u) => {
-                        direct(Some(0), (u_light, u_light2));
-                        direct(Some(1), u);
+                for (group, u) in picks {
+                    if let Some(u) = u {
+                        l += beta
+                            * self.sample_direct(
+                                &mut rays,
+                                &it,
+                                &mut origins,
+                                &mut at,
+                                &bsdf,
+                                group,
+                                u,
+                            );
                     }
-                    None => direct(None, (u_light, u_light2)),
                 }
             }
 
