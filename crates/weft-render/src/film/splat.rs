@@ -44,15 +44,22 @@ pub(crate) struct SplatWindow {
     width: usize,
     height: usize,
     resolution: (u32, u32),
-    /// Per sample of the window, row-major: `[1, r, g, b]` in `f64`, or zeros.
-    radiance: Vec<[f64; 4]>,
+    /// The length of each plane below: the window's samples and [`LANES`] more, so that
+    /// four pixels' windows can be read four samples at a time up to the last one.
+    stride: usize,
+    /// Three planes of `stride` (r, g and b), per sample of the window in raster order:
+    /// its radiance in `f64`, or zero.
+    radiance: Vec<f64>,
     /// Whether the sample and its extra channels are finite (the others count nowhere).
     finite: Vec<bool>,
     /// Per sample, its position in the film.
     film: Vec<Vec2>,
-    /// Per sample, `2 taps` weights: along x towards the pixels from `margin` right of
-    /// its own to `margin` left (so that the gather into a pixel reads weight `dx` of the
-    /// sample `dx` to the right of its window's corner), then the same along y.
+    /// `2 taps` planes of `stride`, tap-major: plane `j < taps` holds every sample's
+    /// weight along x towards the pixel `margin - j` columns from its own (so that the
+    /// gather into a pixel reads plane `dx` at the sample `dx` to the right of its
+    /// window's corner, and four neighbouring pixels read four neighbouring samples),
+    /// plane `taps + j` the same along y; zero for a sample that is not finite or lies
+    /// outside the image.
     weights: Vec<f32>,
     /// Extra channels, `channels` per sample, in `f64` (zeros where not finite).
     values: Vec<f64>,
@@ -62,6 +69,10 @@ pub(crate) struct SplatWindow {
     #[cfg(target_arch = "x86_64")]
     v3: Option<pulp::x86::V3>,
 }
+
+/// The pixels the gather takes at a time, one per lane, and the samples the weights pass
+/// weighs at a time.
+const LANES: usize = 4;
 
 /// What one index of a tile took: its pixels' samples, and those dropped.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -85,6 +96,7 @@ impl SplatWindow {
         let width = (tile.width() + 2 * m) as usize;
         let height = (tile.height() + 2 * m) as usize;
         let n = width * height;
+        let stride = n + LANES;
         let taps = (2 * m + 1) as usize;
         debug_assert!(filter.gaussian().is_some(), "only Gaussian films splat");
         SplatWindow {
@@ -96,10 +108,11 @@ impl SplatWindow {
             width,
             height,
             resolution,
-            radiance: vec![[0.0; 4]; n],
+            stride,
+            radiance: vec![0.0; 3 * stride],
             finite: vec![false; n],
             film: vec![Vec2::ZERO; n],
-            weights: vec![0.0; n * 2 * taps],
+            weights: vec![0.0; 2 * taps * stride],
             values: vec![0.0; n * channels],
             channels,
             #[cfg(target_arch = "x86_64")]
@@ -112,8 +125,7 @@ impl SplatWindow {
     /// and pushes its extra channels onto `values` (empty when called). Pixels of the
     /// window inside the image, in raster order.
     pub(crate) fn take(&mut self, mut sample: impl FnMut(u32, u32, &mut Vec<f32>) -> (Vec2, Rgb)) {
-        let taps = self.taps;
-        let k = self.channels;
+        let (k, st) = (self.channels, self.stride);
         let mut values = Vec::with_capacity(k);
         for (row, col) in self.inside() {
             let (x, y) = ((self.x0 + col as i64) as u32, (self.y0 + row as i64) as u32);
@@ -125,63 +137,89 @@ impl SplatWindow {
             self.finite[i] = finite;
             self.film[i] = film;
             let vs = &mut self.values[i * k..(i + 1) * k];
+            // The weights pass gives a sample that is not finite weight 0.
+            let l = if finite { l.to_array() } else { [0.0; 3] };
+            for (c, v) in l.into_iter().enumerate() {
+                self.radiance[c * st + i] = v as f64;
+            }
             if !finite {
-                self.radiance[i] = [0.0; 4];
-                self.weights[i * 2 * taps..(i + 1) * 2 * taps].fill(0.0);
                 vs.fill(0.0);
                 continue;
             }
-            self.radiance[i] = [1.0, l.x as f64, l.y as f64, l.z as f64];
             for (s, &v) in vs.iter_mut().zip(&values) {
                 *s = v as f64;
             }
         }
         #[cfg(target_arch = "x86_64")]
         if let Some(simd) = self.v3 {
-            return simd.vectorize(|| self.weigh(simd));
+            return simd.vectorize(|| self.weigh_any(simd));
         }
-        self.weigh(Scalar);
+        self.weigh_any(Scalar);
     }
 
-    /// The window's positions inside the image, (row, column) in raster order (the
-    /// others stay zero).
-    fn inside(&self) -> impl Iterator<Item = (usize, usize)> + use<> {
+    /// The window's rows and columns inside the image (the others stay zero).
+    fn inside_ranges(&self) -> (std::ops::Range<usize>, std::ops::Range<usize>) {
         let (rw, rh) = (self.resolution.0 as i64, self.resolution.1 as i64);
         let rows = (-self.y0).max(0) as usize..((rh - self.y0).max(0) as usize).min(self.height);
         let cols = (-self.x0).max(0) as usize..((rw - self.x0).max(0) as usize).min(self.width);
+        (rows, cols)
+    }
+
+    /// The window's positions inside the image, (row, column) in raster order.
+    fn inside(&self) -> impl Iterator<Item = (usize, usize)> + use<> {
+        let (rows, cols) = self.inside_ranges();
         rows.flat_map(move |row| cols.clone().map(move |col| (row, col)))
     }
 
-    /// The weights of the finite samples taken, four at a time.
     #[inline(always)]
-    fn weigh<S: GaussLanes>(&mut self, simd: S) {
+    fn weigh_any<S: GaussLanes>(&mut self, simd: S) {
+        // The common margins with a constant tap count, so their loops unroll.
+        match self.taps {
+            3 => self.weigh(simd, 3),
+            5 => self.weigh(simd, 5),
+            taps => self.weigh(simd, taps),
+        }
+    }
+
+    /// The weights of the samples taken, along one axis of one tap for four samples of
+    /// a row at a time (zero for those that are not finite).
+    #[inline(always)]
+    fn weigh<S: GaussLanes>(&mut self, simd: S, taps: usize) {
         let Some(gauss) = self.gauss else {
             return;
         };
-        let taps = self.taps;
-        let m = self.margin as f64;
-        // Offsets from the pixels each sample reaches, `m` right of its own down to `m`
-        // left, then the same along y: to the pixel `m - j` away, centre `x + m - j +
-        // 1/2`, the offset `film - (x + m + 1/2) + j`, exact in f64 (the f32 position
-        // has 24 bits, the offset a few above them).
-        let lanes = (2 * taps).next_multiple_of(4);
-        let (mut d, mut w) = (vec![0.0f64; lanes], vec![0.0f32; lanes]);
-        for (row, col) in self.inside() {
-            let i = row * self.width + col;
-            if !self.finite[i] {
-                continue;
+        let (m, st) = (self.margin as f64, self.stride);
+        let (rows, cols) = self.inside_ranges();
+        for row in rows {
+            for c in cols.clone().step_by(LANES) {
+                let i = row * self.width + c;
+                let live = (cols.end - c).min(LANES);
+                // Offsets from the pixels each sample reaches, `m` right of its own down
+                // to `m` left, then the same along y: to the pixel `m - j` away, centre
+                // `x + m - j + 1/2`, the offset `film - (x + m + 1/2) + j`, exact in f64
+                // (the f32 position has 24 bits, the offset a few above them).
+                let (mut ox, mut oy) = ([0.0f64; LANES], [0.0f64; LANES]);
+                let mut finite = [false; LANES];
+                for p in 0..live {
+                    let film = self.film[i + p];
+                    ox[p] = film.x as f64 - ((self.x0 + (c + p) as i64) as f64 + m + 0.5);
+                    oy[p] = film.y as f64 - ((self.y0 + row as i64) as f64 + m + 0.5);
+                    finite[p] = self.finite[i + p];
+                }
+                let all = live == LANES && finite == [true; LANES];
+                for j in 0..2 * taps {
+                    let (o, t) = if j < taps { (ox, j) } else { (oy, j - taps) };
+                    let w = simd.weights(&gauss, o.map(|o| o + t as f64));
+                    let dst = &mut self.weights[j * st + i..j * st + i + LANES];
+                    if all {
+                        dst.copy_from_slice(&w);
+                    } else {
+                        for p in 0..live {
+                            dst[p] = if finite[p] { w[p] } else { 0.0 };
+                        }
+                    }
+                }
             }
-            let film = self.film[i];
-            let ox = film.x as f64 - ((self.x0 + col as i64) as f64 + m + 0.5);
-            let oy = film.y as f64 - ((self.y0 + row as i64) as f64 + m + 0.5);
-            let (dx, dy) = d.split_at_mut(taps);
-            for (j, (dx, dy)) in dx.iter_mut().zip(&mut dy[..taps]).enumerate() {
-                (*dx, *dy) = (ox + j as f64, oy + j as f64);
-            }
-            for (w, d) in w.chunks_exact_mut(4).zip(d.chunks_exact(4)) {
-                w.copy_from_slice(&simd.weights(&gauss, [d[0], d[1], d[2], d[3]]));
-            }
-            self.weights[i * 2 * taps..(i + 1) * 2 * taps].copy_from_slice(&w[..2 * taps]);
         }
     }
 
@@ -205,6 +243,8 @@ impl SplatWindow {
         }
     }
 
+    /// The gather, four pixels of a row of the tile at a time, one per lane: each lane
+    /// adds its pixel's samples in the order of the definition.
     #[inline(always)]
     fn gather_taps<S: Lanes>(
         &self,
@@ -217,58 +257,74 @@ impl SplatWindow {
         let (m, ww) = (self.margin as usize, self.width);
         let tw = tile.rect.width() as usize;
         let mut stats = IndexStats::default();
-        let rows = tile.pixels.chunks_exact_mut(tw.max(1)).enumerate();
+        let rows = tile.pixels.chunks_mut(tw.max(1)).enumerate();
         for (ty, row) in rows {
-            // The window's rows that reach this row of the tile.
-            let radiance = &self.radiance[ty * ww..(ty + taps) * ww];
-            let weights = &self.weights[ty * ww * 2 * taps..(ty + taps) * ww * 2 * taps];
-            for (tx, acc) in row.iter_mut().enumerate() {
-                if acc.taken() != index {
+            for (g, accs) in row.chunks_mut(LANES).enumerate() {
+                let tx = g * LANES;
+                let at = |p: usize| accs.get(p).is_some_and(|a| a.taken() == index);
+                let live: [bool; LANES] = std::array::from_fn(at);
+                if live == [false; LANES] {
                     continue;
                 }
-                // The pixel's window: `taps` rows and columns from (tx, ty) of the window's.
-                let mut sums = simd.load(acc);
-                for dy in 0..taps {
-                    let first = dy * ww + tx;
-                    let radiance = &radiance[first..first + taps];
-                    let weights = &weights[first * 2 * taps..(first + taps) * 2 * taps];
-                    for (dx, (v, ws)) in radiance
-                        .iter()
-                        .zip(weights.chunks_exact(2 * taps))
-                        .enumerate()
-                    {
-                        simd.add(&mut sums, (ws[dx] * ws[taps + dy]) as f64, v);
+                let mut sums = load_sums(simd, accs);
+                self.gather_group(simd, &mut sums, ty * ww + tx, taps);
+                for (p, acc) in accs.iter_mut().enumerate() {
+                    if !live[p] {
+                        continue;
                     }
+                    store_sums(simd, &sums, p, acc);
+                    if k > 0 {
+                        let j = ty * tw + tx + p;
+                        let sums = &mut tile.extra[j * k..(j + 1) * k];
+                        self.gather_channels(sums, tx + p, ty, taps);
+                    }
+                    let own = self.finite[(ty + m) * ww + tx + p + m];
+                    acc.end_index(own);
+                    stats.samples += 1;
+                    stats.dropped += u64::from(!own);
                 }
-                simd.store(sums, acc);
-                if k > 0 {
-                    let j = ty * tw + tx;
-                    self.gather_channels(&mut tile.extra[j * k..(j + 1) * k], tx, ty, taps);
-                }
-                let own = self.finite[(ty + m) * ww + tx + m];
-                acc.end_index(own);
-                stats.samples += 1;
-                stats.dropped += u64::from(!own);
             }
         }
         stats
+    }
+
+    /// The sums of four pixels whose windows start at window sample `corner` and the
+    /// three after it: for each of the `taps` rows and columns of a window in turn, each
+    /// lane's sample (four neighbouring samples of the window) with its weight.
+    #[inline(always)]
+    fn gather_group<S: Lanes>(&self, simd: S, sums: &mut [S::V; 11], corner: usize, taps: usize) {
+        let (st, ww) = (self.stride, self.width);
+        let len = taps + LANES - 1;
+        for dy in 0..taps {
+            let first = corner + dy * ww;
+            let r = &self.radiance[first..first + len];
+            let g = &self.radiance[st + first..st + first + len];
+            let b = &self.radiance[2 * st + first..2 * st + first + len];
+            let wy = &self.weights[(taps + dy) * st + first..(taps + dy) * st + first + len];
+            for dx in 0..taps {
+                let wx = &self.weights[dx * st + first + dx..dx * st + first + dx + LANES];
+                let w = simd.weight(lanes(wx), lanes(&wy[dx..]));
+                let v = [
+                    simd.from_array(lanes(&r[dx..])),
+                    simd.from_array(lanes(&g[dx..])),
+                    simd.from_array(lanes(&b[dx..])),
+                ];
+                simd.add(sums, w, v);
+            }
+        }
     }
 
     /// The extra channels' sums of the pixel whose window starts at (tx, ty): in the same
     /// order of samples as its radiance's.
     #[inline(always)]
     fn gather_channels(&self, sums: &mut [f64], tx: usize, ty: usize, taps: usize) {
-        let k = self.channels;
+        let (k, st) = (self.channels, self.stride);
         for dy in 0..taps {
             let first = (ty + dy) * self.width + tx;
-            let weights = &self.weights[first * 2 * taps..(first + taps) * 2 * taps];
             let values = &self.values[first * k..(first + taps) * k];
-            for (dx, (vs, ws)) in values
-                .chunks_exact(k)
-                .zip(weights.chunks_exact(2 * taps))
-                .enumerate()
-            {
-                let w = (ws[dx] * ws[taps + dy]) as f64;
+            for (dx, vs) in values.chunks_exact(k).enumerate() {
+                let s = first + dx;
+                let w = (self.weights[dx * st + s] * self.weights[(taps + dy) * st + s]) as f64;
                 for (s, &v) in sums.iter_mut().zip(vs) {
                     *s += w * v;
                 }
@@ -277,15 +333,77 @@ impl SplatWindow {
     }
 }
 
-/// A pixel's sums as the gather keeps them, four lanes at a time: `[Σw, ΣwL]`,
-/// `[Σw², Σw²L]` and `[-, Σw²L²]`, so that a sample `v = [1, r, g, b]` of weight `w`
-/// adds `w v`, `w² v` and `(w² v) v`: the products and sums [`PixelAccumulator`]'s
-/// definition makes, lane by lane.
+/// The first four values of `s` (one load of all four: built value by value, the array
+/// was four loads and stores, and the gather twice as long).
+#[inline(always)]
+fn lanes<T: Copy>(s: &[T]) -> [T; LANES] {
+    *s.first_chunk::<LANES>().expect("four values")
+}
+
+/// Four pixels' sums as the gather keeps them, one pixel per lane: `Σw`, `Σw²`, then
+/// `ΣwL`, `Σw²L` and `Σw²L²` of r, g and b. A sample of radiance `v` and weight `w` adds
+/// `w`, `w²`, `w v`, `w² v` and `(w² v) v`: the products and sums [`PixelAccumulator`]'s
+/// definition makes (its `w * 1` and `w² * 1` are `w` and `w²`, and 0 for the zero weight
+/// of a sample that is not finite), lane by lane.
 trait Lanes: Copy {
-    type Sums;
-    fn load(self, acc: &PixelAccumulator) -> Self::Sums;
-    fn add(self, sums: &mut Self::Sums, w: f64, v: &[f64; 4]);
-    fn store(self, sums: Self::Sums, acc: &mut PixelAccumulator);
+    type V: Copy;
+    fn from_array(self, a: [f64; LANES]) -> Self::V;
+    fn to_array(self, v: Self::V) -> [f64; LANES];
+    /// The product of two weights in `f32`, lane by lane, in `f64`.
+    fn weight(self, wx: [f32; LANES], wy: [f32; LANES]) -> Self::V;
+    fn mul(self, a: Self::V, b: Self::V) -> Self::V;
+    fn sum(self, a: Self::V, b: Self::V) -> Self::V;
+
+    /// Add a sample of weight `w` and radiance `v` (r, g and b) to every lane's sums.
+    #[inline(always)]
+    fn add(self, sums: &mut [Self::V; 11], w: Self::V, v: [Self::V; 3]) {
+        let w2 = self.mul(w, w);
+        sums[0] = self.sum(sums[0], w);
+        sums[1] = self.sum(sums[1], w2);
+        for (c, v) in v.into_iter().enumerate() {
+            let w2v = self.mul(w2, v);
+            sums[2 + c] = self.sum(sums[2 + c], self.mul(w, v));
+            sums[5 + c] = self.sum(sums[5 + c], w2v);
+            sums[8 + c] = self.sum(sums[8 + c], self.mul(w2v, v));
+        }
+    }
+}
+
+/// The sums of the (up to four) pixels `accs` in lanes; zero in lanes past the last.
+#[inline(always)]
+fn load_sums<S: Lanes>(simd: S, accs: &[PixelAccumulator]) -> [S::V; 11] {
+    let get = |f: fn(&PixelAccumulator) -> f64| {
+        let a: [f64; LANES] = if accs.len() >= LANES {
+            std::array::from_fn(|p| f(&accs[p]))
+        } else {
+            std::array::from_fn(|p| accs.get(p).map_or(0.0, f))
+        };
+        simd.from_array(a)
+    };
+    [
+        get(|a| a.sum_w),
+        get(|a| a.sum_w2),
+        get(|a| a.sum_wl[0]),
+        get(|a| a.sum_wl[1]),
+        get(|a| a.sum_wl[2]),
+        get(|a| a.sum_w2l[0]),
+        get(|a| a.sum_w2l[1]),
+        get(|a| a.sum_w2l[2]),
+        get(|a| a.sum_w2l2[0]),
+        get(|a| a.sum_w2l2[1]),
+        get(|a| a.sum_w2l2[2]),
+    ]
+}
+
+/// Lane `p` of the sums into its pixel.
+#[inline(always)]
+fn store_sums<S: Lanes>(simd: S, sums: &[S::V; 11], p: usize, acc: &mut PixelAccumulator) {
+    let s: [f64; 11] = std::array::from_fn(|q| simd.to_array(sums[q])[p]);
+    acc.sum_w = s[0];
+    acc.sum_w2 = s[1];
+    acc.sum_wl = [s[2], s[3], s[4]];
+    acc.sum_w2l = [s[5], s[6], s[7]];
+    acc.sum_w2l2 = [s[8], s[9], s[10]];
 }
 
 /// [`Lanes`] in plain arrays (what the compiler makes of them at the build's level).
@@ -293,72 +411,62 @@ trait Lanes: Copy {
 struct Portable;
 
 impl Lanes for Portable {
-    type Sums = [[f64; 4]; 3];
+    type V = [f64; LANES];
 
     #[inline(always)]
-    fn load(self, acc: &PixelAccumulator) -> Self::Sums {
-        sums_of(acc)
+    fn from_array(self, a: [f64; LANES]) -> Self::V {
+        a
     }
 
     #[inline(always)]
-    fn add(self, [a, b, c]: &mut Self::Sums, w: f64, v: &[f64; 4]) {
-        let w2 = w * w;
-        for l in 0..4 {
-            let w2v = w2 * v[l];
-            a[l] += w * v[l];
-            b[l] += w2v;
-            c[l] += w2v * v[l];
-        }
+    fn to_array(self, v: Self::V) -> [f64; LANES] {
+        v
     }
 
     #[inline(always)]
-    fn store(self, sums: Self::Sums, acc: &mut PixelAccumulator) {
-        set_sums(acc, sums)
+    fn weight(self, wx: [f32; LANES], wy: [f32; LANES]) -> Self::V {
+        std::array::from_fn(|p| (wx[p] * wy[p]) as f64)
+    }
+
+    #[inline(always)]
+    fn mul(self, a: Self::V, b: Self::V) -> Self::V {
+        std::array::from_fn(|p| a[p] * b[p])
+    }
+
+    #[inline(always)]
+    fn sum(self, a: Self::V, b: Self::V) -> Self::V {
+        std::array::from_fn(|p| a[p] + b[p])
     }
 }
 
 #[cfg(target_arch = "x86_64")]
 impl Lanes for pulp::x86::V3 {
-    type Sums = [pulp::f64x4; 3];
+    type V = pulp::f64x4;
 
     #[inline(always)]
-    fn load(self, acc: &PixelAccumulator) -> Self::Sums {
-        sums_of(acc).map(pulp::cast)
+    fn from_array(self, a: [f64; LANES]) -> Self::V {
+        pulp::cast(a)
     }
 
     #[inline(always)]
-    fn add(self, [a, b, c]: &mut Self::Sums, w: f64, v: &[f64; 4]) {
-        let v: pulp::f64x4 = pulp::cast(*v);
-        let w2v = self.mul_f64x4(self.splat_f64x4(w * w), v);
-        *a = self.add_f64x4(*a, self.mul_f64x4(self.splat_f64x4(w), v));
-        *b = self.add_f64x4(*b, w2v);
-        *c = self.add_f64x4(*c, self.mul_f64x4(w2v, v));
+    fn to_array(self, v: Self::V) -> [f64; LANES] {
+        pulp::cast(v)
     }
 
     #[inline(always)]
-    fn store(self, sums: Self::Sums, acc: &mut PixelAccumulator) {
-        set_sums(acc, sums.map(pulp::cast))
+    fn weight(self, wx: [f32; LANES], wy: [f32; LANES]) -> Self::V {
+        self.convert_f32x4_to_f64x4(self.mul_f32x4(pulp::cast(wx), pulp::cast(wy)))
     }
-}
 
-/// A pixel's sums in the lanes of [`Lanes`].
-#[inline(always)]
-fn sums_of(acc: &PixelAccumulator) -> [[f64; 4]; 3] {
-    let ([l0, l1, l2], [m0, m1, m2], [s0, s1, s2]) = (acc.sum_wl, acc.sum_w2l, acc.sum_w2l2);
-    [
-        [acc.sum_w, l0, l1, l2],
-        [acc.sum_w2, m0, m1, m2],
-        [0.0, s0, s1, s2],
-    ]
-}
+    #[inline(always)]
+    fn mul(self, a: Self::V, b: Self::V) -> Self::V {
+        self.mul_f64x4(a, b)
+    }
 
-#[inline(always)]
-fn set_sums(acc: &mut PixelAccumulator, [a, b, c]: [[f64; 4]; 3]) {
-    acc.sum_w = a[0];
-    acc.sum_wl = [a[1], a[2], a[3]];
-    acc.sum_w2 = b[0];
-    acc.sum_w2l = [b[1], b[2], b[3]];
-    acc.sum_w2l2 = [c[1], c[2], c[3]];
+    #[inline(always)]
+    fn sum(self, a: Self::V, b: Self::V) -> Self::V {
+        self.add_f64x4(a, b)
+    }
 }
 
 #[cfg(test)]
