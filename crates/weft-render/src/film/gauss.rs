@@ -90,6 +90,14 @@ impl Gaussian1d {
 /// the same bits.
 pub(crate) trait GaussLanes: Copy {
     fn weights(self, g: &Gaussian1d, d: [f64; 4]) -> [f32; 4];
+
+    /// [`GaussLanes::weights`] of two sets of four offsets (`a` and `b`): in one call,
+    /// the constants of the polynomial are loaded once for eight lanes (a fifth of the
+    /// instructions of the weights pass were their loads).
+    #[inline(always)]
+    fn weights_pair(self, g: &Gaussian1d, a: [f64; 4], b: [f64; 4]) -> ([f32; 4], [f32; 4]) {
+        (self.weights(g, a), self.weights(g, b))
+    }
 }
 
 /// [`GaussLanes`] one lane after the other.
@@ -107,29 +115,59 @@ impl GaussLanes for Scalar {
 impl GaussLanes for pulp::x86::V3 {
     #[inline(always)]
     fn weights(self, g: &Gaussian1d, d: [f64; 4]) -> [f32; 4] {
-        let s = |v| self.splat_f64x4(v);
-        let d: pulp::f64x4 = pulp::cast(d);
-        let x = self.div_f64x4(self.mul_f64x4(d, d), s(g.neg_two_s2));
-        // exp_neg, lane by lane.
-        let x = self.max_f64x4(x, s(LOWEST));
-        let t = self.add_f64x4(self.mul_f64x4(x, s(std::f64::consts::LOG2_E)), s(SHIFTER));
-        let k = self.sub_f64x4(t, s(SHIFTER));
-        let r = self.sub_f64x4(
-            self.sub_f64x4(x, self.mul_f64x4(k, s(LN2_HI))),
-            self.mul_f64x4(k, s(LN2_LO)),
-        );
-        let mut p = s(INV_FACTORIAL[12]);
-        for &c in INV_FACTORIAL[..12].iter().rev() {
-            p = self.add_f64x4(self.mul_f64x4(p, r), s(c));
-        }
-        let bits: pulp::u64x4 = pulp::cast(t);
-        let two_k =
-            self.shl_const_u64x4::<52>(self.wrapping_add_u64x4(bits, self.splat_u64x4(1023)));
-        let e = self.mul_f64x4(p, pulp::cast(two_k));
-        let w = self.max_f64x4(self.sub_f64x4(e, s(g.floor)), s(0.0));
-        let inside = self.cmp_lt_f64x4(self.abs_f64x4(d), s(g.radius));
-        pulp::cast(self.convert_f64x4_to_f32x4(self.select_f64x4(inside, w, s(0.0))))
+        v3_weights(self, g, [d])[0]
     }
+
+    #[inline(always)]
+    fn weights_pair(self, g: &Gaussian1d, a: [f64; 4], b: [f64; 4]) -> ([f32; 4], [f32; 4]) {
+        let [a, b] = v3_weights(self, g, [a, b]);
+        (a, b)
+    }
+}
+
+/// [`Gaussian1d::weight`] on `N` sets of four lanes, each constant loaded once for all
+/// of them (each lane the same operations as the scalar weight).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn v3_weights<const N: usize>(
+    simd: pulp::x86::V3,
+    g: &Gaussian1d,
+    d: [[f64; 4]; N],
+) -> [[f32; 4]; N] {
+    let s = |v| simd.splat_f64x4(v);
+    let d: [pulp::f64x4; N] = d.map(pulp::cast);
+    let (lowest, log2e, shifter) = (s(LOWEST), s(std::f64::consts::LOG2_E), s(SHIFTER));
+    let (hi, lo) = (s(LN2_HI), s(LN2_LO));
+    let (mut t, mut r) = ([s(0.0); N], [s(0.0); N]);
+    for i in 0..N {
+        let x = simd.div_f64x4(simd.mul_f64x4(d[i], d[i]), s(g.neg_two_s2));
+        // exp_neg, lane by lane.
+        let x = simd.max_f64x4(x, lowest);
+        t[i] = simd.add_f64x4(simd.mul_f64x4(x, log2e), shifter);
+        let k = simd.sub_f64x4(t[i], shifter);
+        r[i] = simd.sub_f64x4(
+            simd.sub_f64x4(x, simd.mul_f64x4(k, hi)),
+            simd.mul_f64x4(k, lo),
+        );
+    }
+    let mut p = [s(INV_FACTORIAL[12]); N];
+    for &c in INV_FACTORIAL[..12].iter().rev() {
+        let c = s(c);
+        for i in 0..N {
+            p[i] = simd.add_f64x4(simd.mul_f64x4(p[i], r[i]), c);
+        }
+    }
+    let (bias, floor, zero, radius) = (simd.splat_u64x4(1023), s(g.floor), s(0.0), s(g.radius));
+    let mut out = [[0.0f32; 4]; N];
+    for i in 0..N {
+        let bits: pulp::u64x4 = pulp::cast(t[i]);
+        let two_k = simd.shl_const_u64x4::<52>(simd.wrapping_add_u64x4(bits, bias));
+        let e = simd.mul_f64x4(p[i], pulp::cast(two_k));
+        let w = simd.max_f64x4(simd.sub_f64x4(e, floor), zero);
+        let inside = simd.cmp_lt_f64x4(simd.abs_f64x4(d[i]), radius);
+        out[i] = pulp::cast(simd.convert_f64x4_to_f32x4(simd.select_f64x4(inside, w, zero)));
+    }
+    out
 }
 
 #[cfg(test)]
@@ -254,6 +292,13 @@ mod tests {
                 let avx = simd.vectorize(|| simd.weights(&g, d));
                 let scalar = Scalar.weights(&g, d);
                 assert_eq!(avx.map(f32::to_bits), scalar.map(f32::to_bits), "{d:?}");
+                // A pair's halves are the weights of each (here the offsets and their
+                // negatives, reversed).
+                let e = [-d[3], -d[2], -d[1], -d[0]];
+                let (a, b) = simd.vectorize(|| simd.weights_pair(&g, d, e));
+                assert_eq!(a.map(f32::to_bits), scalar.map(f32::to_bits), "{d:?}");
+                let other = Scalar.weights(&g, e);
+                assert_eq!(b.map(f32::to_bits), other.map(f32::to_bits), "{e:?}");
             }
         }
     }

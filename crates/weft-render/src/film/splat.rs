@@ -181,8 +181,8 @@ impl SplatWindow {
         }
     }
 
-    /// The weights of the samples taken, along one axis of one tap for four samples of
-    /// a row at a time (zero for those that are not finite).
+    /// The weights of the samples taken, along x and y of one tap for four samples of a
+    /// row at a time (zero for those that are not finite).
     #[inline(always)]
     fn weigh<S: GaussLanes>(&mut self, simd: S, taps: usize) {
         let Some(gauss) = self.gauss else {
@@ -207,15 +207,17 @@ impl SplatWindow {
                     finite[p] = self.finite[i + p];
                 }
                 let all = live == LANES && finite == [true; LANES];
-                for j in 0..2 * taps {
-                    let (o, t) = if j < taps { (ox, j) } else { (oy, j - taps) };
-                    let w = simd.weights(&gauss, o.map(|o| o + t as f64));
-                    let dst = &mut self.weights[j * st + i..j * st + i + LANES];
-                    if all {
-                        dst.copy_from_slice(&w);
-                    } else {
-                        for p in 0..live {
-                            dst[p] = if finite[p] { w[p] } else { 0.0 };
+                for j in 0..taps {
+                    let at = |o: [f64; LANES]| o.map(|o| o + j as f64);
+                    let (wx, wy) = simd.weights_pair(&gauss, at(ox), at(oy));
+                    for (q, w) in [(j, wx), (taps + j, wy)] {
+                        let dst = &mut self.weights[q * st + i..q * st + i + LANES];
+                        if all {
+                            dst.copy_from_slice(&w);
+                        } else {
+                            for p in 0..live {
+                                dst[p] = if finite[p] { w[p] } else { 0.0 };
+                            }
                         }
                     }
                 }
@@ -305,9 +307,9 @@ impl SplatWindow {
                 let wx = &self.weights[dx * st + first + dx..dx * st + first + dx + LANES];
                 let w = simd.weight(lanes(wx), lanes(&wy[dx..]));
                 let v = [
-                    simd.from_array(lanes(&r[dx..])),
-                    simd.from_array(lanes(&g[dx..])),
-                    simd.from_array(lanes(&b[dx..])),
+                    simd.vector(lanes(&r[dx..])),
+                    simd.vector(lanes(&g[dx..])),
+                    simd.vector(lanes(&b[dx..])),
                 ];
                 simd.add(sums, w, v);
             }
@@ -347,7 +349,7 @@ fn lanes<T: Copy>(s: &[T]) -> [T; LANES] {
 /// of a sample that is not finite), lane by lane.
 trait Lanes: Copy {
     type V: Copy;
-    fn from_array(self, a: [f64; LANES]) -> Self::V;
+    fn vector(self, a: [f64; LANES]) -> Self::V;
     fn to_array(self, v: Self::V) -> [f64; LANES];
     /// The product of two weights in `f32`, lane by lane, in `f64`.
     fn weight(self, wx: [f32; LANES], wy: [f32; LANES]) -> Self::V;
@@ -378,7 +380,7 @@ fn load_sums<S: Lanes>(simd: S, accs: &[PixelAccumulator]) -> [S::V; 11] {
         } else {
             std::array::from_fn(|p| accs.get(p).map_or(0.0, f))
         };
-        simd.from_array(a)
+        simd.vector(a)
     };
     [
         get(|a| a.sum_w),
@@ -414,7 +416,7 @@ impl Lanes for Portable {
     type V = [f64; LANES];
 
     #[inline(always)]
-    fn from_array(self, a: [f64; LANES]) -> Self::V {
+    fn vector(self, a: [f64; LANES]) -> Self::V {
         a
     }
 
@@ -444,7 +446,7 @@ impl Lanes for pulp::x86::V3 {
     type V = pulp::f64x4;
 
     #[inline(always)]
-    fn from_array(self, a: [f64; LANES]) -> Self::V {
+    fn vector(self, a: [f64; LANES]) -> Self::V {
         pulp::cast(a)
     }
 
