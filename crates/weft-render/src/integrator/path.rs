@@ -119,24 +119,23 @@ impl PathTracer<'_> {
                 // from three places (a closure per group), it and the light sampler's
                 // pick were compiled out of line (13 M more instructions on the Cornell
                 // box, the same calls).
-                let first = Some((u_light, u_light2));
-                let picks = match u_second {
-                    Some(u) => [(Some(0), first), (Some(1), Some(u))],
-                    None => [(None, first), (None, None)],
+                let (group, mut second) = match u_second {
+                    Some(u) => (Some(0), Some(u)),
+                    None => (None, None),
                 };
-                for (group, u) in picks {
-                    if let Some(u) = u {
-                        l += beta
-                            * self.sample_direct(
-                                &mut rays,
-                                &it,
-                                &mut origins,
-                                &mut at,
-                                &bsdf,
-                                group,
-                                u,
-                            );
-                    }
+                let mut pick = Some((group, (u_light, u_light2)));
+                while let Some((group, u)) = pick {
+                    l += beta
+                        * self.sample_direct(
+                            &mut rays,
+                            &it,
+                            &mut origins,
+                            &mut at,
+                            &bsdf,
+                            group,
+                            u,
+                        );
+                    pick = second.take().map(|u| (Some(1), u));
                 }
             }
 
