@@ -115,7 +115,16 @@ impl PathTracer<'_> {
             let mut at = ShadingPoint::new(it.p, bsdf.reflecting_side());
             let mut origins = RayOrigins::default();
             if flags.has_density() && !scene.lights.is_empty() {
-                let mut direct = |group, u| {
+                // One call of `sample_direct`, in a loop over at most two picks: called
+                // from three places (a closure per group), it and the light sampler's
+                // pick were compiled out of line (13 M more instructions on the Cornell
+                // box, the same calls).
+                let (group, mut second) = match u_second {
+                    Some(u) => (Some(0), Some(u)),
+                    None => (None, None),
+                };
+                let mut pick = Some((group, (u_light, u_light2)));
+                while let Some((group, u)) = pick {
                     l += beta
                         * self.sample_direct(
                             &mut rays,
@@ -126,13 +135,7 @@ impl PathTracer<'_> {
                             group,
                             u,
                         );
-                };
-                match u_second {
-                    Some(u) => {
-                        direct(Some(0), (u_light, u_light2));
-                        direct(Some(1), u);
-                    }
-                    None => direct(None, (u_light, u_light2)),
+                    pick = second.take().map(|u| (Some(1), u));
                 }
             }
 
