@@ -93,7 +93,7 @@ pub(crate) fn node_terms<const SCHLICK: bool>(
 /// it, so that every level reads whole vectors.
 const MAX_LANES: usize = 16;
 
-/// The packed fields, one row of [`PackedNodes::stride`] values each.
+/// The packed fields, one row of [`MAX_LANES`] values each in every block.
 const COS_A: usize = 0;
 const SIN_A: usize = 1;
 /// Each node's weight in the sums of the warp (0 for the weft's nodes) and of the weft.
@@ -109,18 +109,19 @@ const NORM: [usize; 2] = [10, 11];
 const NEG_INV_TWO_VAR: [usize; 2] = [12, 13];
 const FIELDS: usize = 14;
 
-/// The quadrature nodes of both sets, with their sets' constants, one row per field
-/// (structure of arrays) so that a level of `W` lanes reads `W` nodes with one load per
-/// field. The nodes of both sets follow each other (the warp's first), so only one vector
-/// mixes the two; the rows are padded with weight-0 nodes of offset 0 to a multiple of
-/// [`MAX_LANES`], of which a level evaluates only those up to its next multiple of `W`.
+/// The quadrature nodes of both sets, with their sets' constants, in blocks of
+/// [`MAX_LANES`] nodes, one row per field in each block (structure of arrays) so that a
+/// level of `W` lanes reads `W` nodes with one load per field. The nodes of both sets
+/// follow each other (the warp's first), so only one vector mixes the two; the last block
+/// is padded with weight-0 nodes of offset 0, of which a level evaluates only those up to
+/// its next multiple of `W`. (Blocks of fixed size, not rows of the padded length: the
+/// loads of a vector then need one bounds check, not two per field, which callgrind
+/// counted as about 70 instructions per vector of the kernel.)
 #[derive(Debug, Clone)]
 pub(crate) struct PackedNodes {
     /// The number of nodes (both sets).
     len: usize,
-    /// The length of each row.
-    stride: usize,
-    data: Vec<f32>,
+    blocks: Vec<[[f32; MAX_LANES]; FIELDS]>,
 }
 
 impl PackedNodes {
@@ -130,13 +131,13 @@ impl PackedNodes {
             .filter(|&j| sets[j].coverage != 0.0)
             .flat_map(|j| sets[j].nodes.iter().map(move |n| (j, n)))
             .collect();
-        let stride = nodes.len().div_ceil(MAX_LANES) * MAX_LANES;
-        let mut data = vec![0.0; FIELDS * stride];
-        for k in 0..stride {
+        let mut blocks = vec![[[0.0; MAX_LANES]; FIELDS]; nodes.len().div_ceil(MAX_LANES)];
+        for k in 0..blocks.len() * MAX_LANES {
             // Padding: offset 0, weight 0, the warp's constants.
             let (j, node) = nodes.get(k).map_or((0, None), |&(j, n)| (j, Some(n)));
             let c = &sets[j].consts;
-            let mut put = |field: usize, x: f32| data[field * stride + k] = x;
+            let block = &mut blocks[k / MAX_LANES];
+            let mut put = |field: usize, x: f32| block[field][k % MAX_LANES] = x;
             put(COS_A, node.map_or(1.0, |n| n.cos_a));
             put(SIN_A, node.map_or(0.0, |n| n.sin_a));
             for set in 0..2 {
@@ -156,19 +157,20 @@ impl PackedNodes {
         }
         PackedNodes {
             len: nodes.len(),
-            stride,
-            data,
+            blocks,
         }
     }
 
-    /// The fields of the `L::WIDTH` nodes from node `first` on: a view whose loads need
-    /// no further bounds checks.
+    /// The fields of the `L::WIDTH` nodes from node `first` on (a multiple of
+    /// `L::WIDTH`, which divides [`MAX_LANES`]): a view whose loads need no further
+    /// bounds checks.
     #[inline(always)]
     fn vector<L: Lane>(&self, first: usize) -> NodeVector<'_> {
-        assert!(first + L::WIDTH <= self.stride);
+        let offset = first % MAX_LANES;
+        assert!(offset + L::WIDTH <= MAX_LANES);
         NodeVector {
-            data: &self.data[first..],
-            stride: self.stride,
+            block: &self.blocks[first / MAX_LANES],
+            offset,
         }
     }
 }
@@ -192,15 +194,16 @@ impl PackedNodes {
 
 /// The fields of a vector of packed nodes, from [`PackedNodes::vector`].
 struct NodeVector<'a> {
-    data: &'a [f32],
-    stride: usize,
+    block: &'a [[f32; MAX_LANES]; FIELDS],
+    /// The first node's place in the block (`offset + L::WIDTH <= MAX_LANES`).
+    offset: usize,
 }
 
 impl NodeVector<'_> {
     /// Field `field` of the vector's nodes.
     #[inline(always)]
     fn load<L: Lane>(&self, field: usize) -> L {
-        L::load(&self.data[field * self.stride..])
+        L::load(&self.block[field][self.offset..])
     }
 }
 
