@@ -5,7 +5,7 @@
 
 use super::lobes::{COS_THETA_ACCEPT, MIN_AZIMUTH_SHARE, MIN_COS_THETA_I};
 use super::table::{
-    COS_A, ENERGY, INV_TWO_VAR, LobeBlock, MAX_LANES, MEAN, NORM, NORMAL, SET, SIN_A,
+    COS_A, ENERGY, INV_TWO_VAR, LobeBlock, MAX_LANES, MEAN, NORM, NORMAL, SET, SIN_A, TOTAL,
 };
 use crate::fastmath::atan2;
 use crate::frame::SetDir;
@@ -61,7 +61,7 @@ fn densities<L: Lane>(block: &LobeBlock, first: usize, wi: [SetDir; 2]) -> L {
     let (d, e, z) = (pick(wi[0].d, wi[1].d), pick(wi[0].e, wi[1].e), s(wi[0].z));
     let (cos_a, sin_a) = (field(COS_A), field(SIN_A));
     let energy = ENERGY.map(field);
-    let total = energy[0] + energy[1] + energy[2];
+    let total = field(TOTAL);
 
     // NodeFrame::to_node.
     let t = cos_a * d + sin_a * z;

@@ -201,7 +201,8 @@ fn node_lobes<L: Lane, T: LobeSink, const SCHLICK: bool>(
 
     // Stored as the table's columns where the nodes go, those without energy with
     // energies and broad part +0 (see `table`).
-    let kept = (energy[0] + energy[1] + energy[2]).gt(zero);
+    let total = energy[0] + energy[1] + energy[2];
+    let kept = total.gt(zero);
     let kept = |x: L| L::select(kept, x, zero);
     let [n0, n1] = normals;
     table.store(
@@ -228,6 +229,7 @@ fn node_lobes<L: Lane, T: LobeSink, const SCHLICK: bool>(
             kept(energy[0]),
             kept(energy[1]),
             kept(energy[2]),
+            kept(total),
         ],
     );
 }
@@ -235,7 +237,7 @@ fn node_lobes<L: Lane, T: LobeSink, const SCHLICK: bool>(
 #[cfg(test)]
 mod tests {
     use super::super::mixture::Outgoing;
-    use super::super::table::{INLINE_NODES, LobeBlock, Table};
+    use super::super::table::{INLINE_NODES, LobeBlock, TOTAL, Table};
     use super::*;
     use crate::simd::SimdLevel;
     use crate::{PRESET_KEYS, Vec3};
@@ -296,12 +298,14 @@ mod tests {
                     }
                     for table in &tables {
                         // The nodes with energy, as the reference keeps them; the others
-                        // with energies and broad part +0.
+                        // with energies, their sum and broad part +0.
                         let mut got = Vec::new();
                         let mut nodes = 0;
                         for b in table.blocks() {
                             for k in 0..b.len() {
                                 let l = b.get(k);
+                                // The sum column holds the sum of the energy columns.
+                                assert_eq!(b.column(TOTAL)[k].to_bits(), l.total().to_bits());
                                 if b.has_energy(k) {
                                     got.push(format!("{l:?}"));
                                 } else {

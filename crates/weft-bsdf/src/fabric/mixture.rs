@@ -7,7 +7,7 @@ use super::Fabric;
 use super::density::density_sum;
 use super::fill::fill_table;
 use super::lobes::{NodeLobes, SetConsts};
-use super::table::{BROAD, ENERGY, LobeBlock, LobeSink};
+use super::table::{BROAD, ENERGY, LobeBlock, LobeSink, TOTAL};
 use crate::frame::SetDir;
 use crate::warp::cosine_hemisphere;
 use crate::{BsdfSample, Rgb, Vec2, Vec3};
@@ -131,10 +131,10 @@ impl Totals {
         let (mut total, mut broad) = (0.0f32, 0.0f32);
         for block in blocks {
             let len = block.len();
-            let energy = ENERGY.map(|c| &block.column(c)[..len]);
+            let totals = &block.column(TOTAL)[..len];
             let broads = &block.column(BROAD)[..len];
             for k in 0..len {
-                total += energy[0][k] + energy[1][k] + energy[2][k];
+                total += totals[k];
                 broad += broads[k];
             }
         }

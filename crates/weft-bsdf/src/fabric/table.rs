@@ -6,8 +6,8 @@
 //!
 //! Every node has its place, in node order (the fabric's packed order: warp, then weft),
 //! so that [`fill`](super::fill) stores whole vectors where they go. A node without energy
-//! (`wo` does not see it: the sum of its energies is not positive) is kept with energies
-//! and broad part +0, which adds nothing to any sum over the table (the sums start at
+//! (`wo` does not see it: the sum of its energies is not positive) is kept with energies,
+//! their sum and broad part +0, which adds nothing to any sum over the table (the sums start at
 //! +0, and `x + 0 = x` for every `x` but -0), gives density +0, and is passed over by the
 //! choice of a component ([`LobeBlock::has_energy`]): the same sums, densities and
 //! choices as a table of only the nodes with energy.
@@ -23,7 +23,9 @@ pub(super) const INLINE_NODES: usize = 64;
 
 /// The columns of a [`LobeBlock`] (and of [`LaneLobes`]): the set (0.0 for the warp, 1.0
 /// for the weft), the frame, `theta_o`, the two means, the five parts of each truncated
-/// normal (`TruncatedNormal::new_lanes`'s order), the broad part, the three energies.
+/// normal (`TruncatedNormal::new_lanes`'s order), the broad part, the three energies,
+/// and their sum `energy[0] + energy[1] + energy[2]` (stored once, so that the totals,
+/// the choice and the density read one column instead of adding three).
 pub(super) const SET: usize = 0;
 pub(super) const COS_A: usize = 1;
 pub(super) const SIN_A: usize = 2;
@@ -32,8 +34,9 @@ pub(super) const MEAN: [usize; 2] = [4, 5];
 pub(super) const NORMAL: [usize; 2] = [6, 11];
 pub(super) const BROAD: usize = 16;
 pub(super) const ENERGY: [usize; 3] = [17, 18, 19];
+pub(super) const TOTAL: usize = 20;
 /// The number of columns.
-pub(super) const COLUMNS: usize = 20;
+pub(super) const COLUMNS: usize = 21;
 /// Within a normal's five columns, the density's constants `norm` and `inv_two_var`.
 pub(super) const NORM: usize = 2;
 pub(super) const INV_TWO_VAR: usize = 1;
@@ -100,8 +103,7 @@ impl LobeBlock {
     /// Whether lobe `k` has energy (the sum of its energies is positive).
     #[inline(always)]
     pub fn has_energy(&self, k: usize) -> bool {
-        let e = |c: usize| self.columns[c][k];
-        e(ENERGY[0]) + e(ENERGY[1]) + e(ENERGY[2]) > 0.0
+        self.columns[TOTAL][k] > 0.0
     }
 
     /// Appends one lobe (for tests; [`LobeBlock::store`] is the fast way).
@@ -123,6 +125,7 @@ impl LobeBlock {
         for k in 0..3 {
             put(ENERGY[k], l.energy[k]);
         }
+        put(TOTAL, l.total());
         self.store(self.len, 1, &columns);
     }
 
