@@ -15,7 +15,6 @@
 //! top level of instancing: a tree over placed copies of groups, each group with its own
 //! [`Bvh`]).
 
-use std::cell::Cell;
 use std::time::{Duration, Instant};
 
 use glam::{Vec3, Vec3A};
@@ -24,8 +23,8 @@ use rayon::prelude::*;
 
 use weft_core::Ray;
 
-use traverse::{highest_bit, traverse};
-use triangle::{RayShear, TriRecord, TriangleIntersection, intersect_sheared};
+use traverse::{Visitor, highest_bit, traverse};
+use triangle::{RayShear, TriRecord, TriangleIntersection, dominant_axis};
 use wide::{WideBvh, WideNode};
 
 mod build;
@@ -38,7 +37,7 @@ mod wide;
 
 pub(crate) use instances::{GroupAccel, Instance, Instances};
 #[cfg(feature = "trav-stats")]
-pub use stats::{TravStats, trav_stats};
+pub use stats::{Outcome, TravStats, trav_stats};
 
 /// [`TriHit::instance`] of a hit on the scene's own triangles (not in an instance).
 pub const NO_INSTANCE: u32 = u32::MAX;
@@ -145,6 +144,13 @@ impl Bvh {
         self.bvh.as_ref().map_or(0.0, WideBvh::sah_cost)
     }
 
+    /// The number of nodes (index 0) and of leaf children with 1, 2 and 3 triangles
+    /// (indices 1 to 3); zeros when empty.
+    #[cfg(feature = "trav-stats")]
+    pub fn leaf_sizes(&self) -> [u64; 4] {
+        self.bvh.as_ref().map_or([0; 4], WideBvh::leaf_sizes)
+    }
+
     /// Bytes held by the BVH nodes and the reordered triangles.
     pub fn memory_bytes(&self) -> usize {
         let nodes = self
@@ -157,32 +163,38 @@ impl Bvh {
     /// The closest hit with `t < ray.t_max`.
     #[inline]
     pub fn intersect(&self, ray: &Ray) -> Option<TriHit> {
-        let bvh = self.bvh.as_ref()?;
         #[cfg(target_arch = "x86_64")]
         if let Some(simd) = self.v3 {
+            let bvh = self.bvh.as_ref()?;
             return simd.vectorize(Query {
-                f: |node: &WideNode, r: &BvhRay, t, oct| node.hitmask_v3(simd, r, t, oct),
+                test: Avx2(simd),
                 bvh,
                 tris: self,
                 ray,
                 any: false,
             });
         }
-        let f = |node: &WideNode, r: &BvhRay, t, oct| node.hitmask(r, t, oct);
-        self.closest(bvh, ray, f)
+        self.intersect_portable(ray)
+    }
+
+    /// [`Bvh::intersect`] without AVX2 (out of line, so that the AVX2 path's caller stays
+    /// a check and a call).
+    #[inline(never)]
+    fn intersect_portable(&self, ray: &Ray) -> Option<TriHit> {
+        self.closest(self.bvh.as_ref()?, ray, Portable)
     }
 
     /// Whether anything blocks the ray before `ray.t_max`.
     #[inline]
     pub fn occluded(&self, ray: &Ray) -> bool {
-        let Some(bvh) = self.bvh.as_ref() else {
-            return false;
-        };
         #[cfg(target_arch = "x86_64")]
         if let Some(simd) = self.v3 {
+            let Some(bvh) = self.bvh.as_ref() else {
+                return false;
+            };
             return simd
                 .vectorize(Query {
-                    f: |node: &WideNode, r: &BvhRay, t, oct| node.hitmask_v3(simd, r, t, oct),
+                    test: Avx2(simd),
                     bvh,
                     tris: self,
                     ray,
@@ -190,50 +202,55 @@ impl Bvh {
                 })
                 .is_some();
         }
-        let f = |node: &WideNode, r: &BvhRay, t, oct| node.hitmask(r, t, oct);
-        self.any_hit(bvh, ray, f)
+        self.occluded_portable(ray)
     }
 
-    /// The closest hit, with the node test `hitmask`: obvhs's closest-hit traversal
+    /// [`Bvh::occluded`] without AVX2.
+    #[inline(never)]
+    fn occluded_portable(&self, ray: &Ray) -> bool {
+        self.bvh
+            .as_ref()
+            .is_some_and(|bvh| self.any_hit(bvh, ray, Portable))
+    }
+
+    /// The closest hit, with the node test `test`: obvhs's closest-hit traversal
     /// (`CwBvh::ray_traverse`) over our node layout, the same nodes and triangles in the
-    /// same order, so the same hit.
+    /// same order, so the same hit. Compiled once per axis permutation of the triangle
+    /// test (the ray's dominant axis), chosen here once per query.
     #[inline(always)]
-    fn closest(
+    fn closest(&self, bvh: &WideBvh, ray: &Ray, test: impl NodeTest) -> Option<TriHit> {
+        let d = positive_zeros(ray.d);
+        match dominant_axis(d) {
+            0 => self.closest_along::<1, 2, 0>(bvh, ray, d, test),
+            1 => self.closest_along::<2, 0, 1>(bvh, ray, d, test),
+            _ => self.closest_along::<0, 1, 2>(bvh, ray, d, test),
+        }
+    }
+
+    /// [`Bvh::closest`] for the axis permutation `(KX, KY, KZ)`; `d` is the direction
+    /// without negative zeros.
+    #[inline(always)]
+    fn closest_along<const KX: usize, const KY: usize, const KZ: usize>(
         &self,
         bvh: &WideBvh,
         ray: &Ray,
-        hitmask: impl Fn(&WideNode, &BvhRay, f32, u32) -> u32,
+        d: Vec3A,
+        test: impl NodeTest,
     ) -> Option<TriHit> {
         let o = Vec3A::from(ray.o);
-        let d = positive_zeros(ray.d);
         let r = BvhRay::new(o, d, 0.0, ray.t_max);
-        let shear = RayShear::new(o, d)?;
-        let mut best: Option<(usize, TriangleIntersection)> = None;
-        let t_max = Cell::new(r.tmax);
-        let oct = octant_inv4(d);
+        let mut v = Closest {
+            test,
+            shear: RayShear::<KX, KY, KZ>::new(o, d)?,
+            t_max: r.tmax,
+            ray: r,
+            oct: octant_inv4(d),
+            tris: &self.tris,
+            best: None,
+        };
         stats::query(false);
-        traverse(
-            &bvh.nodes,
-            oct,
-            |node| {
-                stats::node(false);
-                hitmask(node, &r, t_max.get(), oct)
-            },
-            |base, mut mask| {
-                while mask != 0 {
-                    let i = highest_bit(mask);
-                    mask &= !(1u32 << i);
-                    stats::triangle(false);
-                    let id = (base + i) as usize;
-                    if let Some(h) = intersect_sheared(&shear, t_max.get(), &self.tris[id].p) {
-                        best = Some((id, h));
-                        t_max.set(h.t);
-                    }
-                }
-                false
-            },
-        );
-        best.map(|(id, h)| TriHit {
+        traverse(&bvh.nodes, v.oct, &mut v);
+        v.best.map(|(id, h)| TriHit {
             prim: self.prims[id],
             t: h.t,
             b: h.b,
@@ -241,47 +258,148 @@ impl Bvh {
         })
     }
 
-    /// Whether any triangle blocks the ray, with the node test `hitmask`: the first hit
-    /// found ends the traversal (obvhs's `CwBvh::ray_traverse_miss`).
+    /// Whether any triangle blocks the ray, with the node test `test`: the first hit
+    /// found ends the traversal (obvhs's `CwBvh::ray_traverse_miss`). Compiled once per
+    /// axis permutation, as [`Bvh::closest`].
     #[inline(always)]
-    fn any_hit(
+    fn any_hit(&self, bvh: &WideBvh, ray: &Ray, test: impl NodeTest) -> bool {
+        let d = positive_zeros(ray.d);
+        match dominant_axis(d) {
+            0 => self.any_hit_along::<1, 2, 0>(bvh, ray, d, test),
+            1 => self.any_hit_along::<2, 0, 1>(bvh, ray, d, test),
+            _ => self.any_hit_along::<0, 1, 2>(bvh, ray, d, test),
+        }
+    }
+
+    /// [`Bvh::any_hit`] for the axis permutation `(KX, KY, KZ)`.
+    #[inline(always)]
+    fn any_hit_along<const KX: usize, const KY: usize, const KZ: usize>(
         &self,
         bvh: &WideBvh,
         ray: &Ray,
-        hitmask: impl Fn(&WideNode, &BvhRay, f32, u32) -> u32,
+        d: Vec3A,
+        test: impl NodeTest,
     ) -> bool {
         let o = Vec3A::from(ray.o);
-        let d = positive_zeros(ray.d);
         let r = BvhRay::new(o, d, 0.0, ray.t_max);
-        let Some(shear) = RayShear::new(o, d) else {
+        let Some(shear) = RayShear::<KX, KY, KZ>::new(o, d) else {
             return false;
         };
-        let mut hit = false;
-        let oct = octant_inv4(d);
+        let mut v = AnyHit {
+            test,
+            shear,
+            ray: r,
+            oct: octant_inv4(d),
+            tris: &self.tris,
+            hit: false,
+        };
         stats::query(true);
-        traverse(
-            &bvh.nodes,
-            oct,
-            |node| {
-                stats::node(true);
-                hitmask(node, &r, r.tmax, oct)
-            },
-            |base, mut mask| {
-                while mask != 0 {
-                    let i = highest_bit(mask);
-                    mask &= !(1u32 << i);
-                    stats::triangle(true);
-                    if intersect_sheared(&shear, r.tmax, &self.tris[(base + i) as usize].p)
-                        .is_some()
-                    {
-                        hit = true;
-                        return true;
-                    }
-                }
-                false
-            },
-        );
-        hit
+        traverse(&bvh.nodes, v.oct, &mut v);
+        v.hit
+    }
+}
+
+/// The ray-node test of a query: portable, or in AVX2 (to be run inside
+/// `pulp::x86::V3::vectorize`). A trait with an always-inlined method rather than a
+/// closure (see [`Visitor`]).
+trait NodeTest: Copy {
+    /// The hit mask of `node`'s children for `ray` with range end `t_max`.
+    fn hitmask(self, node: &WideNode, ray: &BvhRay, t_max: f32, oct_inv4: u32) -> u32;
+}
+
+/// [`WideNode::hitmask`].
+#[derive(Clone, Copy)]
+struct Portable;
+
+impl NodeTest for Portable {
+    #[inline(always)]
+    fn hitmask(self, node: &WideNode, ray: &BvhRay, t_max: f32, oct_inv4: u32) -> u32 {
+        node.hitmask(ray, t_max, oct_inv4)
+    }
+}
+
+/// [`WideNode::hitmask_v3`].
+#[cfg(target_arch = "x86_64")]
+#[derive(Clone, Copy)]
+struct Avx2(pulp::x86::V3);
+
+#[cfg(target_arch = "x86_64")]
+impl NodeTest for Avx2 {
+    #[inline(always)]
+    fn hitmask(self, node: &WideNode, ray: &BvhRay, t_max: f32, oct_inv4: u32) -> u32 {
+        node.hitmask_v3(self.0, ray, t_max, oct_inv4)
+    }
+}
+
+/// A closest-hit query's state: the range end shrinks to each hit found.
+struct Closest<'a, N, const KX: usize, const KY: usize, const KZ: usize> {
+    test: N,
+    ray: BvhRay,
+    shear: RayShear<KX, KY, KZ>,
+    t_max: f32,
+    oct: u32,
+    tris: &'a [TriRecord],
+    /// The leaf slot and the intersection of the nearest hit so far.
+    best: Option<(usize, TriangleIntersection)>,
+}
+
+impl<N: NodeTest, const KX: usize, const KY: usize, const KZ: usize> Visitor
+    for Closest<'_, N, KX, KY, KZ>
+{
+    #[inline(always)]
+    fn hitmask(&mut self, node: &WideNode) -> u32 {
+        stats::node(false);
+        self.test.hitmask(node, &self.ray, self.t_max, self.oct)
+    }
+
+    #[inline(always)]
+    fn leaf(&mut self, base: u32, mut mask: u32) -> bool {
+        while mask != 0 {
+            let i = highest_bit(mask);
+            mask &= !(1u32 << i);
+            stats::triangle(false);
+            let id = (base + i) as usize;
+            if let Some(h) = self.shear.intersect(self.t_max, &self.tris[id].p) {
+                self.best = Some((id, h));
+                self.t_max = h.t;
+            }
+        }
+        false
+    }
+}
+
+/// An occlusion query's state.
+struct AnyHit<'a, N, const KX: usize, const KY: usize, const KZ: usize> {
+    test: N,
+    ray: BvhRay,
+    shear: RayShear<KX, KY, KZ>,
+    oct: u32,
+    tris: &'a [TriRecord],
+    hit: bool,
+}
+
+impl<N: NodeTest, const KX: usize, const KY: usize, const KZ: usize> Visitor
+    for AnyHit<'_, N, KX, KY, KZ>
+{
+    #[inline(always)]
+    fn hitmask(&mut self, node: &WideNode) -> u32 {
+        stats::node(true);
+        self.test.hitmask(node, &self.ray, self.ray.tmax, self.oct)
+    }
+
+    #[inline(always)]
+    fn leaf(&mut self, base: u32, mut mask: u32) -> bool {
+        while mask != 0 {
+            let i = highest_bit(mask);
+            mask &= !(1u32 << i);
+            stats::triangle(true);
+            let p = &self.tris[(base + i) as usize].p;
+            if self.shear.intersect(self.ray.tmax, p).is_some() {
+                self.hit = true;
+                return true;
+            }
+        }
+        false
     }
 }
 
@@ -289,16 +407,28 @@ impl Bvh {
 /// in every byte (x 4, y 2, z 1).
 #[inline(always)]
 fn octant_inv4(d: Vec3A) -> u32 {
-    (if d.x < 0.0 { 0 } else { 0x0404_0404 })
-        | (if d.y < 0.0 { 0 } else { 0x0202_0202 })
-        | (if d.z < 0.0 { 0 } else { 0x0101_0101 })
+    // Indexed by the lanes with `d < 0` (bit 0 x, 1 y, 2 z): one comparison of all three
+    // components and a table, instead of three compares and selects.
+    const OCTANT: [u32; 8] = {
+        let mut t = [0; 8];
+        let mut neg = 0;
+        while neg < 8 {
+            let x = if neg & 1 == 0 { 0x0404_0404 } else { 0 };
+            let y = if neg & 2 == 0 { 0x0202_0202 } else { 0 };
+            let z = if neg & 4 == 0 { 0x0101_0101 } else { 0 };
+            t[neg] = x | y | z;
+            neg += 1;
+        }
+        t
+    };
+    OCTANT[(d.cmplt(Vec3A::ZERO).bitmask() & 7) as usize]
 }
 
 /// A query run inside `pulp::x86::V3::vectorize` (AVX2 code generated for it, on CPUs
 /// that have it): the closest hit, or (`any`) any hit as `Some` of an arbitrary hit.
 #[cfg(target_arch = "x86_64")]
-struct Query<'a, F> {
-    f: F,
+struct Query<'a> {
+    test: Avx2,
     bvh: &'a WideBvh,
     tris: &'a Bvh,
     ray: &'a Ray,
@@ -306,13 +436,13 @@ struct Query<'a, F> {
 }
 
 #[cfg(target_arch = "x86_64")]
-impl<F: Fn(&WideNode, &BvhRay, f32, u32) -> u32> pulp::NullaryFnOnce for Query<'_, F> {
+impl pulp::NullaryFnOnce for Query<'_> {
     type Output = Option<TriHit>;
 
     #[inline(always)]
     fn call(self) -> Option<TriHit> {
         if self.any {
-            let hit = self.tris.any_hit(self.bvh, self.ray, self.f);
+            let hit = self.tris.any_hit(self.bvh, self.ray, self.test);
             hit.then_some(TriHit {
                 prim: 0,
                 t: 0.0,
@@ -320,7 +450,7 @@ impl<F: Fn(&WideNode, &BvhRay, f32, u32) -> u32> pulp::NullaryFnOnce for Query<'
                 instance: NO_INSTANCE,
             })
         } else {
-            self.tris.closest(self.bvh, self.ray, self.f)
+            self.tris.closest(self.bvh, self.ray, self.test)
         }
     }
 }
@@ -346,6 +476,23 @@ mod tests {
                 assert!(bvh.occluded(&Ray::new(o, -Vec3::Z)), "unoccluded at {o}");
             }
         }
+    }
+
+    #[test]
+    fn octant_codes_are_obvhs_own() {
+        // obvhs's code: oct = 4 [x < 0] + 2 [y < 0] + [z < 0], and (7 - oct) in each byte.
+        // Every sign combination, zeros (not negative) and NaN (no comparison holds).
+        let values = [-2.0, -0.25, 0.0, 0.5, 3.0, f32::NAN];
+        for &x in &values {
+            for &y in &values {
+                for &z in &values {
+                    let oct = 4 * u32::from(x < 0.0) + 2 * u32::from(y < 0.0) + u32::from(z < 0.0);
+                    let want = (7 - oct) * 0x0101_0101;
+                    assert_eq!(octant_inv4(Vec3A::new(x, y, z)), want, "{x} {y} {z}");
+                }
+            }
+        }
+        assert_eq!(octant_inv4(Vec3A::new(1.0, -1.0, 0.0)), 0x0505_0505);
     }
 
     #[test]
@@ -410,12 +557,11 @@ mod tests {
                         assert_eq!(portable, avx, "ray {i},{j}");
                         agreed += usize::from(portable != 0);
                     }
-                    let f = |n: &WideNode, r: &BvhRay, t, oct| n.hitmask(r, t, oct);
-                    let portable = bvh.closest(wide, &ray, f);
+                    let portable = bvh.closest(wide, &ray, Portable);
                     let key = |h: Option<TriHit>| h.map(|h| (h.prim, h.t.to_bits()));
                     assert_eq!(key(portable), key(bvh.intersect(&ray)), "ray {i},{j}");
                     let short = Ray { t_max: 2.0, ..ray };
-                    assert_eq!(bvh.any_hit(wide, &short, f), bvh.occluded(&short));
+                    assert_eq!(bvh.any_hit(wide, &short, Portable), bvh.occluded(&short));
                     hits += usize::from(portable.is_some());
                 }
             }

@@ -65,7 +65,7 @@ mod texture;
 
 pub use accel::Bvh;
 #[cfg(feature = "trav-stats")]
-pub use accel::{TravStats, trav_stats};
+pub use accel::{Outcome, TravStats, trav_stats};
 pub use atomic::{remove_stale_temporaries, write_all_atomic, write_atomic};
 pub use camera::{Camera, FilmWindow, Projection};
 pub use channels::{AovKind, ChannelGroup, ChannelSource, SRGB_TO_XYZ, channel_names};

@@ -398,10 +398,11 @@ mod tests {
     /// Every triangle of `tris` the ray hits, by the same watertight test: the nearest
     /// distance.
     fn brute_force(tris: &[[Vec3; 3]], ray: &Ray) -> Option<f32> {
-        let shear = super::super::RayShear::new(Vec3A::from(ray.o), Vec3A::from(ray.d))?;
+        let (o, d) = (Vec3A::from(ray.o), Vec3A::from(ray.d));
         tris.iter()
             .filter_map(|t| {
-                super::super::intersect_sheared(&shear, ray.t_max, &t.map(|v| v.to_array()))
+                let [p0, p1, p2] = t.map(Vec3A::from);
+                super::super::triangle::intersect_triangle(o, d, ray.t_max, p0, p1, p2)
             })
             .map(|h| h.t)
             .min_by(f32::total_cmp)

@@ -18,7 +18,7 @@ use obvhs::aabb::Aabb;
 use obvhs::ray::Ray as BvhRay;
 use weft_core::Ray;
 
-use super::traverse::{highest_bit, traverse};
+use super::traverse::{Closures, highest_bit, traverse};
 use super::wide::{WideBvh, WideNode};
 use super::{Bvh, TriHit, build, octant_inv4, positive_zeros};
 use crate::math::gamma;
@@ -257,22 +257,25 @@ impl Instances {
         traverse(
             &top.nodes,
             oct,
-            |node| node.hitmask(&r, t_max.get(), oct),
-            |base, mut mask| {
-                while mask != 0 {
-                    let k = highest_bit(mask);
-                    mask &= !(1u32 << k);
-                    let i = self.leaf[(base + k) as usize];
-                    let inst = &self.list[i as usize];
-                    let local = inst.local_ray(ray, t_max.get());
-                    if let Some(mut h) = self.groups[inst.group as usize].bvh.intersect(&local) {
-                        h.instance = i;
-                        t_max.set(h.t);
-                        best = Some(h);
+            &mut Closures(
+                |node: &WideNode| node.hitmask(&r, t_max.get(), oct),
+                |base, mut mask| {
+                    while mask != 0 {
+                        let k = highest_bit(mask);
+                        mask &= !(1u32 << k);
+                        let i = self.leaf[(base + k) as usize];
+                        let inst = &self.list[i as usize];
+                        let local = inst.local_ray(ray, t_max.get());
+                        if let Some(mut h) = self.groups[inst.group as usize].bvh.intersect(&local)
+                        {
+                            h.instance = i;
+                            t_max.set(h.t);
+                            best = Some(h);
+                        }
                     }
-                }
-                false
-            },
+                    false
+                },
+            ),
         );
         best
     }
@@ -289,20 +292,22 @@ impl Instances {
         traverse(
             &top.nodes,
             oct,
-            |node| node.hitmask(&r, r.tmax, oct),
-            |base, mut mask| {
-                while mask != 0 {
-                    let k = highest_bit(mask);
-                    mask &= !(1u32 << k);
-                    let inst = &self.list[self.leaf[(base + k) as usize] as usize];
-                    let local = inst.local_ray(ray, ray.t_max);
-                    if self.groups[inst.group as usize].bvh.occluded(&local) {
-                        hit = true;
-                        return true;
+            &mut Closures(
+                |node: &WideNode| node.hitmask(&r, r.tmax, oct),
+                |base, mut mask| {
+                    while mask != 0 {
+                        let k = highest_bit(mask);
+                        mask &= !(1u32 << k);
+                        let inst = &self.list[self.leaf[(base + k) as usize] as usize];
+                        let local = inst.local_ray(ray, ray.t_max);
+                        if self.groups[inst.group as usize].bvh.occluded(&local) {
+                            hit = true;
+                            return true;
+                        }
                     }
-                }
-                false
-            },
+                    false
+                },
+            ),
         );
         hit
     }

@@ -36,19 +36,38 @@ impl Stack {
     }
 }
 
+/// What a traversal does at a node and with its hit triangles. Methods rather than
+/// closures, so that they can be `#[inline(always)]`: a closure holding AVX2 intrinsics
+/// that the compiler leaves out of line is compiled without AVX2, each intrinsic then a
+/// call (measured: the bench box's 643 M instructions became 863 M).
+pub(super) trait Visitor {
+    /// The node test (obvhs's hit mask: the hit inner children in the top byte, the hit
+    /// leaves' triangles in the low 24 bits).
+    fn hitmask(&mut self, node: &WideNode) -> u32;
+    /// A node's hit triangles, `base + i` for every set bit `i` of `mask` (to be tested
+    /// from the highest bit down, obvhs's order); `true` ends the traversal.
+    fn leaf(&mut self, base: u32, mask: u32) -> bool;
+}
+
+/// A [`Visitor`] of two closures, for portable code (the top level of instancing).
+pub(super) struct Closures<H, L>(pub(super) H, pub(super) L);
+
+impl<H: FnMut(&WideNode) -> u32, L: FnMut(u32, u32) -> bool> Visitor for Closures<H, L> {
+    #[inline(always)]
+    fn hitmask(&mut self, node: &WideNode) -> u32 {
+        (self.0)(node)
+    }
+
+    #[inline(always)]
+    fn leaf(&mut self, base: u32, mask: u32) -> bool {
+        (self.1)(base, mask)
+    }
+}
+
 /// Visit the tree `nodes` for a ray of octant code `oct_inv4` (obvhs's
-/// `ray_get_octant_inv4`). `hitmask(node)` is the node test (obvhs's hit mask: the
-/// hit inner children in the top byte, the hit leaves' triangles in the low 24 bits);
-/// `leaf(base, mask)` is given each node's hit triangles, `base + i` for every set bit `i`
-/// of `mask` (to be tested from the highest bit down, obvhs's order), and returns `true`
-/// to end the traversal.
+/// `ray_get_octant_inv4`) with the node test and leaf work of `v`.
 #[inline(always)]
-pub(super) fn traverse(
-    nodes: &[WideNode],
-    oct_inv4: u32,
-    mut hitmask: impl FnMut(&WideNode) -> u32,
-    mut leaf: impl FnMut(u32, u32) -> bool,
-) {
+pub(super) fn traverse(nodes: &[WideNode], oct_inv4: u32, v: &mut impl Visitor) {
     let mut stack = Stack {
         data: [UVec2::ZERO; STACK_SIZE],
         len: 0,
@@ -58,7 +77,7 @@ pub(super) fn traverse(
     // (first triangle, hit triangles).
     let mut prims = UVec2::ZERO;
     loop {
-        if prims.y != 0 && leaf(prims.x, prims.y) {
+        if prims.y != 0 && v.leaf(prims.x, prims.y) {
             return;
         }
         prims.y = 0;
@@ -72,7 +91,7 @@ pub(super) fn traverse(
             let slot_index = (child_index_offset - 24) ^ (oct_inv4 & 0xff);
             let relative_index = (hits_imask & !(u32::MAX << slot_index)).count_ones();
             let node = &nodes[(current.x + relative_index) as usize];
-            let hits = hitmask(node);
+            let hits = v.hitmask(node);
             current = UVec2::new(
                 node.child_base_idx,
                 (hits & 0xff00_0000) | u32::from(node.imask),

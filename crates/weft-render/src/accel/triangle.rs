@@ -3,6 +3,7 @@
 
 use glam::Vec3A;
 
+use super::stats::{self, Outcome};
 use crate::math::gamma;
 
 /// A triangle in world space, stored in BVH leaf order for cache-friendly traversal: 36
@@ -23,45 +24,62 @@ pub struct TriangleIntersection {
     pub b: [f32; 3],
 }
 
-/// Per-ray constants of the watertight test: the axis permutation that makes |d.z|
-/// largest and the shear that maps the ray onto +z (computed once per ray).
+/// The axis along which a direction is largest in magnitude (the ties as pbrt-v4's
+/// `MaxComponentIndex(Abs(d))`): the ray's z axis in the watertight test, which fixes the
+/// permutation `(kx, ky, kz)` with `kx = kz + 1`, `ky = kx + 1` (mod 3).
+#[inline(always)]
+pub(super) fn dominant_axis(d: Vec3A) -> usize {
+    let ad = d.abs();
+    if ad.x > ad.y {
+        if ad.x > ad.z { 0 } else { 2 }
+    } else if ad.y > ad.z {
+        1
+    } else {
+        2
+    }
+}
+
+/// Per-ray constants of the watertight test for the axis permutation `(KX, KY, KZ)`
+/// (from [`dominant_axis`]): the permuted origin and the shear that maps the ray onto +z.
+/// The permutation is a type parameter, so that a query is compiled once per
+/// permutation and every index into a vertex or the ray is a constant (no branch per
+/// triangle, no runtime index into a SIMD vector).
 #[derive(Clone, Copy, Debug)]
-pub struct RayShear {
+pub(super) struct RayShear<const KX: usize, const KY: usize, const KZ: usize> {
     /// The origin, permuted: `(o[kx], o[ky], o[kz])`.
     o: [f32; 3],
-    k: [usize; 3],
     s: Vec3A,
 }
 
-impl RayShear {
-    /// The constants for a ray; `None` for a zero direction.
-    #[inline]
-    pub fn new(o: Vec3A, d: Vec3A) -> Option<RayShear> {
-        let ad = d.abs();
-        let kz = if ad.x > ad.y {
-            if ad.x > ad.z { 0 } else { 2 }
-        } else if ad.y > ad.z {
-            1
-        } else {
-            2
-        };
-        let kx = if kz == 2 { 0 } else { kz + 1 };
-        let ky = if kx == 2 { 0 } else { kx + 1 };
-        let dz = d[kz];
+impl<const KX: usize, const KY: usize, const KZ: usize> RayShear<KX, KY, KZ> {
+    /// The constants for a ray; `None` for a direction with no `KZ` component (a zero
+    /// direction, when `KZ` is its dominant axis).
+    #[inline(always)]
+    pub(super) fn new(o: Vec3A, d: Vec3A) -> Option<Self> {
+        let dz = d[KZ];
         if dz == 0.0 {
             return None;
         }
         Some(RayShear {
-            o: [o[kx], o[ky], o[kz]],
-            k: [kx, ky, kz],
-            s: Vec3A::new(-d[kx] / dz, -d[ky] / dz, 1.0 / dz),
+            o: [o[KX], o[KY], o[KZ]],
+            s: Vec3A::new(-d[KX] / dz, -d[KY] / dz, 1.0 / dz),
         })
+    }
+
+    /// Watertight ray-triangle intersection (Woop, Benthin and Wald 2013, as in pbrt-v4)
+    /// against a triangle given as arrays: rays through a shared edge or vertex hit at
+    /// least one of the triangles; `t` is accepted only when it is provably positive under
+    /// the error bounds.
+    #[inline(always)]
+    pub(super) fn intersect(&self, t_max: f32, p: &[[f32; 3]; 3]) -> Option<TriangleIntersection> {
+        sheared::<KX, KY, KZ>(self, t_max, p)
     }
 }
 
-/// The watertight test of one ray against one triangle, for tests.
+/// The watertight test of one ray against one triangle (the permutation chosen here):
+/// for tests and brute-force checks.
 #[cfg(test)]
-fn intersect_triangle(
+pub(super) fn intersect_triangle(
     o: Vec3A,
     d: Vec3A,
     t_max: f32,
@@ -69,38 +87,20 @@ fn intersect_triangle(
     p1: Vec3A,
     p2: Vec3A,
 ) -> Option<TriangleIntersection> {
-    intersect_sheared(
-        &RayShear::new(o, d)?,
-        t_max,
-        &[p0.into(), p1.into(), p2.into()],
-    )
-}
-
-/// Watertight ray-triangle intersection (Woop, Benthin and Wald 2013, as in pbrt-v4) of
-/// a ray's precomputed shear against a triangle given as arrays: rays through a shared
-/// edge or vertex hit at least one of the triangles; `t` is accepted only when it is
-/// provably positive under the error bounds.
-#[inline(always)]
-pub(super) fn intersect_sheared(
-    r: &RayShear,
-    t_max: f32,
-    p: &[[f32; 3]; 3],
-) -> Option<TriangleIntersection> {
-    // Permute, translate to the ray origin, then shear so the ray runs along +z (the
-    // same operations as translating first: each component is one subtraction). The
-    // permutation is one of three, picked here with constant indices (a branch the ray
-    // always takes the same way) rather than nine bounds-checked runtime indices.
-    match r.k[2] {
-        0 => sheared::<1, 2, 0>(r, t_max, p),
-        1 => sheared::<2, 0, 1>(r, t_max, p),
-        _ => sheared::<0, 1, 2>(r, t_max, p),
+    let p = [p0.into(), p1.into(), p2.into()];
+    match dominant_axis(d) {
+        0 => RayShear::<1, 2, 0>::new(o, d)?.intersect(t_max, &p),
+        1 => RayShear::<2, 0, 1>::new(o, d)?.intersect(t_max, &p),
+        _ => RayShear::<0, 1, 2>::new(o, d)?.intersect(t_max, &p),
     }
 }
 
-/// [`intersect_sheared`] with the axis permutation `(KX, KY, KZ)` (`r.k`).
+/// [`RayShear::intersect`]: permute, translate to the ray origin, then shear so the ray
+/// runs along +z (the same operations as translating first: each component is one
+/// subtraction).
 #[inline(always)]
 fn sheared<const KX: usize, const KY: usize, const KZ: usize>(
-    r: &RayShear,
+    r: &RayShear<KX, KY, KZ>,
     t_max: f32,
     p: &[[f32; 3]; 3],
 ) -> Option<TriangleIntersection> {
@@ -124,10 +124,12 @@ fn sheared<const KX: usize, const KY: usize, const KZ: usize>(
     let e1 = edge(c, a);
     let e2 = edge(a, b);
     if (e0 < 0.0 || e1 < 0.0 || e2 < 0.0) && (e0 > 0.0 || e1 > 0.0 || e2 > 0.0) {
+        stats::outcome(Outcome::Missed);
         return None;
     }
     let det = e0 + e1 + e2;
     if det == 0.0 {
+        stats::outcome(Outcome::Behind);
         return None;
     }
 
@@ -137,14 +139,25 @@ fn sheared<const KX: usize, const KY: usize, const KZ: usize>(
     c.z *= sz;
     let t_scaled = e0 * a.z + e1 * b.z + e2 * c.z;
     if det < 0.0 && (t_scaled >= 0.0 || t_scaled < t_max * det) {
+        stats::outcome(if t_scaled >= 0.0 {
+            Outcome::Behind
+        } else {
+            Outcome::Beyond
+        });
         return None;
     }
     if det > 0.0 && (t_scaled <= 0.0 || t_scaled > t_max * det) {
+        stats::outcome(if t_scaled <= 0.0 {
+            Outcome::Behind
+        } else {
+            Outcome::Beyond
+        });
         return None;
     }
     let inv_det = 1.0 / det;
     let t = t_scaled * inv_det;
     if t.partial_cmp(&t_max) != Some(std::cmp::Ordering::Less) {
+        stats::outcome(Outcome::Beyond);
         return None;
     }
 
@@ -160,8 +173,10 @@ fn sheared<const KX: usize, const KY: usize, const KZ: usize>(
     let delta_t =
         3.0 * (gamma(3) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * inv_det.abs();
     if t <= delta_t {
+        stats::outcome(Outcome::Behind);
         return None;
     }
+    stats::outcome(Outcome::Hit);
     Some(TriangleIntersection {
         t,
         b: [e0 * inv_det, e1 * inv_det, e2 * inv_det],

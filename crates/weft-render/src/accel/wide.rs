@@ -45,6 +45,22 @@ impl WideBvh {
         }
         if root > 0.0 { cost / root } else { 0.0 }
     }
+
+    /// The number of nodes and of leaf children holding 1, 2 and 3 triangles (index =
+    /// triangles; index 0 holds the node count), for measuring trees.
+    #[cfg(feature = "trav-stats")]
+    pub(super) fn leaf_sizes(&self) -> [u64; 4] {
+        let mut sizes = [self.nodes.len() as u64, 0, 0, 0];
+        for n in &self.nodes {
+            for slot in 0..8 {
+                let bits = (n.slot_bits >> (4 * slot)) & 0xf;
+                if bits != 0 && (n.imask >> slot) & 1 == 0 {
+                    sizes[(bits.count_ones() as usize).min(3)] += 1;
+                }
+            }
+        }
+        sizes
+    }
 }
 
 /// A `CwBvhNode` with its quantised child planes as floats (exact: they are bytes).
@@ -185,7 +201,53 @@ impl WideNode {
             avx._mm256_set1_ps(t_max),
         );
         let le = avx._mm256_cmp_ps::<_CMP_LE_OS>(t0, t1);
-        self.child_bits(avx._mm256_movemask_ps(le) as u32, oct_inv4)
+        self.child_bits_v3(simd, le, oct_inv4)
+    }
+
+    /// [`WideNode::child_bits`] for the hit lanes `hit` (all ones where hit) in AVX2: each
+    /// slot's child bits shifted to its bit index in one variable shift for all eight
+    /// lanes, and the lanes or'ed together (the same bits as the scalar loop over the hit
+    /// slots, without a branch per slot).
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    fn child_bits_v3(
+        &self,
+        simd: pulp::x86::V3,
+        hit: std::arch::x86_64::__m256,
+        oct_inv4: u32,
+    ) -> u32 {
+        let (sse2, avx, avx2) = (simd.sse2, simd.avx, simd.avx2);
+        // The indices are below 32 already; the mask tells the compiler so, which lets it
+        // drop its handling of shift counts of 32 and more (six instructions).
+        let index = avx2._mm256_and_si256(
+            avx2._mm256_cvtepu8_epi32(sse2._mm_set1_epi64x(self.bit_index8(oct_inv4) as i64)),
+            avx._mm256_set1_epi32(0x1f),
+        );
+        let slot_shift = avx._mm256_setr_epi32(0, 4, 8, 12, 16, 20, 24, 28);
+        let bits = avx2._mm256_and_si256(
+            avx2._mm256_srlv_epi32(avx._mm256_set1_epi32(self.slot_bits as i32), slot_shift),
+            avx._mm256_set1_epi32(0xf),
+        );
+        let lanes = avx2._mm256_and_si256(
+            avx2._mm256_sllv_epi32(bits, index),
+            avx._mm256_castps_si256(hit),
+        );
+        let half = sse2._mm_or_si128(
+            avx._mm256_castsi256_si128(lanes),
+            avx2._mm256_extracti128_si256::<1>(lanes),
+        );
+        let quarter = sse2._mm_or_si128(half, sse2._mm_shuffle_epi32::<0b0100_1110>(half));
+        let one = sse2._mm_or_si128(quarter, sse2._mm_shuffle_epi32::<0b0000_0001>(quarter));
+        sse2._mm_cvtsi128_si32(one) as u32
+    }
+
+    /// The bit index of each child slot in obvhs's hit mask for a ray of octant code
+    /// `oct_inv4`, one byte per slot (`CwBvhNode::get_child_and_index_bits`).
+    #[inline(always)]
+    fn bit_index8(&self, oct_inv4: u32) -> u64 {
+        let mut oct_inv8 = u64::from(oct_inv4);
+        oct_inv8 |= oct_inv8 << 32;
+        self.index8 ^ (oct_inv8 & self.inner8)
     }
 
     /// obvhs's hit mask from the hit child slots `lanes` (bit `i`: slot `i`).
@@ -193,9 +255,7 @@ impl WideNode {
     fn child_bits(&self, mut lanes: u32, oct_inv4: u32) -> u32 {
         // obvhs's `CwBvhNode::get_child_and_index_bits`, with what depends only on the
         // node computed at build time: the same bit indices and child bits.
-        let mut oct_inv8 = u64::from(oct_inv4);
-        oct_inv8 |= oct_inv8 << 32;
-        let bit_index8 = self.index8 ^ (oct_inv8 & self.inner8);
+        let bit_index8 = self.bit_index8(oct_inv4);
         let mut mask = 0u32;
         while lanes != 0 {
             let l = lanes.trailing_zeros();
