@@ -121,10 +121,9 @@ impl WideNode {
     /// The child planes in ray order (near plane first on each axis, by the sign of the
     /// direction), and the ray's scale and offset on each axis for this node's frame.
     #[inline(always)]
-    fn planes(&self, ray: &BvhRay) -> ([f32x8; 6], Vec3A, Vec3A) {
+    fn planes(&self, ray: &BvhRay, oct_inv4: u32) -> ([f32x8; 6], Vec3A, Vec3A) {
         let adj_dir = self.extent * ray.inv_direction;
         let adj_org = (self.p - ray.origin) * ray.inv_direction;
-        let d = ray.direction;
         // The near plane's index from the sign (0 or 1, the far one the other): two
         // loads at computed indices, where selecting between the two loaded 256-bit
         // values by a branch copied them (about 26 instructions per node test).
@@ -132,18 +131,21 @@ impl WideNode {
             let n = usize::from(neg);
             (self.q[2 * axis + n], self.q[2 * axis + (n ^ 1)])
         };
-        let (x0, x1) = pick(d.x < 0.0, 0);
-        let (y0, y1) = pick(d.y < 0.0, 1);
-        let (z0, z1) = pick(d.z < 0.0, 2);
+        // The signs from the octant code (its bit of an axis is clear where the direction
+        // is negative), which the query computed once.
+        let (x0, x1) = pick(oct_inv4 & 4 == 0, 0);
+        let (y0, y1) = pick(oct_inv4 & 2 == 0, 1);
+        let (z0, z1) = pick(oct_inv4 & 1 == 0, 2);
         ([x0, x1, y0, y1, z0, z1], adj_dir, adj_org)
     }
 
-    /// The hit mask of the children for a ray with range end `t_max`: the arithmetic of
-    /// obvhs's `CwBvhNode::intersect_ray_simd` (the same operations in the same order,
-    /// with its `maxps`/`minps` selects), so the same children are hit.
+    /// The hit mask of the children for a ray with range end `t_max` and octant code
+    /// `oct_inv4` (`octant_inv4` of the ray's direction): the arithmetic of obvhs's
+    /// `CwBvhNode::intersect_ray_simd` (the same operations in the same order, with its
+    /// `maxps`/`minps` selects), so the same children are hit.
     #[inline(always)]
     pub(super) fn hitmask(&self, ray: &BvhRay, t_max: f32, oct_inv4: u32) -> u32 {
-        let ([x0, x1, y0, y1, z0, z1], adj_dir, adj_org) = self.planes(ray);
+        let ([x0, x1, y0, y1, z0, z1], adj_dir, adj_org) = self.planes(ray, oct_inv4);
         // All eight children at once. `fast_max(a, b)` and `fast_min` are `maxps`/`minps`
         // (b unless a is strictly larger, smaller), and the product and the sum are
         // separate operations (no fused multiply-add), so every lane is the scalar test.
@@ -179,7 +181,7 @@ impl WideNode {
         oct_inv4: u32,
     ) -> u32 {
         use std::arch::x86_64::{__m256, _CMP_LE_OS};
-        let (q, adj_dir, adj_org) = self.planes(ray);
+        let (q, adj_dir, adj_org) = self.planes(ray, oct_inv4);
         let q: [__m256; 6] = q.map(pulp::bytemuck::cast);
         let avx = simd.avx;
         let axis = |lo: __m256, hi: __m256, s: f32, o: f32| {
