@@ -68,14 +68,28 @@ impl<H: FnMut(&WideNode) -> u32, L: FnMut(u32, u32) -> bool> Visitor for Closure
 /// `ray_get_octant_inv4`) with the node test and leaf work of `v`.
 #[inline(always)]
 pub(super) fn traverse(nodes: &[WideNode], oct_inv4: u32, v: &mut impl Visitor) {
+    // obvhs's first step, written out: its start state (0, 0x8000_0000) picks node 0, the
+    // root, with nothing to push and nothing to hand out, so the root is tested directly
+    // (the general step costs some 15 instructions more), and a ray missing all of it
+    // returns before the stack is made.
+    let Some(root) = nodes.first() else {
+        return;
+    };
+    let hits = v.hitmask(root);
+    // (first child node, hit inner children in the top byte | the node's inner mask).
+    let mut current = UVec2::new(
+        root.child_base_idx,
+        (hits & 0xff00_0000) | u32::from(root.imask),
+    );
+    // (first triangle, hit triangles).
+    let mut prims = UVec2::new(root.primitive_base_idx, hits & 0x00ff_ffff);
+    if prims.y == 0 && current.y & 0xff00_0000 == 0 {
+        return;
+    }
     let mut stack = Stack {
         data: [UVec2::ZERO; STACK_SIZE],
         len: 0,
     };
-    // (first child node, hit inner children in the top byte | the node's inner mask).
-    let mut current = UVec2::new(0, 0x8000_0000);
-    // (first triangle, hit triangles).
-    let mut prims = UVec2::ZERO;
     loop {
         if prims.y != 0 && v.leaf(prims.x, prims.y) {
             return;
