@@ -45,6 +45,22 @@ impl WideBvh {
         }
         if root > 0.0 { cost / root } else { 0.0 }
     }
+
+    /// The number of nodes and of leaf children holding 1, 2 and 3 triangles (index =
+    /// triangles; index 0 holds the node count), for measuring trees.
+    #[cfg(feature = "trav-stats")]
+    pub(super) fn leaf_sizes(&self) -> [u64; 4] {
+        let mut sizes = [self.nodes.len() as u64, 0, 0, 0];
+        for n in &self.nodes {
+            for slot in 0..8 {
+                let bits = (n.slot_bits >> (4 * slot)) & 0xf;
+                if bits != 0 && (n.imask >> slot) & 1 == 0 {
+                    sizes[(bits.count_ones() as usize).min(3)] += 1;
+                }
+            }
+        }
+        sizes
+    }
 }
 
 /// A `CwBvhNode` with its quantised child planes as floats (exact: they are bytes).
@@ -105,10 +121,9 @@ impl WideNode {
     /// The child planes in ray order (near plane first on each axis, by the sign of the
     /// direction), and the ray's scale and offset on each axis for this node's frame.
     #[inline(always)]
-    fn planes(&self, ray: &BvhRay) -> ([f32x8; 6], Vec3A, Vec3A) {
+    fn planes(&self, ray: &BvhRay, oct_inv4: u32) -> ([f32x8; 6], Vec3A, Vec3A) {
         let adj_dir = self.extent * ray.inv_direction;
         let adj_org = (self.p - ray.origin) * ray.inv_direction;
-        let d = ray.direction;
         // The near plane's index from the sign (0 or 1, the far one the other): two
         // loads at computed indices, where selecting between the two loaded 256-bit
         // values by a branch copied them (about 26 instructions per node test).
@@ -116,18 +131,21 @@ impl WideNode {
             let n = usize::from(neg);
             (self.q[2 * axis + n], self.q[2 * axis + (n ^ 1)])
         };
-        let (x0, x1) = pick(d.x < 0.0, 0);
-        let (y0, y1) = pick(d.y < 0.0, 1);
-        let (z0, z1) = pick(d.z < 0.0, 2);
+        // The signs from the octant code (its bit of an axis is clear where the direction
+        // is negative), which the query computed once.
+        let (x0, x1) = pick(oct_inv4 & 4 == 0, 0);
+        let (y0, y1) = pick(oct_inv4 & 2 == 0, 1);
+        let (z0, z1) = pick(oct_inv4 & 1 == 0, 2);
         ([x0, x1, y0, y1, z0, z1], adj_dir, adj_org)
     }
 
-    /// The hit mask of the children for a ray with range end `t_max`: the arithmetic of
-    /// obvhs's `CwBvhNode::intersect_ray_simd` (the same operations in the same order,
-    /// with its `maxps`/`minps` selects), so the same children are hit.
+    /// The hit mask of the children for a ray with range end `t_max` and octant code
+    /// `oct_inv4` (`octant_inv4` of the ray's direction): the arithmetic of obvhs's
+    /// `CwBvhNode::intersect_ray_simd` (the same operations in the same order, with its
+    /// `maxps`/`minps` selects), so the same children are hit.
     #[inline(always)]
     pub(super) fn hitmask(&self, ray: &BvhRay, t_max: f32, oct_inv4: u32) -> u32 {
-        let ([x0, x1, y0, y1, z0, z1], adj_dir, adj_org) = self.planes(ray);
+        let ([x0, x1, y0, y1, z0, z1], adj_dir, adj_org) = self.planes(ray, oct_inv4);
         // All eight children at once. `fast_max(a, b)` and `fast_min` are `maxps`/`minps`
         // (b unless a is strictly larger, smaller), and the product and the sum are
         // separate operations (no fused multiply-add), so every lane is the scalar test.
@@ -163,7 +181,7 @@ impl WideNode {
         oct_inv4: u32,
     ) -> u32 {
         use std::arch::x86_64::{__m256, _CMP_LE_OS};
-        let (q, adj_dir, adj_org) = self.planes(ray);
+        let (q, adj_dir, adj_org) = self.planes(ray, oct_inv4);
         let q: [__m256; 6] = q.map(pulp::bytemuck::cast);
         let avx = simd.avx;
         let axis = |lo: __m256, hi: __m256, s: f32, o: f32| {
@@ -185,7 +203,53 @@ impl WideNode {
             avx._mm256_set1_ps(t_max),
         );
         let le = avx._mm256_cmp_ps::<_CMP_LE_OS>(t0, t1);
-        self.child_bits(avx._mm256_movemask_ps(le) as u32, oct_inv4)
+        self.child_bits_v3(simd, le, oct_inv4)
+    }
+
+    /// [`WideNode::child_bits`] for the hit lanes `hit` (all ones where hit) in AVX2: each
+    /// slot's child bits shifted to its bit index in one variable shift for all eight
+    /// lanes, and the lanes or'ed together (the same bits as the scalar loop over the hit
+    /// slots, without a branch per slot).
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    fn child_bits_v3(
+        &self,
+        simd: pulp::x86::V3,
+        hit: std::arch::x86_64::__m256,
+        oct_inv4: u32,
+    ) -> u32 {
+        let (sse2, avx, avx2) = (simd.sse2, simd.avx, simd.avx2);
+        // The indices are below 32 already; the mask tells the compiler so, which lets it
+        // drop its handling of shift counts of 32 and more (six instructions).
+        let index = avx2._mm256_and_si256(
+            avx2._mm256_cvtepu8_epi32(sse2._mm_set1_epi64x(self.bit_index8(oct_inv4) as i64)),
+            avx._mm256_set1_epi32(0x1f),
+        );
+        let slot_shift = avx._mm256_setr_epi32(0, 4, 8, 12, 16, 20, 24, 28);
+        let bits = avx2._mm256_and_si256(
+            avx2._mm256_srlv_epi32(avx._mm256_set1_epi32(self.slot_bits as i32), slot_shift),
+            avx._mm256_set1_epi32(0xf),
+        );
+        let lanes = avx2._mm256_and_si256(
+            avx2._mm256_sllv_epi32(bits, index),
+            avx._mm256_castps_si256(hit),
+        );
+        let half = sse2._mm_or_si128(
+            avx._mm256_castsi256_si128(lanes),
+            avx2._mm256_extracti128_si256::<1>(lanes),
+        );
+        let quarter = sse2._mm_or_si128(half, sse2._mm_shuffle_epi32::<0b0100_1110>(half));
+        let one = sse2._mm_or_si128(quarter, sse2._mm_shuffle_epi32::<0b0000_0001>(quarter));
+        sse2._mm_cvtsi128_si32(one) as u32
+    }
+
+    /// The bit index of each child slot in obvhs's hit mask for a ray of octant code
+    /// `oct_inv4`, one byte per slot (`CwBvhNode::get_child_and_index_bits`).
+    #[inline(always)]
+    fn bit_index8(&self, oct_inv4: u32) -> u64 {
+        let mut oct_inv8 = u64::from(oct_inv4);
+        oct_inv8 |= oct_inv8 << 32;
+        self.index8 ^ (oct_inv8 & self.inner8)
     }
 
     /// obvhs's hit mask from the hit child slots `lanes` (bit `i`: slot `i`).
@@ -193,9 +257,7 @@ impl WideNode {
     fn child_bits(&self, mut lanes: u32, oct_inv4: u32) -> u32 {
         // obvhs's `CwBvhNode::get_child_and_index_bits`, with what depends only on the
         // node computed at build time: the same bit indices and child bits.
-        let mut oct_inv8 = u64::from(oct_inv4);
-        oct_inv8 |= oct_inv8 << 32;
-        let bit_index8 = self.index8 ^ (oct_inv8 & self.inner8);
+        let bit_index8 = self.bit_index8(oct_inv4);
         let mut mask = 0u32;
         while lanes != 0 {
             let l = lanes.trailing_zeros();
