@@ -81,7 +81,7 @@ pub use envmap_io::{LoadError, load_hdr_image, write_hdr};
 pub use error::RenderError;
 pub use film::{
     Batch, Film, Filter, Image, MergeError, OutputError, PART_ATTRIBUTE, Part, PartError, PartInfo,
-    PixelAccumulator, Reconstruction, Region, SPLAT_TILE_SIZE, ToneMap, merge,
+    PixelAccumulator, Reconstruction, Region, SPLAT_TILE_SIZE, ToneMap, merge, splat_tile_size,
 };
 pub use light::{AreaLight, Emission, EnvMap, EnvMapError, Light, ProjectiveKind, ProjectiveLight};
 pub use material::{

@@ -36,7 +36,9 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     signals::install();
     if let Some(checkpoint) = &args.resume {
         let resumed = resume::resume(args, checkpoint)?;
-        let renderer = resumed.setup.renderer(resumed.plan.threads)?;
+        let renderer = resumed
+            .setup
+            .renderer(resumed.plan.threads, resumed.film.region())?;
         return session::run(
             &resumed.plan,
             &resumed.setup,
@@ -46,7 +48,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         );
     }
     let (plan, setup) = Plan::fresh(args)?;
-    let renderer = setup.renderer(plan.threads)?;
+    let renderer = setup.renderer(plan.threads, plan.job.region())?;
     let film = renderer
         .film(plan.job.region())
         .context("setting up the film")?;

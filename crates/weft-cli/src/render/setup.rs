@@ -2,10 +2,11 @@
 //! the hash that checkpoints and parts of it carry.
 
 use std::path::{Path, PathBuf};
+use std::thread;
 
 use anyhow::{Context, Result};
 use weft_render::{
-    Batch, PartInfo, Reconstruction, RenderSettings, Renderer, SPLAT_TILE_SIZE, Scene,
+    Batch, PartInfo, Reconstruction, Region, RenderSettings, Renderer, Scene, splat_tile_size,
 };
 use weft_render::{default_scene, default_settings};
 
@@ -62,11 +63,6 @@ impl Setup {
         if let Some(sampler) = &job.sampler {
             settings.sampler = sampler.parse().map_err(anyhow::Error::msg)?;
         }
-        // A splatting film's tiles recompute the samples of a margin around them; in
-        // large tiles that costs little ((64 + 4)^2 / 64^2 = 1.13 for a margin of 2).
-        if settings.filter.reconstruction() == Reconstruction::Splat {
-            settings.tile_size = settings.tile_size.max(SPLAT_TILE_SIZE);
-        }
         let hash = scene_hash(
             inputs.as_deref(),
             &job.defines,
@@ -98,11 +94,21 @@ impl Setup {
         })
     }
 
-    /// The renderer of the scene, on `threads` worker threads (none: all cores).
-    pub fn renderer(&self, threads: Option<usize>) -> Result<Renderer<'_>> {
+    /// The renderer of the scene, on `threads` worker threads (none: all cores), for films
+    /// of `region`. A splatting film's tiles recompute the samples of a margin around
+    /// them, which costs less in large tiles ((64 + 4)^2 / 64^2 = 1.13 for a margin of 2,
+    /// 1.06 at 128): its tiles are made as large as `splat_tile_size` allows for the
+    /// region and the workers. No pixel depends on the tiling.
+    pub fn renderer(&self, threads: Option<usize>, region: Region) -> Result<Renderer<'_>> {
         let mut settings = self.settings.clone();
         if let Some(t) = threads {
             settings.threads = Some(t);
+        }
+        if settings.filter.reconstruction() == Reconstruction::Splat {
+            let workers =
+                threads.unwrap_or_else(|| thread::available_parallelism().map_or(1, |n| n.get()));
+            let large = splat_tile_size(region.width(), region.height(), workers);
+            settings.tile_size = settings.tile_size.max(large);
         }
         Renderer::new(&self.scene, &settings).context("setting up the renderer")
     }

@@ -23,7 +23,7 @@ pub use part::{Part, PartError};
 pub use part_info::{Batch, PART_ATTRIBUTE, PartInfo};
 pub use pixel::PixelAccumulator;
 pub use region::Region;
-pub use splat::SPLAT_TILE_SIZE;
 pub(crate) use splat::SplatWindow;
+pub use splat::{SPLAT_TILE_SIZE, splat_tile_size};
 pub use tiles::Film;
 pub(crate) use tiles::FilmTile;

@@ -23,6 +23,21 @@ use crate::Rgb;
 /// of `T` and a margin of `m` (1.13 for 64 and 2, against 1.56 for 16).
 pub const SPLAT_TILE_SIZE: u32 = 64;
 
+/// The tile edge of a splatting film over `width` x `height` pixels on `threads` workers:
+/// 128 (1.06 times the samples for a margin of 2, against 1.13 at 64) when the region
+/// still makes at least eight such tiles per worker, so that the last tiles leave no
+/// worker idle for long; else [`SPLAT_TILE_SIZE`]. Tiling never changes a pixel's value
+/// (module doc), only how many margin samples are taken again.
+pub fn splat_tile_size(width: u32, height: u32, threads: usize) -> u32 {
+    const LARGE: u32 = 2 * SPLAT_TILE_SIZE;
+    let tiles = u64::from(width.div_ceil(LARGE)) * u64::from(height.div_ceil(LARGE));
+    if tiles >= 8 * threads.max(1) as u64 {
+        LARGE
+    } else {
+        SPLAT_TILE_SIZE
+    }
+}
+
 /// The samples of one index over a tile's window (the tile and a margin of `margin`
 /// pixels around it), with the filter's weights towards each pixel they can reach.
 ///

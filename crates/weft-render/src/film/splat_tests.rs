@@ -297,3 +297,23 @@ fn the_gather_makes_the_sums_of_the_definition_bit_for_bit() {
         }
     }
 }
+
+/// Tiles of 128 only where the region still makes eight of them per worker (counted by
+/// hand: a partial tile at the right or bottom edge counts as one).
+#[test]
+fn large_splat_tiles_only_where_there_are_enough_of_them() {
+    // 512 x 512: 4 x 4 = 16 tiles of 128, eight per worker for two.
+    assert_eq!(splat_tile_size(512, 512, 2), 128);
+    assert_eq!(splat_tile_size(512, 512, 3), SPLAT_TILE_SIZE);
+    // 960 x 540: 8 x 5 = 40 (the last row 28 px high).
+    assert_eq!(splat_tile_size(960, 540, 5), 128);
+    assert_eq!(splat_tile_size(960, 540, 6), SPLAT_TILE_SIZE);
+    // 128 x 128 is one tile: 64 keeps four for the workers.
+    assert_eq!(splat_tile_size(128, 128, 1), SPLAT_TILE_SIZE);
+    // 897 x 128: 8 x 1 tiles, the eighth one pixel wide; 896 x 128: 7. No workers counts
+    // as one.
+    assert_eq!(splat_tile_size(897, 128, 1), 128);
+    assert_eq!(splat_tile_size(897, 128, 0), 128);
+    assert_eq!(splat_tile_size(896, 128, 1), SPLAT_TILE_SIZE);
+    assert_eq!(splat_tile_size(0, 0, 1), SPLAT_TILE_SIZE);
+}
