@@ -403,6 +403,14 @@ mod tests {
         })
     }
 
+    /// A black `width` x `height` map with texel `lit` at radiance 1, as an env map.
+    fn one_lit(width: usize, height: usize, lit: (usize, usize)) -> EnvMap {
+        let map = image(width, height, |x, y| {
+            if (x, y) == lit { Rgb::ONE } else { Rgb::ZERO }
+        });
+        EnvMap::new(map, Mat3::IDENTITY, 1.0).unwrap()
+    }
+
     #[test]
     fn a_constant_map_gives_exactly_its_constant() {
         let c = Rgb::new(0.37, 1.3, 2.9);
@@ -488,18 +496,7 @@ mod tests {
         // f = x (1 - y) in cell 0 and (1 - x)(1 - y) in cell 1, and 1 / (2 pi^2 sin theta)
         // from the grid to solid angle. The direction of grid point (x, y) is at u = x / 2
         // + 1/4 (half a texel), theta = pi y.
-        let e = EnvMap::new(
-            image(2, 2, |x, y| {
-                if (x, y) == (1, 0) {
-                    Rgb::ONE
-                } else {
-                    Rgb::ZERO
-                }
-            }),
-            Mat3::IDENTITY,
-            1.0,
-        )
-        .unwrap();
+        let e = one_lit(2, 2, (1, 0));
         let dir = |g: Vec2| uv_to_dir(Vec2::new(g.x + 0.25, g.y));
         for (g, f) in [
             (Vec2::new(0.25, 0.5), 0.5 * 0.5),
@@ -581,18 +578,7 @@ mod tests {
     #[test]
     fn every_cell_where_the_blend_is_lit_can_be_sampled() {
         // One bright texel in a black map: the four cells around it have pdf > 0.
-        let e = EnvMap::new(
-            image(8, 5, |x, y| {
-                if (x, y) == (3, 2) {
-                    Rgb::ONE
-                } else {
-                    Rgb::ZERO
-                }
-            }),
-            Mat3::IDENTITY,
-            1.0,
-        )
-        .unwrap();
+        let e = one_lit(8, 5, (3, 2));
         let mut s = crate::rng::SampleStream::new(1, 0, 0, 0);
         for _ in 0..20_000 {
             let w = sample_uniform_sphere(s.next_2d());
