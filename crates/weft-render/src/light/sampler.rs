@@ -317,6 +317,32 @@ impl PerPoint {
         })
     }
 
+    /// The density of a pick among all lights (`group` None) or within `group`, times the
+    /// light's density towards `wi`: the weights' sum kept at `from`, or recomputed when
+    /// it was not kept (NaN).
+    #[inline]
+    fn pdf_li(
+        &self,
+        lights: &[Light],
+        from: &ShadingPoint,
+        i: usize,
+        wi: Vec3,
+        target: &LightTarget,
+        group: Option<usize>,
+    ) -> f32 {
+        let mut bins = from.bins;
+        let kept = group.map_or(from.weight_sum, |g| from.group_sum[g]);
+        let total = if kept.is_nan() {
+            let mut w = [0.0f32; MAX_PER_POINT];
+            let all = self.weights(lights, from, &mut w, &mut bins);
+            group.map_or(all, |g| self.group_sums(&w)[g])
+        } else {
+            kept
+        };
+        let (k, weight, pdf) = self.weight_and_pdf(lights, from, (i, bins[i]), wi, target);
+        self.pmf(group, k, weight, total) * pdf
+    }
+
     /// The probability of picking slot `k` of weight `w` when the weights sum to
     /// `total`: the point's share and the fixed one mixed (the fixed alone where no light
     /// has weight).
@@ -547,14 +573,7 @@ impl LightSampler {
         let Some(pp) = &self.per_point else {
             return self.pmf(i) * lights[i].pdf_li(from.p, wi, target);
         };
-        let mut bins = from.bins;
-        let total = if from.weight_sum.is_nan() {
-            pp.weights(lights, from, &mut [0.0f32; MAX_PER_POINT], &mut bins)
-        } else {
-            from.weight_sum
-        };
-        let (k, weight, pdf) = pp.weight_and_pdf(lights, from, (i, bins[i]), wi, target);
-        pp.pmf(None, k, weight, total) * pdf
+        pp.pdf_li(lights, from, i, wi, target, None)
     }
 
     /// Probability of picking light `i` with the fixed shares.

@@ -71,16 +71,6 @@ impl LightSampler {
         let Some(pp) = self.per_point.as_ref().filter(|_| self.split) else {
             return self.pdf_li(lights, from, i, wi, target);
         };
-        let g = pp.group[i];
-        let mut bins = from.bins;
-        let total = if from.group_sum[g].is_nan() {
-            let mut w = [0.0f32; MAX_PER_POINT];
-            pp.weights(lights, from, &mut w, &mut bins);
-            pp.group_sums(&w)[g]
-        } else {
-            from.group_sum[g]
-        };
-        let (k, weight, pdf) = pp.weight_and_pdf(lights, from, (i, bins[i]), wi, target);
-        pp.pmf(Some(g), k, weight, total) * pdf
+        pp.pdf_li(lights, from, i, wi, target, Some(pp.group[i]))
     }
 }
