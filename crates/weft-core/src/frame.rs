@@ -1,6 +1,6 @@
 //! Orthonormal shading frames.
 
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
 
 /// An orthonormal frame; `z` is the normal. Converts between world and local coordinates.
 #[derive(Clone, Copy, Debug)]
@@ -18,17 +18,26 @@ impl Frame {
     /// (Gram-Schmidt). Falls back to an arbitrary tangent when the hint is parallel to `n`.
     #[inline]
     pub fn from_normal_tangent(n: Vec3, t: Vec3) -> Frame {
+        Frame::from_normal_tangent_lanes(n.into(), t.into())
+    }
+
+    /// [`Frame::from_normal_tangent`] of a normal and a tangent hint held in SIMD lanes.
+    /// `Vec3A` makes the same IEEE operations per component as `Vec3`, in the same order
+    /// (dot products sum x, y, then z; the cross product's terms are the same products),
+    /// so the frame is the same bit for bit, in about half the instructions.
+    #[inline]
+    pub fn from_normal_tangent_lanes(n: Vec3A, t: Vec3A) -> Frame {
         let tx = t - n * n.dot(t);
         let len2 = tx.length_squared();
         if len2 > 1e-12 && len2.is_finite() {
             let x = tx / len2.sqrt();
             Frame {
-                x,
-                y: n.cross(x),
-                z: n,
+                x: x.into(),
+                y: n.cross(x).into(),
+                z: n.into(),
             }
         } else {
-            Frame::from_normal(n)
+            Frame::from_normal(n.into())
         }
     }
 
@@ -77,5 +86,48 @@ mod tests {
         }
         let f = Frame::from_normal_tangent(Vec3::Z, Vec3::new(1.0, 0.0, 0.5));
         assert!((f.x - Vec3::X).length() < 1e-6 && (f.y - Vec3::Y).length() < 1e-6);
+    }
+
+    /// The frame of [`Frame::from_normal_tangent`] as it was written in `Vec3`, the
+    /// reference the lanes are held to.
+    fn from_normal_tangent_scalar(n: Vec3, t: Vec3) -> Frame {
+        let tx = t - n * n.dot(t);
+        let len2 = tx.length_squared();
+        if len2 > 1e-12 && len2.is_finite() {
+            let x = tx / len2.sqrt();
+            Frame {
+                x,
+                y: n.cross(x),
+                z: n,
+            }
+        } else {
+            Frame::from_normal(n)
+        }
+    }
+
+    /// The frame made in lanes has the bits of the one made component by component:
+    /// random unit normals with random, parallel, tiny, zero, huge and NaN tangent hints.
+    #[test]
+    fn the_frame_in_lanes_is_the_scalar_frame_bit_for_bit() {
+        let bits = |f: Frame| [f.x, f.y, f.z].map(|v| v.to_array().map(f32::to_bits));
+        let mut rng = crate::Pcg32::new(11);
+        let mut v = || Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 2.0 - Vec3::ONE;
+        for i in 0..20_000 {
+            let n = v().normalize_or(Vec3::Z);
+            let t = match i % 8 {
+                0 => n * 3.0,
+                1 => v() * 1e-7,
+                2 => Vec3::ZERO,
+                3 => v() * 1e30,
+                4 => Vec3::new(f32::NAN, 0.0, 1.0),
+                _ => v(),
+            };
+            let want = from_normal_tangent_scalar(n, t);
+            assert_eq!(
+                bits(Frame::from_normal_tangent(n, t)),
+                bits(want),
+                "{n} {t}"
+            );
+        }
     }
 }

@@ -515,17 +515,19 @@ impl Scene {
         let mut ng = tri.ng;
         let object = tri.object;
         let info = &self.objects[object as usize];
+        // The shading normal and the tangent stay in lanes for the frame (`Vec3A`'s
+        // `normalize_or` is `Vec3`'s, lane by lane: the same bits).
         let mut ns = if info.smooth {
-            Vec3::from(lerp(v0.n, v1.n, v2.n).0).normalize_or(ng)
+            lerp(v0.n, v1.n, v2.n).0.normalize_or(ng.into())
         } else {
-            ng
+            ng.into()
         };
         let uv = if info.has_uv {
             v0.uv * b0 + v1.uv * b1 + v2.uv * b2
         } else {
             Vec2::new(b1, b2)
         };
-        let mut t = Vec3::from(lerp(v0.t, v1.t, v2.t).0);
+        let mut t = lerp(v0.t, v1.t, v2.t).0;
         let mut dp_duv = if info.uv_derivatives {
             let uvs = if info.has_uv {
                 [v0.uv, v1.uv, v2.uv]
@@ -541,8 +543,8 @@ impl Scene {
             // Computed in group space: to the world; triangles numbered within the group.
             (p, p_error) = inst.point(p, p_error);
             ng = inst.normal(ng);
-            ns = inst.normal(ns);
-            t = inst.vector(t);
+            ns = inst.normal(ns.into()).into();
+            t = inst.vector(t.into()).into();
             dp_duv = dp_duv.map(|v| inst.vector(v));
             prim -= first_prim;
         }
@@ -550,7 +552,7 @@ impl Scene {
             p,
             p_error,
             ng,
-            frame: Frame::from_normal_tangent(ns, t),
+            frame: Frame::from_normal_tangent_lanes(ns, t),
             uv,
             dp_duv,
             object,
