@@ -80,6 +80,14 @@ impl Pcg32 {
         xorshifted.rotate_right(rot)
     }
 
+    /// Move on by one output without computing it: the state [`Pcg32::next_u32`] leaves,
+    /// for a number drawn only to keep the stream's place (the output permutation is
+    /// skipped).
+    #[inline]
+    pub fn skip(&mut self) {
+        self.state = self.state.wrapping_mul(MULTIPLIER).wrapping_add(self.inc);
+    }
+
     /// The next uniformly distributed 64-bit integer (two 32-bit outputs).
     #[inline]
     pub fn next_u64(&mut self) -> u64 {

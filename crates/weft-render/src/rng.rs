@@ -109,6 +109,17 @@ impl SampleStream {
         unit_float(self.next_u32())
     }
 
+    /// Move on past one [`SampleStream::next_1d`] without computing it: for a number a
+    /// path draws only to keep later numbers where they are (the same stream after it).
+    #[inline]
+    pub fn skip_1d(&mut self) {
+        match &mut self.kind {
+            Kind::Independent(rng) => rng.skip(),
+            // A draw of one number is one dimension.
+            Kind::Sobol { dim, .. } => *dim += 1,
+        }
+    }
+
     /// Two uniform floats in [0, 1).
     // Always inlined, with the Sobol draw out of line: the independent draw is two PCG
     // steps, less than the call to it cost.
@@ -251,6 +262,30 @@ mod tests {
         let mut d = SampleStream::new(0, 0, 0, 0);
         let vd: Vec<u32> = (0..4).map(|_| d.next_u32()).collect();
         assert_eq!(vd, [0xc763_0140, 0x6c30_7439, 0xea22_000e, 0x5774_2bd0]);
+    }
+
+    /// A skipped number leaves the stream where drawing it does, for both kinds: the
+    /// numbers after it are the same bits.
+    #[test]
+    fn skipping_a_number_keeps_the_rest_of_the_stream() {
+        for kind in [SamplerKind::Independent, SamplerKind::Sobol] {
+            for (x, index) in [(0, 0), (5, 1), (17, 200)] {
+                let mut drawn = SampleStream::for_sample(kind, x, 3, index, 9);
+                let mut skipped = drawn.clone();
+                for k in 0..6 {
+                    let (a, b) = (drawn.next_2d(), skipped.next_2d());
+                    assert_eq!(
+                        a.to_array().map(f32::to_bits),
+                        b.to_array().map(f32::to_bits)
+                    );
+                    if k % 2 == 0 {
+                        drawn.next_1d();
+                        skipped.skip_1d();
+                    }
+                    assert_eq!(drawn.next_1d().to_bits(), skipped.next_1d().to_bits());
+                }
+            }
+        }
     }
 
     #[test]

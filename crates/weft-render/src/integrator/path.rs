@@ -169,9 +169,12 @@ impl PathTracer<'_> {
             prev_split = split;
             depth += 1;
 
-            // Russian roulette.
-            let u_rr = s.next_1d();
-            if depth > self.settings.rr_depth {
+            // Russian roulette. Its number is drawn at every bounce (so the next vertex's
+            // are the same whatever `rr_depth` is), but computed only when it is read.
+            if depth <= self.settings.rr_depth {
+                s.skip_1d();
+            } else {
+                let u_rr = s.next_1d();
                 let m = beta.max_element();
                 if m < 1.0 {
                     let q = (1.0 - m).max(0.0);
