@@ -1,7 +1,7 @@
 //! Small numeric helpers: floating-point error bounds and robust ray offsetting (pbrt-v4,
 //! section 6.8), and luminance. Frames, warps and MIS weights are weft-core's.
 
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
 
 /// The pbrt-v4 error-bound factor `gamma(n) = n eps / (1 - n eps)`, with `eps` half an ulp of 1.
 #[inline]
@@ -15,7 +15,7 @@ pub fn gamma(n: i32) -> f32 {
 /// (pbrt-v4 `OffsetRayOrigin`): the offset scales with the error bound, not a fixed epsilon.
 #[inline]
 pub fn offset_ray_origin(p: Vec3, p_error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
-    offset_ray_origin_to(p, p_error, n, w.dot(n) < 0.0)
+    offset_ray_origin_to(p, p_error, n, Vec3A::from(w).dot(n.into()) < 0.0)
 }
 
 /// [`offset_ray_origin`] for a direction `w` given by its side only: `back` is
@@ -23,6 +23,9 @@ pub fn offset_ray_origin(p: Vec3, p_error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
 /// of `w` the offset depends on.
 #[inline]
 pub fn offset_ray_origin_to(p: Vec3, p_error: Vec3, n: Vec3, back: bool) -> Vec3 {
+    // In `Vec3A` lanes: the same IEEE operations per component as in `Vec3`, the dot
+    // product summed x, y, then z, so the same bits in fewer instructions.
+    let (p, p_error, n) = (Vec3A::from(p), Vec3A::from(p_error), Vec3A::from(n));
     let d = n.abs().dot(p_error);
     let mut offset = d * n;
     if back {
@@ -144,6 +147,51 @@ mod tests {
                 };
                 assert_eq!(round_away(v, o).to_bits(), want.to_bits(), "{v:e} {o}");
             }
+        }
+    }
+
+    /// The offset as it was written in `Vec3`: the reference for the one in lanes.
+    fn offset_ray_origin_scalar(p: Vec3, p_error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
+        let d = n.abs().dot(p_error);
+        let mut offset = d * n;
+        if w.dot(n) < 0.0 {
+            offset = -offset;
+        }
+        let po = p + offset;
+        Vec3::new(
+            round_away(po.x, offset.x),
+            round_away(po.y, offset.y),
+            round_away(po.z, offset.z),
+        )
+    }
+
+    /// The offset made in lanes has the bits of the one made component by component:
+    /// random points, error bounds, normals (axis-aligned ones too, whose zero components
+    /// leave the point where it is) and directions, and directions on the surface.
+    #[test]
+    fn the_offset_in_lanes_is_the_scalar_offset_bit_for_bit() {
+        let mut rng = weft_core::Pcg32::new(5);
+        let mut f = move || rng.next_f32() * 2.0 - 1.0;
+        for i in 0..20_000 {
+            let mut v = |s: f32| Vec3::new(f(), f(), f()) * s;
+            let p = v(if i % 3 == 0 { 1e4 } else { 2.0 });
+            let e = v(1e-4).abs();
+            let n = match i % 4 {
+                0 => Vec3::Y * v(1.0).x.signum(),
+                1 => Vec3::new(0.0, 0.6, -0.8),
+                _ => v(1.0).normalize_or(Vec3::Z),
+            };
+            let w = if i % 7 == 0 {
+                n.any_orthonormal_vector()
+            } else {
+                v(1.0)
+            };
+            let (got, want) = (
+                offset_ray_origin(p, e, n, w),
+                offset_ray_origin_scalar(p, e, n, w),
+            );
+            let bits = |v: Vec3| v.to_array().map(f32::to_bits);
+            assert_eq!(bits(got), bits(want), "{p} {e} {n} {w}");
         }
     }
 
