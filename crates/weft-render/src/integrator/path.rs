@@ -24,10 +24,11 @@ const MAX_GAP_CROSSINGS: u32 = 64;
 
 impl PathTracer<'_> {
     /// Radiance along a camera ray.
-    // Inlined into the sample loop, its one caller, as it was before passes moved that
-    // loop to another module: 7% of wall-clock time on the Cornell box (cachegrind: more
-    // data references and branch misses when it is called).
-    #[inline]
+    // Inlined into the sample loops (one per kind of tile), as it was before passes moved
+    // them to another module: 7% of wall-clock time on the Cornell box (cachegrind: more
+    // data references and branch misses when it is called). `#[inline]` alone left it
+    // out of line (its prologue and the call cost 1.2 M instructions on the bench box).
+    #[inline(always)]
     /// `diff` is the camera ray's differentials, when the scene has a woven cloth.
     pub(crate) fn li(
         &mut self,
