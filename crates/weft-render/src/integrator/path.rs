@@ -113,7 +113,13 @@ impl PathTracer<'_> {
             // split (so the others draw what they drew before).
             let split = depth == 0 && scene.light_sampler.splits_groups();
             let u_second = split.then(|| (s.next_1d(), s.next_2d()));
-            let mut at = ShadingPoint::new(it.p, bsdf.reflecting_side());
+            // The reflecting side is read only by a selection at each point.
+            let side = if scene.light_sampler.selects_per_point() {
+                bsdf.reflecting_side()
+            } else {
+                Vec3::ZERO
+            };
+            let mut at = ShadingPoint::new(it.p, side);
             let mut origins = RayOrigins::default();
             if flags.has_density() && !scene.lights.is_empty() {
                 // One call of `sample_direct`, in a loop over at most two picks: called

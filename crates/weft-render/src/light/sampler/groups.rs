@@ -41,6 +41,14 @@ impl LightSampler {
         self.split
     }
 
+    /// Whether lights are selected by their weight at each point, the only selection
+    /// that reads a [`ShadingPoint`]'s normal (otherwise a fixed share, and the point's
+    /// position alone is read).
+    #[inline]
+    pub fn selects_per_point(&self) -> bool {
+        self.per_point.is_some()
+    }
+
     /// [`LightSampler::sample_li`] among the lights of `group` alone (0 finite, 1 at
     /// infinity), when [`LightSampler::splits_groups`]: the probability of the pick is
     /// within the group. Keeps both groups' sums of the weights in `at`.
