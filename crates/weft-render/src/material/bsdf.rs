@@ -6,7 +6,7 @@
 use glam::{Vec2, Vec3};
 use weft_core::Frame;
 
-use super::{BsdfFlags, BsdfSample, BsdfScratch, Material, MaterialBxdf};
+use super::{BsdfFlags, BsdfSample, BsdfScratch, Bxdf, Material, MaterialBxdf};
 use crate::Rgb;
 use crate::texture::TextureContext;
 
@@ -120,7 +120,12 @@ impl<'a, 's> Bsdf<'a, 's> {
         if self.black {
             return Rgb::ZERO;
         }
-        self.bxdf.eval(self.local_for_model(wi), self.wo)
+        // The diffuse model called in its own arm: through one call with the direction
+        // of `local_for_model`, the full `to_local` was computed for it too and dropped.
+        match &self.bxdf {
+            MaterialBxdf::Diffuse(d) => d.eval(self.local_for_model(wi), self.wo),
+            bxdf => bxdf.eval(self.frame.to_local(wi), self.wo),
+        }
     }
 
     /// Solid-angle density with which [`Bsdf::sample`] returns world direction `wi`.
@@ -129,8 +134,11 @@ impl<'a, 's> Bsdf<'a, 's> {
         if self.black {
             return 0.0;
         }
-        self.bxdf
-            .pdf(self.local_for_model(wi), self.wo, self.scratch)
+        // As in `eval`.
+        match &self.bxdf {
+            MaterialBxdf::Diffuse(d) => d.pdf(self.local_for_model(wi), self.wo, &()),
+            bxdf => bxdf.pdf(self.frame.to_local(wi), self.wo, self.scratch),
+        }
     }
 
     /// World direction `wi` in the local frame, as far as the model reads it: a diffuse
