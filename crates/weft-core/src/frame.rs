@@ -59,10 +59,12 @@ impl Frame {
         Vec3::new(v.dot(self.x), v.dot(self.y), v.dot(self.z))
     }
 
-    /// Local to world.
+    /// Local to world (in `Vec3A` lanes: per component the same products, summed x, y,
+    /// then z, as in `Vec3`, so the same bits).
     #[inline]
     pub fn to_world(&self, v: Vec3) -> Vec3 {
-        self.x * v.x + self.y * v.y + self.z * v.z
+        let [x, y, z] = [self.x, self.y, self.z].map(Vec3A::from);
+        (x * v.x + y * v.y + z * v.z).into()
     }
 }
 
@@ -102,6 +104,21 @@ mod tests {
             }
         } else {
             Frame::from_normal(n)
+        }
+    }
+
+    /// `to_world` in lanes has the bits of the sum written in `Vec3`, for frames of
+    /// random normals and tangents and random local directions.
+    #[test]
+    fn to_world_in_lanes_is_the_scalar_sum_bit_for_bit() {
+        let mut rng = crate::Pcg32::new(12);
+        let mut v = || Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 2.0 - Vec3::ONE;
+        for _ in 0..20_000 {
+            let f = Frame::from_normal_tangent(v().normalize_or(Vec3::Z), v());
+            let d = v() * 3.0;
+            let want = f.x * d.x + f.y * d.y + f.z * d.z;
+            let bits = |v: Vec3| v.to_array().map(f32::to_bits);
+            assert_eq!(bits(f.to_world(d)), bits(want), "{d}");
         }
     }
 
