@@ -311,6 +311,17 @@ fn scatter_vector<L: Lane, const SCHLICK: bool>(
 /// `H::WIDTH` when its nodes fit: each node is added to accumulator `node % 8` of its set
 /// and term, in node order (the order of the eight-lane kernel before the levels, at
 /// every width), and the accumulators are summed in order at the end.
+///
+/// On AVX-512 (one register of [`MAX_LANES`] lanes per value, no narrower last vector)
+/// the vectors go two at a time, as two calls of the kernel one after the other in the
+/// same loop body: the kernel is a chain of dependent operations (square roots,
+/// divisions, polynomials) that leaves most of the core idle while one vector waits for
+/// itself, and with two independent chains written out together the compiler
+/// interleaves them and the processor overlaps them. Measured with `eval_throughput`:
+/// about 10% less CPU time per evaluation; three at a time gained nothing more, and on
+/// AVX2 (two registers per value already, 16 registers) it doubled the stack operands
+/// without a measurable gain. The same nodes go into the same accumulators in the same
+/// order, so the sums keep their bits.
 #[inline(always)]
 fn scatter_lanes<L: Lane, H: Lane, const SCHLICK: bool>(
     nodes: &PackedNodes,
@@ -319,6 +330,7 @@ fn scatter_lanes<L: Lane, H: Lane, const SCHLICK: bool>(
 ) -> [SetSums; 2] {
     let mut acc = [[[0.0f32; 8]; 3]; 2];
     let pair = Pair::<L>::new(wi, wo);
+    let pairs_of_vectors = L::WIDTH == MAX_LANES && H::WIDTH == L::WIDTH;
     let mut first = 0;
     while first < nodes.len {
         let left = nodes.len - first;
@@ -327,14 +339,27 @@ fn scatter_lanes<L: Lane, H: Lane, const SCHLICK: bool>(
             break;
         }
         scatter_vector::<L, SCHLICK>(nodes, &pair, first, &mut acc);
+        if pairs_of_vectors && left > L::WIDTH {
+            scatter_vector::<L, SCHLICK>(nodes, &pair, first + L::WIDTH, &mut acc);
+            first += L::WIDTH;
+        }
         first += L::WIDTH;
     }
-    let sum = |a: &[f32; 8]| a.iter().sum();
-    acc.map(|[surface, volume, visible]| SetSums {
-        surface: sum(&surface),
-        volume: sum(&volume),
-        visible: sum(&visible),
-    })
+    // Written out, not `acc.map(..)`: the closure was a call per set (two per
+    // evaluation, each with its `vzeroupper` and stack copies).
+    let sums = |[surface, volume, visible]: &[[f32; 8]; 3]| SetSums {
+        surface: sum8(surface),
+        volume: sum8(volume),
+        visible: sum8(visible),
+    };
+    [sums(&acc[0]), sums(&acc[1])]
+}
+
+/// `a.iter().sum()`, in the same order: `f32`'s sum starts from -0, and `-0 + x` is `x`
+/// for every `x`, so it is `a[0] + a[1] + ... + a[7]` from the left.
+#[inline(always)]
+fn sum8(a: &[f32; 8]) -> f32 {
+    ((((((a[0] + a[1]) + a[2]) + a[3]) + a[4]) + a[5]) + a[6]) + a[7]
 }
 
 #[cfg(test)]
