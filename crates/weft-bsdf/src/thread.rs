@@ -318,7 +318,7 @@ fn scatter_vector<L: Lane, const SCHLICK: bool>(
 /// divisions, polynomials) that leaves most of the core idle while one vector waits for
 /// itself, and with two independent chains written out together the compiler
 /// interleaves them and the processor overlaps them. Measured with `eval_throughput`:
-/// about 10% less CPU time per evaluation; three at a time gained nothing more, and on
+/// about 8% less CPU time per evaluation; three at a time gained nothing more, and on
 /// AVX2 (two registers per value already, 16 registers) it doubled the stack operands
 /// without a measurable gain. The same nodes go into the same accumulators in the same
 /// order, so the sums keep their bits.
@@ -338,11 +338,16 @@ fn scatter_lanes<L: Lane, H: Lane, const SCHLICK: bool>(
             scatter_vector::<H, SCHLICK>(nodes, &Pair::new(wi, wo), first, &mut acc);
             break;
         }
-        scatter_vector::<L, SCHLICK>(nodes, &pair, first, &mut acc);
         if pairs_of_vectors && left > L::WIDTH {
+            // Both calls in one block, so that the compiler can interleave them (with
+            // the second behind its own test, as a first version had it, the gain
+            // was about halved).
+            scatter_vector::<L, SCHLICK>(nodes, &pair, first, &mut acc);
             scatter_vector::<L, SCHLICK>(nodes, &pair, first + L::WIDTH, &mut acc);
-            first += L::WIDTH;
+            first += 2 * L::WIDTH;
+            continue;
         }
+        scatter_vector::<L, SCHLICK>(nodes, &pair, first, &mut acc);
         first += L::WIDTH;
     }
     // Written out, not `acc.map(..)`: the closure was a call per set (two per
