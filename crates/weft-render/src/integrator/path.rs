@@ -3,8 +3,10 @@
 //! (or either alone, [`Strategy`]); Russian roulette after `rr_depth` bounces. When the
 //! light sampler splits its lights into two groups (finite lights and lights at
 //! infinity, [`crate::light::LightSampler::splits_groups`]), the first vertex of a path
-//! takes one light sample per group (the later ones, whose light is a small part of the
-//! image's, one among all lights).
+//! takes one light sample per group, two of the lights at infinity when they hold an
+//! environment map ([`crate::light::SKY_SAMPLES`], weighed with Veach's multi-sample
+//! MIS); the later vertices, whose light is a small part of the image's, one among all
+//! lights.
 
 use glam::{Vec2, Vec3};
 use weft_core::{Ray, power_heuristic};
@@ -13,7 +15,7 @@ use super::PathTracer;
 use crate::Rgb;
 use crate::differential::RayDifferential;
 use crate::interaction::{Interaction, RayOrigins};
-use crate::light::{LightTarget, ShadingPoint};
+use crate::light::{LightTarget, SKY_SAMPLES, ShadingPoint};
 use crate::material::Bsdf;
 use crate::rng::SampleStream;
 use crate::scene::MAX_CROSSINGS;
@@ -108,23 +110,27 @@ impl PathTracer<'_> {
             // Next-event estimation.
             let u_light = s.next_1d();
             let u_light2 = s.next_2d();
-            // The second group's numbers, drawn only at the first vertex of scenes that
-            // split (so the others draw what they drew before).
+            // The numbers of the lights at infinity (their group's samples), drawn only
+            // at the first vertex of scenes that split (so the others draw what they drew
+            // before).
             let split = depth == 0 && scene.light_sampler.splits_groups();
-            let u_second = split.then(|| (s.next_1d(), s.next_2d()));
+            let mut picks = [(None, (u_light, u_light2)); 1 + SKY_SAMPLES as usize];
+            let mut n_picks = 1;
+            if split {
+                picks[0].0 = Some(0);
+                for _ in 0..scene.light_sampler.samples_in(1) {
+                    picks[n_picks] = (Some(1), (s.next_1d(), s.next_2d()));
+                    n_picks += 1;
+                }
+            }
             let mut at = ShadingPoint::new(it.p, bsdf.reflecting_side());
             let mut origins = RayOrigins::default();
             if flags.has_density() && !scene.lights.is_empty() {
-                // One call of `sample_direct`, in a loop over at most two picks: called
-                // from three places (a closure per group), it and the light sampler's
-                // pick were compiled out of line (13 M more instructions on the Cornell
-                // box, the same calls).
-                let (group, mut second) = match u_second {
-                    Some(u) => (Some(0), Some(u)),
-                    None => (None, None),
-                };
-                let mut pick = Some((group, (u_light, u_light2)));
-                while let Some((group, u)) = pick {
+                // One call of `sample_direct`, in a loop over the picks: called from
+                // three places (a closure per group), it and the light sampler's pick
+                // were compiled out of line (13 M more instructions on the Cornell box,
+                // the same calls).
+                for &(group, u) in &picks[..n_picks] {
                     l += beta
                         * self.sample_direct(
                             &mut rays,
@@ -135,7 +141,6 @@ impl PathTracer<'_> {
                             group,
                             u,
                         );
-                    pick = second.take().map(|u| (Some(1), u));
                 }
             }
 
@@ -236,7 +241,10 @@ impl PathTracer<'_> {
             }
             Rgb::splat(tr)
         };
-        let pdf_light = pmf * ls.pdf;
+        // A group's `n` samples each count 1 / n, and their MIS weight counts n
+        // (Veach's multi-sample model); n is 1 unless the group takes several.
+        let n = group.map_or(1, |g| sampler.samples_in(g)) as f32;
+        let pdf_light = n * (pmf * ls.pdf);
         let w = if ls.delta || strategy == Strategy::LightOnly {
             1.0
         } else {
@@ -259,7 +267,9 @@ impl PathTracer<'_> {
     ) -> f32 {
         let scene = self.scene;
         if split {
-            (scene.light_sampler).pdf_li_in(&scene.lights, from, i, wi, target)
+            let sampler = &scene.light_sampler;
+            let n = sampler.samples_of_light(i) as f32;
+            n * sampler.pdf_li_in(&scene.lights, from, i, wi, target)
         } else {
             (scene.light_sampler).pdf_li(&scene.lights, from, i, wi, target)
         }

@@ -292,6 +292,13 @@ impl EnvMap {
         self.sampling.tiles.bin_total(b) * self.scale
     }
 
+    /// The sum of bin `b`'s weights of the tiles before tile `t`: where tile `t`'s part
+    /// of the running sum starts.
+    #[inline]
+    pub(crate) fn bin_before(&self, b: usize, t: usize) -> f32 {
+        self.sampling.tiles.bin_before(b, t) * self.scale
+    }
+
     /// The tile of bin `b` where the running sum of weights passes `target`.
     #[inline]
     pub(crate) fn bin_pick(&self, b: usize, target: f32) -> usize {

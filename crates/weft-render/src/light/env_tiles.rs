@@ -170,6 +170,16 @@ impl EnvTiles {
         self.bin_sum[(b + 1) * self.len() - 1]
     }
 
+    /// The sum of bin `b`'s weights of the tiles before tile `t` (unscaled).
+    #[inline]
+    pub fn bin_before(&self, b: usize, t: usize) -> f32 {
+        if t == 0 {
+            0.0
+        } else {
+            self.bin_sum[b * self.len() + t - 1]
+        }
+    }
+
     /// The tile of bin `b` where the running sum of weights passes `target` (the last
     /// one of weight above zero, should rounding leave it short).
     #[inline]

@@ -169,3 +169,23 @@ fn a_group_of_one_light_picks_it_with_probability_one() {
         }
     }
 }
+
+#[test]
+fn the_lights_at_infinity_take_two_samples_when_they_hold_an_environment_map() {
+    let sky = Light::ConstantEnv {
+        radiance: Rgb::splat(0.1),
+    };
+    let counts = |lights: &[Light]| {
+        let s = LightSampler::new(lights, 1.0);
+        let per_light: Vec<u32> = (0..lights.len()).map(|i| s.samples_of_light(i)).collect();
+        ([s.samples_in(0), s.samples_in(1)], per_light)
+    };
+    assert_eq!(counts(&[square(1.0, 5.0), env()]), ([1, 2], vec![1, 2]));
+    assert_eq!(
+        counts(&[env(), sky.clone(), square(1.0, 5.0)]),
+        ([1, 2], vec![2, 2, 1])
+    );
+    // A constant sky, or no split: one sample.
+    assert_eq!(counts(&[square(1.0, 5.0), sky]), ([1, 1], vec![1, 1]));
+    assert_eq!(counts(&[env()]), ([1, 1], vec![1]));
+}

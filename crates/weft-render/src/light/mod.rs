@@ -34,7 +34,7 @@ use weft_core::{Frame, sample_uniform_sphere};
 pub use area::{AreaLight, Emission};
 pub use env::{EnvMap, EnvMapError, uv_to_dir};
 pub use projective::{ProjectiveKind, ProjectiveLight};
-pub use sampler::{LightSampler, ShadingPoint};
+pub use sampler::{LightSampler, SKY_SAMPLES, ShadingPoint};
 
 use crate::Rgb;
 use crate::math::luminance;

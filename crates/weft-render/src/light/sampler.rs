@@ -35,7 +35,18 @@
 //! the same weights and fixed shares, restricted to the group's lights and renormalised.
 //! One pick among all lights adds the variance of the pick itself (a light picked with
 //! probability p counts 1/p times); in the default scene, a key light beside an
-//! environment with a sun, that was most of the image's error.
+//! environment with a sun, that was most of the image's error. Lights at infinity that
+//! hold an environment map take [`SKY_SAMPLES`] samples there
+//! ([`LightSampler::samples_in`]; the path tracer counts each 1 / n and weighs them by
+//! the multi-sample power heuristic).
+//!
+//! **One number for the pick and the sample.** In a scene with an environment map a
+//! pick takes the light sample's first number `u.x` (the fixed quarter below
+//! `DEFENSIVE`, the point's weights above) and passes the remainder within the picked
+//! slot on as the sample's `u.x`, the separate pick number going unused: the pick and the
+//! point in the tile then come from one 2D draw, so the Sobol samples of a pixel that pick
+//! the sun's tile keep their stratification, where with a pick number of their own they
+//! were a random subset of it.
 
 use glam::{Vec2, Vec3};
 
@@ -44,7 +55,11 @@ use crate::distribution::Distribution1D;
 use crate::math::luminance;
 
 mod groups;
+pub use groups::SKY_SAMPLES;
 use groups::group_of;
+
+/// The largest `f32` below 1.
+const ONE_BELOW: f32 = 1.0 - f32::EPSILON / 2.0;
 
 /// Most lights weighed at each point.
 pub const MAX_PER_POINT: usize = 16;
@@ -121,6 +136,9 @@ struct PerPoint {
     group: Vec<usize>,
     /// The fixed shares restricted to each group's slots.
     fixed_in: [Distribution1D; 2],
+    /// Whether a pick takes its number from the light sample's first one and passes
+    /// the remainder on (when a light is an environment map).
+    reuse: bool,
 }
 
 /// The part of the probability given by the fixed shares at every point: the weights of
@@ -140,6 +158,8 @@ pub struct LightSampler {
     only: Option<f32>,
     /// Whether both groups have lights with power, selected at each point.
     split: bool,
+    /// When split, the light samples each group takes ([`LightSampler::samples_in`]).
+    group_samples: [u32; 2],
 }
 
 /// The cosine bound over a cone of half-angle d around unit `w` (`cos_d`, `sin_d`) for
@@ -314,6 +334,7 @@ impl PerPoint {
             fixed: Distribution1D::new(&shares),
             group,
             fixed_in,
+            reuse: lights.iter().any(|l| matches!(l, Light::EnvMap(_))),
         })
     }
 
@@ -444,15 +465,19 @@ impl LightSampler {
             .collect();
         let dist = Distribution1D::new(&weights);
         let per_point = PerPoint::new(lights, &dist);
+        let split = per_point.is_some() && count[0] > 0 && count[1] > 0;
+        let env_map = lights.iter().any(|l| matches!(l, Light::EnvMap(_)));
         LightSampler {
             only: (lights.len() == 1).then(|| dist.discrete_pdf(0)),
-            split: per_point.is_some() && count[0] > 0 && count[1] > 0,
+            split,
+            group_samples: [1, if split && env_map { SKY_SAMPLES } else { 1 }],
             per_point,
             dist,
         }
     }
 
-    /// Pick a light for `at` with `u_light` and sample it with `u`: returns the light's
+    /// Pick a light for `at` with `u_light` (with an environment map, with `u.x`, whose
+    /// remainder then samples the light) and sample it with `u`: returns the light's
     /// index, the probability of its pick, and its sample (whose pdf is the light's own,
     /// for an environment map's tile the tile's). Keeps the sum of the weights in `at`.
     #[inline]
@@ -511,10 +536,14 @@ impl LightSampler {
         }
         let fixed = pp.fixed_of(group);
         let lit = total > 0.0 && total.is_finite();
-        let (k, weight) = if !lit || u_light < DEFENSIVE {
+        // With an environment map, the pick takes `u.x` and the light's sample the
+        // remainder (`rest`), so that the samples of a pixel that pick the sun keep the
+        // stratification of their two-dimensional draws (`u_light` is then unused).
+        let u_pick = if pp.reuse { u.x } else { u_light };
+        let ((k, weight), rest) = if !lit || u_pick < DEFENSIVE {
             // The fixed shares.
-            let u = if lit { u_light / DEFENSIVE } else { u_light };
-            let (k, p, _) = fixed.sample_discrete(u.min(1.0 - f32::EPSILON));
+            let u = if lit { u_pick / DEFENSIVE } else { u_pick };
+            let (k, p, rest) = fixed.sample_discrete(u.min(1.0 - f32::EPSILON));
             if p == 0.0 {
                 return None;
             }
@@ -523,11 +552,11 @@ impl LightSampler {
                 Light::EnvMap(m) => m.bin_weight(usize::from(bins[li]), tile),
                 _ => w[li],
             };
-            (k, weight)
+            ((k, weight), rest)
         } else {
             // The light where the running sum passes the target (the last lit one,
             // should rounding leave it short), then an environment map's tile.
-            let target = (u_light - DEFENSIVE) / (1.0 - DEFENSIVE) * total;
+            let target = (u_pick - DEFENSIVE) / (1.0 - DEFENSIVE) * total;
             let (mut before, mut pick) = (0.0f32, None);
             for (i, &x) in w[..pp.entries.len()].iter().enumerate() {
                 if x > 0.0 {
@@ -540,15 +569,20 @@ impl LightSampler {
             }
             let (li, before) = pick?;
             let first = pp.entries[li].1;
-            match &lights[li] {
+            let (k, weight, start) = match &lights[li] {
                 Light::EnvMap(m) => {
                     let b = usize::from(bins[li]);
                     let t = m.bin_pick(b, target - before);
-                    (first + t, m.bin_weight(b, t))
+                    (first + t, m.bin_weight(b, t), before + m.bin_before(b, t))
                 }
-                _ => (first, w[li]),
-            }
+                _ => (first, w[li], before),
+            };
+            (
+                (k, weight),
+                ((target - start) / weight).clamp(0.0, ONE_BELOW),
+            )
         };
+        let u = if pp.reuse { Vec2::new(rest, u.y) } else { u };
         let pmf = pp.pmf(group, k, weight, total);
         let (li, tile) = pp.slots[k];
         let ls = match &lights[li] {
@@ -584,65 +618,4 @@ impl LightSampler {
 }
 
 #[cfg(test)]
-mod tests {
-    use glam::Vec3;
-
-    use super::*;
-    use crate::Rgb;
-
-    fn point(i: f32) -> Light {
-        Light::Point {
-            position: Vec3::ZERO,
-            intensity: Rgb::splat(i),
-        }
-    }
-
-    fn sky(l: f32) -> Light {
-        Light::ConstantEnv {
-            radiance: Rgb::splat(l),
-        }
-    }
-
-    #[test]
-    fn power_selection_within_a_group() {
-        let s = LightSampler::new(&[point(1.0), point(3.0)], 1.0);
-        assert!((s.pmf(0) - 0.25).abs() < 1e-6);
-        assert!((s.pmf(1) - 0.75).abs() < 1e-6);
-    }
-
-    #[test]
-    fn one_environment_gets_half_whatever_its_power() {
-        // A point light of power 4 pi and a sky of "power" 4 pi^2 r^2 L, 1000x more with
-        // r = 10, L = 3.2: by power the point light would get 1 / 1001.
-        for l in [3.2, 0.001] {
-            let s = LightSampler::new(&[point(1.0), sky(l), point(3.0)], 10.0);
-            assert!((s.pmf(1) - 0.5).abs() < 1e-6, "{}", s.pmf(1));
-            assert!((s.pmf(0) - 0.125).abs() < 1e-6);
-            assert!((s.pmf(2) - 0.375).abs() < 1e-6);
-        }
-    }
-
-    #[test]
-    fn two_lights_at_infinity_get_two_thirds_by_power() {
-        let sun = Light::Directional {
-            direction: Vec3::Z,
-            irradiance: Rgb::splat(1.0),
-        };
-        // Directional power pi r^2 E = pi; the sky's 4 pi^2 L = pi with L = 1 / (4 pi).
-        let s = LightSampler::new(&[sun, point(1.0), sky(0.25 / std::f32::consts::PI)], 1.0);
-        assert!((s.pmf(0) - 1.0 / 3.0).abs() < 1e-6);
-        assert!((s.pmf(1) - 1.0 / 3.0).abs() < 1e-6);
-        assert!((s.pmf(2) - 1.0 / 3.0).abs() < 1e-6);
-    }
-
-    #[test]
-    fn a_black_group_gives_its_share_away() {
-        let s = LightSampler::new(&[point(0.0), sky(1.0)], 1.0);
-        assert_eq!(s.pmf(0), 0.0);
-        assert!((s.pmf(1) - 1.0).abs() < 1e-6);
-        let s = LightSampler::new(&[point(2.0), sky(0.0)], 1.0);
-        assert!((s.pmf(0) - 1.0).abs() < 1e-6);
-        let s = LightSampler::new(&[sky(2.0)], 1.0);
-        assert!((s.pmf(0) - 1.0).abs() < 1e-6);
-    }
-}
+mod tests;

@@ -2,7 +2,7 @@
 //! samples against its density (weft-stats harness, family-wise significance 0.01 over
 //! the three tests, Sidak-corrected), and weights derived by hand.
 
-use std::f32::consts::PI;
+use std::f32::consts::{PI, TAU};
 use std::sync::Arc;
 
 use glam::{Mat3, Vec2, Vec3};
@@ -43,6 +43,105 @@ fn check(lights: &[Light], at: ShadingPoint, name: &str) {
         },
     );
     assert!(result.passed, "{name}: {result}");
+}
+
+/// [`check`] for the lights of `group` alone ([`LightSampler::sample_li_in`]), whose
+/// light `i` is the only one that can give a direction on the sphere (the other lights
+/// of its group none).
+fn check_group(lights: &[Light], at: ShadingPoint, group: usize, i: usize, name: &str) {
+    let sampler = LightSampler::new(lights, 1.0);
+    assert!(sampler.splits_groups(), "{name}");
+    let test = ChiSquareTest {
+        resolution: (39, 48),
+        sample_count: 400_000,
+        test_count: 2,
+        seed: 13,
+        ..Default::default()
+    };
+    let result = test.run_sphere(
+        |rng: &mut Pcg32| {
+            let u_light = rng.next_f64() as f32;
+            let u = Vec2::new(rng.next_f64() as f32, rng.next_f64() as f32);
+            let mut at = at;
+            sampler
+                .sample_li_in(lights, &mut at, group, u_light, u)
+                .map(|(_, _, ls)| ls.wi.to_array())
+        },
+        |d: [f64; 3]| {
+            let w = Vec3::new(d[0] as f32, d[1] as f32, d[2] as f32).normalize();
+            sampler.pdf_li_in(lights, &at, i, w, &LightTarget::Infinite) as f64
+        },
+    );
+    assert!(result.passed, "{name}: {result}");
+}
+
+#[test]
+fn the_maps_tiles_picked_by_the_first_number_of_a_group_sample_match_their_density() {
+    // Beside an area light (so the map's group is sampled alone, the pick taking `u.x`
+    // and the tile's sample its remainder): the map's directions against its group's
+    // density, for a tilted normal and for a point with no side. The area light (light
+    // 0) is of the other group.
+    let lights = [
+        square(1.5, 3.0),
+        env(Mat3::from_rotation_z(TAU * 7.0 / 24.0)),
+    ];
+    let at = |n: Vec3| ShadingPoint::new(Vec3::new(0.3, -0.2, 0.0), n);
+    check_group(
+        &lights,
+        at(Vec3::new(0.3, 0.5, 0.6).normalize()),
+        1,
+        1,
+        "tilted",
+    );
+    check_group(&lights, at(Vec3::ZERO), 1, 1, "no side");
+}
+
+#[test]
+fn a_tile_pick_passes_the_rest_of_its_number_to_the_tiles_sample() {
+    // One map, a point with no side: every tile's weight is its energy E_t, so the fixed
+    // quarter (u.x < 1/4, rescaled by 4) and the point's three quarters (u.x >= 1/4,
+    // rescaled to (u.x - 1/4) / (3/4)) both pick tile t where the rescaled number r lies
+    // in [C_t, C_t + p_t), C_t the energies before t over their sum and p_t = E_t / sum,
+    // with probability p_t, and the tile samples at ((r - C_t) / p_t, u.y).
+    let light = env(Mat3::IDENTITY);
+    let Light::EnvMap(m) = &light else {
+        unreachable!()
+    };
+    let lights = [light.clone()];
+    let sampler = LightSampler::new(&lights, 1.0);
+    let e: Vec<f64> = m.tile_energies().iter().map(|&x| f64::from(x)).collect();
+    let sum: f64 = e.iter().sum();
+    let mut at = ShadingPoint::new(Vec3::ZERO, Vec3::ZERO);
+    let mut picked = 0;
+    for k in 0..400 {
+        let u = Vec2::new((k as f32 + 0.5) / 400.0, 0.37);
+        let r = if u.x < 0.25 {
+            f64::from(u.x) * 4.0
+        } else {
+            (f64::from(u.x) - 0.25) / 0.75
+        };
+        let (mut t, mut before) = (0, 0.0);
+        while t + 1 < e.len() && before + e[t] / sum <= r {
+            before += e[t] / sum;
+            t += 1;
+        }
+        let p = e[t] / sum;
+        let Some((i, pmf, ls)) = sampler.sample_li(&lights, &mut at, 0.9, u) else {
+            continue;
+        };
+        picked += 1;
+        assert_eq!(i, 0);
+        assert!((f64::from(pmf) - p).abs() < 1e-4 * p, "{k}: {pmf} vs {p}");
+        let rest = ((r - before) / p) as f32;
+        let expect = m.sample_tile(t, Vec2::new(rest, u.y)).unwrap();
+        assert!(
+            ls.wi.dot(expect.wi) > 1.0 - 1e-5,
+            "{k}: tile {t}, {} vs {}",
+            ls.wi,
+            expect.wi
+        );
+    }
+    assert!(picked > 300, "{picked}");
 }
 
 fn env(rotation: Mat3) -> Light {

@@ -8,6 +8,13 @@ use super::{LightSampler, MAX_PER_POINT, PerPoint, ShadingPoint};
 use crate::distribution::Distribution1D;
 use crate::light::{Light, LightSample, LightTarget};
 
+/// Light samples of the lights at infinity at a vertex that takes one per group, when
+/// they hold an environment map: its sun is most of the light on the sides facing it,
+/// and a glossy cloth's BSDF varies across the sun's disc, which the map's sampling (by
+/// radiance) cannot follow; a second sample halves that variance for the price of one
+/// more shadow ray and BSDF evaluation (a constant sky keeps one).
+pub const SKY_SAMPLES: u32 = 2;
+
 /// The group of a light: 1 for the lights at infinity (environments, directional
 /// lights), 0 for finite ones.
 pub(super) fn group_of(l: &Light) -> usize {
@@ -39,6 +46,23 @@ impl LightSampler {
     #[inline]
     pub fn splits_groups(&self) -> bool {
         self.split
+    }
+
+    /// How many light samples `group` takes at a vertex that takes them per group (1 for
+    /// the finite lights, [`SKY_SAMPLES`] or 1 for the lights at infinity); each is
+    /// weighed by 1 / count, and the MIS weights count them (count times the density).
+    #[inline]
+    pub fn samples_in(&self, group: usize) -> u32 {
+        self.group_samples[group]
+    }
+
+    /// The light samples light `i`'s group takes at a vertex that takes them per group.
+    #[inline]
+    pub fn samples_of_light(&self, i: usize) -> u32 {
+        match &self.per_point {
+            Some(pp) if self.split => self.group_samples[pp.group[i]],
+            _ => 1,
+        }
     }
 
     /// [`LightSampler::sample_li`] among the lights of `group` alone (0 finite, 1 at
