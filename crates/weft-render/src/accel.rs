@@ -18,14 +18,14 @@
 use std::time::{Duration, Instant};
 
 use glam::{Vec3, Vec3A};
-use obvhs::ray::Ray as BvhRay;
+use obvhs::aabb::Aabb;
 use rayon::prelude::*;
 
 use weft_core::Ray;
 
 use traverse::{Visitor, highest_bit, traverse};
 use triangle::{RayShear, TriRecord, TriangleIntersection, dominant_axis};
-use wide::{WideBvh, WideNode};
+use wide::{BoxRay, WideBvh, WideNode};
 
 mod build;
 mod instances;
@@ -110,18 +110,22 @@ impl Bvh {
             };
         }
         let tree = build::build(count, corners, parallel_min);
-        let nodes = tree.nodes.par_iter().map(WideNode::new).collect();
-        drop(tree.nodes);
         // Triangles in leaf order, so a leaf's triangles are adjacent in memory.
-        let tris = tree
+        let tris: Vec<TriRecord> = tree
             .primitive_indices
             .par_iter()
             .map(|&i| TriRecord {
                 p: corners(i as usize).map(|v| v.to_array()),
             })
             .collect();
+        // The child boxes exactly: the bounds of the leaves' triangles.
+        let wide = WideBvh::new(&tree.nodes, |k| {
+            let p = tris[k].p.map(Vec3A::from_array);
+            Aabb::from_points(&p)
+        });
+        drop(tree.nodes);
         Bvh {
-            bvh: Some(WideBvh { nodes }),
+            bvh: Some(wide),
             tris,
             prims: tree.primitive_indices,
             build_time: start.elapsed(),
@@ -238,12 +242,11 @@ impl Bvh {
         test: impl NodeTest,
     ) -> Option<TriHit> {
         let o = Vec3A::from(ray.o);
-        let r = BvhRay::new(o, d, 0.0, ray.t_max);
         let mut v = Closest {
             test,
             shear: RayShear::<KX, KY, KZ>::new(o, d)?,
-            t_max: r.tmax,
-            ray: r,
+            t_max: ray.t_max,
+            ray: BoxRay::new(o, d),
             oct: octant_inv4(d),
             tris: &self.tris,
             best: None,
@@ -281,14 +284,14 @@ impl Bvh {
         test: impl NodeTest,
     ) -> bool {
         let o = Vec3A::from(ray.o);
-        let r = BvhRay::new(o, d, 0.0, ray.t_max);
         let Some(shear) = RayShear::<KX, KY, KZ>::new(o, d) else {
             return false;
         };
         let mut v = AnyHit {
             test,
             shear,
-            ray: r,
+            t_max: ray.t_max,
+            ray: BoxRay::new(o, d),
             oct: octant_inv4(d),
             tris: &self.tris,
             hit: false,
@@ -304,7 +307,7 @@ impl Bvh {
 /// closure (see [`Visitor`]).
 trait NodeTest: Copy {
     /// The hit mask of `node`'s children for `ray` with range end `t_max`.
-    fn hitmask(self, node: &WideNode, ray: &BvhRay, t_max: f32, oct_inv4: u32) -> u32;
+    fn hitmask(self, node: &WideNode, ray: &BoxRay, t_max: f32, oct_inv4: u32) -> u32;
 }
 
 /// [`WideNode::hitmask`].
@@ -313,7 +316,7 @@ struct Portable;
 
 impl NodeTest for Portable {
     #[inline(always)]
-    fn hitmask(self, node: &WideNode, ray: &BvhRay, t_max: f32, oct_inv4: u32) -> u32 {
+    fn hitmask(self, node: &WideNode, ray: &BoxRay, t_max: f32, oct_inv4: u32) -> u32 {
         node.hitmask(ray, t_max, oct_inv4)
     }
 }
@@ -326,7 +329,7 @@ struct Avx2(pulp::x86::V3);
 #[cfg(target_arch = "x86_64")]
 impl NodeTest for Avx2 {
     #[inline(always)]
-    fn hitmask(self, node: &WideNode, ray: &BvhRay, t_max: f32, oct_inv4: u32) -> u32 {
+    fn hitmask(self, node: &WideNode, ray: &BoxRay, t_max: f32, oct_inv4: u32) -> u32 {
         node.hitmask_v3(self.0, ray, t_max, oct_inv4)
     }
 }
@@ -334,7 +337,7 @@ impl NodeTest for Avx2 {
 /// A closest-hit query's state: the range end shrinks to each hit found.
 struct Closest<'a, N, const KX: usize, const KY: usize, const KZ: usize> {
     test: N,
-    ray: BvhRay,
+    ray: BoxRay,
     shear: RayShear<KX, KY, KZ>,
     t_max: f32,
     oct: u32,
@@ -371,7 +374,8 @@ impl<N: NodeTest, const KX: usize, const KY: usize, const KZ: usize> Visitor
 /// An occlusion query's state.
 struct AnyHit<'a, N, const KX: usize, const KY: usize, const KZ: usize> {
     test: N,
-    ray: BvhRay,
+    ray: BoxRay,
+    t_max: f32,
     shear: RayShear<KX, KY, KZ>,
     oct: u32,
     tris: &'a [TriRecord],
@@ -384,7 +388,7 @@ impl<N: NodeTest, const KX: usize, const KY: usize, const KZ: usize> Visitor
     #[inline(always)]
     fn hitmask(&mut self, node: &WideNode) -> u32 {
         stats::node(true);
-        self.test.hitmask(node, &self.ray, self.ray.tmax, self.oct)
+        self.test.hitmask(node, &self.ray, self.t_max, self.oct)
     }
 
     #[inline(always)]
@@ -394,7 +398,7 @@ impl<N: NodeTest, const KX: usize, const KY: usize, const KZ: usize> Visitor
             mask &= !(1u32 << i);
             stats::triangle(true);
             let p = &self.tris[(base + i) as usize].p;
-            if self.shear.intersect(self.ray.tmax, p).is_some() {
+            if self.shear.intersect(self.t_max, p).is_some() {
                 self.hit = true;
                 return true;
             }
@@ -457,6 +461,8 @@ impl pulp::NullaryFnOnce for Query<'_> {
 
 #[cfg(test)]
 mod tests {
+    use obvhs::ray::Ray as BvhRay;
+
     use super::*;
 
     #[test]
@@ -551,9 +557,10 @@ mod tests {
                     let ray = Ray::new(o, d);
                     let r = BvhRay::new(o.into(), positive_zeros(d), 0.0, 2.5);
                     let oct = octant_inv4(r.direction);
+                    let boxes = BoxRay::new(r.origin, r.direction);
                     for n in &wide.nodes {
-                        let portable = n.hitmask(&r, r.tmax, oct);
-                        let avx = simd.vectorize(|| n.hitmask_v3(simd, &r, r.tmax, oct));
+                        let portable = n.hitmask(&boxes, r.tmax, oct);
+                        let avx = simd.vectorize(|| n.hitmask_v3(simd, &boxes, r.tmax, oct));
                         assert_eq!(portable, avx, "ray {i},{j}");
                         agreed += usize::from(portable != 0);
                     }

@@ -494,13 +494,9 @@ mod tests {
             obvhs::BvhBuildParams::medium_build(),
             &mut std::time::Duration::default(),
         );
-        let medium = super::super::wide::WideBvh {
-            nodes: medium
-                .nodes
-                .iter()
-                .map(super::super::WideNode::new)
-                .collect(),
-        };
+        let medium = super::super::wide::WideBvh::new(&medium.nodes, |k| {
+            boxes[medium.primitive_indices[k] as usize]
+        });
         let (ours, theirs) = (bvh.sah_cost(), medium.sah_cost());
         assert!(
             ours <= theirs,

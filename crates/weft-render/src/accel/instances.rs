@@ -19,7 +19,7 @@ use obvhs::ray::Ray as BvhRay;
 use weft_core::Ray;
 
 use super::traverse::{Closures, highest_bit, traverse};
-use super::wide::{WideBvh, WideNode};
+use super::wide::{BoxRay, WideBvh, WideNode};
 use super::{Bvh, TriHit, build, octant_inv4, positive_zeros};
 use crate::math::gamma;
 use crate::mesh::MAX_COORDINATE;
@@ -182,8 +182,8 @@ impl Instances {
                 .iter()
                 .map(|&k| members[k as usize])
                 .collect();
-            let nodes = tree.nodes.iter().map(WideNode::new).collect();
-            (Some(WideBvh { nodes }), leaf)
+            let top = WideBvh::new(&tree.nodes, |k| boxes[tree.primitive_indices[k] as usize]);
+            (Some(top), leaf)
         };
         Ok(Instances {
             top,
@@ -254,11 +254,12 @@ impl Instances {
         let t_max = Cell::new(best.map_or(ray.t_max, |h| h.t));
         let r = BvhRay::new(Vec3A::from(ray.o), positive_zeros(ray.d), 0.0, t_max.get());
         let oct = octant_inv4(r.direction);
+        let boxes = BoxRay::new(r.origin, r.direction);
         traverse(
             &top.nodes,
             oct,
             &mut Closures(
-                |node: &WideNode| node.hitmask(&r, t_max.get(), oct),
+                |node: &WideNode| node.hitmask(&boxes, t_max.get(), oct),
                 |base, mut mask| {
                     while mask != 0 {
                         let k = highest_bit(mask);
@@ -288,12 +289,13 @@ impl Instances {
         };
         let r = BvhRay::new(Vec3A::from(ray.o), positive_zeros(ray.d), 0.0, ray.t_max);
         let oct = octant_inv4(r.direction);
+        let boxes = BoxRay::new(r.origin, r.direction);
         let mut hit = false;
         traverse(
             &top.nodes,
             oct,
             &mut Closures(
-                |node: &WideNode| node.hitmask(&r, r.tmax, oct),
+                |node: &WideNode| node.hitmask(&boxes, r.tmax, oct),
                 |base, mut mask| {
                     while mask != 0 {
                         let k = highest_bit(mask);

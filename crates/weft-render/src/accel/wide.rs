@@ -1,24 +1,51 @@
-//! The wide BVH weft traverses: obvhs's compressed 8-wide nodes with their child planes
-//! dequantised once at build time, and the ray-node test.
+//! The wide BVH weft traverses: obvhs's 8-wide tree (its topology, child order and hit-mask
+//! bits) with each node's eight child boxes stored uncompressed, as full-precision `f32`
+//! planes in structure-of-arrays form (six planes of eight lanes), and the ray-node test.
+//!
+//! obvhs's compressed node (CWBVH) stores each child box as bytes on a per-node grid, so
+//! its test first maps the ray into the node's frame (a scale and an offset per axis,
+//! computed per node visit). Here the boxes are in world space: the ray's per-axis scale
+//! and offset are computed once per query ([`BoxRay`]) and a node visit is six loads,
+//! six multiplies, six subtractions, the min/max reductions and one comparison. The
+//! boxes are the exact bounds of each child's triangles (or instance boxes), so tighter
+//! than the quantised ones, and the test is conservative under rounding: a ray that meets
+//! a triangle meets every box around it (see [`BoxRay::new`]).
 
 use glam::Vec3A;
 use obvhs::aabb::Aabb;
 use obvhs::cwbvh::node::CwBvhNode;
-use obvhs::ray::Ray as BvhRay;
+use rayon::prelude::*;
 use wide::{CmpLe, f32x8};
 
-/// obvhs's compressed wide BVH with each node's child planes dequantised ahead of time
-/// (obvhs's node test converts its 48 bytes to floats one at a time on every visit).
-/// Traversed by `traverse::traverse` (obvhs's `traverse!` written out), which reads
-/// `nodes` and each node's `child_base_idx`, `primitive_base_idx` and `imask`.
+/// obvhs's wide tree with full-precision child boxes. Traversed by `traverse::traverse`
+/// (obvhs's `traverse!` written out), which reads `nodes` and each node's
+/// `child_base_idx`, `primitive_base_idx` and `imask`.
 pub(super) struct WideBvh {
     pub(super) nodes: Vec<WideNode>,
 }
 
 impl WideBvh {
+    /// obvhs's tree `nodes` with each child box recomputed exactly: a leaf child's box is
+    /// the union of `leaf_box(k)` over its primitives `k` (indices into the tree's leaf
+    /// order, `primitive_base_idx` + offset), an inner child's the union of its node's
+    /// child boxes. The topology, the child slots and their hit-mask bits are obvhs's.
+    pub(super) fn new(nodes: &[CwBvhNode], leaf_box: impl Fn(usize) -> Aabb + Sync) -> WideBvh {
+        let mut boxes: Vec<[Aabb; 8]> =
+            nodes.par_iter().map(|n| leaf_boxes(n, &leaf_box)).collect();
+        if !nodes.is_empty() {
+            inner_boxes(nodes, &mut boxes, 0);
+        }
+        let nodes = nodes
+            .par_iter()
+            .zip(&boxes)
+            .map(|(n, b)| WideNode::new(n, b))
+            .collect();
+        WideBvh { nodes }
+    }
+
     /// The tree's surface-area cost: each node visit costs 1 and each triangle test 1,
     /// weighted by the area of the box that leads to them (a node's box: the union of its
-    /// children's planes), over the root's area.
+    /// children's boxes), over the root's area.
     pub(super) fn sah_cost(&self) -> f64 {
         let mut cost = 0.0f64;
         let mut root = 0.0f64;
@@ -29,10 +56,7 @@ impl WideBvh {
                 if bits == 0 {
                     continue;
                 }
-                let q = n.q.map(|q| q.to_array()[slot]);
-                let lo = Vec3A::new(q[0], q[2], q[4]);
-                let hi = Vec3A::new(q[1], q[3], q[5]);
-                let b = Aabb::new(n.p + lo * n.extent, n.p + hi * n.extent);
+                let b = n.child_box(slot);
                 node_box = node_box.union(&b);
                 if (n.imask >> slot) & 1 == 0 {
                     cost += f64::from(bits.count_ones()) * f64::from(b.half_area());
@@ -63,15 +87,40 @@ impl WideBvh {
     }
 }
 
-/// A `CwBvhNode` with its quantised child planes as floats (exact: they are bytes).
+/// Node `n`'s leaf children's boxes: each the union of `leaf_box` over its primitives,
+/// widened by [`BOX_MARGIN`]; empty for inner children (filled by [`inner_boxes`]) and
+/// empty slots.
+fn leaf_boxes(n: &CwBvhNode, leaf_box: &impl Fn(usize) -> Aabb) -> [Aabb; 8] {
+    std::array::from_fn(|slot| {
+        if n.is_child_empty(slot) || !n.is_leaf(slot) {
+            return Aabb::empty();
+        }
+        let (first, count) = n.child_primitives(slot);
+        let b =
+            (first..first + count).fold(Aabb::empty(), |acc, k| acc.union(&leaf_box(k as usize)));
+        widen(&b)
+    })
+}
+
+/// Fill the inner children's boxes of node `k` and below (each the union of its node's
+/// child boxes, computed first); returns node `k`'s box. The tree is at most obvhs's
+/// traversal stack deep (32), so the recursion is shallow.
+fn inner_boxes(src: &[CwBvhNode], boxes: &mut [[Aabb; 8]], k: usize) -> Aabb {
+    for slot in 0..8 {
+        if src[k].imask & (1 << slot) != 0 {
+            let child = src[k].child_node_index(slot) as usize;
+            boxes[k][slot] = inner_boxes(src, boxes, child);
+        }
+    }
+    boxes[k].iter().fold(Aabb::empty(), |acc, b| acc.union(b))
+}
+
+/// One 8-wide node: the child boxes as planes, and obvhs's per-node bits.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct WideNode {
-    /// Child planes: min x, max x, min y, max y, min z, max z, child slot order.
-    pub(super) q: [f32x8; 6],
-    /// The node's origin and its quantisation step per axis (`CwBvhNode::compute_extent`).
-    pub(super) p: Vec3A,
-    /// The quantisation step per axis.
-    pub(super) extent: Vec3A,
+    /// Child planes: min x, max x, min y, max y, min z, max z, lane = child slot. An empty
+    /// slot is obvhs's empty box (min `f32::MAX`, max `f32::MIN`), which no ray meets.
+    planes: [f32x8; 6],
     /// The bit index of each child slot in obvhs's hit mask before the ray's octant
     /// enters (`CwBvhNode::child_meta` as one little-endian word, low 5 bits per byte).
     index8: u64,
@@ -88,25 +137,123 @@ pub(super) struct WideNode {
     pub(super) imask: u8,
 }
 
-/// obvhs's `EPSILON`: the least entry distance of its ray-box test.
-const BOX_T_MIN: f32 = 0.0001;
+/// The per-query constants of the ray-box test (see [`BoxRay::new`]).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct BoxRay {
+    /// Scale of each plane: min x, max x, min y, max y, min z, max z (the near plane's
+    /// scale for the plane the ray enters a slab by, the far plane's for the other).
+    scale: [f32x8; 6],
+    /// Offset of each plane, in the same order: `t = plane * scale - offset`.
+    offset: [f32x8; 6],
+}
+
+/// The least entry distance of the box test: 0, where obvhs's test has 1e-4 (which skips
+/// a box the ray leaves before 1e-4, and with it a triangle hit nearer than that).
+const BOX_T_MIN: f32 = 0.0;
+
+/// The relative widening of each slab's entry and exit distances (2^-16): far above the
+/// rounding of the test (a few units of 2^-24) and of the triangle test's distance.
+const REL_MARGIN: f32 = 1.0 / 65536.0;
+/// The widening by the size of the origin's term (2^-19 = 32 units of 2^-24 of
+/// `origin / direction`): above the rounding of `origin * scale`, of the margin's sum and
+/// of the subtraction, and of the triangle test's translation by the origin.
+const ABS_MARGIN: f32 = 1.0 / 524_288.0;
+/// A widening of every slab by 2^-40 in space: what keeps a slab open along an axis the
+/// direction has no component on, for a ray whose origin lies exactly on one of its
+/// planes (the exit is then `(plane - origin) * 2^72 = 0` plus this times 2^72 = 2^32).
+const SPACE_MARGIN: f32 = 1.0 / 1_099_511_627_776.0;
+/// The reciprocal of a direction component below 2^-72 in magnitude (2^72 with its sign;
+/// +2^72 for +0): large enough that the slab of a ray this close to parallel to it
+/// extends past any distance of interest (2^-72 of tilt over 2^32 of distance is 2^-40,
+/// [`SPACE_MARGIN`]), small enough that a plane or an origin up to weft's coordinate
+/// limit (1e15 < 2^50) times it stays finite (2^122 < 2^127).
+const MAX_RECIPROCAL: f32 = 4_722_366_482_869_645_213_696.0;
+/// Leaf boxes are widened by 2^-20 of their largest coordinate magnitude on each axis (16
+/// units of 2^-24, less one for the rounding of the widening): the triangle test's
+/// rounding of its vertices relative to the origin, which grows with the vertices' size.
+const BOX_MARGIN: f32 = 1.0 / 1_048_576.0;
+
+/// A leaf box widened by [`BOX_MARGIN`] of its largest coordinate magnitude per axis.
+fn widen(b: &Aabb) -> Aabb {
+    let m = b.min.abs().max(b.max.abs()) * BOX_MARGIN;
+    Aabb::new(b.min - m, b.max + m)
+}
+
+/// The reciprocal of a direction component, `±`[`MAX_RECIPROCAL`] where it would be
+/// larger (or infinite).
+#[inline(always)]
+fn reciprocal(d: Vec3A) -> Vec3A {
+    let r = Vec3A::splat(MAX_RECIPROCAL).copysign(d);
+    Vec3A::select(
+        d.abs().cmpgt(Vec3A::splat(1.0 / MAX_RECIPROCAL)),
+        1.0 / d,
+        r,
+    )
+}
+
+impl BoxRay {
+    /// The constants for a ray from `o` along `d` (no negative zeros). Per axis with
+    /// reciprocal `r` (see [`reciprocal`]) and origin `o`, a plane `b`'s distance
+    /// `(b - o) r` is computed as `b s - w`: for the near plane with `s = r (1 - 2^-16)`
+    /// and `w = o s + 2^-19 |o s| + 2^-40 |s|`, for the far plane with `s = r (1 + 2^-16)`
+    /// and `w = o s - 2^-19 |o s| - 2^-40 |s|`. The rounding of `b s`, `o s`, the margins'
+    /// sum and the subtraction is at most about 3 units of 2^-24 of `|o s|` plus one of
+    /// `|b s|` and one of the result; the leaf boxes' widening ([`BOX_MARGIN`]) covers the
+    /// `|b s|` part and the two margins here the rest: the computed entry is never later
+    /// than the exact one (where that is not negative, which the clamp to 0 covers) and
+    /// the computed exit never earlier. So a ray whose exact line meets a box in its range
+    /// passes the test, with room left for the triangle test's own rounding (a relative
+    /// 2^-17 of the distance, some 29 units of 2^-24 of the origin and 15 of the box's
+    /// coordinates). The entry is clamped to 0, not to obvhs's 1e-4: a triangle the
+    /// watertight test hits nearer than 1e-4 is not skipped.
+    #[inline(always)]
+    pub(super) fn new(o: Vec3A, d: Vec3A) -> BoxRay {
+        let r = reciprocal(d);
+        let near = r * (1.0 - REL_MARGIN);
+        let far = r * (1.0 + REL_MARGIN);
+        let (on, of) = (o * near, o * far);
+        let wn = on + (on.abs() * ABS_MARGIN + near.abs() * SPACE_MARGIN);
+        let wf = of - (of.abs() * ABS_MARGIN + far.abs() * SPACE_MARGIN);
+        // The min plane is the near one where the direction is not negative.
+        let neg = r.cmplt(Vec3A::ZERO);
+        let (s_min, s_max) = (Vec3A::select(neg, far, near), Vec3A::select(neg, near, far));
+        let (w_min, w_max) = (Vec3A::select(neg, wf, wn), Vec3A::select(neg, wn, wf));
+        let s = f32x8::splat;
+        BoxRay {
+            scale: [
+                s(s_min.x),
+                s(s_max.x),
+                s(s_min.y),
+                s(s_max.y),
+                s(s_min.z),
+                s(s_max.z),
+            ],
+            offset: [
+                s(w_min.x),
+                s(w_max.x),
+                s(w_min.y),
+                s(w_max.y),
+                s(w_min.z),
+                s(w_max.z),
+            ],
+        }
+    }
+}
 
 impl WideNode {
-    /// The node with its planes dequantised.
-    pub(super) fn new(n: &CwBvhNode) -> WideNode {
+    /// obvhs's node `n` with the child boxes `boxes` (slot order).
+    fn new(n: &CwBvhNode, boxes: &[Aabb; 8]) -> WideNode {
         let meta8 = u64::from_le_bytes(n.child_meta);
-        let f = |q: &[u8; 8]| f32x8::from(q.map(f32::from));
+        let plane = |f: fn(&Aabb) -> f32| f32x8::from(boxes.each_ref().map(f));
         WideNode {
-            q: [
-                f(&n.child_min_x),
-                f(&n.child_max_x),
-                f(&n.child_min_y),
-                f(&n.child_max_y),
-                f(&n.child_min_z),
-                f(&n.child_max_z),
+            planes: [
+                plane(|b| b.min.x),
+                plane(|b| b.max.x),
+                plane(|b| b.min.y),
+                plane(|b| b.max.y),
+                plane(|b| b.min.z),
+                plane(|b| b.max.z),
             ],
-            p: n.p.into(),
-            extent: n.compute_extent(),
             index8: meta8 & 0x1f1f_1f1f_1f1f_1f1f,
             inner8: (((meta8 & (meta8 << 1)) & 0x1010_1010_1010_1010) >> 4) * 0x1f,
             slot_bits: (0..8).fold(0, |bits, slot| {
@@ -118,51 +265,31 @@ impl WideNode {
         }
     }
 
-    /// The child planes in ray order (near plane first on each axis, by the sign of the
-    /// direction), and the ray's scale and offset on each axis for this node's frame.
-    #[inline(always)]
-    fn planes(&self, ray: &BvhRay, oct_inv4: u32) -> ([f32x8; 6], Vec3A, Vec3A) {
-        let adj_dir = self.extent * ray.inv_direction;
-        let adj_org = (self.p - ray.origin) * ray.inv_direction;
-        // The near plane's index from the sign (0 or 1, the far one the other): two
-        // loads at computed indices, where selecting between the two loaded 256-bit
-        // values by a branch copied them (about 26 instructions per node test).
-        let pick = |neg: bool, axis: usize| {
-            let n = usize::from(neg);
-            (self.q[2 * axis + n], self.q[2 * axis + (n ^ 1)])
-        };
-        // The signs from the octant code (its bit of an axis is clear where the direction
-        // is negative), which the query computed once.
-        let (x0, x1) = pick(oct_inv4 & 4 == 0, 0);
-        let (y0, y1) = pick(oct_inv4 & 2 == 0, 1);
-        let (z0, z1) = pick(oct_inv4 & 1 == 0, 2);
-        ([x0, x1, y0, y1, z0, z1], adj_dir, adj_org)
+    /// Child `slot`'s box (obvhs's empty box for an empty slot).
+    pub(super) fn child_box(&self, slot: usize) -> Aabb {
+        let p = self.planes.map(|q| q.to_array()[slot]);
+        Aabb::new(Vec3A::new(p[0], p[2], p[4]), Vec3A::new(p[1], p[3], p[5]))
     }
 
     /// The hit mask of the children for a ray with range end `t_max` and octant code
-    /// `oct_inv4` (`octant_inv4` of the ray's direction): the arithmetic of obvhs's
-    /// `CwBvhNode::intersect_ray_simd` (the same operations in the same order, with its
-    /// `maxps`/`minps` selects), so the same children are hit.
+    /// `oct_inv4` (`octant_inv4` of the ray's direction), in obvhs's bit layout: a child
+    /// is hit when the latest entry (at least 0) is not after the earliest exit (at most
+    /// `t_max`). Each axis's entry and exit are the smaller and the larger of its two
+    /// planes' distances (no per-node choice by the direction's sign; for a box, the
+    /// entry plane's distance is the smaller, and an empty slot, which then passes, has no
+    /// hit bits). Each lane is a product, a subtraction and `maxps`/`minps`, the same
+    /// operations as [`WideNode::hitmask_v3`], so both give the same mask.
     #[inline(always)]
-    pub(super) fn hitmask(&self, ray: &BvhRay, t_max: f32, oct_inv4: u32) -> u32 {
-        let ([x0, x1, y0, y1, z0, z1], adj_dir, adj_org) = self.planes(ray, oct_inv4);
-        // All eight children at once. `fast_max(a, b)` and `fast_min` are `maxps`/`minps`
-        // (b unless a is strictly larger, smaller), and the product and the sum are
-        // separate operations (no fused multiply-add), so every lane is the scalar test.
-        let (sx, ox) = (f32x8::splat(adj_dir.x), f32x8::splat(adj_org.x));
-        let (sy, oy) = (f32x8::splat(adj_dir.y), f32x8::splat(adj_org.y));
-        let (sz, oz) = (f32x8::splat(adj_dir.z), f32x8::splat(adj_org.z));
-        let tx0 = x0 * sx + ox;
-        let tx1 = x1 * sx + ox;
-        let ty0 = y0 * sy + oy;
-        let ty1 = y1 * sy + oy;
-        let tz0 = z0 * sz + oz;
-        let tz1 = z1 * sz + oz;
-        let t0 = tx0
-            .fast_max(ty0.fast_max(tz0))
+    pub(super) fn hitmask(&self, ray: &BoxRay, t_max: f32, oct_inv4: u32) -> u32 {
+        let q = &self.planes;
+        let t: [f32x8; 6] = std::array::from_fn(|k| q[k] * ray.scale[k] - ray.offset[k]);
+        let near = |a: usize| t[2 * a].fast_min(t[2 * a + 1]);
+        let far = |a: usize| t[2 * a].fast_max(t[2 * a + 1]);
+        let t0 = near(0)
+            .fast_max(near(1).fast_max(near(2)))
             .fast_max(f32x8::splat(BOX_T_MIN));
-        let t1 = tx1
-            .fast_min(ty1.fast_min(tz1))
+        let t1 = far(0)
+            .fast_min(far(1).fast_min(far(2)))
             .fast_min(f32x8::splat(t_max));
         self.child_bits(t0.cmp_le(t1).move_mask() as u32, oct_inv4)
     }
@@ -176,30 +303,29 @@ impl WideNode {
     pub(super) fn hitmask_v3(
         &self,
         simd: pulp::x86::V3,
-        ray: &BvhRay,
+        ray: &BoxRay,
         t_max: f32,
         oct_inv4: u32,
     ) -> u32 {
         use std::arch::x86_64::{__m256, _CMP_LE_OS};
-        let (q, adj_dir, adj_org) = self.planes(ray, oct_inv4);
-        let q: [__m256; 6] = q.map(pulp::bytemuck::cast);
         let avx = simd.avx;
-        let axis = |lo: __m256, hi: __m256, s: f32, o: f32| {
-            let (s, o) = (avx._mm256_set1_ps(s), avx._mm256_set1_ps(o));
-            (
-                avx._mm256_add_ps(avx._mm256_mul_ps(lo, s), o),
-                avx._mm256_add_ps(avx._mm256_mul_ps(hi, s), o),
+        let t: [__m256; 6] = std::array::from_fn(|k| {
+            avx._mm256_sub_ps(
+                avx._mm256_mul_ps(
+                    pulp::bytemuck::cast(self.planes[k]),
+                    pulp::bytemuck::cast(ray.scale[k]),
+                ),
+                pulp::bytemuck::cast(ray.offset[k]),
             )
-        };
-        let (tx0, tx1) = axis(q[0], q[1], adj_dir.x, adj_org.x);
-        let (ty0, ty1) = axis(q[2], q[3], adj_dir.y, adj_org.y);
-        let (tz0, tz1) = axis(q[4], q[5], adj_dir.z, adj_org.z);
+        });
+        let near = |a: usize| avx._mm256_min_ps(t[2 * a], t[2 * a + 1]);
+        let far = |a: usize| avx._mm256_max_ps(t[2 * a], t[2 * a + 1]);
         let t0 = avx._mm256_max_ps(
-            avx._mm256_max_ps(tx0, avx._mm256_max_ps(ty0, tz0)),
+            avx._mm256_max_ps(near(0), avx._mm256_max_ps(near(1), near(2))),
             avx._mm256_set1_ps(BOX_T_MIN),
         );
         let t1 = avx._mm256_min_ps(
-            avx._mm256_min_ps(tx1, avx._mm256_min_ps(ty1, tz1)),
+            avx._mm256_min_ps(far(0), avx._mm256_min_ps(far(1), far(2))),
             avx._mm256_set1_ps(t_max),
         );
         let le = avx._mm256_cmp_ps::<_CMP_LE_OS>(t0, t1);
@@ -271,37 +397,4 @@ impl WideNode {
 }
 
 #[cfg(test)]
-mod tests {
-    use glam::Vec3;
-
-    use super::*;
-
-    #[test]
-    fn hit_masks_are_obvhs_own() {
-        // Every node of obvhs's tree over a drape of 3,200 triangles, for 900 rays from
-        // all octants: the hit mask of the dequantised node with its bits prepared at
-        // build time is obvhs's `CwBvhNode::intersect_ray` (its own SIMD node test).
-        let m = crate::mesh::Mesh::drape(2.0, 0.8, 40);
-        let tris: Vec<[Vec3; 3]> = m.triangle_corners();
-        let tree = super::super::build::build(tris.len(), &|i| tris[i], usize::MAX);
-        let nodes: Vec<WideNode> = tree.nodes.iter().map(WideNode::new).collect();
-        let mut nonzero = 0;
-        for i in 0..30 {
-            for j in 0..30 {
-                let o = Vec3A::new(-1.5 + 0.1 * i as f32, -1.5 + 0.1 * j as f32, 2.0);
-                let (a, b) = (i as f32 * 0.41, j as f32 * 0.37);
-                let d = Vec3A::new(a.sin(), b.cos(), if (i + j) % 2 == 0 { -1.0 } else { 0.3 });
-                let r = BvhRay::new(o, d, 0.0, 3.0 + 0.1 * i as f32);
-                let oct = super::super::octant_inv4(r.direction);
-                for (n, ours) in tree.nodes.iter().zip(&nodes) {
-                    let want = n.intersect_ray(&r, oct);
-                    assert_eq!(ours.hitmask(&r, r.tmax, oct), want, "ray {i},{j}");
-                    nonzero += usize::from(want != 0);
-                }
-            }
-        }
-        assert!(nonzero > 500, "{nonzero} nodes hit");
-        // The build-time bits fit the node's padding: still four cache lines.
-        assert_eq!(std::mem::size_of::<WideNode>(), 256);
-    }
-}
+mod tests;
