@@ -223,3 +223,52 @@ fn boxes_the_ray_misses_fail() {
     assert_eq!(test(Vec3A::new(3.0, 1.5, 1.5), -x, 0.9999), 0);
     assert_eq!(test(Vec3A::new(3.0, 1.5, 1.5), -x, 1.0001), 1);
 }
+
+#[test]
+fn rays_leaving_a_box_of_walls_find_the_nearest_hit_even_nearer_than_1e_4() {
+    // The walls of a cube, two triangles each (flat, axis-aligned boxes, as the Cornell
+    // box's), and rays leaving the floor from points 1e-6 to 1e-2 from a side wall, some
+    // towards it: the closest hit's distance is the brute force's over every triangle
+    // (the watertight test's own distance, whatever the order), hits nearer than obvhs's
+    // 1e-4 included, and occlusion agrees.
+    let c = |x: f32, y: f32, z: f32| Vec3::new(x, y, z);
+    let quad = |a: Vec3, b: Vec3, cc: Vec3, d: Vec3| [[a, b, cc], [a, cc, d]];
+    let (l, h) = (-1.0, 1.0);
+    let mut tris: Vec<[Vec3; 3]> = Vec::new();
+    for q in [
+        quad(c(l, l, l), c(h, l, l), c(h, l, h), c(l, l, h)),
+        quad(c(l, h, l), c(l, h, h), c(h, h, h), c(h, h, l)),
+        quad(c(l, l, l), c(l, l, h), c(l, h, h), c(l, h, l)),
+        quad(c(h, l, l), c(h, h, l), c(h, h, h), c(h, l, h)),
+        quad(c(l, l, l), c(l, h, l), c(h, h, l), c(h, l, l)),
+        quad(c(l, l, h), c(h, l, h), c(h, h, h), c(l, h, h)),
+    ] {
+        tris.extend(q);
+    }
+    let bvh = super::super::Bvh::build(&tris);
+    let mut rng = Rng(11);
+    let mut near = 0;
+    for _ in 0..20_000 {
+        let gap = 10f32.powf(-2.0 - 4.0 * rng.unit());
+        let o = Vec3::new(l + gap, l, rng.sym(0.9));
+        let d = Vec3::new(rng.sym(1.0) - 0.3, 0.05 + rng.unit(), rng.sym(1.0)).normalize();
+        let ray = weft_core::Ray::new(o, d);
+        let want = tris
+            .iter()
+            .filter_map(|t| {
+                let [p0, p1, p2] = t.map(Vec3A::from);
+                intersect_triangle(o.into(), positive_zeros(d), f32::INFINITY, p0, p1, p2)
+            })
+            .map(|h| h.t)
+            .reduce(f32::min);
+        let got = bvh.intersect(&ray).map(|h| h.t);
+        assert_eq!(got, want, "from {o} along {d}");
+        near += usize::from(want.is_some_and(|t| t < 1e-4));
+        let short = weft_core::Ray {
+            t_max: want.map_or(f32::INFINITY, |t| t * 1.001),
+            ..ray
+        };
+        assert_eq!(bvh.occluded(&short), want.is_some(), "from {o} along {d}");
+    }
+    assert!(near > 100, "{near} hits nearer than 1e-4");
+}
