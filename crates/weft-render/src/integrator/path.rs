@@ -24,10 +24,11 @@ const MAX_GAP_CROSSINGS: u32 = 64;
 
 impl PathTracer<'_> {
     /// Radiance along a camera ray.
-    // Inlined into the sample loop, its one caller, as it was before passes moved that
-    // loop to another module: 7% of wall-clock time on the Cornell box (cachegrind: more
-    // data references and branch misses when it is called).
-    #[inline]
+    // Inlined into the sample loops (one per kind of tile), as it was before passes moved
+    // them to another module: 7% of wall-clock time on the Cornell box (cachegrind: more
+    // data references and branch misses when it is called). `#[inline]` alone left it
+    // out of line (its prologue and the call cost 1.2 M instructions on the bench box).
+    #[inline(always)]
     /// `diff` is the camera ray's differentials, when the scene has a woven cloth.
     pub(crate) fn li(
         &mut self,
@@ -112,7 +113,13 @@ impl PathTracer<'_> {
             // split (so the others draw what they drew before).
             let split = depth == 0 && scene.light_sampler.splits_groups();
             let u_second = split.then(|| (s.next_1d(), s.next_2d()));
-            let mut at = ShadingPoint::new(it.p, bsdf.reflecting_side());
+            // The reflecting side is read only by a selection at each point.
+            let side = if scene.light_sampler.selects_per_point() {
+                bsdf.reflecting_side()
+            } else {
+                Vec3::ZERO
+            };
+            let mut at = ShadingPoint::new(it.p, side);
             let mut origins = RayOrigins::default();
             if flags.has_density() && !scene.lights.is_empty() {
                 // One call of `sample_direct`, in a loop over at most two picks: called
@@ -169,9 +176,12 @@ impl PathTracer<'_> {
             prev_split = split;
             depth += 1;
 
-            // Russian roulette.
-            let u_rr = s.next_1d();
-            if depth > self.settings.rr_depth {
+            // Russian roulette. Its number is drawn at every bounce (so the next vertex's
+            // are the same whatever `rr_depth` is), but computed only when it is read.
+            if depth <= self.settings.rr_depth {
+                s.skip_1d();
+            } else {
+                let u_rr = s.next_1d();
                 let m = beta.max_element();
                 if m < 1.0 {
                     let q = (1.0 - m).max(0.0);
