@@ -13,7 +13,7 @@
 //! builder where PLOC degrades), `wide` (the node layout and the ray-node test),
 //! `traverse` (the traversal loop), `triangle` (the ray-triangle test), `instances` (the
 //! top level of instancing: a tree over placed copies of groups, each group with its own
-//! [`Bvh`]).
+//! [`Bvh`]), `leaving` (the surface a ray leaves, whose triangle test a query skips).
 
 use std::time::{Duration, Instant};
 
@@ -29,6 +29,7 @@ use wide::{BoxRay, WideBvh, WideNode};
 
 mod build;
 mod instances;
+mod leaving;
 mod median;
 mod stats;
 mod traverse;
@@ -36,6 +37,7 @@ mod triangle;
 mod wide;
 
 pub(crate) use instances::{GroupAccel, Instance, Instances};
+pub(crate) use leaving::Leaving;
 #[cfg(feature = "trav-stats")]
 pub use stats::{Outcome, TravStats, trav_stats};
 
@@ -54,6 +56,8 @@ pub struct TriHit {
     /// The instance whose group holds the triangle (its point and normals are in the
     /// group's space), or [`NO_INSTANCE`].
     pub instance: u32,
+    /// The triangle's leaf slot in the BVH that found it (for [`Leaving`]).
+    pub slot: u32,
 }
 
 /// The direction with -0.0 components turned into +0.0. obvhs's traversal takes the
@@ -167,6 +171,13 @@ impl Bvh {
     /// The closest hit with `t < ray.t_max`.
     #[inline]
     pub fn intersect(&self, ray: &Ray) -> Option<TriHit> {
+        self.intersect_skipping(ray, Leaving::NO_SLOT)
+    }
+
+    /// [`Bvh::intersect`] without testing the triangle in leaf slot `skip` (the surface
+    /// the ray leaves, [`Leaving`]; [`Leaving::NO_SLOT`]: none).
+    #[inline]
+    pub(crate) fn intersect_skipping(&self, ray: &Ray, skip: u32) -> Option<TriHit> {
         #[cfg(target_arch = "x86_64")]
         if let Some(simd) = self.v3 {
             let bvh = self.bvh.as_ref()?;
@@ -175,22 +186,29 @@ impl Bvh {
                 bvh,
                 tris: self,
                 ray,
+                skip,
                 any: false,
             });
         }
-        self.intersect_portable(ray)
+        self.intersect_portable(ray, skip)
     }
 
     /// [`Bvh::intersect`] without AVX2 (out of line, so that the AVX2 path's caller stays
     /// a check and a call).
     #[inline(never)]
-    fn intersect_portable(&self, ray: &Ray) -> Option<TriHit> {
-        self.closest(self.bvh.as_ref()?, ray, Portable)
+    fn intersect_portable(&self, ray: &Ray, skip: u32) -> Option<TriHit> {
+        self.closest(self.bvh.as_ref()?, ray, skip, Portable)
     }
 
     /// Whether anything blocks the ray before `ray.t_max`.
     #[inline]
     pub fn occluded(&self, ray: &Ray) -> bool {
+        self.occluded_skipping(ray, Leaving::NO_SLOT)
+    }
+
+    /// [`Bvh::occluded`] without testing the triangle in leaf slot `skip`.
+    #[inline]
+    pub(crate) fn occluded_skipping(&self, ray: &Ray, skip: u32) -> bool {
         #[cfg(target_arch = "x86_64")]
         if let Some(simd) = self.v3 {
             let Some(bvh) = self.bvh.as_ref() else {
@@ -202,19 +220,20 @@ impl Bvh {
                     bvh,
                     tris: self,
                     ray,
+                    skip,
                     any: true,
                 })
                 .is_some();
         }
-        self.occluded_portable(ray)
+        self.occluded_portable(ray, skip)
     }
 
     /// [`Bvh::occluded`] without AVX2.
     #[inline(never)]
-    fn occluded_portable(&self, ray: &Ray) -> bool {
+    fn occluded_portable(&self, ray: &Ray, skip: u32) -> bool {
         self.bvh
             .as_ref()
-            .is_some_and(|bvh| self.any_hit(bvh, ray, Portable))
+            .is_some_and(|bvh| self.any_hit(bvh, ray, skip, Portable))
     }
 
     /// The closest hit, with the node test `test`: obvhs's closest-hit traversal
@@ -222,12 +241,12 @@ impl Bvh {
     /// same order, so the same hit. Compiled once per axis permutation of the triangle
     /// test (the ray's dominant axis), chosen here once per query.
     #[inline(always)]
-    fn closest(&self, bvh: &WideBvh, ray: &Ray, test: impl NodeTest) -> Option<TriHit> {
+    fn closest(&self, bvh: &WideBvh, ray: &Ray, skip: u32, test: impl NodeTest) -> Option<TriHit> {
         let d = positive_zeros(ray.d);
         match dominant_axis(d) {
-            0 => self.closest_along::<1, 2, 0>(bvh, ray, d, test),
-            1 => self.closest_along::<2, 0, 1>(bvh, ray, d, test),
-            _ => self.closest_along::<0, 1, 2>(bvh, ray, d, test),
+            0 => self.closest_along::<1, 2, 0>(bvh, ray, d, skip, test),
+            1 => self.closest_along::<2, 0, 1>(bvh, ray, d, skip, test),
+            _ => self.closest_along::<0, 1, 2>(bvh, ray, d, skip, test),
         }
     }
 
@@ -239,6 +258,7 @@ impl Bvh {
         bvh: &WideBvh,
         ray: &Ray,
         d: Vec3A,
+        skip: u32,
         test: impl NodeTest,
     ) -> Option<TriHit> {
         let o = Vec3A::from(ray.o);
@@ -249,6 +269,7 @@ impl Bvh {
             ray: BoxRay::new(o, d),
             oct: octant_inv4(d),
             tris: &self.tris,
+            skip,
             best: None,
         };
         stats::query(false);
@@ -258,6 +279,7 @@ impl Bvh {
             t: h.t,
             b: h.b,
             instance: NO_INSTANCE,
+            slot: id as u32,
         })
     }
 
@@ -265,12 +287,12 @@ impl Bvh {
     /// found ends the traversal (obvhs's `CwBvh::ray_traverse_miss`). Compiled once per
     /// axis permutation, as [`Bvh::closest`].
     #[inline(always)]
-    fn any_hit(&self, bvh: &WideBvh, ray: &Ray, test: impl NodeTest) -> bool {
+    fn any_hit(&self, bvh: &WideBvh, ray: &Ray, skip: u32, test: impl NodeTest) -> bool {
         let d = positive_zeros(ray.d);
         match dominant_axis(d) {
-            0 => self.any_hit_along::<1, 2, 0>(bvh, ray, d, test),
-            1 => self.any_hit_along::<2, 0, 1>(bvh, ray, d, test),
-            _ => self.any_hit_along::<0, 1, 2>(bvh, ray, d, test),
+            0 => self.any_hit_along::<1, 2, 0>(bvh, ray, d, skip, test),
+            1 => self.any_hit_along::<2, 0, 1>(bvh, ray, d, skip, test),
+            _ => self.any_hit_along::<0, 1, 2>(bvh, ray, d, skip, test),
         }
     }
 
@@ -281,6 +303,7 @@ impl Bvh {
         bvh: &WideBvh,
         ray: &Ray,
         d: Vec3A,
+        skip: u32,
         test: impl NodeTest,
     ) -> bool {
         let o = Vec3A::from(ray.o);
@@ -294,6 +317,7 @@ impl Bvh {
             ray: BoxRay::new(o, d),
             oct: octant_inv4(d),
             tris: &self.tris,
+            skip,
             hit: false,
         };
         stats::query(true);
@@ -342,6 +366,8 @@ struct Closest<'a, N, const KX: usize, const KY: usize, const KZ: usize> {
     t_max: f32,
     oct: u32,
     tris: &'a [TriRecord],
+    /// The leaf slot not tested ([`Leaving`]).
+    skip: u32,
     /// The leaf slot and the intersection of the nearest hit so far.
     best: Option<(usize, TriangleIntersection)>,
 }
@@ -360,6 +386,9 @@ impl<N: NodeTest, const KX: usize, const KY: usize, const KZ: usize> Visitor
         while mask != 0 {
             let i = highest_bit(mask);
             mask &= !(1u32 << i);
+            if base + i == self.skip {
+                continue;
+            }
             stats::triangle(false);
             let id = (base + i) as usize;
             if let Some(h) = self.shear.intersect(self.t_max, &self.tris[id].p) {
@@ -379,6 +408,8 @@ struct AnyHit<'a, N, const KX: usize, const KY: usize, const KZ: usize> {
     shear: RayShear<KX, KY, KZ>,
     oct: u32,
     tris: &'a [TriRecord],
+    /// The leaf slot not tested ([`Leaving`]).
+    skip: u32,
     hit: bool,
 }
 
@@ -396,6 +427,9 @@ impl<N: NodeTest, const KX: usize, const KY: usize, const KZ: usize> Visitor
         while mask != 0 {
             let i = highest_bit(mask);
             mask &= !(1u32 << i);
+            if base + i == self.skip {
+                continue;
+            }
             stats::triangle(true);
             let p = &self.tris[(base + i) as usize].p;
             if self.shear.intersect(self.t_max, p).is_some() {
@@ -436,6 +470,7 @@ struct Query<'a> {
     bvh: &'a WideBvh,
     tris: &'a Bvh,
     ray: &'a Ray,
+    skip: u32,
     any: bool,
 }
 
@@ -446,15 +481,16 @@ impl pulp::NullaryFnOnce for Query<'_> {
     #[inline(always)]
     fn call(self) -> Option<TriHit> {
         if self.any {
-            let hit = self.tris.any_hit(self.bvh, self.ray, self.test);
+            let hit = self.tris.any_hit(self.bvh, self.ray, self.skip, self.test);
             hit.then_some(TriHit {
                 prim: 0,
                 t: 0.0,
                 b: [0.0; 3],
                 instance: NO_INSTANCE,
+                slot: 0,
             })
         } else {
-            self.tris.closest(self.bvh, self.ray, self.test)
+            self.tris.closest(self.bvh, self.ray, self.skip, self.test)
         }
     }
 }
@@ -564,11 +600,14 @@ mod tests {
                         assert_eq!(portable, avx, "ray {i},{j}");
                         agreed += usize::from(portable != 0);
                     }
-                    let portable = bvh.closest(wide, &ray, Portable);
+                    let portable = bvh.closest(wide, &ray, Leaving::NO_SLOT, Portable);
                     let key = |h: Option<TriHit>| h.map(|h| (h.prim, h.t.to_bits()));
                     assert_eq!(key(portable), key(bvh.intersect(&ray)), "ray {i},{j}");
                     let short = Ray { t_max: 2.0, ..ray };
-                    assert_eq!(bvh.any_hit(wide, &short, Portable), bvh.occluded(&short));
+                    assert_eq!(
+                        bvh.any_hit(wide, &short, Leaving::NO_SLOT, Portable),
+                        bvh.occluded(&short)
+                    );
                     hits += usize::from(portable.is_some());
                 }
             }

@@ -20,7 +20,7 @@ use weft_core::Ray;
 
 use super::traverse::{Closures, highest_bit, traverse};
 use super::wide::{BoxRay, WideBvh, WideNode};
-use super::{Bvh, TriHit, build, octant_inv4, positive_zeros};
+use super::{Bvh, Leaving, TriHit, build, octant_inv4, positive_zeros};
 use crate::math::gamma;
 use crate::mesh::MAX_COORDINATE;
 
@@ -247,7 +247,13 @@ impl Instances {
     /// The closest hit in an instance nearer than `best` (a hit on the scene's own
     /// triangles, if any) and `ray.t_max`; `best` if there is none.
     #[inline]
-    pub(crate) fn intersect(&self, ray: &Ray, mut best: Option<TriHit>) -> Option<TriHit> {
+    /// `from` is the surface the ray leaves, skipped in its instance only.
+    pub(crate) fn intersect(
+        &self,
+        ray: &Ray,
+        from: Leaving,
+        mut best: Option<TriHit>,
+    ) -> Option<TriHit> {
         let Some(top) = self.top.as_ref() else {
             return best;
         };
@@ -267,8 +273,8 @@ impl Instances {
                         let i = self.leaf[(base + k) as usize];
                         let inst = &self.list[i as usize];
                         let local = inst.local_ray(ray, t_max.get());
-                        if let Some(mut h) = self.groups[inst.group as usize].bvh.intersect(&local)
-                        {
+                        let bvh = &self.groups[inst.group as usize].bvh;
+                        if let Some(mut h) = bvh.intersect_skipping(&local, from.slot_in(i)) {
                             h.instance = i;
                             t_max.set(h.t);
                             best = Some(h);
@@ -283,7 +289,8 @@ impl Instances {
 
     /// Whether an instance blocks the ray before `ray.t_max`.
     #[inline]
-    pub(crate) fn occluded(&self, ray: &Ray) -> bool {
+    /// `from` is the surface the ray leaves, skipped in its instance only.
+    pub(crate) fn occluded(&self, ray: &Ray, from: Leaving) -> bool {
         let Some(top) = self.top.as_ref() else {
             return false;
         };
@@ -300,9 +307,11 @@ impl Instances {
                     while mask != 0 {
                         let k = highest_bit(mask);
                         mask &= !(1u32 << k);
-                        let inst = &self.list[self.leaf[(base + k) as usize] as usize];
+                        let i = self.leaf[(base + k) as usize];
+                        let inst = &self.list[i as usize];
                         let local = inst.local_ray(ray, ray.t_max);
-                        if self.groups[inst.group as usize].bvh.occluded(&local) {
+                        let bvh = &self.groups[inst.group as usize].bvh;
+                        if bvh.occluded_skipping(&local, from.slot_in(i)) {
                             hit = true;
                             return true;
                         }

@@ -7,6 +7,7 @@ use weft_core::Ray;
 
 use super::PathTracer;
 use crate::Rgb;
+use crate::accel::Leaving;
 use crate::channels::{AovKind, ChannelSource, SRGB_TO_XYZ};
 
 impl PathTracer<'_> {
@@ -17,7 +18,9 @@ impl PathTracer<'_> {
         let groups = &self.settings.channels;
         let hit = if groups.iter().any(|g| g.needs_hit()) {
             self.rays += 1;
-            scene.intersect(ray).map(|h| (h, scene.interaction(&h)))
+            scene
+                .intersect(ray, Leaving::NONE)
+                .map(|h| (h, scene.interaction(&h)))
         } else {
             None
         };

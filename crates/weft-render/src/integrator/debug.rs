@@ -5,6 +5,7 @@ use weft_core::Ray;
 
 use super::PathTracer;
 use crate::Rgb;
+use crate::accel::Leaving;
 use crate::settings::Output;
 
 impl PathTracer<'_> {
@@ -13,7 +14,7 @@ impl PathTracer<'_> {
     pub(crate) fn debug(&mut self, ray: Ray) -> Rgb {
         self.rays += 1;
         let scene = self.scene;
-        let Some(hit) = scene.intersect(&ray) else {
+        let Some(hit) = scene.intersect(&ray, Leaving::NONE) else {
             return Rgb::ZERO;
         };
         let it = scene.interaction(&hit);

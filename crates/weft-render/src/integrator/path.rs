@@ -11,6 +11,7 @@ use weft_core::{Ray, power_heuristic};
 
 use super::PathTracer;
 use crate::Rgb;
+use crate::accel::Leaving;
 use crate::differential::RayDifferential;
 use crate::interaction::{Interaction, RayOrigins};
 use crate::light::{LightTarget, ShadingPoint};
@@ -48,6 +49,8 @@ impl PathTracer<'_> {
         let mut depth = 0u32;
         let mut crossings = 0u32;
         let mut mask_crossings = 0u32;
+        // The surface the ray leaves (its triangle test is skipped): none for the camera ray.
+        let mut from = Leaving::NONE;
         // Rays traced, added to the tracer's count at the end (the loop holds the tracer
         // shared while the scratch is borrowed from it).
         let mut rays = 0u64;
@@ -56,7 +59,7 @@ impl PathTracer<'_> {
         let hide = self.settings.hide_emitters;
         loop {
             rays += 1;
-            let Some(hit) = scene.intersect(&ray) else {
+            let Some(hit) = scene.intersect(&ray, from) else {
                 // Escaped: environment lights.
                 if hide && depth == 0 {
                     break;
@@ -95,6 +98,7 @@ impl PathTracer<'_> {
             if pass > 0.0 && mask_crossings < MAX_CROSSINGS && (pass >= 1.0 || s.next_1d() < pass) {
                 mask_crossings += 1;
                 ray = it.continue_ray(&ray);
+                from = Leaving::hit(&hit);
                 continue;
             }
             mask_crossings = 0;
@@ -136,6 +140,7 @@ impl PathTracer<'_> {
                         * self.sample_direct(
                             &mut rays,
                             &it,
+                            Leaving::hit(&hit),
                             &mut origins,
                             &mut at,
                             &bsdf,
@@ -160,6 +165,7 @@ impl PathTracer<'_> {
                 diff = self.differential_after(&it, material, rd, hd, wo, &bs);
             }
             ray = it.spawn_ray_from(&mut origins, bs.wi);
+            from = Leaving::hit(&hit);
             if self.see_through && Self::is_gap_crossing(material, &bs) {
                 // Through a gap: a crossing, not a bounce. The light it finds is weighed
                 // against light sampling at the vertex before, whose shadow rays cross
@@ -198,7 +204,7 @@ impl PathTracer<'_> {
     }
 
     /// One light sample, with its MIS weight, for the reflected radiance at `it`; the
-    /// shadow ray leaves from `origins`, the hit's, and is counted in `rays`; `u_light`
+    /// shadow ray leaves from `origins`, the hit's (the surface `from`), and is counted in `rays`; `u_light`
     /// picks the light (among `group`'s lights, or all for `None`) and `u` the point on it.
     #[inline]
     #[allow(clippy::too_many_arguments)]
@@ -206,6 +212,7 @@ impl PathTracer<'_> {
         &self,
         rays: &mut u64,
         it: &Interaction,
+        from: Leaving,
         origins: &mut RayOrigins,
         at: &mut ShadingPoint,
         bsdf: &Bsdf,
@@ -234,13 +241,13 @@ impl PathTracer<'_> {
         // Through the gaps of a see-through cloth, or through masks (1 unless the segment
         // crosses a mask's transparent part).
         let through = if self.see_through {
-            let t = self.shadow_through_gaps(rays, shadow);
+            let t = self.shadow_through_gaps(rays, shadow, from);
             if t == Rgb::ZERO {
                 return Rgb::ZERO;
             }
             t
         } else {
-            let tr = scene.shadow_transmittance(&shadow);
+            let tr = scene.shadow_transmittance(&shadow, from);
             if tr == 0.0 {
                 return Rgb::ZERO;
             }

@@ -8,7 +8,7 @@ use weft_core::Ray;
 
 use super::PathTracer;
 use crate::Rgb;
-use crate::accel::TriHit;
+use crate::accel::{Leaving, TriHit};
 use crate::differential::{
     DeltaBounce, HitDifferential, RayDifferential, camera_differential, differential_scale,
     hit_differential, propagate,
@@ -109,13 +109,19 @@ impl PathTracer<'_> {
     /// any other surface, else the product of `T tau(w)` over the cloth it crosses
     /// (weave spec 6.3), at most [`MAX_CROSSINGS`] of them; the rays it traces after the
     /// first are counted in `rays`.
-    pub(super) fn shadow_through_gaps(&self, rays: &mut u64, mut ray: Ray) -> Rgb {
+    /// The ray leaves `from`.
+    pub(super) fn shadow_through_gaps(
+        &self,
+        rays: &mut u64,
+        mut ray: Ray,
+        mut from: Leaving,
+    ) -> Rgb {
         let scene = self.scene;
         let mut tr = Rgb::ONE;
         // The end of a finite shadow ray, kept fixed while its origin moves on.
         let end = ray.t_max.is_finite().then(|| ray.o + ray.d * ray.t_max);
         for _ in 0..=MAX_CROSSINGS {
-            let Some(hit) = scene.intersect(&ray) else {
+            let Some(hit) = scene.intersect(&ray, from) else {
                 return tr;
             };
             let it = scene.interaction(&hit);
@@ -142,6 +148,7 @@ impl PathTracer<'_> {
                 },
                 None => next,
             };
+            from = Leaving::hit(&hit);
         }
         Rgb::ZERO
     }

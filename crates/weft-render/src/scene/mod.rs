@@ -5,7 +5,7 @@ use glam::{Affine3A, Vec2, Vec3, Vec3A};
 use weft_core::{Frame, Ray};
 
 use crate::Rgb;
-use crate::accel::{Bvh, GroupAccel, Instance, Instances, NO_INSTANCE, TriHit};
+use crate::accel::{Bvh, GroupAccel, Instance, Instances, Leaving, NO_INSTANCE, TriHit};
 use crate::camera::Camera;
 use crate::interaction::Interaction;
 use crate::light::{AreaLight, Emission, Light, LightSampler};
@@ -434,20 +434,25 @@ impl Scene {
         self.bvh.memory_bytes() + self.instances.as_ref().map_or(0, Instances::memory_bytes)
     }
 
-    /// Closest hit.
+    /// Closest hit of a ray that leaves the surface `from` (whose triangle test is
+    /// skipped: exact, see [`Leaving`]).
     #[inline]
-    pub(crate) fn intersect(&self, ray: &Ray) -> Option<TriHit> {
-        let hit = self.bvh.intersect(ray);
+    pub(crate) fn intersect(&self, ray: &Ray, from: Leaving) -> Option<TriHit> {
+        let hit = self.bvh.intersect_skipping(ray, from.own_slot());
         match &self.instances {
             None => hit,
-            Some(inst) => inst.intersect(ray, hit),
+            Some(inst) => inst.intersect(ray, from, hit),
         }
     }
 
-    /// Whether the segment is blocked.
+    /// Whether the segment of a ray that leaves the surface `from` is blocked.
     #[inline]
-    pub(crate) fn occluded(&self, ray: &Ray) -> bool {
-        self.bvh.occluded(ray) || self.instances.as_ref().is_some_and(|i| i.occluded(ray))
+    pub(crate) fn occluded(&self, ray: &Ray, from: Leaving) -> bool {
+        self.bvh.occluded_skipping(ray, from.own_slot())
+            || self
+                .instances
+                .as_ref()
+                .is_some_and(|i| i.occluded(ray, from))
     }
 
     /// The instance a hit is in, if any.
@@ -467,16 +472,16 @@ impl Scene {
     /// opaque surface blocks it, 1 when nothing does, and the product of the surfaces'
     /// [`Material::pass_through`] probabilities (`1 - opacity` of each mask) when only
     /// see-through surfaces lie on it. The expected value of letting the ray through each
-    /// surface with that probability, without its noise.
+    /// surface with that probability, without its noise. The ray leaves `from`.
     #[inline]
-    pub(crate) fn shadow_transmittance(&self, ray: &Ray) -> f32 {
+    pub(crate) fn shadow_transmittance(&self, ray: &Ray, mut from: Leaving) -> f32 {
         if !self.pass_through {
-            return if self.occluded(ray) { 0.0 } else { 1.0 };
+            return if self.occluded(ray, from) { 0.0 } else { 1.0 };
         }
         let mut ray = *ray;
         let mut tr = 1.0f32;
         for _ in 0..MAX_CROSSINGS {
-            let Some(hit) = self.intersect(&ray) else {
+            let Some(hit) = self.intersect(&ray, from) else {
                 return tr;
             };
             let it = self.interaction(&hit);
@@ -486,6 +491,7 @@ impl Scene {
                 return 0.0;
             }
             ray = it.continue_ray(&ray);
+            from = Leaving::hit(&hit);
         }
         // More see-through surfaces than any real scene stacks: counted as blocked.
         0.0

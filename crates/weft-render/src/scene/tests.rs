@@ -17,7 +17,7 @@ fn thread_direction_is_continuous_across_triangle_edges() {
         let y = 0.37 * x + 0.05;
         let frame_at = |x: f32| {
             let hit = scene
-                .intersect(&Ray::new(Vec3::new(x, y, 5.0), -Vec3::Z))
+                .intersect(&Ray::new(Vec3::new(x, y, 5.0), -Vec3::Z), Leaving::NONE)
                 .unwrap_or_else(|| panic!("miss at ({x}, {y})"));
             scene.interaction(&hit).frame
         };
@@ -125,7 +125,7 @@ fn rays_hit_instanced_groups_where_derived_by_hand() {
     let close = |a: Vec3, b: Vec3| (a - b).length() < 1e-5;
     // (2, -1, 4.2) along +y: t = 3 at (2, 2, 4.2), uv ((2 - 1) / 2, (4.2 - 3) / 3).
     let ray = Ray::new(Vec3::new(2.0, -1.0, 4.2), Vec3::Y);
-    let hit = scene.intersect(&ray).unwrap();
+    let hit = scene.intersect(&ray, Leaving::NONE).unwrap();
     assert!((hit.t - 3.0).abs() < 1e-5, "{}", hit.t);
     let it = scene.interaction(&hit);
     assert!(close(it.p, Vec3::new(2.0, 2.0, 4.2)), "{}", it.p);
@@ -142,7 +142,10 @@ fn rays_hit_instanced_groups_where_derived_by_hand() {
     assert!(it.frame.x.dot(it.frame.z).abs() < 1e-5);
     // A direction of length 2: t = 1.5, at (1.5, 2, 5.7), uv (0.25, 0.9), second triangle.
     let hit = scene
-        .intersect(&Ray::new(Vec3::new(1.5, -1.0, 5.7), Vec3::Y * 2.0))
+        .intersect(
+            &Ray::new(Vec3::new(1.5, -1.0, 5.7), Vec3::Y * 2.0),
+            Leaving::NONE,
+        )
         .unwrap();
     assert!((hit.t - 1.5).abs() < 1e-5, "{}", hit.t);
     let it = scene.interaction(&hit);
@@ -152,14 +155,14 @@ fn rays_hit_instanced_groups_where_derived_by_hand() {
     // Beyond the placed square (x > 3), and where the square is before placing: nothing.
     assert!(
         scene
-            .intersect(&Ray::new(Vec3::new(3.5, -1.0, 4.2), Vec3::Y))
+            .intersect(&Ray::new(Vec3::new(3.5, -1.0, 4.2), Vec3::Y), Leaving::NONE)
             .is_none()
     );
-    assert!(!scene.occluded(&Ray::new(Vec3::new(3.5, -1.0, 4.2), Vec3::Y)));
+    assert!(!scene.occluded(&Ray::new(Vec3::new(3.5, -1.0, 4.2), Vec3::Y), Leaving::NONE));
     // (Below the tilted triangle, which lies at z = 0.65 there.)
     assert!(
         scene
-            .intersect(&Ray::new(Vec3::new(0.7, 0.6, 0.3), -Vec3::Z))
+            .intersect(&Ray::new(Vec3::new(0.7, 0.6, 0.3), -Vec3::Z), Leaving::NONE)
             .is_none()
     );
     // A segment that ends before the square is not blocked; one past it is.
@@ -168,10 +171,10 @@ fn rays_hit_instanced_groups_where_derived_by_hand() {
         d: Vec3::Y,
         t_max,
     };
-    assert!(!scene.occluded(&seg(2.9)) && scene.occluded(&seg(3.1)));
+    assert!(!scene.occluded(&seg(2.9), Leaving::NONE) && scene.occluded(&seg(3.1), Leaving::NONE));
     // The stretched tilted triangle: (1, 0, 5) down -z meets x / 2 + z = 1 at z = 0.5.
     let hit = scene
-        .intersect(&Ray::new(Vec3::new(1.0, 0.0, 5.0), -Vec3::Z))
+        .intersect(&Ray::new(Vec3::new(1.0, 0.0, 5.0), -Vec3::Z), Leaving::NONE)
         .unwrap();
     assert!((hit.t - 4.5).abs() < 1e-5, "{}", hit.t);
     let it = scene.interaction(&hit);
@@ -180,7 +183,10 @@ fn rays_hit_instanced_groups_where_derived_by_hand() {
     assert!(close(it.ng, n) && close(it.frame.z, n), "{}", it.ng);
     // The scene's own rectangle is still there, at its own triangle numbers.
     let own = scene
-        .intersect(&Ray::new(Vec3::new(0.1, 0.1, -40.0), -Vec3::Z))
+        .intersect(
+            &Ray::new(Vec3::new(0.1, 0.1, -40.0), -Vec3::Z),
+            Leaving::NONE,
+        )
         .unwrap();
     assert!(own.prim < 2 && (own.t - 10.0).abs() < 1e-4);
 }
@@ -216,17 +222,146 @@ fn rays_spawned_on_a_far_instance_do_not_hit_it_again() {
             // Unit directions: obvhs's boxes are entered from t = 1e-4 on, which for a long
             // direction would hide a re-hit near the origin.
             let ray = Ray::new(o, (target - o).normalize());
-            let Some(hit) = scene.intersect(&ray) else {
+            let Some(hit) = scene.intersect(&ray, Leaving::NONE) else {
                 continue;
             };
             hits += 1;
             let it = scene.interaction(&hit);
             // On through the surface, and back to where the ray came from.
-            assert!(scene.intersect(&it.continue_ray(&ray)).is_none(), "{i} {j}");
+            assert!(
+                scene
+                    .intersect(&it.continue_ray(&ray), Leaving::NONE)
+                    .is_none(),
+                "{i} {j}"
+            );
             let back = it.spawn_ray(-ray.d);
-            assert!(scene.intersect(&back).is_none(), "{i} {j}");
-            assert!(!scene.occluded(&back), "{i} {j}");
+            assert!(scene.intersect(&back, Leaving::NONE).is_none(), "{i} {j}");
+            assert!(!scene.occluded(&back, Leaving::NONE), "{i} {j}");
         }
     }
     assert!(hits > 1500, "{hits}");
+}
+
+#[test]
+fn skipping_the_surface_a_ray_leaves_changes_no_hit() {
+    // A closed room (a cube seen from inside), a drape in it, and two instances of one
+    // group (a small cube) facing each other (top to top), so that rays leaving one instance hit the
+    // triangles of the same leaf slots in the other (the skip must name the instance
+    // too). From a hit on each triangle (a ray from inside the room at its centroid), rays
+    // spawned in 64 directions, the ray carrying on through, and shadow segments to two
+    // points must find the same closest hit, bit for bit, and the same occlusion, with
+    // and without skipping the surface they leave.
+    let mut b = SceneBuilder::new();
+    let m = b.material(Material::diffuse(Rgb::ONE));
+    let room = Mesh::cube(4.0).flip();
+    let drape = Mesh::drape(2.0, 0.8, 6).transformed(Affine3A::from_translation(-Vec3::Z));
+    b.object(room.clone(), m);
+    b.object(drape.clone(), m);
+    let g = b.group();
+    let small = Mesh::cube(0.5);
+    b.group_object(g, small.clone(), m);
+    let places = [
+        Affine3A::from_translation(Vec3::new(-0.8, 0.3, 0.9)) * Affine3A::from_rotation_z(0.4),
+        // Above the first, upside down: its top faces the first's top.
+        Affine3A::from_translation(Vec3::new(-0.7, 0.25, 1.7))
+            * Affine3A::from_rotation_x(std::f32::consts::PI)
+            * Affine3A::from_rotation_z(0.3),
+    ];
+    for p in places {
+        b.instance(g, p);
+    }
+    let scene = b.build().unwrap();
+    let mut corners = room.triangle_corners();
+    corners.extend(drape.triangle_corners());
+    for p in places {
+        corners.extend(
+            small
+                .triangle_corners()
+                .into_iter()
+                .map(|c| c.map(|v| p.transform_point3(v))),
+        );
+    }
+    let mut state = 0x2545_f491_4f6c_dd1d_u64;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 40) as f32 / (1u64 << 24) as f32
+    };
+    let eye = [Vec3::new(0.1, 1.7, 0.2), Vec3::new(-1.6, -1.5, -1.7)];
+    let same = |a: Option<TriHit>, c: Option<TriHit>| match (a, c) {
+        (None, None) => true,
+        (Some(a), Some(c)) => {
+            (
+                a.prim,
+                a.instance,
+                a.slot,
+                a.t.to_bits(),
+                a.b.map(f32::to_bits),
+            ) == (
+                c.prim,
+                c.instance,
+                c.slot,
+                c.t.to_bits(),
+                c.b.map(f32::to_bits),
+            )
+        }
+        _ => false,
+    };
+    let (mut spawned, mut same_slot_other_instance, mut sources) = (0, 0, 0);
+    for (k, c) in corners.iter().enumerate() {
+        let centroid = (c[0] + c[1] + c[2]) / 3.0;
+        for e in eye {
+            let Some(hit) = scene.intersect(&Ray::new(e, centroid - e), Leaving::NONE) else {
+                continue;
+            };
+            sources += 1;
+            let it = scene.interaction(&hit);
+            let from = Leaving::hit(&hit);
+            let mut rays = vec![it.continue_ray(&Ray::new(e, centroid - e))];
+            for _ in 0..64 {
+                let z = 2.0 * next() - 1.0;
+                let phi = std::f32::consts::TAU * next();
+                let r = (1.0 - z * z).max(0.0).sqrt();
+                rays.push(it.spawn_ray(Vec3::new(r * phi.cos(), r * phi.sin(), z)));
+            }
+            let mut origins = crate::interaction::RayOrigins::default();
+            for p in [Vec3::new(0.3, -0.4, 1.9), Vec3::new(-1.9, 0.5, -0.2)] {
+                let target = crate::light::LightTarget::Point {
+                    p,
+                    p_error: Vec3::ZERO,
+                    n: Vec3::ZERO,
+                };
+                rays.push(it.spawn_ray_to(&mut origins, &target, (p - it.p).normalize()));
+            }
+            for ray in rays {
+                spawned += 1;
+                let plain = scene.intersect(&ray, Leaving::NONE);
+                let skipped = scene.intersect(&ray, from);
+                assert!(
+                    same(plain, skipped),
+                    "triangle {k}: {plain:?} vs {skipped:?}"
+                );
+                assert_eq!(
+                    scene.occluded(&ray, Leaving::NONE),
+                    scene.occluded(&ray, from),
+                    "triangle {k}"
+                );
+                if let Some(h) = plain {
+                    let other = h.instance != hit.instance && h.instance != NO_INSTANCE;
+                    if other && hit.instance != NO_INSTANCE && h.slot == hit.slot {
+                        same_slot_other_instance += 1;
+                    }
+                }
+            }
+        }
+    }
+    // Every triangle of the room faces the eyes inside it, so each is a source at least
+    // once; the instances' faces turned away are not.
+    assert!(sources >= 12 + 72 + 12, "{sources} sources");
+    assert!(spawned > 6_000, "{spawned}");
+    assert!(
+        same_slot_other_instance > 0,
+        "no ray from an instance met the same slot in the other"
+    );
 }
