@@ -13,22 +13,23 @@
 //! builder where PLOC degrades), `wide` (the node layout and the ray-node test),
 //! `traverse` (the traversal loop), `triangle` (the ray-triangle test), `instances` (the
 //! top level of instancing: a tree over placed copies of groups, each group with its own
-//! [`Bvh`]).
+//! [`Bvh`]), `leaving` (the surface a ray leaves, whose triangle test a query skips).
 
 use std::time::{Duration, Instant};
 
 use glam::{Vec3, Vec3A};
-use obvhs::ray::Ray as BvhRay;
+use obvhs::aabb::Aabb;
 use rayon::prelude::*;
 
 use weft_core::Ray;
 
 use traverse::{Visitor, highest_bit, traverse};
 use triangle::{RayShear, TriRecord, TriangleIntersection, dominant_axis};
-use wide::{WideBvh, WideNode};
+use wide::{BoxRay, WideBvh, WideNode};
 
 mod build;
 mod instances;
+mod leaving;
 mod median;
 mod stats;
 mod traverse;
@@ -36,6 +37,7 @@ mod triangle;
 mod wide;
 
 pub(crate) use instances::{GroupAccel, Instance, Instances};
+pub(crate) use leaving::Leaving;
 #[cfg(feature = "trav-stats")]
 pub use stats::{Outcome, TravStats, trav_stats};
 
@@ -54,6 +56,8 @@ pub struct TriHit {
     /// The instance whose group holds the triangle (its point and normals are in the
     /// group's space), or [`NO_INSTANCE`].
     pub instance: u32,
+    /// The triangle's leaf slot in the BVH that found it (for [`Leaving`]).
+    pub slot: u32,
 }
 
 /// The direction with -0.0 components turned into +0.0. obvhs's traversal takes the
@@ -110,18 +114,22 @@ impl Bvh {
             };
         }
         let tree = build::build(count, corners, parallel_min);
-        let nodes = tree.nodes.par_iter().map(WideNode::new).collect();
-        drop(tree.nodes);
         // Triangles in leaf order, so a leaf's triangles are adjacent in memory.
-        let tris = tree
+        let tris: Vec<TriRecord> = tree
             .primitive_indices
             .par_iter()
             .map(|&i| TriRecord {
                 p: corners(i as usize).map(|v| v.to_array()),
             })
             .collect();
+        // The child boxes exactly: the bounds of the leaves' triangles.
+        let wide = WideBvh::new(&tree.nodes, |k| {
+            let p = tris[k].p.map(Vec3A::from_array);
+            Aabb::from_points(&p)
+        });
+        drop(tree.nodes);
         Bvh {
-            bvh: Some(WideBvh { nodes }),
+            bvh: Some(wide),
             tris,
             prims: tree.primitive_indices,
             build_time: start.elapsed(),
@@ -163,6 +171,13 @@ impl Bvh {
     /// The closest hit with `t < ray.t_max`.
     #[inline]
     pub fn intersect(&self, ray: &Ray) -> Option<TriHit> {
+        self.intersect_skipping(ray, Leaving::NO_SLOT)
+    }
+
+    /// [`Bvh::intersect`] without testing the triangle in leaf slot `skip` (the surface
+    /// the ray leaves, [`Leaving`]; [`Leaving::NO_SLOT`]: none).
+    #[inline]
+    pub(crate) fn intersect_skipping(&self, ray: &Ray, skip: u32) -> Option<TriHit> {
         #[cfg(target_arch = "x86_64")]
         if let Some(simd) = self.v3 {
             let bvh = self.bvh.as_ref()?;
@@ -171,22 +186,29 @@ impl Bvh {
                 bvh,
                 tris: self,
                 ray,
+                skip,
                 any: false,
             });
         }
-        self.intersect_portable(ray)
+        self.intersect_portable(ray, skip)
     }
 
     /// [`Bvh::intersect`] without AVX2 (out of line, so that the AVX2 path's caller stays
     /// a check and a call).
     #[inline(never)]
-    fn intersect_portable(&self, ray: &Ray) -> Option<TriHit> {
-        self.closest(self.bvh.as_ref()?, ray, Portable)
+    fn intersect_portable(&self, ray: &Ray, skip: u32) -> Option<TriHit> {
+        self.closest(self.bvh.as_ref()?, ray, skip, Portable)
     }
 
     /// Whether anything blocks the ray before `ray.t_max`.
     #[inline]
     pub fn occluded(&self, ray: &Ray) -> bool {
+        self.occluded_skipping(ray, Leaving::NO_SLOT)
+    }
+
+    /// [`Bvh::occluded`] without testing the triangle in leaf slot `skip`.
+    #[inline]
+    pub(crate) fn occluded_skipping(&self, ray: &Ray, skip: u32) -> bool {
         #[cfg(target_arch = "x86_64")]
         if let Some(simd) = self.v3 {
             let Some(bvh) = self.bvh.as_ref() else {
@@ -198,19 +220,20 @@ impl Bvh {
                     bvh,
                     tris: self,
                     ray,
+                    skip,
                     any: true,
                 })
                 .is_some();
         }
-        self.occluded_portable(ray)
+        self.occluded_portable(ray, skip)
     }
 
     /// [`Bvh::occluded`] without AVX2.
     #[inline(never)]
-    fn occluded_portable(&self, ray: &Ray) -> bool {
+    fn occluded_portable(&self, ray: &Ray, skip: u32) -> bool {
         self.bvh
             .as_ref()
-            .is_some_and(|bvh| self.any_hit(bvh, ray, Portable))
+            .is_some_and(|bvh| self.any_hit(bvh, ray, skip, Portable))
     }
 
     /// The closest hit, with the node test `test`: obvhs's closest-hit traversal
@@ -218,12 +241,12 @@ impl Bvh {
     /// same order, so the same hit. Compiled once per axis permutation of the triangle
     /// test (the ray's dominant axis), chosen here once per query.
     #[inline(always)]
-    fn closest(&self, bvh: &WideBvh, ray: &Ray, test: impl NodeTest) -> Option<TriHit> {
+    fn closest(&self, bvh: &WideBvh, ray: &Ray, skip: u32, test: impl NodeTest) -> Option<TriHit> {
         let d = positive_zeros(ray.d);
         match dominant_axis(d) {
-            0 => self.closest_along::<1, 2, 0>(bvh, ray, d, test),
-            1 => self.closest_along::<2, 0, 1>(bvh, ray, d, test),
-            _ => self.closest_along::<0, 1, 2>(bvh, ray, d, test),
+            0 => self.closest_along::<1, 2, 0>(bvh, ray, d, skip, test),
+            1 => self.closest_along::<2, 0, 1>(bvh, ray, d, skip, test),
+            _ => self.closest_along::<0, 1, 2>(bvh, ray, d, skip, test),
         }
     }
 
@@ -235,17 +258,18 @@ impl Bvh {
         bvh: &WideBvh,
         ray: &Ray,
         d: Vec3A,
+        skip: u32,
         test: impl NodeTest,
     ) -> Option<TriHit> {
         let o = Vec3A::from(ray.o);
-        let r = BvhRay::new(o, d, 0.0, ray.t_max);
         let mut v = Closest {
             test,
             shear: RayShear::<KX, KY, KZ>::new(o, d)?,
-            t_max: r.tmax,
-            ray: r,
+            t_max: ray.t_max,
+            ray: BoxRay::new(o, d),
             oct: octant_inv4(d),
             tris: &self.tris,
+            skip,
             best: None,
         };
         stats::query(false);
@@ -255,6 +279,7 @@ impl Bvh {
             t: h.t,
             b: h.b,
             instance: NO_INSTANCE,
+            slot: id as u32,
         })
     }
 
@@ -262,12 +287,12 @@ impl Bvh {
     /// found ends the traversal (obvhs's `CwBvh::ray_traverse_miss`). Compiled once per
     /// axis permutation, as [`Bvh::closest`].
     #[inline(always)]
-    fn any_hit(&self, bvh: &WideBvh, ray: &Ray, test: impl NodeTest) -> bool {
+    fn any_hit(&self, bvh: &WideBvh, ray: &Ray, skip: u32, test: impl NodeTest) -> bool {
         let d = positive_zeros(ray.d);
         match dominant_axis(d) {
-            0 => self.any_hit_along::<1, 2, 0>(bvh, ray, d, test),
-            1 => self.any_hit_along::<2, 0, 1>(bvh, ray, d, test),
-            _ => self.any_hit_along::<0, 1, 2>(bvh, ray, d, test),
+            0 => self.any_hit_along::<1, 2, 0>(bvh, ray, d, skip, test),
+            1 => self.any_hit_along::<2, 0, 1>(bvh, ray, d, skip, test),
+            _ => self.any_hit_along::<0, 1, 2>(bvh, ray, d, skip, test),
         }
     }
 
@@ -278,19 +303,21 @@ impl Bvh {
         bvh: &WideBvh,
         ray: &Ray,
         d: Vec3A,
+        skip: u32,
         test: impl NodeTest,
     ) -> bool {
         let o = Vec3A::from(ray.o);
-        let r = BvhRay::new(o, d, 0.0, ray.t_max);
         let Some(shear) = RayShear::<KX, KY, KZ>::new(o, d) else {
             return false;
         };
         let mut v = AnyHit {
             test,
             shear,
-            ray: r,
+            t_max: ray.t_max,
+            ray: BoxRay::new(o, d),
             oct: octant_inv4(d),
             tris: &self.tris,
+            skip,
             hit: false,
         };
         stats::query(true);
@@ -304,7 +331,7 @@ impl Bvh {
 /// closure (see [`Visitor`]).
 trait NodeTest: Copy {
     /// The hit mask of `node`'s children for `ray` with range end `t_max`.
-    fn hitmask(self, node: &WideNode, ray: &BvhRay, t_max: f32, oct_inv4: u32) -> u32;
+    fn hitmask(self, node: &WideNode, ray: &BoxRay, t_max: f32, oct_inv4: u32) -> u32;
 }
 
 /// [`WideNode::hitmask`].
@@ -313,7 +340,7 @@ struct Portable;
 
 impl NodeTest for Portable {
     #[inline(always)]
-    fn hitmask(self, node: &WideNode, ray: &BvhRay, t_max: f32, oct_inv4: u32) -> u32 {
+    fn hitmask(self, node: &WideNode, ray: &BoxRay, t_max: f32, oct_inv4: u32) -> u32 {
         node.hitmask(ray, t_max, oct_inv4)
     }
 }
@@ -326,7 +353,7 @@ struct Avx2(pulp::x86::V3);
 #[cfg(target_arch = "x86_64")]
 impl NodeTest for Avx2 {
     #[inline(always)]
-    fn hitmask(self, node: &WideNode, ray: &BvhRay, t_max: f32, oct_inv4: u32) -> u32 {
+    fn hitmask(self, node: &WideNode, ray: &BoxRay, t_max: f32, oct_inv4: u32) -> u32 {
         node.hitmask_v3(self.0, ray, t_max, oct_inv4)
     }
 }
@@ -334,11 +361,13 @@ impl NodeTest for Avx2 {
 /// A closest-hit query's state: the range end shrinks to each hit found.
 struct Closest<'a, N, const KX: usize, const KY: usize, const KZ: usize> {
     test: N,
-    ray: BvhRay,
+    ray: BoxRay,
     shear: RayShear<KX, KY, KZ>,
     t_max: f32,
     oct: u32,
     tris: &'a [TriRecord],
+    /// The leaf slot not tested ([`Leaving`]).
+    skip: u32,
     /// The leaf slot and the intersection of the nearest hit so far.
     best: Option<(usize, TriangleIntersection)>,
 }
@@ -357,6 +386,9 @@ impl<N: NodeTest, const KX: usize, const KY: usize, const KZ: usize> Visitor
         while mask != 0 {
             let i = highest_bit(mask);
             mask &= !(1u32 << i);
+            if base + i == self.skip {
+                continue;
+            }
             stats::triangle(false);
             let id = (base + i) as usize;
             if let Some(h) = self.shear.intersect(self.t_max, &self.tris[id].p) {
@@ -371,10 +403,13 @@ impl<N: NodeTest, const KX: usize, const KY: usize, const KZ: usize> Visitor
 /// An occlusion query's state.
 struct AnyHit<'a, N, const KX: usize, const KY: usize, const KZ: usize> {
     test: N,
-    ray: BvhRay,
+    ray: BoxRay,
+    t_max: f32,
     shear: RayShear<KX, KY, KZ>,
     oct: u32,
     tris: &'a [TriRecord],
+    /// The leaf slot not tested ([`Leaving`]).
+    skip: u32,
     hit: bool,
 }
 
@@ -384,7 +419,7 @@ impl<N: NodeTest, const KX: usize, const KY: usize, const KZ: usize> Visitor
     #[inline(always)]
     fn hitmask(&mut self, node: &WideNode) -> u32 {
         stats::node(true);
-        self.test.hitmask(node, &self.ray, self.ray.tmax, self.oct)
+        self.test.hitmask(node, &self.ray, self.t_max, self.oct)
     }
 
     #[inline(always)]
@@ -392,9 +427,12 @@ impl<N: NodeTest, const KX: usize, const KY: usize, const KZ: usize> Visitor
         while mask != 0 {
             let i = highest_bit(mask);
             mask &= !(1u32 << i);
+            if base + i == self.skip {
+                continue;
+            }
             stats::triangle(true);
             let p = &self.tris[(base + i) as usize].p;
-            if self.shear.intersect(self.ray.tmax, p).is_some() {
+            if self.shear.intersect(self.t_max, p).is_some() {
                 self.hit = true;
                 return true;
             }
@@ -432,6 +470,7 @@ struct Query<'a> {
     bvh: &'a WideBvh,
     tris: &'a Bvh,
     ray: &'a Ray,
+    skip: u32,
     any: bool,
 }
 
@@ -442,21 +481,24 @@ impl pulp::NullaryFnOnce for Query<'_> {
     #[inline(always)]
     fn call(self) -> Option<TriHit> {
         if self.any {
-            let hit = self.tris.any_hit(self.bvh, self.ray, self.test);
+            let hit = self.tris.any_hit(self.bvh, self.ray, self.skip, self.test);
             hit.then_some(TriHit {
                 prim: 0,
                 t: 0.0,
                 b: [0.0; 3],
                 instance: NO_INSTANCE,
+                slot: 0,
             })
         } else {
-            self.tris.closest(self.bvh, self.ray, self.test)
+            self.tris.closest(self.bvh, self.ray, self.skip, self.test)
         }
     }
 }
 
 #[cfg(test)]
 mod tests {
+    use obvhs::ray::Ray as BvhRay;
+
     use super::*;
 
     #[test]
@@ -551,17 +593,21 @@ mod tests {
                     let ray = Ray::new(o, d);
                     let r = BvhRay::new(o.into(), positive_zeros(d), 0.0, 2.5);
                     let oct = octant_inv4(r.direction);
+                    let boxes = BoxRay::new(r.origin, r.direction);
                     for n in &wide.nodes {
-                        let portable = n.hitmask(&r, r.tmax, oct);
-                        let avx = simd.vectorize(|| n.hitmask_v3(simd, &r, r.tmax, oct));
+                        let portable = n.hitmask(&boxes, r.tmax, oct);
+                        let avx = simd.vectorize(|| n.hitmask_v3(simd, &boxes, r.tmax, oct));
                         assert_eq!(portable, avx, "ray {i},{j}");
                         agreed += usize::from(portable != 0);
                     }
-                    let portable = bvh.closest(wide, &ray, Portable);
+                    let portable = bvh.closest(wide, &ray, Leaving::NO_SLOT, Portable);
                     let key = |h: Option<TriHit>| h.map(|h| (h.prim, h.t.to_bits()));
                     assert_eq!(key(portable), key(bvh.intersect(&ray)), "ray {i},{j}");
                     let short = Ray { t_max: 2.0, ..ray };
-                    assert_eq!(bvh.any_hit(wide, &short, Portable), bvh.occluded(&short));
+                    assert_eq!(
+                        bvh.any_hit(wide, &short, Leaving::NO_SLOT, Portable),
+                        bvh.occluded(&short)
+                    );
                     hits += usize::from(portable.is_some());
                 }
             }

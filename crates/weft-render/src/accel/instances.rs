@@ -19,8 +19,8 @@ use obvhs::ray::Ray as BvhRay;
 use weft_core::Ray;
 
 use super::traverse::{Closures, highest_bit, traverse};
-use super::wide::{WideBvh, WideNode};
-use super::{Bvh, TriHit, build, octant_inv4, positive_zeros};
+use super::wide::{BoxRay, WideBvh, WideNode};
+use super::{Bvh, Leaving, TriHit, build, octant_inv4, positive_zeros};
 use crate::math::gamma;
 use crate::mesh::MAX_COORDINATE;
 
@@ -182,8 +182,8 @@ impl Instances {
                 .iter()
                 .map(|&k| members[k as usize])
                 .collect();
-            let nodes = tree.nodes.iter().map(WideNode::new).collect();
-            (Some(WideBvh { nodes }), leaf)
+            let top = WideBvh::new(&tree.nodes, |k| boxes[tree.primitive_indices[k] as usize]);
+            (Some(top), leaf)
         };
         Ok(Instances {
             top,
@@ -247,18 +247,25 @@ impl Instances {
     /// The closest hit in an instance nearer than `best` (a hit on the scene's own
     /// triangles, if any) and `ray.t_max`; `best` if there is none.
     #[inline]
-    pub(crate) fn intersect(&self, ray: &Ray, mut best: Option<TriHit>) -> Option<TriHit> {
+    /// `from` is the surface the ray leaves, skipped in its instance only.
+    pub(crate) fn intersect(
+        &self,
+        ray: &Ray,
+        from: Leaving,
+        mut best: Option<TriHit>,
+    ) -> Option<TriHit> {
         let Some(top) = self.top.as_ref() else {
             return best;
         };
         let t_max = Cell::new(best.map_or(ray.t_max, |h| h.t));
         let r = BvhRay::new(Vec3A::from(ray.o), positive_zeros(ray.d), 0.0, t_max.get());
         let oct = octant_inv4(r.direction);
+        let boxes = BoxRay::new(r.origin, r.direction);
         traverse(
             &top.nodes,
             oct,
             &mut Closures(
-                |node: &WideNode| node.hitmask(&r, t_max.get(), oct),
+                |node: &WideNode| node.hitmask(&boxes, t_max.get(), oct),
                 |base, mut mask| {
                     while mask != 0 {
                         let k = highest_bit(mask);
@@ -266,8 +273,8 @@ impl Instances {
                         let i = self.leaf[(base + k) as usize];
                         let inst = &self.list[i as usize];
                         let local = inst.local_ray(ray, t_max.get());
-                        if let Some(mut h) = self.groups[inst.group as usize].bvh.intersect(&local)
-                        {
+                        let bvh = &self.groups[inst.group as usize].bvh;
+                        if let Some(mut h) = bvh.intersect_skipping(&local, from.slot_in(i)) {
                             h.instance = i;
                             t_max.set(h.t);
                             best = Some(h);
@@ -282,25 +289,29 @@ impl Instances {
 
     /// Whether an instance blocks the ray before `ray.t_max`.
     #[inline]
-    pub(crate) fn occluded(&self, ray: &Ray) -> bool {
+    /// `from` is the surface the ray leaves, skipped in its instance only.
+    pub(crate) fn occluded(&self, ray: &Ray, from: Leaving) -> bool {
         let Some(top) = self.top.as_ref() else {
             return false;
         };
         let r = BvhRay::new(Vec3A::from(ray.o), positive_zeros(ray.d), 0.0, ray.t_max);
         let oct = octant_inv4(r.direction);
+        let boxes = BoxRay::new(r.origin, r.direction);
         let mut hit = false;
         traverse(
             &top.nodes,
             oct,
             &mut Closures(
-                |node: &WideNode| node.hitmask(&r, r.tmax, oct),
+                |node: &WideNode| node.hitmask(&boxes, r.tmax, oct),
                 |base, mut mask| {
                     while mask != 0 {
                         let k = highest_bit(mask);
                         mask &= !(1u32 << k);
-                        let inst = &self.list[self.leaf[(base + k) as usize] as usize];
+                        let i = self.leaf[(base + k) as usize];
+                        let inst = &self.list[i as usize];
                         let local = inst.local_ray(ray, ray.t_max);
-                        if self.groups[inst.group as usize].bvh.occluded(&local) {
+                        let bvh = &self.groups[inst.group as usize].bvh;
+                        if bvh.occluded_skipping(&local, from.slot_in(i)) {
                             hit = true;
                             return true;
                         }
