@@ -23,7 +23,7 @@ use rayon::prelude::*;
 
 use weft_core::Ray;
 
-use traverse::{Visitor, highest_bit, traverse};
+use traverse::{Visitor, slots, traverse};
 use triangle::{RayShear, TriRecord, TriangleIntersection, dominant_axis};
 use wide::{BoxRay, WideBvh, WideNode};
 
@@ -382,15 +382,11 @@ impl<N: NodeTest, const KX: usize, const KY: usize, const KZ: usize> Visitor
     }
 
     #[inline(always)]
-    fn leaf(&mut self, base: u32, mut mask: u32) -> bool {
-        while mask != 0 {
-            let i = highest_bit(mask);
-            mask &= !(1u32 << i);
-            if base + i == self.skip {
-                continue;
-            }
+    fn leaf(&mut self, base: u32, mask: u32) -> bool {
+        let skip = self.skip;
+        for slot in slots(base, mask).filter(|&s| s != skip) {
             stats::triangle(false);
-            let id = (base + i) as usize;
+            let id = slot as usize;
             if let Some(h) = self.shear.intersect(self.t_max, &self.tris[id].p) {
                 self.best = Some((id, h));
                 self.t_max = h.t;
@@ -423,15 +419,11 @@ impl<N: NodeTest, const KX: usize, const KY: usize, const KZ: usize> Visitor
     }
 
     #[inline(always)]
-    fn leaf(&mut self, base: u32, mut mask: u32) -> bool {
-        while mask != 0 {
-            let i = highest_bit(mask);
-            mask &= !(1u32 << i);
-            if base + i == self.skip {
-                continue;
-            }
+    fn leaf(&mut self, base: u32, mask: u32) -> bool {
+        let skip = self.skip;
+        for slot in slots(base, mask).filter(|&s| s != skip) {
             stats::triangle(true);
-            let p = &self.tris[(base + i) as usize].p;
+            let p = &self.tris[slot as usize].p;
             if self.shear.intersect(self.t_max, p).is_some() {
                 self.hit = true;
                 return true;

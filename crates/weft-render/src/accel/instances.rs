@@ -18,7 +18,7 @@ use obvhs::aabb::Aabb;
 use obvhs::ray::Ray as BvhRay;
 use weft_core::Ray;
 
-use super::traverse::{Closures, highest_bit, traverse};
+use super::traverse::{Closures, slots, traverse};
 use super::wide::{BoxRay, WideBvh, WideNode};
 use super::{Bvh, Leaving, TriHit, build, octant_inv4, positive_zeros};
 use crate::math::gamma;
@@ -266,11 +266,9 @@ impl Instances {
             oct,
             &mut Closures(
                 |node: &WideNode| node.hitmask(&boxes, t_max.get(), oct),
-                |base, mut mask| {
-                    while mask != 0 {
-                        let k = highest_bit(mask);
-                        mask &= !(1u32 << k);
-                        let i = self.leaf[(base + k) as usize];
+                |base, mask| {
+                    for slot in slots(base, mask) {
+                        let i = self.leaf[slot as usize];
                         let inst = &self.list[i as usize];
                         let local = inst.local_ray(ray, t_max.get());
                         let bvh = &self.groups[inst.group as usize].bvh;
@@ -303,11 +301,9 @@ impl Instances {
             oct,
             &mut Closures(
                 |node: &WideNode| node.hitmask(&boxes, r.tmax, oct),
-                |base, mut mask| {
-                    while mask != 0 {
-                        let k = highest_bit(mask);
-                        mask &= !(1u32 << k);
-                        let i = self.leaf[(base + k) as usize];
+                |base, mask| {
+                    for slot in slots(base, mask) {
+                        let i = self.leaf[slot as usize];
                         let inst = &self.list[i as usize];
                         let local = inst.local_ray(ray, ray.t_max);
                         let bvh = &self.groups[inst.group as usize].bvh;

@@ -128,3 +128,16 @@ pub(super) fn traverse(nodes: &[WideNode], oct_inv4: u32, v: &mut impl Visitor) 
 pub(super) fn highest_bit(mask: u32) -> u32 {
     31 - mask.leading_zeros()
 }
+
+/// The slots a leaf's hit mask names, highest bit first: `base` plus each set bit's index
+/// (the order every leaf loop tests its triangles in).
+#[inline(always)]
+pub(super) fn slots(base: u32, mut mask: u32) -> impl Iterator<Item = u32> {
+    core::iter::from_fn(move || {
+        (mask != 0).then(|| {
+            let i = highest_bit(mask);
+            mask &= !(1u32 << i);
+            base + i
+        })
+    })
+}
