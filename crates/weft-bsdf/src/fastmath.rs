@@ -34,29 +34,50 @@ const EXP2: [f32; 7] = [
     1.0,
 ];
 
-/// `2^f` for f in [-1/2, 1/2], 7 terms: a least-squares fit at Chebyshev points, relative
-/// error below 2e-8 with these f32 coefficients (9e-8 evaluated in f32).
+/// `2^f` for f in [-1/2, 1/2], 7 terms, lowest first (for [`estrin7`]): a least-squares
+/// fit at Chebyshev points, relative error below 2e-8 with these f32 coefficients, 1.7e-7
+/// evaluated in f32 in Estrin's form (1.0e-7 in Horner's, as before). (A degree-5 fit,
+/// 2.5e-7 evaluated, was measured and not kept: with the rounding of `x log2(e)` it
+/// breaks `exp_neg_nearest`'s bound of 1e-6 relative for `x` in [-10, 0].)
 const EXP2_CENTRED: [f32; 7] = [
-    0.000_153_375_76,
-    0.001_339_986,
-    0.009_618_52,
-    0.055_503_29,
-    0.240_226_46,
-    std::f32::consts::LN_2,
     1.0,
+    std::f32::consts::LN_2,
+    0.240_226_46,
+    0.055_503_29,
+    0.009_618_52,
+    0.001_339_986,
+    0.000_153_375_76,
 ];
 
-/// `acos(x) / sqrt(1 - x)` for x in [0, 1], 9 terms.
-const ACOS: [f32; 9] = [
-    0.000_684_531_8,
-    -0.003_974_578,
-    0.011_028_381,
-    -0.020_727_665,
-    0.032_571_17,
-    -0.050_593_574,
-    0.089_030_14,
-    -0.214_601_16,
-    std::f32::consts::FRAC_PI_2,
+/// `acos(x) / sqrt(1 - x)` for x in [0, 1], degree 7, lowest first (for [`estrin8`]): a
+/// minimax fit of absolute error in `acos` (Lawson's iteration, f64), 1.3e-8 rad with
+/// these f32 coefficients. Evaluated in f32 the error of [`acos`] is below 4e-7 rad, most
+/// of it the rounding of `pi - r` for negative arguments (the degree-8 Horner form this
+/// replaces measured 3.3e-7 on the same grid).
+const ACOS: [f32; 8] = [
+    FRAC_PI_2,
+    -0.214_599_89,
+    0.088_999_22,
+    -0.050_312_463,
+    0.031_334_36,
+    -0.017_807_053,
+    0.007_243_808_4,
+    -0.001_440_939_6,
+];
+
+/// `atan(z) / z` in `s = z^2` for z in [0, 1], degree 7, lowest first (for [`estrin8`]):
+/// the node kernel's [`atan2_abs`]. A minimax fit of absolute error in `atan` (Lawson's
+/// iteration, f64), 3.8e-8 rad with these f32 coefficients, below 1.5e-7 rad evaluated in
+/// f32. ([`atan2`], for sampling, keeps [`ATAN`] in Horner form.)
+const ATAN_KERNEL: [f32; 8] = [
+    0.999_999_34,
+    -0.333_298_62,
+    0.199_465_77,
+    -0.139_086_75,
+    0.096_422_99,
+    -0.055_913_582,
+    0.021_863_757,
+    -0.004_054_772,
 ];
 
 /// `sin(r) / r` in `s = r^2` for |r| <= pi/4: the Taylor series to `r^13`, Chebyshev
@@ -82,6 +103,36 @@ fn horner<L: Lane, const N: usize>(x: L, c: &[f32; N]) -> L {
     r
 }
 
+/// The polynomial of coefficients `c` (lowest first) at `x`, in Estrin's scheme: the pairs
+/// `c[2k] + c[2k + 1] x` side by side, then combined with `x^2` and `x^4`. Three levels of
+/// a multiply and an add deep where Horner's form is six: the node kernel is a chain of
+/// dependent operations, and its time is that chain's latency.
+#[inline(always)]
+fn estrin7<L: Lane>(x: L, c: &[f32; 7]) -> L {
+    let s = L::splat;
+    let x2 = x * x;
+    let (p0, p1, p2) = (
+        s(c[0]) + s(c[1]) * x,
+        s(c[2]) + s(c[3]) * x,
+        s(c[4]) + s(c[5]) * x,
+    );
+    (p0 + p1 * x2) + (p2 + s(c[6]) * x2) * (x2 * x2)
+}
+
+/// [`estrin7`] for eight coefficients: three levels deep where Horner's form is seven.
+#[inline(always)]
+fn estrin8<L: Lane>(x: L, c: &[f32; 8]) -> L {
+    let s = L::splat;
+    let x2 = x * x;
+    let (p0, p1, p2, p3) = (
+        s(c[0]) + s(c[1]) * x,
+        s(c[2]) + s(c[3]) * x,
+        s(c[4]) + s(c[5]) * x,
+        s(c[6]) + s(c[7]) * x,
+    );
+    (p0 + p1 * x2) + (p2 + p3 * x2) * (x2 * x2)
+}
+
 /// `atan2(y, x)` in [-pi, pi], approximation error below 2e-8 rad.
 #[inline(always)]
 pub fn atan2<L: Lane>(y: L, x: L) -> L {
@@ -97,23 +148,25 @@ pub fn atan2<L: Lane>(y: L, x: L) -> L {
 }
 
 /// `atan2(|y|, x)` in [0, pi] from `|y|`, for the node kernel: [`atan2`] without the
-/// sign, with minimum and maximum in place of the swap and one fewer selection
-/// (approximation error below 2e-8 rad).
+/// sign, with minimum and maximum in place of the swap and one fewer selection, and the
+/// polynomial [`ATAN_KERNEL`] in Estrin's form (approximation error below 4e-8 rad, 1.5e-7
+/// evaluated in f32).
 #[inline(always)]
 pub fn atan2_abs<L: Lane>(y_abs: L, x: L) -> L {
     let ax = x.abs();
     // 0 / TINY = 0 where both are 0.
     let z = y_abs.fast_min(ax) / y_abs.fast_max(ax).fast_max(L::splat(f32::MIN_POSITIVE));
-    let r = z * horner(z * z, &ATAN);
+    let r = z * estrin8(z * z, &ATAN_KERNEL);
     let r = L::select(y_abs.gt(ax), L::splat(FRAC_PI_2) - r, r);
     L::select(x.lt(L::splat(0.0)), L::splat(PI) - r, r)
 }
 
-/// `acos(x)` for x in [-1, 1] (clamped), approximation error below 6e-9 rad.
+/// `acos(x)` for x in [-1, 1] (clamped), approximation error below 1.3e-8 rad (4e-7
+/// evaluated in f32), the polynomial in Estrin's form: the node kernel's.
 #[inline(always)]
 pub fn acos<L: Lane>(x: L) -> L {
     let a = x.abs().min(L::splat(1.0));
-    let r = (L::splat(1.0) - a).sqrt() * horner(a, &ACOS);
+    let r = (L::splat(1.0) - a).sqrt() * estrin8(a, &ACOS);
     L::select(x.lt(L::splat(0.0)), L::splat(PI) - r, r)
 }
 
@@ -200,20 +253,29 @@ pub fn exp_neg<L: Lane>(x: L) -> L {
     L::select(underflow, L::splat(0.0), p * n.exp2_int())
 }
 
-/// `exp(x)` for x <= 0 (and NaN-free), relative approximation error below 1e-7 evaluated
-/// in f32; 0 below 2^-126. The node kernel's exponential: rounding `x log2(e)` to the
-/// nearest integer `n` and reading `2^n` from the bits of the same sum saves the floor
-/// correction of [`exp_neg`].
+/// `exp(x)` for x <= 0 (and NaN-free), relative error below 1e-6 for x >= -10 (most of it
+/// the rounding of `x log2(e)`); 0 below 2^-126: [`exp2_neg_nearest`] of `x log2(e)` (for the tests: the kernel folds
+/// `log2(e)` into its constants).
+#[cfg(test)]
 #[inline(always)]
 pub fn exp_neg_nearest<L: Lane>(x: L) -> L {
+    exp2_neg_nearest(x * L::splat(std::f32::consts::LOG2_E))
+}
+
+/// `2^t` for t <= 0 (and NaN-free), relative error below 2e-7 evaluated in f32; 0 below
+/// 2^-126. The node kernel's exponential, whose callers fold `log2(e)` into their
+/// constants: rounding `t` to the nearest integer `n` and reading `2^n` from the bits of
+/// the same sum saves the floor correction of [`exp_neg`], and [`EXP2_CENTRED`] is
+/// evaluated in Estrin's form.
+#[inline(always)]
+pub fn exp2_neg_nearest<L: Lane>(t: L) -> L {
     // 1.5 * 2^23 + 127: t + SHIFT rounds t in [-126, 0] to an integer n and leaves n + 127
     // in the low mantissa bits, the exponent field of 2^n once shifted left by 23.
     const SHIFT: f32 = 12_583_039.0;
-    let t = x * L::splat(std::f32::consts::LOG2_E);
     let underflow = t.lt(L::splat(-126.0));
     let shifted = t.fast_max(L::splat(-126.0)) + L::splat(SHIFT);
     let n = shifted - L::splat(SHIFT);
-    let p = horner(t - n, &EXP2_CENTRED);
+    let p = estrin7(t - n, &EXP2_CENTRED);
     L::select(underflow, L::splat(0.0), p * shifted.biased_exp2())
 }
 
@@ -365,6 +427,40 @@ mod tests {
         assert_eq!(exp_neg_nearest(0.0f32), 1.0);
         assert_eq!(exp_neg_nearest(-200.0f32), 0.0);
         assert_eq!(exp_neg_nearest(f32::NEG_INFINITY), 0.0);
+    }
+
+    /// The kernel's three polynomials in their Estrin forms hold the errors stated at
+    /// their coefficients, densely over their whole domains (about a million points
+    /// each), against the f64 library: a wrong or mistyped coefficient fails here.
+    #[test]
+    fn kernel_polynomials_hold_their_stated_errors() {
+        const STEPS: u32 = 1 << 20;
+        let mut worst = [0.0f64; 3];
+        for i in 0..=STEPS {
+            let u = f64::from(i) / f64::from(STEPS);
+            // 2^f on [-1/2, 1/2], relative.
+            let f = (u - 0.5) as f32;
+            let want = f64::from(f).exp2();
+            let got = f64::from(estrin7(f, &EXP2_CENTRED));
+            worst[0] = worst[0].max((got - want).abs() / want);
+            // acos on [-1, 1], absolute.
+            let x = (2.0 * u - 1.0) as f32;
+            worst[1] = worst[1].max((f64::from(acos(x)) - f64::from(x).acos()).abs());
+            // atan on [0, 1] from the kernel's polynomial, absolute.
+            let z = u as f32;
+            let got = f64::from(z * estrin8(z * z, &ATAN_KERNEL));
+            worst[2] = worst[2].max((got - f64::from(z).atan()).abs());
+        }
+        assert!(
+            worst[0] < 2e-7 && worst[1] < 4e-7 && worst[2] < 2e-7,
+            "worst errors: exp2 {:e} (relative), acos {:e}, atan {:e}",
+            worst[0],
+            worst[1],
+            worst[2]
+        );
+        assert_eq!(exp2_neg_nearest(0.0f32), 1.0);
+        assert_eq!(exp2_neg_nearest(-126.5f32), 0.0);
+        assert_eq!(exp2_neg_nearest(-1.0f32), 0.5);
     }
 
     #[test]

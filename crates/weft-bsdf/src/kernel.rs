@@ -3,15 +3,23 @@
 //! the level `simd` dispatches to; the lanes of one vector may belong to either thread
 //! set), `f32` one node (the weave's point model), with the same bits per node.
 //!
-//! Per node the kernel takes four square roots for the projection lengths and one
-//! reciprocal per plane for their products; two `acos` and two `exp` for the blends of M
-//! and P, one `atan2` for `theta_h` (without its sign, which the even lobes ignore) and two
-//! `exp` for the lobes. The Fresnel terms are written in `1 / eta^2` with one division each
-//! (see [`fresnel_exact`]), so the exit's Bravais index needs no square root, and one
-//! division serves both `1 / cos^2(theta_d)` and the volume term's
-//! `1 / (cos(theta_i) + cos(theta_o))`: seven divisions and ten square roots in all.
+//! Per node the kernel takes two square roots for the normal-plane projection lengths
+//! and one reciprocal for their product; one `acos` and one `exp` for the blend of M, one
+//! `atan2` for `theta_h` (without its sign, which the even lobes ignore) and two `exp` for
+//! the lobes. What does not change from node to node is taken once per pair and set
+//! ([`PairLanes`]): a node's frame is its set's turned about the binormal, so the lengths
+//! of the `(t, n_t)`-plane projections, the angle `psi_d` between them and with it P's
+//! blend are the same at every node of a set. The Fresnel terms are written in `1 /
+//! eta^2` with one division each (see [`fresnel_exact_ratio`]), so the exit's Bravais
+//! index needs neither a square root nor a division of its own, and one division serves
+//! both `1 / cos^2(theta_d)` and the volume term's `1 / (cos(theta_i) + cos(theta_o))`:
+//! five divisions and seven square roots in all. The polynomials are evaluated in
+//! Estrin's form, the constants `1/2` and `log2(e)` of the exponentials are folded into
+//! their callers' constants, and the terms' reciprocal is taken while the weight's chain
+//! runs: the kernel's time is the latency of its longest chain of dependent operations
+//! (see `docs/performance.md`). No fused multiply-adds, at any level.
 
-use crate::fastmath::{acos, atan2_abs, exp_neg_nearest};
+use crate::fastmath::{acos, atan2_abs, exp2_neg_nearest};
 use crate::lanes::Lane;
 use std::f32::consts::PI;
 
@@ -45,9 +53,11 @@ pub(crate) struct SetLanes<L> {
     /// `k_d` and `1 - k_d`.
     pub kd: L,
     pub one_minus_kd: L,
-    /// The lobes `g(gamma, x) = norm exp(x^2 neg_inv_two_var)` (surface, volume).
+    /// The lobes `g(gamma, theta_h) = norm exp(-theta_h^2 / (2 gamma^2))` (surface,
+    /// volume), as `norm 2^(a^2 exp2_scale)` of `a = 2 theta_h`: `exp2_scale = -log2(e) /
+    /// (8 gamma^2)`, so that the kernel needs no multiplications by 1/2 and `log2(e)`.
     pub norm: [L; 2],
-    pub neg_inv_two_var: [L; 2],
+    pub exp2_scale: [L; 2],
 }
 
 /// A direction in a thread set's frame `(d, e, n)`, one per lane.
@@ -58,18 +68,55 @@ pub(crate) struct DirLanes<L> {
     pub z: L,
 }
 
+/// What the kernel needs of a pair (wi, wo) that is the same at every node of a set, one
+/// per lane (from [`PairLanes::of`] of the lane's set).
+///
+/// A node's frame `(t, n_t, b)` is its set's `(d, n, e)` turned about `e = b` by the
+/// node's offset, so the projections of both directions on the `(t, n_t)` plane are
+/// those on the `(d, n)` plane, turned by the same angle: their lengths `len_i`, `len_o`
+/// and the angle `psi_d` between them (spec section 2.3) are the same at every node, and
+/// so is the visible-length blend `u(psi_d)`. Only `P_i = cos(psi_i)` and `P_o` change
+/// from node to node.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct PairLanes<L> {
+    /// `1 / len_i` and `1 / len_o` (the lengths at least `MIN_LENGTH`).
+    pub inv_len: [L; 2],
+    /// `u(psi_d)`.
+    pub blend_psi: L,
+}
+
+impl PairLanes<f32> {
+    /// The pair's constants in one set's frame.
+    #[inline(always)]
+    pub fn of(wi: &DirLanes<f32>, wo: &DirLanes<f32>) -> PairLanes<f32> {
+        let inv_len = |w: &DirLanes<f32>| 1.0 / (w.d * w.d + w.z * w.z).sqrt().max(MIN_LENGTH);
+        let (inv_i, inv_o) = (inv_len(wi), inv_len(wo));
+        // cos(psi_d) = (it ot + in on) / (len_i len_o), at the node of offset 0.
+        let cos_psi_d = (wi.d * wo.d + wi.z * wo.z) * (inv_i * inv_o);
+        PairLanes {
+            inv_len: [inv_i, inv_o],
+            blend_psi: blend(acos(cos_psi_d)),
+        }
+    }
+}
+
+/// `-log2(e) / (2 sigma^2)`: the blend's exponent of 2 per `x^2`.
+const BLEND_EXP2: f32 = -std::f32::consts::LOG2_E * 0.5 / (SIGMA_U * SIGMA_U);
+
 /// The unnormalised blend `u(x) = exp(-x^2 / (2 sigma^2))` of spec sections 2.2 and 2.3.
 #[inline(always)]
 fn blend<L: Lane>(x: L) -> L {
-    exp_neg_nearest(x * x * L::splat(-0.5 / (SIGMA_U * SIGMA_U)))
+    exp2_neg_nearest(x * x * L::splat(BLEND_EXP2))
 }
 
-/// `(1 - u(x)) a b + u(x) min(a, b)`, the shape shared by M and P, as
-/// `a b + u(x) (min(a, b) - a b)`.
+/// `c ((1 - u) a b + u min(a, b))`, the shape shared by M and P (times a factor `c`), as
+/// `c a b + u c (min(a, b) - a b)`: both products are ready before the blend `u`, which
+/// is the end of a long chain (`acos`, then `exp`).
 #[inline(always)]
-fn mix<L: Lane>(x: L, a: L, b: L) -> L {
+fn mix<L: Lane>(u: L, a: L, b: L, c: L) -> L {
     let ab = a * b;
-    ab + blend(x) * (a.fast_min(b) - ab)
+    let (cab, cd) = (c * ab, c * (a.fast_min(b) - ab));
+    cab + u * cd
 }
 
 /// The exact unpolarised Fresnel reflectance `F_r(eta, c)` of spec section 2.1, from
@@ -81,15 +128,26 @@ fn mix<L: Lane>(x: L, a: L, b: L) -> L {
 /// `r_s = (c nu - h) / (c nu + h)`, `r_p = (c - h) / (c + h)`, which stay finite as
 /// `eta -> inf` (`nu -> 0`), over the one denominator `(c nu + h) (c + h) >= h^2 >= nu
 /// (1 - nu)`. `c = 0` gives `r_s = r_p = -1`, so `F_r = 1`.
+#[cfg(test)]
+fn fresnel_exact(nu: f32, c: f32) -> f32 {
+    fresnel_exact_ratio(nu, 1.0, c, c * c)
+}
+
+/// The exact Fresnel reflectance of [`fresnel_exact`] for `nu = n / d` (`n >= MIN_INV_ETA2
+/// d`, `d > 0`) without the division: both amplitudes' fractions multiplied by `d`, in `H
+/// = h d = sqrt(n (d - n (1 - c^2)))`, are `r_s = (c n - H) / (c n + H)` and `r_p = (c d -
+/// H) / (c d + H)`. At `d = 1` they are `fresnel_exact`'s, bit for bit (`c * 1 = c`).
+/// `c2` is `c^2`, which a caller may have before `c` (the square root it is taken from
+/// then runs beside this one).
 #[inline(always)]
-fn fresnel_exact<L: Lane>(nu: L, c: L) -> L {
+fn fresnel_exact_ratio<L: Lane>(n: L, d: L, c: L, c2: L) -> L {
     let one = L::splat(1.0);
-    let h = (nu * (one - nu * (one - c * c))).sqrt();
-    let cn = c * nu;
-    let (s_plus, p_plus) = (cn + h, c + h);
+    let h = (n * (d - n * (one - c2))).sqrt();
+    let (cn, cd) = (c * n, c * d);
+    let (s_plus, p_plus) = (cn + h, cd + h);
     let q = one / (s_plus * p_plus);
     let rs = (cn - h) * p_plus * q;
-    let rp = (c - h) * s_plus * q;
+    let rp = (cd - h) * s_plus * q;
     L::splat(0.5) * (rs * rs + rp * rp)
 }
 
@@ -116,6 +174,7 @@ pub(crate) fn node_lanes<L: Lane, const SCHLICK: bool>(
     sin_a: L,
     wi: DirLanes<L>,
     wo: DirLanes<L>,
+    pair: &PairLanes<L>,
 ) -> [L; 3] {
     let s = L::splat;
     let (zero, one, half) = (s(0.0), s(1.0), s(0.5));
@@ -137,24 +196,23 @@ pub(crate) fn node_lanes<L: Lane, const SCHLICK: bool>(
     let cos2_theta_o = on * on + ob * ob;
     let (cos_theta_i, cos_theta_o) = ((in_ * in_ + ib * ib).sqrt(), cos2_theta_o.sqrt());
     let (cc, it_ot) = (cos_theta_i * cos_theta_o, it * ot);
-    let theta_h = half * atan2_abs((it * cos_theta_o + cos_theta_i * ot).abs(), cc - it_ot);
+    // 2 theta_h (the lobes' constants take the factor 1/2, see `SetLanes::exp2_scale`).
+    let two_theta_h = atan2_abs((it * cos_theta_o + cos_theta_i * ot).abs(), cc - it_ot);
     let cos2_theta_d = (half * (one + cc + it_ot)).fast_max(zero);
     // The exit's Bravais index eta'(theta_o): 1 / eta'^2 = cos^2(theta_o) / (eta^2 -
-    // sin^2(theta_o)), where eta^2 - sin^2 >= eta^2 - 1 > 0.
-    let inv_eta_exit2 = (cos2_theta_o / (set.eta2 - ot * ot)).fast_max(s(MIN_INV_ETA2));
-    let theta_h2 = theta_h * theta_h;
-    let surface_lobe = set.norm[0] * exp_neg_nearest(theta_h2 * set.neg_inv_two_var[0]);
-    let volume_lobe = set.norm[1] * exp_neg_nearest(theta_h2 * set.neg_inv_two_var[1]);
+    // sin^2(theta_o)), where eta^2 - sin^2 >= eta^2 - 1 > 0, kept as numerator and
+    // denominator (the ratio at least MIN_INV_ETA2).
+    let exit_den = set.eta2 - ot * ot;
+    let exit_num = cos2_theta_o.fast_max(exit_den * s(MIN_INV_ETA2));
+    let a2 = two_theta_h * two_theta_h;
+    let surface_lobe = set.norm[0] * exp2_neg_nearest(a2 * set.exp2_scale[0]);
+    let volume_lobe = set.norm[1] * exp2_neg_nearest(a2 * set.exp2_scale[1]);
 
-    // Reweighting by visible length (2.3) from the (t, n_t)-plane projections, of
-    // lengths len_i and len_o: P_i = in / len_i, P_o = on / len_o and cos(psi_d) =
-    // (it ot + in on) / (len_i len_o), all from the one reciprocal of the product.
-    let len_i = (it * it + in_ * in_).sqrt().fast_max(s(MIN_LENGTH));
-    let len_o = (ot * ot + on * on).sqrt().fast_max(s(MIN_LENGTH));
-    let inv_len = one / (len_i * len_o);
-    let p_i = (in_ * len_o * inv_len).fast_max(zero);
-    let p_o = (on * len_i * inv_len).fast_max(zero);
-    let visible = mix(acos((it_ot + in_ * on) * inv_len), p_i, p_o);
+    // Reweighting by visible length (2.3) from the (t, n_t)-plane projections, whose
+    // lengths and blend are the pair's (`PairLanes`): P_i = in / len_i, P_o = on / len_o.
+    let p_i = (in_ * pair.inv_len[0]).fast_max(zero);
+    let p_o = (on * pair.inv_len[1]).fast_max(zero);
+    let visible = mix(pair.blend_psi, p_i, p_o, one);
 
     // Shadowing and masking (2.2) from the normal-plane projections, the same way.
     let (cos_i, cos_o) = (
@@ -166,14 +224,15 @@ pub(crate) fn node_lanes<L: Lane, const SCHLICK: bool>(
     let m_o = (on * cos_i * inv_cos).fast_max(zero);
     // In [-1, 1] up to rounding: acos clamps, and the half-angle cosine below is clamped.
     let cos_phi_d = (in_ * on + ib * ob) * inv_cos;
-    let weight = visible * mix(acos(cos_phi_d), m_i, m_o) * cos_theta_i;
-    let cos_half_phi_d = (half * (one + cos_phi_d)).fast_max(zero).sqrt();
+    let weight = visible * mix(blend(acos(cos_phi_d)), m_i, m_o, cos_theta_i);
+    let cos2_half_phi_d = (half * (one + cos_phi_d)).fast_max(zero);
+    let cos_half_phi_d = cos2_half_phi_d.sqrt();
     let cos_g = cos2_theta_d.sqrt() * cos_half_phi_d;
 
     // Entry at the surface term's incidence, exit at incidence phi_o.
     let (fr_in, fr_out) = if SCHLICK {
         // eta' = 1 / r with r = sqrt(1 / eta'^2): (eta' - 1) / (eta' + 1) = (1 - r) / (1 + r).
-        let r = inv_eta_exit2.sqrt();
+        let r = (exit_num / exit_den).sqrt();
         let f0_exit = (one - r) / (one + r);
         (
             fresnel_schlick(set.f0, cos_g.fast_min(one)),
@@ -181,8 +240,10 @@ pub(crate) fn node_lanes<L: Lane, const SCHLICK: bool>(
         )
     } else {
         (
-            fresnel_exact(set.inv_eta2, cos_g),
-            fresnel_exact(inv_eta_exit2, m_o),
+            // cos_g^2 from the squares: the Fresnel term's square root need not wait for
+            // the two that give cos_g.
+            fresnel_exact_ratio(set.inv_eta2, one, cos_g, cos2_theta_d * cos2_half_phi_d),
+            fresnel_exact_ratio(exit_num, exit_den, m_o, m_o * m_o),
         )
     };
 
@@ -191,11 +252,17 @@ pub(crate) fn node_lanes<L: Lane, const SCHLICK: bool>(
     let f_volume = (one - fr_in) * (one - fr_out) * (set.one_minus_kd * volume_lobe + set.kd);
 
     // k = weight / (cos^2(theta_d) (cos(theta_i) + cos(theta_o))), both clamped: the
-    // product of the clamps is at least 1e-34, far from f32 underflow.
+    // product of the clamps is at least 1e-34, far from f32 underflow. The reciprocal is
+    // taken while the weight's chain runs, and multiplied into the terms before it.
     let cos_sum = (cos_theta_i + cos_theta_o).fast_max(s(MIN_COS_SUM));
-    let k = weight / (cos2_theta_d.fast_max(s(MIN_COS2_THETA_D)) * cos_sum);
-    let k = L::select(weight.gt(zero), k, zero);
-    [k * cos_sum * f_surface, k * f_volume, p_o]
+    let inv_den = one / (cos2_theta_d.fast_max(s(MIN_COS2_THETA_D)) * cos_sum);
+    let (surface, volume) = (inv_den * cos_sum * f_surface, inv_den * f_volume);
+    let positive = weight.gt(zero);
+    [
+        L::select(positive, weight * surface, zero),
+        L::select(positive, weight * volume, zero),
+        p_o,
+    ]
 }
 
 #[cfg(test)]
@@ -242,6 +309,66 @@ mod tests {
         }
     }
 
+    #[test]
+    fn fresnel_of_a_ratio_is_the_textbook_reflectance() {
+        // nu = n / d with d far from 1, as at the exit (d = eta^2 - sin^2(theta_o)).
+        for (n, d) in [(0.25f32, 1.8f32), (0.9, 2.0), (1e-3, 0.1), (0.5, 0.6)] {
+            let eta = (f64::from(d) / f64::from(n)).sqrt();
+            for k in 0..=100 {
+                let c = k as f32 / 100.0;
+                let got = f64::from(fresnel_exact_ratio(n, d, c, c * c));
+                let want = fr_reference(eta, f64::from(c));
+                assert!(
+                    (got - want).abs() < 2e-6,
+                    "n {n} d {d} c {c}: {got} vs {want}"
+                );
+            }
+        }
+        // The exit's clamp n = MIN_INV_ETA2 d at grazing incidence: no 0 / 0, and F = 1
+        // up to rounding.
+        let f = fresnel_exact_ratio(MIN_INV_ETA2 * 0.1, 0.1, 0.0, 0.0);
+        assert!((f - 1.0).abs() < 1e-6, "{f}");
+    }
+
+    /// The pair's constants (`PairLanes::of`, taken in the set frame) are the ones of
+    /// spec section 2.3 at every node: the lengths of both projections on the node's
+    /// `(t, n_t)` plane and the angle `psi_d` between them, computed in f64 in each node's
+    /// own frame.
+    #[test]
+    fn the_pair_constants_hold_at_every_node() {
+        let dirs = directions();
+        for &wi in &dirs {
+            for &wo in &dirs {
+                let (i, o) = (SetDir::new(0, wi), SetDir::new(0, wo));
+                let p = PairLanes::of(&dir(i), &dir(o));
+                for k in 0..=36 {
+                    let a = (-90.0 + 5.0 * f64::from(k)).to_radians();
+                    let (s, c) = a.sin_cos();
+                    let node = |w: SetDir| {
+                        let (d, z) = (f64::from(w.d), f64::from(w.z));
+                        (c * d + s * z, c * z - s * d)
+                    };
+                    let ((it, in_), (ot, on)) = (node(i), node(o));
+                    let (li, lo) = (it.hypot(in_), ot.hypot(on));
+                    if li < 1e-3 || lo < 1e-3 {
+                        continue;
+                    }
+                    let psi = ((it * ot + in_ * on) / (li * lo)).clamp(-1.0, 1.0).acos();
+                    let sigma = f64::from(SIGMA_U);
+                    let u = (-psi * psi / (2.0 * sigma * sigma)).exp();
+                    let rel = |got: f32, want: f64| (f64::from(got) - want).abs() / want;
+                    assert!(rel(p.inv_len[0], 1.0 / li) < 1e-6, "{wi} {wo} at {a}");
+                    assert!(rel(p.inv_len[1], 1.0 / lo) < 1e-6, "{wi} {wo} at {a}");
+                    assert!(
+                        (f64::from(p.blend_psi) - u).abs() < 2e-6,
+                        "{wi} {wo} at {a}: u {} vs {u}",
+                        p.blend_psi
+                    );
+                }
+            }
+        }
+    }
+
     /// Pseudo-random unit vectors on the upper hemisphere, and some on its boundary.
     fn directions() -> Vec<Vec3> {
         crate::test_directions::unit_vectors(
@@ -266,6 +393,14 @@ mod tests {
         }
     }
 
+    fn pair<L: Lane>(i: SetDir, o: SetDir) -> PairLanes<L> {
+        let p = PairLanes::of(&dir(i), &dir(o));
+        PairLanes {
+            inv_len: p.inv_len.map(L::splat),
+            blend_psi: L::splat(p.blend_psi),
+        }
+    }
+
     /// The kernel's three terms for each of `cos_a.len()` nodes (a multiple of 16) of one
     /// set, for one pair, at the lane type of the level it is run on.
     struct Nodes<'a> {
@@ -287,17 +422,18 @@ mod tests {
                 kd: L::splat(c.kd),
                 one_minus_kd: L::splat(c.one_minus_kd),
                 norm: c.norm.map(L::splat),
-                neg_inv_two_var: c.neg_inv_two_var.map(L::splat),
+                exp2_scale: c.exp2_scale.map(L::splat),
             };
             let n = self.cos_a.len();
             let mut out = [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
             let (i, o) = (dir(self.pair.0), dir(self.pair.1));
+            let p = pair::<L>(self.pair.0, self.pair.1);
             for k in (0..n).step_by(L::WIDTH) {
                 let (cos_a, sin_a) = (L::load(&self.cos_a[k..]), L::load(&self.sin_a[k..]));
                 let terms = if self.schlick {
-                    node_lanes::<L, true>(&set, cos_a, sin_a, i, o)
+                    node_lanes::<L, true>(&set, cos_a, sin_a, i, o, &p)
                 } else {
-                    node_lanes::<L, false>(&set, cos_a, sin_a, i, o)
+                    node_lanes::<L, false>(&set, cos_a, sin_a, i, o, &p)
                 };
                 for (v, t) in out.iter_mut().zip(terms) {
                     t.store(&mut v[k..]);
@@ -344,10 +480,12 @@ mod tests {
                                 levels.iter().map(|d| d.run(op())).collect();
                             for (k, n) in nodes.iter().enumerate() {
                                 let (c, s) = (n.cos_a, n.sin_a);
+                                let p = pair::<f32>(i, o);
+                                let (di, d_o) = (dir(i), dir(o));
                                 let one = if schlick {
-                                    node_lanes::<f32, true>(&set.consts, c, s, dir(i), dir(o))
+                                    node_lanes::<f32, true>(&set.consts, c, s, di, d_o, &p)
                                 } else {
-                                    node_lanes::<f32, false>(&set.consts, c, s, dir(i), dir(o))
+                                    node_lanes::<f32, false>(&set.consts, c, s, di, d_o, &p)
                                 };
                                 for t in 0..3 {
                                     assert!(

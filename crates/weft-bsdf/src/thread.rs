@@ -9,7 +9,7 @@
 
 use crate::curve::Node;
 use crate::frame::{NodeDir, NodeFrame, SetDir};
-use crate::kernel::{DirLanes, SetLanes, node_lanes};
+use crate::kernel::{DirLanes, PairLanes, SetLanes, node_lanes};
 use crate::lanes::Lane;
 use crate::params::{FresnelMode, ThreadParams};
 use crate::simd::{Dispatch, LaneOp};
@@ -32,8 +32,9 @@ impl ThreadSet {
             let g = f64::from(gamma.to_radians());
             (
                 (1.0 / (g * (2.0 * std::f64::consts::PI).sqrt())) as f32,
-                // Capped so that 0 * (-1 / (2 gamma^2)) stays 0 for absurdly narrow lobes.
-                ((-0.5 / (g * g)) as f32).max(-f32::MAX),
+                // -log2(e) / (8 gamma^2), the exponent of 2 per (2 theta_h)^2; capped so
+                // that 0 times it stays 0 for absurdly narrow lobes.
+                ((-std::f64::consts::LOG2_E / (8.0 * g * g)) as f32).max(-f32::MAX),
             )
         });
         ThreadSet {
@@ -47,7 +48,7 @@ impl ThreadSet {
                 kd: p.kd,
                 one_minus_kd: 1.0 - p.kd,
                 norm: [surface.0, volume.0],
-                neg_inv_two_var: [surface.1, volume.1],
+                exp2_scale: [surface.1, volume.1],
             },
         }
     }
@@ -86,7 +87,9 @@ pub(crate) fn node_terms<const SCHLICK: bool>(
         e: w.e,
         z: w.z,
     };
-    node_lanes::<f32, SCHLICK>(&set.consts, frame.cos_a, frame.sin_a, dir(wi), dir(wo))
+    let (i, o) = (dir(wi), dir(wo));
+    let pair = PairLanes::of(&i, &o);
+    node_lanes::<f32, SCHLICK>(&set.consts, frame.cos_a, frame.sin_a, i, o, &pair)
 }
 
 /// The widest vector of any level (`simd`): the packed nodes are padded to a multiple of
@@ -106,7 +109,7 @@ const F0: usize = 7;
 const KD: usize = 8;
 const ONE_MINUS_KD: usize = 9;
 const NORM: [usize; 2] = [10, 11];
-const NEG_INV_TWO_VAR: [usize; 2] = [12, 13];
+const EXP2_SCALE: [usize; 2] = [12, 13];
 const FIELDS: usize = 14;
 
 /// The quadrature nodes of both sets, with their sets' constants, in blocks of
@@ -152,7 +155,7 @@ impl PackedNodes {
             put(ONE_MINUS_KD, c.one_minus_kd);
             for lobe in 0..2 {
                 put(NORM[lobe], c.norm[lobe]);
-                put(NEG_INV_TWO_VAR[lobe], c.neg_inv_two_var[lobe]);
+                put(EXP2_SCALE[lobe], c.exp2_scale[lobe]);
             }
         }
         PackedNodes {
@@ -246,20 +249,57 @@ impl LaneOp for Scatter<'_> {
     }
 }
 
-/// The directions of a pair in each node's set frame, as lanes of `L`.
+/// A pair in the fabric's local frame, with its constants in each set's frame
+/// (`PairLanes::of`: the same for every node of a set), the warp's first.
+#[derive(Clone, Copy)]
+struct PairScalars {
+    wi: Vec3,
+    wo: Vec3,
+    sets: [PairLanes<f32>; 2],
+}
+
+impl PairScalars {
+    #[inline(always)]
+    fn new(wi: Vec3, wo: Vec3) -> PairScalars {
+        let set = |j: usize| {
+            let dir = |w: Vec3| {
+                let w = SetDir::new(j, w);
+                DirLanes {
+                    d: w.d,
+                    e: w.e,
+                    z: w.z,
+                }
+            };
+            PairLanes::of(&dir(wi), &dir(wo))
+        };
+        PairScalars {
+            wi,
+            wo,
+            sets: [set(0), set(1)],
+        }
+    }
+}
+
+/// [`PairScalars`] as lanes of `L`.
 #[derive(Clone, Copy)]
 struct Pair<L> {
     wi: [L; 3],
     wo: [L; 3],
+    sets: [PairLanes<L>; 2],
 }
 
 impl<L: Lane> Pair<L> {
     #[inline(always)]
-    fn new(wi: Vec3, wo: Vec3) -> Pair<L> {
+    fn new(p: &PairScalars) -> Pair<L> {
         let splat = |w: Vec3| [w.x, w.y, w.z].map(L::splat);
+        let set = |c: &PairLanes<f32>| PairLanes {
+            inv_len: [L::splat(c.inv_len[0]), L::splat(c.inv_len[1])],
+            blend_psi: L::splat(c.blend_psi),
+        };
         Pair {
-            wi: splat(wi),
-            wo: splat(wo),
+            wi: splat(p.wi),
+            wo: splat(p.wo),
+            sets: [set(&p.sets[0]), set(&p.sets[1])],
         }
     }
 }
@@ -282,6 +322,15 @@ fn scatter_vector<L: Lane, const SCHLICK: bool>(
         e: L::select(weft, x, y),
         z,
     };
+    let [warp, weft_pair] = &pair.sets;
+    let pick = |weft_value: L, warp_value: L| L::select(weft, weft_value, warp_value);
+    let pair_lanes = PairLanes {
+        inv_len: [
+            pick(weft_pair.inv_len[0], warp.inv_len[0]),
+            pick(weft_pair.inv_len[1], warp.inv_len[1]),
+        ],
+        blend_psi: pick(weft_pair.blend_psi, warp.blend_psi),
+    };
     let consts = SetLanes {
         eta2: field(ETA2),
         inv_eta2: field(INV_ETA2),
@@ -290,7 +339,7 @@ fn scatter_vector<L: Lane, const SCHLICK: bool>(
         one_minus_kd: field(ONE_MINUS_KD),
         // Not `map`: it is not always inlined.
         norm: [field(NORM[0]), field(NORM[1])],
-        neg_inv_two_var: [field(NEG_INV_TWO_VAR[0]), field(NEG_INV_TWO_VAR[1])],
+        exp2_scale: [field(EXP2_SCALE[0]), field(EXP2_SCALE[1])],
     };
     let terms = node_lanes::<L, SCHLICK>(
         &consts,
@@ -298,6 +347,7 @@ fn scatter_vector<L: Lane, const SCHLICK: bool>(
         field(SIN_A),
         dir(pair.wi),
         dir(pair.wo),
+        &pair_lanes,
     );
     for set in 0..2 {
         let weight = field(WEIGHT[set]);
@@ -329,13 +379,14 @@ fn scatter_lanes<L: Lane, H: Lane, const SCHLICK: bool>(
     wo: Vec3,
 ) -> [SetSums; 2] {
     let mut acc = [[[0.0f32; 8]; 3]; 2];
-    let pair = Pair::<L>::new(wi, wo);
+    let scalars = PairScalars::new(wi, wo);
+    let pair = Pair::<L>::new(&scalars);
     let pairs_of_vectors = L::WIDTH == MAX_LANES && H::WIDTH == L::WIDTH;
     let mut first = 0;
     while first < nodes.len {
         let left = nodes.len - first;
         if left <= H::WIDTH && H::WIDTH < L::WIDTH {
-            scatter_vector::<H, SCHLICK>(nodes, &Pair::new(wi, wo), first, &mut acc);
+            scatter_vector::<H, SCHLICK>(nodes, &Pair::new(&scalars), first, &mut acc);
             break;
         }
         if pairs_of_vectors && left > L::WIDTH {
