@@ -402,7 +402,11 @@ fn bad_input_names_the_line_and_column() {
 
 /// `tests/data/no-weave/NAME`: outputs of a binary built before the weave's columns existed
 /// (branch b13 at 9cc09f8: main with the node rule of `cf4722e`, whose far field they
-/// record; written with the commands of the test below).
+/// record; written with the commands of the test below). The `eval-*` and `sample-*` files
+/// were recorded again, with the same commands, when the far-field kernel's arithmetic
+/// changed (branch b-kern4: its values moved by at most 4.8e-6 relative, the sampled
+/// directions and every `pdf-*` file stayed byte for byte), so that the test keeps
+/// guarding the weave's columns rather than the kernel's last bits.
 fn before(name: &str) -> String {
     let path: PathBuf = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/data/no-weave")
