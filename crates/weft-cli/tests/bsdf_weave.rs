@@ -402,11 +402,7 @@ fn bad_input_names_the_line_and_column() {
 
 /// `tests/data/no-weave/NAME`: outputs of a binary built before the weave's columns existed
 /// (branch b13 at 9cc09f8: main with the node rule of `cf4722e`, whose far field they
-/// record; written with the commands of the test below). The `eval-*` and `sample-*` files
-/// were recorded again, with the same commands, when the far-field kernel's arithmetic
-/// changed (branch b-kern4: its values moved by at most 4.8e-6 relative, the sampled
-/// directions and every `pdf-*` file stayed byte for byte), so that the test keeps
-/// guarding the weave's columns rather than the kernel's last bits.
+/// record; written with the commands of the test below).
 fn before(name: &str) -> String {
     let path: PathBuf = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/data/no-weave")
@@ -414,15 +410,38 @@ fn before(name: &str) -> String {
     std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
+/// Whether `got` is `want` up to the far-field kernel's last bits: the same lines and
+/// fields, each field the same text or a number within `REL` of the recorded one. The
+/// files were written before the kernel's arithmetic last changed (b-kern4's shorter
+/// chains moved its values by at most 4.8e-6 relative), so a tolerance keeps them the
+/// record of a binary older than the code under test; a weave column, a lost line or a
+/// changed lobe is far outside it.
+fn same_far_field(got: &str, want: &str) -> bool {
+    const REL: f64 = 1e-5;
+    let (got, want): (Vec<&str>, Vec<&str>) = (got.lines().collect(), want.lines().collect());
+    got.len() == want.len()
+        && got.iter().zip(&want).all(|(g, w)| {
+            let (g, w): (Vec<&str>, Vec<&str>) = (g.split(',').collect(), w.split(',').collect());
+            g.len() == w.len()
+                && g.iter().zip(&w).all(|(a, b)| {
+                    a == b
+                        || match (a.parse::<f64>(), b.parse::<f64>()) {
+                            (Ok(x), Ok(y)) => (x - y).abs() <= REL * x.abs().max(y.abs()),
+                            _ => false,
+                        }
+                })
+        })
+}
+
 #[test]
-fn without_a_weave_the_outputs_are_the_bytes_of_before() {
+fn without_a_weave_the_outputs_are_those_of_before() {
     let pairs = before("pairs.csv");
     for key in ["linen-plain", "polyester-satin-charmeuse", "velvet"] {
         for command in ["eval", "pdf"] {
             let run = weft(&["bsdf", command, "--fabric", key], &pairs);
             assert!(run.status.success(), "{}", run.stderr);
             assert!(
-                run.stdout == before(&format!("{command}-{key}.csv")),
+                same_far_field(&run.stdout, &before(&format!("{command}-{key}.csv"))),
                 "{command} {key}: the output changed:\n{}",
                 run.stdout
             );
@@ -444,7 +463,7 @@ fn without_a_weave_the_outputs_are_the_bytes_of_before() {
         );
         assert!(run.status.success(), "{}", run.stderr);
         assert!(
-            run.stdout == before(&format!("sample-{key}.csv")),
+            same_far_field(&run.stdout, &before(&format!("sample-{key}.csv"))),
             "sample {key}"
         );
         // A fabric file without weave keys, too; and u,v columns change nothing there.
@@ -454,7 +473,7 @@ fn without_a_weave_the_outputs_are_the_bytes_of_before() {
         );
         let run = weft(&["bsdf", "eval", "--fabric", &file], &pairs);
         assert!(
-            run.stdout == before(&format!("eval-{key}.csv")),
+            same_far_field(&run.stdout, &before(&format!("eval-{key}.csv"))),
             "eval {key} from a file"
         );
         let with_uv: String = pairs
@@ -475,11 +494,10 @@ fn without_a_weave_the_outputs_are_the_bytes_of_before() {
             [&x[..6], &x[8..]].concat().join(",")
         };
         let got: Vec<String> = run.stdout.lines().map(strip).collect();
-        let want: Vec<String> = before(&format!("eval-{key}.csv"))
-            .lines()
-            .map(str::to_owned)
-            .collect();
-        assert_eq!(got, want, "{key}: u,v change nothing without a weave");
+        assert!(
+            same_far_field(&got.join("\n"), &before(&format!("eval-{key}.csv"))),
+            "{key}: u,v change nothing without a weave"
+        );
     }
 }
 
