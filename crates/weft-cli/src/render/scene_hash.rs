@@ -28,12 +28,15 @@
 //!    number, other pixels) do not mix with these, while the hashes of other scenes stay
 //!    what they were;
 //! 6. only for a scene with an environment map (`envmap` or `weft_sky`, or the built-in
-//!    scene's sky), `environment map` and `bilinear cells, ieee atan2, tile by the first number, two sky samples where split`: such a map is sampled by its bilinear
-//!    blend, its directions are turned to uv by weft's own `atan2`, a light pick takes
-//!    the light sample's first number (the rest passed on to the map's tile), and where
-//!    the groups split the lights at infinity take two samples at the first vertex, so
-//!    its pixels differ from those of wefts before (same version number; those before
-//!    the last two changes wrote `bilinear cells, ieee atan2`), while scenes without one
+//!    scene's sky), `environment map` and `bilinear cells, ieee atan2, tile by the first
+//!    number, two sky samples where split, four and two bsdf where glossy`: such a map is
+//!    sampled by its bilinear blend, its directions are turned to uv by weft's own
+//!    `atan2`, a light pick takes the light sample's first number (the rest passed on to
+//!    the map's tile), and where the groups split the lights at infinity take two samples
+//!    at the first vertex, four and two BSDF samples for them at a glossy BSDF, so its
+//!    pixels differ from those of wefts before (same version number; those before the
+//!    glossy counts wrote the text without `, four and two bsdf where glossy`, those
+//!    before the two sky samples `bilinear cells, ieee atan2`), while scenes without one
 //!    keep their hash.
 //!
 //! Not hashed: `spp`, `threads` and `tile_size`, which do not change a pixel's value at a
@@ -192,7 +195,10 @@ fn digest(
     }
     if lights.env_map {
         h.text("environment map");
-        h.text("bilinear cells, ieee atan2, tile by the first number, two sky samples where split");
+        h.text(
+            "bilinear cells, ieee atan2, tile by the first number, two sky samples where split, \
+             four and two bsdf where glossy",
+        );
     }
     Ok(h.0.digest128().to_le_bytes())
 }
@@ -501,23 +507,24 @@ mod tests {
         let h = digest("0.1.0", Some(&paths), read, &defines, &sobol, split).unwrap();
         assert_eq!(hex(&h), "0d7eb1a2c5e3ffc059ad6a0f40428ead");
         // And with an environment map: two more fields after those, `environment map` and
-        // `bilinear cells, ieee atan2, tile by the first number, two sky samples where split`
-        // (the same script, `env=True`; with `bilinear cells, ieee atan2`, as before the
-        // pick by the first number and the two sky samples, it gives 381d7764... and
-        // 55caa123..., the values this test held then); without the split, only those
-        // two.
+        // `bilinear cells, ieee atan2, tile by the first number, two sky samples where
+        // split, four and two bsdf where glossy` (the same script, `env=True`, with the
+        // text as its argument; without `, four and two bsdf where glossy` it gives
+        // 3621c4ec... and 84e615a0..., the values this test held before the glossy counts;
+        // with `bilinear cells, ieee atan2` 381d7764... and 55caa123..., those before the
+        // two sky samples); without the split, only those two.
         let both = LightFields {
             env_map: true,
             ..split
         };
         let h = digest("0.1.0", Some(&paths), read, &defines, &sobol, both).unwrap();
-        assert_eq!(hex(&h), "3621c4ec57b30df9f287f2eb391b61e7");
+        assert_eq!(hex(&h), "28ea4c9ed60d8f55ccd2b51ad639dc66");
         let env = LightFields {
             groups_split: false,
             env_map: true,
         };
         let h = digest("0.1.0", Some(&paths), read, &defines, &sobol, env).unwrap();
-        assert_eq!(hex(&h), "84e615a085f3cc3e18c3454a6aa7fb17");
+        assert_eq!(hex(&h), "188494c1cbb70be252d1c8c7f4843126");
     }
 
     #[test]

@@ -10,6 +10,7 @@
 mod channels;
 mod debug;
 mod path;
+mod sky_bsdf;
 mod weave;
 
 use std::cell::RefCell;

@@ -3,10 +3,11 @@
 //! (or either alone, [`Strategy`]); Russian roulette after `rr_depth` bounces. When the
 //! light sampler splits its lights into two groups (finite lights and lights at
 //! infinity, [`crate::light::LightSampler::splits_groups`]), the first vertex of a path
-//! takes one light sample per group, two of the lights at infinity when they hold an
-//! environment map ([`crate::light::SKY_SAMPLES`], weighed with Veach's multi-sample
-//! MIS); the later vertices, whose light is a small part of the image's, one among all
-//! lights.
+//! takes one light sample per group, several of the lights at infinity when they hold
+//! an environment map, and at a glossy BSDF also more BSDF samples that look for them
+//! ([`crate::light::LightSampler::sky_samples`], weighed with Veach's multi-sample MIS;
+//! `sky_bsdf.rs`); the later vertices, whose light is a small part of the image's, one
+//! among all lights.
 
 use glam::{Vec2, Vec3};
 use weft_core::{Ray, power_heuristic};
@@ -16,7 +17,9 @@ use crate::Rgb;
 use crate::accel::Leaving;
 use crate::differential::RayDifferential;
 use crate::interaction::{Interaction, RayOrigins};
-use crate::light::{LightTarget, SKY_SAMPLES, ShadingPoint};
+use crate::light::{
+    GLOSSY_SKY_BSDF_SAMPLES, GLOSSY_SKY_SAMPLES, LightTarget, ShadingPoint, SkySamples,
+};
 use crate::material::Bsdf;
 use crate::rng::SampleStream;
 use crate::scene::MAX_CROSSINGS;
@@ -46,8 +49,10 @@ impl PathTracer<'_> {
         let mut prev_pdf = 0.0f32;
         // The previous vertex, where light sampling would have picked a light found now.
         let mut prev = ShadingPoint::new(Vec3::ZERO, Vec3::ZERO);
-        // Whether light sampling at `prev` took one sample per group.
+        // Whether light sampling at `prev` took samples per group, and how many the
+        // lights at infinity took there.
         let mut prev_split = false;
+        let mut prev_sky = SkySamples::ONE;
         let mut depth = 0u32;
         let mut crossings = 0u32;
         let mut mask_crossings = 0u32;
@@ -73,11 +78,18 @@ impl PathTracer<'_> {
                     if le == Rgb::ZERO {
                         continue;
                     }
-                    let w = self.found_light_weight(depth, specular_bounce, prev_pdf, || {
+                    // The vertex before took `nb` BSDF samples for the lights at infinity,
+                    // this path's the first (its delta lobes this one alone).
+                    let nb = if specular_bounce {
+                        1.0
+                    } else {
+                        prev_sky.bsdf as f32
+                    };
+                    let w = self.found_light_weight(depth, specular_bounce, nb * prev_pdf, || {
                         let target = LightTarget::Infinite;
-                        self.pdf_light(prev_split, &prev, li as usize, d, &target)
+                        self.pdf_light(prev_split, prev_sky, &prev, li as usize, d, &target)
                     });
-                    l += beta * le * w;
+                    l += beta * le * (w / nb);
                 }
                 break;
             };
@@ -89,7 +101,7 @@ impl PathTracer<'_> {
                 if le != Rgb::ZERO && !(hide && depth == 0) {
                     let w = self.found_light_weight(depth, specular_bounce, prev_pdf, || {
                         let target = it.as_light_target();
-                        self.pdf_light(prev_split, &prev, li as usize, -wo, &target)
+                        self.pdf_light(prev_split, prev_sky, &prev, li as usize, -wo, &target)
                     });
                     l += beta * le * w;
                 }
@@ -115,17 +127,29 @@ impl PathTracer<'_> {
             // Next-event estimation.
             let u_light = s.next_1d();
             let u_light2 = s.next_2d();
-            // The numbers of the lights at infinity (their group's samples), drawn only
-            // at the first vertex of scenes that split (so the others draw what they drew
-            // before).
+            // The numbers of the lights at infinity (their group's samples, and the BSDF
+            // samples that look for them), drawn only at the first vertex of scenes that
+            // split (so the others draw what they drew before), as many as a glossy BSDF
+            // takes at any vertex (so that the layout of a pixel's numbers does not
+            // depend on the material); a vertex uses what its BSDF takes.
             let split = depth == 0 && scene.light_sampler.splits_groups();
-            let mut picks = [(None, (u_light, u_light2)); 1 + SKY_SAMPLES as usize];
+            let mut picks = [(None, (u_light, u_light2)); 1 + GLOSSY_SKY_SAMPLES as usize];
             let mut n_picks = 1;
+            let mut sky_dirs = [(0.0, Vec2::ZERO); GLOSSY_SKY_BSDF_SAMPLES as usize - 1];
+            let mut sky = SkySamples::ONE;
             if split {
                 picks[0].0 = Some(0);
-                for _ in 0..scene.light_sampler.samples_in(1) {
-                    picks[n_picks] = (Some(1), (s.next_1d(), s.next_2d()));
-                    n_picks += 1;
+                sky = scene.light_sampler.sky_samples(!bsdf.is_diffuse());
+                let most = scene.light_sampler.sky_samples(true);
+                for k in 0..most.light {
+                    let u = (s.next_1d(), s.next_2d());
+                    if k < sky.light {
+                        picks[n_picks] = (Some(1), u);
+                        n_picks += 1;
+                    }
+                }
+                for u in sky_dirs.iter_mut().take(most.bsdf as usize - 1) {
+                    *u = (s.next_1d(), s.next_2d());
                 }
             }
             // The reflecting side is read only by a selection at each point.
@@ -152,6 +176,21 @@ impl PathTracer<'_> {
                             &bsdf,
                             group,
                             u,
+                            sky,
+                        );
+                }
+                if sky.bsdf > 1 {
+                    let dirs = &sky_dirs[..sky.bsdf as usize - 1];
+                    l += beta
+                        * self.sky_by_bsdf(
+                            &mut rays,
+                            &it,
+                            Leaving::hit(&hit),
+                            &mut origins,
+                            &at,
+                            &bsdf,
+                            sky,
+                            dirs,
                         );
                 }
             }
@@ -185,6 +224,7 @@ impl PathTracer<'_> {
             prev_pdf = bs.pdf;
             prev = at;
             prev_split = split;
+            prev_sky = sky;
             depth += 1;
 
             // Russian roulette. Its number is drawn at every bounce (so the next vertex's
@@ -210,7 +250,8 @@ impl PathTracer<'_> {
 
     /// One light sample, with its MIS weight, for the reflected radiance at `it`; the
     /// shadow ray leaves from `origins`, the hit's (the surface `from`), and is counted in `rays`; `u_light`
-    /// picks the light (among `group`'s lights, or all for `None`) and `u` the point on it.
+    /// picks the light (among `group`'s lights, or all for `None`) and `u` the point on it;
+    /// `sky` is what the vertex gives the lights at infinity (for their MIS weights).
     #[inline]
     #[allow(clippy::too_many_arguments)]
     fn sample_direct(
@@ -223,6 +264,7 @@ impl PathTracer<'_> {
         bsdf: &Bsdf,
         group: Option<usize>,
         (u_light, u): (f32, Vec2),
+        sky: SkySamples,
     ) -> Rgb {
         let scene = self.scene;
         let strategy = self.settings.strategy;
@@ -258,25 +300,30 @@ impl PathTracer<'_> {
             }
             Rgb::splat(tr)
         };
-        // A group's `n` samples each count 1 / n, and their MIS weight counts n
-        // (Veach's multi-sample model); n is 1 unless the group takes several.
-        let n = group.map_or(1, |g| sampler.samples_in(g)) as f32;
+        // A group's `n` samples each count 1 / n, and their MIS weight counts n and the
+        // `nb` BSDF samples that look for the group's lights (Veach's multi-sample
+        // model); both are 1 unless the lights at infinity take several.
+        let (n, nb) = match group {
+            Some(1) => (sky.light as f32, sky.bsdf as f32),
+            _ => (1.0, 1.0),
+        };
         let pdf_light = n * (pmf * ls.pdf);
         let w = if ls.delta || strategy == Strategy::LightOnly {
             1.0
         } else {
-            power_heuristic(pdf_light, bsdf.pdf(ls.wi))
+            power_heuristic(pdf_light, nb * bsdf.pdf(ls.wi))
         };
         f * ls.li * (w / pdf_light) * through
     }
 
     /// The density with which light sampling at `from` finds direction `wi` towards
-    /// `target` on light `i`: within `i`'s group when it took one sample per group there
-    /// (`split`).
+    /// `target` on light `i`: within `i`'s group when it took samples per group there
+    /// (`split`), times their count (`sky` for the lights at infinity).
     #[inline]
-    fn pdf_light(
+    pub(super) fn pdf_light(
         &self,
         split: bool,
+        sky: SkySamples,
         from: &ShadingPoint,
         i: usize,
         wi: Vec3,
@@ -285,7 +332,7 @@ impl PathTracer<'_> {
         let scene = self.scene;
         if split {
             let sampler = &scene.light_sampler;
-            let n = sampler.samples_of_light(i) as f32;
+            let n = sampler.samples_of_light(i, sky) as f32;
             n * sampler.pdf_li_in(&scene.lights, from, i, wi, target)
         } else {
             (scene.light_sampler).pdf_li(&scene.lights, from, i, wi, target)

@@ -171,21 +171,32 @@ fn a_group_of_one_light_picks_it_with_probability_one() {
 }
 
 #[test]
-fn the_lights_at_infinity_take_two_samples_when_they_hold_an_environment_map() {
+fn the_lights_at_infinity_take_more_samples_when_they_hold_an_environment_map() {
     let sky = Light::ConstantEnv {
         radiance: Rgb::splat(0.1),
     };
+    // (light, BSDF) samples of the lights at infinity at a diffuse and a glossy vertex,
+    // and each light's light samples at the glossy one.
     let counts = |lights: &[Light]| {
         let s = LightSampler::new(lights, 1.0);
-        let per_light: Vec<u32> = (0..lights.len()).map(|i| s.samples_of_light(i)).collect();
-        ([s.samples_in(0), s.samples_in(1)], per_light)
+        let (d, g) = (s.sky_samples(false), s.sky_samples(true));
+        let per_light: Vec<u32> = (0..lights.len())
+            .map(|i| s.samples_of_light(i, g))
+            .collect();
+        ([(d.light, d.bsdf), (g.light, g.bsdf)], per_light)
     };
-    assert_eq!(counts(&[square(1.0, 5.0), env()]), ([1, 2], vec![1, 2]));
+    assert_eq!(
+        counts(&[square(1.0, 5.0), env()]),
+        ([(2, 1), (4, 2)], vec![1, 4])
+    );
     assert_eq!(
         counts(&[env(), sky.clone(), square(1.0, 5.0)]),
-        ([1, 2], vec![2, 2, 1])
+        ([(2, 1), (4, 2)], vec![4, 4, 1])
     );
-    // A constant sky, or no split: one sample.
-    assert_eq!(counts(&[square(1.0, 5.0), sky]), ([1, 1], vec![1, 1]));
-    assert_eq!(counts(&[env()]), ([1, 1], vec![1]));
+    // A constant sky, or no split: one sample of each.
+    assert_eq!(
+        counts(&[square(1.0, 5.0), sky]),
+        ([(1, 1), (1, 1)], vec![1, 1])
+    );
+    assert_eq!(counts(&[env()]), ([(1, 1), (1, 1)], vec![1]));
 }

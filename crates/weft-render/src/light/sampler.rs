@@ -36,8 +36,9 @@
 //! One pick among all lights adds the variance of the pick itself (a light picked with
 //! probability p counts 1/p times); in the default scene, a key light beside an
 //! environment with a sun, that was most of the image's error. Lights at infinity that
-//! hold an environment map take [`SKY_SAMPLES`] samples there
-//! ([`LightSampler::samples_in`]; the path tracer counts each 1 / n and weighs them by
+//! hold an environment map take [`SKY_SAMPLES`](groups::SKY_SAMPLES) samples there, and at a glossy BSDF
+//! [`GLOSSY_SKY_SAMPLES`] light samples and [`GLOSSY_SKY_BSDF_SAMPLES`] BSDF samples
+//! ([`LightSampler::sky_samples`]; the path tracer counts each 1 / n and weighs them by
 //! the multi-sample power heuristic).
 //!
 //! **One number for the pick and the sample.** In a scene with an environment map a
@@ -55,8 +56,8 @@ use crate::distribution::Distribution1D;
 use crate::math::luminance;
 
 mod groups;
-pub use groups::SKY_SAMPLES;
 use groups::group_of;
+pub use groups::{GLOSSY_SKY_BSDF_SAMPLES, GLOSSY_SKY_SAMPLES, SkySamples};
 
 /// The largest `f32` below 1.
 const ONE_BELOW: f32 = 1.0 - f32::EPSILON / 2.0;
@@ -158,8 +159,9 @@ pub struct LightSampler {
     only: Option<f32>,
     /// Whether both groups have lights with power, selected at each point.
     split: bool,
-    /// When split, the light samples each group takes ([`LightSampler::samples_in`]).
-    group_samples: [u32; 2],
+    /// Whether the scene splits and its lights at infinity hold an environment map, so
+    /// that they take more than one sample ([`LightSampler::sky_samples`]).
+    sky_map: bool,
 }
 
 /// The cosine bound over a cone of half-angle d around unit `w` (`cos_d`, `sin_d`) for
@@ -470,7 +472,7 @@ impl LightSampler {
         LightSampler {
             only: (lights.len() == 1).then(|| dist.discrete_pdf(0)),
             split,
-            group_samples: [1, if split && env_map { SKY_SAMPLES } else { 1 }],
+            sky_map: split && env_map,
             per_point,
             dist,
         }

@@ -90,6 +90,13 @@ impl<'a, 's> Bsdf<'a, 's> {
         })
     }
 
+    /// Whether the model is Lambertian (a glossy one gets more samples of the lights
+    /// at infinity at a path's first vertex, `LightSampler::sky_samples`).
+    #[inline]
+    pub fn is_diffuse(&self) -> bool {
+        matches!(self.bxdf, MaterialBxdf::Diffuse(_))
+    }
+
     /// The kinds of scattering.
     #[inline]
     pub fn flags(&self) -> BsdfFlags {

@@ -15,6 +15,34 @@ use crate::light::{Light, LightSample, LightTarget};
 /// more shadow ray and BSDF evaluation (a constant sky keeps one).
 pub const SKY_SAMPLES: u32 = 2;
 
+/// Light samples of the lights at infinity at such a vertex when its BSDF is glossy (not
+/// Lambertian): there the cloth's BSDF varies across the sun's disc and over the sky
+/// near its highlight, and the sky's samples at such vertices were most of the default
+/// image's remaining error (docs/performance.md).
+pub const GLOSSY_SKY_SAMPLES: u32 = 4;
+
+/// BSDF samples that look for the lights at infinity at such a vertex when its BSDF is
+/// glossy: the path continues with the first; the others only gather the lights at
+/// infinity they find (with a shadow ray).
+pub const GLOSSY_SKY_BSDF_SAMPLES: u32 = 2;
+
+/// What a vertex that takes light samples per group gives the lights at infinity: its
+/// light samples and its BSDF samples, each counted 1 / its count, and both counts in
+/// the multi-sample MIS weights.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SkySamples {
+    /// Light samples of the lights at infinity.
+    pub light: u32,
+    /// BSDF samples that gather the lights at infinity (the path's own is the first).
+    pub bsdf: u32,
+}
+
+impl SkySamples {
+    /// One of each: a vertex that does not split, or lights at infinity without an
+    /// environment map.
+    pub const ONE: SkySamples = SkySamples { light: 1, bsdf: 1 };
+}
+
 /// The group of a light: 1 for the lights at infinity (environments, directional
 /// lights), 0 for finite ones.
 pub(super) fn group_of(l: &Light) -> usize {
@@ -56,19 +84,31 @@ impl LightSampler {
         self.per_point.is_some()
     }
 
-    /// How many light samples `group` takes at a vertex that takes them per group (1 for
-    /// the finite lights, [`SKY_SAMPLES`] or 1 for the lights at infinity); each is
-    /// weighed by 1 / count, and the MIS weights count them (count times the density).
+    /// The samples the lights at infinity take at a vertex that takes light samples per
+    /// group, whose BSDF is `glossy` or not: with an environment map [`SKY_SAMPLES`] light
+    /// samples, or [`GLOSSY_SKY_SAMPLES`] and [`GLOSSY_SKY_BSDF_SAMPLES`] BSDF samples at a
+    /// glossy one; otherwise one of each. (The finite lights always take one.)
     #[inline]
-    pub fn samples_in(&self, group: usize) -> u32 {
-        self.group_samples[group]
+    pub fn sky_samples(&self, glossy: bool) -> SkySamples {
+        match (self.sky_map, glossy) {
+            (false, _) => SkySamples::ONE,
+            (true, false) => SkySamples {
+                light: SKY_SAMPLES,
+                bsdf: 1,
+            },
+            (true, true) => SkySamples {
+                light: GLOSSY_SKY_SAMPLES,
+                bsdf: GLOSSY_SKY_BSDF_SAMPLES,
+            },
+        }
     }
 
-    /// The light samples light `i`'s group takes at a vertex that takes them per group.
+    /// The light samples light `i`'s group takes at a vertex that took light samples per
+    /// group, `sky` of them for the lights at infinity (1 for a finite light).
     #[inline]
-    pub fn samples_of_light(&self, i: usize) -> u32 {
+    pub fn samples_of_light(&self, i: usize, sky: SkySamples) -> u32 {
         match &self.per_point {
-            Some(pp) if self.split => self.group_samples[pp.group[i]],
+            Some(pp) if self.split && pp.group[i] == 1 => sky.light,
             _ => 1,
         }
     }
