@@ -31,6 +31,7 @@ mod build;
 mod instances;
 mod leaving;
 mod median;
+mod packet;
 mod stats;
 mod traverse;
 mod triangle;
@@ -38,6 +39,7 @@ mod wide;
 
 pub(crate) use instances::{GroupAccel, Instance, Instances};
 pub(crate) use leaving::Leaving;
+pub(crate) use packet::{PacketScratch, PacketWidth};
 #[cfg(feature = "trav-stats")]
 pub use stats::{Outcome, TravStats, trav_stats};
 

@@ -57,6 +57,8 @@ mod light;
 mod material;
 mod math;
 mod mesh;
+#[cfg(any(test, feature = "ray-sets"))]
+pub mod ray_sets;
 mod renderer;
 mod rng;
 mod scene;

@@ -120,7 +120,7 @@ fn inner_boxes(src: &[CwBvhNode], boxes: &mut [[Aabb; 8]], k: usize) -> Aabb {
 pub(super) struct WideNode {
     /// Child planes: min x, max x, min y, max y, min z, max z, lane = child slot. An empty
     /// slot is obvhs's empty box (min `f32::MAX`, max `f32::MIN`), which no ray meets.
-    planes: [f32x8; 6],
+    pub(super) planes: [f32x8; 6],
     /// The bit index of each child slot in obvhs's hit mask before the ray's octant
     /// enters (`CwBvhNode::child_meta` as one little-endian word, low 5 bits per byte).
     index8: u64,
@@ -128,7 +128,7 @@ pub(super) struct WideNode {
     inner8: u64,
     /// Each child slot's hit bits (`child_meta >> 5`: one per triangle of a leaf, one
     /// for an inner child, none for an empty slot), four bits per slot.
-    slot_bits: u32,
+    pub(super) slot_bits: u32,
     /// Index of the first child node.
     pub(super) child_base_idx: u32,
     /// Index of the first primitive of the leaf children.
@@ -142,14 +142,14 @@ pub(super) struct WideNode {
 pub(super) struct BoxRay {
     /// Scale of each plane: min x, max x, min y, max y, min z, max z (the near plane's
     /// scale for the plane the ray enters a slab by, the far plane's for the other).
-    scale: [f32x8; 6],
+    pub(super) scale: [f32x8; 6],
     /// Offset of each plane, in the same order: `t = plane * scale - offset`.
-    offset: [f32x8; 6],
+    pub(super) offset: [f32x8; 6],
 }
 
 /// The least entry distance of the box test: 0, where obvhs's test has 1e-4 (which skips
 /// a box the ray leaves before 1e-4, and with it a triangle hit nearer than that).
-const BOX_T_MIN: f32 = 0.0;
+pub(super) const BOX_T_MIN: f32 = 0.0;
 
 /// The relative widening of each slab's entry and exit distances (2^-16): far above the
 /// rounding of the test (a few units of 2^-24) and of the triangle test's distance.
@@ -372,7 +372,7 @@ impl WideNode {
     /// The bit index of each child slot in obvhs's hit mask for a ray of octant code
     /// `oct_inv4`, one byte per slot (`CwBvhNode::get_child_and_index_bits`).
     #[inline(always)]
-    fn bit_index8(&self, oct_inv4: u32) -> u64 {
+    pub(super) fn bit_index8(&self, oct_inv4: u32) -> u64 {
         let mut oct_inv8 = u64::from(oct_inv4);
         oct_inv8 |= oct_inv8 << 32;
         self.index8 ^ (oct_inv8 & self.inner8)
