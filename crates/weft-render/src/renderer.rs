@@ -15,6 +15,7 @@ use glam::Vec2;
 use rayon::prelude::*;
 use weft_core::mix64;
 
+use crate::accel::{PacketWidth, TriHit};
 use crate::channels::channel_names;
 use crate::error::RenderError;
 use crate::film::{Film, FilmTile, Image, Reconstruction, Region, SplatWindow};
@@ -23,6 +24,10 @@ use crate::rng::SampleStream;
 use crate::scene::Scene;
 use crate::settings::{Output, RenderSettings};
 use crate::{Ray, Rgb};
+
+mod first_hits;
+
+use first_hits::FirstHits;
 
 /// Figures from one pass (or a sum of passes).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -66,6 +71,11 @@ pub struct Renderer<'a> {
     settings: RenderSettings,
     pool: rayon::ThreadPool,
     stream_seed: u64,
+    /// The packet width camera rays are traced in first, a tile's at a time (the first
+    /// stage of a wavefront, `accel/packet.rs`), where it pays: with AVX-512 and a
+    /// radiance render. `None`: each path traces its own camera ray. Either way the same
+    /// hits, so the same image.
+    first_hits: Option<PacketWidth>,
 }
 
 impl<'a> Renderer<'a> {
@@ -89,6 +99,9 @@ impl<'a> Renderer<'a> {
             settings: settings.clone(),
             pool,
             stream_seed: stream_seed(settings.seed, settings.seed_offset),
+            first_hits: (settings.output == Output::Radiance
+                && PacketWidth::best() == PacketWidth::Avx512)
+                .then_some(PacketWidth::Avx512),
         })
     }
 
@@ -174,17 +187,33 @@ impl<'a> Renderer<'a> {
     /// already drawn for the point. The one definition every tile loop uses.
     #[inline(always)]
     fn trace(&self, pt: &mut PathTracer<'_>, film: Vec2, s: &mut SampleStream) -> (Ray, Rgb) {
-        let settings = &self.settings;
         let u_lens = s.next_2d();
-        let ray = self.scene.camera.ray(film, settings.resolution, u_lens);
-        let l = match settings.output {
+        let ray = self
+            .scene
+            .camera
+            .ray(film, self.settings.resolution, u_lens);
+        (ray, self.trace_from(pt, ray, film, u_lens, None, s))
+    }
+
+    /// The radiance (or debug value) of camera ray `ray` from film point `film` and lens
+    /// numbers `u_lens`; `first`, its hit when found already ([`FirstHits`]).
+    #[inline(always)]
+    fn trace_from(
+        &self,
+        pt: &mut PathTracer<'_>,
+        ray: Ray,
+        film: Vec2,
+        u_lens: Vec2,
+        first: Option<Option<TriHit>>,
+        s: &mut SampleStream,
+    ) -> Rgb {
+        match self.settings.output {
             Output::Radiance => {
                 let diff = pt.camera_differential(&ray, film, u_lens);
-                pt.li(ray, diff, s)
+                pt.li(ray, first, diff, s)
             }
             _ => pt.debug(ray),
-        };
-        (ray, l)
+        }
     }
 
     /// The stream of sample `index` of pixel (x, y).
@@ -219,20 +248,40 @@ impl<'a> Renderer<'a> {
         let k = tile.extra.len() / tile.pixels.len().max(1);
         let mut window =
             SplatWindow::new(self.settings.filter, tile.rect, self.settings.resolution, k);
+        let mut first = self.first_hits.map(FirstHits::new);
+        if let Some(first) = &mut first {
+            first.set(window.pixels().map(|(x, y)| (x, y, lo)));
+        }
         for index in lo..target {
             if abort.load(Ordering::Relaxed) {
                 stats.aborted = true;
                 break;
             }
-            window.take(|x, y, values| {
-                let mut s = self.stream(x, y, index);
-                let film = Vec2::new(x as f32, y as f32) + s.next_2d();
-                let (ray, l) = self.trace(&mut pt, film, &mut s);
-                if k > 0 {
-                    pt.channel_values(&ray, l, values);
-                }
-                (film, l)
-            });
+            if let Some(first) = &mut first {
+                // The camera rays of this index first, in packets; then each path from
+                // its hit, in the same order.
+                first.set_index(index);
+                first.trace(self, |x, y, s| Vec2::new(x as f32, y as f32) + s.next_2d());
+                let mut j = 0;
+                window.take(|_, _, values| {
+                    let (ray, film, l) = first.path(self, &mut pt, j);
+                    j += 1;
+                    if k > 0 {
+                        pt.channel_values(&ray, l, values);
+                    }
+                    (film, l)
+                });
+            } else {
+                window.take(|x, y, values| {
+                    let mut s = self.stream(x, y, index);
+                    let film = Vec2::new(x as f32, y as f32) + s.next_2d();
+                    let (ray, l) = self.trace(&mut pt, film, &mut s);
+                    if k > 0 {
+                        pt.channel_values(&ray, l, values);
+                    }
+                    (film, l)
+                });
+            }
             let taken = window.gather(tile, index);
             stats.samples += taken.samples;
             stats.dropped += taken.dropped;
@@ -243,6 +292,9 @@ impl<'a> Renderer<'a> {
 
     /// Bring one tile's pixels to `target` samples under a box filter.
     fn render_tile(&self, tile: &mut FilmTile, target: u32, abort: &AtomicBool) -> PassStats {
+        if let Some(width) = self.first_hits {
+            return self.render_tile_first(tile, target, abort, width);
+        }
         let scene = self.scene;
         let settings = &self.settings;
         let mut pt = PathTracer::new(scene, settings);
@@ -267,6 +319,63 @@ impl<'a> Renderer<'a> {
                 }
                 stats.samples += 1;
             }
+        }
+        stats.rays = pt.rays;
+        stats
+    }
+
+    /// [`Renderer::render_tile`] with the camera rays of a few pixels at a time traced
+    /// first, in packets of `width` ([`FirstHits`]): groups of consecutive pixels with at
+    /// least 64 samples to take together (all of a pixel's), the abort checked between
+    /// groups. Each pixel's samples are added in index order, as there.
+    fn render_tile_first(
+        &self,
+        tile: &mut FilmTile,
+        target: u32,
+        abort: &AtomicBool,
+        width: PacketWidth,
+    ) -> PassStats {
+        let mut pt = PathTracer::new(self.scene, &self.settings);
+        let mut first = FirstHits::new(width);
+        let mut stats = PassStats::default();
+        let tw = tile.rect.width();
+        let (x0, y0) = (tile.rect.x0, tile.rect.y0);
+        let n = tile.pixels.len();
+        let mut g = 0;
+        while g < n {
+            if abort.load(Ordering::Relaxed) {
+                stats.aborted = true;
+                break;
+            }
+            let (mut end, mut count) = (g, 0);
+            while end < n && count < 64 {
+                count += target.saturating_sub(tile.pixels[end].taken());
+                end += 1;
+            }
+            let pixels = &tile.pixels;
+            first.set((g..end).flat_map(|i| {
+                let (x, y) = (x0 + i as u32 % tw, y0 + i as u32 / tw);
+                (pixels[i].taken()..target).map(move |index| (x, y, index))
+            }));
+            let filter = self.settings.filter;
+            first.trace(self, |x, y, s| {
+                Vec2::new(x as f32 + 0.5, y as f32 + 0.5) + filter.box_offset(s.next_2d())
+            });
+            let mut j = 0;
+            for acc in &mut tile.pixels[g..end] {
+                for _ in acc.taken()..target {
+                    let (_, _, l) = first.path(self, &mut pt, j);
+                    j += 1;
+                    if l.is_finite() {
+                        acc.add(l);
+                    } else {
+                        acc.drop_sample();
+                        stats.dropped += 1;
+                    }
+                    stats.samples += 1;
+                }
+            }
+            g = end;
         }
         stats.rays = pt.rays;
         stats

@@ -27,14 +27,15 @@ use weft_core::Ray;
 
 use super::triangle::{RayShear, TriRecord, TriangleIntersection, dominant_axis};
 use super::wide::{BOX_T_MIN, BoxRay, WideBvh, WideNode};
-use super::{Bvh, NO_INSTANCE, TriHit, octant_inv4, positive_zeros};
+use super::{Bvh, Leaving, NO_INSTANCE, TriHit, octant_inv4, positive_zeros};
 
 /// The most rays in one packet (AVX-512's lanes).
 pub(crate) const MAX_LANES: usize = 16;
 
 /// Reusable state of packet queries (the traversal stack), and counts of the work done,
-/// for measuring lane occupancy.
+/// for measuring lane occupancy (read by the ray sets only).
 #[derive(Debug, Default)]
+#[cfg_attr(not(any(test, feature = "ray-sets")), allow(dead_code))]
 pub(crate) struct PacketScratch {
     stack: Vec<(u32, u32)>,
     order: Vec<u32>,
@@ -246,11 +247,10 @@ struct Packet {
 }
 
 impl Packet {
-    /// The packet of `rays[i]` for the indices `idx` (at most [`MAX_LANES`]), skipping
-    /// `skip[i]`.
-    #[inline(always)]
-    fn new(rays: &[Ray], skip: &[u32], idx: &[u32]) -> Packet {
-        let mut p = Packet {
+    /// An empty packet, to be filled by [`Packet::fill`] (one per batch of packets, so
+    /// that the 1.7 KB are not copied per packet).
+    fn empty() -> Packet {
+        Packet {
             rays: PacketRays {
                 scale: [[0.0; MAX_LANES]; 6],
                 offset: [[0.0; MAX_LANES]; 6],
@@ -260,8 +260,17 @@ impl Packet {
             skip: [u32::MAX; MAX_LANES],
             best: [None; MAX_LANES],
             alive: 0,
-        };
+        }
+    }
+
+    /// This packet for `rays[i]` of the indices `idx` (at most [`MAX_LANES`]), skipping
+    /// `skip[i]`; the lanes past `idx.len()` keep what they held but are not alive.
+    #[inline(always)]
+    fn fill(&mut self, rays: &[Ray], skip: &[u32], idx: &[u32]) {
+        let p = self;
+        p.alive = 0;
         for (r, &i) in idx.iter().enumerate() {
+            p.best[r] = None;
             let ray = &rays[i as usize];
             let d = positive_zeros(ray.d);
             let o = Vec3A::from(ray.o);
@@ -275,10 +284,9 @@ impl Packet {
                 p.rays.offset[k][r] = b.offset[k].as_array_ref()[0];
             }
             p.rays.t_max[r] = ray.t_max;
-            p.skip[r] = skip[i as usize];
+            p.skip[r] = skip.get(i as usize).copied().unwrap_or(Leaving::NO_SLOT);
             p.alive |= 1 << r;
         }
-        p
     }
 }
 
@@ -410,9 +418,10 @@ fn closest_many<T: PacketTest>(
         order[fill[(o & 7) as usize]] = i as u32;
         fill[(o & 7) as usize] += 1;
     }
+    let mut p = Packet::empty();
     for k in 0..8 {
         for idx in order[starts[k]..starts[k + 1]].chunks(T::LANES) {
-            let mut p = Packet::new(rays, skip, idx);
+            p.fill(rays, skip, idx);
             scratch.packets += 1;
             if p.alive != 0 {
                 let oct = octs[idx[0] as usize];
@@ -444,11 +453,12 @@ fn occluded_many<T: PacketTest>(
     out: &mut [bool],
     scratch: &mut PacketScratch,
 ) {
+    let mut p = Packet::empty();
     for start in (0..rays.len()).step_by(T::LANES) {
         let n = T::LANES.min(rays.len() - start);
         let all: [u32; MAX_LANES] = std::array::from_fn(|r| (start + r) as u32);
         let idx = &all[..n];
-        let mut p = Packet::new(rays, skip, idx);
+        p.fill(rays, skip, idx);
         let started = p.alive;
         scratch.packets += 1;
         if p.alive != 0 {
@@ -525,8 +535,8 @@ impl<T: PacketTest> pulp::NullaryFnOnce for Many<'_, T> {
 }
 
 impl Bvh {
-    /// [`Bvh::intersect_skipping`] of every ray, `rays[i]` skipping `skip[i]`, into
-    /// `out[i]`, in packets of `width`'s lanes (one octant per packet): the same hits, bit
+    /// [`Bvh::intersect_skipping`] of every ray, `rays[i]` skipping `skip[i]` (nothing
+    /// when `skip` is empty), into `out[i]`, in packets of `width`'s lanes (one octant per packet): the same hits, bit
     /// for bit.
     pub(crate) fn intersect_packets(
         &self,
@@ -536,7 +546,7 @@ impl Bvh {
         out: &mut [Option<TriHit>],
         scratch: &mut PacketScratch,
     ) {
-        assert!(rays.len() == skip.len() && rays.len() == out.len());
+        assert!((skip.is_empty() || rays.len() == skip.len()) && rays.len() == out.len());
         let Some(wide) = self.bvh.as_ref() else {
             out.fill(None);
             return;
@@ -545,6 +555,8 @@ impl Bvh {
     }
 
     /// [`Bvh::occluded_skipping`] of every ray into `out`, in packets of `width`'s lanes.
+    /// (Measured by the ray sets; the renderer's shadow rays are not traced in packets.)
+    #[cfg_attr(not(any(test, feature = "ray-sets")), allow(dead_code))]
     pub(crate) fn occluded_packets(
         &self,
         width: PacketWidth,
