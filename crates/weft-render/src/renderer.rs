@@ -262,26 +262,34 @@ impl<'a> Renderer<'a> {
                 // its hit, in the same order.
                 first.set_index(index);
                 first.trace(self, |x, y, s| Vec2::new(x as f32, y as f32) + s.next_2d());
-                let mut j = 0;
-                window.take(|_, _, values| {
-                    let (ray, film, l) = first.path(self, &mut pt, j);
-                    j += 1;
-                    if k > 0 {
-                        pt.channel_values(&ray, l, values);
-                    }
-                    (film, l)
-                });
-            } else {
-                window.take(|x, y, values| {
-                    let mut s = self.stream(x, y, index);
-                    let film = Vec2::new(x as f32, y as f32) + s.next_2d();
-                    let (ray, l) = self.trace(&mut pt, film, &mut s);
-                    if k > 0 {
-                        pt.channel_values(&ray, l, values);
-                    }
-                    (film, l)
-                });
             }
+            let mut j = 0;
+            window.take(|x, y, values| {
+                // One path (and one inlined `li`) for both ways, so the loop compiles as
+                // it did: with two, the light sampling was left out of line (+6% on the
+                // Cornell box).
+                let (ray, film, u_lens, hit, mut s) = match &mut first {
+                    Some(first) => {
+                        j += 1;
+                        first.sample(j - 1)
+                    }
+                    None => {
+                        let mut s = self.stream(x, y, index);
+                        let film = Vec2::new(x as f32, y as f32) + s.next_2d();
+                        let u_lens = s.next_2d();
+                        let ray = self
+                            .scene
+                            .camera
+                            .ray(film, self.settings.resolution, u_lens);
+                        (ray, film, u_lens, None, s)
+                    }
+                };
+                let l = self.trace_from(&mut pt, ray, film, u_lens, hit, &mut s);
+                if k > 0 {
+                    pt.channel_values(&ray, l, values);
+                }
+                (film, l)
+            });
             let taken = window.gather(tile, index);
             stats.samples += taken.samples;
             stats.dropped += taken.dropped;
@@ -364,7 +372,8 @@ impl<'a> Renderer<'a> {
             let mut j = 0;
             for acc in &mut tile.pixels[g..end] {
                 for _ in acc.taken()..target {
-                    let (_, _, l) = first.path(self, &mut pt, j);
+                    let (ray, film, u_lens, hit, mut s) = first.sample(j);
+                    let l = self.trace_from(&mut pt, ray, film, u_lens, hit, &mut s);
                     j += 1;
                     if l.is_finite() {
                         acc.add(l);

@@ -8,9 +8,7 @@ use glam::Vec2;
 use weft_core::Ray;
 
 use super::Renderer;
-use crate::Rgb;
 use crate::accel::{PacketScratch, PacketWidth, TriHit};
-use crate::integrator::PathTracer;
 use crate::rng::SampleStream;
 
 /// The camera rays of some samples and their hits.
@@ -108,18 +106,20 @@ impl FirstHits {
         }
     }
 
-    /// The path of sample `j` (in the order of [`FirstHits::set`]) from its camera ray's
-    /// hit: the camera ray, its film point and the radiance.
+    /// Sample `j` (in the order of [`FirstHits::set`]): its camera ray, film point, lens
+    /// numbers, the ray's hit and its stream after those numbers (a copy, so that the path
+    /// keeps it in registers as before).
     #[inline(always)]
-    pub(super) fn path(
-        &mut self,
-        r: &Renderer<'_>,
-        pt: &mut PathTracer<'_>,
+    pub(super) fn sample(
+        &self,
         j: usize,
-    ) -> (Ray, Vec2, Rgb) {
-        let (ray, film) = (self.rays[j], self.films[j]);
-        let first = Some(self.hits[j]);
-        let l = r.trace_from(pt, ray, film, self.lens[j], first, &mut self.streams[j]);
-        (ray, film, l)
+    ) -> (Ray, Vec2, Vec2, Option<Option<TriHit>>, SampleStream) {
+        (
+            self.rays[j],
+            self.films[j],
+            self.lens[j],
+            Some(self.hits[j]),
+            self.streams[j].clone(),
+        )
     }
 }
