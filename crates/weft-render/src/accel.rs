@@ -31,6 +31,9 @@ mod build;
 mod instances;
 mod leaving;
 mod median;
+// Packet queries: measured against the single-ray ones by the ray sets (docs/performance.md,
+// "Packets"); the renderer does not use them (its camera rays in packets did not pay).
+#[cfg(any(test, feature = "ray-sets"))]
 mod packet;
 mod stats;
 mod traverse;
@@ -39,6 +42,7 @@ mod wide;
 
 pub(crate) use instances::{GroupAccel, Instance, Instances};
 pub(crate) use leaving::Leaving;
+#[cfg(any(test, feature = "ray-sets"))]
 pub(crate) use packet::{PacketScratch, PacketWidth};
 #[cfg(feature = "trav-stats")]
 pub use stats::{Outcome, TravStats, trav_stats};

@@ -15,7 +15,6 @@ use glam::Vec2;
 use rayon::prelude::*;
 use weft_core::mix64;
 
-use crate::accel::{PacketWidth, TriHit};
 use crate::channels::channel_names;
 use crate::error::RenderError;
 use crate::film::{Film, FilmTile, Image, Reconstruction, Region, SplatWindow};
@@ -24,10 +23,6 @@ use crate::rng::SampleStream;
 use crate::scene::Scene;
 use crate::settings::{Output, RenderSettings};
 use crate::{Ray, Rgb};
-
-mod first_hits;
-
-use first_hits::FirstHits;
 
 /// Figures from one pass (or a sum of passes).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -71,11 +66,6 @@ pub struct Renderer<'a> {
     settings: RenderSettings,
     pool: rayon::ThreadPool,
     stream_seed: u64,
-    /// The packet width camera rays are traced in first, a tile's at a time (the first
-    /// stage of a wavefront, `accel/packet.rs`), where it pays: with AVX-512 and a
-    /// radiance render. `None`: each path traces its own camera ray. Either way the same
-    /// hits, so the same image.
-    first_hits: Option<PacketWidth>,
 }
 
 impl<'a> Renderer<'a> {
@@ -99,9 +89,6 @@ impl<'a> Renderer<'a> {
             settings: settings.clone(),
             pool,
             stream_seed: stream_seed(settings.seed, settings.seed_offset),
-            first_hits: (settings.output == Output::Radiance
-                && PacketWidth::best() == PacketWidth::Avx512)
-                .then_some(PacketWidth::Avx512),
         })
     }
 
@@ -187,33 +174,17 @@ impl<'a> Renderer<'a> {
     /// already drawn for the point. The one definition every tile loop uses.
     #[inline(always)]
     fn trace(&self, pt: &mut PathTracer<'_>, film: Vec2, s: &mut SampleStream) -> (Ray, Rgb) {
+        let settings = &self.settings;
         let u_lens = s.next_2d();
-        let ray = self
-            .scene
-            .camera
-            .ray(film, self.settings.resolution, u_lens);
-        (ray, self.trace_from(pt, ray, film, u_lens, None, s))
-    }
-
-    /// The radiance (or debug value) of camera ray `ray` from film point `film` and lens
-    /// numbers `u_lens`; `first`, its hit when found already ([`FirstHits`]).
-    #[inline(always)]
-    fn trace_from(
-        &self,
-        pt: &mut PathTracer<'_>,
-        ray: Ray,
-        film: Vec2,
-        u_lens: Vec2,
-        first: Option<Option<TriHit>>,
-        s: &mut SampleStream,
-    ) -> Rgb {
-        match self.settings.output {
+        let ray = self.scene.camera.ray(film, settings.resolution, u_lens);
+        let l = match settings.output {
             Output::Radiance => {
                 let diff = pt.camera_differential(&ray, film, u_lens);
-                pt.li(ray, first, diff, s)
+                pt.li(ray, diff, s)
             }
             _ => pt.debug(ray),
-        }
+        };
+        (ray, l)
     }
 
     /// The stream of sample `index` of pixel (x, y).
@@ -248,43 +219,15 @@ impl<'a> Renderer<'a> {
         let k = tile.extra.len() / tile.pixels.len().max(1);
         let mut window =
             SplatWindow::new(self.settings.filter, tile.rect, self.settings.resolution, k);
-        let mut first = self.first_hits.map(FirstHits::new);
-        if let Some(first) = &mut first {
-            first.set(window.pixels().map(|(x, y)| (x, y, lo)));
-        }
         for index in lo..target {
             if abort.load(Ordering::Relaxed) {
                 stats.aborted = true;
                 break;
             }
-            if let Some(first) = &mut first {
-                // The camera rays of this index first, in packets; then each path from
-                // its hit, in the same order.
-                first.set_index(index);
-                first.trace(self, |x, y, s| Vec2::new(x as f32, y as f32) + s.next_2d());
-            }
-            let mut j = 0;
             window.take(|x, y, values| {
-                // One path (and one inlined `li`) for both ways, so the loop compiles as
-                // it did: with two, the light sampling was left out of line (+6% on the
-                // Cornell box).
-                let (ray, film, u_lens, hit, mut s) = match &mut first {
-                    Some(first) => {
-                        j += 1;
-                        first.sample(j - 1)
-                    }
-                    None => {
-                        let mut s = self.stream(x, y, index);
-                        let film = Vec2::new(x as f32, y as f32) + s.next_2d();
-                        let u_lens = s.next_2d();
-                        let ray = self
-                            .scene
-                            .camera
-                            .ray(film, self.settings.resolution, u_lens);
-                        (ray, film, u_lens, None, s)
-                    }
-                };
-                let l = self.trace_from(&mut pt, ray, film, u_lens, hit, &mut s);
+                let mut s = self.stream(x, y, index);
+                let film = Vec2::new(x as f32, y as f32) + s.next_2d();
+                let (ray, l) = self.trace(&mut pt, film, &mut s);
                 if k > 0 {
                     pt.channel_values(&ray, l, values);
                 }
@@ -300,9 +243,6 @@ impl<'a> Renderer<'a> {
 
     /// Bring one tile's pixels to `target` samples under a box filter.
     fn render_tile(&self, tile: &mut FilmTile, target: u32, abort: &AtomicBool) -> PassStats {
-        if let Some(width) = self.first_hits {
-            return self.render_tile_first(tile, target, abort, width);
-        }
         let scene = self.scene;
         let settings = &self.settings;
         let mut pt = PathTracer::new(scene, settings);
@@ -327,64 +267,6 @@ impl<'a> Renderer<'a> {
                 }
                 stats.samples += 1;
             }
-        }
-        stats.rays = pt.rays;
-        stats
-    }
-
-    /// [`Renderer::render_tile`] with the camera rays of a few pixels at a time traced
-    /// first, in packets of `width` ([`FirstHits`]): groups of consecutive pixels with at
-    /// least 64 samples to take together (all of a pixel's), the abort checked between
-    /// groups. Each pixel's samples are added in index order, as there.
-    fn render_tile_first(
-        &self,
-        tile: &mut FilmTile,
-        target: u32,
-        abort: &AtomicBool,
-        width: PacketWidth,
-    ) -> PassStats {
-        let mut pt = PathTracer::new(self.scene, &self.settings);
-        let mut first = FirstHits::new(width);
-        let mut stats = PassStats::default();
-        let tw = tile.rect.width();
-        let (x0, y0) = (tile.rect.x0, tile.rect.y0);
-        let n = tile.pixels.len();
-        let mut g = 0;
-        while g < n {
-            if abort.load(Ordering::Relaxed) {
-                stats.aborted = true;
-                break;
-            }
-            let (mut end, mut count) = (g, 0);
-            while end < n && count < 64 {
-                count += target.saturating_sub(tile.pixels[end].taken());
-                end += 1;
-            }
-            let pixels = &tile.pixels;
-            first.set((g..end).flat_map(|i| {
-                let (x, y) = (x0 + i as u32 % tw, y0 + i as u32 / tw);
-                (pixels[i].taken()..target).map(move |index| (x, y, index))
-            }));
-            let filter = self.settings.filter;
-            first.trace(self, |x, y, s| {
-                Vec2::new(x as f32 + 0.5, y as f32 + 0.5) + filter.box_offset(s.next_2d())
-            });
-            let mut j = 0;
-            for acc in &mut tile.pixels[g..end] {
-                for _ in acc.taken()..target {
-                    let (ray, film, u_lens, hit, mut s) = first.sample(j);
-                    let l = self.trace_from(&mut pt, ray, film, u_lens, hit, &mut s);
-                    j += 1;
-                    if l.is_finite() {
-                        acc.add(l);
-                    } else {
-                        acc.drop_sample();
-                        stats.dropped += 1;
-                    }
-                    stats.samples += 1;
-                }
-            }
-            g = end;
         }
         stats.rays = pt.rays;
         stats

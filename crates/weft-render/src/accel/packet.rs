@@ -33,9 +33,8 @@ use super::{Bvh, Leaving, NO_INSTANCE, TriHit, octant_inv4, positive_zeros};
 pub(crate) const MAX_LANES: usize = 16;
 
 /// Reusable state of packet queries (the traversal stack), and counts of the work done,
-/// for measuring lane occupancy (read by the ray sets only).
+/// for measuring lane occupancy.
 #[derive(Debug, Default)]
-#[cfg_attr(not(any(test, feature = "ray-sets")), allow(dead_code))]
 pub(crate) struct PacketScratch {
     stack: Vec<(u32, u32)>,
     order: Vec<u32>,
@@ -484,6 +483,7 @@ pub(crate) enum PacketWidth {
 
 impl PacketWidth {
     /// The widest this processor has.
+    #[cfg(test)]
     pub(crate) fn best() -> PacketWidth {
         #[cfg(target_arch = "x86_64")]
         {
@@ -555,8 +555,6 @@ impl Bvh {
     }
 
     /// [`Bvh::occluded_skipping`] of every ray into `out`, in packets of `width`'s lanes.
-    /// (Measured by the ray sets; the renderer's shadow rays are not traced in packets.)
-    #[cfg_attr(not(any(test, feature = "ray-sets")), allow(dead_code))]
     pub(crate) fn occluded_packets(
         &self,
         width: PacketWidth,

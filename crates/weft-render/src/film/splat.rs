@@ -172,12 +172,6 @@ impl SplatWindow {
         self.weigh_any(Scalar);
     }
 
-    /// The pixels (x, y) whose samples [`SplatWindow::take`] asks for, in its order.
-    pub(crate) fn pixels(&self) -> impl Iterator<Item = (u32, u32)> + use<'_> {
-        self.inside()
-            .map(|(row, col)| ((self.x0 + col as i64) as u32, (self.y0 + row as i64) as u32))
-    }
-
     /// The window's rows and columns inside the image (the others stay zero).
     fn inside_ranges(&self) -> (std::ops::Range<usize>, std::ops::Range<usize>) {
         let (rw, rh) = (self.resolution.0 as i64, self.resolution.1 as i64);

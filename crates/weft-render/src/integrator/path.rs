@@ -13,7 +13,7 @@ use weft_core::{Ray, power_heuristic};
 
 use super::PathTracer;
 use crate::Rgb;
-use crate::accel::{Leaving, TriHit};
+use crate::accel::Leaving;
 use crate::differential::RayDifferential;
 use crate::interaction::{Interaction, RayOrigins};
 use crate::light::{LightTarget, SKY_SAMPLES, ShadingPoint};
@@ -32,12 +32,10 @@ impl PathTracer<'_> {
     // data references and branch misses when it is called). `#[inline]` alone left it
     // out of line (its prologue and the call cost 1.2 M instructions on the bench box).
     #[inline(always)]
-    /// `diff` is the camera ray's differentials, when the scene has a woven cloth;
-    /// `first`, the camera ray's hit when it was found already (in a packet of camera rays).
+    /// `diff` is the camera ray's differentials, when the scene has a woven cloth.
     pub(crate) fn li(
         &mut self,
         mut ray: Ray,
-        mut first: Option<Option<TriHit>>,
         mut diff: Option<RayDifferential>,
         s: &mut SampleStream,
     ) -> Rgb {
@@ -63,8 +61,7 @@ impl PathTracer<'_> {
         let hide = self.settings.hide_emitters;
         loop {
             rays += 1;
-            let found = first.take().unwrap_or_else(|| scene.intersect(&ray, from));
-            let Some(hit) = found else {
+            let Some(hit) = scene.intersect(&ray, from) else {
                 // Escaped: environment lights.
                 if hide && depth == 0 {
                     break;

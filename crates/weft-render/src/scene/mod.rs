@@ -5,9 +5,7 @@ use glam::{Affine3A, Vec2, Vec3, Vec3A};
 use weft_core::{Frame, Ray};
 
 use crate::Rgb;
-use crate::accel::{
-    Bvh, GroupAccel, Instance, Instances, Leaving, NO_INSTANCE, PacketScratch, PacketWidth, TriHit,
-};
+use crate::accel::{Bvh, GroupAccel, Instance, Instances, Leaving, NO_INSTANCE, TriHit};
 use crate::camera::Camera;
 use crate::interaction::Interaction;
 use crate::light::{AreaLight, Emission, Light, LightSampler};
@@ -444,24 +442,6 @@ impl Scene {
         match &self.instances {
             None => hit,
             Some(inst) => inst.intersect(ray, from, hit),
-        }
-    }
-
-    /// [`Scene::intersect`] of rays that leave no surface (camera rays) into `out`, the
-    /// scene's own triangles in packets of `width` (`accel/packet.rs`): the same hits, bit
-    /// for bit.
-    pub(crate) fn intersect_packets(
-        &self,
-        width: PacketWidth,
-        rays: &[Ray],
-        out: &mut [Option<TriHit>],
-        scratch: &mut PacketScratch,
-    ) {
-        self.bvh.intersect_packets(width, rays, &[], out, scratch);
-        if let Some(inst) = &self.instances {
-            for (hit, ray) in out.iter_mut().zip(rays) {
-                *hit = inst.intersect(ray, Leaving::NONE, *hit);
-            }
         }
     }
 

@@ -6,12 +6,16 @@ use crate::accel::Leaving;
 use crate::mesh::Mesh;
 
 /// A room of walls (the inside of a cube), a drape and a small cube in it: flat walls
-/// whose two triangles share a box, shared edges, many small triangles.
+/// whose two triangles share a box, shared edges, many small triangles; and the drape
+/// twice more, the same triangles, so that many rays meet two or three at exactly the same
+/// distance (the hit is the one tested first).
 fn tris() -> Vec<[Vec3; 3]> {
     let room = Mesh::cube(4.0).flip();
     let drape = Mesh::drape(2.0, 0.8, 20);
     let cube = Mesh::cube(0.5).transformed(Affine3A::from_translation(Vec3::new(0.7, 0.3, -0.5)));
-    room.merge(&drape).merge(&cube).triangle_corners()
+    let twin = Mesh::drape(2.0, 0.8, 20);
+    let room = room.merge(&drape).merge(&cube).merge(&twin).merge(&drape);
+    room.triangle_corners()
 }
 
 /// A direction from the sphere, now and then with zero (or negative zero) components.
