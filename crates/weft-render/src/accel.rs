@@ -13,7 +13,8 @@
 //! builder where PLOC degrades), `wide` (the node layout and the ray-node test),
 //! `traverse` (the traversal loop), `triangle` (the ray-triangle test), `instances` (the
 //! top level of instancing: a tree over placed copies of groups, each group with its own
-//! [`Bvh`]), `leaving` (the surface a ray leaves, whose triangle test a query skips).
+//! [`Bvh`]), `leaving` (the surface a ray leaves, whose triangle test a query skips),
+//! `twins` (the other half of a flat quad, skipped with it).
 
 use std::time::{Duration, Instant};
 
@@ -34,6 +35,7 @@ mod median;
 mod stats;
 mod traverse;
 mod triangle;
+mod twins;
 mod wide;
 
 pub(crate) use instances::{GroupAccel, Instance, Instances};
@@ -75,12 +77,19 @@ pub struct Bvh {
     tris: Vec<TriRecord>,
     /// The global triangle index of each of `tris` (read only for the closest hit).
     prims: Vec<u32>,
+    /// The twin of each of `tris` (`twins`: the slot of the triangle of its leaf group in
+    /// its plane exactly, sharing an edge, or [`Leaving::NO_SLOT`]), skipped with it.
+    twins: Vec<u32>,
     /// Wall-clock time the build took (triangle setup included).
     pub build_time: Duration,
     /// The AVX2 token when this CPU has it: queries then run in AVX2 code (one dispatch
     /// per query, not per node).
     #[cfg(target_arch = "x86_64")]
     v3: Option<pulp::x86::V3>,
+    /// The AVX-512 token when this CPU has it (which then also has AVX2): queries then run
+    /// in AVX-512 code, the node test with 32 vector registers and a mask compare.
+    #[cfg(target_arch = "x86_64")]
+    v4: Option<pulp::x86::V4>,
 }
 
 impl Bvh {
@@ -108,9 +117,12 @@ impl Bvh {
                 bvh: None,
                 tris: Vec::new(),
                 prims: Vec::new(),
+                twins: Vec::new(),
                 build_time: start.elapsed(),
                 #[cfg(target_arch = "x86_64")]
                 v3: None,
+                #[cfg(target_arch = "x86_64")]
+                v4: None,
             };
         }
         let tree = build::build(count, corners, parallel_min);
@@ -127,14 +139,18 @@ impl Bvh {
             let p = tris[k].p.map(Vec3A::from_array);
             Aabb::from_points(&p)
         });
+        let twins = twins::twins(&tree.nodes, &tris);
         drop(tree.nodes);
         Bvh {
             bvh: Some(wide),
             tris,
+            twins,
             prims: tree.primitive_indices,
             build_time: start.elapsed(),
             #[cfg(target_arch = "x86_64")]
             v3: pulp::x86::V3::try_new(),
+            #[cfg(target_arch = "x86_64")]
+            v4: pulp::x86::V4::try_new(),
         }
     }
 
@@ -143,6 +159,19 @@ impl Bvh {
     pub(crate) fn offset_prims(mut self, base: u32) -> Bvh {
         self.prims.iter_mut().for_each(|p| *p += base);
         self
+    }
+
+    /// The slots a query skipping leaf slot `slot` does not test: it and its twin.
+    #[inline(always)]
+    fn skip(&self, slot: u32) -> Skip {
+        Skip {
+            slot,
+            twin: self
+                .twins
+                .get(slot as usize)
+                .copied()
+                .unwrap_or(Leaving::NO_SLOT),
+        }
     }
 
     /// The surface-area cost of the tree (node visits and triangle tests, each costing 1,
@@ -165,7 +194,7 @@ impl Bvh {
             .bvh
             .as_ref()
             .map_or(0, |b| b.nodes.len() * std::mem::size_of::<WideNode>());
-        nodes + self.tris.len() * (std::mem::size_of::<TriRecord>() + 4)
+        nodes + self.tris.len() * (std::mem::size_of::<TriRecord>() + 8)
     }
 
     /// The closest hit with `t < ray.t_max`.
@@ -178,6 +207,19 @@ impl Bvh {
     /// the ray leaves, [`Leaving`]; [`Leaving::NO_SLOT`]: none).
     #[inline]
     pub(crate) fn intersect_skipping(&self, ray: &Ray, skip: u32) -> Option<TriHit> {
+        let skip = self.skip(skip);
+        #[cfg(target_arch = "x86_64")]
+        if let Some(simd) = self.v4 {
+            let bvh = self.bvh.as_ref()?;
+            return simd.vectorize(Query {
+                test: Avx512(simd),
+                bvh,
+                tris: self,
+                ray,
+                skip,
+                any: false,
+            });
+        }
         #[cfg(target_arch = "x86_64")]
         if let Some(simd) = self.v3 {
             let bvh = self.bvh.as_ref()?;
@@ -196,7 +238,7 @@ impl Bvh {
     /// [`Bvh::intersect`] without AVX2 (out of line, so that the AVX2 path's caller stays
     /// a check and a call).
     #[inline(never)]
-    fn intersect_portable(&self, ray: &Ray, skip: u32) -> Option<TriHit> {
+    fn intersect_portable(&self, ray: &Ray, skip: Skip) -> Option<TriHit> {
         self.closest(self.bvh.as_ref()?, ray, skip, Portable)
     }
 
@@ -209,6 +251,23 @@ impl Bvh {
     /// [`Bvh::occluded`] without testing the triangle in leaf slot `skip`.
     #[inline]
     pub(crate) fn occluded_skipping(&self, ray: &Ray, skip: u32) -> bool {
+        let skip = self.skip(skip);
+        #[cfg(target_arch = "x86_64")]
+        if let Some(simd) = self.v4 {
+            let Some(bvh) = self.bvh.as_ref() else {
+                return false;
+            };
+            return simd
+                .vectorize(Query {
+                    test: Avx512(simd),
+                    bvh,
+                    tris: self,
+                    ray,
+                    skip,
+                    any: true,
+                })
+                .is_some();
+        }
         #[cfg(target_arch = "x86_64")]
         if let Some(simd) = self.v3 {
             let Some(bvh) = self.bvh.as_ref() else {
@@ -230,7 +289,7 @@ impl Bvh {
 
     /// [`Bvh::occluded`] without AVX2.
     #[inline(never)]
-    fn occluded_portable(&self, ray: &Ray, skip: u32) -> bool {
+    fn occluded_portable(&self, ray: &Ray, skip: Skip) -> bool {
         self.bvh
             .as_ref()
             .is_some_and(|bvh| self.any_hit(bvh, ray, skip, Portable))
@@ -241,7 +300,7 @@ impl Bvh {
     /// same order, so the same hit. Compiled once per axis permutation of the triangle
     /// test (the ray's dominant axis), chosen here once per query.
     #[inline(always)]
-    fn closest(&self, bvh: &WideBvh, ray: &Ray, skip: u32, test: impl NodeTest) -> Option<TriHit> {
+    fn closest(&self, bvh: &WideBvh, ray: &Ray, skip: Skip, test: impl NodeTest) -> Option<TriHit> {
         let d = positive_zeros(ray.d);
         match dominant_axis(d) {
             0 => self.closest_along::<1, 2, 0>(bvh, ray, d, skip, test),
@@ -258,7 +317,7 @@ impl Bvh {
         bvh: &WideBvh,
         ray: &Ray,
         d: Vec3A,
-        skip: u32,
+        skip: Skip,
         test: impl NodeTest,
     ) -> Option<TriHit> {
         let o = Vec3A::from(ray.o);
@@ -287,7 +346,7 @@ impl Bvh {
     /// found ends the traversal (obvhs's `CwBvh::ray_traverse_miss`). Compiled once per
     /// axis permutation, as [`Bvh::closest`].
     #[inline(always)]
-    fn any_hit(&self, bvh: &WideBvh, ray: &Ray, skip: u32, test: impl NodeTest) -> bool {
+    fn any_hit(&self, bvh: &WideBvh, ray: &Ray, skip: Skip, test: impl NodeTest) -> bool {
         let d = positive_zeros(ray.d);
         match dominant_axis(d) {
             0 => self.any_hit_along::<1, 2, 0>(bvh, ray, d, skip, test),
@@ -303,7 +362,7 @@ impl Bvh {
         bvh: &WideBvh,
         ray: &Ray,
         d: Vec3A,
-        skip: u32,
+        skip: Skip,
         test: impl NodeTest,
     ) -> bool {
         let o = Vec3A::from(ray.o);
@@ -323,6 +382,31 @@ impl Bvh {
         stats::query(true);
         traverse(&bvh.nodes, v.oct, &mut v);
         v.hit
+    }
+}
+
+/// The two leaf slots a query does not test: the triangle the ray leaves ([`Leaving`])
+/// and its twin (`twins`), each [`Leaving::NO_SLOT`] for none.
+#[derive(Clone, Copy, Debug)]
+struct Skip {
+    slot: u32,
+    twin: u32,
+}
+
+impl Skip {
+    /// Nothing skipped.
+    #[cfg(test)]
+    const NONE: Skip = Skip {
+        slot: Leaving::NO_SLOT,
+        twin: Leaving::NO_SLOT,
+    };
+
+    /// A leaf's hit mask (bit `i`: slot `base + i`) without the skipped slots' bits:
+    /// once per leaf instead of a comparison per triangle.
+    #[inline(always)]
+    fn clear(self, base: u32, mask: u32) -> u32 {
+        let bit = |s: u32| 1u32.checked_shl(s.wrapping_sub(base)).unwrap_or(0);
+        mask & !(bit(self.slot) | bit(self.twin))
     }
 }
 
@@ -358,6 +442,19 @@ impl NodeTest for Avx2 {
     }
 }
 
+/// [`WideNode::hitmask_v4`].
+#[cfg(target_arch = "x86_64")]
+#[derive(Clone, Copy)]
+struct Avx512(pulp::x86::V4);
+
+#[cfg(target_arch = "x86_64")]
+impl NodeTest for Avx512 {
+    #[inline(always)]
+    fn hitmask(self, node: &WideNode, ray: &BoxRay, t_max: f32, oct_inv4: u32) -> u32 {
+        node.hitmask_v4(self.0, ray, t_max, oct_inv4)
+    }
+}
+
 /// A closest-hit query's state: the range end shrinks to each hit found.
 struct Closest<'a, N, const KX: usize, const KY: usize, const KZ: usize> {
     test: N,
@@ -366,8 +463,8 @@ struct Closest<'a, N, const KX: usize, const KY: usize, const KZ: usize> {
     t_max: f32,
     oct: u32,
     tris: &'a [TriRecord],
-    /// The leaf slot not tested ([`Leaving`]).
-    skip: u32,
+    /// The leaf slots not tested ([`Leaving`] and its twin).
+    skip: Skip,
     /// The leaf slot and the intersection of the nearest hit so far.
     best: Option<(usize, TriangleIntersection)>,
 }
@@ -383,8 +480,7 @@ impl<N: NodeTest, const KX: usize, const KY: usize, const KZ: usize> Visitor
 
     #[inline(always)]
     fn leaf(&mut self, base: u32, mask: u32) -> bool {
-        let skip = self.skip;
-        for slot in slots(base, mask).filter(|&s| s != skip) {
+        for slot in slots(base, self.skip.clear(base, mask)) {
             stats::triangle(false);
             let id = slot as usize;
             if let Some(h) = self.shear.intersect(self.t_max, &self.tris[id].p) {
@@ -404,8 +500,8 @@ struct AnyHit<'a, N, const KX: usize, const KY: usize, const KZ: usize> {
     shear: RayShear<KX, KY, KZ>,
     oct: u32,
     tris: &'a [TriRecord],
-    /// The leaf slot not tested ([`Leaving`]).
-    skip: u32,
+    /// The leaf slots not tested ([`Leaving`] and its twin).
+    skip: Skip,
     hit: bool,
 }
 
@@ -420,8 +516,7 @@ impl<N: NodeTest, const KX: usize, const KY: usize, const KZ: usize> Visitor
 
     #[inline(always)]
     fn leaf(&mut self, base: u32, mask: u32) -> bool {
-        let skip = self.skip;
-        for slot in slots(base, mask).filter(|&s| s != skip) {
+        for slot in slots(base, self.skip.clear(base, mask)) {
             stats::triangle(true);
             let p = &self.tris[slot as usize].p;
             if self.shear.intersect(self.t_max, p).is_some() {
@@ -454,20 +549,21 @@ fn octant_inv4(d: Vec3A) -> u32 {
     OCTANT[(d.cmplt(Vec3A::ZERO).bitmask() & 7) as usize]
 }
 
-/// A query run inside `pulp::x86::V3::vectorize` (AVX2 code generated for it, on CPUs
-/// that have it): the closest hit, or (`any`) any hit as `Some` of an arbitrary hit.
+/// A query run inside `pulp::x86::V3::vectorize` or `V4::vectorize` (AVX2 or AVX-512
+/// code generated for it, on CPUs that have it) with the node test `T`: the closest hit,
+/// or (`any`) any hit as `Some` of an arbitrary hit.
 #[cfg(target_arch = "x86_64")]
-struct Query<'a> {
-    test: Avx2,
+struct Query<'a, T> {
+    test: T,
     bvh: &'a WideBvh,
     tris: &'a Bvh,
     ray: &'a Ray,
-    skip: u32,
+    skip: Skip,
     any: bool,
 }
 
 #[cfg(target_arch = "x86_64")]
-impl pulp::NullaryFnOnce for Query<'_> {
+impl<T: NodeTest> pulp::NullaryFnOnce for Query<'_, T> {
     type Output = Option<TriHit>;
 
     #[inline(always)]
@@ -488,123 +584,4 @@ impl pulp::NullaryFnOnce for Query<'_> {
 }
 
 #[cfg(test)]
-mod tests {
-    use obvhs::ray::Ray as BvhRay;
-
-    use super::*;
-
-    #[test]
-    fn axis_aligned_rays_with_negative_zeros_hit() {
-        // A grid of triangles hit straight down by -Z = (-0, -0, -1): regression test
-        // for a traversal miss with negative-zero direction components.
-        let m = crate::mesh::Mesh::drape(2.0, 0.8, 12);
-        let tris: Vec<[Vec3; 3]> = m.triangle_corners();
-        let bvh = Bvh::build(&tris);
-        for i in 0..50 {
-            for j in 0..50 {
-                let o = Vec3::new(-0.95 + 0.038 * i as f32, -0.95 + 0.038 * j as f32, 5.0);
-                assert!(
-                    bvh.intersect(&Ray::new(o, -Vec3::Z)).is_some(),
-                    "miss at {o}"
-                );
-                assert!(bvh.occluded(&Ray::new(o, -Vec3::Z)), "unoccluded at {o}");
-            }
-        }
-    }
-
-    #[test]
-    fn octant_codes_are_obvhs_own() {
-        // obvhs's code: oct = 4 [x < 0] + 2 [y < 0] + [z < 0], and (7 - oct) in each byte.
-        // Every sign combination, zeros (not negative) and NaN (no comparison holds).
-        let values = [-2.0, -0.25, 0.0, 0.5, 3.0, f32::NAN];
-        for &x in &values {
-            for &y in &values {
-                for &z in &values {
-                    let oct = 4 * u32::from(x < 0.0) + 2 * u32::from(y < 0.0) + u32::from(z < 0.0);
-                    let want = (7 - oct) * 0x0101_0101;
-                    assert_eq!(octant_inv4(Vec3A::new(x, y, z)), want, "{x} {y} {z}");
-                }
-            }
-        }
-        assert_eq!(octant_inv4(Vec3A::new(1.0, -1.0, 0.0)), 0x0505_0505);
-    }
-
-    #[test]
-    fn bvh_finds_closest_and_handles_empty() {
-        let tris = vec![
-            [
-                Vec3::new(-1.0, -1.0, 2.0),
-                Vec3::new(1.0, -1.0, 2.0),
-                Vec3::new(0.0, 1.0, 2.0),
-            ],
-            [
-                Vec3::new(-1.0, -1.0, 1.0),
-                Vec3::new(1.0, -1.0, 1.0),
-                Vec3::new(0.0, 1.0, 1.0),
-            ],
-        ];
-        let bvh = Bvh::build(&tris);
-        let h = bvh.intersect(&Ray::new(Vec3::ZERO, Vec3::Z)).unwrap();
-        assert_eq!(h.prim, 1);
-        assert!((h.t - 1.0).abs() < 1e-6);
-        assert!(bvh.occluded(&Ray {
-            o: Vec3::ZERO,
-            d: Vec3::Z,
-            t_max: 1.5
-        }));
-        assert!(!bvh.occluded(&Ray {
-            o: Vec3::ZERO,
-            d: Vec3::Z,
-            t_max: 0.5
-        }));
-        let empty = Bvh::build(&[]);
-        assert!(empty.intersect(&Ray::new(Vec3::ZERO, Vec3::Z)).is_none());
-        assert!(!empty.occluded(&Ray::new(Vec3::ZERO, Vec3::Z)));
-    }
-
-    #[test]
-    fn portable_and_avx2_node_tests_agree() {
-        // On a CPU with AVX2 every query takes the AVX2 path; the portable one (what a
-        // CPU without it runs) must give the same hit mask on every node of a tree for
-        // every ray, and the same closest hit and occlusion.
-        #[cfg(target_arch = "x86_64")]
-        {
-            let Some(simd) = pulp::x86::V3::try_new() else {
-                eprintln!("no AVX2 here: only the portable path exists");
-                return;
-            };
-            let m = crate::mesh::Mesh::drape(2.0, 0.8, 24);
-            let tris: Vec<[Vec3; 3]> = m.triangle_corners();
-            let bvh = Bvh::build(&tris);
-            let wide = bvh.bvh.as_ref().unwrap();
-            let (mut agreed, mut hits) = (0, 0);
-            for i in 0..40 {
-                for j in 0..40 {
-                    let o = Vec3::new(-1.5 + 0.075 * i as f32, -1.4 + 0.07 * j as f32, 3.0);
-                    let d = Vec3::new(0.3 - 0.015 * j as f32, 0.01 * i as f32 - 0.2, -1.0);
-                    let ray = Ray::new(o, d);
-                    let r = BvhRay::new(o.into(), positive_zeros(d), 0.0, 2.5);
-                    let oct = octant_inv4(r.direction);
-                    let boxes = BoxRay::new(r.origin, r.direction);
-                    for n in &wide.nodes {
-                        let portable = n.hitmask(&boxes, r.tmax, oct);
-                        let avx = simd.vectorize(|| n.hitmask_v3(simd, &boxes, r.tmax, oct));
-                        assert_eq!(portable, avx, "ray {i},{j}");
-                        agreed += usize::from(portable != 0);
-                    }
-                    let portable = bvh.closest(wide, &ray, Leaving::NO_SLOT, Portable);
-                    let key = |h: Option<TriHit>| h.map(|h| (h.prim, h.t.to_bits()));
-                    assert_eq!(key(portable), key(bvh.intersect(&ray)), "ray {i},{j}");
-                    let short = Ray { t_max: 2.0, ..ray };
-                    assert_eq!(
-                        bvh.any_hit(wide, &short, Leaving::NO_SLOT, Portable),
-                        bvh.occluded(&short)
-                    );
-                    hits += usize::from(portable.is_some());
-                }
-            }
-            // Both outcomes occur: nodes hit and missed, rays that hit and miss.
-            assert!(agreed > 300 && hits > 100 && hits < 1600, "{agreed} {hits}");
-        }
-    }
-}
+mod tests;

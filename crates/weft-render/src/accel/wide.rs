@@ -307,7 +307,49 @@ impl WideNode {
         t_max: f32,
         oct_inv4: u32,
     ) -> u32 {
-        use std::arch::x86_64::{__m256, _CMP_LE_OS};
+        use std::arch::x86_64::_CMP_LE_OS;
+        let (t0, t1) = self.entry_exit_v3(simd, ray, t_max);
+        let le = simd.avx._mm256_cmp_ps::<_CMP_LE_OS>(t0, t1);
+        let lanes = simd.avx2._mm256_and_si256(
+            self.shifted_bits_v3(simd, oct_inv4),
+            simd.avx._mm256_castps_si256(le),
+        );
+        or_lanes_v3(simd, lanes)
+    }
+
+    /// [`WideNode::hitmask_v3`] with AVX-512's instructions on 256-bit vectors: the same
+    /// distances (the same operations, which the compiler may now keep in 32 registers
+    /// instead of 16), compared into a mask register, which selects the lanes' bits.
+    /// The same mask. To be called inside `simd.vectorize`.
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    pub(super) fn hitmask_v4(
+        &self,
+        simd: pulp::x86::V4,
+        ray: &BoxRay,
+        t_max: f32,
+        oct_inv4: u32,
+    ) -> u32 {
+        use std::arch::x86_64::_CMP_LE_OS;
+        let (t0, t1) = self.entry_exit_v3(*simd, ray, t_max);
+        let le = simd.avx512f._mm256_cmp_ps_mask::<_CMP_LE_OS>(t0, t1);
+        let lanes = simd
+            .avx512f
+            ._mm256_maskz_mov_epi32(le, self.shifted_bits_v3(*simd, oct_inv4));
+        or_lanes_v3(*simd, lanes)
+    }
+
+    /// The latest entry (at least [`BOX_T_MIN`]) and the earliest exit (at most `t_max`)
+    /// of each child box, as [`WideNode::hitmask`] computes them.
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    fn entry_exit_v3(
+        &self,
+        simd: pulp::x86::V3,
+        ray: &BoxRay,
+        t_max: f32,
+    ) -> (std::arch::x86_64::__m256, std::arch::x86_64::__m256) {
+        use std::arch::x86_64::__m256;
         let avx = simd.avx;
         let t: [__m256; 6] = std::array::from_fn(|k| {
             avx._mm256_sub_ps(
@@ -328,22 +370,15 @@ impl WideNode {
             avx._mm256_min_ps(far(0), avx._mm256_min_ps(far(1), far(2))),
             avx._mm256_set1_ps(t_max),
         );
-        let le = avx._mm256_cmp_ps::<_CMP_LE_OS>(t0, t1);
-        self.child_bits_v3(simd, le, oct_inv4)
+        (t0, t1)
     }
 
-    /// [`WideNode::child_bits`] for the hit lanes `hit` (all ones where hit) in AVX2: each
-    /// slot's child bits shifted to its bit index in one variable shift for all eight
-    /// lanes, and the lanes or'ed together (the same bits as the scalar loop over the hit
-    /// slots, without a branch per slot).
+    /// Each slot's child bits shifted to its bit index for a ray of octant code
+    /// `oct_inv4`, one lane per slot, in one variable shift for all eight lanes (the bits
+    /// of [`WideNode::child_bits`] for the slots hit, before they are or'ed).
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
-    fn child_bits_v3(
-        &self,
-        simd: pulp::x86::V3,
-        hit: std::arch::x86_64::__m256,
-        oct_inv4: u32,
-    ) -> u32 {
+    fn shifted_bits_v3(&self, simd: pulp::x86::V3, oct_inv4: u32) -> std::arch::x86_64::__m256i {
         let (sse2, avx, avx2) = (simd.sse2, simd.avx, simd.avx2);
         // The indices are below 32 already; the mask tells the compiler so, which lets it
         // drop its handling of shift counts of 32 and more (six instructions).
@@ -356,17 +391,7 @@ impl WideNode {
             avx2._mm256_srlv_epi32(avx._mm256_set1_epi32(self.slot_bits as i32), slot_shift),
             avx._mm256_set1_epi32(0xf),
         );
-        let lanes = avx2._mm256_and_si256(
-            avx2._mm256_sllv_epi32(bits, index),
-            avx._mm256_castps_si256(hit),
-        );
-        let half = sse2._mm_or_si128(
-            avx._mm256_castsi256_si128(lanes),
-            avx2._mm256_extracti128_si256::<1>(lanes),
-        );
-        let quarter = sse2._mm_or_si128(half, sse2._mm_shuffle_epi32::<0b0100_1110>(half));
-        let one = sse2._mm_or_si128(quarter, sse2._mm_shuffle_epi32::<0b0000_0001>(quarter));
-        sse2._mm_cvtsi128_si32(one) as u32
+        avx2._mm256_sllv_epi32(bits, index)
     }
 
     /// The bit index of each child slot in obvhs's hit mask for a ray of octant code
@@ -394,6 +419,20 @@ impl WideNode {
         }
         mask
     }
+}
+
+/// The or of the eight lanes of `lanes`.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn or_lanes_v3(simd: pulp::x86::V3, lanes: std::arch::x86_64::__m256i) -> u32 {
+    let (sse2, avx, avx2) = (simd.sse2, simd.avx, simd.avx2);
+    let half = sse2._mm_or_si128(
+        avx._mm256_castsi256_si128(lanes),
+        avx2._mm256_extracti128_si256::<1>(lanes),
+    );
+    let quarter = sse2._mm_or_si128(half, sse2._mm_shuffle_epi32::<0b0100_1110>(half));
+    let one = sse2._mm_or_si128(quarter, sse2._mm_shuffle_epi32::<0b0000_0001>(quarter));
+    sse2._mm_cvtsi128_si32(one) as u32
 }
 
 #[cfg(test)]

@@ -435,8 +435,9 @@ impl Scene {
     }
 
     /// Closest hit of a ray that leaves the surface `from` (whose triangle test is
-    /// skipped: exact, see [`Leaving`]).
-    #[inline]
+    /// skipped: exact, see [`Leaving`]). Always inlined: with the BVH's two dispatches
+    /// (AVX-512, AVX2) the compiler had left it out of line, a call per query.
+    #[inline(always)]
     pub(crate) fn intersect(&self, ray: &Ray, from: Leaving) -> Option<TriHit> {
         let hit = self.bvh.intersect_skipping(ray, from.own_slot());
         match &self.instances {
@@ -446,7 +447,7 @@ impl Scene {
     }
 
     /// Whether the segment of a ray that leaves the surface `from` is blocked.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn occluded(&self, ray: &Ray, from: Leaving) -> bool {
         self.bvh.occluded_skipping(ray, from.own_slot())
             || self
