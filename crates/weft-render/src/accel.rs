@@ -86,10 +86,6 @@ pub struct Bvh {
     /// per query, not per node).
     #[cfg(target_arch = "x86_64")]
     v3: Option<pulp::x86::V3>,
-    /// The AVX-512 token when this CPU has it (which then also has AVX2): queries then run
-    /// in AVX-512 code, the node test with 32 vector registers and a mask compare.
-    #[cfg(target_arch = "x86_64")]
-    v4: Option<pulp::x86::V4>,
 }
 
 impl Bvh {
@@ -121,8 +117,6 @@ impl Bvh {
                 build_time: start.elapsed(),
                 #[cfg(target_arch = "x86_64")]
                 v3: None,
-                #[cfg(target_arch = "x86_64")]
-                v4: None,
             };
         }
         let tree = build::build(count, corners, parallel_min);
@@ -149,8 +143,6 @@ impl Bvh {
             build_time: start.elapsed(),
             #[cfg(target_arch = "x86_64")]
             v3: pulp::x86::V3::try_new(),
-            #[cfg(target_arch = "x86_64")]
-            v4: pulp::x86::V4::try_new(),
         }
     }
 
@@ -209,18 +201,6 @@ impl Bvh {
     pub(crate) fn intersect_skipping(&self, ray: &Ray, skip: u32) -> Option<TriHit> {
         let skip = self.skip(skip);
         #[cfg(target_arch = "x86_64")]
-        if let Some(simd) = self.v4 {
-            let bvh = self.bvh.as_ref()?;
-            return simd.vectorize(Query {
-                test: Avx512(simd),
-                bvh,
-                tris: self,
-                ray,
-                skip,
-                any: false,
-            });
-        }
-        #[cfg(target_arch = "x86_64")]
         if let Some(simd) = self.v3 {
             let bvh = self.bvh.as_ref()?;
             return simd.vectorize(Query {
@@ -252,22 +232,6 @@ impl Bvh {
     #[inline]
     pub(crate) fn occluded_skipping(&self, ray: &Ray, skip: u32) -> bool {
         let skip = self.skip(skip);
-        #[cfg(target_arch = "x86_64")]
-        if let Some(simd) = self.v4 {
-            let Some(bvh) = self.bvh.as_ref() else {
-                return false;
-            };
-            return simd
-                .vectorize(Query {
-                    test: Avx512(simd),
-                    bvh,
-                    tris: self,
-                    ray,
-                    skip,
-                    any: true,
-                })
-                .is_some();
-        }
         #[cfg(target_arch = "x86_64")]
         if let Some(simd) = self.v3 {
             let Some(bvh) = self.bvh.as_ref() else {
@@ -442,19 +406,6 @@ impl NodeTest for Avx2 {
     }
 }
 
-/// [`WideNode::hitmask_v4`].
-#[cfg(target_arch = "x86_64")]
-#[derive(Clone, Copy)]
-struct Avx512(pulp::x86::V4);
-
-#[cfg(target_arch = "x86_64")]
-impl NodeTest for Avx512 {
-    #[inline(always)]
-    fn hitmask(self, node: &WideNode, ray: &BoxRay, t_max: f32, oct_inv4: u32) -> u32 {
-        node.hitmask_v4(self.0, ray, t_max, oct_inv4)
-    }
-}
-
 /// A closest-hit query's state: the range end shrinks to each hit found.
 struct Closest<'a, N, const KX: usize, const KY: usize, const KZ: usize> {
     test: N,
@@ -549,9 +500,9 @@ fn octant_inv4(d: Vec3A) -> u32 {
     OCTANT[(d.cmplt(Vec3A::ZERO).bitmask() & 7) as usize]
 }
 
-/// A query run inside `pulp::x86::V3::vectorize` or `V4::vectorize` (AVX2 or AVX-512
-/// code generated for it, on CPUs that have it) with the node test `T`: the closest hit,
-/// or (`any`) any hit as `Some` of an arbitrary hit.
+/// A query run inside `pulp::x86::V3::vectorize` (AVX2 code generated for it, on CPUs
+/// that have it) with the node test `T`: the closest hit, or (`any`) any hit as `Some`
+/// of an arbitrary hit.
 #[cfg(target_arch = "x86_64")]
 struct Query<'a, T> {
     test: T,

@@ -1,5 +1,5 @@
 //! Tests of the BVH queries: negative zeros, octant codes, closest hits and the
-//! portable, AVX2 and AVX-512 paths.
+//! portable and AVX2 paths.
 
 use obvhs::ray::Ray as BvhRay;
 
@@ -75,11 +75,10 @@ fn bvh_finds_closest_and_handles_empty() {
 }
 
 #[test]
-fn portable_avx2_and_avx512_node_tests_agree() {
-    // On a CPU with AVX-512 every query takes the AVX-512 path, on one with AVX2 only the
-    // AVX2 path; the portable one (what a CPU without either runs) must give the same hit
-    // mask on every node of a tree for every ray, and the same closest hit and occlusion,
-    // as each of the others.
+fn portable_and_avx2_node_tests_agree() {
+    // On a CPU with AVX2 every query takes the AVX2 path; the portable one (what a
+    // CPU without it runs) must give the same hit mask on every node of a tree for
+    // every ray, and the same closest hit and occlusion, forced and dispatched.
     #[cfg(target_arch = "x86_64")]
     {
         let Some(simd) = pulp::x86::V3::try_new() else {
@@ -90,12 +89,7 @@ fn portable_avx2_and_avx512_node_tests_agree() {
         let tris: Vec<[Vec3; 3]> = m.triangle_corners();
         let bvh = Bvh::build(&tris);
         let wide = bvh.bvh.as_ref().unwrap();
-        let (mut agreed, mut hits, mut wide_checked) = (0, 0, 0);
-        let v4 = pulp::x86::V4::try_new();
-        assert_eq!(v4.is_some(), bvh.v4.is_some());
-        if v4.is_none() {
-            eprintln!("no AVX-512 here: its node test is not checked");
-        }
+        let (mut agreed, mut hits) = (0, 0);
         for i in 0..40 {
             for j in 0..40 {
                 let o = Vec3::new(-1.5 + 0.075 * i as f32, -1.4 + 0.07 * j as f32, 3.0);
@@ -108,11 +102,6 @@ fn portable_avx2_and_avx512_node_tests_agree() {
                     let portable = n.hitmask(&boxes, r.tmax, oct);
                     let avx = simd.vectorize(|| n.hitmask_v3(simd, &boxes, r.tmax, oct));
                     assert_eq!(portable, avx, "ray {i},{j}");
-                    if let Some(v4) = v4 {
-                        let avx512 = v4.vectorize(|| n.hitmask_v4(v4, &boxes, r.tmax, oct));
-                        assert_eq!(portable, avx512, "ray {i},{j}");
-                        wide_checked += 1;
-                    }
                     agreed += usize::from(portable != 0);
                 }
                 let portable = bvh.closest(wide, &ray, Skip::NONE, Portable);
@@ -131,7 +120,7 @@ fn portable_avx2_and_avx512_node_tests_agree() {
                 }
                 let avx2 = simd.vectorize(query(&bvh, &ray, Avx2(simd), false));
                 assert_eq!(key(portable), key(avx2), "ray {i},{j}");
-                // The dispatched query: AVX-512 where the CPU has it.
+                // The dispatched query.
                 assert_eq!(key(portable), key(bvh.intersect(&ray)), "ray {i},{j}");
                 let short = Ray { t_max: 2.0, ..ray };
                 let blocked = bvh.any_hit(wide, &short, Skip::NONE, Portable);
@@ -146,6 +135,5 @@ fn portable_avx2_and_avx512_node_tests_agree() {
         }
         // Both outcomes occur: nodes hit and missed, rays that hit and miss.
         assert!(agreed > 300 && hits > 100 && hits < 1600, "{agreed} {hits}");
-        assert!(v4.is_none() || wide_checked == 1600 * wide.nodes.len());
     }
 }

@@ -317,28 +317,6 @@ impl WideNode {
         or_lanes_v3(simd, lanes)
     }
 
-    /// [`WideNode::hitmask_v3`] with AVX-512's instructions on 256-bit vectors: the same
-    /// distances (the same operations, which the compiler may now keep in 32 registers
-    /// instead of 16), compared into a mask register, which selects the lanes' bits.
-    /// The same mask. To be called inside `simd.vectorize`.
-    #[cfg(target_arch = "x86_64")]
-    #[inline(always)]
-    pub(super) fn hitmask_v4(
-        &self,
-        simd: pulp::x86::V4,
-        ray: &BoxRay,
-        t_max: f32,
-        oct_inv4: u32,
-    ) -> u32 {
-        use std::arch::x86_64::_CMP_LE_OS;
-        let (t0, t1) = self.entry_exit_v3(*simd, ray, t_max);
-        let le = simd.avx512f._mm256_cmp_ps_mask::<_CMP_LE_OS>(t0, t1);
-        let lanes = simd
-            .avx512f
-            ._mm256_maskz_mov_epi32(le, self.shifted_bits_v3(*simd, oct_inv4));
-        or_lanes_v3(*simd, lanes)
-    }
-
     /// The latest entry (at least [`BOX_T_MIN`]) and the earliest exit (at most `t_max`)
     /// of each child box, as [`WideNode::hitmask`] computes them.
     #[cfg(target_arch = "x86_64")]

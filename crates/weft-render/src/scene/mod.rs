@@ -435,9 +435,8 @@ impl Scene {
     }
 
     /// Closest hit of a ray that leaves the surface `from` (whose triangle test is
-    /// skipped: exact, see [`Leaving`]). Always inlined: with the BVH's two dispatches
-    /// (AVX-512, AVX2) the compiler had left it out of line, a call per query.
-    #[inline(always)]
+    /// skipped: exact, see [`Leaving`]).
+    #[inline]
     pub(crate) fn intersect(&self, ray: &Ray, from: Leaving) -> Option<TriHit> {
         let hit = self.bvh.intersect_skipping(ray, from.own_slot());
         match &self.instances {
@@ -447,7 +446,7 @@ impl Scene {
     }
 
     /// Whether the segment of a ray that leaves the surface `from` is blocked.
-    #[inline(always)]
+    #[inline]
     pub(crate) fn occluded(&self, ray: &Ray, from: Leaving) -> bool {
         self.bvh.occluded_skipping(ray, from.own_slot())
             || self

@@ -118,16 +118,16 @@ fn a_ray_that_meets_a_triangle_meets_its_box() {
     // is flat, some far from the origin) and rays aimed at a point of each (inside, on an
     // edge, at a corner), from near and far, with the range end just past the hit: where
     // the watertight test hits, the box test of the triangle's exact box must pass, in
-    // the portable, the AVX2 and the AVX-512 test alike.
+    // the portable and the AVX2 test alike.
     let mut rng = Rng(7);
-    let (v3, v4) = {
+    let v3 = {
         #[cfg(target_arch = "x86_64")]
         {
-            (pulp::x86::V3::try_new(), pulp::x86::V4::try_new())
+            pulp::x86::V3::try_new()
         }
         #[cfg(not(target_arch = "x86_64"))]
         {
-            (None::<()>, None::<()>)
+            None::<()>
         }
     };
     let (mut hits, mut grazing) = (0, 0);
@@ -186,18 +186,13 @@ fn a_ray_that_meets_a_triangle_meets_its_box() {
                 let m = simd.vectorize(|| node.hitmask_v3(simd, &ray, t_max, oct));
                 assert_eq!(m, 1, "AVX2, case {case}");
             }
-            #[cfg(target_arch = "x86_64")]
-            if let Some(simd) = v4 {
-                let m = simd.vectorize(|| node.hitmask_v4(simd, &ray, t_max, oct));
-                assert_eq!(m, 1, "AVX-512, case {case}");
-            }
             // The range ending at the hit itself: the test still passes (the hit is at
             // most the margin away from the box's exit or entry).
             grazing += usize::from(node.hitmask(&ray, h.t, oct) == 1);
         }
     }
     #[cfg(not(target_arch = "x86_64"))]
-    let _ = (v3, v4);
+    let _ = v3;
     assert!(hits > 50_000, "{hits} hits");
     assert_eq!(grazing, hits);
 }
