@@ -235,11 +235,13 @@ impl PacketTest for Avx512x16 {
 }
 
 /// One packet's rays: the box-test constants, and per ray the triangle test's constants,
-/// the slot it skips and its nearest hit so far.
+/// the slot it skips and that slot's twin (as the single-ray query skips them), and its
+/// nearest hit so far.
 struct Packet {
     rays: PacketRays,
     shear: [Option<Shear>; MAX_LANES],
     skip: [u32; MAX_LANES],
+    twin: [u32; MAX_LANES],
     best: [Option<(u32, TriangleIntersection)>; MAX_LANES],
     /// The rays still looking (bit `r`).
     alive: u32,
@@ -257,15 +259,17 @@ impl Packet {
             },
             shear: [None; MAX_LANES],
             skip: [u32::MAX; MAX_LANES],
+            twin: [u32::MAX; MAX_LANES],
             best: [None; MAX_LANES],
             alive: 0,
         }
     }
 
     /// This packet for `rays[i]` of the indices `idx` (at most [`MAX_LANES`]), skipping
-    /// `skip[i]`; the lanes past `idx.len()` keep what they held but are not alive.
+    /// `skip[i]` and its twin in `bvh`; the lanes past `idx.len()` keep what they held but
+    /// are not alive.
     #[inline(always)]
-    fn fill(&mut self, rays: &[Ray], skip: &[u32], idx: &[u32]) {
+    fn fill(&mut self, bvh: &Bvh, rays: &[Ray], skip: &[u32], idx: &[u32]) {
         let p = self;
         p.alive = 0;
         for (r, &i) in idx.iter().enumerate() {
@@ -283,7 +287,8 @@ impl Packet {
                 p.rays.offset[k][r] = b.offset[k].as_array_ref()[0];
             }
             p.rays.t_max[r] = ray.t_max;
-            p.skip[r] = skip.get(i as usize).copied().unwrap_or(Leaving::NO_SLOT);
+            let s = bvh.skip(skip.get(i as usize).copied().unwrap_or(Leaving::NO_SLOT));
+            (p.skip[r], p.twin[r]) = (s.slot, s.twin);
             p.alive |= 1 << r;
         }
     }
@@ -360,7 +365,7 @@ fn traverse_packet<T: PacketTest, const ANY: bool>(
             }
             for r in bits(rays) {
                 let r = r as usize;
-                if p.skip[r] == id {
+                if p.skip[r] == id || p.twin[r] == id {
                     continue;
                 }
                 let Some(shear) = &p.shear[r] else {
@@ -420,7 +425,7 @@ fn closest_many<T: PacketTest>(
     let mut p = Packet::empty();
     for k in 0..8 {
         for idx in order[starts[k]..starts[k + 1]].chunks(T::LANES) {
-            p.fill(rays, skip, idx);
+            p.fill(bvh, rays, skip, idx);
             scratch.packets += 1;
             if p.alive != 0 {
                 let oct = octs[idx[0] as usize];
@@ -457,7 +462,7 @@ fn occluded_many<T: PacketTest>(
         let n = T::LANES.min(rays.len() - start);
         let all: [u32; MAX_LANES] = std::array::from_fn(|r| (start + r) as u32);
         let idx = &all[..n];
-        p.fill(rays, skip, idx);
+        p.fill(bvh, rays, skip, idx);
         let started = p.alive;
         scratch.packets += 1;
         if p.alive != 0 {
