@@ -365,11 +365,19 @@ struct Skip {
 
 impl Skip {
     /// Nothing skipped.
-    #[cfg(test)]
+    #[cfg(any(test, feature = "ray-sets"))]
     const NONE: Skip = Skip {
         slot: Leaving::NO_SLOT,
         twin: Leaving::NO_SLOT,
     };
+
+    /// Whether slot `id` is not tested (for the packets, which test a triangle's rays one
+    /// by one).
+    #[cfg(any(test, feature = "ray-sets"))]
+    #[inline(always)]
+    fn skips(self, id: u32) -> bool {
+        id == self.slot || id == self.twin
+    }
 
     /// A leaf's hit mask (bit `i`: slot `base + i`) without the skipped slots' bits:
     /// once per leaf instead of a comparison per triangle.

@@ -27,7 +27,7 @@ use weft_core::Ray;
 
 use super::triangle::{RayShear, TriRecord, TriangleIntersection, dominant_axis};
 use super::wide::{BOX_T_MIN, BoxRay, WideBvh, WideNode};
-use super::{Bvh, Leaving, NO_INSTANCE, TriHit, octant_inv4, positive_zeros};
+use super::{Bvh, Leaving, NO_INSTANCE, Skip, TriHit, octant_inv4, positive_zeros};
 
 /// The most rays in one packet (AVX-512's lanes).
 pub(crate) const MAX_LANES: usize = 16;
@@ -240,8 +240,7 @@ impl PacketTest for Avx512x16 {
 struct Packet {
     rays: PacketRays,
     shear: [Option<Shear>; MAX_LANES],
-    skip: [u32; MAX_LANES],
-    twin: [u32; MAX_LANES],
+    skip: [Skip; MAX_LANES],
     best: [Option<(u32, TriangleIntersection)>; MAX_LANES],
     /// The rays still looking (bit `r`).
     alive: u32,
@@ -258,8 +257,7 @@ impl Packet {
                 t_max: [0.0; MAX_LANES],
             },
             shear: [None; MAX_LANES],
-            skip: [u32::MAX; MAX_LANES],
-            twin: [u32::MAX; MAX_LANES],
+            skip: [Skip::NONE; MAX_LANES],
             best: [None; MAX_LANES],
             alive: 0,
         }
@@ -287,8 +285,7 @@ impl Packet {
                 p.rays.offset[k][r] = b.offset[k].as_array_ref()[0];
             }
             p.rays.t_max[r] = ray.t_max;
-            let s = bvh.skip(skip.get(i as usize).copied().unwrap_or(Leaving::NO_SLOT));
-            (p.skip[r], p.twin[r]) = (s.slot, s.twin);
+            p.skip[r] = bvh.skip(skip.get(i as usize).copied().unwrap_or(Leaving::NO_SLOT));
             p.alive |= 1 << r;
         }
     }
@@ -365,7 +362,7 @@ fn traverse_packet<T: PacketTest, const ANY: bool>(
             }
             for r in bits(rays) {
                 let r = r as usize;
-                if p.skip[r] == id || p.twin[r] == id {
+                if p.skip[r].skips(id) {
                     continue;
                 }
                 let Some(shear) = &p.shear[r] else {
