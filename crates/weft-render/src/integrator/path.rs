@@ -285,21 +285,10 @@ impl PathTracer<'_> {
         }
         *rays += 1;
         let shadow = it.spawn_ray_to(origins, &ls.target, ls.wi);
-        // Through the gaps of a see-through cloth, or through masks (1 unless the segment
-        // crosses a mask's transparent part).
-        let through = if self.see_through {
-            let t = self.shadow_through_gaps(rays, shadow, from);
-            if t == Rgb::ZERO {
-                return Rgb::ZERO;
-            }
-            t
-        } else {
-            let tr = scene.shadow_transmittance(&shadow, from);
-            if tr == 0.0 {
-                return Rgb::ZERO;
-            }
-            Rgb::splat(tr)
-        };
+        let through = self.shadow_through(rays, shadow, from);
+        if through == Rgb::ZERO {
+            return Rgb::ZERO;
+        }
         // A group's `n` samples each count 1 / n, and their MIS weight counts n and the
         // `nb` BSDF samples that look for the group's lights (Veach's multi-sample
         // model); both are 1 unless the lights at infinity take several.
@@ -314,6 +303,18 @@ impl PathTracer<'_> {
             power_heuristic(pdf_light, nb * bsdf.pdf(ls.wi))
         };
         f * ls.li * (w / pdf_light) * through
+    }
+
+    /// What of the light along `shadow` reaches the surface `from` (whose triangle the
+    /// shadow ray skips): through the gaps of a see-through cloth, or through masks (1
+    /// unless the segment crosses a mask's transparent part).
+    #[inline(always)]
+    pub(super) fn shadow_through(&self, rays: &mut u64, shadow: Ray, from: Leaving) -> Rgb {
+        if self.see_through {
+            self.shadow_through_gaps(rays, shadow, from)
+        } else {
+            Rgb::splat(self.scene.shadow_transmittance(&shadow, from))
+        }
     }
 
     /// The density with which light sampling at `from` finds direction `wi` towards

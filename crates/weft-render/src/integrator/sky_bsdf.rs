@@ -52,11 +52,7 @@ impl PathTracer<'_> {
             }
             *rays += 1;
             let shadow = it.spawn_ray_to(origins, &LightTarget::Infinite, bs.wi);
-            let through = if self.see_through {
-                self.shadow_through_gaps(rays, shadow, from)
-            } else {
-                Rgb::splat(scene.shadow_transmittance(&shadow, from))
-            };
+            let through = self.shadow_through(rays, shadow, from);
             if through == Rgb::ZERO {
                 continue;
             }
