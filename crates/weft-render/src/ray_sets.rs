@@ -98,10 +98,10 @@ pub fn ray_sets(scene: &Scene, settings: &RenderSettings, block: u32) -> Vec<Ray
                             s.next_2d(),
                         );
                         if let Some((_, _, ls)) = picked {
-                            shadow
-                                .rays
-                                .push(it.spawn_ray_to(&mut origins, &ls.target, ls.wi));
-                            shadow.skip.push(hit.slot);
+                            let from = Leaving::hit(&hit);
+                            let (ray, from) = it.shadow_ray(&mut origins, &ls.target, ls.wi, from);
+                            shadow.rays.push(ray);
+                            shadow.skip.push(from.own_slot());
                         }
                         let wi = cosine(it.frame.z, wo, s.next_2d());
                         let next = it.spawn_ray_from(&mut origins, wi);

@@ -284,7 +284,7 @@ impl PathTracer<'_> {
             return Rgb::ZERO;
         }
         *rays += 1;
-        let shadow = it.spawn_ray_to(origins, &ls.target, ls.wi);
+        let (shadow, from) = it.shadow_ray(origins, &ls.target, ls.wi, from);
         let through = self.shadow_through(rays, shadow, from);
         if through == Rgb::ZERO {
             return Rgb::ZERO;
