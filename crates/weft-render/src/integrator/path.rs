@@ -17,9 +17,7 @@ use crate::Rgb;
 use crate::accel::Leaving;
 use crate::differential::RayDifferential;
 use crate::interaction::{Interaction, RayOrigins};
-use crate::light::{
-    GLOSSY_SKY_BSDF_SAMPLES, GLOSSY_SKY_SAMPLES, LightTarget, ShadingPoint, SkySamples,
-};
+use crate::light::{GLOSSY_SKY_BSDF_SAMPLES, LightTarget, ShadingPoint, SkySamples};
 use crate::material::Bsdf;
 use crate::rng::SampleStream;
 use crate::scene::MAX_CROSSINGS;
@@ -133,25 +131,15 @@ impl PathTracer<'_> {
             // takes at any vertex (so that the layout of a pixel's numbers does not
             // depend on the material); a vertex uses what its BSDF takes.
             let split = depth == 0 && scene.light_sampler.splits_groups();
-            let mut picks = [(None, (u_light, u_light2)); 1 + GLOSSY_SKY_SAMPLES as usize];
-            let mut n_picks = 1;
-            let mut sky_dirs = [(0.0, Vec2::ZERO); GLOSSY_SKY_BSDF_SAMPLES as usize - 1];
-            let mut sky = SkySamples::ONE;
-            if split {
-                picks[0].0 = Some(0);
-                sky = scene.light_sampler.sky_samples(!bsdf.is_diffuse());
-                let most = scene.light_sampler.sky_samples(true);
-                for k in 0..most.light {
-                    let u = (s.next_1d(), s.next_2d());
-                    if k < sky.light {
-                        picks[n_picks] = (Some(1), u);
-                        n_picks += 1;
-                    }
-                }
-                for u in sky_dirs.iter_mut().take(most.bsdf as usize - 1) {
-                    *u = (s.next_1d(), s.next_2d());
-                }
-            }
+            let (sky, most) = if split {
+                let sampler = &scene.light_sampler;
+                (
+                    sampler.sky_samples(!bsdf.is_diffuse()),
+                    sampler.sky_samples(true),
+                )
+            } else {
+                (SkySamples::ONE, SkySamples { light: 0, bsdf: 1 })
+            };
             // The reflecting side is read only by a selection at each point.
             let side = if scene.light_sampler.selects_per_point() {
                 bsdf.reflecting_side()
@@ -160,12 +148,20 @@ impl PathTracer<'_> {
             };
             let mut at = ShadingPoint::new(it.p, side);
             let mut origins = RayOrigins::default();
-            if flags.has_density() && !scene.lights.is_empty() {
-                // One call of `sample_direct`, in a loop over the picks: called from
-                // three places (a closure per group), it and the light sampler's pick
-                // were compiled out of line (13 M more instructions on the Cornell box,
-                // the same calls).
-                for &(group, u) in &picks[..n_picks] {
+            let lit = flags.has_density() && !scene.lights.is_empty();
+            // One call of `sample_direct`, in a loop over the picks: called from several
+            // places (a closure per group), it and the light sampler's pick were compiled
+            // out of line (13 M more instructions on the Cornell box, the same calls).
+            // The picks' numbers are drawn as the loop reaches them (`sample_direct`
+            // draws none, so they are the same numbers in the same order as drawn all
+            // first): an array of the picks, built at every hit for the most a vertex
+            // can take, cost a scene without an environment map about 50 instructions a
+            // hit.
+            let mut pick = (if split { Some(0) } else { None }, (u_light, u_light2));
+            let mut k = 0;
+            loop {
+                if lit && k <= sky.light {
+                    let (group, u) = pick;
                     l += beta
                         * self.sample_direct(
                             &mut rays,
@@ -179,7 +175,18 @@ impl PathTracer<'_> {
                             sky,
                         );
                 }
-                if sky.bsdf > 1 {
+                if k == most.light {
+                    break;
+                }
+                k += 1;
+                pick = (Some(1), (s.next_1d(), s.next_2d()));
+            }
+            if split {
+                let mut sky_dirs = [(0.0, Vec2::ZERO); GLOSSY_SKY_BSDF_SAMPLES as usize - 1];
+                for u in sky_dirs.iter_mut().take(most.bsdf as usize - 1) {
+                    *u = (s.next_1d(), s.next_2d());
+                }
+                if lit && sky.bsdf > 1 {
                     let dirs = &sky_dirs[..sky.bsdf as usize - 1];
                     l += beta
                         * self.sky_by_bsdf(

@@ -34,9 +34,7 @@ use weft_core::{Frame, sample_uniform_sphere};
 pub use area::{AreaLight, Emission};
 pub use env::{EnvMap, EnvMapError, uv_to_dir};
 pub use projective::{ProjectiveKind, ProjectiveLight};
-pub use sampler::{
-    GLOSSY_SKY_BSDF_SAMPLES, GLOSSY_SKY_SAMPLES, LightSampler, ShadingPoint, SkySamples,
-};
+pub use sampler::{GLOSSY_SKY_BSDF_SAMPLES, LightSampler, ShadingPoint, SkySamples};
 
 use crate::Rgb;
 use crate::math::luminance;

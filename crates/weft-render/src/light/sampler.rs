@@ -37,7 +37,7 @@
 //! probability p counts 1/p times); in the default scene, a key light beside an
 //! environment with a sun, that was most of the image's error. Lights at infinity that
 //! hold an environment map take [`SKY_SAMPLES`](groups::SKY_SAMPLES) samples there, and at a glossy BSDF
-//! [`GLOSSY_SKY_SAMPLES`] light samples and [`GLOSSY_SKY_BSDF_SAMPLES`] BSDF samples
+//! [`GLOSSY_SKY_SAMPLES`](groups::GLOSSY_SKY_SAMPLES) light samples and [`GLOSSY_SKY_BSDF_SAMPLES`] BSDF samples
 //! ([`LightSampler::sky_samples`]; the path tracer counts each 1 / n and weighs them by
 //! the multi-sample power heuristic).
 //!
@@ -57,7 +57,7 @@ use crate::math::luminance;
 
 mod groups;
 use groups::group_of;
-pub use groups::{GLOSSY_SKY_BSDF_SAMPLES, GLOSSY_SKY_SAMPLES, SkySamples};
+pub use groups::{GLOSSY_SKY_BSDF_SAMPLES, SkySamples};
 
 /// The largest `f32` below 1.
 const ONE_BELOW: f32 = 1.0 - f32::EPSILON / 2.0;
