@@ -93,6 +93,30 @@ const SIN: [f32; 4] = [
 /// degree 8 (error below 5e-11).
 const COS: [f32; 5] = [0.000_024_379_88, -0.001_388_661_9, 0.041_666_617, -0.5, 1.0];
 
+/// `sin(x) / x` in `s = x^2` for |x| <= pi/2 (and 0.1% past it), degree 5 in `s`, lowest
+/// first (for [`estrin6`]): a minimax fit of absolute error in `sin` (Lawson's iteration,
+/// f64), below 2.5e-7 evaluated in f32: [`sin_cos_half_pi`]'s.
+const SIN_HALF_PI: [f32; 6] = [
+    1.0,
+    -0.166_666_67,
+    0.008_333_329,
+    -0.000_198_407,
+    2.751_870_4e-6,
+    -2.379_225_7e-8,
+];
+
+/// `cos(x)` in `s = x^2` for |x| <= pi/2 (and 0.1% past it), degree 5 in `s`, lowest
+/// first (for [`estrin6`]): a minimax fit of absolute error (Lawson's iteration, f64),
+/// below 1.5e-7 evaluated in f32.
+const COS_HALF_PI: [f32; 6] = [
+    1.0,
+    -0.5,
+    0.041_666_634,
+    -0.001_388_835_8,
+    2.475_999_8e-5,
+    -2.604_856e-7,
+];
+
 #[inline(always)]
 fn horner<L: Lane, const N: usize>(x: L, c: &[f32; N]) -> L {
     let mut r = L::splat(c[0]);
@@ -117,6 +141,19 @@ fn estrin7<L: Lane>(x: L, c: &[f32; 7]) -> L {
         s(c[4]) + s(c[5]) * x,
     );
     (p0 + p1 * x2) + (p2 + s(c[6]) * x2) * (x2 * x2)
+}
+
+/// [`estrin7`] for six coefficients: three levels deep where Horner's form is five.
+#[inline(always)]
+fn estrin6<L: Lane>(x: L, c: &[f32; 6]) -> L {
+    let s = L::splat;
+    let x2 = x * x;
+    let (p0, p1, p2) = (
+        s(c[0]) + s(c[1]) * x,
+        s(c[2]) + s(c[3]) * x,
+        s(c[4]) + s(c[5]) * x,
+    );
+    (p0 + p1 * x2) + p2 * (x2 * x2)
 }
 
 /// [`estrin7`] for eight coefficients: three levels deep where Horner's form is seven.
@@ -161,6 +198,15 @@ pub fn atan2_abs<L: Lane>(y_abs: L, x: L) -> L {
     L::select(x.lt(L::splat(0.0)), L::splat(PI) - r, r)
 }
 
+/// `atan2(y, x)` in [-pi, pi]: [`atan2_abs`] of `|y|` with the sign of `y`, the
+/// polynomial [`ATAN_KERNEL`] in Estrin's form (error below 2e-7 rad evaluated in f32 for
+/// `x >= 0`, 4e-7 for `x < 0`, where `pi - r` rounds).
+/// The mixture's density: its `theta_i` feeds the lobes' exponentials directly.
+#[inline(always)]
+pub fn atan2_estrin<L: Lane>(y: L, x: L) -> L {
+    atan2_abs(y.abs(), x).copysign(y)
+}
+
 /// `acos(x)` for x in [-1, 1] (clamped), approximation error below 1.3e-8 rad (4e-7
 /// evaluated in f32), the polynomial in Estrin's form: the node kernel's.
 #[inline(always)]
@@ -199,40 +245,15 @@ pub fn sin_cos(x: f32) -> (f32, f32) {
     }
 }
 
-/// [`sin_cos`] of every lane, with its bits: the same reduction in f64, lane by lane in a
-/// loop without branches (which the compiler vectorises), then the same polynomials and
-/// quadrant swaps on the lanes.
+/// `(sin(x), cos(x))` for |x| <= pi/2 (and 0.1% past it), without a reduction: the
+/// polynomials [`SIN_HALF_PI`] and [`COS_HALF_PI`] in Estrin's form, absolute error below
+/// 2.5e-7 (evaluated in f32; the sign of `sin` is that of `x`). For the sampler table's
+/// lobe means, which lie in [-pi/2, pi/2] (the reduction in f64 that [`sin_cos`] has went
+/// through memory lane by lane on vectors).
 #[inline(always)]
-pub fn sin_cos_lanes<L: Lane>(x: L) -> (L, L) {
-    const ROUND: f64 = 6_755_399_441_055_744.0;
-    const MAX_LANES: usize = 16;
-    let mut xs = [0.0f32; MAX_LANES];
-    x.store(&mut xs);
-    let (mut r, mut odd, mut negative) = (
-        [0.0f32; MAX_LANES],
-        [0.0f32; MAX_LANES],
-        [0.0f32; MAX_LANES],
-    );
-    for k in 0..L::WIDTH {
-        let q = f64::from(xs[k]) * std::f64::consts::FRAC_2_PI + ROUND;
-        let n = q - ROUND;
-        r[k] = (f64::from(xs[k]) - n * std::f64::consts::FRAC_PI_2) as f32;
-        let quadrant = q.to_bits();
-        odd[k] = (quadrant & 1) as f32;
-        negative[k] = ((quadrant >> 1) & 1) as f32;
-    }
-    let r = L::load(&r);
-    let s2 = r * r;
-    let sin = r * horner(s2, &SIN);
-    let cos = horner(s2, &COS);
-    let half = L::splat(0.5);
-    let odd = L::load(&odd).gt(half);
-    let (sin, cos) = (L::select(odd, cos, sin), L::select(odd, sin.negate(), cos));
-    let negative = L::load(&negative).gt(half);
-    (
-        L::select(negative, sin.negate(), sin),
-        L::select(negative, cos.negate(), cos),
-    )
+pub fn sin_cos_half_pi<L: Lane>(x: L) -> (L, L) {
+    let s2 = x * x;
+    (x * estrin6(s2, &SIN_HALF_PI), estrin6(s2, &COS_HALF_PI))
 }
 
 /// `exp(x)` for x <= 0, relative approximation error below 3e-9; 0 below e^-87.
@@ -343,60 +364,6 @@ mod tests {
         assert!(sin_cos(f32::NAN).0.is_nan());
     }
 
-    /// Every lane of `sin_cos_lanes` at width `L::WIDTH` against `sin_cos`, bit for bit.
-    fn sin_cos_lanes_bits<L: Lane>(xs: &[f32]) {
-        let mut padded = xs.to_vec();
-        padded.resize(xs.len().div_ceil(16) * 16, 0.0);
-        let (mut sines, mut cosines) = ([0.0f32; 16], [0.0f32; 16]);
-        for chunk in padded.chunks(L::WIDTH) {
-            let (s, c) = sin_cos_lanes(L::load(chunk));
-            s.store(&mut sines);
-            c.store(&mut cosines);
-            for (k, &x) in chunk.iter().enumerate() {
-                let (want_s, want_c) = sin_cos(x);
-                assert_eq!(
-                    (sines[k].to_bits(), cosines[k].to_bits()),
-                    (want_s.to_bits(), want_c.to_bits()),
-                    "width {} at {x:e}",
-                    L::WIDTH
-                );
-            }
-        }
-    }
-
-    #[test]
-    fn sin_cos_lanes_has_the_bits_of_sin_cos() {
-        // Every quadrant, both signs, the quadrant boundaries and the values past them,
-        // zeros, NaN, infinities, tiny and large arguments.
-        let mut xs: Vec<f32> = (-40_000..=40_000).map(|i| 1e-4 * i as f32).collect();
-        for k in -8..=8 {
-            let b = k as f32 * FRAC_PI_2;
-            let mut lo = b;
-            let mut hi = b;
-            for _ in 0..8 {
-                lo = f32::from_bits(lo.to_bits().wrapping_sub(1));
-                hi = f32::from_bits(hi.to_bits().wrapping_add(1));
-                xs.extend([lo, hi]);
-            }
-            xs.push(b);
-        }
-        xs.extend([
-            0.0,
-            -0.0,
-            f32::NAN,
-            f32::INFINITY,
-            f32::NEG_INFINITY,
-            1e-30,
-            -1e-30,
-            1e5,
-            -1e5,
-        ]);
-        sin_cos_lanes_bits::<f32>(&xs);
-        sin_cos_lanes_bits::<wide::f32x8>(&xs);
-        sin_cos_lanes_bits::<crate::lanes::Lanes<8>>(&xs);
-        sin_cos_lanes_bits::<crate::lanes::Lanes<16>>(&xs);
-    }
-
     #[test]
     fn kernel_variants_match_std() {
         let mut worst = 0.0f64;
@@ -461,6 +428,44 @@ mod tests {
         assert_eq!(exp2_neg_nearest(0.0f32), 1.0);
         assert_eq!(exp2_neg_nearest(-126.5f32), 0.0);
         assert_eq!(exp2_neg_nearest(-1.0f32), 0.5);
+    }
+
+    /// The sampler's and the density's polynomials hold their stated errors densely over
+    /// their domains (about a million points each) against the f64 library.
+    #[test]
+    fn table_polynomials_hold_their_stated_errors() {
+        const STEPS: u32 = 1 << 20;
+        let top = 1.001 * std::f64::consts::FRAC_PI_2;
+        let mut worst = [0.0f64; 4];
+        for i in 0..=STEPS {
+            let u = f64::from(i) / f64::from(STEPS);
+            let x = ((2.0 * u - 1.0) * top) as f32;
+            let (s, c) = sin_cos_half_pi(x);
+            let x = f64::from(x);
+            worst[0] = worst[0].max((f64::from(s) - x.sin()).abs());
+            worst[1] = worst[1].max((f64::from(c) - x.cos()).abs());
+            assert!(s.to_bits() >> 31 == (x as f32).to_bits() >> 31 || s == 0.0);
+            // atan2 around the whole circle.
+            let a = (2.0 * u - 1.0) * std::f64::consts::PI;
+            let (y, x) = ((a.sin() * 1.7) as f32, (a.cos() * 1.7) as f32);
+            let want = f64::from(y).atan2(f64::from(x));
+            // The density's x >= 0, and the rest of the circle (where `pi - r` rounds).
+            let k = if x >= 0.0 { 2 } else { 3 };
+            worst[k] = worst[k].max((f64::from(atan2_estrin(y, x)) - want).abs());
+        }
+        assert!(
+            worst[0] < 2.5e-7 && worst[1] < 1.5e-7 && worst[2] < 2e-7 && worst[3] < 4e-7,
+            "worst errors: sin {:e}, cos {:e}, atan2 {:e} (x >= 0), {:e} (x < 0)",
+            worst[0],
+            worst[1],
+            worst[2],
+            worst[3]
+        );
+        assert_eq!(sin_cos_half_pi(0.0f32), (0.0, 1.0));
+        assert_eq!(atan2_estrin(0.0f32, 1.0), 0.0);
+        assert_eq!(atan2_estrin(-0.0f32, 1.0).to_bits(), (-0.0f32).to_bits());
+        assert!((atan2_estrin(-1.0f32, 0.0) + FRAC_PI_2).abs() < 1e-7);
+        assert!((atan2_estrin(0.0f32, -1.0) - PI).abs() < 1e-6);
     }
 
     #[test]

@@ -1,6 +1,6 @@
 //! Warps from the unit square used by the sampling lobes, each with the density it realises.
 
-use crate::fastmath::{exp_neg, sin_cos};
+use crate::fastmath::{exp_neg, exp2_neg_nearest, sin_cos};
 use crate::lanes::Lane;
 use crate::{Vec2, Vec3};
 use std::f32::consts::TAU;
@@ -37,37 +37,24 @@ pub(crate) fn erf_inv(x: f32) -> f32 {
     p * x
 }
 
-/// The error function in single precision, absolute error below 5e-7 (Abramowitz and
-/// Stegun 7.1.26, 1.5e-7, plus rounding); exactly +-1 beyond |x| = 3.9, where 1 - erf(x) is below f32's epsilon.
-#[inline]
-pub(crate) fn erf(x: f32) -> f32 {
-    let a = x.abs();
-    if a >= 3.9 {
-        return 1f32.copysign(x);
-    }
-    let t = 1.0 / (1.0 + 0.327_591_1 * a);
-    let poly = t
-        * (0.254_829_6
-            + t * (-0.284_496_74 + t * (1.421_413_8 + t * (-1.453_152 + t * 1.061_405_4))));
-    // exp_neg's relative error (below 1e-6 here) is far inside the formula's own.
-    (1.0 - poly * exp_neg(-a * a)).copysign(x)
-}
-
 /// A normal distribution of mean 0 and standard deviation `gamma` truncated to
 /// `[lo, hi]` (with `lo <= 0 <= hi`), sampled by inverting its distribution function.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct TruncatedNormal {
     /// `gamma sqrt(2)`.
     scale: f32,
-    /// `1 / (2 gamma^2)` and `1 / (gamma sqrt(2 pi) mass)`, for the density.
-    inv_two_var: f32,
+    /// `log2(e) / (2 gamma^2)` and `1 / (gamma sqrt(2 pi) mass)`, for the density.
+    exp2_scale: f32,
     norm: f32,
     /// `erf(lo / scale)` and `erf(hi / scale) - erf(lo / scale)`.
     erf_lo: f32,
     erf_span: f32,
 }
 
-/// [`erf`] on lanes, lane for lane the same bits.
+/// The error function in single precision on lanes, absolute error below 5e-7
+/// (Abramowitz and Stegun 7.1.26, 1.5e-7, plus rounding; [`exp_neg`]'s relative error,
+/// below 1e-6 here, is far inside the formula's own); exactly +-1 beyond |x| = 3.9, where
+/// 1 - erf(x) is below f32's epsilon.
 #[inline(always)]
 pub(crate) fn erf_lanes<L: Lane>(x: L) -> L {
     let s = L::splat;
@@ -81,66 +68,66 @@ pub(crate) fn erf_lanes<L: Lane>(x: L) -> L {
     L::select(a.ge(s(3.9)), s(1.0).copysign(x), r)
 }
 
-/// [`TruncatedNormal::density`] from its constants, on any lanes: `norm exp(-x^2
-/// inv_two_var)`.
+/// [`TruncatedNormal::density`] from its constants, on any lanes: `norm 2^(-x^2
+/// exp2_scale)`, `exp2_scale = log2(e) / (2 gamma^2)` (relative error below 3e-7 for
+/// exponents down to -10: [`exp2_neg_nearest`]'s 2e-7 and the rounding of the product).
 #[inline(always)]
-pub(crate) fn normal_density<L: Lane>(norm: L, inv_two_var: L, x: L) -> L {
-    norm * exp_neg(x.negate() * x * inv_two_var)
+pub(crate) fn normal_density<L: Lane>(norm: L, exp2_scale: L, x: L) -> L {
+    norm * exp2_neg_nearest(x.negate() * x * exp2_scale)
+}
+
+/// The constants of a [`TruncatedNormal`] of deviation `gamma` that do not depend on its
+/// range, `[gamma sqrt(2), log2(e) / (2 gamma^2), 2 / (gamma sqrt(2 pi))]`, as
+/// [`TruncatedNormal::new_lanes`] takes them: a thread set's lobes compute them once.
+#[inline]
+pub(crate) fn normal_consts(gamma: f32) -> [f32; 3] {
+    [
+        gamma * std::f32::consts::SQRT_2,
+        (0.5 * std::f32::consts::LOG2_E) / (gamma * gamma),
+        2.0 / (gamma * (2.0 * std::f32::consts::PI).sqrt()),
+    ]
 }
 
 impl TruncatedNormal {
     /// A placeholder for lobes without energy (density 0); never sampled.
     pub const UNUSED: TruncatedNormal = TruncatedNormal {
         scale: 1.0,
-        inv_two_var: 0.5,
+        exp2_scale: 0.5,
         norm: 0.0,
         erf_lo: 0.0,
         erf_span: 0.0,
     };
 
+    /// The distribution of deviation `gamma` on `[lo, hi]`: [`TruncatedNormal::new_lanes`]
+    /// on one lane, of [`normal_consts`].
     #[inline]
     pub fn new(gamma: f32, lo: f32, hi: f32) -> TruncatedNormal {
-        let scale = gamma * std::f32::consts::SQRT_2;
-        let erf_lo = erf(lo / scale);
-        let erf_span = erf(hi / scale) - erf_lo;
-        TruncatedNormal {
-            scale,
-            inv_two_var: 0.5 / (gamma * gamma),
-            norm: 2.0 / (gamma * (2.0 * std::f32::consts::PI).sqrt() * erf_span),
-            erf_lo,
-            erf_span,
-        }
+        TruncatedNormal::from_parts(TruncatedNormal::new_lanes(normal_consts(gamma), lo, hi))
     }
 
     /// The density `g(gamma, x) / mass()` of the truncated distribution at `x` in `[lo, hi]`.
     #[inline]
     pub fn density(&self, x: f32) -> f32 {
-        normal_density(self.norm, self.inv_two_var, x)
+        normal_density(self.norm, self.exp2_scale, x)
     }
 
-    /// [`TruncatedNormal::new`] on lanes: `[scale, inv_two_var, norm, erf_lo, erf_span]`
-    /// per lane, with the bits of the one-lane function (a test of `fabric` checks it);
+    /// The distributions of the constants `[scale, exp2_scale, norm_scale]`
+    /// ([`normal_consts`]) on the ranges `[lo, hi]`, on lanes: `[scale, exp2_scale, norm,
+    /// erf_lo, erf_span]` per lane, `norm = norm_scale / erf_span`;
     /// [`TruncatedNormal::from_parts`] makes one lane's distribution of them.
     #[inline(always)]
-    pub fn new_lanes<L: Lane>(gamma: L, lo: L, hi: L) -> [L; 5] {
-        let scale = gamma * L::splat(std::f32::consts::SQRT_2);
+    pub fn new_lanes<L: Lane>([scale, exp2_scale, norm_scale]: [L; 3], lo: L, hi: L) -> [L; 5] {
         let erf_lo = erf_lanes(lo / scale);
         let erf_span = erf_lanes(hi / scale) - erf_lo;
-        [
-            scale,
-            L::splat(0.5) / (gamma * gamma),
-            L::splat(2.0) / (gamma * L::splat((2.0 * std::f32::consts::PI).sqrt()) * erf_span),
-            erf_lo,
-            erf_span,
-        ]
+        [scale, exp2_scale, norm_scale / erf_span, erf_lo, erf_span]
     }
 
     /// The distribution of one lane of [`TruncatedNormal::new_lanes`].
     #[inline(always)]
-    pub fn from_parts([scale, inv_two_var, norm, erf_lo, erf_span]: [f32; 5]) -> TruncatedNormal {
+    pub fn from_parts([scale, exp2_scale, norm, erf_lo, erf_span]: [f32; 5]) -> TruncatedNormal {
         TruncatedNormal {
             scale,
-            inv_two_var,
+            exp2_scale,
             norm,
             erf_lo,
             erf_span,
@@ -152,7 +139,7 @@ impl TruncatedNormal {
     pub fn parts(&self) -> [f32; 5] {
         [
             self.scale,
-            self.inv_two_var,
+            self.exp2_scale,
             self.norm,
             self.erf_lo,
             self.erf_span,
@@ -211,7 +198,7 @@ mod tests {
     fn erf_matches_the_series() {
         for k in -380..=380 {
             let x = k as f64 / 100.0;
-            let got = f64::from(super::erf(x as f32));
+            let got = f64::from(erf_lanes(x as f32));
             // Abramowitz and Stegun's 1.5e-7, plus f32 rounding.
             assert!(
                 (got - erf(x)).abs() < 5e-7,

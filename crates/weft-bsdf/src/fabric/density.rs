@@ -5,9 +5,9 @@
 
 use super::lobes::{COS_THETA_ACCEPT, MIN_AZIMUTH_SHARE, MIN_COS_THETA_I};
 use super::table::{
-    COS_A, ENERGY, INV_TWO_VAR, LobeBlock, MAX_LANES, MEAN, NORM, NORMAL, SET, SIN_A, TOTAL,
+    COS_A, ENERGY, EXP2_SCALE, LobeBlock, MAX_LANES, MEAN, NORM, NORMAL, SET, SIN_A, TOTAL,
 };
-use crate::fastmath::atan2;
+use crate::fastmath::atan2_estrin;
 use crate::frame::SetDir;
 use crate::lanes::Lane;
 use crate::simd::{Dispatch, LaneOp};
@@ -70,16 +70,16 @@ fn densities<L: Lane>(block: &LobeBlock, first: usize, wi: [SetDir; 2]) -> L {
     let cos_theta_i = (n * n + b * b).sqrt().max(s(MIN_COS_THETA_I));
     let mut p = energy[2] * n * s(FRAC_1_PI);
     // The Gaussian lobes, kept where their energy is positive.
-    let theta_i = atan2(t, cos_theta_i);
+    let theta_i = atan2_estrin(t, cos_theta_i);
     let sin_theta_i = t / (t * t + cos_theta_i * cos_theta_i).sqrt();
     let share = horizon_share(cos_a, sin_a, sin_theta_i, cos_theta_i).max(s(MIN_AZIMUTH_SHARE));
     let shared = s(0.5) * n / (cos_theta_i * cos_theta_i.max(s(COS_THETA_ACCEPT)) * share);
     for (k, &e_k) in energy[..2].iter().enumerate() {
         let mean = field(MEAN[k]);
         let norm = field(NORMAL[k] + NORM);
-        let inv_two_var = field(NORMAL[k] + INV_TWO_VAR);
+        let exp2_scale = field(NORMAL[k] + EXP2_SCALE);
         let x = theta_i - mean;
-        let with = p + e_k * normal_density(norm, inv_two_var, x) * shared;
+        let with = p + e_k * normal_density(norm, exp2_scale, x) * shared;
         p = L::select(e_k.gt(zero), with, p);
     }
     // Every lobe lives where wi.n_t > 0 (false for NaN); none where the total energy is

@@ -4,16 +4,18 @@
 //! as `Outgoing::lobes_with_energy` appends them. The nodes are read from the fabric's
 //! [`PackedNodes`](crate::thread::PackedNodes), whose rows the evaluation loads too, and
 //! each set's constants are blended from two splats by the weft mask. The sine and cosine of the lobes'
-//! mean angles are `fastmath::sin_cos_lanes`, whose reduction runs in f64 as
-//! `fastmath::sin_cos`'s does.
+//! mean angles (in [-pi/2, pi/2]) are `fastmath::sin_cos_half_pi`, polynomials without a
+//! reduction, and what is the same at every node of a set (the length of `wo`'s
+//! projection for `P_o`, the truncated normals' constants) is computed once per set.
 
 use super::Fabric;
 use super::density::horizon_share;
 use super::lobes::{
     DIFFUSE_SCALE, MIN_COS_THETA_O, MIN_HORIZON_SHARE, SURFACE_SCALE, SetConsts, VOLUME_SCALE,
+    fr_lanes, ft_exit, inv_visible_length,
 };
 use super::table::LobeSink;
-use crate::fastmath::{atan2, sin_cos_lanes};
+use crate::fastmath::{atan2, sin_cos_half_pi};
 use crate::frame::SetDir;
 use crate::lanes::Lane;
 use crate::params::FresnelMode;
@@ -93,34 +95,6 @@ fn flush<L: Lane, T: LobeSink>(
     }
 }
 
-/// `F_r` of `fresnel::fr` on lanes (weft-core's `fr_exact` or `fr_schlick`, 1 for an
-/// index that is not finite).
-#[inline(always)]
-fn fr<L: Lane, const SCHLICK: bool>(eta: L, cos_i: L) -> L {
-    let s = L::splat;
-    let one = s(1.0);
-    // f32::clamp(0, 1), NaN kept.
-    let cos_i = L::select(
-        cos_i.lt(s(0.0)),
-        s(0.0),
-        L::select(cos_i.gt(one), one, cos_i),
-    );
-    let f = if SCHLICK {
-        let r = (eta - one) / (eta + one);
-        let f0 = r * r;
-        let m = one - cos_i;
-        let m2 = m * m;
-        f0 + (one - f0) * m2 * m2 * m
-    } else {
-        let sin2_t = (one - cos_i * cos_i) / (eta * eta);
-        let cos_t = (one - sin2_t).max(s(0.0)).sqrt();
-        let rs = (cos_i - eta * cos_t) / (cos_i + eta * cos_t);
-        let rp = (eta * cos_i - cos_t) / (eta * cos_i + cos_t);
-        s(0.5) * (rs * rs + rp * rp)
-    };
-    L::select(eta.abs().lt(s(f32::INFINITY)), f, one)
-}
-
 /// [`NodeLobes::new`](super::lobes::NodeLobes::new) of the packed nodes `nodes`, one per lane, appended to `table` where their energy is positive (a lane whose node `wo`
 /// does not see gets energies 0, and the rest of its lobes would be of no use).
 #[inline(always)]
@@ -145,9 +119,13 @@ fn node_lobes<L: Lane, T: LobeSink, const SCHLICK: bool>(
     );
     // NodeFrame::to_node.
     let (t, n, b) = (cos_a * d + sin_a * z, sin_a.negate() * d + cos_a * z, e);
-    // visible_length.
-    let len = (t * t + n * n).sqrt();
-    let p_o = L::select(len.gt(zero), (n / len).max(zero), zero);
+    // P_o: the (t, n_t)-plane length of wo is the same at every node of a set.
+    let inv_len = L::select(
+        weft,
+        s(inv_visible_length(wo[1])),
+        s(inv_visible_length(wo[0])),
+    );
+    let p_o = (n * inv_len).max(zero);
     let cos_theta_o = (n * n + b * b).sqrt();
     // F vanishes unless P_o > 0, cos(theta_o) > 0 and n > 0: one mask for the three
     // energies.
@@ -165,17 +143,18 @@ fn node_lobes<L: Lane, T: LobeSink, const SCHLICK: bool>(
     for k in 0..2 {
         let mean = theta_o.negate() * pick(&|c| c.shrink[k]);
         means[k] = mean;
-        normals[k] = TruncatedNormal::new_lanes(
-            pick(&|c| c.width[k]),
-            s(-FRAC_PI_2) - mean,
-            s(FRAC_PI_2) - mean,
-        );
+        // (Written out: `[0, 1, 2].map` was compiled as a call per element.)
+        let normal = [
+            pick(&|c| c.normal[k][0]),
+            pick(&|c| c.normal[k][1]),
+            pick(&|c| c.normal[k][2]),
+        ];
+        normals[k] = TruncatedNormal::new_lanes(normal, s(-FRAC_PI_2) - mean, s(FRAC_PI_2) - mean);
     }
     let cos_half_phi_o = (s(0.5) * (one + m_o)).sqrt();
     let eta = pick(&|c| c.eta);
-    let fr_in = fr::<L, SCHLICK>(eta, cos_theta_o);
-    let eta_exit = (eta * eta - t * t).sqrt() / cos_theta_o;
-    let ft_out = one - fr::<L, SCHLICK>(eta_exit, m_o);
+    let fr_in = fr_lanes::<L, SCHLICK>(eta, cos_theta_o);
+    let ft_out = ft_exit::<L, SCHLICK>(eta, [t, n, b], cos_theta_o, m_o);
     let common = pick(&|c| c.coverage) * L::select(weft, weft_weight, warp_weight) * p_o * m_o;
     let transmitted =
         common * (one - fr_in) * ft_out * pick(&|c| c.albedo) / cos_theta_o.max(s(MIN_COS_THETA_O));
@@ -186,7 +165,7 @@ fn node_lobes<L: Lane, T: LobeSink, const SCHLICK: bool>(
     #[inline(always)]
     fn above<L: Lane>(cos_a: L, sin_a: L, mean: L) -> L {
         let up = (sin_a * mean).ge(L::splat(0.0));
-        let (sines, cosines) = sin_cos_lanes(mean);
+        let (sines, cosines) = sin_cos_half_pi(mean);
         let share = horizon_share(cos_a, sin_a, sines, cosines);
         L::select(up, L::splat(1.0), share.max(L::splat(MIN_HORIZON_SHARE)))
     }

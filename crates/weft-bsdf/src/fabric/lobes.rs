@@ -34,12 +34,12 @@
 
 use crate::Vec2;
 use crate::curve::Node;
-use crate::fastmath::{atan2, sin_cos};
+use crate::fastmath::{atan2, atan2_estrin, sin_cos, sin_cos_half_pi};
 use crate::frame::{NodeDir, NodeFrame, SetDir};
 use crate::fresnel::fr;
+use crate::lanes::Lane;
 use crate::params::{FresnelMode, ThreadParams};
-use crate::thread::visible_length;
-use crate::warp::{TruncatedNormal, cosine_azimuth, cosine_hemisphere};
+use crate::warp::{TruncatedNormal, cosine_azimuth, cosine_hemisphere, normal_consts};
 use std::f32::consts::{FRAC_1_PI, FRAC_PI_2};
 
 /// Widths (radians) of the `theta_i` distribution between which a Gaussian lobe counts
@@ -105,6 +105,8 @@ pub(crate) struct SetConsts {
     pub width: [f32; 2],
     pub shrink: [f32; 2],
     pub breadth: [f32; 2],
+    /// Per Gaussian lobe, [`normal_consts`] of its width.
+    pub normal: [[f32; 3]; 2],
 }
 
 impl SetConsts {
@@ -118,6 +120,7 @@ impl SetConsts {
             width: [0.0; 2],
             shrink: [0.0; 2],
             breadth: [0.0; 2],
+            normal: [[0.0; 3]; 2],
         };
         for (k, gamma) in [p.gamma_s, p.gamma_v].into_iter().enumerate() {
             // The lobe Gaussian in theta_i (width 2 gamma) times exp(-theta_i^2).
@@ -126,6 +129,7 @@ impl SetConsts {
             consts.width[k] = var_product.sqrt();
             consts.shrink[k] = var_product / var;
             consts.breadth[k] = breadth(consts.width[k]);
+            consts.normal[k] = normal_consts(consts.width[k]);
         }
         consts
     }
@@ -168,7 +172,7 @@ impl NodeLobes {
             frame,
             ..NodeLobes::EMPTY
         };
-        let p_o = visible_length(&o);
+        let p_o = Lane::max(o.n * inv_visible_length(wo), 0.0);
         let cos_theta_o = o.cos_theta();
         // F vanishes for every wi unless P_o > 0 and M_o > 0 (spec sections 2.2, 2.3).
         if !(p_o > 0.0 && cos_theta_o > 0.0 && o.n > 0.0) || consts.coverage == 0.0 {
@@ -188,8 +192,14 @@ impl NodeLobes {
         // At the centre of the surface lobe (theta_i = -theta_o, phi_d = 0) the incidence
         // cosine is cos(theta_o), and P_i = P_o, M = M_o.
         let fr_in = fr(fresnel, consts.eta, cos_theta_o);
-        let eta_exit = (consts.eta * consts.eta - o.t * o.t).sqrt() / cos_theta_o;
-        let ft_out = 1.0 - fr(fresnel, eta_exit, m_o);
+        let ft_out = match fresnel {
+            FresnelMode::Exact => {
+                ft_exit::<f32, false>(consts.eta, [o.t, o.n, o.b], cos_theta_o, m_o)
+            }
+            FresnelMode::Schlick => {
+                ft_exit::<f32, true>(consts.eta, [o.t, o.n, o.b], cos_theta_o, m_o)
+            }
+        };
         let common = consts.coverage * node.weight * p_o * m_o;
         let transmitted =
             common * (1.0 - fr_in) * ft_out * consts.albedo / cos_theta_o.max(MIN_COS_THETA_O);
@@ -200,11 +210,11 @@ impl NodeLobes {
         let above = |k: usize| {
             let mean = lobes.theta_mean[k];
             // horizon_share is 1 where sin(a) sin(theta) >= 0, and sin(theta) has the sign
-            // of theta in [-pi/2, pi/2] (sin_cos keeps it): no sine needed there.
+            // of theta in [-pi/2, pi/2] (sin_cos_half_pi keeps it): no sine needed there.
             if frame.sin_a * mean >= 0.0 {
                 return 1.0;
             }
-            let (sin_t, cos_t) = sin_cos(mean);
+            let (sin_t, cos_t) = sin_cos_half_pi(mean);
             horizon_share(frame, sin_t, cos_t).max(MIN_HORIZON_SHARE)
         };
         lobes.energy = [
@@ -276,10 +286,11 @@ impl NodeLobes {
         let cos_theta_i = i.cos_theta().max(MIN_COS_THETA_I);
         let mut p = self.energy[2] * i.n * FRAC_1_PI;
         if self.energy[0] > 0.0 || self.energy[1] > 0.0 {
-            // The polynomial atan2 is within 2e-8 rad of std's (below f32 rounding of
-            // theta_i); hypot's overflow care is moot for components of a unit vector
-            // (and cos_theta_i >= MIN_COS_THETA_I), so a plain sqrt of the sum does.
-            let theta_i = atan2(i.t, cos_theta_i);
+            // The polynomial atan2 is within 1.5e-7 rad of std's (the densities move by
+            // about 1e-6 relative at three widths of the sharpest lobe); hypot's overflow
+            // care is moot for components of a unit vector (and cos_theta_i >=
+            // MIN_COS_THETA_I), so a plain sqrt of the sum does.
+            let theta_i = atan2_estrin(i.t, cos_theta_i);
             // a(theta_i) p_theta p_phi / cos(theta_i), with p_phi = cos(phi_i) / (2 S) =
             // (wi.n_t) / (2 S cos(theta_i)).
             let sin_theta_i = i.t / (i.t * i.t + cos_theta_i * cos_theta_i).sqrt();
@@ -294,6 +305,74 @@ impl NodeLobes {
         }
         p
     }
+}
+
+/// The reciprocal of the length of `wo`'s projection on a node's `(t, n_t)` plane, the
+/// same at every node of a set (a node's frame is the set's turned about the binormal, so
+/// `t^2 + n^2 = d^2 + z^2`); 0 where that length is 0. `P_o = max(n / len, 0)` is
+/// `max(n inv_len, 0)`, with one multiplication per node.
+#[inline]
+pub(super) fn inv_visible_length(wo: SetDir) -> f32 {
+    let len = (wo.d * wo.d + wo.z * wo.z).sqrt();
+    if len > 0.0 { 1.0 / len } else { 0.0 }
+}
+
+/// `F_r` of `fresnel::fr` on lanes (weft-core's `fr_exact` or `fr_schlick`, 1 for an
+/// index that is not finite).
+#[inline(always)]
+pub(super) fn fr_lanes<L: Lane, const SCHLICK: bool>(eta: L, cos_i: L) -> L {
+    let s = L::splat;
+    let one = s(1.0);
+    // f32::clamp(0, 1), NaN kept.
+    let cos_i = L::select(
+        cos_i.lt(s(0.0)),
+        s(0.0),
+        L::select(cos_i.gt(one), one, cos_i),
+    );
+    let f = if SCHLICK {
+        let r = (eta - one) / (eta + one);
+        let f0 = r * r;
+        let m = one - cos_i;
+        let m2 = m * m;
+        f0 + (one - f0) * m2 * m2 * m
+    } else {
+        let sin2_t = (one - cos_i * cos_i) / (eta * eta);
+        let cos_t = (one - sin2_t).max(s(0.0)).sqrt();
+        let rs = (cos_i - eta * cos_t) / (cos_i + eta * cos_t);
+        let rp = (eta * cos_i - cos_t) / (eta * cos_i + cos_t);
+        s(0.5) * (rs * rs + rp * rp)
+    };
+    L::select(eta.abs().lt(s(f32::INFINITY)), f, one)
+}
+
+/// `1 - F_r(eta', m_o)`, the transmission at a node's exit in the energy estimates, with
+/// `eta' = sqrt(eta^2 - t^2) / cos(theta_o)` and `m_o = n / cos(theta_o)` of `wo`'s node
+/// components `[t, n, b]` (`F_r = 1` where `eta'` is not finite). The exact term is
+/// written without `eta'` and `m_o`: `sin^2(theta_t) = (1 - m_o^2) / eta'^2 = b^2 /
+/// (eta^2 - t^2)`, and the two ratios multiplied through by `cos(theta_o)` and
+/// `cos^2(theta_o) = n^2 + b^2`, so that their divisions wait for one square root
+/// instead of two square roots and two divisions.
+#[inline(always)]
+pub(super) fn ft_exit<L: Lane, const SCHLICK: bool>(
+    eta: L,
+    [t, n, b]: [L; 3],
+    cos_theta_o: L,
+    m_o: L,
+) -> L {
+    let s = L::splat;
+    let one = s(1.0);
+    let e2 = eta * eta - t * t;
+    let e = e2.sqrt();
+    if SCHLICK {
+        return one - fr_lanes::<L, true>(e / cos_theta_o, m_o);
+    }
+    let cos_t = (one - b * b / e2).max(s(0.0)).sqrt();
+    let (e_cos_t, e_n, c2_cos_t) = (e * cos_t, e * n, (n * n + b * b) * cos_t);
+    let rs = (n - e_cos_t) / (n + e_cos_t);
+    let rp = (e_n - c2_cos_t) / (e_n + c2_cos_t);
+    let f = s(0.5) * (rs * rs + rp * rp);
+    // NaN where eta^2 < t^2, infinite where eta is.
+    one - L::select(e.lt(s(f32::INFINITY)), f, one)
 }
 
 /// The share of the azimuths `phi` in [-pi/2, pi/2], measured by `cos(phi) / 2`, where
@@ -323,4 +402,61 @@ fn horizon_share(frame: NodeFrame, sin_theta: f32, cos_theta: f32) -> f32 {
 #[inline]
 fn azimuth_share(frame: NodeFrame, sin_theta: f32, cos_theta: f32) -> f32 {
     horizon_share(frame, sin_theta, cos_theta).max(MIN_AZIMUTH_SHARE)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The textbook `F_r(eta, c)` (exact) or Schlick's, in f64.
+    fn fr_f64(schlick: bool, eta: f64, c: f64) -> f64 {
+        if schlick {
+            let f0 = ((eta - 1.0) / (eta + 1.0)).powi(2);
+            return f0 + (1.0 - f0) * (1.0 - c).powi(5);
+        }
+        let cos_t = (1.0 - (1.0 - c * c) / (eta * eta)).max(0.0).sqrt();
+        let rs = (c - eta * cos_t) / (c + eta * cos_t);
+        let rp = (eta * c - cos_t) / (eta * c + cos_t);
+        0.5 * (rs * rs + rp * rp)
+    }
+
+    /// The exit's transmission written without `eta'` and `m_o` is the textbook
+    /// `1 - F_r(eta', m_o)` (in f64) of unit vectors `wo` seen from a node, for indices
+    /// from 1.1 to 2.5 and in both modes; and 0 for an infinite index or `eta^2 < t^2`.
+    #[test]
+    fn the_exit_transmission_is_the_textbook_one() {
+        let dirs = crate::test_directions::unit_vectors(0x6a09_e667_f3bc_c909, 4000, false, &[]);
+        let mut worst = [0.0f64; 2];
+        for eta in [1.1f32, 1.33, 1.46, 1.6, 2.5] {
+            for w in dirs.iter().filter(|w| w.z > 0.0) {
+                // (t, n, b) with n > 0: a node that wo sees.
+                let (t, n, b) = (w.x, w.z, w.y);
+                let cos_theta_o = (n * n + b * b).sqrt();
+                let m_o = n / cos_theta_o;
+                let (t64, n64, b64) = (f64::from(t), f64::from(n), f64::from(b));
+                let cos64 = (n64 * n64 + b64 * b64).sqrt();
+                let eta_exit = (f64::from(eta).powi(2) - t64 * t64).sqrt() / cos64;
+                for (k, schlick) in [false, true].into_iter().enumerate() {
+                    let want = 1.0 - fr_f64(schlick, eta_exit, n64 / cos64);
+                    let got = if schlick {
+                        ft_exit::<f32, true>(eta, [t, n, b], cos_theta_o, m_o)
+                    } else {
+                        ft_exit::<f32, false>(eta, [t, n, b], cos_theta_o, m_o)
+                    };
+                    worst[k] = worst[k].max((f64::from(got) - want).abs());
+                }
+            }
+        }
+        assert!(
+            worst[0] < 1e-6 && worst[1] < 1e-6,
+            "worst differences {worst:?}"
+        );
+        let sees = [0.3f32, 0.8, 0.52];
+        let cos = (sees[1] * sees[1] + sees[2] * sees[2]).sqrt();
+        assert_eq!(
+            ft_exit::<f32, false>(f32::INFINITY, sees, cos, sees[1] / cos),
+            0.0
+        );
+        assert_eq!(ft_exit::<f32, false>(0.2, sees, cos, sees[1] / cos), 0.0);
+    }
 }

@@ -37,9 +37,9 @@ pub(super) const ENERGY: [usize; 3] = [17, 18, 19];
 pub(super) const TOTAL: usize = 20;
 /// The number of columns.
 pub(super) const COLUMNS: usize = 21;
-/// Within a normal's five columns, the density's constants `norm` and `inv_two_var`.
+/// Within a normal's five columns, the density's constants `norm` and `exp2_scale`.
 pub(super) const NORM: usize = 2;
-pub(super) const INV_TWO_VAR: usize = 1;
+pub(super) const EXP2_SCALE: usize = 1;
 
 /// The widest vector of any level.
 pub(super) const MAX_LANES: usize = 16;
