@@ -64,6 +64,8 @@ pub(crate) trait Lane:
     fn lt(self, rhs: Self) -> Self::Mask;
     /// `t` where `mask` holds, `f` elsewhere.
     fn select(mask: Self::Mask, t: Self, f: Self) -> Self;
+    /// Whether `mask` holds in every lane.
+    fn all(mask: Self::Mask) -> bool;
     /// `2^n` for lanes holding integers `n` in [-126, 127]. (Inlined: as a call, callgrind
     /// counted 19 instructions per call, 921,674 calls on the default scene.)
     #[inline(always)]
@@ -159,6 +161,10 @@ impl Lane for f32 {
     #[inline(always)]
     fn select(mask: bool, t: f32, f: f32) -> f32 {
         if mask { t } else { f }
+    }
+    #[inline(always)]
+    fn all(mask: bool) -> bool {
+        mask
     }
     #[inline(always)]
     fn biased_exp2(self) -> f32 {
@@ -290,6 +296,11 @@ impl<const W: usize> Lane for Lanes<W> {
         }))
     }
     #[inline(always)]
+    fn all(mask: [u32; W]) -> bool {
+        // An AND over the lanes, without a branch per lane.
+        mask.iter().fold(u32::MAX, |a, &m| a & m) != 0
+    }
+    #[inline(always)]
     fn biased_exp2(self) -> Self {
         self.map(|x| f32::from_bits(x.to_bits() << 23))
     }
@@ -399,6 +410,10 @@ impl Lane for wide::f32x8 {
         mask.blend(t, f)
     }
     #[inline(always)]
+    fn all(mask: Self) -> bool {
+        mask.move_mask() == 0xff
+    }
+    #[inline(always)]
     fn biased_exp2(self) -> Self {
         let bits: wide::i32x8 = bytemuck::cast(self);
         bytemuck::cast(bits << 23)
@@ -491,6 +506,27 @@ mod tests {
             let v = Lane::exp2_int(Lanes::<16>::splat(n as f32)).0;
             assert!(v.iter().all(|&x| x == want), "2^{n}: {v:?}");
         }
+    }
+
+    /// `all` holds where every lane's comparison does, at every width.
+    fn all_lanes<L: Lane>() {
+        let mut xs = [1.0f32; 16];
+        assert!(L::all(L::load(&xs).gt(L::splat(0.0))));
+        for k in 0..L::WIDTH {
+            xs = [1.0; 16];
+            xs[k] = -1.0;
+            assert!(!L::all(L::load(&xs).gt(L::splat(0.0))), "lane {k}");
+            xs[k] = f32::NAN;
+            assert!(!L::all(L::load(&xs).gt(L::splat(0.0))), "lane {k}");
+        }
+    }
+
+    #[test]
+    fn all_is_every_lane() {
+        all_lanes::<f32>();
+        all_lanes::<wide::f32x8>();
+        all_lanes::<Lanes<8>>();
+        all_lanes::<Lanes<16>>();
     }
 
     #[test]

@@ -54,7 +54,8 @@ pub(crate) struct TruncatedNormal {
 /// The error function in single precision on lanes, absolute error below 5e-7
 /// (Abramowitz and Stegun 7.1.26, 1.5e-7, plus rounding; [`exp_neg`]'s relative error,
 /// below 1e-6 here, is far inside the formula's own); exactly +-1 beyond |x| = 3.9, where
-/// 1 - erf(x) is below f32's epsilon.
+/// 1 - erf(x) is below f32's epsilon. (Its bits are those of the sampled directions: the
+/// truncated normals' `erf_lo` and `erf_span`.)
 #[inline(always)]
 pub(crate) fn erf_lanes<L: Lane>(x: L) -> L {
     let s = L::splat;
@@ -66,6 +67,18 @@ pub(crate) fn erf_lanes<L: Lane>(x: L) -> L {
                 + t * (s(1.421_413_8) + t * (s(-1.453_152) + t * s(1.061_405_4)))));
     let r = (s(1.0) - poly * exp_neg(a.negate() * a)).copysign(x);
     L::select(a.ge(s(3.9)), s(1.0).copysign(x), r)
+}
+
+/// [`erf_lanes`], with the polynomial and the exponential left out when every lane is at
+/// least 3.9 from 0 (where `erf_lanes` gives +-1 from them too): the ends of a sharp lobe's
+/// range mostly are, many widths away from its mean. The same bits.
+#[inline(always)]
+fn erf_or_one<L: Lane>(x: L) -> L {
+    if L::all(x.abs().ge(L::splat(3.9))) {
+        L::splat(1.0).copysign(x)
+    } else {
+        erf_lanes(x)
+    }
 }
 
 /// [`TruncatedNormal::density`] from its constants, on any lanes: `norm 2^(-x^2
@@ -117,8 +130,8 @@ impl TruncatedNormal {
     /// [`TruncatedNormal::from_parts`] makes one lane's distribution of them.
     #[inline(always)]
     pub fn new_lanes<L: Lane>([scale, exp2_scale, norm_scale]: [L; 3], lo: L, hi: L) -> [L; 5] {
-        let erf_lo = erf_lanes(lo / scale);
-        let erf_span = erf_lanes(hi / scale) - erf_lo;
+        let erf_lo = erf_or_one(lo / scale);
+        let erf_span = erf_or_one(hi / scale) - erf_lo;
         [scale, exp2_scale, norm_scale / erf_span, erf_lo, erf_span]
     }
 
