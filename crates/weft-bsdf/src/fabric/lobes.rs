@@ -350,8 +350,8 @@ pub(super) fn fr_lanes<L: Lane, const SCHLICK: bool>(eta: L, cos_i: L) -> L {
 /// components `[t, n, b]` (`F_r = 1` where `eta'` is not finite). The exact term is
 /// written without `eta'` and `m_o`: `sin^2(theta_t) = (1 - m_o^2) / eta'^2 = b^2 /
 /// (eta^2 - t^2)`, and the two ratios multiplied through by `cos(theta_o)` and
-/// `cos^2(theta_o) = n^2 + b^2`, so that their divisions wait for one square root
-/// instead of two square roots and two divisions.
+/// `cos^2(theta_o) = n^2 + b^2`: one division fewer, and the ratios' divisions wait for
+/// one division and one square root instead of two of each.
 #[inline(always)]
 pub(super) fn ft_exit<L: Lane, const SCHLICK: bool>(
     eta: L,
