@@ -9,15 +9,11 @@
 //!
 //! `cargo run --release -p weft-bsdf --example eval_throughput [PAIRS] [LEVEL]`
 
-use std::hint::black_box;
-use std::time::Instant;
+#[path = "common/timing.rs"]
+mod timing;
 
-/// Nanoseconds this thread has run on a CPU, when the system says.
-fn cpu_ns() -> Option<u64> {
-    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    text.split_whitespace().next()?.parse().ok()
-}
-use weft_bsdf::{Fabric, PRESET_KEYS, SimdLevel, Vec3};
+use std::hint::black_box;
+use weft_bsdf::{Fabric, PRESET_KEYS, Vec3};
 
 fn main() {
     // Optional argument: the number of pairs (default 2^20).
@@ -25,13 +21,9 @@ fn main() {
         .nth(1)
         .and_then(|a| a.parse().ok())
         .unwrap_or(1 << 20);
-    let level = match std::env::args().nth(2) {
-        None => SimdLevel::best(),
-        Some(name) => match SimdLevel::ALL.into_iter().find(|l| l.name() == name) {
-            Some(l) if l.is_available() => l,
-            Some(_) => return eprintln!("this processor does not have {name}"),
-            None => return eprintln!("unknown level {name:?}: avx512, avx2, wide8 or scalar"),
-        },
+    let level = match timing::level_arg(2) {
+        Ok(level) => level,
+        Err(e) => return eprintln!("{e}"),
     };
     println!("level {} ({} lanes)", level.name(), level.lanes());
     let mut state = 0x853c_49e6_748f_ea9bu64;
@@ -51,15 +43,13 @@ fn main() {
     for key in PRESET_KEYS {
         let fabric = Fabric::preset(key).unwrap().with_simd_level(level).unwrap();
         let nodes = fabric.nodes(0).len() + fabric.nodes(1).len();
-        let (start, cpu_start) = (Instant::now(), cpu_ns());
-        let mut sum = Vec3::ZERO;
-        for &(wi, wo) in &pairs {
-            sum += fabric.eval(black_box(wi), black_box(wo));
-        }
-        let (elapsed, clock) = match (cpu_start, cpu_ns()) {
-            (Some(a), Some(b)) => ((b - a) as f64, "CPU"),
-            _ => (start.elapsed().as_secs_f64() * 1e9, "wall"),
-        };
+        let (elapsed, clock, sum) = timing::timed(|| {
+            let mut sum = Vec3::ZERO;
+            for &(wi, wo) in &pairs {
+                sum += fabric.eval(black_box(wi), black_box(wo));
+            }
+            sum
+        });
         let ns = elapsed / pairs.len() as f64;
         println!(
             "{key:<32} {nodes:>3} nodes  {ns:>7.1} ns/eval  {:>5.1} ns/node {clock}  (checksum {:.3})",

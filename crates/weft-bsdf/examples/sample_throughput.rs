@@ -13,40 +13,21 @@
 //!
 //! `cargo run --release -p weft-bsdf --example sample_throughput [CALLS] [LEVEL]`
 
+#[path = "common/timing.rs"]
+mod timing;
+
 use std::hint::black_box;
-use std::time::Instant;
-use weft_bsdf::{Fabric, PRESET_KEYS, SimdLevel, Vec2, Vec3};
-
-/// Nanoseconds this thread has run on a CPU, when the system says.
-fn cpu_ns() -> Option<u64> {
-    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    text.split_whitespace().next()?.parse().ok()
-}
-
-/// Runs `f` and returns its time in nanoseconds (CPU where the system says) and what it
-/// returned.
-fn timed<R>(f: impl FnOnce() -> R) -> (f64, R) {
-    let (start, cpu_start) = (Instant::now(), cpu_ns());
-    let r = f();
-    let ns = match (cpu_start, cpu_ns()) {
-        (Some(a), Some(b)) => (b - a) as f64,
-        _ => start.elapsed().as_secs_f64() * 1e9,
-    };
-    (ns, r)
-}
+use timing::timed;
+use weft_bsdf::{Fabric, PRESET_KEYS, Vec2, Vec3};
 
 fn main() {
     let count: usize = std::env::args()
         .nth(1)
         .map(|a| a.parse().expect("CALLS must be a positive integer"))
         .unwrap_or(1 << 20);
-    let level = match std::env::args().nth(2) {
-        None => SimdLevel::best(),
-        Some(name) => match SimdLevel::ALL.into_iter().find(|l| l.name() == name) {
-            Some(l) if l.is_available() => l,
-            Some(_) => return eprintln!("this processor does not have {name}"),
-            None => return eprintln!("unknown level {name:?}: avx512, avx2, wide8 or scalar"),
-        },
+    let level = match timing::level_arg(2) {
+        Ok(level) => level,
+        Err(e) => return eprintln!("{e}"),
     };
     println!(
         "level {} ({} lanes), {count} calls each",
@@ -83,7 +64,7 @@ fn main() {
         let nodes = fabric.nodes(0).len() + fabric.nodes(1).len();
         let mut sampler = fabric.sampler(wos[0]);
         // The fill alone.
-        let (fill, _) = timed(|| {
+        let (fill, _, _) = timed(|| {
             for k in 0..count {
                 sampler.reset(&fabric, black_box(wos[k % wos.len()]));
             }
@@ -91,7 +72,7 @@ fn main() {
         // Draws and densities from the samplers of 64 wo taken in turn (their tables,
         // about 350 KB, stay in the cache as a renderer's one table does).
         let samplers: Vec<_> = wos[..64].iter().map(|&wo| fabric.sampler(wo)).collect();
-        let (sample, (mut pdf_sum, weight_sum, failed)) = timed(|| {
+        let (sample, _, (mut pdf_sum, weight_sum, failed)) = timed(|| {
             let (mut p, mut w, mut f) = (0.0f64, 0.0f64, 0u64);
             for (k, &(u, d)) in us.iter().enumerate() {
                 match samplers[k % 64].sample(black_box(u), black_box(d)) {
@@ -104,7 +85,7 @@ fn main() {
             }
             (p, w, f)
         });
-        let (pdf, p) = timed(|| {
+        let (pdf, _, p) = timed(|| {
             let mut p = 0.0f64;
             for (k, &w) in wis.iter().enumerate() {
                 p += f64::from(samplers[k % 64].pdf(black_box(w)));
