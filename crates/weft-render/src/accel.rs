@@ -515,11 +515,10 @@ fn octant_inv4(d: Vec3A) -> u32 {
 }
 
 /// A query run inside `pulp::x86::V3::vectorize` (AVX2 code generated for it, on CPUs
-/// that have it) with the node test `T`: the closest hit, or (`any`) any hit as `Some`
-/// of an arbitrary hit.
+/// that have it): the closest hit, or (`any`) any hit as `Some` of an arbitrary hit.
 #[cfg(target_arch = "x86_64")]
-struct Query<'a, T> {
-    test: T,
+struct Query<'a> {
+    test: Avx2,
     bvh: &'a WideBvh,
     tris: &'a Bvh,
     ray: &'a Ray,
@@ -528,7 +527,7 @@ struct Query<'a, T> {
 }
 
 #[cfg(target_arch = "x86_64")]
-impl<T: NodeTest> pulp::NullaryFnOnce for Query<'_, T> {
+impl pulp::NullaryFnOnce for Query<'_> {
     type Output = Option<TriHit>;
 
     #[inline(always)]

@@ -106,7 +106,7 @@ fn portable_and_avx2_node_tests_agree() {
                 }
                 let portable = bvh.closest(wide, &ray, Skip::NONE, Portable);
                 let key = |h: Option<TriHit>| h.map(|h| (h.prim, h.t.to_bits(), h.slot));
-                fn query<'a>(bvh: &'a Bvh, ray: &'a Ray, test: Avx2, any: bool) -> Query<'a, Avx2> {
+                fn query<'a>(bvh: &'a Bvh, ray: &'a Ray, test: Avx2, any: bool) -> Query<'a> {
                     let wide = bvh.bvh.as_ref().unwrap();
                     let skip = Skip::NONE;
                     Query {
