@@ -149,17 +149,11 @@ impl Interaction {
     /// The shadow ray from this point to a light sample's `target` in direction `wi`: to
     /// just short of a point on a light (both ends offset by their error bounds), or
     /// unbounded towards a light at infinity; its origin from (or kept in) `origins`,
-    /// this point's. For callers that skip no triangle ([`Interaction::shadow_ray`] for
-    /// those that skip the one the ray leaves).
-    #[inline]
-    pub fn spawn_ray_to(&self, origins: &mut RayOrigins, target: &LightTarget, wi: Vec3) -> Ray {
-        self.shadow_ray(origins, target, wi, Leaving::NONE).0
-    }
-
-    /// [`Interaction::spawn_ray_to`] for a shadow ray leaving the surface `from` (this
-    /// point's hit), with what its query may skip: `from` when the segment's far end lies
-    /// on its origin's side of the surface's plane, beyond the plane's uncertainty here
-    /// ([`Interaction::end_keeps_side`]); otherwise [`Leaving::NONE`]. The origin's side
+    /// this point's. It leaves the surface `from` (this point's hit, or [`Leaving::NONE`]
+    /// to skip nothing), and comes with what its query may skip: `from` when the
+    /// segment's far end lies on its origin's side of the surface's plane, beyond the
+    /// plane's uncertainty here ([`Interaction::end_keeps_side`]); otherwise
+    /// [`Leaving::NONE`]. The origin's side
     /// is chosen by the light point, but the segment ends at that point moved off the
     /// light by its own error bound, and the hit point and the normal are not exact: a
     /// far end within that margin of the plane (a light touching a wall's plane) may lie
@@ -270,7 +264,7 @@ mod tests {
                     p_error: Vec3::ZERO,
                     n: Vec3::ZERO,
                 };
-                let shadow = it.spawn_ray_to(&mut origins, &target, d);
+                let shadow = it.shadow_ray(&mut origins, &target, d, Leaving::NONE).0;
                 let own = offset_ray_origin(it.p, it.p_error, it.ng, (it.p + d * 3.0) - it.p);
                 assert_eq!(
                     own.to_array().map(f32::to_bits),

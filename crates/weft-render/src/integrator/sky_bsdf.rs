@@ -51,7 +51,9 @@ impl PathTracer<'_> {
                 continue;
             }
             *rays += 1;
-            let shadow = it.spawn_ray_to(origins, &LightTarget::Infinite, bs.wi);
+            // Towards a light at infinity: the ray's side is its direction's, as a bounce
+            // ray's, so skipping the surface it leaves is exact.
+            let shadow = it.spawn_ray_from(origins, bs.wi);
             let through = self.shadow_through(rays, shadow, from);
             if through == Rgb::ZERO {
                 continue;

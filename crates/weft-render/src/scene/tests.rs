@@ -332,7 +332,10 @@ fn skipping_the_surface_a_ray_leaves_changes_no_hit() {
                     p_error: Vec3::ZERO,
                     n: Vec3::ZERO,
                 };
-                rays.push(it.spawn_ray_to(&mut origins, &target, (p - it.p).normalize()));
+                rays.push(
+                    it.shadow_ray(&mut origins, &target, (p - it.p).normalize(), Leaving::NONE)
+                        .0,
+                );
             }
             for ray in rays {
                 spawned += 1;

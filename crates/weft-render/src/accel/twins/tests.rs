@@ -317,7 +317,10 @@ fn skipping_the_twin_changes_no_hit() {
                                 p_error: Vec3::ZERO,
                                 n: Vec3::ZERO,
                             };
-                            rays.push(it.spawn_ray_to(&mut origins, &target, Vec3::ZERO));
+                            rays.push(
+                                it.shadow_ray(&mut origins, &target, Vec3::ZERO, Leaving::NONE)
+                                    .0,
+                            );
                         }
                     }
                 }
