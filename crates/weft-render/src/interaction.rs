@@ -3,7 +3,7 @@
 //! interaction resolves its material into a [`Bsdf`] and spawns the rays that leave it,
 //! offset by the point's error bound so they cannot re-hit the surface.
 
-use glam::{Vec2, Vec3};
+use glam::{Vec2, Vec3, Vec3A};
 use weft_core::{Frame, Ray};
 
 use crate::Rgb;
@@ -75,18 +75,46 @@ impl Interaction {
 
     /// The ray that carries on past this point along `ray`'s line, to the same end: for
     /// a ray that crosses the surface without meeting it (a mask's transparent part).
+    /// It leaves the surface `from` (this point's hit) and comes with what its query may
+    /// skip, as [`Interaction::continue_to`]'s.
     #[inline]
-    pub fn continue_ray(&self, ray: &Ray) -> Ray {
-        let o = offset_ray_origin(self.p, self.p_error, self.ng, ray.d);
-        if ray.t_max.is_finite() {
-            let end = ray.o + ray.d * ray.t_max;
-            Ray {
-                o,
-                d: end - o,
-                t_max: 1.0,
+    pub fn continue_ray(&self, ray: &Ray, from: Leaving) -> (Ray, Leaving) {
+        let end = ray.t_max.is_finite().then(|| ray.o + ray.d * ray.t_max);
+        self.continue_to(ray.d, end, from)
+    }
+
+    /// The ray that leaves this point in direction `d` (to the side `d` points to) and
+    /// goes to `end` (a segment, to `t = 1`) or, for `None`, on along `d` unbounded: a
+    /// ray carried on through the surface to its original end. It comes with what its
+    /// query may skip: `from` (the surface crossed here) for an unbounded ray, whose side
+    /// is its direction's, and for a segment whose `end` lies on that side beyond the
+    /// plane's uncertainty ([`Interaction::end_keeps_side`]); otherwise [`Leaving::NONE`].
+    /// The crossing's side is the direction's, but a segment's end need not be on it: the
+    /// end of a shadow ray whose light point lies within the crossed plane's error (a
+    /// light touching a mask's plane) can lie on the near side or within rounding of the
+    /// plane while the triangle test still finds the crossing before it, and the segment
+    /// from the origin (offset to the far side) back to that end may cross the plane
+    /// again, where the skip would hide the crossed triangle or its twin.
+    #[inline]
+    pub fn continue_to(&self, d: Vec3, end: Option<Vec3>, from: Leaving) -> (Ray, Leaving) {
+        // The side as `offset_ray_origin` takes it.
+        let back = Vec3A::from(d).dot(self.ng.into()) < 0.0;
+        let o = offset_ray_origin_to(self.p, self.p_error, self.ng, back);
+        match end {
+            Some(end) => {
+                let from = if self.end_keeps_side(end, back) {
+                    from
+                } else {
+                    Leaving::NONE
+                };
+                let ray = Ray {
+                    o,
+                    d: end - o,
+                    t_max: 1.0,
+                };
+                (ray, from)
             }
-        } else {
-            Ray { o, ..*ray }
+            None => (Ray::new(o, d), from),
         }
     }
 
@@ -121,7 +149,9 @@ impl Interaction {
             .albedo(self.frame.to_local(wo))
     }
 
-    /// A ray leaving this point in direction `d`.
+    /// A ray leaving this point in direction `d` (for the tests and the ray sets; the
+    /// renderer keeps a hit's origins, [`Interaction::spawn_ray_from`]).
+    #[cfg(any(test, feature = "ray-sets"))]
     #[inline]
     pub fn spawn_ray(&self, d: Vec3) -> Ray {
         self.spawn_ray_from(&mut RayOrigins::default(), d)
@@ -282,6 +312,21 @@ mod tests {
         b.build().unwrap()
     }
 
+    /// The walls' placements of the random tests: at several tilts and distances from the
+    /// world's origin (1 to 360).
+    fn walls() -> [glam::Affine3A; 4] {
+        [
+            glam::Affine3A::from_translation(Vec3::new(0.0, 0.0, 100.0)),
+            glam::Affine3A::from_translation(Vec3::new(0.2, -0.1, 1.7))
+                * glam::Affine3A::from_rotation_x(0.7),
+            glam::Affine3A::from_translation(Vec3::new(20.0, 60.0, 0.5))
+                * glam::Affine3A::from_rotation_x(-0.4),
+            glam::Affine3A::from_translation(Vec3::new(-300.0, 200.0, 50.0))
+                * glam::Affine3A::from_rotation_y(-1.1)
+                * glam::Affine3A::from_rotation_x(0.3),
+        ]
+    }
+
     /// The queries of `ray` skipping `from` and skipping nothing agree (the hit's
     /// triangle, `t` and barycentrics; occlusion).
     fn skip_is_exact(scene: &crate::scene::Scene, ray: &Ray, from: Leaving) -> bool {
@@ -338,17 +383,7 @@ mod tests {
         let mut rng = Pcg32::new(11);
         let mut u = move || rng.next_f32();
         let (mut wrong_raw, mut kept, mut cases) = (0, 0, 0);
-        let tilts = [
-            glam::Affine3A::from_translation(Vec3::new(0.0, 0.0, 100.0)),
-            glam::Affine3A::from_translation(Vec3::new(0.2, -0.1, 1.7))
-                * glam::Affine3A::from_rotation_x(0.7),
-            glam::Affine3A::from_translation(Vec3::new(20.0, 60.0, 0.5))
-                * glam::Affine3A::from_rotation_x(-0.4),
-            glam::Affine3A::from_translation(Vec3::new(-300.0, 200.0, 50.0))
-                * glam::Affine3A::from_rotation_y(-1.1)
-                * glam::Affine3A::from_rotation_x(0.3),
-        ];
-        for xf in tilts {
+        for xf in walls() {
             let scene = wall(xf);
             let n = xf.transform_vector3(Vec3::Z).normalize();
             let (tx, ty) = (xf.transform_vector3(Vec3::X), xf.transform_vector3(Vec3::Y));
@@ -393,5 +428,105 @@ mod tests {
             "{wrong_raw} cases the skip alone gets wrong"
         );
         assert!(kept > cases / 2, "{kept} of {cases} keep the skip");
+    }
+
+    /// By hand (a case the random test below found): a shadow ray to a light point
+    /// within rounding of a mask's plane, the wall 360 from the world's origin (tilted,
+    /// its hits' error bound about 1.5e-4), grazing it at a slope of about 1/3. The
+    /// triangle test finds the wall at t = 0.991, just short of the end; the ray carried
+    /// on through it leaves from the far side, one error bound off the plane, while the
+    /// end lies within about 3e-6 of the plane through the hit point (closer than the
+    /// plane's own uncertainty there): that segment, back towards the plane, is found
+    /// by the query skipping nothing to meet the crossed triangle again (t = 0.964), and
+    /// the skip would hide it.
+    #[test]
+    fn a_segment_carried_on_to_an_end_within_the_crossed_planes_error_skips_nothing() {
+        let xf = walls()[3];
+        let scene = wall(xf);
+        let ray = Ray {
+            o: Vec3::new(-300.74072, 198.2032, 47.318478),
+            d: Vec3::new(0.41671753, 2.013565, 2.192772),
+            t_max: 1.0 - 1e-4,
+        };
+        let hit = scene.intersect(&ray, Leaving::NONE).unwrap();
+        let it = scene.interaction(&hit);
+        let end = ray.o + ray.d * ray.t_max;
+        // The case is the one meant: the end within the hit's error of its plane, the
+        // crossed triangle met again without a skip and missed with the raw one.
+        let bound = it.p_error.x + it.p_error.y + it.p_error.z;
+        assert!((end - it.p).dot(it.ng).abs() < bound / 10.0, "{it:?}");
+        let raw = Leaving::hit(&hit);
+        let (next, from) = it.continue_ray(&ray, raw);
+        let again = scene.intersect(&next, Leaving::NONE).unwrap();
+        assert_eq!(Leaving::hit(&again), raw);
+        assert!(scene.intersect(&next, raw).is_none());
+        assert!(!scene.occluded(&next, raw));
+        assert_eq!(from, Leaving::NONE);
+        assert!(skip_is_exact(&scene, &next, from));
+    }
+
+    /// Segments from points on either side of walls at several tilts and distances from
+    /// the world's origin, grazing (slopes down to 1e-4) or steep, 1e-3 to 3 long, to
+    /// ends within four of a hit's error bounds of the wall's plane, within 5e-3, in it,
+    /// or up to 0.5 off it, on either side: where a segment meets the wall, the ray
+    /// carried on through it to the same end ([`Interaction::continue_ray`]) finds, with
+    /// what it skips, what the query skipping nothing finds; so does the unbounded ray
+    /// along the same line, which keeps its skip (its side is its direction's). Some of
+    /// the segments that meet the wall (28 of 34,717) are ones the skip alone gets
+    /// wrong, and 16,168 keep it.
+    #[test]
+    fn continued_segments_skip_the_crossed_surface_only_where_that_is_exact() {
+        let mut rng = Pcg32::new(29);
+        let mut u = move || rng.next_f32();
+        let (mut wrong_raw, mut kept, mut cases) = (0, 0, 0);
+        for xf in walls() {
+            let scene = wall(xf);
+            let n = xf.transform_vector3(Vec3::Z).normalize();
+            let (tx, ty) = (xf.transform_vector3(Vec3::X), xf.transform_vector3(Vec3::Y));
+            let on = |a: f32, b: f32| xf.transform_point3(Vec3::new(a, b, 0.0));
+            // The error bound of a hit here (about the same all over the wall).
+            let probe = Ray::new(on(0.0, 0.0) + n, -n);
+            let probe = scene.interaction(&scene.intersect(&probe, Leaving::NONE).unwrap());
+            let scale = probe.p_error.length().max(1e-7);
+            for _ in 0..50000 {
+                // The side the segment starts on, and its end's height on the other.
+                let side = if u() < 0.5 { 1.0 } else { -1.0 };
+                let height = match (u() * 4.0) as u32 {
+                    0 => (u() - 0.5) * 8.0 * scale,
+                    1 => (u() - 0.5) * 1e-2,
+                    2 => 0.0,
+                    _ => u() - 0.5,
+                };
+                let end = on(1.8 * u() - 0.9, 1.8 * u() - 0.9) - n * (side * height);
+                let slope = 10f32.powf(-4.0 * u());
+                let along = (tx * (u() - 0.5) + ty * (u() - 0.5)).normalize();
+                let length = 10f32.powf(-3.0 + 3.5 * u());
+                let o = end + (along + n * (side * slope)).normalize() * length;
+                let t_max = if u() < 0.5 { 1.0 } else { 1.0 - 1e-4 };
+                let unbounded = Ray::new(o, end - o);
+                if let Some(hit) = scene.intersect(&unbounded, Leaving::NONE) {
+                    let raw = Leaving::hit(&hit);
+                    let (next, from) = scene.interaction(&hit).continue_ray(&unbounded, raw);
+                    assert_eq!(from, raw);
+                    assert!(skip_is_exact(&scene, &next, from), "{xf:?} {unbounded:?}");
+                }
+                let ray = Ray { t_max, ..unbounded };
+                let Some(hit) = scene.intersect(&ray, Leaving::NONE) else {
+                    continue;
+                };
+                let raw = Leaving::hit(&hit);
+                let (next, from) = scene.interaction(&hit).continue_ray(&ray, raw);
+                cases += 1;
+                assert!(skip_is_exact(&scene, &next, from), "{xf:?} {ray:?}");
+                wrong_raw += usize::from(!skip_is_exact(&scene, &next, raw));
+                kept += usize::from(from == raw);
+            }
+        }
+        eprintln!("{wrong_raw} wrong raw, {kept} kept of {cases}");
+        assert!(
+            wrong_raw > 10,
+            "{wrong_raw} cases the skip alone gets wrong"
+        );
+        assert!(kept > cases / 3, "{kept} of {cases} keep the skip");
     }
 }

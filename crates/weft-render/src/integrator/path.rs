@@ -109,8 +109,7 @@ impl PathTracer<'_> {
             let (pass, material) = scene.material(&it).pass_through(|| it.texture_context());
             if pass > 0.0 && mask_crossings < MAX_CROSSINGS && (pass >= 1.0 || s.next_1d() < pass) {
                 mask_crossings += 1;
-                ray = it.continue_ray(&ray);
-                from = Leaving::hit(&hit);
+                (ray, from) = it.continue_ray(&ray, Leaving::hit(&hit));
                 continue;
             }
             mask_crossings = 0;

@@ -139,16 +139,7 @@ impl PathTracer<'_> {
                 return tr;
             }
             *rays += 1;
-            let next = it.spawn_ray(d);
-            ray = match end {
-                Some(end) => Ray {
-                    o: next.o,
-                    d: end - next.o,
-                    t_max: 1.0,
-                },
-                None => next,
-            };
-            from = Leaving::hit(&hit);
+            (ray, from) = it.continue_to(d, end, Leaving::hit(&hit));
         }
         Rgb::ZERO
     }

@@ -490,8 +490,7 @@ impl Scene {
             if tr <= 0.0 {
                 return 0.0;
             }
-            ray = it.continue_ray(&ray);
-            from = Leaving::hit(&hit);
+            (ray, from) = it.continue_ray(&ray, Leaving::hit(&hit));
         }
         // More see-through surfaces than any real scene stacks: counted as blocked.
         0.0

@@ -230,7 +230,7 @@ fn rays_spawned_on_a_far_instance_do_not_hit_it_again() {
             // On through the surface, and back to where the ray came from.
             assert!(
                 scene
-                    .intersect(&it.continue_ray(&ray), Leaving::NONE)
+                    .intersect(&it.continue_ray(&ray, Leaving::NONE).0, Leaving::NONE)
                     .is_none(),
                 "{i} {j}"
             );
@@ -318,7 +318,7 @@ fn skipping_the_surface_a_ray_leaves_changes_no_hit() {
             sources += 1;
             let it = scene.interaction(&hit);
             let from = Leaving::hit(&hit);
-            let mut rays = vec![it.continue_ray(&Ray::new(e, centroid - e))];
+            let mut rays = vec![it.continue_ray(&Ray::new(e, centroid - e), from).0];
             for _ in 0..64 {
                 let z = 2.0 * next() - 1.0;
                 let phi = std::f32::consts::TAU * next();

@@ -290,7 +290,7 @@ fn skipping_the_twin_changes_no_hit() {
                 sources += 1;
                 let it = scene.interaction(&hit);
                 let from = Leaving::hit(&hit);
-                let mut rays = vec![it.continue_ray(&first)];
+                let mut rays = vec![it.continue_ray(&first, from).0];
                 for _ in 0..16 {
                     let z = 2.0 * next() - 1.0;
                     let phi = std::f32::consts::TAU * next();
