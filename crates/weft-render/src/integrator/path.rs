@@ -45,9 +45,11 @@ impl PathTracer<'_> {
         let mut beta = Rgb::ONE;
         let mut specular_bounce = false;
         let mut prev_pdf = 0.0f32;
-        // The previous vertex, where light sampling would have picked a light found now.
-        let mut prev = ShadingPoint::new(Vec3::ZERO, Vec3::ZERO);
-        // Whether light sampling at `prev` took samples per group, and how many the
+        // Where light is sampled at a hit: until the hit sets it, the previous vertex,
+        // where light sampling would have picked a light found now (one variable for
+        // both: copying the vertex over at every bounce cost 9 instructions).
+        let mut at = ShadingPoint::new(Vec3::ZERO, Vec3::ZERO);
+        // Whether light sampling at the previous vertex took samples per group, and how many the
         // lights at infinity took there.
         let mut prev_split = false;
         let mut prev_sky = SkySamples::ONE;
@@ -85,7 +87,7 @@ impl PathTracer<'_> {
                     };
                     let w = self.found_light_weight(depth, specular_bounce, nb * prev_pdf, || {
                         let target = LightTarget::Infinite;
-                        self.pdf_light(prev_split, prev_sky, &prev, li as usize, d, &target)
+                        self.pdf_light(prev_split, prev_sky, &at, li as usize, d, &target)
                     });
                     l += beta * le * (w / nb);
                 }
@@ -99,7 +101,7 @@ impl PathTracer<'_> {
                 if le != Rgb::ZERO && !(hide && depth == 0) {
                     let w = self.found_light_weight(depth, specular_bounce, prev_pdf, || {
                         let target = it.as_light_target();
-                        self.pdf_light(prev_split, prev_sky, &prev, li as usize, -wo, &target)
+                        self.pdf_light(prev_split, prev_sky, &at, li as usize, -wo, &target)
                     });
                     l += beta * le * w;
                 }
@@ -145,7 +147,9 @@ impl PathTracer<'_> {
             } else {
                 Vec3::ZERO
             };
-            let mut at = ShadingPoint::new(it.p, side);
+            // A crossing of a cloth's gap keeps the vertex before it.
+            let before = self.see_through.then_some(at);
+            at = ShadingPoint::new(it.p, side);
             let mut origins = RayOrigins::default();
             let lit = flags.has_density() && !scene.lights.is_empty();
             // One call of `sample_direct`, in a loop over the picks: called from several
@@ -224,11 +228,13 @@ impl PathTracer<'_> {
                 if crossings > MAX_GAP_CROSSINGS {
                     break;
                 }
+                if let Some(before) = before {
+                    at = before;
+                }
                 continue;
             }
             specular_bounce = bs.specular;
             prev_pdf = bs.pdf;
-            prev = at;
             prev_split = split;
             prev_sky = sky;
             depth += 1;
