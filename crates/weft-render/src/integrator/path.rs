@@ -49,8 +49,8 @@ impl PathTracer<'_> {
         // where light sampling would have picked a light found now (one variable for
         // both: copying the vertex over at every bounce cost 9 instructions).
         let mut at = ShadingPoint::new(Vec3::ZERO, Vec3::ZERO);
-        // Whether light sampling at the previous vertex took samples per group, and how many the
-        // lights at infinity took there.
+        // Whether light sampling at the previous vertex took samples per group, and how
+        // many the lights at infinity took there.
         let mut prev_split = false;
         let mut prev_sky = SkySamples::ONE;
         let mut depth = 0u32;
@@ -141,15 +141,17 @@ impl PathTracer<'_> {
             } else {
                 (SkySamples::ONE, SkySamples { light: 0, bsdf: 1 })
             };
-            // The reflecting side is read only by a selection at each point.
-            let side = if scene.light_sampler.selects_per_point() {
-                bsdf.reflecting_side()
-            } else {
-                Vec3::ZERO
-            };
             // A crossing of a cloth's gap keeps the vertex before it.
             let before = self.see_through.then_some(at);
-            at = ShadingPoint::new(it.p, side);
+            // The reflecting side, and the sums and bins the point keeps, are read and
+            // written only by a selection at each point: elsewhere only the position
+            // moves (the side stays zero and the rest as made, never written), which
+            // saves making the 52-byte point anew at every hit.
+            if scene.light_sampler.selects_per_point() {
+                at = ShadingPoint::new(it.p, bsdf.reflecting_side());
+            } else {
+                at.p = it.p;
+            }
             let mut origins = RayOrigins::default();
             let lit = flags.has_density() && !scene.lights.is_empty();
             // One call of `sample_direct`, in a loop over the picks: called from several
