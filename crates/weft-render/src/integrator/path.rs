@@ -153,6 +153,8 @@ impl PathTracer<'_> {
                 at.p = it.p;
             }
             let mut origins = RayOrigins::default();
+            // The surface this hit's rays leave.
+            let leaving = Leaving::hit(&hit);
             let lit = flags.has_density() && !scene.lights.is_empty();
             // One call of `sample_direct`, in a loop over the picks: called from several
             // places (a closure per group), it and the light sampler's pick were compiled
@@ -171,7 +173,7 @@ impl PathTracer<'_> {
                         * self.sample_direct(
                             &mut rays,
                             &it,
-                            Leaving::hit(&hit),
+                            leaving,
                             &mut origins,
                             &mut at,
                             &bsdf,
@@ -197,7 +199,7 @@ impl PathTracer<'_> {
                         * self.sky_by_bsdf(
                             &mut rays,
                             &it,
-                            Leaving::hit(&hit),
+                            leaving,
                             &mut origins,
                             &at,
                             &bsdf,
@@ -221,7 +223,7 @@ impl PathTracer<'_> {
                 diff = self.differential_after(&it, material, rd, hd, wo, &bs);
             }
             ray = it.spawn_ray_from(&mut origins, bs.wi);
-            from = Leaving::hit(&hit);
+            from = leaving;
             if self.see_through && Self::is_gap_crossing(material, &bs) {
                 // Through a gap: a crossing, not a bounce. The light it finds is weighed
                 // against light sampling at the vertex before, whose shadow rays cross
