@@ -8,8 +8,8 @@ use glam::{Affine3A, Vec3};
 use weft_bsdf::weave::{ShadowMode, TwillDirection, WeaveMatrix, WeaveParams, WovenCloth};
 use weft_bsdf::{Cloth, Fabric, FabricParams, Rgb, directional_albedo, preset};
 use weft_render::{
-    Camera, Filter, Image, Light, Material, Mesh, Projection, RenderSettings, Scene, SceneBuilder,
-    Strategy, render,
+    Camera, Emission, Filter, Image, Light, Material, Mesh, Projection, RenderSettings, Scene,
+    SceneBuilder, Strategy, render,
 };
 
 use common::image_bits;
@@ -375,4 +375,65 @@ fn woven_renders_do_not_depend_on_the_thread_count() {
         image_bits(&render(&scene, &s, &|_, _| {}).unwrap().0)
     };
     assert_eq!(run(1), run(2));
+}
+
+/// MIS through the gaps: a see-through linen sheet 1 above a white floor, an area light
+/// 0.6 above the sheet. Light the floor reflects up through a gap onto the light is found
+/// by the path after a crossing, and weighed against light sampling at the vertex before
+/// the crossing (the floor), whose shadow ray crosses the same gap; weighed at the
+/// crossing instead (the light's density there is about (1.6 / 0.6)^2 times the floor's),
+/// the weights of the two strategies would not sum to one. The MIS render's mean agrees
+/// with the light-only render's (4 sigma of the difference; with the crossing's point in
+/// the weight, MIS was 0.359 against 0.343 in red, more than twice the tolerance).
+#[test]
+fn mis_across_a_gap_weighs_against_the_vertex_before_it() {
+    let (cloth, _) = see_through(24.0, ShadowMode::Averaged);
+    let mut b = SceneBuilder::new();
+    let sheet = b.material(Material::woven_cloth(cloth));
+    b.object(Mesh::rectangle(2.0, 2.0), sheet);
+    let floor = b.material(Material::diffuse(Rgb::splat(0.9)));
+    b.object(
+        Mesh::rectangle(6.0, 6.0)
+            .transformed(Affine3A::from_translation(Vec3::new(0.0, 0.0, -1.0))),
+        floor,
+    );
+    let black = b.material(Material::Black);
+    b.emitter(
+        Mesh::rectangle(2.0, 2.0).transformed(
+            Affine3A::from_translation(Vec3::new(1.2, 1.2, 0.6))
+                * Affine3A::from_rotation_x(std::f32::consts::PI),
+        ),
+        black,
+        Emission {
+            radiance: Rgb::splat(10.0),
+            two_sided: false,
+        },
+    );
+    b.camera(Camera::perspective(
+        Vec3::new(0.0, -0.5, 3.0),
+        Vec3::ZERO,
+        Vec3::Y,
+        50.0,
+    ));
+    let scene = b.build().unwrap();
+    let run = |strategy| {
+        let s = RenderSettings {
+            max_depth: 4,
+            strategy,
+            ..settings(24, 256)
+        };
+        common::render_mean(&scene, &s)
+    };
+    let (m_mis, se_mis) = run(Strategy::Mis);
+    let (m_light, se_light) = run(Strategy::LightOnly);
+    eprintln!("MIS {m_mis:.5?} se {se_mis:?}, light {m_light:.5?} se {se_light:?}");
+    for c in 0..3 {
+        let tol = 4.0 * (se_mis[c].powi(2) + se_light[c].powi(2)).sqrt();
+        assert!(
+            (m_mis[c] - m_light[c]).abs() <= tol,
+            "channel {c}: MIS {} light-only {} differ by more than {tol}",
+            m_mis[c],
+            m_light[c]
+        );
+    }
 }
