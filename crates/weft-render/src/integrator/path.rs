@@ -45,10 +45,12 @@ impl PathTracer<'_> {
         let mut beta = Rgb::ONE;
         let mut specular_bounce = false;
         let mut prev_pdf = 0.0f32;
-        // The previous vertex, where light sampling would have picked a light found now.
-        let mut prev = ShadingPoint::new(Vec3::ZERO, Vec3::ZERO);
-        // Whether light sampling at `prev` took samples per group, and how many the
-        // lights at infinity took there.
+        // Where light is sampled at a hit: until the hit sets it, the previous vertex,
+        // where light sampling would have picked a light found now (one variable for
+        // both: copying the vertex over at every bounce cost 9 instructions).
+        let mut at = ShadingPoint::new(Vec3::ZERO, Vec3::ZERO);
+        // Whether light sampling at the previous vertex took samples per group, and how
+        // many the lights at infinity took there.
         let mut prev_split = false;
         let mut prev_sky = SkySamples::ONE;
         let mut depth = 0u32;
@@ -85,7 +87,7 @@ impl PathTracer<'_> {
                     };
                     let w = self.found_light_weight(depth, specular_bounce, nb * prev_pdf, || {
                         let target = LightTarget::Infinite;
-                        self.pdf_light(prev_split, prev_sky, &prev, li as usize, d, &target)
+                        self.pdf_light(prev_split, prev_sky, &at, li as usize, d, &target)
                     });
                     l += beta * le * (w / nb);
                 }
@@ -99,7 +101,7 @@ impl PathTracer<'_> {
                 if le != Rgb::ZERO && !(hide && depth == 0) {
                     let w = self.found_light_weight(depth, specular_bounce, prev_pdf, || {
                         let target = it.as_light_target();
-                        self.pdf_light(prev_split, prev_sky, &prev, li as usize, -wo, &target)
+                        self.pdf_light(prev_split, prev_sky, &at, li as usize, -wo, &target)
                     });
                     l += beta * le * w;
                 }
@@ -109,8 +111,7 @@ impl PathTracer<'_> {
             let (pass, material) = scene.material(&it).pass_through(|| it.texture_context());
             if pass > 0.0 && mask_crossings < MAX_CROSSINGS && (pass >= 1.0 || s.next_1d() < pass) {
                 mask_crossings += 1;
-                ray = it.continue_ray(&ray);
-                from = Leaving::hit(&hit);
+                (ray, from) = it.continue_ray(&ray, Leaving::hit(&hit));
                 continue;
             }
             mask_crossings = 0;
@@ -140,14 +141,20 @@ impl PathTracer<'_> {
             } else {
                 (SkySamples::ONE, SkySamples { light: 0, bsdf: 1 })
             };
-            // The reflecting side is read only by a selection at each point.
-            let side = if scene.light_sampler.selects_per_point() {
-                bsdf.reflecting_side()
+            // A crossing of a cloth's gap keeps the vertex before it.
+            let before = self.see_through.then_some(at);
+            // The reflecting side, and the sums and bins the point keeps, are read and
+            // written only by a selection at each point: elsewhere only the position
+            // moves (the side stays zero and the rest as made, never written), which
+            // saves making the 52-byte point anew at every hit.
+            if scene.light_sampler.selects_per_point() {
+                at = ShadingPoint::new(it.p, bsdf.reflecting_side());
             } else {
-                Vec3::ZERO
-            };
-            let mut at = ShadingPoint::new(it.p, side);
+                at.p = it.p;
+            }
             let mut origins = RayOrigins::default();
+            // The surface this hit's rays leave.
+            let leaving = Leaving::hit(&hit);
             let lit = flags.has_density() && !scene.lights.is_empty();
             // One call of `sample_direct`, in a loop over the picks: called from several
             // places (a closure per group), it and the light sampler's pick were compiled
@@ -166,7 +173,7 @@ impl PathTracer<'_> {
                         * self.sample_direct(
                             &mut rays,
                             &it,
-                            Leaving::hit(&hit),
+                            leaving,
                             &mut origins,
                             &mut at,
                             &bsdf,
@@ -192,7 +199,7 @@ impl PathTracer<'_> {
                         * self.sky_by_bsdf(
                             &mut rays,
                             &it,
-                            Leaving::hit(&hit),
+                            leaving,
                             &mut origins,
                             &at,
                             &bsdf,
@@ -216,7 +223,7 @@ impl PathTracer<'_> {
                 diff = self.differential_after(&it, material, rd, hd, wo, &bs);
             }
             ray = it.spawn_ray_from(&mut origins, bs.wi);
-            from = Leaving::hit(&hit);
+            from = leaving;
             if self.see_through && Self::is_gap_crossing(material, &bs) {
                 // Through a gap: a crossing, not a bounce. The light it finds is weighed
                 // against light sampling at the vertex before, whose shadow rays cross
@@ -225,11 +232,13 @@ impl PathTracer<'_> {
                 if crossings > MAX_GAP_CROSSINGS {
                     break;
                 }
+                if let Some(before) = before {
+                    at = before;
+                }
                 continue;
             }
             specular_bounce = bs.specular;
             prev_pdf = bs.pdf;
-            prev = at;
             prev_split = split;
             prev_sky = sky;
             depth += 1;
