@@ -159,6 +159,13 @@ impl Bvh {
         self
     }
 
+    /// The corners of the triangle in leaf slot `slot` ([`TriHit::slot`] of a hit this
+    /// tree found), the values the triangle test read: the ones it was built from.
+    #[inline(always)]
+    pub(crate) fn slot_corners(&self, slot: u32) -> [Vec3; 3] {
+        self.tris[slot as usize].p.map(Vec3::from_array)
+    }
+
     /// The slots a query skipping leaf slot `slot` does not test: it and its twin.
     #[inline(always)]
     fn skip(&self, slot: u32) -> Skip {

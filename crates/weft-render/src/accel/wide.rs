@@ -329,15 +329,29 @@ impl WideNode {
     ) -> (std::arch::x86_64::__m256, std::arch::x86_64::__m256) {
         use std::arch::x86_64::__m256;
         let avx = simd.avx;
-        let t: [__m256; 6] = std::array::from_fn(|k| {
+        // Each plane's distance by an always-inlined function, not `std::array::from_fn`:
+        // LLVM may leave that generic call out of line, and its closure is then compiled
+        // without AVX, each intrinsic a call (it did in the render loop without splats
+        // once unrelated code there changed: the sheet's 2.3 G instructions became 5.1 G).
+        #[inline(always)]
+        fn plane(simd: pulp::x86::V3, node: &WideNode, ray: &BoxRay, k: usize) -> __m256 {
+            let avx = simd.avx;
             avx._mm256_sub_ps(
                 avx._mm256_mul_ps(
-                    pulp::bytemuck::cast(self.planes[k]),
+                    pulp::bytemuck::cast(node.planes[k]),
                     pulp::bytemuck::cast(ray.scale[k]),
                 ),
                 pulp::bytemuck::cast(ray.offset[k]),
             )
-        });
+        }
+        let t: [__m256; 6] = [
+            plane(simd, self, ray, 0),
+            plane(simd, self, ray, 1),
+            plane(simd, self, ray, 2),
+            plane(simd, self, ray, 3),
+            plane(simd, self, ray, 4),
+            plane(simd, self, ray, 5),
+        ];
         let near = |a: usize| avx._mm256_min_ps(t[2 * a], t[2 * a + 1]);
         let far = |a: usize| avx._mm256_max_ps(t[2 * a], t[2 * a + 1]);
         let t0 = avx._mm256_max_ps(

@@ -1,5 +1,6 @@
-//! The scene's geometry as it is gathered and stored: vertices and triangles in one
-//! record each, per-vertex thread directions and dP/du, dP/dv of a triangle.
+//! The scene's geometry as it is gathered and stored: vertex positions, the vertices'
+//! shading attributes and triangles in one record each, per-vertex thread directions and
+//! dP/du, dP/dv of a triangle.
 
 use glam::{Vec2, Vec3};
 use weft_core::Frame;
@@ -28,9 +29,13 @@ pub(super) fn check_object(
 }
 
 /// The scene's vertices and triangles as they are gathered, object after object, in the
-/// records a hit reads: one copy of the geometry, which the BVH is built from too.
+/// records a hit reads: one copy of the geometry, which the BVH is built from too. The
+/// positions are apart from the other vertex attributes: a hit takes its corners from the
+/// BVH's leaf-ordered triangle records (just read by the triangle test), so the records it
+/// reads per vertex are 32 bytes, half a cache line, instead of 44 bytes across two.
 #[derive(Default)]
 pub(super) struct Geometry {
+    pub(super) positions: Vec<Vec3>,
     pub(super) vertices: Vec<Vertex>,
     pub(super) tris: Vec<TriInfo>,
 }
@@ -39,6 +44,7 @@ impl Geometry {
     /// Room for `vertices` and `triangles` more, so that the vectors are allocated once
     /// at their final size instead of growing (a grown vector can hold twice its need).
     pub(super) fn reserve(&mut self, vertices: usize, triangles: usize) {
+        self.positions.reserve_exact(vertices);
         self.vertices.reserve_exact(vertices);
         self.tris.reserve_exact(triangles);
     }
@@ -47,7 +53,7 @@ impl Geometry {
     /// is consumed: its indices are freed before its vertices are copied, so that at
     /// most one of its arrays is held twice at a time.
     pub(super) fn add(&mut self, m: Mesh, object: u32) -> (bool, bool) {
-        let base = self.vertices.len() as u32;
+        let base = self.positions.len() as u32;
         let smooth = !m.normals.is_empty();
         let has_uv = !m.uvs.is_empty();
         let tangents = vertex_tangents(&m);
@@ -66,32 +72,28 @@ impl Geometry {
             indices,
         } = m;
         drop(indices);
-        self.vertices.extend(
-            positions
-                .iter()
-                .zip(tangents)
-                .enumerate()
-                .map(|(i, (&p, t))| Vertex {
-                    p,
-                    n: normals.get(i).copied().unwrap_or(Vec3::ZERO),
-                    uv: uvs.get(i).copied().unwrap_or(Vec2::ZERO),
-                    t,
-                }),
-        );
+        self.positions.extend_from_slice(&positions);
+        drop(positions);
+        self.vertices
+            .extend(tangents.into_iter().enumerate().map(|(i, t)| Vertex {
+                n: normals.get(i).copied().unwrap_or(Vec3::ZERO),
+                uv: uvs.get(i).copied().unwrap_or(Vec2::ZERO),
+                t,
+            }));
         (smooth, has_uv)
     }
 
     /// The corners of triangle `i`.
     #[inline]
     pub(super) fn corners(&self, i: usize) -> [Vec3; 3] {
-        self.tris[i].v.map(|v| self.vertices[v as usize].p)
+        self.tris[i].v.map(|v| self.positions[v as usize])
     }
 }
 
 /// Per-vertex thread directions: dP/du of each triangle's uv parameterisation, averaged
 /// at shared vertices (weighted by area), so that the interpolated direction is continuous
 /// across the edges of a smooth mesh. Without uvs, an arbitrary frame of the normal.
-fn vertex_tangents(m: &Mesh) -> Vec<Vec3> {
+pub(super) fn vertex_tangents(m: &Mesh) -> Vec<Vec3> {
     let mut t = vec![Vec3::ZERO; m.positions.len()];
     if !m.uvs.is_empty() {
         for tri in &m.indices {
@@ -140,11 +142,13 @@ pub(super) fn uv_derivatives(p: [Vec3; 3], uv: [Vec2; 3], ng: Vec3) -> [Vec3; 2]
     ]
 }
 
-/// A vertex: everything a hit interpolates, in one record (one bounds check and one cache
-/// line per vertex instead of four arrays).
+/// A vertex's shading attributes: everything a hit interpolates but the position (which
+/// it takes from the BVH's triangle record), in one record of 32 bytes aligned to 32, so
+/// that each vertex a hit reads is one cache line (a 44-byte record with the position
+/// spanned two in two cases of three).
 #[derive(Clone, Copy, Debug)]
+#[repr(C, align(32))]
 pub(super) struct Vertex {
-    pub(super) p: Vec3,
     /// Normal (zero for meshes without normals).
     pub(super) n: Vec3,
     /// Texture coordinates (zero for meshes without them).

@@ -13,6 +13,8 @@ use crate::material::Material;
 use crate::math::gamma;
 use crate::mesh::{Mesh, MeshError};
 
+#[cfg(test)]
+use geometry::vertex_tangents;
 use geometry::{Geometry, TriInfo, Vertex, check_object, uv_derivatives};
 
 mod geometry;
@@ -241,7 +243,7 @@ impl SceneBuilder {
             });
         }
         // The scene's own triangles and vertices come first; groups' follow.
-        let (own_tris, own_vertices) = (geo.tris.len(), geo.vertices.len());
+        let (own_tris, own_vertices) = (geo.tris.len(), geo.positions.len());
         let group_count = self.groups.len();
         let mut group_ranges = Vec::with_capacity(group_count);
         for (gi, group) in self.groups.into_iter().enumerate() {
@@ -306,9 +308,9 @@ impl SceneBuilder {
         let accel_build_time = accel_start.elapsed();
 
         let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
-        for v in &geo.vertices[..own_vertices] {
-            lo = lo.min(v.p);
-            hi = hi.max(v.p);
+        for &p in &geo.positions[..own_vertices] {
+            lo = lo.min(p);
+            hi = hi.max(p);
         }
         let placed = instances.as_ref().and_then(Instances::bounds);
         if let Some((a, b)) = placed {
@@ -327,13 +329,18 @@ impl SceneBuilder {
             .filter(|(_, l)| l.is_environment())
             .map(|(i, _)| i as u32)
             .collect();
-        let Geometry { vertices, tris } = geo;
+        let Geometry {
+            positions,
+            vertices,
+            tris,
+        } = geo;
         let pass_through = self.materials.iter().any(Material::has_pass_through);
         Ok(Scene {
             pass_through,
             bvh,
             accel_build_time,
             instances,
+            positions,
             vertices,
             tris,
             objects,
@@ -372,6 +379,10 @@ pub struct Scene {
     pub accel_build_time: std::time::Duration,
     /// The instances and their groups' trees (`None` without instances).
     instances: Option<Instances>,
+    /// Vertex positions (read for bounds and ray differentials; a hit takes its corners
+    /// from the BVH's triangle records).
+    positions: Vec<Vec3>,
+    /// The vertices' shading attributes.
     vertices: Vec<Vertex>,
     tris: Vec<TriInfo>,
     /// Objects.
@@ -455,17 +466,14 @@ impl Scene {
                 .is_some_and(|i| i.occluded(ray, from))
     }
 
-    /// The instance a hit is in, if any.
+    /// The instance a hit is in and its group, if any.
     #[inline]
-    fn instance_of(&self, hit: &TriHit) -> Option<(&Instance, u32)> {
+    fn instance_of(&self, hit: &TriHit) -> Option<(&Instance, &GroupAccel)> {
         if hit.instance == NO_INSTANCE {
             return None;
         }
         let inst = self.instances.as_ref()?;
-        Some((
-            inst.get(hit.instance),
-            inst.group_of(hit.instance).first_prim,
-        ))
+        Some((inst.get(hit.instance), inst.group_of(hit.instance)))
     }
 
     /// The fraction of light that gets through along a shadow ray's segment: 0 when an
@@ -504,7 +512,14 @@ impl Scene {
         let tri = &self.tris[hit.prim as usize];
         let [v0, v1, v2] = tri.v.map(|i| &self.vertices[i as usize]);
         let [b0, b1, b2] = hit.b;
-        let (p0, p1, p2) = (v0.p, v1.p, v2.p);
+        let placed = self.instance_of(hit);
+        // The corners from the leaf-ordered triangle records of the BVH that found the hit
+        // (the group's for an instance, in group space): the triangle test has just read
+        // them, so they are in cache, where the vertex positions would be a cache miss
+        // after the triangle's record. The same values: the records are built from them.
+        let [p0, p1, p2] = placed
+            .map_or(&self.bvh, |(_, group)| &group.bvh)
+            .slot_corners(hit.slot);
         // Weighted sums of the corners three lanes at a time (`Vec3A`: the same IEEE
         // operations per component as `Vec3`'s, in the same order, so the same bits).
         let lerp = |a: Vec3, b: Vec3, c: Vec3| {
@@ -545,14 +560,14 @@ impl Scene {
             [Vec3::ZERO; 2]
         };
         let mut prim = hit.prim;
-        if let Some((inst, first_prim)) = self.instance_of(hit) {
+        if let Some((inst, group)) = placed {
             // Computed in group space: to the world; triangles numbered within the group.
             (p, p_error) = inst.point(p, p_error);
             ng = inst.normal(ng);
             ns = inst.normal(ns.into()).into();
             t = inst.vector(t.into()).into();
             dp_duv = dp_duv.map(|v| inst.vector(v));
-            prim -= first_prim;
+            prim -= group.first_prim;
         }
         Interaction {
             p,
@@ -579,7 +594,8 @@ impl Scene {
             (Vec2::ZERO, Vec2::X, Vec2::Y)
         };
         let (d02, d12) = (uv0 - uv2, uv1 - uv2);
-        let (dp02, dp12) = (v0.p - v2.p, v1.p - v2.p);
+        let [p0, p1, p2] = tri.v.map(|i| self.positions[i as usize]);
+        let (dp02, dp12) = (p0 - p2, p1 - p2);
         let det = d02.x * d12.y - d02.y * d12.x;
         if det.is_nan() || det.abs() <= 1e-12 {
             return (Vec3::ZERO, Vec3::ZERO);

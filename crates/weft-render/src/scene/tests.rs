@@ -368,3 +368,149 @@ fn skipping_the_surface_a_ray_leaves_changes_no_hit() {
         "no ray from an instance met the same slot in the other"
     );
 }
+
+/// A wavy height field over [-1, 1]^2 (n x n quads) at `x0` along x, with normals and uvs
+/// (uv = (s, t) of the grid; the normals are tilted, so not the faces').
+fn wavy(n: u32, x0: f32) -> Mesh {
+    Mesh::parametric(n, n, |s, t| {
+        let (x, y) = (2.0 * s - 1.0, 2.0 * t - 1.0);
+        let z = 0.3 * (3.0 * x).sin() * (2.0 * y).cos() + 0.1 * x * y;
+        (
+            Vec3::new(x + x0, y, z),
+            Vec3::new(-0.4 * x, 0.3 * y, 1.0).normalize(),
+        )
+    })
+}
+
+#[test]
+fn every_hit_reads_its_own_triangles_records() {
+    // Four objects of the scene's own (with normals and uvs, with normals only, with uvs
+    // only, with neither) and two instances of a group of two such objects: from above
+    // each triangle's centroid (the meshes are height fields far apart, so that is the
+    // only surface there), a ray down must hit that triangle, and the interaction must be
+    // what the mesh's own arrays give at the hit's barycentrics: the point, the normals,
+    // the uv and the thread direction bit for bit on the scene's own objects (the same
+    // operations), within rounding of the transform in the instances, and the triangle
+    // index within its object's numbering (the scene's, or the group's).
+    let mut b = SceneBuilder::new();
+    let m = b.material(Material::diffuse(Rgb::ONE));
+    let full = wavy(7, 0.0);
+    let normals_only = Mesh {
+        uvs: Vec::new(),
+        ..wavy(6, 10.0)
+    };
+    let uvs_only = wavy(5, 20.0).flat();
+    let neither = Mesh {
+        uvs: Vec::new(),
+        ..wavy(4, 30.0).flat()
+    };
+    let own = [full, normals_only, uvs_only, neither];
+    for mesh in &own {
+        b.object(mesh.clone(), m);
+    }
+    let g = b.group();
+    let grouped = [
+        wavy(3, 0.0),
+        Mesh {
+            uvs: Vec::new(),
+            ..wavy(4, 3.0).flat()
+        },
+    ];
+    for mesh in &grouped {
+        b.group_object(g, mesh.clone(), m);
+    }
+    let places = [
+        Affine3A::from_translation(Vec3::new(40.0, 5.0, 1.0))
+            * Affine3A::from_rotation_z(0.7)
+            * Affine3A::from_scale(Vec3::new(2.0, 1.0, 1.5)),
+        Affine3A::from_translation(Vec3::new(60.0, -4.0, -2.0)) * Affine3A::from_rotation_z(-2.0),
+    ];
+    for &xf in &places {
+        b.instance(g, xf);
+    }
+    let scene = b.build().unwrap();
+
+    // What the mesh's arrays give at barycentrics `w` of triangle `k`: point, geometric
+    // normal, shading normal, uv, thread direction (all in the mesh's space).
+    let expected = |mesh: &Mesh, k: usize, w: [f32; 3]| {
+        let v = mesh.indices[k].map(|i| i as usize);
+        let p = v.map(|i| mesh.positions[i]);
+        let at = |a: [Vec3; 3]| a[0] * w[0] + a[1] * w[1] + a[2] * w[2];
+        let ng = (p[1] - p[0]).cross(p[2] - p[0]).normalize();
+        let ns = if mesh.normals.is_empty() {
+            ng
+        } else {
+            at(v.map(|i| mesh.normals[i])).normalize_or(ng)
+        };
+        let uv = if mesh.uvs.is_empty() {
+            Vec2::new(w[1], w[2])
+        } else {
+            let uv = v.map(|i| mesh.uvs[i]);
+            uv[0] * w[0] + uv[1] * w[1] + uv[2] * w[2]
+        };
+        let t = vertex_tangents(mesh);
+        (at(p), ng, ns, uv, at(v.map(|i| t[i])))
+    };
+    let mut checked = 0;
+    let mut first = 0u32;
+    for (o, mesh) in own.iter().enumerate() {
+        for k in 0..mesh.indices.len() {
+            let c = mesh.indices[k].map(|i| mesh.positions[i as usize]);
+            let c = (c[0] + c[1] + c[2]) / 3.0;
+            let ray = Ray::new(Vec3::new(c.x, c.y, 10.0), -Vec3::Z);
+            let hit = scene.intersect(&ray, Leaving::NONE).unwrap();
+            assert_eq!(hit.prim, first + k as u32, "object {o} triangle {k}");
+            let it = scene.interaction(&hit);
+            let (p, ng, ns, uv, t) = expected(mesh, k, hit.b);
+            let frame = Frame::from_normal_tangent_lanes(ns.into(), t.into());
+            assert_eq!(
+                (it.p, it.ng, it.frame.z, it.frame.x, it.uv),
+                (p, ng, ns, frame.x, uv),
+                "object {o} triangle {k}"
+            );
+            assert_eq!((it.object, it.prim), (o as u32, first + k as u32));
+            checked += 1;
+        }
+        first += mesh.indices.len() as u32;
+    }
+    let own_count = first;
+    let close = |a: Vec3, b: Vec3| (a - b).length() < 1e-4;
+    for (i, xf) in places.iter().enumerate() {
+        let normal_matrix = xf.matrix3.inverse().transpose();
+        let mut first = 0u32;
+        for (o, mesh) in grouped.iter().enumerate() {
+            for k in 0..mesh.indices.len() {
+                let c = mesh.indices[k].map(|i| mesh.positions[i as usize]);
+                let c = xf.transform_point3((c[0] + c[1] + c[2]) / 3.0);
+                let ray = Ray::new(Vec3::new(c.x, c.y, 10.0), -Vec3::Z);
+                let hit = scene.intersect(&ray, Leaving::NONE).unwrap();
+                assert_eq!(
+                    (hit.instance, hit.prim),
+                    (i as u32, own_count + first + k as u32)
+                );
+                let it = scene.interaction(&hit);
+                let (p, ng, ns, uv, t) = expected(mesh, k, hit.b);
+                let world = |n: Vec3| Vec3::from(normal_matrix * Vec3A::from(n)).normalize();
+                let frame = Frame::from_normal_tangent_lanes(
+                    world(ns).into(),
+                    xf.transform_vector3(t).into(),
+                );
+                let what = format!("instance {i} object {o} triangle {k}");
+                assert!(close(it.p, xf.transform_point3(p)), "{what}: {}", it.p);
+                assert!(
+                    close(it.ng, world(ng)) && close(it.frame.z, world(ns)),
+                    "{what}"
+                );
+                assert!(close(it.frame.x, frame.x), "{what}");
+                assert_eq!(it.uv, uv, "{what}");
+                assert_eq!((it.object, it.prim), (4 + o as u32, first + k as u32));
+                checked += 1;
+            }
+            first += mesh.indices.len() as u32;
+        }
+    }
+    assert_eq!(
+        checked,
+        2 * (7 * 7 + 6 * 6 + 5 * 5 + 4 * 4) + 2 * 2 * (3 * 3 + 4 * 4)
+    );
+}
