@@ -159,7 +159,10 @@ pub(super) struct Vertex {
 
 /// A triangle: its vertices, its object and its geometric normal
 /// `(p1 - p0) x (p2 - p0)`, normalised (+z when degenerate), computed once at build.
+/// Aligned to 32 bytes (28 and 4 of padding), so that a hit reads one cache line for it
+/// (at 28 bytes, two in three cases of eight).
 #[derive(Clone, Copy, Debug)]
+#[repr(C, align(32))]
 pub(super) struct TriInfo {
     pub(super) v: [u32; 3],
     pub(super) object: u32,
