@@ -145,7 +145,7 @@ pub(super) fn uv_derivatives(p: [Vec3; 3], uv: [Vec2; 3], ng: Vec3) -> [Vec3; 2]
 /// A vertex's shading attributes: everything a hit interpolates but the position (which
 /// it takes from the BVH's triangle record), in one record of 32 bytes aligned to 32, so
 /// that each vertex a hit reads is one cache line (a 44-byte record with the position
-/// spanned two in two cases of three).
+/// spanned two in five cases of eight).
 #[derive(Clone, Copy, Debug)]
 #[repr(C, align(32))]
 pub(super) struct Vertex {
@@ -156,6 +156,11 @@ pub(super) struct Vertex {
     /// Thread direction.
     pub(super) t: Vec3,
 }
+
+// The record sizes the cache-line arguments above and below rest on.
+const _: () = assert!(std::mem::size_of::<Vertex>() == 32 && std::mem::align_of::<Vertex>() == 32);
+const _: () =
+    assert!(std::mem::size_of::<TriInfo>() == 32 && std::mem::align_of::<TriInfo>() == 32);
 
 /// A triangle: its vertices, its object and its geometric normal
 /// `(p1 - p0) x (p2 - p0)`, normalised (+z when degenerate), computed once at build.
