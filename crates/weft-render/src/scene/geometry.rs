@@ -32,7 +32,8 @@ pub(super) fn check_object(
 /// records a hit reads: one copy of the geometry, which the BVH is built from too. The
 /// positions are apart from the other vertex attributes: a hit takes its corners from the
 /// BVH's leaf-ordered triangle records (just read by the triangle test), so the records it
-/// reads per vertex are 32 bytes, half a cache line, instead of 44 bytes across two.
+/// reads per vertex are 32 bytes, half a cache line, instead of 44 bytes across two; the
+/// positions serve the build (the BVH, the scene's bounds) and are not kept after it.
 #[derive(Default)]
 pub(super) struct Geometry {
     pub(super) positions: Vec<Vec3>,

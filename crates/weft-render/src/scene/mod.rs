@@ -334,13 +334,15 @@ impl SceneBuilder {
             vertices,
             tris,
         } = geo;
+        // The trees' triangle records hold the positions now, and hits read their
+        // corners there (`Scene::corners`).
+        drop(positions);
         let pass_through = self.materials.iter().any(Material::has_pass_through);
         Ok(Scene {
             pass_through,
             bvh,
             accel_build_time,
             instances,
-            positions,
             vertices,
             tris,
             objects,
@@ -379,9 +381,6 @@ pub struct Scene {
     pub accel_build_time: std::time::Duration,
     /// The instances and their groups' trees (`None` without instances).
     instances: Option<Instances>,
-    /// Vertex positions (read for bounds and ray differentials; a hit takes its corners
-    /// from the BVH's triangle records).
-    positions: Vec<Vec3>,
     /// The vertices' shading attributes.
     vertices: Vec<Vertex>,
     tris: Vec<TriInfo>,
@@ -476,6 +475,18 @@ impl Scene {
         Some((inst.get(hit.instance), inst.group_of(hit.instance)))
     }
 
+    /// The corners of a hit's triangle (in its group's space for a hit in an instance,
+    /// `placed`), from the leaf-ordered triangle records of the tree that found the hit:
+    /// the triangle test has just read them, so they are in cache, where the vertex
+    /// positions would be a cache miss after the triangle's record. The same values: the
+    /// records are built from them.
+    #[inline(always)]
+    fn corners(&self, hit: &TriHit, placed: Option<(&Instance, &GroupAccel)>) -> [Vec3; 3] {
+        placed
+            .map_or(&self.bvh, |(_, group)| &group.bvh)
+            .slot_corners(hit.slot)
+    }
+
     /// The fraction of light that gets through along a shadow ray's segment: 0 when an
     /// opaque surface blocks it, 1 when nothing does, and the product of the surfaces'
     /// [`Material::pass_through`] probabilities (`1 - opacity` of each mask) when only
@@ -512,13 +523,7 @@ impl Scene {
         let [v0, v1, v2] = tri.v.map(|i| &self.vertices[i as usize]);
         let [b0, b1, b2] = hit.b;
         let placed = self.instance_of(hit);
-        // The corners from the leaf-ordered triangle records of the BVH that found the hit
-        // (the group's for an instance, in group space): the triangle test has just read
-        // them, so they are in cache, where the vertex positions would be a cache miss
-        // after the triangle's record. The same values: the records are built from them.
-        let [p0, p1, p2] = placed
-            .map_or(&self.bvh, |(_, group)| &group.bvh)
-            .slot_corners(hit.slot);
+        let [p0, p1, p2] = self.corners(hit, placed);
         // Weighted sums of the corners three lanes at a time (`Vec3A`: the same IEEE
         // operations per component as `Vec3`'s, in the same order, so the same bits).
         let lerp = |a: Vec3, b: Vec3, c: Vec3| {
@@ -593,7 +598,8 @@ impl Scene {
             (Vec2::ZERO, Vec2::X, Vec2::Y)
         };
         let (d02, d12) = (uv0 - uv2, uv1 - uv2);
-        let [p0, p1, p2] = tri.v.map(|i| self.positions[i as usize]);
+        let placed = self.instance_of(hit);
+        let [p0, p1, p2] = self.corners(hit, placed);
         let (dp02, dp12) = (p0 - p2, p1 - p2);
         let det = d02.x * d12.y - d02.y * d12.x;
         if det.is_nan() || det.abs() <= 1e-12 {
@@ -602,7 +608,7 @@ impl Scene {
         let inv = 1.0 / det;
         let dpdu = (dp02 * d12.y - dp12 * d02.y) * inv;
         let dpdv = (dp12 * d02.x - dp02 * d12.x) * inv;
-        match self.instance_of(hit) {
+        match placed {
             None => (dpdu, dpdv),
             Some((inst, _)) => (inst.vector(dpdu), inst.vector(dpdv)),
         }
