@@ -411,26 +411,55 @@ fn before(name: &str) -> String {
 }
 
 /// Whether `got` is `want` up to the far-field kernel's last bits: the same lines and
-/// fields, each field the same text or a number within `REL` of the recorded one. The
-/// files were written before the kernel's arithmetic last changed (b-kern4's shorter
-/// chains moved its values by at most 4.8e-6 relative), so a tolerance keeps them the
-/// record of a binary older than the code under test; a weave column, a lost line or a
-/// changed lobe is far outside it.
+/// fields, each field the same text or a number close to the recorded one. The files were
+/// written before the kernel's arithmetic last changed, so a tolerance keeps them the
+/// record of a binary older than the code under test. What it guards against, a weave
+/// column, a lost line or a changed lobe, moves values by 1e-2 and more:
+/// - values (pdf, r, g, b) within `REL` relative: a quarter of the 2e-4 within which the
+///   kernel matches the independent reference (`tests/spec_reference.rs` of weft-bsdf);
+/// - the components of a direction (`wi_*`, `wo_*`, unit vectors) within `UNIT` absolute:
+///   a direction's components carry rounding of their vector's length, 1, not of their
+///   own size (one unit in the last place of 1 is 6e-8), so a component near 0 cannot be
+///   held to a relative tolerance; `UNIT` allows some 16 such units.
 fn same_far_field(got: &str, want: &str) -> bool {
-    const REL: f64 = 1e-5;
+    const REL: f64 = 5e-5;
+    const UNIT: f64 = 1e-6;
     let (got, want): (Vec<&str>, Vec<&str>) = (got.lines().collect(), want.lines().collect());
+    let Some((header, _)) = want.split_first() else {
+        return got.is_empty();
+    };
+    let unit: Vec<bool> = header
+        .split(',')
+        .map(|c| c.starts_with("wi_") || c.starts_with("wo_"))
+        .collect();
     got.len() == want.len()
         && got.iter().zip(&want).all(|(g, w)| {
             let (g, w): (Vec<&str>, Vec<&str>) = (g.split(',').collect(), w.split(',').collect());
             g.len() == w.len()
-                && g.iter().zip(&w).all(|(a, b)| {
+                && g.len() == unit.len()
+                && g.iter().zip(&w).zip(&unit).all(|((a, b), &unit)| {
                     a == b
                         || match (a.parse::<f64>(), b.parse::<f64>()) {
+                            (Ok(x), Ok(y)) if unit => (x - y).abs() <= UNIT,
                             (Ok(x), Ok(y)) => (x - y).abs() <= REL * x.abs().max(y.abs()),
                             _ => false,
                         }
                 })
         })
+}
+
+/// The comparison's tolerances, by hand: a value 4e-5 relative off passes and 6e-5 fails;
+/// a direction component 9e-7 off passes whatever its size, 1.1e-6 fails; a lost field or
+/// line fails.
+#[test]
+fn the_far_field_comparison_holds_its_tolerances() {
+    let want = "wi_x,pdf\n-0.000369504094,2.0\n";
+    assert!(same_far_field(want, want));
+    assert!(same_far_field("wi_x,pdf\n-0.000368604094,2.00008\n", want));
+    assert!(!same_far_field("wi_x,pdf\n-0.000369504094,2.00012\n", want));
+    assert!(!same_far_field("wi_x,pdf\n-0.000368404094,2.0\n", want));
+    assert!(!same_far_field("wi_x,pdf\n-0.000369504094\n", want));
+    assert!(!same_far_field("wi_x,pdf\n", want));
 }
 
 #[test]
