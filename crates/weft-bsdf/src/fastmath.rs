@@ -7,7 +7,7 @@
 //! f32 rounding of the results for the ranges the model uses. Tests compare each against
 //! the f64 standard library.
 
-use crate::lanes::Lane;
+use crate::lanes::{Lane, mad};
 use std::f32::consts::{FRAC_PI_2, PI};
 
 /// `atan(z) / z` for `z^2 = s` in [0, 1], Chebyshev fit of 9 terms (Horner, highest first).
@@ -47,22 +47,6 @@ const EXP2_CENTRED: [f32; 7] = [
     0.009_618_52,
     0.001_339_986,
     0.000_153_375_76,
-];
-
-/// `acos(x) / sqrt(1 - x)` for x in [0, 1], degree 7, lowest first (for [`estrin8`]): a
-/// minimax fit of absolute error in `acos` (Lawson's iteration, f64), 1.3e-8 rad with
-/// these f32 coefficients. Evaluated in f32 the error of [`acos`] is below 4e-7 rad, most
-/// of it the rounding of `pi - r` for negative arguments (the degree-8 Horner form this
-/// replaces measured 3.3e-7 on the same grid).
-const ACOS: [f32; 8] = [
-    FRAC_PI_2,
-    -0.214_599_89,
-    0.088_999_22,
-    -0.050_312_463,
-    0.031_334_36,
-    -0.017_807_053,
-    0.007_243_808_4,
-    -0.001_440_939_6,
 ];
 
 /// `atan(z) / z` in `s = z^2` for z in [0, 1], degree 7, lowest first (for [`estrin8`]):
@@ -130,17 +114,19 @@ fn horner<L: Lane, const N: usize>(x: L, c: &[f32; N]) -> L {
 /// The polynomial of coefficients `c` (lowest first) at `x`, in Estrin's scheme: the pairs
 /// `c[2k] + c[2k + 1] x` side by side, then combined with `x^2` and `x^4`. Three levels of
 /// a multiply and an add deep where Horner's form is six: the node kernel is a chain of
-/// dependent operations, and its time is that chain's latency.
+/// dependent operations, and its time is that chain's latency. The multiply-adds fused if
+/// `FUSE` (see `lanes::mad`; the node kernel's fused levels), else rounded twice each.
 #[inline(always)]
-fn estrin7<L: Lane>(x: L, c: &[f32; 7]) -> L {
+fn estrin7<L: Lane, const FUSE: bool>(x: L, c: &[f32; 7]) -> L {
     let s = L::splat;
+    let m = mad::<L, FUSE>;
     let x2 = x * x;
     let (p0, p1, p2) = (
-        s(c[0]) + s(c[1]) * x,
-        s(c[2]) + s(c[3]) * x,
-        s(c[4]) + s(c[5]) * x,
+        m(s(c[1]), x, s(c[0])),
+        m(s(c[3]), x, s(c[2])),
+        m(s(c[5]), x, s(c[4])),
     );
-    (p0 + p1 * x2) + (p2 + s(c[6]) * x2) * (x2 * x2)
+    m(m(s(c[6]), x2, p2), x2 * x2, m(p1, x2, p0))
 }
 
 /// [`estrin7`] for six coefficients: three levels deep where Horner's form is five.
@@ -156,18 +142,20 @@ fn estrin6<L: Lane>(x: L, c: &[f32; 6]) -> L {
     (p0 + p1 * x2) + p2 * (x2 * x2)
 }
 
-/// [`estrin7`] for eight coefficients: three levels deep where Horner's form is seven.
+/// [`estrin7`] for eight coefficients: three levels deep where Horner's form is seven;
+/// its multiply-adds fused if `FUSE` (see `lanes::mad`).
 #[inline(always)]
-fn estrin8<L: Lane>(x: L, c: &[f32; 8]) -> L {
+fn estrin8<L: Lane, const FUSE: bool>(x: L, c: &[f32; 8]) -> L {
     let s = L::splat;
+    let m = mad::<L, FUSE>;
     let x2 = x * x;
     let (p0, p1, p2, p3) = (
-        s(c[0]) + s(c[1]) * x,
-        s(c[2]) + s(c[3]) * x,
-        s(c[4]) + s(c[5]) * x,
-        s(c[6]) + s(c[7]) * x,
+        m(s(c[1]), x, s(c[0])),
+        m(s(c[3]), x, s(c[2])),
+        m(s(c[5]), x, s(c[4])),
+        m(s(c[7]), x, s(c[6])),
     );
-    (p0 + p1 * x2) + (p2 + p3 * x2) * (x2 * x2)
+    m(m(p3, x2, p2), x2 * x2, m(p1, x2, p0))
 }
 
 /// `atan2(y, x)` in [-pi, pi], approximation error below 2e-8 rad.
@@ -190,10 +178,17 @@ pub fn atan2<L: Lane>(y: L, x: L) -> L {
 /// evaluated in f32).
 #[inline(always)]
 pub fn atan2_abs<L: Lane>(y_abs: L, x: L) -> L {
+    atan2_abs_mad::<L, false>(y_abs, x)
+}
+
+/// [`atan2_abs`] with the polynomial's multiply-adds fused if `FUSE` (the node kernel's;
+/// the same bits as [`atan2_abs`] if not).
+#[inline(always)]
+pub fn atan2_abs_mad<L: Lane, const FUSE: bool>(y_abs: L, x: L) -> L {
     let ax = x.abs();
     // 0 / TINY = 0 where both are 0.
     let z = y_abs.fast_min(ax) / y_abs.fast_max(ax).fast_max(L::splat(f32::MIN_POSITIVE));
-    let r = z * estrin8(z * z, &ATAN_KERNEL);
+    let r = z * estrin8::<L, FUSE>(z * z, &ATAN_KERNEL);
     let r = L::select(y_abs.gt(ax), L::splat(FRAC_PI_2) - r, r);
     L::select(x.lt(L::splat(0.0)), L::splat(PI) - r, r)
 }
@@ -205,15 +200,6 @@ pub fn atan2_abs<L: Lane>(y_abs: L, x: L) -> L {
 #[inline(always)]
 pub fn atan2_estrin<L: Lane>(y: L, x: L) -> L {
     atan2_abs(y.abs(), x).copysign(y)
-}
-
-/// `acos(x)` for x in [-1, 1] (clamped), approximation error below 1.3e-8 rad (4e-7
-/// evaluated in f32), the polynomial in Estrin's form: the node kernel's.
-#[inline(always)]
-pub fn acos<L: Lane>(x: L) -> L {
-    let a = x.abs().min(L::splat(1.0));
-    let r = (L::splat(1.0) - a).sqrt() * estrin8(a, &ACOS);
-    L::select(x.lt(L::splat(0.0)), L::splat(PI) - r, r)
 }
 
 /// `(sin(x), cos(x))` for |x| up to 1e5, approximation error below 2e-9 (plus f32
@@ -290,13 +276,20 @@ pub fn exp_neg_nearest<L: Lane>(x: L) -> L {
 /// evaluated in Estrin's form.
 #[inline(always)]
 pub fn exp2_neg_nearest<L: Lane>(t: L) -> L {
+    exp2_neg_nearest_mad::<L, false>(t)
+}
+
+/// [`exp2_neg_nearest`] with the polynomial's multiply-adds fused if `FUSE` (the node
+/// kernel's; the same bits as [`exp2_neg_nearest`] if not).
+#[inline(always)]
+pub fn exp2_neg_nearest_mad<L: Lane, const FUSE: bool>(t: L) -> L {
     // 1.5 * 2^23 + 127: t + SHIFT rounds t in [-126, 0] to an integer n and leaves n + 127
     // in the low mantissa bits, the exponent field of 2^n once shifted left by 23.
     const SHIFT: f32 = 12_583_039.0;
     let underflow = t.lt(L::splat(-126.0));
     let shifted = t.fast_max(L::splat(-126.0)) + L::splat(SHIFT);
     let n = shifted - L::splat(SHIFT);
-    let p = estrin7(t - n, &EXP2_CENTRED);
+    let p = estrin7::<L, FUSE>(t - n, &EXP2_CENTRED);
     L::select(underflow, L::splat(0.0), p * shifted.biased_exp2())
 }
 
@@ -319,18 +312,6 @@ mod tests {
         assert!(worst < 5e-7, "worst atan2 error {worst:e}");
         assert_eq!(atan2(0.0f32, 1.0), 0.0);
         assert!((atan2(1.0f32, 0.0) - FRAC_PI_2).abs() < 1e-7);
-    }
-
-    #[test]
-    fn acos_matches_std() {
-        let mut worst = 0.0f64;
-        for i in 0..=20000 {
-            let x = (-1.0 + 1e-4 * i as f64) as f32;
-            worst = worst.max((f64::from(acos(x)) - f64::from(x).acos()).abs());
-        }
-        assert!(worst < 5e-7, "worst acos error {worst:e}");
-        assert_eq!(acos(1.0f32), 0.0);
-        assert!((acos(-1.0f32) - PI).abs() < 1e-6);
     }
 
     #[test]
@@ -396,34 +377,41 @@ mod tests {
         assert_eq!(exp_neg_nearest(f32::NEG_INFINITY), 0.0);
     }
 
-    /// The kernel's three polynomials in their Estrin forms hold the errors stated at
-    /// their coefficients, densely over their whole domains (about a million points
-    /// each), against the f64 library: a wrong or mistyped coefficient fails here.
+    /// The kernel's polynomials of this module in their Estrin forms hold the errors
+    /// stated at their coefficients, fused and not, densely over their whole domains
+    /// (about a million points each), against the f64 library: a wrong or mistyped
+    /// coefficient fails here. (The blend's polynomial is tested in `kernel`.)
     #[test]
     fn kernel_polynomials_hold_their_stated_errors() {
         const STEPS: u32 = 1 << 20;
-        let mut worst = [0.0f64; 3];
+        // [unfused, fused] x [exp2, atan].
+        let mut worst = [[0.0f64; 2]; 2];
         for i in 0..=STEPS {
             let u = f64::from(i) / f64::from(STEPS);
             // 2^f on [-1/2, 1/2], relative.
             let f = (u - 0.5) as f32;
             let want = f64::from(f).exp2();
-            let got = f64::from(estrin7(f, &EXP2_CENTRED));
-            worst[0] = worst[0].max((got - want).abs() / want);
-            // acos on [-1, 1], absolute.
-            let x = (2.0 * u - 1.0) as f32;
-            worst[1] = worst[1].max((f64::from(acos(x)) - f64::from(x).acos()).abs());
+            let got = [
+                estrin7::<f32, false>(f, &EXP2_CENTRED),
+                estrin7::<f32, true>(f, &EXP2_CENTRED),
+            ];
+            for (w, g) in worst.iter_mut().zip(got) {
+                w[0] = w[0].max((f64::from(g) - want).abs() / want);
+            }
             // atan on [0, 1] from the kernel's polynomial, absolute.
             let z = u as f32;
-            let got = f64::from(z * estrin8(z * z, &ATAN_KERNEL));
-            worst[2] = worst[2].max((got - f64::from(z).atan()).abs());
+            let want = f64::from(z).atan();
+            let got = [
+                z * estrin8::<f32, false>(z * z, &ATAN_KERNEL),
+                z * estrin8::<f32, true>(z * z, &ATAN_KERNEL),
+            ];
+            for (w, g) in worst.iter_mut().zip(got) {
+                w[1] = w[1].max((f64::from(g) - want).abs());
+            }
         }
         assert!(
-            worst[0] < 2e-7 && worst[1] < 4e-7 && worst[2] < 2e-7,
-            "worst errors: exp2 {:e} (relative), acos {:e}, atan {:e}",
-            worst[0],
-            worst[1],
-            worst[2]
+            worst.iter().all(|w| w[0] < 2e-7 && w[1] < 2e-7),
+            "worst errors [unfused, fused] x [exp2 (relative), atan]: {worst:?}"
         );
         assert_eq!(exp2_neg_nearest(0.0f32), 1.0);
         assert_eq!(exp2_neg_nearest(-126.5f32), 0.0);

@@ -3,11 +3,13 @@
 //! once (the far field at the machine's vector width, see `simd`).
 //!
 //! Every operation of [`Lanes<W>`] is the [`f32`] implementation of [`Lane`] applied to
-//! each lane: IEEE add, subtract, multiply, divide and square root (no fused
-//! multiply-add, no approximate reciprocals, whose results differ between processors),
-//! and `min`, `max` and selection exactly as the `f32` ones, so the kernel gives every
-//! lane the very bits it gives the same node as an `f32`, at any width and on any
-//! instruction set (tests check it at every level the machine has). The lane loops are
+//! each lane: IEEE add, subtract, multiply, divide, square root and fused multiply-add
+//! (no approximate reciprocals, whose results differ between processors), and `min`,
+//! `max` and selection exactly as the `f32` ones, so the kernel gives every lane the very
+//! bits it gives the same node as an `f32` with the same multiply-adds fused, at any width
+//! and on any instruction set (tests check it at every level the machine has). Which
+//! multiply-adds are fused is the lane type's [`Lane::FUSED`]: [`Lanes<W>`] (the AVX
+//! levels, which have FMA) fuses them, `f32` and `wide::f32x8` do not. The lane loops are
 //! plain arrays that the compiler turns into vector instructions of the width the
 //! dispatched code was compiled for (`simd`): one 512-bit register per value for
 //! `Lanes<16>` under AVX-512, one 256-bit one for `Lanes<8>` under AVX2. The portable
@@ -27,6 +29,11 @@ pub(crate) trait Lane:
     const WIDTH: usize;
     /// The result of a comparison, lane for lane.
     type Mask: Copy;
+    /// Whether the node kernel fuses its multiply-adds on this type ([`mad`]): on
+    /// [`Lanes`], which only the AVX2 and AVX-512 levels run (both have FMA units); not
+    /// on `f32` (the weave's point model and the scalar level, where `f32::mul_add` is a
+    /// library call on baseline x86-64) nor on `wide::f32x8` (SSE2 has no FMA).
+    const FUSED: bool;
 
     /// Every lane `x`.
     fn splat(x: f32) -> Self;
@@ -38,6 +45,9 @@ pub(crate) trait Lane:
     /// `first + 1`, ... summed into eight accumulators in node order, the same sums at
     /// every width (`WIDTH` 1, 4, 8 or 16; `first` a multiple of `WIDTH.min(8)`).
     fn accumulate8(self, acc: &mut [f32; 8], first: usize);
+    /// `self * b + c` rounded once (IEEE fused multiply-add), lane for lane: one
+    /// instruction where the code runs with FMA enabled, else the library's exact `fmaf`.
+    fn mul_add(self, b: Self, c: Self) -> Self;
     /// The square root, correctly rounded.
     fn sqrt(self) -> Self;
     /// `self` if `rhs` is NaN, else the larger (`rhs` when they compare equal).
@@ -77,6 +87,34 @@ pub(crate) trait Lane:
     fn biased_exp2(self) -> Self;
 }
 
+/// `a * b + c` for the node kernel: fused ([`Lane::mul_add`], one rounding) if `FUSE`,
+/// else a product and a sum, rounded each. (The kernel passes [`Lane::FUSED`] of its lane
+/// type, or `true` for the one-lane reference of the fused levels in the tests.)
+#[inline(always)]
+pub(crate) fn mad<L: Lane, const FUSE: bool>(a: L, b: L, c: L) -> L {
+    if FUSE { a.mul_add(b, c) } else { a * b + c }
+}
+
+/// `a * b - c`, fused if `FUSE` (see [`mad`]).
+#[inline(always)]
+pub(crate) fn msub<L: Lane, const FUSE: bool>(a: L, b: L, c: L) -> L {
+    if FUSE {
+        a.mul_add(b, c.negate())
+    } else {
+        a * b - c
+    }
+}
+
+/// `c - a * b`, fused if `FUSE` (see [`mad`]).
+#[inline(always)]
+pub(crate) fn nmad<L: Lane, const FUSE: bool>(a: L, b: L, c: L) -> L {
+    if FUSE {
+        a.negate().mul_add(b, c)
+    } else {
+        c - a * b
+    }
+}
+
 /// Added to an integer-valued float in [-126, 127] plus the exponent bias, it leaves
 /// `n + 127` in the low mantissa bits (the sum lies in [2^23, 2^24)).
 const POW2_23: f32 = 8_388_608.0;
@@ -84,6 +122,7 @@ const POW2_23: f32 = 8_388_608.0;
 impl Lane for f32 {
     const WIDTH: usize = 1;
     type Mask = bool;
+    const FUSED: bool = false;
 
     #[inline(always)]
     fn splat(x: f32) -> f32 {
@@ -100,6 +139,10 @@ impl Lane for f32 {
     #[inline(always)]
     fn accumulate8(self, acc: &mut [f32; 8], first: usize) {
         acc[first % 8] += self;
+    }
+    #[inline(always)]
+    fn mul_add(self, b: f32, c: f32) -> f32 {
+        f32::mul_add(self, b, c)
     }
     #[inline(always)]
     fn sqrt(self) -> f32 {
@@ -211,6 +254,7 @@ impl<const W: usize> Lane for Lanes<W> {
     /// All bits set where the comparison holds: the form vector compares produce (an
     /// array of `bool` costs conversions on AVX2).
     type Mask = [u32; W];
+    const FUSED: bool = true;
 
     #[inline(always)]
     fn splat(x: f32) -> Self {
@@ -240,6 +284,12 @@ impl<const W: usize> Lane for Lanes<W> {
                 acc[(first + k) % 8] += x;
             }
         }
+    }
+    #[inline(always)]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        Lanes(std::array::from_fn(|k| {
+            f32::mul_add(self.0[k], b.0[k], c.0[k])
+        }))
     }
     #[inline(always)]
     fn sqrt(self) -> Self {
@@ -309,6 +359,7 @@ impl<const W: usize> Lane for Lanes<W> {
 impl Lane for wide::f32x8 {
     const WIDTH: usize = 8;
     type Mask = wide::f32x8;
+    const FUSED: bool = false;
 
     #[inline(always)]
     fn splat(x: f32) -> Self {
@@ -327,6 +378,12 @@ impl Lane for wide::f32x8 {
     fn accumulate8(self, acc: &mut [f32; 8], first: usize) {
         debug_assert_eq!(first % 8, 0);
         *acc = (wide::f32x8::new(*acc) + self).to_array();
+    }
+    #[inline(always)]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        // Lane by lane (wide's `mul_add` is unfused without the `fma` target feature).
+        let (a, b, c) = (self.to_array(), b.to_array(), c.to_array());
+        wide::f32x8::new(std::array::from_fn(|k| f32::mul_add(a[k], b[k], c[k])))
     }
     #[inline(always)]
     fn sqrt(self) -> Self {

@@ -25,8 +25,7 @@ use crate::lanes::Lanes;
 pub enum SimdLevel {
     /// AVX-512 (x86-64-v4): 16 nodes per register.
     Avx512,
-    /// AVX2 with FMA (x86-64-v3): 8 nodes per register. (The kernel never fuses a
-    /// multiply and an add: the results would differ from the other levels'.)
+    /// AVX2 with FMA (x86-64-v3): 8 nodes per register.
     Avx2,
     /// `wide::f32x8`, on every processor: 8 nodes at once, in two 128-bit registers
     /// (SSE2 on x86-64, NEON on aarch64, simd128 on wasm) or an array elsewhere. The
@@ -65,6 +64,14 @@ impl SimdLevel {
             SimdLevel::Wide8 => 8,
             SimdLevel::Scalar => 1,
         }
+    }
+
+    /// Whether the kernel fuses its multiply-adds at this level: on AVX-512 and AVX2
+    /// (both have FMA), which give each other's bits; `wide8` and the scalar level round
+    /// products and sums apart and give each other's bits, which differ from the fused
+    /// levels' in the last places.
+    pub fn fuses(self) -> bool {
+        matches!(self, SimdLevel::Avx512 | SimdLevel::Avx2)
     }
 
     /// A short name: `avx512`, `avx2`, `wide8` or `scalar`.
@@ -289,6 +296,60 @@ mod tests {
         }
         assert!(tested >= 1);
         assert_eq!(Dispatch::best().level(), SimdLevel::best());
+    }
+
+    /// Whether both lane types of a level fuse.
+    struct Fuses;
+
+    impl LaneOp for Fuses {
+        type Output = [bool; 2];
+        fn run<L: Lane, H: Lane>(self) -> [bool; 2] {
+            [L::FUSED, H::FUSED]
+        }
+    }
+
+    #[test]
+    fn levels_fuse_as_they_say() {
+        for level in SimdLevel::ALL {
+            if let Some(d) = Dispatch::at(level) {
+                assert_eq!(d.run(Fuses), [level.fuses(); 2], "{level:?}");
+            }
+        }
+        // A fused multiply-add at each level is the one-rounding f32 one: 1 + 2^-23
+        // squared is 1 + 2^-22 + 2^-46, which the product alone rounds to 1 + 2^-22.
+        let x = 1.0 + f32::EPSILON;
+        let exact = x.mul_add(x, -(1.0 + 2.0 * f32::EPSILON));
+        assert_eq!(exact, f32::EPSILON * f32::EPSILON);
+        for level in SimdLevel::ALL {
+            if let Some(d) = Dispatch::at(level) {
+                assert_eq!(d.run(MulAdd(x)), [exact; 2], "{level:?}");
+            }
+        }
+    }
+
+    /// [`Lane::mul_add`] of `x x - (1 + 2 epsilon)` on both lane types of a level.
+    struct MulAdd(f32);
+
+    impl LaneOp for MulAdd {
+        type Output = [f32; 2];
+        fn run<L: Lane, H: Lane>(self) -> [f32; 2] {
+            let c = -(1.0 + 2.0 * f32::EPSILON);
+            let lane = |v: L| {
+                let mut out = [0.0; 16];
+                v.store(&mut out);
+                out[0]
+            };
+            let half = |v: H| {
+                let mut out = [0.0; 16];
+                v.store(&mut out);
+                out[0]
+            };
+            let x = self.0;
+            [
+                lane(L::splat(x).mul_add(L::splat(x), L::splat(c))),
+                half(H::splat(x).mul_add(H::splat(x), H::splat(c))),
+            ]
+        }
     }
 
     #[test]

@@ -89,7 +89,7 @@ pub(crate) fn node_terms<const SCHLICK: bool>(
     };
     let (i, o) = (dir(wi), dir(wo));
     let pair = PairLanes::of(&i, &o);
-    node_lanes::<f32, SCHLICK>(&set.consts, frame.cos_a, frame.sin_a, i, o, &pair)
+    node_lanes::<f32, SCHLICK, false>(&set.consts, frame.cos_a, frame.sin_a, i, o, &pair)
 }
 
 /// The widest vector of any level (`simd`): the packed nodes are padded to a multiple of
@@ -341,14 +341,13 @@ fn scatter_vector<L: Lane, const SCHLICK: bool>(
         norm: [field(NORM[0]), field(NORM[1])],
         exp2_scale: [field(EXP2_SCALE[0]), field(EXP2_SCALE[1])],
     };
-    let terms = node_lanes::<L, SCHLICK>(
-        &consts,
-        field(COS_A),
-        field(SIN_A),
-        dir(pair.wi),
-        dir(pair.wo),
-        &pair_lanes,
-    );
+    let (cos_a, sin_a, wi, wo) = (field(COS_A), field(SIN_A), dir(pair.wi), dir(pair.wo));
+    // Fused multiply-adds on the lanes of the AVX levels (`Lane::FUSED`).
+    let terms = if L::FUSED {
+        node_lanes::<L, SCHLICK, true>(&consts, cos_a, sin_a, wi, wo, &pair_lanes)
+    } else {
+        node_lanes::<L, SCHLICK, false>(&consts, cos_a, sin_a, wi, wo, &pair_lanes)
+    };
     for set in 0..2 {
         let weight = field(WEIGHT[set]);
         for t in 0..3 {
@@ -440,9 +439,40 @@ mod tests {
         )
     }
 
-    /// The sums one node at a time with the one-lane kernel: node `k` of the stream
-    /// (warp, then weft) into accumulator `k % 8`, summed in order.
-    fn one_node_sums(sets: &[ThreadSet; 2], schlick: bool, wi: Vec3, wo: Vec3) -> [SetSums; 2] {
+    /// One node's terms from the one-lane kernel, its multiply-adds fused if `fuse`.
+    fn one_node(
+        set: &ThreadSet,
+        frame: NodeFrame,
+        (i, o): (SetDir, SetDir),
+        schlick: bool,
+        fuse: bool,
+    ) -> [f32; 3] {
+        let dir = |w: SetDir| DirLanes {
+            d: w.d,
+            e: w.e,
+            z: w.z,
+        };
+        let (i, o) = (dir(i), dir(o));
+        let p = PairLanes::of(&i, &o);
+        let (c, s, k) = (frame.cos_a, frame.sin_a, &set.consts);
+        match (schlick, fuse) {
+            (true, true) => node_lanes::<f32, true, true>(k, c, s, i, o, &p),
+            (true, false) => node_lanes::<f32, true, false>(k, c, s, i, o, &p),
+            (false, true) => node_lanes::<f32, false, true>(k, c, s, i, o, &p),
+            (false, false) => node_lanes::<f32, false, false>(k, c, s, i, o, &p),
+        }
+    }
+
+    /// The sums one node at a time with the one-lane kernel (its multiply-adds fused if
+    /// `fuse`): node `k` of the stream (warp, then weft) into accumulator `k % 8`, summed
+    /// in order.
+    fn one_node_sums(
+        sets: &[ThreadSet; 2],
+        schlick: bool,
+        fuse: bool,
+        wi: Vec3,
+        wo: Vec3,
+    ) -> [SetSums; 2] {
         let mut acc = [[[0.0f32; 8]; 3]; 2];
         let mut k = 0;
         for (j, set) in sets.iter().enumerate() {
@@ -452,11 +482,7 @@ mod tests {
             let (i, o) = (SetDir::new(j, wi), SetDir::new(j, wo));
             for node in &set.nodes {
                 let frame = NodeFrame::of(node);
-                let terms = if schlick {
-                    node_terms::<true>(set, frame, i, o)
-                } else {
-                    node_terms::<false>(set, frame, i, o)
-                };
+                let terms = one_node(set, frame, (i, o), schlick, fuse);
                 for (t, term) in terms.into_iter().enumerate() {
                     acc[j][t][k % 8] += node.weight * term;
                     // The other set's accumulator gets the node's weight-0 product.
@@ -507,8 +533,21 @@ mod tests {
             remainders[packed.len % 16] = true;
             for &wi in &dirs {
                 for &wo in &dirs {
-                    let want = one_node_sums(&sets, p.fresnel == FresnelMode::Schlick, wi, wo);
+                    let schlick = p.fresnel == FresnelMode::Schlick;
+                    let want =
+                        [false, true].map(|fuse| one_node_sums(&sets, schlick, fuse, wi, wo));
+                    // The unfused kernel is the point model's (`node_terms`).
+                    if !schlick {
+                        let (i, o) = (SetDir::new(0, wi), SetDir::new(0, wo));
+                        for node in &sets[0].nodes {
+                            let frame = NodeFrame::of(node);
+                            let want = one_node(&sets[0], frame, (i, o), false, false);
+                            let got = node_terms::<false>(&sets[0], frame, i, o);
+                            assert_eq!(got.map(f32::to_bits), want.map(f32::to_bits));
+                        }
+                    }
                     for &d in &levels {
+                        let want = want[usize::from(d.level().fuses())];
                         let got = scatter(&packed, p.fresnel, d, wi, wo);
                         for j in 0..2 {
                             let bits =
