@@ -13,8 +13,10 @@
 //! (safe Rust: its tokens prove the features are there); the kernel itself is written
 //! once against [`Lane`], and a [`Dispatch`] picks the lane type of its width. A fabric
 //! detects the level once, when it is built, and each evaluation dispatches once for
-//! all its nodes. Every level gives the same bits (see `lanes`), so images do not depend
-//! on the machine that renders them.
+//! all its nodes. The levels with fused multiply-adds (AVX-512, AVX2) give each other's
+//! bits, and so do those without (`wide8`, scalar); the two kinds differ in the last
+//! places ([`SimdLevel::fuses`], see `lanes`), so an image depends only on whether the
+//! machine that renders it has AVX2 (every x86-64 processor with AVX2 gives one result).
 
 use crate::lanes::Lane;
 #[cfg(target_arch = "x86_64")]

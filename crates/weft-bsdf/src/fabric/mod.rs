@@ -93,13 +93,15 @@ impl Fabric {
     }
 
     /// The instruction set [`Fabric::eval`] runs on: the widest this processor has,
-    /// unless [`Fabric::with_simd_level`] chose another. Every level gives the same bits.
+    /// unless [`Fabric::with_simd_level`] chose another. The levels that fuse multiply-adds
+    /// give each other's bits, and those that do not ([`SimdLevel::fuses`]).
     pub fn simd_level(&self) -> SimdLevel {
         self.dispatch.level()
     }
 
-    /// This fabric evaluated on `level`, for comparisons between levels (the results are
-    /// bit for bit the same, only the time differs); `None` when this processor does not
+    /// This fabric evaluated on `level`, for comparisons between levels (the same bits at
+    /// every level of one [`SimdLevel::fuses`], the last places apart between the two
+    /// kinds); `None` when this processor does not
     /// have `level` ([`SimdLevel::is_available`]).
     pub fn with_simd_level(mut self, level: SimdLevel) -> Option<Fabric> {
         self.dispatch = Dispatch::at(level)?;
