@@ -8,7 +8,7 @@
 mod common;
 use common::*;
 use weft_bsdf::{
-    Fabric, FabricParams, FresnelMode, PRESET_KEYS, Quadrature, Vec3, default_node_count,
+    Fabric, FabricParams, FresnelMode, PRESET_KEYS, Quadrature, SimdLevel, Vec3, default_node_count,
 };
 
 type V = [f64; 3];
@@ -174,7 +174,15 @@ fn to_v(w: Vec3) -> V {
 }
 
 fn compare(p: FabricParams, label: &str) {
-    let fabric = Fabric::new(p.clone()).unwrap();
+    compare_at(p, label, SimdLevel::best());
+}
+
+/// [`compare`] with the kernel on `level`.
+fn compare_at(p: FabricParams, label: &str, level: SimdLevel) {
+    let fabric = Fabric::new(p.clone())
+        .unwrap()
+        .with_simd_level(level)
+        .unwrap();
     let dirs = direction_grid();
     let (mut num, mut den, mut worst) = (0.0f64, 0.0f64, (0.0f64, Vec3::ZERO, Vec3::ZERO));
     for &wi in &dirs {
@@ -204,6 +212,18 @@ fn compare(p: FabricParams, label: &str) {
 fn every_preset_matches_the_spec_reference() {
     for key in PRESET_KEYS {
         compare(weft_bsdf::preset(key).unwrap(), key);
+    }
+}
+
+/// The levels without fused multiply-adds (`wide8`, on every processor; the scalar level
+/// gives its bits) round the kernel's products and sums apart, so their last bits differ
+/// from the fused levels': they are held to the same reference.
+#[test]
+fn every_preset_matches_the_spec_reference_unfused() {
+    assert!(!SimdLevel::Wide8.fuses());
+    for key in PRESET_KEYS {
+        let p = weft_bsdf::preset(key).unwrap();
+        compare_at(p, &format!("{key} wide8"), SimdLevel::Wide8);
     }
 }
 
