@@ -14,7 +14,8 @@
 //! `traverse` (the traversal loop), `triangle` (the ray-triangle test), `instances` (the
 //! top level of instancing: a tree over placed copies of groups, each group with its own
 //! [`Bvh`]), `leaving` (the surface a ray leaves, whose triangle test a query skips),
-//! `twins` (the other half of a flat quad, skipped with it).
+//! `twins` (the other half of a flat quad, skipped with it), `pair` (a closest-hit and an
+//! occlusion query traversed together, their steps alternated).
 
 use std::time::{Duration, Instant};
 
@@ -32,6 +33,7 @@ mod build;
 mod instances;
 mod leaving;
 mod median;
+mod pair;
 // Packet queries: measured against the single-ray ones by the ray sets (docs/performance.md,
 // "Packets"); the renderer does not use them (its camera rays in packets did not pay).
 #[cfg(any(test, feature = "ray-sets"))]

@@ -141,3 +141,104 @@ pub(super) fn slots(base: u32, mut mask: u32) -> impl Iterator<Item = u32> {
         })
     })
 }
+
+/// One traversal's state between its steps, for [`traverse_pair`]: `traverse`'s locals.
+struct Walk {
+    /// (first child node, hit inner children in the top byte | the node's inner mask).
+    current: UVec2,
+    /// (first triangle, hit triangles).
+    prims: UVec2,
+    stack: Stack,
+    /// Whether the traversal has ended.
+    done: bool,
+}
+
+impl Walk {
+    /// `traverse`'s first step: the root tested (done when there is no root, or the ray
+    /// misses all of it).
+    #[inline(always)]
+    fn start(nodes: &[WideNode], v: &mut impl Visitor) -> Walk {
+        let mut w = Walk {
+            current: UVec2::ZERO,
+            prims: UVec2::ZERO,
+            stack: Stack {
+                data: [UVec2::ZERO; STACK_SIZE],
+                len: 0,
+            },
+            done: true,
+        };
+        if let Some(root) = nodes.first() {
+            let hits = v.hitmask(root);
+            w.current = UVec2::new(
+                root.child_base_idx,
+                (hits & 0xff00_0000) | u32::from(root.imask),
+            );
+            w.prims = UVec2::new(root.primitive_base_idx, hits & 0x00ff_ffff);
+            w.done = w.prims.y == 0 && w.current.y & 0xff00_0000 == 0;
+        }
+        w
+    }
+
+    /// One pass of `traverse`'s loop (the same steps; its `return`s set `done`).
+    #[inline(always)]
+    fn step(&mut self, nodes: &[WideNode], oct_inv4: u32, v: &mut impl Visitor) {
+        if self.prims.y != 0 && v.leaf(self.prims.x, self.prims.y) {
+            self.done = true;
+            return;
+        }
+        self.prims.y = 0;
+        if self.current.y & 0xff00_0000 != 0 {
+            let hits_imask = self.current.y;
+            let child_index_offset = 31 - hits_imask.leading_zeros();
+            self.current.y &= !(1u32 << child_index_offset);
+            if self.current.y & 0xff00_0000 != 0 {
+                self.stack.push(self.current);
+            }
+            let slot_index = (child_index_offset - 24) ^ (oct_inv4 & 0xff);
+            let relative_index = (hits_imask & !(u32::MAX << slot_index)).count_ones();
+            let node = &nodes[(self.current.x + relative_index) as usize];
+            let hits = v.hitmask(node);
+            self.current = UVec2::new(
+                node.child_base_idx,
+                (hits & 0xff00_0000) | u32::from(node.imask),
+            );
+            self.prims = UVec2::new(node.primitive_base_idx, hits & 0x00ff_ffff);
+        } else {
+            self.current = UVec2::ZERO;
+        }
+        if self.prims.y == 0 && self.current.y & 0xff00_0000 == 0 {
+            if self.stack.len == 0 {
+                self.done = true;
+                return;
+            }
+            self.current = self.stack.pop();
+        }
+    }
+}
+
+/// [`traverse`] for two rays at once, `a` (octant code `oct_a`) and `b` (`oct_b`), their
+/// steps alternated (a node and its leaf work for `a`, then for `b`), so that the two
+/// chains of dependent loads overlap; when one ends the other runs on alone. Each visits
+/// exactly the nodes and hands out exactly the leaves, in the same order, that its own
+/// [`traverse`] would: the two share nothing but the tree.
+#[inline(always)]
+pub(super) fn traverse_pair(
+    nodes: &[WideNode],
+    oct_a: u32,
+    a: &mut impl Visitor,
+    oct_b: u32,
+    b: &mut impl Visitor,
+) {
+    let mut wa = Walk::start(nodes, a);
+    let mut wb = Walk::start(nodes, b);
+    // One loop for both and for either alone (each step written once: this loop is
+    // compiled for every pair of axis permutations).
+    while !(wa.done && wb.done) {
+        if !wa.done {
+            wa.step(nodes, oct_a, a);
+        }
+        if !wb.done {
+            wb.step(nodes, oct_b, b);
+        }
+    }
+}

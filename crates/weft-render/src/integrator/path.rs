@@ -64,9 +64,22 @@ impl PathTracer<'_> {
         let mut scratch = self.scratch.borrow_mut();
         // Emission is counted at every bounce, and at the camera ray unless hidden.
         let hide = self.settings.hide_emitters;
+        // Whether a vertex that takes one light sample may defer its shadow ray to the
+        // next bounce ray's query (the two traced together, [`Deferred`]): not where a
+        // shadow ray is followed through gaps or masks.
+        let pairs = !self.see_through && !scene.has_pass_through();
+        let mut deferred: Option<Deferred> = None;
         loop {
             rays += 1;
-            let Some(hit) = scene.intersect(&ray, from) else {
+            let hit = match deferred.take() {
+                None => scene.intersect(&ray, from),
+                Some(sh) => {
+                    let (hit, blocked) = scene.intersect_and_occluded(&ray, from, &sh.ray, sh.from);
+                    l += sh.settle(blocked);
+                    hit
+                }
+            };
+            let Some(hit) = hit else {
                 // Escaped: environment lights.
                 if hide && depth == 0 {
                     break;
@@ -169,18 +182,23 @@ impl PathTracer<'_> {
             loop {
                 if lit && k <= sky.light {
                     let (group, u) = pick;
-                    l += beta
-                        * self.sample_direct(
-                            &mut rays,
-                            &it,
-                            leaving,
-                            &mut origins,
-                            &mut at,
-                            &bsdf,
-                            group,
-                            u,
-                            sky,
-                        );
+                    match self.sample_direct(
+                        &mut rays,
+                        &it,
+                        leaving,
+                        &mut origins,
+                        &mut at,
+                        &bsdf,
+                        group,
+                        u,
+                        sky,
+                        pairs && !split,
+                    ) {
+                        Direct::Now(c) => l += beta * c,
+                        Direct::Deferred(ray, from, c) => {
+                            deferred = Some(Deferred { ray, from, c, beta });
+                        }
+                    }
                 }
                 if k == most.light {
                     break;
@@ -259,6 +277,11 @@ impl PathTracer<'_> {
                 }
             }
         }
+        // A path that ended at a vertex whose shadow ray waits: traced alone (nothing
+        // else was added after it).
+        if let Some(sh) = deferred {
+            l += sh.settle(scene.occluded(&sh.ray, sh.from));
+        }
         drop(scratch);
         self.rays += rays;
         l
@@ -268,6 +291,9 @@ impl PathTracer<'_> {
     /// shadow ray leaves from `origins`, the hit's (the surface `from`), and is counted in `rays`; `u_light`
     /// picks the light (among `group`'s lights, or all for `None`) and `u` the point on it;
     /// `sky` is what the vertex gives the lights at infinity (for their MIS weights).
+    /// With `defer`, the shadow ray is not traced here: it is returned with what it
+    /// brings when unblocked ([`Direct::Deferred`]; only where [`PathTracer::shadow_through`]
+    /// is the occlusion).
     #[inline]
     #[allow(clippy::too_many_arguments)]
     fn sample_direct(
@@ -281,7 +307,8 @@ impl PathTracer<'_> {
         group: Option<usize>,
         (u_light, u): (f32, Vec2),
         sky: SkySamples,
-    ) -> Rgb {
+        defer: bool,
+    ) -> Direct {
         let scene = self.scene;
         let strategy = self.settings.strategy;
         let sampler = &scene.light_sampler;
@@ -290,20 +317,27 @@ impl PathTracer<'_> {
             None => sampler.sample_li(&scene.lights, at, u_light, u),
         };
         let Some((_, pmf, ls)) = picked else {
-            return Rgb::ZERO;
+            return Direct::Now(Rgb::ZERO);
         };
         if strategy == Strategy::BsdfOnly && !ls.delta {
-            return Rgb::ZERO;
+            return Direct::Now(Rgb::ZERO);
         }
         let f = bsdf.eval(ls.wi);
         if f == Rgb::ZERO {
-            return Rgb::ZERO;
+            return Direct::Now(Rgb::ZERO);
         }
         *rays += 1;
         let (shadow, from) = it.shadow_ray(origins, &ls.target, ls.wi, from);
-        let through = self.shadow_through(rays, shadow, from);
+        // Traced here, the MIS weight below is computed only for an unblocked ray;
+        // deferred, it is computed now (the BSDF is gone by the time the ray is traced):
+        // the same value, by the same operations.
+        let through = if defer {
+            Rgb::ONE
+        } else {
+            self.shadow_through(rays, shadow, from)
+        };
         if through == Rgb::ZERO {
-            return Rgb::ZERO;
+            return Direct::Now(Rgb::ZERO);
         }
         // A group's `n` samples each count 1 / n, and their MIS weight counts n and the
         // `nb` BSDF samples that look for the group's lights (Veach's multi-sample
@@ -318,7 +352,12 @@ impl PathTracer<'_> {
         } else {
             power_heuristic(pdf_light, nb * bsdf.pdf(ls.wi))
         };
-        f * ls.li * (w / pdf_light) * through
+        let c = f * ls.li * (w / pdf_light);
+        if defer {
+            Direct::Deferred(shadow, from, c)
+        } else {
+            Direct::Now(c * through)
+        }
     }
 
     /// What of the light along `shadow` reaches the surface `from` (whose triangle the
@@ -376,5 +415,37 @@ impl PathTracer<'_> {
         } else {
             power_heuristic(prev_pdf, pdf_light())
         }
+    }
+}
+
+/// What [`PathTracer::sample_direct`] gives: the light sample's contribution (without
+/// the path's throughput), or its shadow ray (and the surface it leaves) with the
+/// contribution it brings if unblocked, to be traced later.
+enum Direct {
+    Now(Rgb),
+    Deferred(Ray, Leaving, Rgb),
+}
+
+/// A vertex's shadow ray deferred to the next bounce ray's query: both are traced in one
+/// interleaved query ([`crate::scene::Scene::intersect_and_occluded`]), so that the two
+/// traversals' cache misses overlap. Its contribution is added to the path's radiance
+/// before anything else that bounce adds, so the sums are in the order of tracing it at
+/// its vertex; a path that ends at the vertex traces it alone.
+struct Deferred {
+    ray: Ray,
+    from: Leaving,
+    /// What the light sample brings if the ray is unblocked.
+    c: Rgb,
+    /// The path's throughput at the vertex.
+    beta: Rgb,
+}
+
+impl Deferred {
+    /// The radiance to add once the ray is traced: `sample_direct`'s value had it traced
+    /// the ray then (`Rgb::ZERO` for a blocked ray, else the contribution times a
+    /// transmittance of 1, which is the contribution exactly), times the throughput.
+    #[inline(always)]
+    fn settle(&self, blocked: bool) -> Rgb {
+        self.beta * if blocked { Rgb::ZERO } else { self.c }
     }
 }
