@@ -1,7 +1,7 @@
 //! Packet against single-ray BVH queries, per kind of ray of a scene's render:
 //! `cargo run --release -p weft-scene --features ray-sets --example ray_sets --
 //! SCENE.xml|default [-D name=value ...] [--block N] [--batch N] [--mode M] [--reps N]
-//! [--kind camera|shadow|bounce|bounce2]`.
+//! [--kind camera|shadow|bounce|bounce2] [--pairs]`.
 //!
 //! Builds the scene's camera rays in pixel blocks (the renderer's samples), shadow and
 //! bounce rays from their first hits and second-bounce rays (`weft_render::ray_sets`),
@@ -9,11 +9,13 @@
 //! rays, hits, CPU time per ray of each mode (this thread's CPU time over `--reps` runs,
 //! the modes interleaved) and the packets' lane occupancy. With `--mode M` only that mode
 //! runs, once per rep and without the check: for callgrind (`--toggle-collect` on
-//! `weft_render::ray_sets::run`).
+//! `weft_render::ray_sets::run`). With `--pairs`: the bounce rays each with a shadow ray,
+//! in the paired query against the two single queries (`ray_sets::run_pairs`), CPU time
+//! per pair of each, interleaved over `--reps` rounds (each round's ratio printed).
 
 use std::path::Path;
 
-use weft_render::ray_sets::{Mode, RaySet, ray_sets, run, thread_cpu_time};
+use weft_render::ray_sets::{Mode, RaySet, ray_sets, run, run_pairs, thread_cpu_time};
 use weft_render::{RenderSettings, Scene, default_scene, default_settings};
 use weft_scene::{LoadOptions, load_file, parse_define};
 
@@ -24,6 +26,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .ok_or("usage: ray_sets SCENE.xml|default [options]")?;
     let (mut defines, mut block, mut batch, mut reps, mut only) = (Vec::new(), 8, 256, 20, None);
     let mut kind: Option<String> = None;
+    let mut pairs = false;
     while let Some(a) = args.next() {
         let mut value = || args.next().ok_or(format!("{a} needs a value"));
         match a.as_str() {
@@ -32,6 +35,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "--batch" => batch = value()?.parse()?,
             "--reps" => reps = value()?.parse()?,
             "--kind" => kind = Some(value()?),
+            "--pairs" => pairs = true,
             "--mode" => {
                 let m = value()?;
                 only = Some(Mode::parse(&m).ok_or(format!("unknown mode {m}"))?);
@@ -53,6 +57,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         sets.retain(|s| s.name == k);
     }
     let bvh = &scene.bvh;
+    if pairs {
+        return time_pairs(bvh, &sets, reps);
+    }
     if let Some(mode) = only {
         for set in &sets {
             let mut r = run(bvh, set, mode, batch);
@@ -149,4 +156,60 @@ fn time(
             v[v.len() / 2]
         })
         .collect()
+}
+
+/// `--pairs`: the bounce and shadow sets in paired and single queries, interleaved.
+fn time_pairs(
+    bvh: &weft_render::Bvh,
+    sets: &[RaySet],
+    reps: usize,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let find = |n: &str| sets.iter().find(|s| s.name == n).ok_or("no such set");
+    let (bounce, shadow) = (find("bounce")?, find("shadow")?);
+    let n = bounce.len().min(shadow.len()).max(1);
+    if run_pairs(bvh, bounce, shadow, true) != run_pairs(bvh, bounce, shadow, false) {
+        return Err("paired queries differ from single ones".into());
+    }
+    let start = std::time::Instant::now();
+    std::hint::black_box(run_pairs(bvh, bounce, shadow, false));
+    let inner = (0.1 / start.elapsed().as_secs_f64().max(1e-6))
+        .ceil()
+        .max(1.0) as usize;
+    let mut ratios = Vec::new();
+    let (mut ts, mut tp) = (Vec::new(), Vec::new());
+    for _ in 0..reps {
+        let mut t = [0.0; 2];
+        for (k, paired) in [false, true].into_iter().enumerate() {
+            let a = thread_cpu_time().unwrap_or_default();
+            for _ in 0..inner {
+                std::hint::black_box(run_pairs(bvh, bounce, shadow, paired));
+            }
+            let b = thread_cpu_time().unwrap_or_default();
+            t[k] = (b - a).as_secs_f64() * 1e9 / (inner * n) as f64;
+        }
+        ts.push(t[0]);
+        tp.push(t[1]);
+        ratios.push(t[1] / t[0]);
+    }
+    let mmm = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        (v[0], v[v.len() / 2], v[v.len() - 1])
+    };
+    let (s, p, r) = (mmm(&mut ts), mmm(&mut tp), mmm(&mut ratios));
+    println!(
+        "{n} pairs (bounce {}, shadow {}), {reps} rounds of {inner}: ns per pair min-median-max \
+         single {:.0}-{:.0}-{:.0}, paired {:.0}-{:.0}-{:.0}; paired/single {:.3}-{:.3}-{:.3}",
+        bounce.len(),
+        shadow.len(),
+        s.0,
+        s.1,
+        s.2,
+        p.0,
+        p.1,
+        p.2,
+        r.0,
+        r.1,
+        r.2
+    );
+    Ok(())
 }
