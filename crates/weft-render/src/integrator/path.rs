@@ -64,9 +64,9 @@ impl PathTracer<'_> {
         let mut scratch = self.scratch.borrow_mut();
         // Emission is counted at every bounce, and at the camera ray unless hidden.
         let hide = self.settings.hide_emitters;
-        // Whether a vertex that takes one light sample may defer its shadow ray to the
-        // next bounce ray's query (the two traced together, [`Deferred`]): not where a
-        // shadow ray is followed through gaps or masks.
+        // Whether a vertex may defer its last shadow ray to the next bounce ray's query
+        // (the two traced together, [`Deferred`]): not where a shadow ray is followed
+        // through gaps or masks.
         let pairs = !self.see_through && !scene.has_pass_through();
         let mut deferred: Option<Deferred> = None;
         loop {
@@ -178,6 +178,11 @@ impl PathTracer<'_> {
             // can take, cost a scene without an environment map about 50 instructions a
             // hit.
             let mut pick = (if split { Some(0) } else { None }, (u_light, u_light2));
+            // The last light sample's shadow ray may wait for the bounce ray (`Deferred`)
+            // when nothing else adds to `l` at this vertex after it: not before the BSDF
+            // samples that look for the lights at infinity.
+            let last = sky.light.min(most.light);
+            let defer = pairs && sky.bsdf <= 1;
             let mut k = 0;
             loop {
                 if lit && k <= sky.light {
@@ -192,7 +197,7 @@ impl PathTracer<'_> {
                         group,
                         u,
                         sky,
-                        pairs && !split,
+                        defer && k == last,
                     ) {
                         Direct::Now(c) => l += beta * c,
                         Direct::Deferred(ray, from, c) => {
