@@ -15,7 +15,7 @@
 //! top level of instancing: a tree over placed copies of groups, each group with its own
 //! [`Bvh`]), `leaving` (the surface a ray leaves, whose triangle test a query skips),
 //! `twins` (the other half of a flat quad, skipped with it), `pair` (a closest-hit and an
-//! occlusion query traversed together, their steps alternated).
+//! occlusion query traversed together, their steps alternated; for measurements only).
 
 use std::time::{Duration, Instant};
 
@@ -33,6 +33,10 @@ mod build;
 mod instances;
 mod leaving;
 mod median;
+// The paired query (a closest hit and an occlusion, traversals interleaved): measured in the
+// path loop and by the ray sets (docs/performance.md, "Round 10"); the renderer does not
+// use it (it did not pay).
+#[cfg(any(test, feature = "ray-sets"))]
 mod pair;
 // Packet queries: measured against the single-ray ones by the ray sets (docs/performance.md,
 // "Packets"); the renderer does not use them (its camera rays in packets did not pay).

@@ -4,6 +4,10 @@
 //! the other's work. Each query visits the nodes and tests the triangles its single query
 //! would, in the same order, with the same arithmetic: the results are
 //! [`Bvh::intersect_skipping`]'s and [`Bvh::occluded_skipping`]'s, bit for bit.
+//!
+//! Compiled only for tests and the feature `ray-sets` (`ray_sets::run_pairs`): in the
+//! path loop (a vertex's last shadow ray deferred to the next bounce ray's query, the
+//! patch described in docs/performance.md "Round 10") it did not pay.
 
 use glam::Vec3A;
 

@@ -143,6 +143,7 @@ pub(super) fn slots(base: u32, mut mask: u32) -> impl Iterator<Item = u32> {
 }
 
 /// One traversal's state between its steps, for [`traverse_pair`]: `traverse`'s locals.
+#[cfg(any(test, feature = "ray-sets"))]
 struct Walk {
     /// (first child node, hit inner children in the top byte | the node's inner mask).
     current: UVec2,
@@ -153,6 +154,7 @@ struct Walk {
     done: bool,
 }
 
+#[cfg(any(test, feature = "ray-sets"))]
 impl Walk {
     /// `traverse`'s first step: the root tested (done when there is no root, or the ray
     /// misses all of it).
@@ -221,6 +223,7 @@ impl Walk {
 /// chains of dependent loads overlap; when one ends the other runs on alone. Each visits
 /// exactly the nodes and hands out exactly the leaves, in the same order, that its own
 /// [`traverse`] would: the two share nothing but the tree.
+#[cfg(any(test, feature = "ray-sets"))]
 #[inline(always)]
 pub(super) fn traverse_pair(
     nodes: &[WideNode],

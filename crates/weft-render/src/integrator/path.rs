@@ -64,22 +64,9 @@ impl PathTracer<'_> {
         let mut scratch = self.scratch.borrow_mut();
         // Emission is counted at every bounce, and at the camera ray unless hidden.
         let hide = self.settings.hide_emitters;
-        // Whether a vertex may defer its last shadow ray to the next bounce ray's query
-        // (the two traced together, [`Deferred`]): not where a shadow ray is followed
-        // through gaps or masks.
-        let pairs = !self.see_through && !scene.has_pass_through();
-        let mut deferred: Option<Deferred> = None;
         loop {
             rays += 1;
-            let hit = match deferred.take() {
-                None => scene.intersect(&ray, from),
-                Some(sh) => {
-                    let (hit, blocked) = scene.intersect_and_occluded(&ray, from, &sh.ray, sh.from);
-                    l += sh.settle(blocked);
-                    hit
-                }
-            };
-            let Some(hit) = hit else {
+            let Some(hit) = scene.intersect(&ray, from) else {
                 // Escaped: environment lights.
                 if hide && depth == 0 {
                     break;
@@ -178,32 +165,22 @@ impl PathTracer<'_> {
             // can take, cost a scene without an environment map about 50 instructions a
             // hit.
             let mut pick = (if split { Some(0) } else { None }, (u_light, u_light2));
-            // The last light sample's shadow ray may wait for the bounce ray (`Deferred`)
-            // when nothing else adds to `l` at this vertex after it: not before the BSDF
-            // samples that look for the lights at infinity.
-            let last = sky.light.min(most.light);
-            let defer = pairs && sky.bsdf <= 1;
             let mut k = 0;
             loop {
                 if lit && k <= sky.light {
                     let (group, u) = pick;
-                    match self.sample_direct(
-                        &mut rays,
-                        &it,
-                        leaving,
-                        &mut origins,
-                        &mut at,
-                        &bsdf,
-                        group,
-                        u,
-                        sky,
-                        defer && k == last,
-                    ) {
-                        Direct::Now(c) => l += beta * c,
-                        Direct::Deferred(ray, from, c) => {
-                            deferred = Some(Deferred { ray, from, c, beta });
-                        }
-                    }
+                    l += beta
+                        * self.sample_direct(
+                            &mut rays,
+                            &it,
+                            leaving,
+                            &mut origins,
+                            &mut at,
+                            &bsdf,
+                            group,
+                            u,
+                            sky,
+                        );
                 }
                 if k == most.light {
                     break;
@@ -282,11 +259,6 @@ impl PathTracer<'_> {
                 }
             }
         }
-        // A path that ended at a vertex whose shadow ray waits: traced alone (nothing
-        // else was added after it).
-        if let Some(sh) = deferred {
-            l += sh.settle(scene.occluded(&sh.ray, sh.from));
-        }
         drop(scratch);
         self.rays += rays;
         l
@@ -296,9 +268,6 @@ impl PathTracer<'_> {
     /// shadow ray leaves from `origins`, the hit's (the surface `from`), and is counted in `rays`; `u_light`
     /// picks the light (among `group`'s lights, or all for `None`) and `u` the point on it;
     /// `sky` is what the vertex gives the lights at infinity (for their MIS weights).
-    /// With `defer`, the shadow ray is not traced here: it is returned with what it
-    /// brings when unblocked ([`Direct::Deferred`]; only where [`PathTracer::shadow_through`]
-    /// is the occlusion).
     #[inline]
     #[allow(clippy::too_many_arguments)]
     fn sample_direct(
@@ -312,8 +281,7 @@ impl PathTracer<'_> {
         group: Option<usize>,
         (u_light, u): (f32, Vec2),
         sky: SkySamples,
-        defer: bool,
-    ) -> Direct {
+    ) -> Rgb {
         let scene = self.scene;
         let strategy = self.settings.strategy;
         let sampler = &scene.light_sampler;
@@ -322,27 +290,20 @@ impl PathTracer<'_> {
             None => sampler.sample_li(&scene.lights, at, u_light, u),
         };
         let Some((_, pmf, ls)) = picked else {
-            return Direct::Now(Rgb::ZERO);
+            return Rgb::ZERO;
         };
         if strategy == Strategy::BsdfOnly && !ls.delta {
-            return Direct::Now(Rgb::ZERO);
+            return Rgb::ZERO;
         }
         let f = bsdf.eval(ls.wi);
         if f == Rgb::ZERO {
-            return Direct::Now(Rgb::ZERO);
+            return Rgb::ZERO;
         }
         *rays += 1;
         let (shadow, from) = it.shadow_ray(origins, &ls.target, ls.wi, from);
-        // Traced here, the MIS weight below is computed only for an unblocked ray;
-        // deferred, it is computed now (the BSDF is gone by the time the ray is traced):
-        // the same value, by the same operations.
-        let through = if defer {
-            Rgb::ONE
-        } else {
-            self.shadow_through(rays, shadow, from)
-        };
+        let through = self.shadow_through(rays, shadow, from);
         if through == Rgb::ZERO {
-            return Direct::Now(Rgb::ZERO);
+            return Rgb::ZERO;
         }
         // A group's `n` samples each count 1 / n, and their MIS weight counts n and the
         // `nb` BSDF samples that look for the group's lights (Veach's multi-sample
@@ -357,12 +318,7 @@ impl PathTracer<'_> {
         } else {
             power_heuristic(pdf_light, nb * bsdf.pdf(ls.wi))
         };
-        let c = f * ls.li * (w / pdf_light);
-        if defer {
-            Direct::Deferred(shadow, from, c)
-        } else {
-            Direct::Now(c * through)
-        }
+        f * ls.li * (w / pdf_light) * through
     }
 
     /// What of the light along `shadow` reaches the surface `from` (whose triangle the
@@ -420,37 +376,5 @@ impl PathTracer<'_> {
         } else {
             power_heuristic(prev_pdf, pdf_light())
         }
-    }
-}
-
-/// What [`PathTracer::sample_direct`] gives: the light sample's contribution (without
-/// the path's throughput), or its shadow ray (and the surface it leaves) with the
-/// contribution it brings if unblocked, to be traced later.
-enum Direct {
-    Now(Rgb),
-    Deferred(Ray, Leaving, Rgb),
-}
-
-/// A vertex's shadow ray deferred to the next bounce ray's query: both are traced in one
-/// interleaved query ([`crate::scene::Scene::intersect_and_occluded`]), so that the two
-/// traversals' cache misses overlap. Its contribution is added to the path's radiance
-/// before anything else that bounce adds, so the sums are in the order of tracing it at
-/// its vertex; a path that ends at the vertex traces it alone.
-struct Deferred {
-    ray: Ray,
-    from: Leaving,
-    /// What the light sample brings if the ray is unblocked.
-    c: Rgb,
-    /// The path's throughput at the vertex.
-    beta: Rgb,
-}
-
-impl Deferred {
-    /// The radiance to add once the ray is traced: `sample_direct`'s value had it traced
-    /// the ray then (`Rgb::ZERO` for a blocked ray, else the contribution times a
-    /// transmittance of 1, which is the contribution exactly), times the throughput.
-    #[inline(always)]
-    fn settle(&self, blocked: bool) -> Rgb {
-        self.beta * if blocked { Rgb::ZERO } else { self.c }
     }
 }

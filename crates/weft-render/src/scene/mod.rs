@@ -465,34 +465,6 @@ impl Scene {
                 .is_some_and(|i| i.occluded(ray, from))
     }
 
-    /// [`Scene::intersect`] of `ray` (leaving `from`) and [`Scene::occluded`] of `shadow`
-    /// (leaving `shadow_from`), the same results, the two traversals interleaved
-    /// ([`Bvh::intersect_and_occluded`]) in a scene without instances (with them, the two
-    /// queries one after the other).
-    #[inline]
-    pub(crate) fn intersect_and_occluded(
-        &self,
-        ray: &Ray,
-        from: Leaving,
-        shadow: &Ray,
-        shadow_from: Leaving,
-    ) -> (Option<TriHit>, bool) {
-        if self.instances.is_some() {
-            return (
-                self.intersect(ray, from),
-                self.occluded(shadow, shadow_from),
-            );
-        }
-        (self.bvh).intersect_and_occluded(ray, from.own_slot(), shadow, shadow_from.own_slot())
-    }
-
-    /// Whether some material lets rays through (a shadow ray's transmittance is then more
-    /// than its occlusion, [`Scene::shadow_transmittance`]).
-    #[inline]
-    pub(crate) fn has_pass_through(&self) -> bool {
-        self.pass_through
-    }
-
     /// The instance a hit is in and its group, if any.
     #[inline]
     fn instance_of(&self, hit: &TriHit) -> Option<(&Instance, &GroupAccel)> {
