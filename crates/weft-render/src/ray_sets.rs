@@ -232,21 +232,31 @@ pub fn run(bvh: &Bvh, set: &RaySet, mode: Mode, batch: usize) -> RunResult {
     r
 }
 
+/// How [`run_pairs`] traces a pair.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PairMode {
+    /// The two single queries.
+    Single,
+    /// The paired query (`Bvh::intersect_and_occluded`, AVX2).
+    Paired,
+    /// The paired query compiled for AVX-512 (`Bvh::intersect_and_occluded_v4`).
+    PairedAvx512,
+}
+
 /// Trace the bounce rays of `bounce` and the shadow rays of `shadow`, ray `i` of one with
 /// ray `i` of the other (as far as the shorter set goes; the sets are aligned where every
-/// first hit has a light sample): in one paired query each (`Bvh::intersect_and_occluded`,
-/// the two traversals interleaved) when `paired`, else the two single queries. A checksum
-/// of the results, the same for both.
+/// first hit has a light sample), as `mode` says. A checksum of the results, the same for
+/// every mode.
 #[inline(never)]
-pub fn run_pairs(bvh: &Bvh, bounce: &RaySet, shadow: &RaySet, paired: bool) -> u64 {
+pub fn run_pairs(bvh: &Bvh, bounce: &RaySet, shadow: &RaySet, mode: PairMode) -> u64 {
     let mut sum = 0xcbf2_9ce4_8422_2325u64;
     let mut mix = |v: u64| sum = (sum ^ v).wrapping_mul(0x100_0000_01b3);
     let rays = bounce.rays.iter().zip(&bounce.skip);
     for ((r, &s), (sr, &ss)) in rays.zip(shadow.rays.iter().zip(&shadow.skip)) {
-        let (hit, blocked) = if paired {
-            bvh.intersect_and_occluded(r, s, sr, ss)
-        } else {
-            (bvh.intersect_skipping(r, s), bvh.occluded_skipping(sr, ss))
+        let (hit, blocked) = match mode {
+            PairMode::Single => (bvh.intersect_skipping(r, s), bvh.occluded_skipping(sr, ss)),
+            PairMode::Paired => bvh.intersect_and_occluded(r, s, sr, ss),
+            PairMode::PairedAvx512 => bvh.intersect_and_occluded_v4(r, s, sr, ss),
         };
         mix(hit.map_or(u64::MAX, |h| {
             u64::from(h.slot) << 32 | u64::from(h.t.to_bits())

@@ -15,7 +15,7 @@
 
 use std::path::Path;
 
-use weft_render::ray_sets::{Mode, RaySet, ray_sets, run, run_pairs, thread_cpu_time};
+use weft_render::ray_sets::{Mode, PairMode, RaySet, ray_sets, run, run_pairs, thread_cpu_time};
 use weft_render::{RenderSettings, Scene, default_scene, default_settings};
 use weft_scene::{LoadOptions, load_file, parse_define};
 
@@ -167,49 +167,51 @@ fn time_pairs(
     let find = |n: &str| sets.iter().find(|s| s.name == n).ok_or("no such set");
     let (bounce, shadow) = (find("bounce")?, find("shadow")?);
     let n = bounce.len().min(shadow.len()).max(1);
-    if run_pairs(bvh, bounce, shadow, true) != run_pairs(bvh, bounce, shadow, false) {
-        return Err("paired queries differ from single ones".into());
+    let modes = [PairMode::Single, PairMode::Paired, PairMode::PairedAvx512];
+    let want = run_pairs(bvh, bounce, shadow, PairMode::Single);
+    for m in &modes[1..] {
+        if run_pairs(bvh, bounce, shadow, *m) != want {
+            return Err(format!("{m:?} differs from single queries").into());
+        }
     }
     let start = std::time::Instant::now();
-    std::hint::black_box(run_pairs(bvh, bounce, shadow, false));
+    std::hint::black_box(run_pairs(bvh, bounce, shadow, PairMode::Single));
     let inner = (0.1 / start.elapsed().as_secs_f64().max(1e-6))
         .ceil()
         .max(1.0) as usize;
-    let mut ratios = Vec::new();
-    let (mut ts, mut tp) = (Vec::new(), Vec::new());
+    // Per mode: ns per pair, and its ratio to the single queries of the same round.
+    let mut t = vec![Vec::new(); modes.len()];
+    let mut ratio = vec![Vec::new(); modes.len()];
     for _ in 0..reps {
-        let mut t = [0.0; 2];
-        for (k, paired) in [false, true].into_iter().enumerate() {
+        let mut round = [0.0; 3];
+        for (k, &m) in modes.iter().enumerate() {
             let a = thread_cpu_time().unwrap_or_default();
             for _ in 0..inner {
-                std::hint::black_box(run_pairs(bvh, bounce, shadow, paired));
+                std::hint::black_box(run_pairs(bvh, bounce, shadow, m));
             }
             let b = thread_cpu_time().unwrap_or_default();
-            t[k] = (b - a).as_secs_f64() * 1e9 / (inner * n) as f64;
+            round[k] = (b - a).as_secs_f64() * 1e9 / (inner * n) as f64;
         }
-        ts.push(t[0]);
-        tp.push(t[1]);
-        ratios.push(t[1] / t[0]);
+        for k in 0..modes.len() {
+            t[k].push(round[k]);
+            ratio[k].push(round[k] / round[0]);
+        }
     }
     let mmm = |v: &mut Vec<f64>| {
         v.sort_by(f64::total_cmp);
         (v[0], v[v.len() / 2], v[v.len() - 1])
     };
-    let (s, p, r) = (mmm(&mut ts), mmm(&mut tp), mmm(&mut ratios));
     println!(
-        "{n} pairs (bounce {}, shadow {}), {reps} rounds of {inner}: ns per pair min-median-max \
-         single {:.0}-{:.0}-{:.0}, paired {:.0}-{:.0}-{:.0}; paired/single {:.3}-{:.3}-{:.3}",
+        "{n} pairs (bounce {}, shadow {}), {reps} rounds of {inner}, min-median-max:",
         bounce.len(),
-        shadow.len(),
-        s.0,
-        s.1,
-        s.2,
-        p.0,
-        p.1,
-        p.2,
-        r.0,
-        r.1,
-        r.2
+        shadow.len()
     );
+    for k in 0..modes.len() {
+        let (a, r) = (mmm(&mut t[k]), mmm(&mut ratio[k]));
+        println!(
+            "  {:?}: ns per pair {:.0}-{:.0}-{:.0}, to single {:.3}-{:.3}-{:.3}",
+            modes[k], a.0, a.1, a.2, r.0, r.1, r.2
+        );
+    }
     Ok(())
 }

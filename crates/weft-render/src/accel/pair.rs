@@ -52,6 +52,34 @@ impl Bvh {
         )
     }
 
+    /// [`Bvh::intersect_and_occluded`] compiled for AVX-512 (the same AVX2 node test and
+    /// arithmetic; the compiler may keep both rays' state in the 32 vector registers) on
+    /// CPUs that have it, else [`Bvh::intersect_and_occluded`].
+    pub(crate) fn intersect_and_occluded_v4(
+        &self,
+        ray: &Ray,
+        skip: u32,
+        shadow: &Ray,
+        shadow_skip: u32,
+    ) -> (Option<TriHit>, bool) {
+        #[cfg(target_arch = "x86_64")]
+        if let (Some(simd), Some(bvh)) = (pulp::x86::V4::try_new(), self.bvh.as_ref()) {
+            let query = PairQuery {
+                test: super::Avx2(*simd),
+                bvh,
+                tris: self,
+                ray,
+                skip: self.skip(skip),
+                shadow,
+                shadow_skip: self.skip(shadow_skip),
+            };
+            if let Some(both) = simd.vectorize(query) {
+                return both;
+            }
+        }
+        self.intersect_and_occluded(ray, skip, shadow, shadow_skip)
+    }
+
     /// The two queries interleaved with the node test `test`; `None` when either ray has
     /// a zero direction (whose single query returns before traversing: the caller runs
     /// the single queries). Compiled once per pair of axis permutations.

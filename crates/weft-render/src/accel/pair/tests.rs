@@ -126,6 +126,9 @@ fn paired_queries_give_the_single_queries_results_bit_for_bit() {
             let (got, got_any) = bvh.intersect_and_occluded(r, skip[i], s, skip[j]);
             assert_eq!(key(got), want, "pair ({i}, {j}): {r:?} {s:?}");
             assert_eq!(got_any, want_any, "pair ({i}, {j}): {r:?} {s:?}");
+            let (got, got_any) = bvh.intersect_and_occluded_v4(r, skip[i], s, skip[j]);
+            assert_eq!(key(got), want, "AVX-512 pair ({i}, {j})");
+            assert_eq!(got_any, want_any, "AVX-512 pair ({i}, {j})");
             // The interleaved loop with the portable node test as well (on a CPU with
             // AVX2 the entry above runs the AVX2 one).
             let portable = bvh.pair(wide, r, bvh.skip(skip[i]), s, bvh.skip(skip[j]), Portable);
