@@ -10,8 +10,10 @@
 //! the modes interleaved) and the packets' lane occupancy. With `--mode M` only that mode
 //! runs, once per rep and without the check: for callgrind (`--toggle-collect` on
 //! `weft_render::ray_sets::run`). With `--pairs`: the bounce rays each with a shadow ray,
-//! in the paired query against the two single queries (`ray_sets::run_pairs`), CPU time
-//! per pair of each, interleaved over `--reps` rounds (each round's ratio printed).
+//! in the two single queries, the paired query and the paired query compiled for AVX-512
+//! (`ray_sets::run_pairs`), checked to agree, then CPU time per pair of each, interleaved
+//! over `--reps` rounds, and each one's ratio to the single queries of its round
+//! (min-median-max).
 
 use std::path::Path;
 
