@@ -10,30 +10,6 @@
 use crate::lanes::{Lane, mad};
 use std::f32::consts::{FRAC_PI_2, PI};
 
-/// `atan(z) / z` for `z^2 = s` in [0, 1], Chebyshev fit of 9 terms (Horner, highest first).
-const ATAN: [f32; 9] = [
-    0.002_766_283_5,
-    -0.015_731_249,
-    0.042_137_624,
-    -0.074_568_55,
-    0.106_183_71,
-    -0.141_977_98,
-    0.199_918_72,
-    -0.333_330_37,
-    0.999_999_98,
-];
-
-/// `2^f` for f in [0, 1], 7 terms.
-const EXP2: [f32; 7] = [
-    0.000_218_657_85,
-    0.001_239_133_2,
-    0.009_684_186,
-    0.055_480_63,
-    0.240_230_45,
-    0.693_146_93,
-    1.0,
-];
-
 /// `2^f` for f in [-1/2, 1/2], 7 terms, lowest first (for [`estrin7`]): a least-squares
 /// fit at Chebyshev points, relative error below 2e-8 with these f32 coefficients, 1.7e-7
 /// evaluated in f32 in Estrin's form (1.0e-7 in Horner's, as before). (A degree-5 fit,
@@ -52,7 +28,7 @@ const EXP2_CENTRED: [f32; 7] = [
 /// `atan(z) / z` in `s = z^2` for z in [0, 1], degree 7, lowest first (for [`estrin8`]):
 /// the node kernel's [`atan2_abs`]. A minimax fit of absolute error in `atan` (Lawson's
 /// iteration, f64), 3.8e-8 rad with these f32 coefficients, below 1.5e-7 rad evaluated in
-/// f32. ([`atan2`], for sampling, keeps [`ATAN`] in Horner form.)
+/// f32. (Also the sampler's and the density's, as [`atan2_estrin`].)
 const ATAN_KERNEL: [f32; 8] = [
     0.999_999_34,
     -0.333_298_62,
@@ -158,23 +134,9 @@ fn estrin8<L: Lane, const FUSE: bool>(x: L, c: &[f32; 8]) -> L {
     m(m(p3, x2, p2), x2 * x2, m(p1, x2, p0))
 }
 
-/// `atan2(y, x)` in [-pi, pi], approximation error below 2e-8 rad.
-#[inline(always)]
-pub fn atan2<L: Lane>(y: L, x: L) -> L {
-    let (ax, ay) = (x.abs(), y.abs());
-    let swap = ay.gt(ax);
-    let (num, den) = (L::select(swap, ax, ay), L::select(swap, ay, ax));
-    // 0 / 0 where both are 0: the selection discards it.
-    let z = L::select(den.gt(L::splat(0.0)), num / den, L::splat(0.0));
-    let r = z * horner(z * z, &ATAN);
-    let r = L::select(swap, L::splat(FRAC_PI_2) - r, r);
-    let r = L::select(x.lt(L::splat(0.0)), L::splat(PI) - r, r);
-    r.copysign(y)
-}
-
-/// `atan2(|y|, x)` in [0, pi] from `|y|`, for the node kernel: [`atan2`] without the
-/// sign, with minimum and maximum in place of the swap and one fewer selection, and the
-/// polynomial [`ATAN_KERNEL`] in Estrin's form (approximation error below 4e-8 rad, 1.5e-7
+/// `atan2(|y|, x)` in [0, pi] from `|y|`, for the node kernel: without the sign, with
+/// minimum and maximum in place of a swap, and the polynomial [`ATAN_KERNEL`] in Estrin's
+/// form (approximation error below 4e-8 rad, 1.5e-7
 /// evaluated in f32).
 #[inline(always)]
 pub fn atan2_abs<L: Lane>(y_abs: L, x: L) -> L {
@@ -196,7 +158,7 @@ pub fn atan2_abs_mad<L: Lane, const FUSE: bool>(y_abs: L, x: L) -> L {
 /// `atan2(y, x)` in [-pi, pi]: [`atan2_abs`] of `|y|` with the sign of `y`, the
 /// polynomial [`ATAN_KERNEL`] in Estrin's form (error below 2e-7 rad evaluated in f32 for
 /// `x >= 0`, 4e-7 for `x < 0`, where `pi - r` rounds).
-/// The mixture's density: its `theta_i` feeds the lobes' exponentials directly.
+/// The sampler table's `theta_o` and the mixture's density's `theta_i`.
 #[inline(always)]
 pub fn atan2_estrin<L: Lane>(y: L, x: L) -> L {
     atan2_abs(y.abs(), x).copysign(y)
@@ -242,24 +204,6 @@ pub fn sin_cos_half_pi<L: Lane>(x: L) -> (L, L) {
     (x * estrin6(s2, &SIN_HALF_PI), estrin6(s2, &COS_HALF_PI))
 }
 
-/// `exp(x)` for x <= 0, relative approximation error below 3e-9; 0 below e^-87.
-#[inline(always)]
-pub fn exp_neg<L: Lane>(x: L) -> L {
-    // 1.5 * 2^23: adding and subtracting it rounds |t| < 2^22 to an integer, in f32
-    // arithmetic alone (f32::floor is a library call on baseline x86-64, and SSE2 has no
-    // rounding instruction).
-    const ROUND: f32 = 12_582_912.0;
-    let t = x * L::splat(std::f32::consts::LOG2_E);
-    let underflow = t.lt(L::splat(-126.0));
-    let t = t.max(L::splat(-126.0));
-    let nearest = (t + L::splat(ROUND)) - L::splat(ROUND);
-    // floor(t): one less where rounding went up.
-    let n = nearest - L::select(nearest.gt(t), L::splat(1.0), L::splat(0.0));
-    let p = horner(t - n, &EXP2);
-    // 2^n from the exponent bits; n is in [-126, 0].
-    L::select(underflow, L::splat(0.0), p * n.exp2_int())
-}
-
 /// `exp(x)` for x <= 0 (and NaN-free), relative error below 1e-6 for x >= -10 (most of it
 /// the rounding of `x log2(e)`); 0 below 2^-126: [`exp2_neg_nearest`] of `x log2(e)` (for the tests: the kernel folds
 /// `log2(e)` into its constants).
@@ -272,7 +216,7 @@ pub fn exp_neg_nearest<L: Lane>(x: L) -> L {
 /// `2^t` for t <= 0 (and NaN-free), relative error below 2e-7 evaluated in f32; 0 below
 /// 2^-126. The node kernel's exponential, whose callers fold `log2(e)` into their
 /// constants: rounding `t` to the nearest integer `n` and reading `2^n` from the bits of
-/// the same sum saves the floor correction of [`exp_neg`], and [`EXP2_CENTRED`] is
+/// the same sum saves a floor correction, and [`EXP2_CENTRED`] is
 /// evaluated in Estrin's form.
 #[inline(always)]
 pub fn exp2_neg_nearest<L: Lane>(t: L) -> L {
@@ -303,15 +247,15 @@ mod tests {
         for i in 0..=400 {
             for j in 0..=400 {
                 let (y, x) = (-2.0 + 0.01 * i as f64, -2.0 + 0.01 * j as f64);
-                let err = (f64::from(atan2(y as f32, x as f32))
+                let err = (f64::from(atan2_estrin(y as f32, x as f32))
                     - (y as f32 as f64).atan2(x as f32 as f64))
                 .abs();
                 worst = worst.max(err);
             }
         }
         assert!(worst < 5e-7, "worst atan2 error {worst:e}");
-        assert_eq!(atan2(0.0f32, 1.0), 0.0);
-        assert!((atan2(1.0f32, 0.0) - FRAC_PI_2).abs() < 1e-7);
+        assert_eq!(atan2_estrin(0.0f32, 1.0), 0.0);
+        assert!((atan2_estrin(1.0f32, 0.0) - FRAC_PI_2).abs() < 1e-7);
     }
 
     #[test]
@@ -367,7 +311,7 @@ mod tests {
             let k = usize::from(x < -10.0);
             worst[k] = worst[k].max(err);
         }
-        // As for exp_neg: rounding x to f32 costs |x| * 6e-8 relative.
+        // Rounding x to f32 costs |x| * 6e-8 relative.
         assert!(
             worst[0] < 1e-6 && worst[1] < 1e-5,
             "worst relative exp errors {worst:?}"
@@ -454,25 +398,5 @@ mod tests {
         assert_eq!(atan2_estrin(-0.0f32, 1.0).to_bits(), (-0.0f32).to_bits());
         assert!((atan2_estrin(-1.0f32, 0.0) + FRAC_PI_2).abs() < 1e-7);
         assert!((atan2_estrin(0.0f32, -1.0) - PI).abs() < 1e-6);
-    }
-
-    #[test]
-    fn exp_matches_std_relatively() {
-        // Rounding x * log2(e) to f32 costs |x| * 6e-8 relative, so the bound grows with |x|;
-        // the model's large arguments give contributions of e^-10 and below.
-        let mut worst = [0.0f64; 2];
-        for i in 0..=87000 {
-            let x = -1e-3 * i as f64;
-            let want = x.exp();
-            let err = (f64::from(exp_neg(x as f32)) - want).abs() / want;
-            let k = usize::from(x < -10.0);
-            worst[k] = worst[k].max(err);
-        }
-        assert!(
-            worst[0] < 1e-6 && worst[1] < 1e-5,
-            "worst relative exp errors {worst:?}"
-        );
-        assert_eq!(exp_neg(0.0f32), 1.0);
-        assert_eq!(exp_neg(-200.0f32), 0.0);
     }
 }

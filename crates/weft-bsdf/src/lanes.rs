@@ -76,12 +76,6 @@ pub(crate) trait Lane:
     fn select(mask: Self::Mask, t: Self, f: Self) -> Self;
     /// Whether `mask` holds in every lane.
     fn all(mask: Self::Mask) -> bool;
-    /// `2^n` for lanes holding integers `n` in [-126, 127]. (Inlined: as a call, callgrind
-    /// counted 19 instructions per call, 921,674 calls on the default scene.)
-    #[inline(always)]
-    fn exp2_int(self) -> Self {
-        (self + Self::splat(127.0 + POW2_23)).biased_exp2()
-    }
     /// `2^(k - 127)` for lanes holding `2^23 + k` or `1.5 * 2^23 + k`, k in [1, 254]
     /// (the integer k in the low mantissa bits): the bits shifted left by 23.
     fn biased_exp2(self) -> Self;
@@ -114,10 +108,6 @@ pub(crate) fn nmad<L: Lane, const FUSE: bool>(a: L, b: L, c: L) -> L {
         c - a * b
     }
 }
-
-/// Added to an integer-valued float in [-126, 127] plus the exponent bias, it leaves
-/// `n + 127` in the low mantissa bits (the sum lies in [2^23, 2^24)).
-const POW2_23: f32 = 8_388_608.0;
 
 impl Lane for f32 {
     const WIDTH: usize = 1;
@@ -557,11 +547,15 @@ mod tests {
 
     #[test]
     fn powers_of_two_are_exact() {
+        // 1.5 * 2^23 + 127 + n, as `exp2_neg_nearest` forms it.
         for n in -126..=127 {
             let want = 2f64.powi(n) as f32;
-            assert_eq!(Lane::exp2_int(n as f32), want, "2^{n}");
-            let v = Lane::exp2_int(Lanes::<16>::splat(n as f32)).0;
+            let x = 12_583_039.0 + n as f32;
+            assert_eq!(Lane::biased_exp2(x), want, "2^{n}");
+            let v = Lane::biased_exp2(Lanes::<16>::splat(x)).0;
             assert!(v.iter().all(|&x| x == want), "2^{n}: {v:?}");
+            let w = Lane::biased_exp2(wide::f32x8::splat(x)).to_array();
+            assert!(w.iter().all(|&x| x == want), "2^{n}: {w:?}");
         }
     }
 

@@ -1,6 +1,6 @@
 //! Warps from the unit square used by the sampling lobes, each with the density it realises.
 
-use crate::fastmath::{exp_neg, exp2_neg_nearest, sin_cos};
+use crate::fastmath::{exp2_neg_nearest, sin_cos};
 use crate::lanes::Lane;
 use crate::{Vec2, Vec3};
 use std::f32::consts::TAU;
@@ -52,10 +52,9 @@ pub(crate) struct TruncatedNormal {
 }
 
 /// The error function in single precision on lanes, absolute error below 5e-7
-/// (Abramowitz and Stegun 7.1.26, 1.5e-7, plus rounding; [`exp_neg`]'s relative error,
-/// below 1e-6 here, is far inside the formula's own); exactly +-1 beyond |x| = 3.9, where
-/// 1 - erf(x) is below f32's epsilon. (Its bits are those of the sampled directions: the
-/// truncated normals' `erf_lo` and `erf_span`.)
+/// (Abramowitz and Stegun 7.1.26, 1.5e-7, plus rounding; `exp(-x^2)` as
+/// [`exp2_neg_nearest`] of `-x^2 log2(e)`, whose relative error of 2e-7 adds at most
+/// 2e-7); exactly +-1 beyond |x| = 3.9, where 1 - erf(x) is below f32's epsilon.
 #[inline(always)]
 pub(crate) fn erf_lanes<L: Lane>(x: L) -> L {
     let s = L::splat;
@@ -65,7 +64,7 @@ pub(crate) fn erf_lanes<L: Lane>(x: L) -> L {
         * (s(0.254_829_6)
             + t * (s(-0.284_496_74)
                 + t * (s(1.421_413_8) + t * (s(-1.453_152) + t * s(1.061_405_4)))));
-    let r = (s(1.0) - poly * exp_neg(a.negate() * a)).copysign(x);
+    let r = (s(1.0) - poly * exp2_neg_nearest(a * s(-std::f32::consts::LOG2_E) * a)).copysign(x);
     L::select(a.ge(s(3.9)), s(1.0).copysign(x), r)
 }
 

@@ -15,7 +15,7 @@ use super::lobes::{
     fr_lanes, ft_exit, inv_visible_length,
 };
 use super::table::LobeSink;
-use crate::fastmath::{atan2, sin_cos_half_pi};
+use crate::fastmath::{atan2_estrin, sin_cos_half_pi};
 use crate::frame::SetDir;
 use crate::lanes::Lane;
 use crate::params::FresnelMode;
@@ -137,7 +137,7 @@ fn node_lobes<L: Lane, T: LobeSink, const SCHLICK: bool>(
     .gt(zero);
     let seen = |x: L| L::select(visible, x, zero);
     let m_o = n / cos_theta_o;
-    let theta_o = atan2(t, cos_theta_o);
+    let theta_o = atan2_estrin(t, cos_theta_o);
     let mut means = [zero; 2];
     let mut normals = [[zero; 5]; 2];
     for k in 0..2 {

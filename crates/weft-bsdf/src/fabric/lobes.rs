@@ -34,7 +34,7 @@
 
 use crate::Vec2;
 use crate::curve::Node;
-use crate::fastmath::{atan2, atan2_estrin, sin_cos, sin_cos_half_pi};
+use crate::fastmath::{atan2_estrin, sin_cos, sin_cos_half_pi};
 use crate::frame::{NodeDir, NodeFrame, SetDir};
 use crate::fresnel::fr;
 use crate::lanes::Lane;
@@ -179,7 +179,7 @@ impl NodeLobes {
             return lobes;
         }
         let m_o = o.n / cos_theta_o;
-        lobes.theta_o = atan2(o.t, cos_theta_o);
+        lobes.theta_o = atan2_estrin(o.t, cos_theta_o);
         // The lobe Gaussian in theta_i (mean -theta_o, width 2 gamma) times exp(-theta_i^2).
         for k in 0..2 {
             let mean = -lobes.theta_o * consts.shrink[k];
