@@ -7,7 +7,7 @@ use super::Fabric;
 use super::density::density_sum;
 use super::fill::fill_table;
 use super::lobes::{NodeLobes, SetConsts};
-use super::table::{BROAD, ENERGY, LobeBlock, LobeSink, TOTAL};
+use super::table::{BROAD, LobeBlock, LobeSink, TOTAL};
 use crate::frame::SetDir;
 use crate::warp::cosine_hemisphere;
 use crate::{BsdfSample, Rgb, Vec2, Vec3};
@@ -291,43 +291,58 @@ impl<'a> Mixture<'a> {
 }
 
 /// The energy `target` falls in among the lobes of `lobes`, summed onto `cum` in node
-/// order; `None` (and `cum` their sum) when it lies past them.
+/// order; `None` (and `cum` their sum) when it lies past them. The node is found on the
+/// running sum of the nodes' totals (one dependent addition per node, the same sums as
+/// [`Totals::sum`]), then the lobe within it ([`lobe_in`]).
 #[inline]
 fn choose_in(lobes: impl Iterator<Item = NodeLobes>, target: f32, cum: &mut f32) -> Option<Choice> {
     for l in lobes {
-        for lobe in 0..3 {
+        let last = *cum;
+        *cum += l.total();
+        if target < *cum {
+            return Some(lobe_in(l, (target - last) / (*cum - last)));
+        }
+    }
+    None
+}
+
+/// [`choose_in`] over the lobes of a table's `blocks`, read from the sum column: the same
+/// sums and comparisons. (A node without energy adds +0, so `target`, at least the sum
+/// before it, never falls in it.)
+#[inline]
+fn choose_in_blocks(blocks: &[LobeBlock], target: f32, cum: &mut f32) -> Option<Choice> {
+    for block in blocks {
+        let len = block.len();
+        let totals = &block.column(TOTAL)[..len];
+        for (k, &total) in totals.iter().enumerate() {
             let last = *cum;
-            *cum += l.energy[lobe];
+            *cum += total;
             if target < *cum {
-                let rest = ((target - last) / (*cum - last)).clamp(0.0, 1.0);
-                return Some(Choice::Node(l, lobe, rest));
+                return Some(lobe_in(block.get(k), (target - last) / (*cum - last)));
             }
         }
     }
     None
 }
 
-/// [`choose_in`] over the lobes of a table's `blocks` that have energy (the others
-/// are not among the lobes a table stands for), read from the energy columns: the same
-/// sums and comparisons.
+/// The lobe of node `l` at the fraction `f` of its total energy (in [0, 1] up to
+/// rounding), the lobes in order, with the rest of `f` within the lobe rescaled to [0, 1]:
+/// lobe `j` for `f` in `[E_j, E_(j+1)) / total`, `E_j` the sum of the energies before it,
+/// so each lobe with probability `energy_j / total`. Rounding that leaves `f` at or past
+/// the last boundary picks the last lobe with energy.
 #[inline]
-fn choose_in_blocks(blocks: &[LobeBlock], target: f32, cum: &mut f32) -> Option<Choice> {
-    for block in blocks {
-        let len = block.len();
-        let energy = ENERGY.map(|c| &block.column(c)[..len]);
-        for k in 0..len {
-            if !block.has_energy(k) {
-                continue;
-            }
-            for (lobe, e) in energy.iter().enumerate() {
-                let last = *cum;
-                *cum += e[k];
-                if target < *cum {
-                    let rest = ((target - last) / (*cum - last)).clamp(0.0, 1.0);
-                    return Some(Choice::Node(block.get(k), lobe, rest));
-                }
+fn lobe_in(l: NodeLobes, f: f32) -> Choice {
+    let x = f.clamp(0.0, 1.0) * l.total();
+    let (mut cum, mut last_lobe) = (0.0f32, 0);
+    for (lobe, &e) in l.energy.iter().enumerate() {
+        let before = cum;
+        cum += e;
+        if e > 0.0 {
+            last_lobe = lobe;
+            if x < cum {
+                return Choice::Node(l, lobe, ((x - before) / e).clamp(0.0, 1.0));
             }
         }
     }
-    None
+    Choice::Node(l, last_lobe, 1.0)
 }

@@ -8,8 +8,8 @@
 //! so that [`fill`](super::fill) stores whole vectors where they go. A node without energy
 //! (`wo` does not see it: the sum of its energies is not positive) is kept with energies,
 //! their sum and broad part +0, which adds nothing to any sum over the table (the sums start at
-//! +0, and `x + 0 = x` for every `x` but -0), gives density +0, and is passed over by the
-//! choice of a component ([`LobeBlock::has_energy`]): the same sums, densities and
+//! +0, and `x + 0 = x` for every `x` but -0), gives density +0, and is never chosen (it adds +0
+//! to the choice's running sum, which a target must exceed): the same sums, densities and
 //! choices as a table of only the nodes with energy.
 
 use super::lobes::NodeLobes;
@@ -101,7 +101,7 @@ impl LobeBlock {
     }
 
     /// Whether lobe `k` has energy (the sum of its energies is positive).
-    #[inline(always)]
+    #[cfg(test)]
     pub fn has_energy(&self, k: usize) -> bool {
         self.columns[TOTAL][k] > 0.0
     }
