@@ -561,4 +561,6 @@ impl pulp::NullaryFnOnce for Query<'_> {
 }
 
 #[cfg(test)]
+mod test_rays;
+#[cfg(test)]
 mod tests;

@@ -1,119 +1,21 @@
 //! The paired query against the two single queries, and the interleaved traversal
 //! against the single one, step by step.
 
-use glam::{Affine3A, Vec3};
+use glam::Vec3;
 use weft_core::{Pcg32, Ray};
 
+use super::super::test_rays::{direction, key, parallel_pair, rays, tris};
 use super::super::traverse::{Visitor, traverse};
 use super::super::wide::WideNode;
 use super::*;
 use crate::accel::{Leaving, Portable};
 use crate::mesh::Mesh;
 
-/// A room (the inside of a cube), a drape three times over (ties: the same triangles at
-/// the same distance, the hit being the one tested first) and a small cube.
-fn tris() -> Vec<[Vec3; 3]> {
-    let room = Mesh::cube(4.0).flip();
-    let drape = Mesh::drape(2.0, 0.8, 20);
-    let cube = Mesh::cube(0.5).transformed(Affine3A::from_translation(Vec3::new(0.7, 0.3, -0.5)));
-    let room = room.merge(&drape).merge(&cube).merge(&drape).merge(&drape);
-    room.triangle_corners()
-}
-
-/// A direction from the cube [-1, 1]^3, now and then with zero (or negative zero)
-/// components, or zero.
-fn direction(rng: &mut Pcg32, k: usize) -> Vec3 {
-    let mut d = Vec3::new(
-        2.0 * rng.next_f32() - 1.0,
-        2.0 * rng.next_f32() - 1.0,
-        2.0 * rng.next_f32() - 1.0,
-    );
-    match k % 13 {
-        3 => d.x = 0.0,
-        5 => d.y = -0.0,
-        7 => d = Vec3::new(-0.0, -0.0, -1.0),
-        9 => d = Vec3::ZERO,
-        11 => d = Vec3::new(0.0, 1.0, -0.0),
-        _ => {}
-    }
-    d
-}
-
-/// Random rays, coherent fans (camera-like), and from the hits of those spawned rays
-/// skipping the slot they leave, segments to other rays' origins (shadow-ray-like, also
-/// skipping) and rays whose range ends exactly at their hit.
-fn rays(bvh: &Bvh) -> (Vec<Ray>, Vec<u32>) {
-    let mut rng = Pcg32::new(29);
-    let (mut rays, mut skip) = (Vec::new(), Vec::new());
-    for k in 0..2000 {
-        let o = Vec3::new(
-            3.6 * rng.next_f32() - 1.8,
-            3.6 * rng.next_f32() - 1.8,
-            3.6 * rng.next_f32() - 1.8,
-        );
-        let mut ray = Ray::new(o, direction(&mut rng, k));
-        if k % 5 == 1 {
-            ray.t_max = 2.0 * rng.next_f32();
-        }
-        rays.push(ray);
-        skip.push(Leaving::NO_SLOT);
-    }
-    for f in 0..10 {
-        let o = Vec3::new(0.2 * f as f32 - 1.0, -1.9, 0.1 * f as f32);
-        for i in 0..16 {
-            for j in 0..16 {
-                let d = Vec3::new(0.06 * i as f32 - 0.45, 1.0, 0.06 * j as f32 - 0.45);
-                rays.push(Ray::new(o, d));
-                skip.push(Leaving::NO_SLOT);
-            }
-        }
-    }
-    let n = rays.len();
-    for k in 0..n {
-        let Some(h) = bvh.intersect(&rays[k]) else {
-            continue;
-        };
-        let p = rays[k].o + rays[k].d * h.t;
-        let mut ray = Ray::new(p, direction(&mut rng, k + 1));
-        if k % 3 == 0 {
-            ray = Ray {
-                o: p,
-                d: rays[(k + 7) % n].o - p,
-                t_max: 1.0 - 1e-4,
-            };
-        }
-        rays.push(ray);
-        skip.push(h.slot);
-        if k % 4 == 0 {
-            rays.push(Ray {
-                t_max: h.t,
-                ..rays[k]
-            });
-            skip.push(Leaving::NO_SLOT);
-        }
-    }
-    (rays, skip)
-}
-
-type Key = Option<(u32, u32, [u32; 3], u32, u32)>;
-
-fn key(h: Option<TriHit>) -> Key {
-    h.map(|h| {
-        (
-            h.prim,
-            h.t.to_bits(),
-            h.b.map(f32::to_bits),
-            h.instance,
-            h.slot,
-        )
-    })
-}
-
 #[test]
 fn paired_queries_give_the_single_queries_results_bit_for_bit() {
     let bvh = Bvh::build(&tris());
     let wide = bvh.bvh.as_ref().unwrap();
-    let (rays, skip) = rays(&bvh);
+    let (rays, skip) = rays(&bvh, 29, 2000, 10);
     let n = rays.len();
     let (mut hits, mut blocked, mut portable_pairs) = (0, 0, 0);
     // Every ray as the bounce ray, paired with three others as the shadow ray (itself,
@@ -155,14 +57,7 @@ fn a_paired_query_honours_both_skips() {
     // Two parallel triangles at z = 1 and z = 2; rays along +z. Skipping the first's slot,
     // the bounce ray hits the second and a shadow segment ending between them is free;
     // not skipping, both meet the first (a check that each query's skip is its own).
-    let t = |z: f32| {
-        [
-            Vec3::new(-1.0, -1.0, z),
-            Vec3::new(1.0, -1.0, z),
-            Vec3::new(0.0, 1.0, z),
-        ]
-    };
-    let bvh = Bvh::build(&[t(1.0), t(2.0)]);
+    let bvh = parallel_pair();
     let ray = Ray::new(Vec3::ZERO, Vec3::Z);
     let first = bvh.intersect(&ray).unwrap().slot;
     let short = Ray { t_max: 1.5, ..ray };
