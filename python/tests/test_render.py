@@ -85,13 +85,21 @@ def test_bad_renders(tmp_path):
 
 
 def test_ctrl_c_interrupts_a_render():
-    # A render that would take minutes; SIGINT after a moment.
-    timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
-    start = time.monotonic()
-    timer.start()
-    with pytest.raises(KeyboardInterrupt):
-        weft.render(SCENE, spp=100000, resolution=(64, 64))
-    assert time.monotonic() - start < 5.0
+    # A process that a non-interactive shell starts in the background (as `nohup ... &`
+    # and some CI runners do) has SIGINT ignored, and Python then installs no handler for
+    # it: the signal below would be dropped and the render run its minutes. So the test
+    # installs Python's own handler for its duration.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        # A render that would take minutes; SIGINT after a moment.
+        timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+        start = time.monotonic()
+        timer.start()
+        with pytest.raises(KeyboardInterrupt):
+            weft.render(SCENE, spp=100000, resolution=(64, 64))
+        assert time.monotonic() - start < 5.0
+    finally:
+        signal.signal(signal.SIGINT, previous)
     # The module still works afterwards.
     image, _ = weft.render(SCENE, spp=1, resolution=(8, 8))
     assert image.shape == (8, 8, 3)
